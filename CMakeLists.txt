@@ -1,0 +1,33 @@
+cmake_minimum_required(VERSION 3.25)
+project(EvoRoF VERSION 0.1.0 DESCRIPTION "Evolutionary robotics of modular robots" LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
+option(EVOROF_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+if(EVOROF_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+include(cmake/Dependencies.cmake)
+include(cmake/ProjectOptions.cmake)
+
+configure_file(cmake/version.h.in ${PROJECT_BINARY_DIR}/generated/evorof_version.h @ONLY)
+
+add_subdirectory(evorof)
+add_subdirectory(robot3d)
+add_subdirectory(experiments)
+
+if(PROJECT_IS_TOP_LEVEL)
+  include(CTest)
+  include(cmake/Testing.cmake)
+  add_subdirectory(tests)
+  add_subdirectory(tools/benchmarks)
+endif()

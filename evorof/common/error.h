@@ -1,0 +1,42 @@
+#pragma once
+// The error type of evorof: what failed and where (file, line, element).
+//
+// Thrown for bad user input (configuration, genome, protocol line). The
+// executables catch it, print what() as one line on stderr and exit with 2.
+
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+namespace evorof {
+
+/// Where a piece of user input sits: any field may be empty / zero.
+struct SourceLocation {
+  std::string file;     ///< path of the file (or a command / stream name)
+  int line = 0;         ///< 1-based line number, 0 when unknown
+  std::string element;  ///< key, gene, element or field name
+};
+
+/// Formats "file:line: element: message", leaving out what is unknown.
+std::string FormatError(const SourceLocation& where, const std::string& message);
+
+/// Bad input to evorof: a configuration key, a genome line, a protocol line.
+class Error : public std::runtime_error {
+ public:
+  explicit Error(const std::string& message) : std::runtime_error(message) {}
+  Error(SourceLocation where, const std::string& message)
+      : std::runtime_error(FormatError(where, message)), where_(std::move(where)) {}
+
+  const SourceLocation& where() const { return where_; }
+
+ private:
+  SourceLocation where_;
+};
+
+/// Exit codes shared by the executables.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitInternal = 1;  ///< a bug: an invariant broke
+inline constexpr int kExitBadInput = 2;  ///< the user's input was wrong
+inline constexpr int kExitDiverged = 3;  ///< the simulation blew up
+
+}  // namespace evorof

@@ -1,0 +1,26 @@
+#pragma once
+// Logging with a level per module (spdlog).
+//
+// Each module ("engine", "island", "wrapper", ...) gets its own named logger;
+// SetLogLevels("info,engine=debug") sets the default and per-module levels.
+
+#include <memory>
+#include <string>
+#include <string_view>
+
+#include <spdlog/spdlog.h>
+
+namespace evorof {
+
+/// The logger of `module`, created on first use with the current default level.
+/// Loggers write to stderr, and also to the file given to SetLogFile.
+std::shared_ptr<spdlog::logger> Logger(const std::string& module);
+
+/// Parses "LEVEL[,MODULE=LEVEL]..." (levels: trace, debug, info, warn, error,
+/// critical, off) and applies it. Throws evorof::Error naming a bad entry.
+void SetLogLevels(std::string_view spec);
+
+/// Also writes every logger's output to `path` (appending); empty stops it.
+void SetLogFile(const std::string& path);
+
+}  // namespace evorof

@@ -1,0 +1,3 @@
+add_subdirectory(evorof)
+add_subdirectory(robot3d)
+add_subdirectory(tools)

@@ -1,0 +1,2 @@
+project_test(evorof_common_test SOURCES common/rng_test.cc common/error_test.cc common/log_test.cc
+             LIBS evorof::evorof)

@@ -1,0 +1,50 @@
+#include "evorof/common/log.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "evorof/common/error.h"
+
+namespace evorof {
+namespace {
+
+TEST(LogTest, PerModuleLevels) {
+  SetLogLevels("warn,engine=debug");
+  EXPECT_TRUE(Logger("engine")->should_log(spdlog::level::debug));
+  EXPECT_FALSE(Logger("island")->should_log(spdlog::level::info));
+  EXPECT_TRUE(Logger("island")->should_log(spdlog::level::warn));
+  SetLogLevels("island=trace");
+  EXPECT_TRUE(Logger("island")->should_log(spdlog::level::trace));
+  SetLogLevels("warn,island=warn,engine=warn");
+}
+
+TEST(LogTest, BadLevelNamesTheEntry) {
+  try {
+    SetLogLevels("info,engine=loud");
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("engine=loud"), std::string::npos) << e.what();
+  }
+}
+
+TEST(LogTest, WritesToFile) {
+  const auto path = std::filesystem::temp_directory_path() / "evorof_log_test.txt";
+  std::filesystem::remove(path);
+  SetLogFile(path.string());
+  SetLogLevels("warn,filetest=info");
+  Logger("filetest")->info("hello {}", 42);
+  Logger("filetest")->flush();
+  SetLogFile("");
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  EXPECT_NE(text.str().find("[filetest] [info] hello 42"), std::string::npos) << text.str();
+  std::filesystem::remove(path);
+}
+
+}  // namespace
+}  // namespace evorof

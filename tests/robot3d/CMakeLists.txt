@@ -1,0 +1,1 @@
+project_test(robot3d_common_test SOURCES common/ode_library_test.cc LIBS robot3d::robot3d)

@@ -1,0 +1,7 @@
+# command-line behaviour of the executables
+add_test(NAME cli_version COMMAND ${PROJECT_SOURCE_DIR}/tests/tools/cli_version_test.sh
+                                  ${PROJECT_BINARY_DIR}/bin ${PROJECT_VERSION})
+set_tests_properties(cli_version PROPERTIES LABELS unit)
+add_test(NAME dependency_check COMMAND ${PROJECT_SOURCE_DIR}/tests/tools/dependency_check_test.sh
+                                       ${PROJECT_SOURCE_DIR})
+set_tests_properties(dependency_check PROPERTIES LABELS integration)

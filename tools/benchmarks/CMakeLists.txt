@@ -1,0 +1,1 @@
+# micro-benchmarks (Google Benchmark) and simulator peer benchmarks; not run by ctest
