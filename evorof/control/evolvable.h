@@ -1,0 +1,95 @@
+#pragma once
+// The Evolvable interface: what the engine needs of a controller.
+//
+// A controller owns its genome and the state of the network built from it.
+// The engine never looks inside: it initialises, mutates, recombines,
+// clones, resets and steps controllers, and serialises the good ones.
+// Controller types are made by name through the ControllerFactory, so a new
+// type is added without touching the engine.
+
+#include <cstddef>
+#include <functional>
+#include <memory>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "evorof/common/config_section.h"
+#include "evorof/common/rng.h"
+
+namespace evorof {
+
+/// The shape of the problem a controller is made for, taken from the environment.
+struct ControllerShape {
+  int inputs = 0;   ///< sensor values per step (without the bias)
+  int outputs = 0;  ///< actuator values per step
+};
+
+class Evolvable {
+ public:
+  virtual ~Evolvable() = default;
+
+  /// The type name the factory knows it by ("ann", "snn", ...).
+  virtual std::string type() const = 0;
+
+  /// Makes this a member of the initial population (its configured
+  /// initialisation: minimal, hidden-layer, eant...).
+  virtual void Initialize(Rng& rng) = 0;
+  /// Mutates weights and, when enabled by `structural`, the structure.
+  virtual void Mutate(Rng& rng, bool structural) = 0;
+  /// A child of this (the fitter parent) and `other` (same type).
+  virtual std::unique_ptr<Evolvable> Crossover(const Evolvable& other, Rng& rng) const = 0;
+  /// An exact copy, genome and configuration (network state reset).
+  virtual std::unique_ptr<Evolvable> Clone() const = 0;
+
+  /// Clears the network's state (activations, membranes) before an episode.
+  virtual void Reset() = 0;
+  /// One control step: `inputs` (shape().inputs values) to `outputs`
+  /// (shape().outputs values).
+  virtual void Step(std::span<const double> inputs, std::span<double> outputs) = 0;
+
+  /// The genome in its documented text format (docs/genome-format.md).
+  virtual std::string Serialize() const = 0;
+  /// Number of genes, reported as the network size.
+  virtual std::size_t size() const = 0;
+  virtual ControllerShape shape() const = 0;
+};
+
+/// Makes controllers of one type from its configuration section.
+/// The maker reads its keys from `config` (the experiment's [controller]
+/// table); the caller calls config.Finish() afterwards.
+using ControllerMaker =
+    std::function<std::unique_ptr<Evolvable>(ConfigSection& config, const ControllerShape& shape)>;
+/// Restores a controller of one type from its serialised genome text;
+/// `source` names the file for error messages.
+using ControllerLoader =
+    std::function<std::unique_ptr<Evolvable>(const std::string& text, const std::string& source)>;
+
+/// The registry of controller types, by name.
+class ControllerFactory {
+ public:
+  /// The registry with every built-in type.
+  static ControllerFactory& Instance();
+
+  void Register(const std::string& type, ControllerMaker maker, ControllerLoader loader);
+  bool Has(const std::string& type) const;
+  std::vector<std::string> Types() const;
+
+  /// A prototype controller of `type` configured from `config`; throws
+  /// evorof::Error for an unknown type or bad keys.
+  std::unique_ptr<Evolvable> Make(const std::string& type, ConfigSection& config,
+                                  const ControllerShape& shape) const;
+  /// A controller restored from a genome file's text; the type is read from
+  /// the text's header line.
+  std::unique_ptr<Evolvable> Load(const std::string& text, const std::string& source) const;
+
+ private:
+  struct Entry {
+    ControllerMaker maker;
+    ControllerLoader loader;
+  };
+  std::vector<std::pair<std::string, Entry>> entries_;
+};
+
+}  // namespace evorof
