@@ -11,6 +11,11 @@ target_link_libraries(evorof PUBLIC evorof_common spdlog::spdlog tomlplusplus::t
                                      nlohmann_json::nlohmann_json
                              PRIVATE project_warnings)
 
-add_executable(evorof_cli app/evorof_main.cc)
-set_target_properties(evorof_cli PROPERTIES OUTPUT_NAME evorof)
-target_link_libraries(evorof_cli PRIVATE evorof CLI11::CLI11 project_warnings)
+# each concept folder adds its sources to the evorof library (target_sources)
+foreach(folder genome network control engine fitness wrapper tasks)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/CMakeLists.txt)
+    add_subdirectory(${folder})
+  endif()
+endforeach()
+
+add_subdirectory(app)

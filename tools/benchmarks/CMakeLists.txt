@@ -1,1 +1,6 @@
-# micro-benchmarks (Google Benchmark) and simulator peer benchmarks; not run by ctest
+# micro-benchmarks (Google Benchmark) and simulator peer benchmarks; built, not run by ctest
+foreach(folder evorof robot3d render)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/CMakeLists.txt)
+    add_subdirectory(${folder})
+  endif()
+endforeach()
