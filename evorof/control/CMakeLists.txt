@@ -1,0 +1,1 @@
+target_sources(evorof PRIVATE cge_controller.cc ann_controller.cc controller_factory.cc)

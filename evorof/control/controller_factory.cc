@@ -1,0 +1,74 @@
+#include <algorithm>
+#include <stdexcept>
+
+#include "evorof/common/error.h"
+#include "evorof/control/ann_controller.h"
+#include "evorof/control/evolvable.h"
+#include "evorof/genome/text_format.h"
+
+namespace evorof {
+
+ControllerFactory& ControllerFactory::Instance() {
+  // the built-in types, registered here explicitly (a static library would
+  // drop self-registering objects nobody references)
+  static ControllerFactory* factory = [] {
+    auto* f = new ControllerFactory;
+    f->Register(
+        "ann",
+        [](ConfigSection& config, const ControllerShape& shape) -> std::unique_ptr<Evolvable> {
+          return std::make_unique<AnnController>(config, shape);
+        },
+        [](const std::string& text, const std::string& source) -> std::unique_ptr<Evolvable> {
+          return AnnController::Load(text, source);
+        });
+    return f;
+  }();
+  return *factory;
+}
+
+void ControllerFactory::Register(const std::string& type, ControllerMaker maker,
+                                 ControllerLoader loader) {
+  if (Has(type)) throw std::logic_error("ControllerFactory: type '" + type + "' registered twice");
+  entries_.emplace_back(type, Entry{std::move(maker), std::move(loader)});
+}
+
+bool ControllerFactory::Has(const std::string& type) const {
+  return std::any_of(entries_.begin(), entries_.end(),
+                     [&](const auto& e) { return e.first == type; });
+}
+
+std::vector<std::string> ControllerFactory::Types() const {
+  std::vector<std::string> types;
+  for (const auto& e : entries_) types.push_back(e.first);
+  return types;
+}
+
+namespace {
+
+std::string KnownTypes(const ControllerFactory& factory) {
+  std::string list;
+  for (const std::string& t : factory.Types()) list += (list.empty() ? "" : ", ") + t;
+  return list;
+}
+
+}  // namespace
+
+std::unique_ptr<Evolvable> ControllerFactory::Make(const std::string& type, ConfigSection& config,
+                                                   const ControllerShape& shape) const {
+  for (const auto& [name, entry] : entries_)
+    if (name == type) return entry.maker(config, shape);
+  throw Error(
+      SourceLocation{config.file(), 0, config.path().empty() ? "type" : config.path() + ".type"},
+      "unknown controller type '" + type + "' (known: " + KnownTypes(*this) + ")");
+}
+
+std::unique_ptr<Evolvable> ControllerFactory::Load(const std::string& text,
+                                                   const std::string& source) const {
+  const std::string type = ReadGenomeType(text, source);
+  for (const auto& [name, entry] : entries_)
+    if (name == type) return entry.loader(text, source);
+  throw Error(SourceLocation{source, 1, "header"},
+              "unknown controller type '" + type + "' (known: " + KnownTypes(*this) + ")");
+}
+
+}  // namespace evorof

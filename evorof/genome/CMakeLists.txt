@@ -1,0 +1,1 @@
+target_sources(evorof PRIVATE genome.cc text_format.cc mutation.cc crossover.cc initialization.cc)

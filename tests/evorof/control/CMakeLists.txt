@@ -1,0 +1,1 @@
+project_test(evorof_control_test SOURCES ann_controller_test.cc LIBS evorof::evorof)

@@ -1,0 +1,168 @@
+#include "evorof/control/ann_controller.h"
+
+#include <gtest/gtest.h>
+
+#include <functional>
+
+#include "evorof/common/error.h"
+#include "evorof/control/evolvable.h"
+
+namespace evorof {
+namespace {
+
+using namespace std::string_view_literals;
+
+std::string ErrorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+std::unique_ptr<Evolvable> Make(const std::string& toml, ControllerShape shape,
+                                toml::table* resolved = nullptr) {
+  toml::table file = toml::parse(toml);
+  ConfigSection section(file["controller"].as_table(), "c.toml", "controller", resolved);
+  auto controller = ControllerFactory::Instance().Make("ann", section, shape);
+  section.Finish();
+  return controller;
+}
+
+std::vector<double> Outputs(Evolvable& c, const std::vector<std::vector<double>>& inputs) {
+  std::vector<double> all, out(static_cast<std::size_t>(c.shape().outputs));
+  c.Reset();
+  for (const auto& in : inputs) {
+    c.Step(in, out);
+    all.insert(all.end(), out.begin(), out.end());
+  }
+  return all;
+}
+
+const std::vector<std::vector<double>> kXorInputs = {{0, 0}, {0, 1}, {1, 0}, {1, 1}};
+
+TEST(ControllerFactoryTest, KnowsAnnAndRejectsUnknownTypes) {
+  ControllerFactory& f = ControllerFactory::Instance();
+  EXPECT_TRUE(f.Has("ann"));
+  EXPECT_FALSE(f.Has("gru"));
+  toml::table file;
+  ConfigSection section(nullptr, "c.toml", "controller", nullptr);
+  const std::string error = ErrorOf([&] { f.Make("gru", section, {2, 1}); });
+  EXPECT_EQ(error.rfind("c.toml: controller.type: unknown controller type 'gru' (known: ann", 0),
+            0u)
+      << error;
+  EXPECT_EQ(ErrorOf([&] {
+              f.Load("evorof-genome 1 gru\n", "g.txt");
+            }).rfind("g.txt:1: header: unknown controller type 'gru'", 0),
+            0u);
+}
+
+TEST(AnnControllerTest, DefaultsAreMinimalSigmoidAndResolved) {
+  toml::table resolved;
+  auto c = Make("[controller]\n", {2, 1}, &resolved);
+  EXPECT_EQ(c->type(), "ann");
+  EXPECT_EQ(c->shape().inputs, 2);
+  EXPECT_EQ(c->shape().outputs, 1);
+  Rng rng(1);
+  c->Initialize(rng);
+  EXPECT_EQ(c->size(), 4u);  // neuron, 2 inputs, bias
+  EXPECT_EQ(resolved["controller"]["activation"].value<std::string>(), "sigmoid");
+  EXPECT_EQ(resolved["controller"]["initialization"].value<std::string>(), "minimal");
+  EXPECT_DOUBLE_EQ(*resolved["controller"]["steepness"].value<double>(), 4.924273);
+  // outputs of a sigmoid net lie in (0, 1)
+  for (double y : Outputs(*c, kXorInputs)) {
+    EXPECT_GT(y, 0.0);
+    EXPECT_LT(y, 1.0);
+  }
+}
+
+TEST(AnnControllerTest, UnknownAndOutOfRangeKeysAreErrors) {
+  EXPECT_EQ(ErrorOf([] {
+              Make("[controller]\nweight_sigmaa = 1\n", {2, 1});
+            }),
+            "c.toml:2: controller.weight_sigmaa: unknown key");
+  EXPECT_EQ(ErrorOf([] {
+              Make("[controller]\nactivation = \"relu\"\n", {2, 1});
+            }).rfind("c.toml:2: controller.activation:", 0),
+            0u);
+  EXPECT_EQ(ErrorOf([] {
+              Make("[controller]\nweight_mutation_probability = 2\n", {2, 1});
+            }),
+            "c.toml:2: controller.weight_mutation_probability: value 2 is out of range [0, 1]");
+  EXPECT_EQ(ErrorOf([] {
+              Make("[controller]\nhidden = false\ninitialization = \"hidden-layer\"\n", {2, 1});
+            }),
+            "c.toml: controller.initialization: 'hidden-layer' needs hidden = true");
+}
+
+TEST(AnnControllerTest, SerializeLoadRoundTripGivesIdenticalOutputs) {
+  auto c = Make(
+      "[controller]\nactivation = \"tanh\"\nsteepness = 1.5\nrecurrent = true\n"
+      "initialization = \"eant\"\neant_mutations = 6\n",
+      {2, 2});
+  Rng rng(42);
+  c->Initialize(rng);
+  for (int i = 0; i < 20; ++i) c->Mutate(rng, true);
+  const std::string text = c->Serialize();
+  EXPECT_EQ(text.rfind("evorof-genome 1 ann\n", 0), 0u);
+  auto loaded = ControllerFactory::Instance().Load(text, "saved.txt");
+  EXPECT_EQ(loaded->type(), "ann");
+  EXPECT_EQ(loaded->Serialize(), text);
+  EXPECT_EQ(Outputs(*loaded, kXorInputs), Outputs(*c, kXorInputs));
+  const auto& ann = dynamic_cast<const AnnController&>(*loaded);
+  EXPECT_EQ(ann.hidden_activation().kind, ActivationKind::kTanh);
+  EXPECT_EQ(ann.output_activation().steepness, 1.5);
+}
+
+TEST(AnnControllerTest, LoadErrorsNameTheLine) {
+  EXPECT_EQ(ErrorOf([] {
+              ControllerFactory::Instance().Load(
+                  "evorof-genome 1 ann\ninputs 1\noutputs 1\nactivation relu\nneuron 0 0 1\n"
+                  " bias 1\n",
+                  "x.txt");
+            }),
+            "x.txt:4: activation: unknown activation 'relu' (expected sigmoid, tanh, linear or "
+            "step)");
+  EXPECT_EQ(ErrorOf([] {
+              ControllerFactory::Instance().Load(
+                  "evorof-genome 1 ann\ninputs 1\noutputs 1\ncolour red\nneuron 0 0 1\n bias 1\n",
+                  "x.txt");
+            }),
+            "x.txt:4: colour: unknown setting for a 'ann' genome");
+}
+
+TEST(AnnControllerTest, SameSeedSameOperationsBitIdentical) {
+  auto run = [] {
+    auto c = Make("[controller]\nrecurrent = true\n", {3, 2});
+    Rng rng(DeriveSeed(9, "test"));
+    c->Initialize(rng);
+    auto other = c->Clone();
+    other->Initialize(rng);
+    for (int g = 0; g < 30; ++g) {
+      c->Mutate(rng, g % 2 == 0);
+      other->Mutate(rng, true);
+      if (g % 5 == 0) c = c->Crossover(*other, rng);
+    }
+    return c->Serialize();
+  };
+  EXPECT_EQ(run(), run());
+}
+
+TEST(AnnControllerTest, CloneIsExactAndIndependent) {
+  auto c = Make(
+      "[controller]\nrecurrent = true\nadd_subgenome_probability = 1\n"
+      "weight_mutation_probability = 1\n",
+      {2, 1});
+  Rng rng(3);
+  c->Initialize(rng);
+  for (int i = 0; i < 10; ++i) c->Mutate(rng, true);
+  auto copy = c->Clone();
+  EXPECT_EQ(copy->Serialize(), c->Serialize());
+  EXPECT_EQ(Outputs(*copy, kXorInputs), Outputs(*c, kXorInputs));
+  copy->Mutate(rng, false);
+  EXPECT_NE(copy->Serialize(), c->Serialize());
+}
+
+}  // namespace
+}  // namespace evorof

@@ -1,0 +1,2 @@
+project_test(evorof_genome_test SOURCES genome_test.cc text_format_test.cc mutation_test.cc
+             LIBS evorof::evorof)

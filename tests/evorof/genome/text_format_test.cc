@@ -1,0 +1,121 @@
+#include "evorof/genome/text_format.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+
+#include "evorof/common/error.h"
+#include "evorof/common/rng.h"
+#include "evorof/genome/initialization.h"
+
+namespace evorof {
+namespace {
+
+std::string ErrorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+constexpr const char* kExample = R"(evorof-genome 1 ann
+# a comment line
+inputs 2
+outputs 2
+next_id 3
+activation tanh
+neuron 0 0 2
+  forward 2 1.5
+  input 0 -0.25
+neuron 1 0 3
+  neuron 2 0.5 2
+    input 0 1
+    input 1 1e-3   # trailing comment
+  recurrent 0 2
+  bias -1
+)";
+
+TEST(TextFormatTest, ParsesGenesSettingsAndLines) {
+  const GenomeText t = ParseGenomeText(kExample, "g.txt");
+  EXPECT_EQ(t.version, 1);
+  EXPECT_EQ(t.type, "ann");
+  EXPECT_EQ(t.genome.inputs, 2);
+  EXPECT_EQ(t.genome.outputs, 2);
+  EXPECT_EQ(t.genome.next_id, 3);
+  ASSERT_EQ(t.genome.genes.size(), 9u);
+  EXPECT_EQ(t.genome.genes[1].kind, GeneKind::kForward);
+  EXPECT_EQ(t.genome.genes[1].ref, 2);
+  EXPECT_EQ(t.genome.genes[1].weight, 1.5);
+  EXPECT_EQ(t.genome.genes[4].arity, 2);
+  EXPECT_EQ(t.genome.genes[6].weight, 1e-3);
+  EXPECT_EQ(t.genome.genes[7].kind, GeneKind::kRecurrent);
+  EXPECT_EQ(t.genome.genes[8].kind, GeneKind::kBias);
+  EXPECT_EQ(t.gene_lines.front(), 7);
+  EXPECT_EQ(t.gene_lines.back(), 15);
+  ASSERT_EQ(t.settings.size(), 1u);
+  EXPECT_EQ(t.Word("activation", "sigmoid"), "tanh");
+  EXPECT_EQ(t.Number("steepness", 2.5), 2.5);
+  EXPECT_EQ(ReadGenomeType(kExample, "g.txt"), "ann");
+  EXPECT_EQ(ErrorOf([&] { t.RejectUnknown({"steepness"}); }),
+            "g.txt:6: activation: unknown setting for a 'ann' genome");
+}
+
+TEST(TextFormatTest, WriteReadIsExactAndIndented) {
+  Rng rng(7);
+  Genome g = HiddenLayerGenome(3, 2, 4, true, rng, 3.0);
+  for (Gene& gene : g.genes)
+    if (gene.kind == GeneKind::kNeuron && gene.ref == 2) gene.params = {0.02, 0.2, -65, 8};
+  const std::string text = WriteGenomeText("snn", {{"model", "izhikevich"}}, g);
+  const GenomeText back = ParseGenomeText(text, "w.txt");
+  EXPECT_EQ(back.genome, g);  // weights bit-identical
+  EXPECT_EQ(back.type, "snn");
+  EXPECT_EQ(back.Word("model", ""), "izhikevich");
+  EXPECT_EQ(WriteGenomeText("snn", {{"model", "izhikevich"}}, back.genome), text);
+  EXPECT_NE(text.find("\n  neuron 2 "), std::string::npos) << text;
+  EXPECT_NE(text.find("\n    input 0 "), std::string::npos) << text;
+  EXPECT_EQ(FormatExact(0.1), "0.1");
+  EXPECT_EQ(std::stod(FormatExact(std::nextafter(0.1, 1.0))), std::nextafter(0.1, 1.0));
+}
+
+TEST(TextFormatTest, ErrorsNameTheLine) {
+  auto error = [](const std::string& text) {
+    return ErrorOf([&] { ParseGenomeText(text, "e.txt"); });
+  };
+  const std::string head = "evorof-genome 1 ann\ninputs 1\noutputs 1\n";
+  EXPECT_EQ(error(""),
+            "e.txt:1: header: expected the header line 'evorof-genome 1 <controller type>'");
+  EXPECT_EQ(error("evorof-genome 2 ann\n"),
+            "e.txt:1: header: genome format version 2 is not supported (this is version 1)");
+  EXPECT_EQ(error(head + "neuron 0 0 1\n  input 0 x\n"),
+            "e.txt:5: input: expected a finite number weight");
+  EXPECT_EQ(error(head + "neuron 0 0 1\n  input 0 nan\n"),
+            "e.txt:5: input: expected a finite number weight");
+  EXPECT_EQ(error(head + "neuron 0 0 1\n  synapse 0 1\n"),
+            "e.txt:5: synapse: settings must come before the genes");
+  EXPECT_EQ(error(head + "neuron 0 0 2\n  input 0 1\n  forward 7 1\n"),
+            "e.txt:6: forward: forward jumper names neuron 7, which does not exist");
+  EXPECT_EQ(error(head + "neuron 0 0 2\n  input 0 1\n"),
+            "e.txt:5: genome: neuron 0 lacks 1 of its 2 inputs");
+  EXPECT_EQ(error(head + "neuron 0 0 1\n  input 3 1\n"),
+            "e.txt:5: input: input index 3 outside [0, 1)");
+  EXPECT_EQ(error(head + "neuron 0 0 1 2\n  bias 1\n"),
+            "e.txt:4: neuron: expected 'neuron <id> <weight> <inputs>' and optionally 4 neuron "
+            "parameters");
+  EXPECT_EQ(error("evorof-genome 1 ann\ninputs 1\nneuron 0 0 1\n bias 1\n"),
+            "e.txt:4: outputs: the genome's shape line is missing");
+  EXPECT_EQ(error(head + "inputs 2\n"), "e.txt:4: inputs: given twice");
+  EXPECT_EQ(ErrorOf([] { ReadGenomeType("hello\n", "r.txt"); }),
+            "r.txt:1: header: expected the header line 'evorof-genome 1 <controller type>'");
+}
+
+TEST(TextFormatTest, NextIdDefaultsAboveTheLargestId) {
+  const GenomeText t = ParseGenomeText(
+      "evorof-genome 1 ann\ninputs 0\noutputs 1\nneuron 4 0 1\n neuron 9 1 1\n  bias 1\n", "n.txt");
+  EXPECT_EQ(t.genome.next_id, 10);
+}
+
+}  // namespace
+}  // namespace evorof
