@@ -166,3 +166,59 @@ TEST(AnnControllerTest, CloneIsExactAndIndependent) {
 
 }  // namespace
 }  // namespace evorof
+
+namespace evorof {
+namespace {
+
+int Count(const Evolvable& c, const char* word) {
+  const std::string text = c.Serialize();
+  int n = 0;
+  for (std::size_t at = text.find(word); at != std::string::npos; at = text.find(word, at + 1)) ++n;
+  return n;
+}
+
+TEST(AnnControllerTest, PerceptronAndFeedForwardSwitches) {
+  const std::string rates =
+      "add_subgenome_probability = 1\nadd_forward_jumper_probability = 1\n"
+      "add_recurrent_jumper_probability = 1\n";
+  auto perceptron = Make("[controller]\nhidden = false\n" + rates, {3, 2});
+  auto feed_forward = Make("[controller]\n" + rates, {3, 2});
+  auto recurrent = Make("[controller]\nrecurrent = true\n" + rates, {3, 2});
+  Rng rng(12);
+  for (auto* c : {perceptron.get(), feed_forward.get(), recurrent.get()}) {
+    c->Initialize(rng);
+    for (int i = 0; i < 30; ++i) c->Mutate(rng, true);
+  }
+  EXPECT_EQ(Count(*perceptron, "neuron "), 2);
+  EXPECT_EQ(Count(*perceptron, "recurrent "), 0);
+  EXPECT_EQ(Count(*feed_forward, "neuron "), 32);
+  EXPECT_EQ(Count(*feed_forward, "recurrent "), 0);
+  EXPECT_GT(Count(*recurrent, "recurrent "), 10);
+}
+
+TEST(AnnControllerTest, NonStructuralMutationKeepsTheStructure) {
+  auto c = Make(
+      "[controller]\nrecurrent = true\nadd_subgenome_probability = 1\n"
+      "weight_mutation_probability = 1\ninitialization = \"eant\"\n",
+      {2, 1});
+  Rng rng(2);
+  c->Initialize(rng);
+  const std::size_t size = c->size();
+  const std::string before = c->Serialize();
+  for (int i = 0; i < 10; ++i) c->Mutate(rng, false);
+  EXPECT_EQ(c->size(), size);
+  EXPECT_NE(c->Serialize(), before);
+  c->Mutate(rng, true);
+  EXPECT_GT(c->size(), size);
+}
+
+TEST(AnnControllerTest, HiddenLayerInitialization) {
+  auto c = Make("[controller]\ninitialization = \"hidden-layer\"\nhidden_layer_size = 5\n", {4, 1});
+  Rng rng(2);
+  c->Initialize(rng);
+  EXPECT_EQ(Count(*c, "neuron "), 6);
+  EXPECT_EQ(c->size(), 1u + 5u * (1u + 4u + 1u) + 1u);
+}
+
+}  // namespace
+}  // namespace evorof

@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <set>
 
 #include "evorof/genome/initialization.h"
+#include "evorof/genome/text_format.h"
 
 namespace evorof {
 namespace {
@@ -93,6 +95,107 @@ TEST(WeightMutationTest, GaussianPerturbationHasTheConfiguredSigma) {
   const double mean = sum / n, sd = std::sqrt(sum2 / n - mean * mean);
   EXPECT_NEAR(mean, 0.0, 0.02);  // 10,000 samples: standard error 0.005
   EXPECT_NEAR(sd, 0.5, 0.02);
+}
+
+}  // namespace
+}  // namespace evorof
+
+namespace evorof {
+namespace {
+
+TEST(StructuralMutationTest, AddSubgenomeInsertsAZeroWeightNeuron) {
+  Rng rng(4);
+  Genome g = MinimalGenome(3, 1, rng, 1.0);
+  ASSERT_TRUE(AddSubgenome(g, rng, 1.0, 0.5, {1, 2, 3, 4}));
+  EXPECT_FALSE(FindProblem(g));
+  EXPECT_EQ(g.next_id, 2);
+  EXPECT_EQ(g.genes[0].arity, 5);
+  const Gene& n = g.genes[1];
+  EXPECT_EQ(n.kind, GeneKind::kNeuron);
+  EXPECT_EQ(n.ref, 1);
+  EXPECT_EQ(n.weight, 0.0);
+  EXPECT_EQ(n.arity, 4);  // all three inputs (fraction 1) and the bias
+  EXPECT_EQ(n.params, (std::array<double, 4>{1, 2, 3, 4}));
+  EXPECT_EQ(g.genes[5].kind, GeneKind::kBias);
+  // fraction 0: still one input, and the bias
+  ASSERT_TRUE(AddSubgenome(g, rng, 0.0, 0.5));
+  EXPECT_EQ(g.genes[1].ref, 2);
+  EXPECT_EQ(g.genes[1].arity, 2);
+}
+
+TEST(StructuralMutationTest, JumpersNeedACandidate) {
+  Rng rng(4);
+  Genome g = MinimalGenome(2, 1, rng, 1.0);
+  EXPECT_FALSE(AddForwardJumper(g, rng));  // one neuron: nothing to its right
+  EXPECT_FALSE(AddRecurrentJumper(g, rng, false));
+  ASSERT_TRUE(AddRecurrentJumper(g, rng, true));  // the self-loop
+  EXPECT_EQ(g.genes[1].kind, GeneKind::kRecurrent);
+  EXPECT_EQ(g.genes[1].ref, 0);
+  EXPECT_EQ(g.genes[1].weight, 0.0);
+  EXPECT_FALSE(AddRecurrentJumper(g, rng, true));  // already there
+  // two outputs: output 0 may read output 1 forward, not the other way round
+  Genome two = MinimalGenome(1, 2, rng, 1.0);
+  ASSERT_TRUE(AddForwardJumper(two, rng));
+  EXPECT_EQ(two.genes[1].kind, GeneKind::kForward);
+  EXPECT_EQ(two.genes[1].ref, 1);
+  EXPECT_FALSE(AddForwardJumper(two, rng));
+  EXPECT_FALSE(FindProblem(two));
+}
+
+TEST(StructuralMutationTest, RemoveGeneKeepsAnInputAndRemovesDanglingJumpers) {
+  Rng rng(4);
+  Genome g = MinimalGenome(0, 1, rng, 1.0);
+  EXPECT_FALSE(RemoveGene(g, rng));  // the bias is the only input
+  // a hidden neuron read by a jumper: removing the neuron removes the jumper
+  Genome h = ParseGenomeText(
+                 "evorof-genome 1 ann\ninputs 1\noutputs 2\nneuron 0 0 1\n forward 2 1\n"
+                 "neuron 1 0 2\n neuron 2 1 1\n  input 0 1\n recurrent 2 1\n",
+                 "t")
+                 .genome;
+  bool removed_neuron = false;
+  for (std::uint64_t seed = 0; seed < 20 && !removed_neuron; ++seed) {
+    Genome k = h;
+    Rng r(seed);
+    ASSERT_TRUE(RemoveGene(k, r));
+    EXPECT_FALSE(FindProblem(k));
+    if (NeuronCount(k) == 2) {
+      removed_neuron = true;
+      // output 0 lost its only input: it got a zero bias; output 1 lost the jumper
+      EXPECT_EQ(k.genes.size(), 4u);
+      EXPECT_EQ(k.genes[1].kind, GeneKind::kBias);
+      EXPECT_EQ(k.genes[1].weight, 0.0);
+      EXPECT_EQ(k.genes[2].arity, 1);
+    }
+  }
+  EXPECT_TRUE(removed_neuron);
+}
+
+TEST(InitializationTest, HiddenLayerAndEant) {
+  Rng rng(9);
+  const Genome h = HiddenLayerGenome(2, 3, 4, false, rng, 1.0);
+  EXPECT_FALSE(FindProblem(h));
+  EXPECT_EQ(NeuronCount(h), 7u);
+  EXPECT_EQ(h.next_id, 7);
+  // outputs 0 and 1 read the 4 hidden neurons by forward jumpers
+  int forward = 0;
+  for (const Gene& g : h.genes) forward += g.kind == GeneKind::kForward;
+  EXPECT_EQ(forward, 8);
+  const Genome d = HiddenLayerGenome(2, 1, 2, true, rng, 1.0);
+  EXPECT_EQ(d.genes[0].arity, 2 + 2 + 1);
+
+  StructuralMutationOptions s;
+  s.add_recurrent_probability = 0.5;
+  std::set<std::size_t> sizes;
+  for (int k = 0; k < 20; ++k) {
+    const Genome e = EantGenome(3, 2, 4, rng, 1.0, s);
+    EXPECT_FALSE(FindProblem(e));
+    EXPECT_GT(e.genes.size(), 10u);
+    sizes.insert(e.genes.size());
+    for (std::size_t i = 0; i < e.genes.size(); i = SubtreeEnd(e, i)) {
+      for (std::size_t j = i + 1; j < SubtreeEnd(e, i); ++j) EXPECT_NE(e.genes[j].weight, 0.0);
+    }
+  }
+  EXPECT_GT(sizes.size(), 3u);  // diverse
 }
 
 }  // namespace
