@@ -1,0 +1,2 @@
+target_sources(evorof PRIVATE engine.cc experiment.cc factory_controllers.cc individual.cc
+                              run_directory.cc selection.cc)

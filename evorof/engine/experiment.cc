@@ -1,0 +1,143 @@
+#include "evorof/engine/experiment.h"
+
+#include <limits>
+
+#include "evorof/common/error.h"
+#include "evorof/wrapper/external_wrapper.h"
+
+namespace evorof {
+
+void ApplyOverride(toml::table& table, const std::string& assignment) {
+  const std::size_t eq = assignment.find('=');
+  auto fail = [&](const std::string& why) {
+    throw Error(SourceLocation{"--set", 0, assignment}, why);
+  };
+  if (eq == std::string::npos || eq == 0) fail("expected section.key=value");
+  const std::string key = assignment.substr(0, eq);
+  const std::string value = assignment.substr(eq + 1);
+  std::vector<std::string> parts;
+  for (std::size_t start = 0;;) {
+    const std::size_t dot = key.find('.', start);
+    parts.push_back(key.substr(start, dot == std::string::npos ? std::string::npos : dot - start));
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
+  for (const std::string& part : parts) {
+    if (part.empty() || part.find_first_of(" \t\"'[]") != std::string::npos)
+      fail("expected section.key=value");
+  }
+  toml::table* target = &table;
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    auto [it, inserted] = target->insert(parts[i], toml::table{});
+    target = it->second.as_table();
+    if (!target) fail("'" + parts[i] + "' is not a table");
+  }
+  // a TOML value when it parses as one, else the text as a string
+  toml::table snippet;
+  try {
+    snippet = toml::parse("v = " + value);
+  } catch (const toml::parse_error&) {
+    snippet = toml::table{};
+    snippet.insert("v", value);
+  }
+  target->insert_or_assign(parts.back(), *snippet.get("v"));
+}
+
+Experiment BuildExperiment(const toml::table& table, const std::string& file,
+                           const ControllerMakeFunction& make_controller) {
+  Experiment experiment;
+  experiment.file = file;
+  toml::table* resolved = &experiment.resolved;
+  ConfigSection root(&table, file, "", resolved);
+  EngineSettings& settings = experiment.settings;
+
+  ConfigSection run = root.Section("run");
+  settings.seed = static_cast<std::uint64_t>(
+      run.Integer("seed", 1, 0, std::numeric_limits<std::int64_t>::max()));
+  experiment.log_level = run.String("log_level", "info",
+                                    {"trace", "debug", "info", "warn", "error", "critical", "off"});
+  run.Finish();
+
+  // the environment: an external process or an in-process task
+  ConfigSection environment = root.Section("environment");
+  const std::string type = environment.RequiredString("type");
+  const int workers = static_cast<int>(environment.Integer("workers", 1, 1, 256));
+  if (type == "external") {
+    ExternalSettings external;
+    external.command = environment.RequiredString("command");
+    external.workers = workers;
+    external.timeout_s = environment.Number("timeout_s", 10.0, 0.001, 86400.0);
+    environment.Finish();
+    experiment.wrapper = std::make_unique<ExternalWrapper>(external);
+  } else {
+    if (environment.Has("command"))
+      throw Error(SourceLocation{file, 0, "environment.command"},
+                  "only used with type = \"external\"");
+    std::unique_ptr<Environment> task = EnvironmentRegistry::Instance().Make(type, environment);
+    environment.Finish();
+    if (workers != 1)
+      throw Error(SourceLocation{file, 0, "environment.workers"},
+                  "in-process environments run with workers = 1; parallel workers need "
+                  "type = \"external\"");
+    experiment.wrapper = std::make_unique<PlainWrapper>(std::move(task));
+  }
+
+  ConfigSection stop = root.Section("stop");
+  settings.fitness_threshold = stop.Number(
+      "fitness_threshold", std::numeric_limits<double>::infinity(),
+      -std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity());
+  settings.max_evaluations = stop.Integer("max_evaluations", 100000, 1, 1000000000000);
+  settings.max_generations = stop.Integer("max_generations", 10000, 1, 1000000000000);
+  stop.Finish();
+
+  ConfigSection evolution = root.Section("evolution");
+  settings.islands = static_cast<int>(evolution.Integer("islands", 1, 1, 1024));
+  settings.population = static_cast<int>(evolution.Integer("population", 50, 1, 1000000));
+  settings.exploitation_generations =
+      static_cast<int>(evolution.Integer("exploitation_generations", 0, 0, 1000000));
+  settings.exploration_generations =
+      static_cast<int>(evolution.Integer("exploration_generations", 1, 1, 1000000));
+  settings.champion_tests = static_cast<int>(evolution.Integer("champion_tests", 1, 1, 1000000));
+  evolution.Finish();
+
+  ConfigSection selection = root.Section("selection");
+  const std::string scheme =
+      selection.String("type", "generational", {"generational", "tournament"});
+  for (int i = 0; i < settings.islands; ++i)
+    experiment.selections.push_back(MakeSelection(scheme, selection, settings.population));
+  selection.Finish();
+
+  ConfigSection fitness = root.Section("fitness");
+  Environment* task = experiment.wrapper->environment();
+  const std::string function =
+      fitness.String("function", task ? task->default_fitness() : "reported");
+  try {
+    settings.fitness = FitnessByName(function);
+  } catch (const Error& e) {
+    throw Error(SourceLocation{file, 0, "fitness.function"}, e.what());
+  }
+  settings.size_penalty = fitness.Number("size_penalty", 0.0, 0.0, 1e9);
+  fitness.Finish();
+
+  ConfigSection controller = root.Section("controller");
+  const std::string controller_type = controller.String("type", "ann");
+  experiment.prototype = make_controller(controller_type, controller, experiment.wrapper->shape());
+  controller.Finish();
+
+  root.Finish();
+  return experiment;
+}
+
+Experiment LoadExperiment(const std::string& path, const ExperimentOptions& options,
+                          const ControllerMakeFunction& make_controller) {
+  toml::table table = ParseTomlFile(path);
+  for (const std::string& assignment : options.overrides) ApplyOverride(table, assignment);
+  if (options.seed) {
+    if (*options.seed > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max()))
+      throw Error(SourceLocation{"--seed", 0, ""}, "must be below 2^63");
+    ApplyOverride(table, "run.seed=" + std::to_string(*options.seed));
+  }
+  return BuildExperiment(table, path, make_controller);
+}
+
+}  // namespace evorof

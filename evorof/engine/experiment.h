@@ -1,0 +1,57 @@
+#pragma once
+// An experiment file (TOML) turned into a ready engine: settings, wrapper,
+// controller prototype and selection schemes (docs/configuration.md).
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <toml++/toml.h>
+
+#include "evorof/control/evolvable.h"
+#include "evorof/engine/engine.h"
+#include "evorof/engine/selection.h"
+#include "evorof/wrapper/wrapper.h"
+
+namespace evorof {
+
+/// Makes the prototype controller of `type` from the [controller] section.
+using ControllerMakeFunction = std::function<std::unique_ptr<Evolvable>(
+    const std::string& type, ConfigSection& config, const ControllerShape& shape)>;
+
+/// The registered controller types (ControllerFactory::Instance()).
+ControllerMakeFunction FactoryControllers();
+
+struct ExperimentOptions {
+  std::optional<std::uint64_t> seed;   ///< replaces [run] seed
+  std::vector<std::string> overrides;  ///< "section.key=value", applied in order
+};
+
+struct Experiment {
+  std::string file;
+  toml::table resolved;  ///< every key with the value used
+  EngineSettings settings;
+  std::string log_level;
+  std::unique_ptr<Wrapper> wrapper;
+  std::unique_ptr<Evolvable> prototype;
+  std::vector<std::unique_ptr<Selection>> selections;  ///< one per island
+};
+
+/// Sets `assignment` ("stop.max_evaluations=500") in `table`; the value is
+/// read as a TOML value, or as a string when it is not one. Throws
+/// evorof::Error for a malformed assignment.
+void ApplyOverride(toml::table& table, const std::string& assignment);
+
+/// Reads an experiment table (`file` names it in errors). Throws evorof::Error
+/// for unknown keys, values out of range and unknown types.
+Experiment BuildExperiment(const toml::table& table, const std::string& file,
+                           const ControllerMakeFunction& make_controller);
+
+/// Parses `path`, applies `options`, builds the experiment.
+Experiment LoadExperiment(const std::string& path, const ExperimentOptions& options,
+                          const ControllerMakeFunction& make_controller);
+
+}  // namespace evorof

@@ -1,0 +1,52 @@
+#pragma once
+// The run directory (docs/run-directory.md): config.toml, fitness.csv, best/,
+// summary.json, log.txt.
+
+#include <cstdint>
+#include <fstream>
+#include <string>
+
+#include <toml++/toml.h>
+#include <nlohmann/json.hpp>
+
+namespace evorof {
+
+/// One row of fitness.csv.
+struct EvaluationRow {
+  std::int64_t evaluation = 0;  ///< 1-based count over the run
+  std::int64_t generation = 0;
+  int island = 0;
+  std::uint64_t individual = 0;  ///< birth number within the island
+  std::string parents;           ///< parent ids joined by ';', empty for the initial population
+  double fitness = 0.0;
+  std::size_t genome_size = 0;
+};
+
+class RunDirectory {
+ public:
+  /// Creates `path` and path/best (existing files are replaced) and opens
+  /// fitness.csv. Throws evorof::Error when it cannot.
+  explicit RunDirectory(std::string path);
+  ~RunDirectory();
+
+  const std::string& path() const { return path_; }
+  std::string log_path() const { return path_ + "/log.txt"; }
+
+  void WriteConfig(const toml::table& resolved);
+  void AppendEvaluation(const EvaluationRow& row);
+  /// Pushes the rows written so far to the file.
+  void Flush();
+  /// best/island-N.genome
+  void WriteBest(int island, const std::string& genome_text);
+  /// best/champion.genome: the member that passed the champion test
+  void WriteChampion(const std::string& genome_text);
+  void WriteSummary(const nlohmann::json& summary);
+
+ private:
+  void WriteFile(const std::string& name, const std::string& text);
+
+  std::string path_;
+  std::ofstream fitness_;
+};
+
+}  // namespace evorof

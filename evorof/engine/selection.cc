@@ -1,0 +1,157 @@
+#include "evorof/engine/selection.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "evorof/common/error.h"
+#include "evorof/common/rng.h"
+
+namespace evorof {
+
+Individual MakeChild(const Individual& first, const Individual* second, Rng& rng,
+                     BreedContext& context) {
+  Individual child;
+  if (second) {
+    const bool first_fitter = RanksBefore(first, *second);
+    const Individual& fitter = first_fitter ? first : *second;
+    const Individual& other = first_fitter ? *second : first;
+    child.controller = fitter.controller->Crossover(*other.controller, rng);
+    child.parents = {fitter.id, other.id};
+  } else {
+    child.controller = first.controller->Clone();
+    child.parents = {first.id};
+  }
+  child.controller->Mutate(rng, context.structural);
+  child.id = (*context.next_id)++;
+  child.generation = context.generation;
+  return child;
+}
+
+namespace {
+
+std::vector<const Individual*> Ranked(const std::vector<Individual>& population) {
+  std::vector<const Individual*> ranked;
+  for (const Individual& i : population) ranked.push_back(&i);
+  std::stable_sort(ranked.begin(), ranked.end(),
+                   [](const Individual* a, const Individual* b) { return RanksBefore(*a, *b); });
+  return ranked;
+}
+
+class GenerationalSelection : public Selection {
+ public:
+  GenerationalSelection(ConfigSection& config, int population_size)
+      : parent_fraction_(config.Number("parent_fraction", 0.5, 0.0, 1.0)),
+        elites_(static_cast<int>(config.Integer("elites", 1, 0, population_size - 1))),
+        mating_(config.Boolean("mating", true)),
+        crossover_rate_(config.Number("crossover_rate", 0.5, 0.0, 1.0)) {}
+
+  std::string name() const override { return "generational"; }
+  bool generational() const override { return true; }
+
+  std::vector<Individual> Breed(const std::vector<Individual>& population,
+                                BreedContext& context) override {
+    const auto ranked = Ranked(population);
+    const std::size_t size = population.size();
+    const std::size_t pool = std::clamp<std::size_t>(
+        static_cast<std::size_t>(std::ceil(parent_fraction_ * static_cast<double>(size))), 1, size);
+    const std::size_t elites = std::min<std::size_t>(static_cast<std::size_t>(elites_), size);
+    std::vector<Individual> offspring;
+    for (std::size_t k = elites; k < size; ++k) {
+      Rng rng(StreamSeed(context.run_seed, context.island, context.generation, *context.next_id,
+                         SeedPurpose::kBreed));
+      const Individual& a = *ranked[rng.Below(pool)];
+      const Individual* b = nullptr;
+      if (mating_ && pool > 1 && rng.Bernoulli(crossover_rate_)) {
+        std::size_t j = rng.Below(pool - 1);
+        if (ranked[j] == &a) j = pool - 1;
+        b = ranked[j];
+      }
+      offspring.push_back(MakeChild(a, b, rng, context));
+    }
+    return offspring;
+  }
+
+  void Merge(std::vector<Individual>& population, std::vector<Individual> offspring) override {
+    const auto ranked = Ranked(population);
+    std::vector<Individual> next;
+    const std::size_t elites =
+        std::min<std::size_t>(static_cast<std::size_t>(elites_), population.size());
+    for (std::size_t k = 0; k < elites; ++k) next.push_back(ranked[k]->Copy());
+    for (Individual& child : offspring) next.push_back(std::move(child));
+    population = std::move(next);
+  }
+
+ private:
+  double parent_fraction_;
+  int elites_;
+  bool mating_;
+  double crossover_rate_;
+};
+
+class TournamentSelection : public Selection {
+ public:
+  TournamentSelection(ConfigSection& config, int population_size)
+      : tournament_size_(
+            static_cast<int>(config.Integer("tournament_size", 2, 1, population_size))),
+        mating_(config.Boolean("mating", false)),
+        offspring_(static_cast<int>(config.Integer("offspring", 1, 1, population_size))) {}
+
+  std::string name() const override { return "tournament"; }
+  bool generational() const override { return false; }
+
+  std::vector<Individual> Breed(const std::vector<Individual>& population,
+                                BreedContext& context) override {
+    std::vector<Individual> offspring;
+    for (int k = 0; k < offspring_; ++k) {
+      Rng rng(StreamSeed(context.run_seed, context.island, context.generation, *context.next_id,
+                         SeedPurpose::kBreed));
+      const Individual& a = Tournament(population, rng, nullptr);
+      const Individual* b =
+          mating_ && population.size() > 1 ? &Tournament(population, rng, &a) : nullptr;
+      offspring.push_back(MakeChild(a, b, rng, context));
+    }
+    return offspring;
+  }
+
+  void Merge(std::vector<Individual>& population, std::vector<Individual> offspring) override {
+    for (Individual& child : offspring) {
+      // the worst member: lowest fitness, the latest birth among equals
+      auto worst = std::min_element(
+          population.begin(), population.end(),
+          [](const Individual& a, const Individual& b) { return RanksBefore(b, a); });
+      if (worst != population.end() && child.fitness > worst->fitness) *worst = std::move(child);
+    }
+  }
+
+ private:
+  // the best of `tournament_size_` members drawn with replacement (never `exclude`)
+  const Individual& Tournament(const std::vector<Individual>& population, Rng& rng,
+                               const Individual* exclude) const {
+    const Individual* best = nullptr;
+    for (int t = 0; t < tournament_size_; ++t) {
+      const Individual* candidate = &population[rng.Below(population.size())];
+      while (candidate == exclude) candidate = &population[rng.Below(population.size())];
+      if (!best || RanksBefore(*candidate, *best)) best = candidate;
+    }
+    return *best;
+  }
+
+  int tournament_size_;
+  bool mating_;
+  int offspring_;
+};
+
+}  // namespace
+
+std::vector<std::string> SelectionNames() { return {"generational", "tournament"}; }
+
+std::unique_ptr<Selection> MakeSelection(const std::string& name, ConfigSection& config,
+                                         int population_size) {
+  if (name == "generational")
+    return std::make_unique<GenerationalSelection>(config, population_size);
+  if (name == "tournament") return std::make_unique<TournamentSelection>(config, population_size);
+  throw Error(SourceLocation{config.file(), 0, config.path() + ".type"},
+              "unknown selection scheme '" + name + "'; known: generational, tournament");
+}
+
+}  // namespace evorof

@@ -1,0 +1,58 @@
+#pragma once
+// Selection schemes by name: how an island makes its next offspring.
+//
+// generational: the whole population is evaluated, then the next generation is
+//   bred: the best `elites` survive unchanged, every other member is the child
+//   of parents drawn from the best `parent_fraction` (with `crossover_rate`
+//   through crossover when `mating` is on), then mutated.
+// tournament: steady state: `offspring` children at a time, each from one
+//   tournament-selected parent (two with mating), mutated and evaluated; a
+//   child replaces the worst member when it is fitter.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "evorof/common/config_section.h"
+#include "evorof/engine/individual.h"
+
+namespace evorof {
+
+/// What a scheme needs to breed: where the random streams come from, and
+/// whether structural mutation is allowed (EANT exploration) or not.
+struct BreedContext {
+  std::uint64_t run_seed = 0;
+  int island = 0;
+  std::int64_t generation = 0;  ///< the generation the offspring are born in
+  bool structural = true;
+  std::uint64_t* next_id = nullptr;  ///< the island's birth counter
+};
+
+class Selection {
+ public:
+  virtual ~Selection() = default;
+  virtual std::string name() const = 0;
+  /// True when every step breeds a whole generation.
+  virtual bool generational() const = 0;
+  /// The offspring to evaluate next, bred from the evaluated `population`.
+  virtual std::vector<Individual> Breed(const std::vector<Individual>& population,
+                                        BreedContext& context) = 0;
+  /// Puts the evaluated `offspring` into `population`.
+  virtual void Merge(std::vector<Individual>& population, std::vector<Individual> offspring) = 0;
+};
+
+/// The scheme called `name` ("generational", "tournament") with its keys read
+/// from `config` (the [selection] table). Throws evorof::Error otherwise.
+std::unique_ptr<Selection> MakeSelection(const std::string& name, ConfigSection& config,
+                                         int population_size);
+
+/// The names MakeSelection knows.
+std::vector<std::string> SelectionNames();
+
+/// A child of `first` (and `second`, when not null, by crossover with the
+/// fitter one first), mutated; born in context.generation with the next id.
+Individual MakeChild(const Individual& first, const Individual* second, Rng& rng,
+                     BreedContext& context);
+
+}  // namespace evorof

@@ -1,0 +1,1 @@
+target_sources(evorof PRIVATE environment.cc external_wrapper.cc)

@@ -1,0 +1,76 @@
+#pragma once
+// The external wrapper: environments in child processes, driven over a line
+// protocol on their stdin/stdout (docs/external-protocol.md).
+//
+//   env -> engine, once at start:  env <n_inputs> <n_outputs>
+//   engine -> env:                 reset <seed>
+//   env -> engine:                 obs <x1> ... <xn>
+//   engine -> env:                 act <y1> ... <ym>
+//   env -> engine:                 obs ... (next step)  or  done <fitness>
+//   engine -> env, at the end:     quit
+//
+// `workers` copies of the command run at the same time, each running one
+// episode after the other; the engine steps the controllers in one thread as
+// the observations arrive. A protocol violation throws evorof::Error naming
+// the command, the worker and the offending line.
+
+#include <sys/types.h>
+
+#include <chrono>
+#include <string>
+#include <vector>
+
+#include "evorof/wrapper/wrapper.h"
+
+namespace evorof {
+
+struct ExternalSettings {
+  std::string command;      ///< run through /bin/sh -c
+  int workers = 1;          ///< processes in parallel
+  double timeout_s = 10.0;  ///< longest wait for any reply [s]
+};
+
+class ExternalWrapper : public Wrapper {
+ public:
+  /// Starts the workers and reads their `env` lines. Throws evorof::Error
+  /// when a worker does not start, says something else, or the workers
+  /// disagree on the shape.
+  explicit ExternalWrapper(ExternalSettings settings);
+  ~ExternalWrapper() override;
+
+  std::string description() const override { return "external:" + settings_.command; }
+  ControllerShape shape() const override { return shape_; }
+  std::vector<EpisodeRecord> Evaluate(const std::vector<EvaluationJob>& jobs) override;
+  /// Sends quit, waits briefly for every worker to exit, kills the rest.
+  void Close() override;
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  struct Worker {
+    pid_t pid = -1;
+    int to_child = -1;    ///< the child's stdin
+    int from_child = -1;  ///< the child's stdout
+    std::string buffer;   ///< bytes read, not yet a full line
+    int line = 0;         ///< lines received so far
+    int job = -1;         ///< the job it is running, -1 when idle
+    long steps = 0;
+    Clock::time_point deadline;
+  };
+
+  void Start(Worker& worker);
+  void Send(Worker& worker, const std::string& text);
+  /// Reads what is available; false at end of file.
+  bool Receive(Worker& worker);
+  /// Takes the next full line out of the buffer.
+  bool NextLine(Worker& worker, std::string& line);
+  [[noreturn]] void Fail(const Worker& worker, const std::string& line, const std::string& message);
+  [[noreturn]] void FailExited(Worker& worker);
+  std::string WaitStatus(Worker& worker, double seconds);
+  void Shutdown(double grace_s);
+
+  ExternalSettings settings_;
+  ControllerShape shape_;
+  std::vector<Worker> workers_;
+};
+
+}  // namespace evorof

@@ -1,0 +1,87 @@
+#pragma once
+// Wrapper: the engine's interface to where controllers are evaluated.
+//
+// The engine hands a batch of evaluations (controller + episode seed) to the
+// wrapper and gets one EpisodeRecord per job back, in the same order. The
+// plain wrapper runs an in-process Environment; the external wrapper drives
+// child processes over a line protocol (docs/external-protocol.md), several in
+// parallel. Results never depend on how many workers there are.
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "evorof/common/error.h"
+#include "evorof/control/evolvable.h"
+#include "evorof/wrapper/environment.h"
+
+namespace evorof {
+
+/// One evaluation: a controller and the seed of its episode.
+struct EvaluationJob {
+  Evolvable* controller = nullptr;
+  std::uint64_t seed = 0;
+};
+
+/// Thrown by Wrapper::Evaluate when an evaluation failed: the error, and the
+/// records of the jobs that had finished (null for the others), so that
+/// nothing already measured is lost.
+class EvaluationError : public Error {
+ public:
+  EvaluationError(const Error& error, std::vector<std::optional<EpisodeRecord>> finished)
+      : Error(error), finished_(std::move(finished)) {}
+  const std::vector<std::optional<EpisodeRecord>>& finished() const { return finished_; }
+
+ private:
+  std::vector<std::optional<EpisodeRecord>> finished_;
+};
+
+class Wrapper {
+ public:
+  virtual ~Wrapper() = default;
+
+  /// "plain:xor", "external:./env.sh" -- for logs and errors.
+  virtual std::string description() const = 0;
+  /// Inputs and outputs of the controllers this wrapper evaluates.
+  virtual ControllerShape shape() const = 0;
+  /// Runs every job; the i-th record belongs to the i-th job. Failures throw
+  /// EvaluationError.
+  virtual std::vector<EpisodeRecord> Evaluate(const std::vector<EvaluationJob>& jobs) = 0;
+  /// The in-process environment, when there is one (success criterion,
+  /// champion test, default fitness); null for external environments.
+  virtual Environment* environment() { return nullptr; }
+  /// Ends the workers; called once at the end of a run (also after errors).
+  virtual void Close() {}
+};
+
+/// Runs an in-process environment, one episode after the other.
+class PlainWrapper : public Wrapper {
+ public:
+  explicit PlainWrapper(std::unique_ptr<Environment> environment)
+      : environment_(std::move(environment)) {}
+
+  std::string description() const override { return "plain:" + environment_->type(); }
+  ControllerShape shape() const override { return environment_->shape(); }
+  std::vector<EpisodeRecord> Evaluate(const std::vector<EvaluationJob>& jobs) override {
+    std::vector<EpisodeRecord> records;
+    records.reserve(jobs.size());
+    for (const EvaluationJob& job : jobs) {
+      try {
+        records.push_back(environment_->RunEpisode(*job.controller, job.seed));
+      } catch (const Error& e) {
+        std::vector<std::optional<EpisodeRecord>> finished(records.begin(), records.end());
+        finished.resize(jobs.size());
+        throw EvaluationError(e, std::move(finished));
+      }
+    }
+    return records;
+  }
+  Environment* environment() override { return environment_.get(); }
+
+ private:
+  std::unique_ptr<Environment> environment_;
+};
+
+}  // namespace evorof

@@ -1,0 +1,2 @@
+project_test(evorof_engine_test SOURCES engine_test.cc selection_test.cc experiment_test.cc
+             LIBS evorof::evorof)

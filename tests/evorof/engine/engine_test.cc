@@ -1,0 +1,299 @@
+#include "evorof/engine/engine.h"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "evorof/common/error.h"
+#include "tests/evorof/engine/test_evolvable.h"
+
+namespace evorof {
+namespace {
+
+using testing::SphereEnvironment;
+using testing::VectorEvolvable;
+
+std::vector<std::unique_ptr<Selection>> Selections(const std::string& scheme, int islands,
+                                                   int population, const std::string& keys = "") {
+  toml::table config = toml::parse(keys);
+  ConfigSection section(&config, "t.toml", "selection", nullptr);
+  std::vector<std::unique_ptr<Selection>> selections;
+  for (int i = 0; i < islands; ++i)
+    selections.push_back(MakeSelection(scheme, section, population));
+  return selections;
+}
+
+EngineSettings Settings(std::uint64_t seed = 5) {
+  EngineSettings s;
+  s.seed = seed;
+  s.population = 20;
+  s.max_evaluations = 2000;
+  s.fitness = FitnessByName("reported");
+  return s;
+}
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+std::string TempDir(const std::string& name) {
+  const std::string dir = (std::filesystem::temp_directory_path() /
+                           ("evorof_engine_test_" + name + "_" + std::to_string(getpid())))
+                              .string();
+  std::filesystem::remove_all(dir);
+  return dir;
+}
+
+TEST(EngineTest, GenerationalImprovesTheSphereAndStopsAtTheBudget) {
+  PlainWrapper wrapper(std::make_unique<SphereEnvironment>(5));
+  VectorEvolvable prototype(5);
+  Engine engine(Settings(), Selections("generational", 1, 20), wrapper, prototype, nullptr);
+  const RunSummary summary = engine.Run();
+  EXPECT_EQ(summary.evaluations, 2000);
+  EXPECT_EQ(summary.stop_reason, "max_evaluations");
+  // generation 0 evaluates 20, every later one 19 (the elite keeps its fitness)
+  EXPECT_EQ(summary.generations, 1 + (2000 - 20 + 18) / 19);
+  EXPECT_FALSE(summary.solved);
+  // random vectors in [-1,1]^5 score about -2.4; evolution gets close to 0
+  EXPECT_GT(summary.best_fitness, -0.01);
+  ASSERT_NE(engine.best(0), nullptr);
+  EXPECT_DOUBLE_EQ(engine.best(0)->fitness, summary.best_fitness);
+}
+
+TEST(EngineTest, TournamentImprovesTheSphere) {
+  PlainWrapper wrapper(std::make_unique<SphereEnvironment>(5));
+  VectorEvolvable prototype(5);
+  Engine engine(Settings(), Selections("tournament", 1, 20, "tournament_size = 3"), wrapper,
+                prototype, nullptr);
+  const RunSummary summary = engine.Run();
+  EXPECT_EQ(summary.evaluations, 2000);
+  EXPECT_EQ(summary.generations, 100);  // population-sized steps
+  EXPECT_GT(summary.best_fitness, -0.01);
+}
+
+TEST(EngineTest, StopsAtTheFirstCriterionReached) {
+  PlainWrapper wrapper(std::make_unique<SphereEnvironment>(3));
+  VectorEvolvable prototype(3);
+  EngineSettings s = Settings();
+  s.fitness_threshold = -0.05;
+  Engine engine(s, Selections("generational", 1, 20), wrapper, prototype, nullptr);
+  const RunSummary solved = engine.Run();
+  EXPECT_TRUE(solved.solved);
+  EXPECT_EQ(solved.stop_reason, "fitness_threshold");
+  EXPECT_EQ(solved.solved_at_evaluation, solved.evaluations);
+  EXPECT_GE(solved.best_fitness, -0.05);
+  EXPECT_LT(solved.evaluations, 2000);
+
+  s.fitness_threshold = 1.0;  // unreachable
+  s.max_generations = 7;
+  Engine by_generations(s, Selections("generational", 1, 20), wrapper, prototype, nullptr);
+  const RunSummary g = by_generations.Run();
+  EXPECT_FALSE(g.solved);
+  EXPECT_EQ(g.stop_reason, "max_generations");
+  EXPECT_EQ(g.generations, 7);
+  EXPECT_EQ(g.evaluations, 20 + 6 * 19);
+}
+
+TEST(EngineTest, IslandsEvolveApartAndEachWritesItsBest) {
+  PlainWrapper wrapper(std::make_unique<SphereEnvironment>(4));
+  VectorEvolvable prototype(4);
+  EngineSettings s = Settings();
+  s.islands = 3;
+  s.population = 10;
+  s.max_evaluations = 600;
+  const std::string dir = TempDir("islands");
+  {
+    RunDirectory directory(dir);
+    Engine engine(s, Selections("generational", 3, 10, "elites = 0"), wrapper, prototype,
+                  &directory);
+    const RunSummary summary = engine.Run();
+    EXPECT_EQ(summary.generations, 20);
+    ASSERT_EQ(summary.islands.size(), 3u);
+  }
+  for (int i = 0; i < 3; ++i) {
+    const std::string genome = ReadFile(dir + "/best/island-" + std::to_string(i) + ".genome");
+    EXPECT_EQ(genome.rfind("vector ", 0), 0u) << genome;
+  }
+  // every row names an island; each island has 10 rows per generation
+  std::istringstream csv(ReadFile(dir + "/fitness.csv"));
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line, "evaluation,generation,island,individual,parents,fitness,genome_size");
+  int rows = 0, per_island[3] = {0, 0, 0};
+  while (std::getline(csv, line)) {
+    ++rows;
+    std::stringstream cells(line);
+    std::string evaluation, generation, island;
+    std::getline(cells, evaluation, ',');
+    std::getline(cells, generation, ',');
+    std::getline(cells, island, ',');
+    EXPECT_EQ(std::stoi(evaluation), rows);
+    ++per_island[std::stoi(island)];
+  }
+  EXPECT_EQ(rows, 600);
+  EXPECT_EQ(per_island[0], 200);
+  EXPECT_EQ(per_island[2], 200);
+  const nlohmann::json summary = nlohmann::json::parse(ReadFile(dir + "/summary.json"));
+  EXPECT_EQ(summary["evaluations"], 600);
+  EXPECT_EQ(summary["seed"], 5);
+  EXPECT_EQ(summary["islands"].size(), 3u);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(EngineTest, SameSeedSameFitnessFileOtherSeedOther) {
+  auto run = [](std::uint64_t seed, const std::string& scheme) {
+    PlainWrapper wrapper(std::make_unique<SphereEnvironment>(4));
+    VectorEvolvable prototype(4);
+    EngineSettings s = Settings(seed);
+    s.islands = 2;
+    s.max_evaluations = 500;
+    const std::string dir = TempDir("determinism");
+    {
+      RunDirectory directory(dir);
+      Engine engine(s, Selections(scheme, 2, 20, scheme == "tournament" ? "mating = true" : ""),
+                    wrapper, prototype, &directory);
+      engine.Run();
+    }
+    const std::string csv = ReadFile(dir + "/fitness.csv");
+    std::filesystem::remove_all(dir);
+    return csv;
+  };
+  for (const std::string scheme : {"generational", "tournament"}) {
+    const std::string a = run(11, scheme), b = run(11, scheme), c = run(12, scheme);
+    EXPECT_EQ(a, b) << scheme;
+    EXPECT_NE(a, c) << scheme;
+  }
+}
+
+TEST(EngineTest, EpisodeSeedsComeFromIslandGenerationAndIndividual) {
+  auto environment = std::make_unique<SphereEnvironment>(2);
+  SphereEnvironment* sphere = environment.get();
+  PlainWrapper wrapper(std::move(environment));
+  VectorEvolvable prototype(2);
+  EngineSettings s = Settings(99);
+  s.population = 4;
+  s.max_evaluations = 8;
+  Engine engine(s, Selections("generational", 1, 4), wrapper, prototype, nullptr);
+  engine.Run();
+  ASSERT_EQ(sphere->seeds.size(), 8u);
+  EXPECT_EQ(sphere->seeds[0], StreamSeed(99, 0, 0, 0, SeedPurpose::kEpisode));
+  EXPECT_EQ(sphere->seeds[3], StreamSeed(99, 0, 0, 3, SeedPurpose::kEpisode));
+  // generation 1: the elite is kept, the new children are individuals 4, 5, 6
+  EXPECT_EQ(sphere->seeds[4], StreamSeed(99, 0, 1, 4, SeedPurpose::kEpisode));
+  EXPECT_EQ(sphere->seeds[6], StreamSeed(99, 0, 1, 6, SeedPurpose::kEpisode));
+}
+
+// records whether each generation's children were bred with structural mutation
+class PhaseProbe : public SphereEnvironment {
+ public:
+  PhaseProbe() : SphereEnvironment(1) {}
+  EpisodeRecord RunEpisode(Evolvable& controller, std::uint64_t seed) override {
+    const auto& v = dynamic_cast<const VectorEvolvable&>(controller);
+    if (!v.mutations.empty()) last_flags.push_back(v.mutations.back());
+    return SphereEnvironment::RunEpisode(controller, seed);
+  }
+  std::vector<bool> last_flags;
+};
+
+TEST(EngineTest, EantPhasesAlternateExploitationAndExploration) {
+  auto environment = std::make_unique<PhaseProbe>();
+  PhaseProbe* probe = environment.get();
+  PlainWrapper wrapper(std::move(environment));
+  VectorEvolvable prototype(1);
+  EngineSettings s = Settings();
+  s.population = 3;
+  s.max_generations = 8;
+  s.max_evaluations = 1000;
+  s.exploitation_generations = 2;
+  s.exploration_generations = 1;
+  Engine engine(s, Selections("generational", 1, 3, "elites = 0\nmating = false"), wrapper,
+                prototype, nullptr);
+  engine.Run();
+  // generations 1..7: weights, weights, structure, weights, weights, structure, weights
+  const std::vector<bool> expected = {false, false, true, false, false, true, false};
+  ASSERT_EQ(probe->last_flags.size(), 7u * 3u);
+  for (std::size_t g = 0; g < expected.size(); ++g)
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(probe->last_flags[g * 3 + k], expected[g]) << g;
+
+  // off by default: always structural
+  auto environment2 = std::make_unique<PhaseProbe>();
+  PhaseProbe* probe2 = environment2.get();
+  PlainWrapper wrapper2(std::move(environment2));
+  s.exploitation_generations = 0;
+  Engine engine2(s, Selections("generational", 1, 3, "elites = 0"), wrapper2, prototype, nullptr);
+  engine2.Run();
+  for (bool flag : probe2->last_flags) EXPECT_TRUE(flag);
+}
+
+// a task with its own success criterion and a champion test
+class GatedSphere : public SphereEnvironment {
+ public:
+  GatedSphere() : SphereEnvironment(2) {}
+  bool has_champion_test() const override { return true; }
+  ChampionReport ChampionTest(Evolvable& controller, std::uint64_t seed) override {
+    ++tests;
+    const EpisodeRecord record = RunEpisode(controller, seed);
+    ChampionReport report;
+    report.passed = record.reported > -0.001;
+    report.details["value"] = record.reported;
+    return report;
+  }
+  int tests = 0;
+};
+
+TEST(EngineTest, ChampionTestDecidesWhenTheTaskHasOne) {
+  auto environment = std::make_unique<GatedSphere>();
+  GatedSphere* gated = environment.get();
+  PlainWrapper wrapper(std::move(environment));
+  VectorEvolvable prototype(2, 0.05);
+  EngineSettings s = Settings();
+  s.fitness_threshold = -0.5;  // a necessary condition; the champion test decides
+  s.max_evaluations = 20000;
+  Engine engine(s, Selections("generational", 1, 20), wrapper, prototype, nullptr);
+  const RunSummary summary = engine.Run();
+  EXPECT_TRUE(summary.solved);
+  EXPECT_GT(summary.best_fitness, -0.001);
+  EXPECT_GT(gated->tests, 1);
+  EXPECT_EQ(summary.champion_test["passed"], true);
+  EXPECT_EQ((summary.evaluations - 20) % 19, 0);  // solved at the end of a generation
+}
+
+// an environment that fails after some evaluations (like a broken external process)
+class FailingSphere : public SphereEnvironment {
+ public:
+  FailingSphere() : SphereEnvironment(2) {}
+  EpisodeRecord RunEpisode(Evolvable& controller, std::uint64_t seed) override {
+    if (++calls > 45) throw Error(SourceLocation{"env", 3, "line 'obs nan'"}, "broken");
+    return SphereEnvironment::RunEpisode(controller, seed);
+  }
+  int calls = 0;
+};
+
+TEST(EngineTest, AnErrorStopsTheRunAfterFlushingWhatWasDone) {
+  PlainWrapper wrapper(std::make_unique<FailingSphere>());
+  VectorEvolvable prototype(2);
+  const std::string dir = TempDir("error");
+  {
+    RunDirectory directory(dir);
+    Engine engine(Settings(), Selections("generational", 1, 20), wrapper, prototype, &directory);
+    EXPECT_THROW(engine.Run(), Error);
+  }
+  std::istringstream csv(ReadFile(dir + "/fitness.csv"));
+  std::string line;
+  int rows = -1;
+  while (std::getline(csv, line)) ++rows;
+  EXPECT_EQ(rows, 45);  // every evaluation that finished before the failure
+  const nlohmann::json summary = nlohmann::json::parse(ReadFile(dir + "/summary.json"));
+  EXPECT_EQ(summary["stop_reason"], "error");
+  EXPECT_NE(summary["error"].get<std::string>().find("broken"), std::string::npos);
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace evorof

@@ -1,0 +1,134 @@
+#include "evorof/engine/experiment.h"
+
+#include <gtest/gtest.h>
+
+#include "evorof/common/error.h"
+#include "tests/evorof/engine/test_evolvable.h"
+
+namespace evorof {
+namespace {
+
+using namespace std::string_view_literals;
+
+// the test controller: a vector as long as the environment has outputs
+ControllerMakeFunction VectorControllers() {
+  return [](const std::string& type, ConfigSection& config, const ControllerShape& shape) {
+    if (type != "vector")
+      throw Error(SourceLocation{config.file(), 0, "controller.type"}, "unknown");
+    const double sigma = config.Number("sigma", 0.1, 0.0, 10.0);
+    return std::make_unique<testing::VectorEvolvable>(shape.outputs, sigma);
+  };
+}
+
+std::string ErrorOf(const std::string& text,
+                    const ControllerMakeFunction& make = VectorControllers()) {
+  try {
+    BuildExperiment(toml::parse(text), "e.toml", make);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+constexpr const char* kMinimal =
+    "[environment]\ntype = \"xor\"\n[stop]\nmax_evaluations = 100\n[controller]\ntype = "
+    "\"vector\"\n";
+
+TEST(ExperimentTest, OnlyEnvironmentAndStopGiveARunnableExperimentWithDefaults) {
+  Experiment e = BuildExperiment(toml::parse(kMinimal), "e.toml", VectorControllers());
+  EXPECT_EQ(e.settings.max_evaluations, 100);
+  EXPECT_EQ(e.settings.islands, 1);
+  EXPECT_EQ(e.settings.population, 50);
+  EXPECT_EQ(e.selections.size(), 1u);
+  EXPECT_EQ(e.selections[0]->name(), "generational");
+  EXPECT_EQ(e.wrapper->shape().inputs, 2);
+  EXPECT_EQ(e.prototype->shape().outputs, 1);
+  // every key is in the resolved configuration
+  EXPECT_EQ(e.resolved["run"]["seed"].value<std::int64_t>(), 1);
+  EXPECT_EQ(e.resolved["selection"]["parent_fraction"].value<double>(), 0.5);
+  EXPECT_EQ(e.resolved["fitness"]["function"].value<std::string>(), "xor_neat");
+  EXPECT_EQ(e.resolved["controller"]["sigma"].value<double>(), 0.1);
+  EXPECT_EQ(e.resolved["environment"]["workers"].value<std::int64_t>(), 1);
+  EXPECT_TRUE(e.resolved["stop"]["fitness_threshold"].is_floating_point());
+}
+
+TEST(ExperimentTest, ControllerDefaultsToAnn) {
+  std::string asked;
+  auto make = [&](const std::string& type, ConfigSection&, const ControllerShape& shape) {
+    asked = type;
+    return std::make_unique<testing::VectorEvolvable>(shape.outputs);
+  };
+  BuildExperiment(toml::parse("[environment]\ntype = \"pole_double_markov\"\n[stop]\n"sv), "e.toml",
+                  make);
+  EXPECT_EQ(asked, "ann");
+}
+
+TEST(ExperimentTest, UnknownKeysAndSectionsAreNamed) {
+  EXPECT_EQ(ErrorOf(std::string(kMinimal) + "[evolution]\npopulaton = 3\n"),
+            "e.toml:8: evolution.populaton: unknown key");
+  EXPECT_EQ(ErrorOf(std::string(kMinimal) + "[evolutoin]\n"), "e.toml:7: evolutoin: unknown key");
+  EXPECT_EQ(ErrorOf(std::string(kMinimal) + "[selection]\ntype = \"tournament\"\nelites = 1\n"),
+            "e.toml:9: selection.elites: unknown key");
+  EXPECT_EQ(
+      ErrorOf("[environment]\ntype = \"xor\"\nmax_step = 3\n[controller]\ntype = \"vector\"\n"),
+      "e.toml:3: environment.max_step: unknown key");
+}
+
+TEST(ExperimentTest, OutOfRangeAndUnknownNamesAreErrors) {
+  EXPECT_EQ(ErrorOf(std::string(kMinimal) + "[evolution]\npopulation = 0\n"),
+            "e.toml:8: evolution.population: value 0 is out of range [1, 1000000]");
+  EXPECT_EQ(ErrorOf("[environment]\ntype = \"xor\"\n[stop]\nmax_evaluations = -1\n"),
+            "e.toml:4: stop.max_evaluations: value -1 is out of range [1, 1000000000000]");
+  EXPECT_NE(ErrorOf("[environment]\ntype = \"xxor\"\n").find("unknown environment 'xxor'"),
+            std::string::npos);
+  EXPECT_NE(
+      ErrorOf(std::string(kMinimal) + "[fitness]\nfunction = \"nope\"\n").find("fitness.function"),
+      std::string::npos);
+  EXPECT_EQ(ErrorOf("[stop]\nmax_evaluations = 5\n"),
+            "e.toml: environment.type: required key is missing");
+  EXPECT_NE(ErrorOf(std::string(kMinimal) + "[selection]\ntype = \"roulette\"\n")
+                .find("'roulette' is not one of: generational, tournament"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("[environment]\ntype = \"xor\"\nworkers = 2\n").find("environment.workers"),
+            std::string::npos);
+}
+
+TEST(ExperimentTest, OverridesSetValuesAndRejectMalformedOnes) {
+  toml::table table = toml::parse(kMinimal);
+  ApplyOverride(table, "stop.max_evaluations=250");
+  ApplyOverride(table, "selection.type=tournament");
+  ApplyOverride(table, "evolution.islands=3");
+  ApplyOverride(table, "controller.sigma=0.25");
+  Experiment e = BuildExperiment(table, "e.toml", VectorControllers());
+  EXPECT_EQ(e.settings.max_evaluations, 250);
+  EXPECT_EQ(e.selections.size(), 3u);
+  EXPECT_EQ(e.selections[0]->name(), "tournament");
+  EXPECT_EQ(e.resolved["controller"]["sigma"].value<double>(), 0.25);
+  for (const char* bad : {"nokey", "=3", "stop..x=1", "stop.max evaluations=2"}) {
+    try {
+      ApplyOverride(table, bad);
+      ADD_FAILURE() << bad << " accepted";
+    } catch (const Error& error) {
+      EXPECT_NE(std::string(error.what()).find("--set"), std::string::npos) << error.what();
+    }
+  }
+  EXPECT_THROW(ApplyOverride(table, "stop.max_evaluations.x=1"), Error);
+}
+
+TEST(ExperimentTest, LoadReportsMissingFilesAndAppliesTheSeed) {
+  try {
+    LoadExperiment("no/such/experiment.toml", {}, VectorControllers());
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), "no/such/experiment.toml: no such file");
+  }
+  ExperimentOptions options;
+  options.seed = 1234;
+  options.overrides = {"controller.type=vector"};
+  Experiment e = LoadExperiment("experiments/xor.toml", options, VectorControllers());
+  EXPECT_EQ(e.settings.seed, 1234u);
+  EXPECT_EQ(e.resolved["run"]["seed"].value<std::int64_t>(), 1234);
+}
+
+}  // namespace
+}  // namespace evorof

@@ -1,0 +1,152 @@
+#include "evorof/engine/selection.h"
+
+#include <algorithm>
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "evorof/common/error.h"
+#include "tests/evorof/engine/test_evolvable.h"
+
+namespace evorof {
+namespace {
+
+using testing::VectorEvolvable;
+
+// a population of `n` evaluated individuals with fitness equal to their id
+std::vector<Individual> Population(int n) {
+  std::vector<Individual> population;
+  for (int i = 0; i < n; ++i) {
+    Individual ind;
+    ind.controller = std::make_unique<VectorEvolvable>(3);
+    ind.id = static_cast<std::uint64_t>(i);
+    ind.fitness = static_cast<double>(i);
+    ind.evaluated = true;
+    population.push_back(std::move(ind));
+  }
+  return population;
+}
+
+ConfigSection Section(const toml::table& table) {
+  return ConfigSection(&table, "t.toml", "selection", nullptr);
+}
+
+TEST(GenerationalSelectionTest, ElitesSurviveAndParentsComeFromTheBestFraction) {
+  toml::table config = toml::parse("parent_fraction = 0.5\nelites = 2\ncrossover_rate = 0.5\n");
+  ConfigSection section = Section(config);
+  auto selection = MakeSelection("generational", section, 10);
+  section.Finish();
+  EXPECT_TRUE(selection->generational());
+  std::vector<Individual> population = Population(10);
+  std::uint64_t next_id = 10;
+  BreedContext context{42, 0, 1, true, &next_id};
+  std::vector<Individual> offspring = selection->Breed(population, context);
+  ASSERT_EQ(offspring.size(), 8u);
+  bool some_crossover = false, some_clone = false;
+  for (const Individual& child : offspring) {
+    EXPECT_EQ(child.generation, 1);
+    EXPECT_GE(child.id, 10u);
+    ASSERT_FALSE(child.parents.empty());
+    for (std::uint64_t parent : child.parents)
+      EXPECT_GE(parent, 5u) << "parent outside the best half";
+    const auto& v = dynamic_cast<const VectorEvolvable&>(*child.controller);
+    EXPECT_EQ(v.mutations.size(), 1u);
+    (child.parents.size() == 2 ? some_crossover : some_clone) = true;
+    if (child.parents.size() == 2) {
+      EXPECT_NE(child.parents[0], child.parents[1]);
+    }
+  }
+  EXPECT_TRUE(some_crossover);
+  EXPECT_TRUE(some_clone);
+  EXPECT_EQ(next_id, 18u);
+  for (Individual& child : offspring) child.fitness = -1.0;
+  selection->Merge(population, std::move(offspring));
+  ASSERT_EQ(population.size(), 10u);
+  // the two elites (fitness 9 and 8) are kept unchanged
+  EXPECT_EQ(population[0].id, 9u);
+  EXPECT_EQ(population[1].id, 8u);
+  EXPECT_DOUBLE_EQ(population[0].fitness, 9.0);
+}
+
+TEST(GenerationalSelectionTest, WithoutMatingEveryChildHasOneParent) {
+  toml::table config = toml::parse("mating = false\nparent_fraction = 0.2\n");
+  ConfigSection section = Section(config);
+  auto selection = MakeSelection("generational", section, 20);
+  std::vector<Individual> population = Population(20);
+  std::uint64_t next_id = 20;
+  BreedContext context{7, 0, 1, true, &next_id};
+  for (const Individual& child : selection->Breed(population, context)) {
+    ASSERT_EQ(child.parents.size(), 1u);
+    EXPECT_GE(child.parents[0], 16u);
+    EXPECT_FALSE(dynamic_cast<const VectorEvolvable&>(*child.controller).crossed);
+  }
+}
+
+TEST(TournamentSelectionTest, OffspringReplacesTheWorstOnlyWhenFitter) {
+  toml::table config = toml::parse("tournament_size = 3\n");
+  ConfigSection section = Section(config);
+  auto selection = MakeSelection("tournament", section, 6);
+  section.Finish();
+  EXPECT_FALSE(selection->generational());
+  std::vector<Individual> population = Population(6);
+  std::uint64_t next_id = 6;
+  BreedContext context{1, 0, 1, false, &next_id};
+  std::vector<Individual> offspring = selection->Breed(population, context);
+  ASSERT_EQ(offspring.size(), 1u);
+  EXPECT_EQ(offspring[0].parents.size(), 1u);
+  EXPECT_EQ(dynamic_cast<const VectorEvolvable&>(*offspring[0].controller).mutations,
+            std::vector<bool>{false});
+  // worse than the worst (fitness 0): discarded
+  offspring[0].fitness = -5.0;
+  selection->Merge(population, std::move(offspring));
+  std::set<std::uint64_t> ids;
+  for (const Individual& ind : population) ids.insert(ind.id);
+  EXPECT_EQ(ids, (std::set<std::uint64_t>{0, 1, 2, 3, 4, 5}));
+  // fitter than the worst: replaces individual 0
+  offspring = selection->Breed(population, context);
+  offspring[0].fitness = 2.5;
+  const std::uint64_t child_id = offspring[0].id;
+  selection->Merge(population, std::move(offspring));
+  ids.clear();
+  for (const Individual& ind : population) ids.insert(ind.id);
+  EXPECT_EQ(ids, (std::set<std::uint64_t>{child_id, 1, 2, 3, 4, 5}));
+}
+
+TEST(TournamentSelectionTest, TournamentFavoursTheFitAndMatingTakesTwoParents) {
+  toml::table config = toml::parse("tournament_size = 4\nmating = true\n");
+  ConfigSection section = Section(config);
+  auto selection = MakeSelection("tournament", section, 10);
+  std::vector<Individual> population = Population(10);
+  std::uint64_t next_id = 10;
+  double parent_sum = 0.0;
+  int parents = 0;
+  for (int step = 0; step < 200; ++step) {
+    BreedContext context{3, 0, step, true, &next_id};
+    std::vector<Individual> offspring = selection->Breed(population, context);
+    ASSERT_EQ(offspring[0].parents.size(), 2u);
+    EXPECT_NE(offspring[0].parents[0], offspring[0].parents[1]);
+    for (std::uint64_t p : offspring[0].parents) {
+      parent_sum += static_cast<double>(p);
+      ++parents;
+    }
+  }
+  // uniform choice would average 4.5; the best of 4 draws averages about 7
+  EXPECT_GT(parent_sum / parents, 6.0);
+}
+
+TEST(SelectionTest, UnknownSchemeAndBadKeys) {
+  toml::table config = toml::parse("elites = 10\n");
+  ConfigSection section = Section(config);
+  try {
+    MakeSelection("generational", section, 10);
+    FAIL() << "elites = population accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("selection.elites"), std::string::npos) << e.what();
+  }
+  toml::table empty;
+  ConfigSection section2 = Section(empty);
+  EXPECT_THROW(MakeSelection("roulette", section2, 10), Error);
+}
+
+}  // namespace
+}  // namespace evorof
