@@ -11,8 +11,8 @@ namespace evorof {
 
 /// Parametric mutation of link weights.
 struct WeightMutationOptions {
-  double probability = 0.3;          ///< per gene: chance its weight is changed
-  double sigma = 1.0;                ///< standard deviation of the Gaussian perturbation
+  double probability = 0.9;          ///< per gene: chance its weight is changed
+  double sigma = 3.0;                ///< standard deviation of the Gaussian perturbation
   double replace_probability = 0.1;  ///< of a changed weight: drawn anew from the initial range
   double initial_range = 1.0;        ///< new weights uniform in [-initial_range, initial_range)
   double limit = 8.0;                ///< weights are clamped to [-limit, limit]
@@ -20,12 +20,12 @@ struct WeightMutationOptions {
 
 /// Structural mutation: each operator is applied with its probability per call.
 struct StructuralMutationOptions {
-  double add_forward_probability = 0.1;     ///< add a forward jumper
-  double add_recurrent_probability = 0.0;   ///< add a recurrent jumper
-  double add_subgenome_probability = 0.05;  ///< add a neuron with some inputs
-  double remove_gene_probability = 0.0;     ///< remove one link or hidden subtree
-  double subgenome_input_fraction = 0.5;    ///< chance each input feeds a new neuron (at least one)
-  bool recurrent_self = true;               ///< recurrent jumpers may loop a neuron onto itself
+  double add_forward_probability = 0.3;    ///< add a forward jumper
+  double add_recurrent_probability = 0.0;  ///< add a recurrent jumper
+  double add_subgenome_probability = 0.2;  ///< add a neuron with some inputs
+  double remove_gene_probability = 0.0;    ///< remove one link or hidden subtree
+  double subgenome_input_fraction = 1.0;   ///< chance each input feeds a new neuron (at least one)
+  bool recurrent_self = true;              ///< recurrent jumpers may loop a neuron onto itself
 };
 
 /// Gaussian perturbation (or replacement) of weights; the weights of the
