@@ -1,0 +1,10 @@
+# robot3d_render: off-screen rendering of scenes with OSMesa (no display, no GPU),
+# PNG (libpng), filmstrips, H.264 video through an ffmpeg child process.
+# The physics library robot3d stays GL-free; only this target links OSMesa.
+find_package(Threads REQUIRED)
+
+add_library(robot3d_render STATIC image.cc font.cc scene.cc camera.cc renderer.cc
+                                  frame_schedule.cc video_writer.cc recorder.cc)
+add_library(robot3d::render ALIAS robot3d_render)
+target_link_libraries(robot3d_render PUBLIC evorof::common Eigen3::Eigen Threads::Threads
+                                     PRIVATE PkgConfig::OSMESA PNG::PNG project_warnings)

@@ -1,0 +1,92 @@
+#pragma once
+// RGB8 images: sizes parsed from the command line, PNG files (libpng),
+// filmstrips (frames side by side).
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace robot3d::render {
+
+/// Width and height of an image, in pixels.
+struct ImageSize {
+  int width = 0;
+  int height = 0;
+  bool operator==(const ImageSize&) const = default;
+};
+
+/// Smallest and largest accepted width or height, in pixels.
+inline constexpr int kMinImageSide = 16;
+inline constexpr int kMaxImageSide = 8192;
+
+/// Parses "WIDTHxHEIGHT" (e.g. "1280x720"); throws robot3d::Error naming the text when it is
+/// malformed or a side is outside [kMinImageSide, kMaxImageSide].
+ImageSize ParseImageSize(std::string_view text);
+
+/// Throws robot3d::Error when a side is outside [kMinImageSide, kMaxImageSide]; `what` names the
+/// size in the message (e.g. "--size").
+void ValidateImageSize(ImageSize size, std::string_view what);
+
+/// An 8-bit RGB colour.
+struct Rgb8 {
+  std::uint8_t r = 0, g = 0, b = 0;
+  bool operator==(const Rgb8&) const = default;
+};
+
+/// An RGB8 image, rows from top to bottom, 3 bytes per pixel, no padding.
+class Image {
+ public:
+  Image() = default;
+  /// A width x height image filled with `fill`.
+  Image(int width, int height, Rgb8 fill = {});
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+  ImageSize size() const { return {width_, height_}; }
+  bool empty() const { return pixels_.empty(); }
+
+  /// Pixel (x, y), x from the left, y from the top.
+  Rgb8 at(int x, int y) const {
+    const std::uint8_t* p = &pixels_[(static_cast<std::size_t>(y) * width_ + x) * 3];
+    return {p[0], p[1], p[2]};
+  }
+  void set(int x, int y, Rgb8 c) {
+    std::uint8_t* p = &pixels_[(static_cast<std::size_t>(y) * width_ + x) * 3];
+    p[0] = c.r;
+    p[1] = c.g;
+    p[2] = c.b;
+  }
+
+  /// Raw bytes (width * height * 3), rows top to bottom.
+  std::uint8_t* data() { return pixels_.data(); }
+  const std::uint8_t* data() const { return pixels_.data(); }
+  std::size_t byte_size() const { return pixels_.size(); }
+
+  /// Copies `source` with its top-left corner at (x, y), clipped to this image.
+  void Paste(const Image& source, int x, int y);
+
+ private:
+  int width_ = 0;
+  int height_ = 0;
+  std::vector<std::uint8_t> pixels_;
+};
+
+/// Writes `image` as an 8-bit RGB PNG; throws robot3d::Error naming `path` when it cannot.
+void WritePng(const std::string& path, const Image& image);
+
+/// Reads a PNG as RGB8 (any PNG colour type is converted); throws robot3d::Error on failure.
+Image ReadPng(const std::string& path);
+
+/// Layout of a filmstrip: frames in rows of `columns` (0: all in one row), `gap` pixels apart.
+struct FilmstripLayout {
+  int columns = 0;
+  int gap = 4;                     ///< pixels between frames and around the border
+  Rgb8 background{255, 255, 255};  ///< colour of the gaps
+};
+
+/// Places equally sized frames side by side (the paper's Fig. 10 style); throws robot3d::Error
+/// when there is no frame, the sizes differ or the result would exceed 32768 pixels a side.
+Image MakeFilmstrip(const std::vector<Image>& frames, const FilmstripLayout& layout = {});
+
+}  // namespace robot3d::render

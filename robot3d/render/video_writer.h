@@ -1,0 +1,83 @@
+#pragma once
+// H.264 video through an ffmpeg child process: raw RGB24 frames are piped to
+// its stdin from a writer thread (so the next frame renders while ffmpeg
+// encodes), and ffmpeg writes an MP4 (yuv420p, plays everywhere).
+
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include "robot3d/render/image.h"
+
+namespace robot3d::render {
+
+/// Encoder settings of a video.
+struct VideoOptions {
+  double fps = 30;                  ///< frames per second of the video, (0, 240]
+  std::string preset = "veryfast";  ///< x264 preset (ultrafast ... veryslow)
+  int crf = 20;                     ///< x264 constant rate factor, 0 (lossless) .. 51
+  std::string ffmpeg = "ffmpeg";    ///< the ffmpeg executable: a name looked up on PATH, or a path
+  int queue_frames = 3;             ///< frames buffered between the renderer and ffmpeg
+};
+
+/// The full path of an executable: `name` itself when it contains a '/', else the first
+/// executable regular file `name` on PATH; empty when there is none.
+std::string FindExecutable(const std::string& name);
+
+/// The full path of the ffmpeg in `options`; throws robot3d::Error with a one-line message
+/// (install the Debian package 'ffmpeg') when it cannot be found. Call it before simulating.
+std::string RequireFfmpeg(const VideoOptions& options);
+
+/// Throws robot3d::Error when a file cannot be created at `path` (missing directory, no
+/// permission); `what` names the output ("--video"). Leaves no file behind.
+void CheckWritable(const std::string& path, const std::string& what);
+
+/// Writes frames of one size to an H.264 MP4 through ffmpeg.
+class VideoWriter {
+ public:
+  /// Starts ffmpeg writing `path`; throws robot3d::Error for a missing ffmpeg, an unwritable
+  /// path, odd or out-of-range sizes (yuv420p needs even sides) or a bad fps/preset/crf.
+  VideoWriter(const std::string& path, ImageSize size, const VideoOptions& options = {});
+  /// Closes ffmpeg if Close() was not called (keeps what was written; never throws).
+  ~VideoWriter();
+  VideoWriter(const VideoWriter&) = delete;
+  VideoWriter& operator=(const VideoWriter&) = delete;
+
+  /// Queues one frame (must have the video's size); blocks while the queue is full. Throws
+  /// robot3d::Error when ffmpeg has failed, with its last message.
+  void Write(Image frame);
+
+  /// Sends the last frames, closes the pipe and waits for ffmpeg. Throws robot3d::Error when
+  /// ffmpeg failed or fewer than 2 frames were written (the file is then removed).
+  void Close();
+
+  std::int64_t frames_written() const { return frames_queued_; }
+  const std::string& path() const { return path_; }
+
+ private:
+  void WriterLoop();
+  void Finish(bool throw_errors);
+  std::string FfmpegMessage() const;
+
+  std::string path_;
+  ImageSize size_;
+  VideoOptions options_;
+  int pipe_fd_ = -1;
+  int pid_ = -1;
+  std::string log_path_;  // ffmpeg's stderr
+  std::int64_t frames_queued_ = 0;
+  bool closed_ = false;
+
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::deque<Image> queue_;
+  bool done_ = false;
+  bool failed_ = false;
+  std::string failure_;
+  std::thread writer_;
+};
+
+}  // namespace robot3d::render

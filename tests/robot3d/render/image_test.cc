@@ -1,0 +1,136 @@
+#include "robot3d/render/image.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+
+#include "robot3d/common/error.h"
+
+namespace robot3d::render {
+namespace {
+
+using ::testing::HasSubstr;
+
+std::filesystem::path TempDir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("robot3d-image-test-" + std::to_string(getpid()) + "-" + name);
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+std::string ErrorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(ImageSizeTest, ParsesWidthTimesHeight) {
+  EXPECT_EQ(ParseImageSize("1280x720"), (ImageSize{1280, 720}));
+  EXPECT_EQ(ParseImageSize("16X16"), (ImageSize{16, 16}));
+  EXPECT_EQ(ParseImageSize("8192x8192"), (ImageSize{8192, 8192}));
+}
+
+TEST(ImageSizeTest, RejectsMalformedAndOutOfRangeSizes) {
+  for (const char* text : {"12x", "x12", "", "1280", "1280x720x3", "-5x10", "12.5x10", "axb",
+                           "1280 x 720", "99999999999x5"}) {
+    const std::string message = ErrorOf([&] { ParseImageSize(text); });
+    EXPECT_THAT(message, HasSubstr("expected WIDTHxHEIGHT")) << text;
+    EXPECT_EQ(message.find('\n'), std::string::npos);
+  }
+  for (const char* text : {"0x0", "100000x5", "15x100", "100x8193"}) {
+    EXPECT_THAT(ErrorOf([&] { ParseImageSize(text); }), HasSubstr("out of range")) << text;
+  }
+}
+
+TEST(ImageTest, PixelsAreRowsFromTheTop) {
+  Image image(4, 3, {1, 2, 3});
+  image.set(3, 2, {200, 100, 50});
+  EXPECT_EQ(image.at(0, 0), (Rgb8{1, 2, 3}));
+  EXPECT_EQ(image.at(3, 2), (Rgb8{200, 100, 50}));
+  // last pixel of the last row is the last three bytes
+  EXPECT_EQ(image.data()[image.byte_size() - 3], 200);
+  EXPECT_EQ(image.byte_size(), 4u * 3u * 3u);
+}
+
+TEST(ImageTest, PasteClipsToTheImage) {
+  Image target(5, 5, {0, 0, 0});
+  const Image source(3, 3, {9, 9, 9});
+  target.Paste(source, 3, -1);
+  EXPECT_EQ(target.at(3, 0), (Rgb8{9, 9, 9}));
+  EXPECT_EQ(target.at(4, 1), (Rgb8{9, 9, 9}));
+  EXPECT_EQ(target.at(4, 2), (Rgb8{0, 0, 0}));
+  EXPECT_EQ(target.at(2, 0), (Rgb8{0, 0, 0}));
+}
+
+TEST(PngTest, RoundTripsExactly) {
+  const auto dir = TempDir("roundtrip");
+  Image image(37, 21);
+  for (int y = 0; y < image.height(); ++y) {
+    for (int x = 0; x < image.width(); ++x) {
+      image.set(x, y,
+                {static_cast<std::uint8_t>(7 * x), static_cast<std::uint8_t>(11 * y),
+                 static_cast<std::uint8_t>(x * y)});
+    }
+  }
+  const std::string path = (dir / "a.png").string();
+  WritePng(path, image);
+  const Image back = ReadPng(path);
+  ASSERT_EQ(back.size(), image.size());
+  EXPECT_TRUE(std::equal(back.data(), back.data() + back.byte_size(), image.data()));
+  // the PNG signature: the file is a real PNG
+  FILE* f = std::fopen(path.c_str(), "rb");
+  unsigned char signature[8] = {};
+  ASSERT_EQ(std::fread(signature, 1, 8, f), 8u);
+  std::fclose(f);
+  EXPECT_EQ(signature[1], 'P');
+  EXPECT_EQ(signature[2], 'N');
+  EXPECT_EQ(signature[3], 'G');
+  std::filesystem::remove_all(dir);
+}
+
+TEST(PngTest, UnwritableAndUnreadablePathsAreErrors) {
+  const Image image(16, 16);
+  const std::string message = ErrorOf([&] { WritePng("/nonexistent-dir/x/a.png", image); });
+  EXPECT_THAT(message, HasSubstr("cannot write PNG '/nonexistent-dir/x/a.png'"));
+  EXPECT_EQ(message.find('\n'), std::string::npos);
+  EXPECT_THAT(ErrorOf([&] { ReadPng("/nonexistent-dir/a.png"); }), HasSubstr("cannot read PNG"));
+  EXPECT_THAT(ErrorOf([&] { WritePng("/tmp/empty.png", Image()); }), HasSubstr("empty"));
+}
+
+TEST(FilmstripTest, PlacesFramesSideBySide) {
+  std::vector<Image> frames;
+  for (int i = 0; i < 5; ++i)
+    frames.emplace_back(40, 30, Rgb8{static_cast<std::uint8_t>(i * 50), 0, 0});
+  const Image strip = MakeFilmstrip(frames, {0, 4, {255, 255, 255}});
+  EXPECT_EQ(strip.width(), 5 * 40 + 6 * 4);
+  EXPECT_EQ(strip.height(), 30 + 2 * 4);
+  EXPECT_EQ(strip.at(0, 0), (Rgb8{255, 255, 255}));
+  for (int i = 0; i < 5; ++i) {
+    EXPECT_EQ(strip.at(4 + i * 44 + 20, 4 + 15), frames[i].at(0, 0)) << i;
+    EXPECT_EQ(strip.at(4 + i * 44 + 40, 19), (Rgb8{255, 255, 255})) << "gap after frame " << i;
+  }
+  // rows of two: three rows, the last one half empty
+  const Image grid = MakeFilmstrip(frames, {2, 0, {1, 1, 1}});
+  EXPECT_EQ(grid.size(), (ImageSize{80, 90}));
+  EXPECT_EQ(grid.at(50, 75), (Rgb8{1, 1, 1}));
+  EXPECT_EQ(grid.at(10, 75), frames[4].at(0, 0));
+}
+
+TEST(FilmstripTest, RejectsNoFramesMixedSizesAndHugeStrips) {
+  EXPECT_THAT(ErrorOf([] { MakeFilmstrip({}); }), HasSubstr("no frame"));
+  EXPECT_THAT(ErrorOf([] {
+                MakeFilmstrip({Image(20, 20), Image(20, 21)});
+              }),
+              HasSubstr("differ in size"));
+  std::vector<Image> many(30, Image(1200, 16));
+  EXPECT_THAT(ErrorOf([&] { MakeFilmstrip(many); }), HasSubstr("at most 32768"));
+}
+
+}  // namespace
+}  // namespace robot3d::render

@@ -1,0 +1,298 @@
+#include "robot3d/render/video_writer.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+
+#include "robot3d/common/error.h"
+#include "robot3d/render/recorder.h"
+
+namespace robot3d::render {
+namespace {
+
+using ::testing::HasSubstr;
+
+std::filesystem::path TempDir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("robot3d-video-test-" + std::to_string(getpid()) + "-" + name);
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+std::string ErrorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+// ffprobe's view of the first video stream and the container: key -> value
+std::map<std::string, std::string> Probe(const std::string& path) {
+  const std::string command =
+      "ffprobe -v error -select_streams v:0 -count_frames -show_entries "
+      "stream=codec_name,pix_fmt,width,height,r_frame_rate,nb_read_frames:format=duration "
+      "-of default=noprint_wrappers=1 '" +
+      path + "' 2>&1";
+  std::map<std::string, std::string> values;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) return values;
+  char line[512];
+  while (std::fgets(line, sizeof(line), pipe) != nullptr) {
+    std::string text(line);
+    while (!text.empty() && (text.back() == '\n' || text.back() == '\r')) text.pop_back();
+    const auto eq = text.find('=');
+    if (eq != std::string::npos) values[text.substr(0, eq)] = text.substr(eq + 1);
+  }
+  pclose(pipe);
+  return values;
+}
+
+// a frame whose colour changes with k, so that the encoder has something to encode
+Image Frame(ImageSize size, int k) {
+  Image image(size.width, size.height, {static_cast<std::uint8_t>(10 * k), 80, 160});
+  for (int y = 0; y < size.height; ++y) image.set((k * 3) % size.width, y, {255, 255, 255});
+  return image;
+}
+
+TEST(VideoWriterTest, WritesH264Yuv420pWithTheFrameCountFpsAndSize) {
+  const auto dir = TempDir("probe");
+  const std::string path = (dir / "out.mp4").string();
+  const ImageSize size{160, 96};
+  {
+    VideoWriter video(path, size, {.fps = 25});
+    for (int k = 0; k < 50; ++k) video.Write(Frame(size, k));
+    video.Close();
+    EXPECT_EQ(video.frames_written(), 50);
+  }
+  const auto probe = Probe(path);
+  EXPECT_EQ(probe.at("codec_name"), "h264");
+  EXPECT_EQ(probe.at("pix_fmt"), "yuv420p");
+  EXPECT_EQ(probe.at("width"), "160");
+  EXPECT_EQ(probe.at("height"), "96");
+  EXPECT_EQ(probe.at("r_frame_rate"), "25/1");
+  EXPECT_EQ(probe.at("nb_read_frames"), "50");
+  EXPECT_NEAR(std::stod(probe.at("duration")), 2.0, 0.05);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(VideoWriterTest, EmptyAndOneFrameVideosAreErrorsAndLeaveNoFile) {
+  const auto dir = TempDir("short");
+  for (int frames : {0, 1}) {
+    const std::string path = (dir / ("v" + std::to_string(frames) + ".mp4")).string();
+    VideoWriter video(path, {64, 64});
+    for (int k = 0; k < frames; ++k) video.Write(Frame({64, 64}, k));
+    const std::string message = ErrorOf([&] { video.Close(); });
+    EXPECT_THAT(message, HasSubstr("a video needs at least 2")) << frames;
+    EXPECT_FALSE(std::filesystem::exists(path));
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(VideoWriterTest, BadSettingsAreOneLineErrors) {
+  const auto dir = TempDir("bad");
+  const std::string path = (dir / "v.mp4").string();
+  std::vector<std::pair<std::function<void()>, std::string>> cases = {
+      {[&] {
+         VideoWriter(path, {0, 0});
+       },
+       "out of range"},
+      {[&] {
+         VideoWriter(path, {100000, 6});
+       },
+       "out of range"},
+      {[&] {
+         VideoWriter(path, {65, 64});
+       },
+       "even width and height"},
+      {[&] {
+         VideoWriter(path, {64, 64}, {.fps = 0});
+       },
+       "fps 0 is out of range"},
+      {[&] {
+         VideoWriter(path, {64, 64}, {.preset = "quick"});
+       },
+       "unknown x264 preset"},
+      {[&] {
+         VideoWriter(path, {64, 64}, {.crf = 60});
+       },
+       "crf 60"},
+      {[&] {
+         VideoWriter("/nonexistent-dir/v.mp4", {64, 64});
+       },
+       "cannot create"},
+      {[&] {
+         VideoWriter(dir.string(), {64, 64});
+       },
+       "is a directory"},
+      {[&] {
+         VideoWriter(path, {64, 64}, {.ffmpeg = "/nonexistent/ffmpeg"});
+       },
+       "install the Debian package 'ffmpeg'"},
+      {[&] {
+         VideoWriter(path, {64, 64}, {.ffmpeg = "no-such-ffmpeg-here"});
+       },
+       "not found on PATH"},
+  };
+  for (const auto& [make, expected] : cases) {
+    const std::string message = ErrorOf(make);
+    EXPECT_THAT(message, HasSubstr(expected));
+    EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+  }
+  EXPECT_FALSE(std::filesystem::exists(path));
+  VideoWriter video(path, {64, 64});
+  EXPECT_THAT(ErrorOf([&] { video.Write(Image(32, 32)); }), HasSubstr("frame of 32x32"));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(VideoWriterTest, FfmpegFailingIsReportedNotACrash) {
+  // a "ffmpeg" that exits at once with a message: the pipe breaks, the writer reports it
+  const auto dir = TempDir("failing");
+  const std::string fake = (dir / "ffmpeg").string();
+  {
+    FILE* f = std::fopen(fake.c_str(), "w");
+    ASSERT_NE(f, nullptr);
+    std::fputs("#!/bin/sh\necho 'Unknown encoder libx264' >&2\nexit 1\n", f);
+    std::fclose(f);
+  }
+  std::filesystem::permissions(fake, std::filesystem::perms::owner_all);
+  const std::string message = ErrorOf([&] {
+    VideoWriter video((dir / "v.mp4").string(), {320, 240}, {.ffmpeg = fake});
+    for (int k = 0; k < 200; ++k) video.Write(Frame({320, 240}, k));
+    video.Close();
+  });
+  EXPECT_THAT(message, HasSubstr("Unknown encoder libx264"));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(VideoWriterTest, FindsExecutablesOnPath) {
+  EXPECT_FALSE(FindExecutable("sh").empty());
+  EXPECT_EQ(FindExecutable("/bin/sh"), "/bin/sh");
+  EXPECT_EQ(FindExecutable("surely-not-an-executable-name"), "");
+  EXPECT_EQ(FindExecutable("/etc/passwd"), "");  // not executable
+  const char* saved = std::getenv("PATH");
+  const std::string path = saved != nullptr ? saved : "";
+  setenv("PATH", "/nonexistent", 1);
+  EXPECT_THAT(ErrorOf([] { RequireFfmpeg({}); }), HasSubstr("ffmpeg ('ffmpeg') not found"));
+  setenv("PATH", path.c_str(), 1);
+  EXPECT_FALSE(RequireFfmpeg({}).empty());
+}
+
+// a box rolling along x: the scene of a state at time t
+Scene MovingScene(double t) {
+  Scene scene;
+  scene.drawables.push_back(
+      Drawable::Box({0.05, 0.05, 0.05}, {0.1 * t, 0, 0.05}).WithModule(0, ModuleType::kBackbone));
+  return scene;
+}
+
+void RunRecording(Recorder& recorder, double dt) {
+  for (std::int64_t step = 0;; ++step) {
+    if (recorder.WantsStep(step)) {
+      const double t = step * dt;
+      recorder.Record(step, MovingScene(t), {0.1 * t, 0, 0.05});
+    }
+    if (step == recorder.total_steps()) break;
+  }
+}
+
+TEST(RecorderTest, RecordsVideoFramesSnapshotsAndFilmstrip) {
+  const auto dir = TempDir("recorder");
+  RecordingOptions options;
+  options.video = (dir / "run.mp4").string();
+  options.frames_dir = (dir / "frames").string();
+  options.snapshot_times = {0, 0.5, 1.0};
+  options.snapshot_dir = (dir / "snapshots").string();
+  options.filmstrip = (dir / "strip.png").string();
+  options.filmstrip_every = 0.25;
+  options.fps = 20;
+  options.size = {128, 96};
+  options.render.supersample = 1;
+  options.progress = false;
+  const double dt = 0.005;
+  Recorder recorder(options, dt, 1.0);
+  RunRecording(recorder, dt);
+  const RecordingSummary summary = recorder.Finish();
+  EXPECT_EQ(summary.video_frames, 20);
+  EXPECT_EQ(summary.sequence_frames, 20);
+  EXPECT_EQ(summary.filmstrip_frames, 5);  // 0, 0.25, 0.5, 0.75, 1.0
+  ASSERT_EQ(summary.snapshots.size(), 3u);
+  const auto probe = Probe(options.video);
+  EXPECT_EQ(probe.at("nb_read_frames"), "20");
+  EXPECT_EQ(probe.at("r_frame_rate"), "20/1");
+  EXPECT_NEAR(std::stod(probe.at("duration")), 1.0, 0.05);
+  EXPECT_TRUE(std::filesystem::exists(dir / "frames" / "frame_000000.png"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "frames" / "frame_000019.png"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "frames" / "frame_000020.png"));
+  EXPECT_EQ(ReadPng((dir / "frames" / "frame_000007.png").string()).size(), options.size);
+  EXPECT_EQ(summary.snapshots[1], (dir / "snapshots" / "snapshot_0.500s.png").string());
+  EXPECT_EQ(ReadPng(summary.snapshots[2]).size(), options.size);
+  // filmstrip: 5 frames of 128x96 (the default tile is at most 320 wide) with 4-pixel gaps
+  const Image strip = ReadPng(options.filmstrip);
+  EXPECT_EQ(strip.width(), 5 * 128 + 6 * 4);
+  EXPECT_EQ(strip.height(), 96 + 2 * 4);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(RecorderTest, ChecksEverythingBeforeTheSimulationStarts) {
+  const auto dir = TempDir("recorder-errors");
+  auto error_of = [&](const std::function<void(RecordingOptions&)>& edit, double duration = 1) {
+    RecordingOptions options;
+    options.progress = false;
+    options.size = {64, 48};
+    edit(options);
+    return ErrorOf([&] { Recorder recorder(options, 0.005, duration); });
+  };
+  const std::string video = (dir / "v.mp4").string();
+  EXPECT_THAT(error_of([&](auto& o) { o.video = video; }, 0.03), HasSubstr("gives 1 frame"));
+  EXPECT_THAT(error_of([&](auto& o) { o.video = "/nonexistent-dir/v.mp4"; }),
+              HasSubstr("cannot create"));
+  EXPECT_THAT(error_of([&](auto& o) {
+                o.video = video;
+                o.video_options.ffmpeg = "/nonexistent/ffmpeg";
+              }),
+              HasSubstr("install the Debian package 'ffmpeg'"));
+  EXPECT_THAT(error_of([&](auto& o) {
+                o.video = video;
+                o.size = {0, 0};
+              }),
+              HasSubstr("out of range"));
+  EXPECT_THAT(error_of([&](auto& o) { o.snapshot_times = {2.0}; }), HasSubstr("outside the run"));
+  EXPECT_THAT(error_of([&](auto& o) { o.frames_dir = "/proc/robot3d-frames"; }),
+              HasSubstr("--frames"));
+  EXPECT_THAT(error_of([&](auto& o) {
+                o.filmstrip = (dir / "s.png").string();
+                o.filmstrip_every = 0;
+              }),
+              HasSubstr("must be > 0"));
+  EXPECT_THAT(error_of([&](auto& o) {
+                o.filmstrip = (dir / "s.png").string();
+                o.filmstrip_every = 0.001;
+              }),
+              HasSubstr("at most 200"));
+  EXPECT_FALSE(std::filesystem::exists(video));
+  // nothing requested: nothing to do
+  RecordingOptions none;
+  Recorder idle(none, 0.005, 1);
+  EXPECT_FALSE(idle.active());
+  EXPECT_FALSE(idle.WantsStep(0));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(RecorderTest, ParsesTimeLists) {
+  EXPECT_EQ(ParseTimeList("0,2.5,10"), (std::vector<double>{0, 2.5, 10}));
+  EXPECT_EQ(ParseTimeList("3"), (std::vector<double>{3}));
+  for (const char* bad : {"", "1,,2", "a", "1;2", "-1", "nan", "2s"}) {
+    EXPECT_THAT(ErrorOf([&] { ParseTimeList(bad); }), HasSubstr("time list")) << bad;
+  }
+}
+
+}  // namespace
+}  // namespace robot3d::render
