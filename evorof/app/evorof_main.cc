@@ -1,10 +1,14 @@
 // build/bin/evorof: the evolutionary framework's command line.
+//
+//   evorof run EXPERIMENT.toml [--seed N] [--out DIR] [--set key=value]... [--quiet]
+//   evorof replay GENOME --inputs CSV [--out FILE]
 
 #include <cstdio>
 #include <exception>
 
 #include <CLI/CLI.hpp>
 
+#include "evorof/app/commands.h"
 #include "evorof/common/error.h"
 #include "evorof/common/version.h"
 
@@ -12,15 +16,34 @@ int main(int argc, char** argv) {
   CLI::App app{"evorof: evolve controllers (CGE genomes as rate or spiking networks)"};
   app.set_version_flag("--version", std::string("evorof ") + evorof::kVersion);
   app.require_subcommand(0, 1);
+
+  evorof::RunOptions run;
+  CLI::App* run_command = app.add_subcommand("run", "evolve with an experiment file (TOML)");
+  run_command->add_option("experiment", run.experiment, "experiment file (TOML)")->required();
+  run_command->add_option("--seed", run.seed, "run seed (replaces [run] seed)");
+  run_command->add_option("--out", run.out, "run directory (default runs/<name>-seed<N>)");
+  run_command->add_option("--set", run.overrides, "override a key: section.key=value")
+      ->allow_extra_args(false);
+  run_command->add_flag("--quiet", run.quiet, "no progress line on stderr");
+
+  evorof::ReplayOptions replay;
+  CLI::App* replay_command =
+      app.add_subcommand("replay", "run a saved controller on recorded inputs");
+  replay_command->add_option("genome", replay.genome, "genome file (best/island-N.genome)")
+      ->required();
+  replay_command->add_option("--inputs", replay.inputs, "CSV of input rows, one row per step")
+      ->required();
+  replay_command->add_option("--out", replay.out, "write the outputs here instead of stdout");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? evorof::kExitOk : evorof::kExitBadInput;
   }
   try {
-    if (app.get_subcommands().empty()) {
-      std::fputs(app.help().c_str(), stdout);
-    }
+    if (run_command->parsed()) return evorof::RunCommand(run);
+    if (replay_command->parsed()) return evorof::ReplayCommand(replay);
+    std::fputs(app.help().c_str(), stdout);
   } catch (const evorof::Error& e) {
     std::fprintf(stderr, "evorof: %s\n", e.what());
     return evorof::kExitBadInput;

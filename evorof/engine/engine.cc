@@ -22,6 +22,7 @@ nlohmann::json RunSummary::ToJson(std::uint64_t seed) const {
   j["best_genome_size"] = best_genome_size;
   j["solved_at_evaluation"] = solved_at_evaluation;
   j["stop_reason"] = stop_reason;
+  if (!solution.is_null()) j["solution"] = solution;
   if (!champion_test.is_null()) j["champion_test"] = champion_test;
   nlohmann::json list = nlohmann::json::array();
   for (std::size_t i = 0; i < islands.size(); ++i) {
@@ -137,6 +138,11 @@ void Engine::EvaluatePending(RunSummary& summary, bool& stop) {
       summary.solved = true;
       summary.solved_at_evaluation = summary.evaluations;
       summary.stop_reason = "fitness_threshold";
+      summary.solution = {{"island", slots[k].island},
+                          {"individual", ind.id},
+                          {"fitness", fitness},
+                          {"genome_size", ind.controller->size()}};
+      if (directory_) directory_->WriteChampion(ind.controller->Serialize());
       Logger("engine")->info("solved at evaluation {} (island {}, individual {}, fitness {})",
                              summary.evaluations, slots[k].island, ind.id, fitness);
       stop = true;
@@ -190,6 +196,10 @@ bool Engine::EndGeneration(std::int64_t generation, RunSummary& summary) {
         summary.solved = true;
         summary.solved_at_evaluation = summary.evaluations;
         summary.stop_reason = "fitness_threshold";
+        summary.solution = {{"island", i},
+                            {"individual", candidate.id},
+                            {"fitness", candidate.fitness},
+                            {"genome_size", candidate.controller->size()}};
         if (directory_) directory_->WriteChampion(candidate.controller->Serialize());
         return true;
       }

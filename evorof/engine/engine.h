@@ -60,6 +60,9 @@ struct RunSummary {
   std::int64_t solved_at_evaluation = 0;  ///< 0 when not solved
   std::string stop_reason;       ///< fitness_threshold, max_evaluations, max_generations, error
   nlohmann::json champion_test;  ///< details of the last champion test, if any
+  /// the individual that solved the task (island, individual, fitness,
+  /// genome_size), saved as best/champion.genome; null when not solved
+  nlohmann::json solution;
   double wall_time_s = 0.0;
   std::string error;  ///< the error that stopped the run, if any
   struct IslandBest {

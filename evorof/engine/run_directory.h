@@ -38,7 +38,7 @@ class RunDirectory {
   void Flush();
   /// best/island-N.genome
   void WriteBest(int island, const std::string& genome_text);
-  /// best/champion.genome: the member that passed the champion test
+  /// best/champion.genome: the individual that solved the task
   void WriteChampion(const std::string& genome_text);
   void WriteSummary(const nlohmann::json& summary);
 

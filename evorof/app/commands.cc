@@ -1,0 +1,180 @@
+#include "evorof/app/commands.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <spdlog/sinks/dist_sink.h>
+#include <spdlog/sinks/stdout_sinks.h>
+
+#include "evorof/common/error.h"
+#include "evorof/common/log.h"
+#include "evorof/control/evolvable.h"
+#include "evorof/engine/engine.h"
+#include "evorof/engine/experiment.h"
+#include "evorof/engine/run_directory.h"
+
+namespace evorof {
+namespace {
+
+// log.txt gets the configured level; the terminal only warnings and errors
+void QuietTerminalLog() {
+  for (const auto& sink : Logger("engine")->sinks()) {
+    auto dist = std::dynamic_pointer_cast<spdlog::sinks::dist_sink_mt>(sink);
+    if (!dist) continue;
+    for (const auto& child : dist->sinks()) {
+      if (std::dynamic_pointer_cast<spdlog::sinks::stderr_sink_mt>(child))
+        child->set_level(spdlog::level::warn);
+    }
+  }
+}
+
+std::string ReadText(const std::string& path) {
+  if (!std::filesystem::is_regular_file(path))
+    throw Error(SourceLocation{path, 0, ""}, "no such file");
+  std::ifstream in(path);
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (!in && !in.eof()) throw Error(SourceLocation{path, 0, ""}, "cannot read");
+  return text.str();
+}
+
+}  // namespace
+
+int RunCommand(const RunOptions& options) {
+  ExperimentOptions experiment_options;
+  experiment_options.seed = options.seed;
+  experiment_options.overrides = options.overrides;
+  Experiment experiment =
+      LoadExperiment(options.experiment, experiment_options, FactoryControllers());
+  const std::uint64_t seed = experiment.settings.seed;
+  std::string out = options.out;
+  if (out.empty()) {
+    out = "runs/" + std::filesystem::path(options.experiment).stem().string() + "-seed" +
+          std::to_string(seed);
+  }
+  RunDirectory directory(out);
+  directory.WriteConfig(experiment.resolved);
+  SetLogLevels(experiment.log_level);
+  QuietTerminalLog();
+  SetLogFile(directory.log_path());
+  Logger("engine")->info("experiment {} -> {}", options.experiment, out);
+
+  Engine engine(experiment.settings, std::move(experiment.selections), *experiment.wrapper,
+                *experiment.prototype, &directory);
+  auto last_line = std::chrono::steady_clock::now() - std::chrono::hours(1);
+  auto print = [](const GenerationStats& stats) {
+    double mean = 0.0;
+    for (double m : stats.island_mean) mean += m;
+    if (!stats.island_mean.empty()) mean /= static_cast<double>(stats.island_mean.size());
+    std::fprintf(stderr, "generation %lld  evaluations %lld  best %.6g  mean %.6g  %.0f eval/s\n",
+                 static_cast<long long>(stats.generation),
+                 static_cast<long long>(stats.evaluations), stats.best, mean,
+                 stats.evaluations_per_second);
+  };
+  GenerationStats last_stats;
+  bool last_printed = true;
+  if (!options.quiet) {
+    // at most two lines a second, and the last generation's line at the end
+    engine.set_progress([&](const GenerationStats& stats) {
+      const auto now = std::chrono::steady_clock::now();
+      last_stats = stats;
+      last_printed = now - last_line >= std::chrono::milliseconds(500);
+      if (last_printed) {
+        last_line = now;
+        print(stats);
+      }
+    });
+  }
+  RunSummary summary;
+  try {
+    summary = engine.Run();
+  } catch (...) {
+    SetLogFile("");
+    throw;
+  }
+  if (!options.quiet && !last_printed) print(last_stats);
+  SetLogFile("");
+  std::printf("%s\n", summary.ToJson(seed).dump().c_str());
+  std::fflush(stdout);
+  return kExitOk;
+}
+
+std::vector<std::vector<double>> ReadNumberCsv(const std::string& path, int columns) {
+  std::istringstream in(ReadText(path));
+  std::vector<std::vector<double>> rows;
+  std::string line;
+  int number = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.find_first_not_of(" \t") == std::string::npos) continue;
+    std::vector<double> row;
+    std::vector<std::string> cells;
+    std::stringstream cells_in(line);
+    std::string cell;
+    while (std::getline(cells_in, cell, ',')) cells.push_back(cell);
+    if (!line.empty() && line.back() == ',') cells.emplace_back();
+    bool numeric = true;
+    for (const std::string& c : cells) {
+      const char* begin = c.c_str();
+      char* end = nullptr;
+      const double v = std::strtod(begin, &end);
+      while (end && (*end == ' ' || *end == '\t')) ++end;
+      if (end == begin || *end != '\0' || !std::isfinite(v)) {
+        numeric = false;
+        break;
+      }
+      row.push_back(v);
+    }
+    // the first line may be a header
+    if (!numeric && rows.empty() && number == 1) continue;
+    if (!numeric)
+      throw Error(SourceLocation{path, number, ""},
+                  "expected " + std::to_string(columns) + " finite numbers separated by commas");
+    if (static_cast<int>(row.size()) != columns)
+      throw Error(
+          SourceLocation{path, number, ""},
+          "expected " + std::to_string(columns) + " values, got " + std::to_string(row.size()));
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+int ReplayCommand(const ReplayOptions& options) {
+  const std::string text = ReadText(options.genome);
+  std::unique_ptr<Evolvable> controller = ControllerFactory::Instance().Load(text, options.genome);
+  const ControllerShape shape = controller->shape();
+  const auto rows = ReadNumberCsv(options.inputs, shape.inputs);
+
+  std::ostringstream csv;
+  csv << "step";
+  for (int k = 0; k < shape.outputs; ++k) csv << ",y" << k;
+  csv << '\n';
+  controller->Reset();
+  std::vector<double> outputs(static_cast<std::size_t>(shape.outputs));
+  char number[40];
+  for (std::size_t step = 0; step < rows.size(); ++step) {
+    std::fill(outputs.begin(), outputs.end(), 0.0);
+    controller->Step(rows[step], outputs);
+    csv << step;
+    for (double y : outputs) {
+      std::snprintf(number, sizeof number, "%.17g", y);
+      csv << ',' << number;
+    }
+    csv << '\n';
+  }
+  if (options.out.empty()) {
+    std::fputs(csv.str().c_str(), stdout);
+  } else {
+    std::ofstream out(options.out, std::ios::trunc);
+    out << csv.str();
+    if (!out) throw Error(SourceLocation{options.out, 0, ""}, "cannot write");
+  }
+  return kExitOk;
+}
+
+}  // namespace evorof

@@ -1,0 +1,80 @@
+#!/usr/bin/env bash
+# evorof run / replay from the command line: run directory, summary line, determinism,
+# progress line, errors (exit code 2, one line on stderr). Run from the repository root.
+set -u
+bin=$1
+evorof="$bin/evorof"
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fail=0
+check() { if ! eval "$1"; then echo "FAILED: $2"; fail=1; fi; }
+json() { /usr/bin/python3 -c "import json,sys; d=json.loads(sys.stdin.read().strip().splitlines()[-1]); print($1)"; }
+
+# XOR gets solved for a fixed seed within a budget
+"$evorof" run experiments/xor.toml --seed 7 --out "$tmp/a" --quiet --set stop.max_evaluations=20000 \
+  >"$tmp/a.out" 2>"$tmp/a.err"
+rc=$?
+check "[ $rc -eq 0 ]" "xor run exited $rc: $(cat "$tmp/a.err")"
+check "[ ! -s '$tmp/a.err' ]" "--quiet still wrote to stderr: $(head -3 "$tmp/a.err")"
+check "[ \"\$(json 'd[\"solved\"]' < '$tmp/a.out')\" = True ]" "xor not solved: $(tail -1 "$tmp/a.out")"
+for key in evaluations generations solved best_fitness seed wall_time_s; do
+  check "json 'd[\"$key\"]' < '$tmp/a.out' >/dev/null" "summary lacks $key"
+done
+check "[ \"\$(json 'd[\"seed\"]' < '$tmp/a.out')\" = 7 ]" "summary seed is not 7"
+for f in config.toml fitness.csv summary.json log.txt best/island-0.genome best/champion.genome; do
+  check "[ -s '$tmp/a/$f' ]" "run directory lacks $f"
+done
+evaluations=$(json 'd["evaluations"]' < "$tmp/a.out")
+rows=$(($(wc -l < "$tmp/a/fitness.csv") - 1))
+check "[ '$rows' = '$evaluations' ]" "fitness.csv has $rows rows, summary says $evaluations evaluations"
+check "head -1 '$tmp/a/fitness.csv' | grep -qx 'evaluation,generation,island,individual,parents,fitness,genome_size'" \
+  "fitness.csv header"
+check "grep -q '^seed = 7' '$tmp/a/config.toml'" "config.toml does not hold the seed"
+check "grep -q 'max_evaluations = 20000' '$tmp/a/config.toml'" "config.toml does not hold the --set value"
+check "grep -q 'generation' '$tmp/a/log.txt'" "log.txt has no generation lines"
+check "[ \"\$(/usr/bin/python3 -c 'import json; print(json.load(open(\"$tmp/a/summary.json\"))[\"evaluations\"])')\" = '$evaluations' ]" \
+  "summary.json disagrees with the summary line"
+
+# the resolved config reproduces the run; same seed, same fitness.csv
+"$evorof" run "$tmp/a/config.toml" --out "$tmp/b" >"$tmp/b.out" 2>"$tmp/b.err"
+check "[ \$? -eq 0 ]" "rerun from config.toml failed: $(cat "$tmp/b.err")"
+check "[ \"\$(sha256sum < '$tmp/a/fitness.csv')\" = \"\$(sha256sum < '$tmp/b/fitness.csv')\" ]" \
+  "same seed gave a different fitness.csv"
+check "grep -q '^generation [0-9]* *evaluations [0-9]* *best .* mean .* eval/s' '$tmp/b.err'" \
+  "no progress line on stderr: $(head -2 "$tmp/b.err")"
+"$evorof" run experiments/xor.toml --seed 8 --out "$tmp/c" --quiet >/dev/null 2>&1
+check "[ \"\$(sha256sum < '$tmp/a/fitness.csv')\" != \"\$(sha256sum < '$tmp/c/fitness.csv')\" ]" \
+  "another seed gave the same fitness.csv"
+
+# replay the best genome on the four XOR inputs: it answers XOR
+"$evorof" replay "$tmp/a/best/champion.genome" --inputs tests/evorof/app/xor_inputs.csv >"$tmp/r.csv"
+check "[ \$? -eq 0 ]" "replay failed"
+check "[ \"\$(head -1 '$tmp/r.csv')\" = 'step,y0' ]" "replay header: $(head -1 "$tmp/r.csv")"
+answers=$(/usr/bin/python3 -c "
+import csv; rows=list(csv.DictReader(open('$tmp/r.csv'))); print(''.join('1' if float(r['y0'])>0.5 else '0' for r in rows))")
+check "[ '$answers' = '0110' ]" "replayed XOR answers $answers"
+"$evorof" replay "$tmp/a/best/champion.genome" --inputs tests/evorof/app/xor_inputs.csv --out "$tmp/r2.csv"
+check "cmp -s '$tmp/r.csv' '$tmp/r2.csv'" "replay --out differs from stdout"
+
+# user mistakes: exit code 2 and one line on stderr
+expect_error() {  # expected-text command...
+  local want=$1; shift
+  "$@" >"$tmp/e.out" 2>"$tmp/e.err"
+  local rc=$?
+  check "[ $rc -eq 2 ]" "'$*' exited $rc, expected 2"
+  check "[ \$(wc -l < '$tmp/e.err') -eq 1 ]" "'$*' printed $(wc -l < "$tmp/e.err") lines on stderr"
+  check "grep -qF -- '$want' '$tmp/e.err'" "'$*': stderr lacks '$want': $(cat "$tmp/e.err")"
+}
+expect_error "no/such.toml: no such file" "$evorof" run no/such.toml --out "$tmp/x"
+expect_error "bad_syntax.toml:2" "$evorof" run tests/evorof/app/bad_syntax.toml --out "$tmp/x"
+expect_error "unknown_key.toml:6: stop.max_generatoins: unknown key" \
+  "$evorof" run tests/evorof/app/unknown_key.toml --out "$tmp/x"
+expect_error "expected section.key=value" "$evorof" run experiments/xor.toml --set nonsense --out "$tmp/x"
+expect_error "evolution.population: value 0 is out of range" \
+  "$evorof" run experiments/xor.toml --set evolution.population=0 --out "$tmp/x"
+expect_error "evolution.popsize: unknown key" \
+  "$evorof" run experiments/xor.toml --set evolution.popsize=10 --out "$tmp/x"
+expect_error "no such file" "$evorof" replay no/such.genome --inputs tests/evorof/app/xor_inputs.csv
+expect_error "bad_inputs.csv:3: expected 2 values, got 3" \
+  "$evorof" replay "$tmp/a/best/island-0.genome" --inputs tests/evorof/app/bad_inputs.csv
+exit $fail
