@@ -1,1 +1,2 @@
-target_sources(evorof PRIVATE cge_controller.cc ann_controller.cc controller_factory.cc)
+target_sources(evorof PRIVATE cge_controller.cc ann_controller.cc snn_controller.cc
+                              controller_factory.cc)

@@ -4,6 +4,7 @@
 #include "evorof/common/error.h"
 #include "evorof/control/ann_controller.h"
 #include "evorof/control/evolvable.h"
+#include "evorof/control/snn_controller.h"
 #include "evorof/genome/text_format.h"
 
 namespace evorof {
@@ -20,6 +21,14 @@ ControllerFactory& ControllerFactory::Instance() {
         },
         [](const std::string& text, const std::string& source) -> std::unique_ptr<Evolvable> {
           return AnnController::Load(text, source);
+        });
+    f->Register(
+        "snn",
+        [](ConfigSection& config, const ControllerShape& shape) -> std::unique_ptr<Evolvable> {
+          return std::make_unique<SnnController>(config, shape);
+        },
+        [](const std::string& text, const std::string& source) -> std::unique_ptr<Evolvable> {
+          return SnnController::Load(text, source);
         });
     return f;
   }();
