@@ -301,7 +301,9 @@ Renderer::Renderer(const RenderOptions& options)
 }
 
 Renderer::~Renderer() {
-  if (context_->osmesa != nullptr) OSMesaDestroyContext(context_->osmesa);
+  if (context_->osmesa == nullptr) return;
+  if (OSMesaGetCurrentContext() == context_->osmesa) OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);
+  OSMesaDestroyContext(context_->osmesa);
 }
 
 int Renderer::max_buffer_side() const { return context_->max_side; }

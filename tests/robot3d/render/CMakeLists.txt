@@ -1,5 +1,12 @@
 project_test(robot3d_render_test
-             SOURCES image_test.cc font_test.cc camera_test.cc
-                     frame_schedule_test.cc renderer_test.cc
-                     video_writer_test.cc
+             SOURCES image_test.cc font_test.cc camera_test.cc frame_schedule_test.cc
+                     renderer_test.cc video_writer_test.cc lsan_options.cc
              LIBS robot3d::render)
+# LeakSanitizer suppressions for Mesa's own leaks (see lsan.supp)
+target_compile_definitions(robot3d_render_test
+                           PRIVATE ROBOT3D_LSAN_SUPPRESSIONS="${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+
+# tools/plot_trajectory (matplotlib through /usr/bin/python3)
+add_test(NAME plot_trajectory COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plot_trajectory_test.sh
+                                      ${PROJECT_SOURCE_DIR})
+set_tests_properties(plot_trajectory PROPERTIES LABELS integration)
