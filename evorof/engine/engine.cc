@@ -301,7 +301,8 @@ RunSummary Engine::Run() {
   } catch (const Error& e) {
     summary.error = e.what();
     summary.stop_reason = "error";
-    log->error("{}", e.what());
+    // the executable prints the error; the log file keeps it too
+    log->info("stopped by an error: {}", e.what());
     Finish(summary, seconds());
     wrapper_.Close();
     throw;

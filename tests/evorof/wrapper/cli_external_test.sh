@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# evorof run with an external environment: same seed -> same fitness.csv with 1 or 3
+# worker processes; a protocol violation stops the run with exit 2 and one stderr line
+# naming the command and the line, and the evaluations done so far are kept.
+set -u
+bin=$1
+evorof="$bin/evorof"
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fail=0
+check() { if ! eval "$1"; then echo "FAILED: $2"; fail=1; fi; }
+exp=tests/evorof/wrapper/external.toml
+
+"$evorof" run $exp --seed 4 --out "$tmp/w1" --quiet >"$tmp/w1.out" 2>"$tmp/w1.err"
+check "[ \$? -eq 0 ]" "workers=1 run failed: $(cat "$tmp/w1.err")"
+"$evorof" run $exp --seed 4 --out "$tmp/w3" --quiet --set environment.workers=3 >"$tmp/w3.out" 2>"$tmp/w3.err"
+check "[ \$? -eq 0 ]" "workers=3 run failed: $(cat "$tmp/w3.err")"
+check "[ \$(wc -l < '$tmp/w1/fitness.csv') -gt 100 ]" "too few rows in fitness.csv"
+check "[ \"\$(sha256sum < '$tmp/w1/fitness.csv')\" = \"\$(sha256sum < '$tmp/w3/fitness.csv')\" ]" \
+  "fitness.csv differs between 1 and 3 workers"
+check "grep -q 'workers = 3' '$tmp/w3/config.toml'" "config.toml lacks workers = 3"
+
+# the 40th episode of a worker gets a garbage line
+"$evorof" run $exp --seed 4 --out "$tmp/bad" --quiet \
+  --set 'environment.command=/usr/bin/python3 tests/evorof/wrapper/env_target.py --bad-line-after 40' \
+  >"$tmp/bad.out" 2>"$tmp/bad.err"
+rc=$?
+check "[ $rc -eq 2 ]" "protocol violation exited $rc, expected 2"
+check "[ \$(wc -l < '$tmp/bad.err') -eq 1 ]" "expected one stderr line, got: $(cat "$tmp/bad.err")"
+check "grep -qF \"external command '/usr/bin/python3 tests/evorof/wrapper/env_target.py --bad-line-after 40'\" '$tmp/bad.err'" \
+  "error does not name the command: $(cat "$tmp/bad.err")"
+check "grep -qF \"line 'obs \" '$tmp/bad.err' && grep -qF zebra '$tmp/bad.err'" "error does not show the line"
+rows=$(($(wc -l < "$tmp/bad/fitness.csv") - 1))
+check "[ $rows -eq 39 ]" "expected the 39 finished evaluations in fitness.csv, found $rows"
+check "grep -q '\"stop_reason\": \"error\"' '$tmp/bad/summary.json'" "summary.json does not record the error"
+
+# a worker that dies, with 3 workers
+"$evorof" run $exp --seed 4 --out "$tmp/die" --quiet --set environment.workers=3 \
+  --set 'environment.command=/usr/bin/python3 tests/evorof/wrapper/env_target.py --die-after 10' \
+  >/dev/null 2>"$tmp/die.err"
+rc=$?
+check "[ $rc -eq 2 ]" "dying worker exited $rc, expected 2"
+check "grep -q 'ended early (exit status 3)' '$tmp/die.err'" "no early-exit error: $(cat "$tmp/die.err")"
+exit $fail

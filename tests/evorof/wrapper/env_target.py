@@ -1,0 +1,47 @@
+#!/usr/bin/python3
+"""A tiny environment speaking evorof's external protocol (docs/external-protocol.md).
+
+Episodes of 3 steps; the observations depend on the reset seed; the fitness is minus the
+squared distance of the actions to a target that depends on the observations. With
+--die-after N the process exits (status 3) when the N-th episode starts; with
+--bad-line-after N it answers the N-th episode with a line that is not a number.
+"""
+import sys
+
+die_after = bad_after = None
+args = sys.argv[1:]
+while args:
+    if args[0] == "--die-after":
+        die_after = int(args[1])
+    elif args[0] == "--bad-line-after":
+        bad_after = int(args[1])
+    args = args[2:]
+
+print("env 2 1", flush=True)
+episodes = 0
+for line in sys.stdin:
+    parts = line.split()
+    if not parts:
+        continue
+    if parts[0] == "quit":
+        break
+    if parts[0] == "reset":
+        episodes += 1
+        if die_after is not None and episodes >= die_after:
+            sys.exit(3)
+        seed = int(parts[1])
+        a = (seed % 1000) / 1000.0
+        step, total = 0, 0.0
+        if bad_after is not None and episodes >= bad_after:
+            print("obs %r zebra" % a, flush=True)
+            continue
+        print("obs %r %r" % (a, 1.0 - a), flush=True)
+    elif parts[0] == "act":
+        y = float(parts[1])
+        step += 1
+        target = 0.25 + 0.5 * a * step / 3.0
+        total -= (y - target) ** 2
+        if step < 3:
+            print("obs %r %r" % (a, step / 3.0), flush=True)
+        else:
+            print("done %r" % total, flush=True)

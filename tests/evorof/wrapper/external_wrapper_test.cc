@@ -1,0 +1,172 @@
+#include "evorof/wrapper/external_wrapper.h"
+
+#include <chrono>
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "evorof/common/error.h"
+#include "evorof/common/rng.h"
+
+namespace evorof {
+namespace {
+
+// a controller whose output is a fixed affine function of its inputs
+class Affine : public Evolvable {
+ public:
+  Affine(double w0, double w1, double b) : w0_(w0), w1_(w1), b_(b) {}
+  std::string type() const override { return "affine"; }
+  void Initialize(Rng&) override {}
+  void Mutate(Rng&, bool) override {}
+  std::unique_ptr<Evolvable> Crossover(const Evolvable&, Rng&) const override { return Clone(); }
+  std::unique_ptr<Evolvable> Clone() const override { return std::make_unique<Affine>(*this); }
+  void Reset() override { ++resets; }
+  void Step(std::span<const double> in, std::span<double> out) override {
+    out[0] = w0_ * in[0] + w1_ * in[1] + b_;
+  }
+  std::string Serialize() const override { return ""; }
+  std::size_t size() const override { return 3; }
+  ControllerShape shape() const override { return {2, 1}; }
+  int resets = 0;
+
+ private:
+  double w0_, w1_, b_;
+};
+
+// what env_target.py computes, for checking the protocol end to end
+double Expected(const Affine& proto, std::uint64_t seed) {
+  Affine c = proto;
+  const double a = static_cast<double>(seed % 1000) / 1000.0;
+  double total = 0.0, second = 1.0 - a;
+  for (int step = 1; step <= 3; ++step) {
+    const double in[2] = {a, second};
+    double out[1];
+    c.Step(in, out);
+    const double target = 0.25 + 0.5 * a * step / 3.0;
+    total -= (out[0] - target) * (out[0] - target);
+    second = step / 3.0;
+  }
+  return total;
+}
+
+const char* kEnv = "/usr/bin/python3 tests/evorof/wrapper/env_target.py";
+
+std::string ErrorOf(const std::string& command, double timeout_s = 5.0) {
+  try {
+    ExternalWrapper wrapper({command, 1, timeout_s});
+    Affine c(1, 0, 0);
+    wrapper.Evaluate({{&c, 11}, {&c, 12}});
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ExternalWrapperTest, RunsEpisodesOverTheProtocol) {
+  ExternalWrapper wrapper({kEnv, 1, 5.0});
+  EXPECT_EQ(wrapper.shape().inputs, 2);
+  EXPECT_EQ(wrapper.shape().outputs, 1);
+  EXPECT_EQ(wrapper.environment(), nullptr);
+  Affine a(0.3, -0.2, 0.1), b(0.0, 0.5, 0.2);
+  const auto records = wrapper.Evaluate({{&a, 1234}, {&b, 987654321}, {&a, 5}});
+  ASSERT_EQ(records.size(), 3u);
+  EXPECT_NEAR(records[0].reported, Expected(a, 1234), 1e-12);
+  EXPECT_NEAR(records[1].reported, Expected(b, 987654321), 1e-12);
+  EXPECT_NEAR(records[2].reported, Expected(a, 5), 1e-12);
+  EXPECT_EQ(records[0].steps, 3);
+  EXPECT_EQ(a.resets, 2);  // reset before each of its episodes
+  wrapper.Close();
+}
+
+TEST(ExternalWrapperTest, WorkersInParallelGiveTheSameRecords) {
+  std::vector<Affine> controllers;
+  Rng rng(3);
+  for (int k = 0; k < 24; ++k)
+    controllers.emplace_back(rng.Uniform(-1, 1), rng.Uniform(-1, 1), rng.Uniform(-1, 1));
+  auto run = [&](int workers) {
+    ExternalWrapper wrapper({kEnv, workers, 5.0});
+    std::vector<EvaluationJob> jobs;
+    for (std::size_t k = 0; k < controllers.size(); ++k)
+      jobs.push_back({&controllers[k], DeriveSeed(7, {k})});
+    std::vector<double> fitness;
+    for (int batch = 0; batch < 2; ++batch)
+      for (const EpisodeRecord& r : wrapper.Evaluate(jobs)) fitness.push_back(r.reported);
+    return fitness;
+  };
+  const std::vector<double> one = run(1), four = run(4);
+  EXPECT_EQ(one, four);
+  for (std::size_t k = 0; k < controllers.size(); ++k)
+    EXPECT_NEAR(one[k], Expected(controllers[k], DeriveSeed(7, {k})), 1e-12);
+}
+
+TEST(ExternalWrapperTest, ProtocolViolationsNameTheCommandAndTheLine) {
+  struct Case {
+    std::string command, expected;
+  };
+  const std::vector<Case> cases = {
+      {"echo env 2 1; read a; echo obs 1", "expected 2 values after 'obs', got 1"},
+      {"echo env 2 1; read a; echo obs 1 nan", "value 2 'nan' is not a finite number"},
+      {"echo env 2 1; read a; echo hello world",
+       "line 'hello world': expected 'obs ...' or 'done <fitness>'"},
+      {"echo env 2 1; read a; echo done inf", "expected 'done <fitness>' with one finite number"},
+      {"echo env 2 1; read a; exit 3", "the process ended early (exit status 3)"},
+      {"echo hello", "line 'hello': expected 'env <n_inputs> <n_outputs>'"},
+      {"echo env 2 0", "expected 'env <n_inputs> <n_outputs>' (n_outputs >= 1)"},
+      {"exit 0", "the process ended early (exit status 0)"},
+  };
+  for (const Case& c : cases) {
+    const std::string message = ErrorOf(c.command);
+    EXPECT_NE(message.find("external command '" + c.command + "'"), std::string::npos) << message;
+    EXPECT_NE(message.find(c.expected), std::string::npos) << c.command << " -> " << message;
+  }
+  // the offending line's number is given: line 2 is the first reply after env
+  EXPECT_NE(ErrorOf("echo env 2 1; read a; echo obs 1 2; read a; echo obs x 2")
+                .find("':3: worker 0: line 'obs x 2'"),
+            std::string::npos)
+      << ErrorOf("echo env 2 1; read a; echo obs 1 2; read a; echo obs x 2");
+}
+
+TEST(ExternalWrapperTest, NoReplyWithinTheTimeoutIsAnError) {
+  const auto start = std::chrono::steady_clock::now();
+  const std::string message = ErrorOf("echo env 2 1; read a; sleep 5", 0.3);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_NE(message.find("no reply within 0.3"), std::string::npos) << message;
+  EXPECT_LT(seconds, 3.0);
+  EXPECT_NE(ErrorOf("sleep 5", 0.2).find("no 'env <n_inputs> <n_outputs>' line within"),
+            std::string::npos);
+}
+
+TEST(ExternalWrapperTest, AFailureKeepsTheEpisodesThatFinished) {
+  ExternalWrapper wrapper({std::string(kEnv) + " --die-after 3", 1, 5.0});
+  Affine c(0.1, 0.1, 0.1);
+  try {
+    wrapper.Evaluate({{&c, 1}, {&c, 2}, {&c, 3}, {&c, 4}});
+    FAIL() << "no error";
+  } catch (const EvaluationError& e) {
+    ASSERT_EQ(e.finished().size(), 4u);
+    EXPECT_TRUE(e.finished()[0].has_value());
+    EXPECT_TRUE(e.finished()[1].has_value());
+    EXPECT_FALSE(e.finished()[2].has_value());
+    EXPECT_NEAR(e.finished()[1]->reported, Expected(c, 2), 1e-12);
+    EXPECT_NE(std::string(e.what()).find("exit status 3"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ExternalWrapperTest, WorkersMustAgreeOnTheShape) {
+  // the first worker to start makes the directory and says 2 inputs, the second says 3
+  std::string error;
+  const std::string dir = "/tmp/evorof_shape_test_" + std::to_string(getpid());
+  try {
+    ExternalWrapper wrapper(
+        {"if mkdir " + dir + " 2>/dev/null; then echo env 2 1; else echo env 3 1; fi; cat", 2,
+         5.0});
+  } catch (const Error& e) {
+    error = e.what();
+  }
+  rmdir(dir.c_str());
+  EXPECT_NE(error.find("workers disagree on the shape"), std::string::npos) << error;
+}
+
+}  // namespace
+}  // namespace evorof
