@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <cstring>
 
 #include "robot3d/common/error.h"
@@ -20,7 +21,127 @@ bool ParsePositiveInt(std::string_view text, int& value) {
   return ec == std::errc() && ptr == end;
 }
 
+// per output pixel along one axis: the source pixels it covers and their weights (sum 4096)
+struct Taps {
+  std::vector<int> first;   // first source index per output index
+  std::vector<int> count;   // number of source pixels per output index
+  std::vector<int> weight;  // weights, `count` per output index, concatenated
+  std::vector<int> offset;  // start of an output index's weights in `weight`
+};
+
+Taps AreaTaps(int source, int target) {
+  Taps taps;
+  const double scale = static_cast<double>(source) / target;
+  for (int i = 0; i < target; ++i) {
+    const double lo = i * scale, hi = (i + 1) * scale;
+    const int first = static_cast<int>(std::floor(lo));
+    const int last = std::min(source - 1, static_cast<int>(std::ceil(hi)) - 1);
+    taps.first.push_back(first);
+    taps.count.push_back(last - first + 1);
+    taps.offset.push_back(static_cast<int>(taps.weight.size()));
+    int total = 0;
+    for (int s = first; s <= last; ++s) {
+      const double overlap = std::min<double>(hi, s + 1) - std::max<double>(lo, s);
+      const int w = static_cast<int>(std::lround(4096.0 * overlap / scale));
+      taps.weight.push_back(w);
+      total += w;
+    }
+    taps.weight[taps.offset.back()] += 4096 - total;  // exact normalisation
+  }
+  return taps;
+}
+
 }  // namespace
+
+void AreaDownsampleRgba(const std::uint8_t* source, int width, int height, Image& image,
+                        std::vector<std::uint16_t>& rows) {
+  const int out_width = image.width();
+  const int out_height = image.height();
+  std::uint8_t* out = image.data();
+  const std::size_t stride = static_cast<std::size_t>(width) * 4;
+  if (width == out_width && height == out_height) {
+    for (std::size_t i = 0, n = static_cast<std::size_t>(width) * height; i < n; ++i) {
+      out[3 * i] = source[4 * i];
+      out[3 * i + 1] = source[4 * i + 1];
+      out[3 * i + 2] = source[4 * i + 2];
+    }
+    return;
+  }
+  if (width == 2 * out_width && height == 2 * out_height) {
+    // the common 2x2 box
+    for (int y = 0; y < out_height; ++y) {
+      const std::uint8_t* a = source + static_cast<std::size_t>(2 * y) * stride;
+      const std::uint8_t* b = a + stride;
+      std::uint8_t* o = out + static_cast<std::size_t>(y) * out_width * 3;
+      for (int x = 0; x < out_width; ++x, a += 8, b += 8, o += 3) {
+        o[0] = static_cast<std::uint8_t>((a[0] + a[4] + b[0] + b[4] + 2) >> 2);
+        o[1] = static_cast<std::uint8_t>((a[1] + a[5] + b[1] + b[5] + 2) >> 2);
+        o[2] = static_cast<std::uint8_t>((a[2] + a[6] + b[2] + b[6] + 2) >> 2);
+      }
+    }
+    return;
+  }
+  if (2 * width == 3 * out_width && 2 * height == 3 * out_height) {
+    // 1.5x: every 3x3 source block gives 2x2 pixels, axis weights (2, 1) and (1, 2) over 3
+    for (int by = 0; by < out_height / 2; ++by) {
+      const std::uint8_t* r0 = source + static_cast<std::size_t>(3 * by) * stride;
+      const std::uint8_t* r1 = r0 + stride;
+      const std::uint8_t* r2 = r1 + stride;
+      std::uint8_t* o0 = out + static_cast<std::size_t>(2 * by) * out_width * 3;
+      std::uint8_t* o1 = o0 + static_cast<std::size_t>(out_width) * 3;
+      for (int bx = 0; bx < out_width / 2; ++bx, r0 += 12, r1 += 12, r2 += 12, o0 += 6, o1 += 6) {
+        for (int c = 0; c < 3; ++c) {
+          // columns first: (2 p0 + p1) and (p1 + 2 p2) per source row
+          const unsigned a0 = 2 * r0[c] + r0[4 + c], b0 = r0[4 + c] + 2 * r0[8 + c];
+          const unsigned a1 = 2 * r1[c] + r1[4 + c], b1 = r1[4 + c] + 2 * r1[8 + c];
+          const unsigned a2 = 2 * r2[c] + r2[4 + c], b2 = r2[4 + c] + 2 * r2[8 + c];
+          o0[c] = static_cast<std::uint8_t>((2 * a0 + a1 + 4) / 9);
+          o0[3 + c] = static_cast<std::uint8_t>((2 * b0 + b1 + 4) / 9);
+          o1[c] = static_cast<std::uint8_t>((a1 + 2 * a2 + 4) / 9);
+          o1[3 + c] = static_cast<std::uint8_t>((b1 + 2 * b2 + 4) / 9);
+        }
+      }
+    }
+    return;
+  }
+  // separable area filter: rows first into 16-bit sums, then columns
+  const Taps across = AreaTaps(width, out_width);
+  const Taps down = AreaTaps(height, out_height);
+  rows.resize(static_cast<std::size_t>(height) * out_width * 3);
+  for (int y = 0; y < height; ++y) {
+    const std::uint8_t* row = source + static_cast<std::size_t>(y) * stride;
+    std::uint16_t* r = &rows[static_cast<std::size_t>(y) * out_width * 3];
+    for (int x = 0; x < out_width; ++x) {
+      unsigned sum[3] = {0, 0, 0};
+      const int* w = &across.weight[across.offset[x]];
+      const std::uint8_t* p = row + static_cast<std::size_t>(across.first[x]) * 4;
+      for (int k = 0; k < across.count[x]; ++k, p += 4) {
+        sum[0] += w[k] * p[0];
+        sum[1] += w[k] * p[1];
+        sum[2] += w[k] * p[2];
+      }
+      // keep 8 fractional bits: value * 256
+      r[3 * x] = static_cast<std::uint16_t>((sum[0] + 8) >> 4);
+      r[3 * x + 1] = static_cast<std::uint16_t>((sum[1] + 8) >> 4);
+      r[3 * x + 2] = static_cast<std::uint16_t>((sum[2] + 8) >> 4);
+    }
+  }
+  const std::size_t row_values = static_cast<std::size_t>(out_width) * 3;
+  std::vector<std::uint32_t> sum(row_values);
+  for (int y = 0; y < out_height; ++y) {
+    std::fill(sum.begin(), sum.end(), 0u);
+    const int* w = &down.weight[down.offset[y]];
+    for (int k = 0; k < down.count[y]; ++k) {
+      const std::uint16_t* r = &rows[static_cast<std::size_t>(down.first[y] + k) * row_values];
+      for (std::size_t i = 0; i < row_values; ++i)
+        sum[i] += static_cast<std::uint32_t>(w[k]) * r[i];
+    }
+    std::uint8_t* o = out + static_cast<std::size_t>(y) * row_values;
+    for (std::size_t i = 0; i < row_values; ++i) {
+      o[i] = static_cast<std::uint8_t>(std::min<std::uint32_t>(255, (sum[i] + (1u << 19)) >> 20));
+    }
+  }
+}
 
 ImageSize ParseImageSize(std::string_view text) {
   const std::size_t x = text.find_first_of("xX");

@@ -72,6 +72,13 @@ class Image {
   std::vector<std::uint8_t> pixels_;
 };
 
+/// Area-averages an RGBA8 buffer of width x height pixels (rows top to bottom, alpha ignored)
+/// into `image`, whose size must be at most width x height: each output pixel is the mean of
+/// the source area it covers (weights in 1/4096, exact for 1x, 1.5x and 2x). `scratch` is
+/// working memory kept between calls.
+void AreaDownsampleRgba(const std::uint8_t* rgba, int width, int height, Image& image,
+                        std::vector<std::uint16_t>& scratch);
+
 /// Writes `image` as an 8-bit RGB PNG; throws robot3d::Error naming `path` when it cannot.
 void WritePng(const std::string& path, const Image& image);
 

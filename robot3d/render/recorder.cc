@@ -143,6 +143,10 @@ Recorder::Recorder(const RecordingOptions& options, double dt, double duration)
     }
   }
 
+  if (!(options_.video_supersample >= 1 && options_.video_supersample <= 4)) {
+    throw Error("recording: video supersampling " + FormatTime(options_.video_supersample) +
+                " is out of range (1..4)");
+  }
   renderer_ = std::make_unique<Renderer>(options_.render);
   if (!options_.video.empty()) {
     video_ = std::make_unique<VideoWriter>(options_.video, options_.size, options_.video_options);
@@ -177,6 +181,8 @@ void Recorder::Record(std::int64_t step, const Scene& scene, const Eigen::Vector
   const bool snapshot =
       std::find(snapshot_steps_.begin(), snapshot_steps_.end(), step) != snapshot_steps_.end();
   if (video_frames > 0 || snapshot) {
+    renderer_->mutable_options().supersample =
+        video_frames > 0 ? options_.video_supersample : options_.render.supersample;
     renderer_->RenderInto(scene, view, options_.size, frame_);
     DrawOverlay(frame_, lines);
   }
@@ -208,6 +214,7 @@ void Recorder::Record(std::int64_t step, const Scene& scene, const Eigen::Vector
   }
   const auto tiles = std::count(filmstrip_steps_.begin(), filmstrip_steps_.end(), step);
   if (tiles > 0) {
+    renderer_->mutable_options().supersample = options_.render.supersample;
     Image tile = renderer_->Render(scene, view, options_.filmstrip_tile);
     DrawOverlay(tile, lines);
     for (long i = 0; i < tiles; ++i) filmstrip_frames_.push_back(tile);

@@ -44,7 +44,10 @@ struct RecordingOptions {
   double fps = 30;                     ///< frames per second of video and frame sequence
   ImageSize size{1280, 720};           ///< size of video, frames and snapshots (--size)
   CameraOptions camera;
-  RenderOptions render;
+  RenderOptions render;  ///< its supersample applies to snapshots and filmstrip frames
+  /// Supersampling of video and frame-sequence frames (1..4): 1.5 keeps a 1280x720 video's
+  /// rendering near 10 ms per frame (rendering time grows with its square).
+  double video_supersample = 1.5;
   VideoOptions video_options;  ///< encoder settings; its fps is replaced by `fps`
   bool overlay = true;         ///< draw the simulation time (and generation, fitness)
   int generation = -1;         ///< >= 0: evolution replay, shown with `fitness`

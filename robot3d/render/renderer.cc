@@ -132,108 +132,12 @@ bool Drawn(const Drawable& d) {
          (d.shape != Drawable::Shape::kMesh || (d.mesh && !d.mesh->interleaved.empty()));
 }
 
-// per output pixel along one axis: the source pixels it covers and their weights (sum 4096)
-struct Taps {
-  std::vector<int> first;   // first source index per output index
-  std::vector<int> count;   // number of source pixels per output index
-  std::vector<int> weight;  // weights, `count` per output index, concatenated
-  std::vector<int> offset;  // start of an output index's weights in `weight`
-};
-
-Taps AreaTaps(int source, int target) {
-  Taps taps;
-  const double scale = static_cast<double>(source) / target;
-  for (int i = 0; i < target; ++i) {
-    const double lo = i * scale, hi = (i + 1) * scale;
-    const int first = static_cast<int>(std::floor(lo));
-    const int last = std::min(source - 1, static_cast<int>(std::ceil(hi)) - 1);
-    taps.first.push_back(first);
-    taps.count.push_back(last - first + 1);
-    taps.offset.push_back(static_cast<int>(taps.weight.size()));
-    int total = 0;
-    for (int s = first; s <= last; ++s) {
-      const double overlap = std::min<double>(hi, s + 1) - std::max<double>(lo, s);
-      const int w = static_cast<int>(std::lround(4096.0 * overlap / scale));
-      taps.weight.push_back(w);
-      total += w;
-    }
-    taps.weight[taps.offset.back()] += 4096 - total;  // exact normalisation
-  }
-  return taps;
-}
-
-// area-averages an RGBA drawing buffer (rows top to bottom) into an RGB image
-void Downsample(const std::uint8_t* source, int width, int height, Image& image) {
-  const int out_width = image.width();
-  const int out_height = image.height();
-  std::uint8_t* out = image.data();
-  const std::size_t stride = static_cast<std::size_t>(width) * 4;
-  if (width == out_width && height == out_height) {
-    for (std::size_t i = 0, n = static_cast<std::size_t>(width) * height; i < n; ++i) {
-      out[3 * i] = source[4 * i];
-      out[3 * i + 1] = source[4 * i + 1];
-      out[3 * i + 2] = source[4 * i + 2];
-    }
-    return;
-  }
-  if (width == 2 * out_width && height == 2 * out_height) {
-    // the common 2x2 box
-    for (int y = 0; y < out_height; ++y) {
-      const std::uint8_t* a = source + static_cast<std::size_t>(2 * y) * stride;
-      const std::uint8_t* b = a + stride;
-      std::uint8_t* o = out + static_cast<std::size_t>(y) * out_width * 3;
-      for (int x = 0; x < out_width; ++x, a += 8, b += 8, o += 3) {
-        o[0] = static_cast<std::uint8_t>((a[0] + a[4] + b[0] + b[4] + 2) >> 2);
-        o[1] = static_cast<std::uint8_t>((a[1] + a[5] + b[1] + b[5] + 2) >> 2);
-        o[2] = static_cast<std::uint8_t>((a[2] + a[6] + b[2] + b[6] + 2) >> 2);
-      }
-    }
-    return;
-  }
-  // separable area filter: rows first into 16-bit sums, then columns
-  const Taps across = AreaTaps(width, out_width);
-  const Taps down = AreaTaps(height, out_height);
-  std::vector<std::uint16_t> rows(static_cast<std::size_t>(height) * out_width * 3);
-  for (int y = 0; y < height; ++y) {
-    const std::uint8_t* row = source + static_cast<std::size_t>(y) * stride;
-    std::uint16_t* r = &rows[static_cast<std::size_t>(y) * out_width * 3];
-    for (int x = 0; x < out_width; ++x) {
-      unsigned sum[3] = {0, 0, 0};
-      const int* w = &across.weight[across.offset[x]];
-      const std::uint8_t* p = row + static_cast<std::size_t>(across.first[x]) * 4;
-      for (int k = 0; k < across.count[x]; ++k, p += 4) {
-        sum[0] += w[k] * p[0];
-        sum[1] += w[k] * p[1];
-        sum[2] += w[k] * p[2];
-      }
-      // keep 8 fractional bits: value * 256
-      r[3 * x] = static_cast<std::uint16_t>((sum[0] + 8) >> 4);
-      r[3 * x + 1] = static_cast<std::uint16_t>((sum[1] + 8) >> 4);
-      r[3 * x + 2] = static_cast<std::uint16_t>((sum[2] + 8) >> 4);
-    }
-  }
-  const std::size_t row_values = static_cast<std::size_t>(out_width) * 3;
-  std::vector<std::uint32_t> sum(row_values);
-  for (int y = 0; y < out_height; ++y) {
-    std::fill(sum.begin(), sum.end(), 0u);
-    const int* w = &down.weight[down.offset[y]];
-    for (int k = 0; k < down.count[y]; ++k) {
-      const std::uint16_t* r = &rows[static_cast<std::size_t>(down.first[y] + k) * row_values];
-      for (std::size_t i = 0; i < row_values; ++i)
-        sum[i] += static_cast<std::uint32_t>(w[k]) * r[i];
-    }
-    std::uint8_t* o = out + static_cast<std::size_t>(y) * row_values;
-    for (std::size_t i = 0; i < row_values; ++i) {
-      o[i] = static_cast<std::uint8_t>(std::min<std::uint32_t>(255, (sum[i] + (1u << 19)) >> 20));
-    }
-  }
-}
-
 }  // namespace
 
 struct Renderer::Context {
   OSMesaContext osmesa = nullptr;
   std::vector<std::uint8_t> buffer;  // RGBA drawing buffer, rows top to bottom
+  std::vector<std::uint16_t> rows;   // scratch of the fractional downsampling
   int buffer_width = 0;
   int buffer_height = 0;
   int max_side = 4096;
@@ -507,7 +411,7 @@ void Renderer::RenderInto(const Scene& scene, const CameraView& view, ImageSize 
   }
 
   if (image.size() != size) image = Image(size.width, size.height);
-  Downsample(gl.buffer.data(), width, height, image);
+  AreaDownsampleRgba(gl.buffer.data(), width, height, image, gl.rows);
 }
 
 }  // namespace robot3d::render

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 
 #include "robot3d/common/error.h"
@@ -66,6 +67,58 @@ TEST(ImageTest, PasteClipsToTheImage) {
   EXPECT_EQ(target.at(4, 1), (Rgb8{9, 9, 9}));
   EXPECT_EQ(target.at(4, 2), (Rgb8{0, 0, 0}));
   EXPECT_EQ(target.at(2, 0), (Rgb8{0, 0, 0}));
+}
+
+// the mean of the source over the area an output pixel covers, in double precision
+double ReferenceArea(const std::vector<std::uint8_t>& rgba, int width, int height, int out_width,
+                     int out_height, int x, int y, int channel) {
+  const double sx = static_cast<double>(width) / out_width;
+  const double sy = static_cast<double>(height) / out_height;
+  double sum = 0;
+  for (int j = 0; j < height; ++j) {
+    const double wy =
+        std::max(0.0, std::min<double>((y + 1) * sy, j + 1) - std::max(y * sy, 1.0 * j));
+    if (wy <= 0) continue;
+    for (int i = 0; i < width; ++i) {
+      const double wx =
+          std::max(0.0, std::min<double>((x + 1) * sx, i + 1) - std::max(x * sx, 1.0 * i));
+      sum += wx * wy * rgba[(static_cast<std::size_t>(j) * width + i) * 4 + channel];
+    }
+  }
+  return sum / (sx * sy);
+}
+
+TEST(AreaDownsampleTest, MatchesTheAreaMeanForWholeAndFractionalFactors) {
+  std::vector<std::uint16_t> scratch;
+  const int out_width = 20, out_height = 14;
+  for (const double factor : {1.0, 1.5, 2.0, 2.5, 3.0, 1.3}) {
+    const int width = static_cast<int>(std::lround(out_width * factor));
+    const int height = static_cast<int>(std::lround(out_height * factor));
+    // a pattern with hard edges and gradients; alpha must be ignored
+    std::vector<std::uint8_t> rgba(static_cast<std::size_t>(width) * height * 4);
+    for (int j = 0; j < height; ++j) {
+      for (int i = 0; i < width; ++i) {
+        std::uint8_t* p = &rgba[(static_cast<std::size_t>(j) * width + i) * 4];
+        p[0] = static_cast<std::uint8_t>((i * 37 + j * 11) % 256);
+        p[1] = (i / 3 + j / 2) % 2 == 0 ? 255 : 0;
+        p[2] = static_cast<std::uint8_t>(j * 255 / height);
+        p[3] = static_cast<std::uint8_t>(i);
+      }
+    }
+    Image image(out_width, out_height);
+    AreaDownsampleRgba(rgba.data(), width, height, image, scratch);
+    for (int y = 0; y < out_height; ++y) {
+      for (int x = 0; x < out_width; ++x) {
+        const Rgb8 c = image.at(x, y);
+        const std::uint8_t got[3] = {c.r, c.g, c.b};
+        for (int channel = 0; channel < 3; ++channel) {
+          EXPECT_NEAR(got[channel],
+                      ReferenceArea(rgba, width, height, out_width, out_height, x, y, channel), 0.6)
+              << "factor " << factor << " pixel " << x << "," << y << " channel " << channel;
+        }
+      }
+    }
+  }
 }
 
 TEST(PngTest, RoundTripsExactly) {
