@@ -1,16 +1,25 @@
 # robot3d: the ODE simulator of modular robot organisms. No GL here:
 # rendering is the separate target robot3d_render (render/).
 
-add_library(robot3d STATIC common/ode_library.cc)
+add_library(robot3d STATIC
+  common/ode_library.cc
+  model/urdf_loader.cc
+  model/mesh_loader.cc
+  model/model.cc
+  sim/arena.cc
+  sim/state.cc
+  sim/step.cc
+  sim/scene.cc
+  comm/message_bus.cc)
 add_library(robot3d::robot3d ALIAS robot3d)
 target_link_libraries(robot3d PUBLIC evorof::common PkgConfig::ODE Eigen3::Eigen urdfdom::urdfdom_model
                                      tinyxml2::tinyxml2
-                              PRIVATE project_warnings)
+                              PRIVATE assimp::assimp project_warnings)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/render/CMakeLists.txt)
   add_subdirectory(render)
 endif()
 
-add_executable(robot3d_cli app/robot3d_main.cc)
+add_executable(robot3d_cli app/robot3d_main.cc app/commands.cc)
 set_target_properties(robot3d_cli PROPERTIES OUTPUT_NAME robot3d)
-target_link_libraries(robot3d_cli PRIVATE robot3d CLI11::CLI11 project_warnings)
+target_link_libraries(robot3d_cli PRIVATE robot3d CLI11::CLI11 nlohmann_json::nlohmann_json project_warnings)

@@ -1,26 +1,80 @@
-// build/bin/robot3d: the simulator's command line.
+// build/bin/robot3d: the simulator's command line (run, bench, check).
 
 #include <cstdio>
 #include <exception>
 
 #include <CLI/CLI.hpp>
 
+#include "evorof/common/error.h"
 #include "evorof/common/version.h"
+#include "robot3d/app/commands.h"
 #include "robot3d/common/error.h"
+
+namespace {
+
+// "--spawn X,Y,Z"
+Eigen::Vector3d ParseSpawn(const std::string& text) {
+  Eigen::Vector3d v;
+  char tail = 0;
+  if (std::sscanf(text.c_str(), "%lf,%lf,%lf%c", &v.x(), &v.y(), &v.z(), &tail) != 3 ||
+      !v.allFinite()) {
+    throw robot3d::Error(evorof::SourceLocation{"command line", 0, "--spawn"},
+                         "expected three finite numbers X,Y,Z, got '" + text + "'");
+  }
+  return v;
+}
+
+void AddRunOptions(CLI::App& command, robot3d::app::RunSettings& s, std::string& spawn,
+                   bool bench) {
+  command.add_option("morphology", s.morphology, "organism URDF file")->required();
+  if (!bench) {
+    command.add_option("--controller", s.controller, "none (passive joints) or sine")
+        ->check(CLI::IsMember({"none", "sine"}));
+    command.add_option("--amplitude", s.amplitude, "sine amplitude A (rad)");
+    command.add_option("--frequency", s.frequency, "sine frequency f (Hz)");
+    command.add_option("--phase-lag", s.phase_lag_deg, "phase lag between joints (degrees)");
+    command.add_option("--seed", s.seed, "seed of ODE, IR noise and message drops");
+    command.add_option("--arena", s.arena, "arena file (default: flat ground)");
+    command.add_option("--spawn", spawn, "root link position X,Y,Z (m)");
+    command.add_option("--csv", s.csv, "per-step CSV: t, joint angles, centre of mass");
+    command.add_option("--package", s.packages, "NAME=DIR for package://NAME/ mesh paths");
+  }
+  command.add_option("--duration", s.duration, "simulated time (s)");
+  command.add_option("--dt", s.dt, "physics and control step (s)");
+  command.add_option("--iterations", s.iterations, "QuickStep iterations");
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"robot3d: simulate modular robot organisms described as URDF (ODE)"};
   app.set_version_flag("--version", std::string("robot3d ") + evorof::kVersion);
   app.require_subcommand(0, 1);
+  robot3d::app::RunSettings run, bench;
+  std::string run_spawn, bench_spawn, check_file;
+  std::vector<std::string> check_packages;
+  CLI::App* run_command =
+      app.add_subcommand("run", "simulate a morphology; last stdout line: JSON summary");
+  AddRunOptions(*run_command, run, run_spawn, false);
+  CLI::App* bench_command =
+      app.add_subcommand("bench", "steps per second of the sine gait (loop only)");
+  AddRunOptions(*bench_command, bench, bench_spawn, true);
+  CLI::App* check_command = app.add_subcommand("check", "validate and describe a morphology");
+  check_command->add_option("morphology", check_file, "organism URDF file")->required();
+  check_command->add_option("--package", check_packages, "NAME=DIR for package://NAME/ mesh paths");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? evorof::kExitOk : evorof::kExitBadInput;
   }
   try {
-    if (app.get_subcommands().empty()) {
-      std::fputs(app.help().c_str(), stdout);
+    if (run_command->parsed()) {
+      if (!run_spawn.empty()) run.spawn = ParseSpawn(run_spawn);
+      return robot3d::app::Run(run, false);
     }
+    if (bench_command->parsed()) return robot3d::app::Run(bench, true);
+    if (check_command->parsed()) return robot3d::app::Check(check_file, check_packages);
+    std::fputs(app.help().c_str(), stdout);
   } catch (const robot3d::Error& e) {
     std::fprintf(stderr, "robot3d: %s\n", e.what());
     return evorof::kExitBadInput;

@@ -2,6 +2,8 @@
 
 #include <cstdio>
 #include <mutex>
+#include <stdexcept>
+#include <string>
 
 #include <ode/ode.h>
 
@@ -19,6 +21,14 @@ void OdeMessage(int num, const char* msg, va_list ap) {
   std::fprintf(stderr, "robot3d: ODE message %d: %s\n", num, buffer);
 }
 
+// ODE's error and debug handlers abort by default; ours throw, and the step
+// that caught it marks the simulation as failed instead of ending the process
+[[noreturn]] void OdeFailure(int num, const char* msg, va_list ap) {
+  char buffer[512];
+  std::vsnprintf(buffer, sizeof(buffer), msg, ap);
+  throw std::runtime_error("ODE error " + std::to_string(num) + ": " + buffer);
+}
+
 }  // namespace
 
 void EnsureOdeInitialised() {
@@ -27,6 +37,8 @@ void EnsureOdeInitialised() {
     if (dInitODE2(0) == 0) throw Error("ODE failed to initialise");
     dAllocateODEDataForThread(dAllocateMaskAll);
     dSetMessageHandler(&OdeMessage);
+    dSetErrorHandler(&OdeFailure);
+    dSetDebugHandler(&OdeFailure);
   });
 }
 

@@ -1,0 +1,255 @@
+#include "robot3d/model/model.h"
+
+#include <algorithm>
+#include <cmath>
+#include <unordered_map>
+
+#include "robot3d/common/error.h"
+
+namespace robot3d {
+
+int Model::FindJoint(const std::string& name) const {
+  for (std::size_t i = 0; i < joints.size(); ++i) {
+    if (joints[i].name == name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+int Model::FindModule(const std::string& name) const {
+  for (std::size_t i = 0; i < modules.size(); ++i) {
+    if (modules[i].name == name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+int Model::FindLink(const std::string& name) const {
+  for (std::size_t i = 0; i < links.size(); ++i) {
+    if (links[i].name == name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+namespace {
+
+// lowest world z of a shape placed at `pose`
+double LowestPoint(const Shape& shape, const Eigen::Isometry3d& pose) {
+  const Eigen::Matrix3d& r = pose.linear();
+  const double cz = pose.translation().z();
+  switch (shape.type) {
+    case ShapeType::kBox:
+      return cz - 0.5 * (std::abs(r(2, 0)) * shape.size.x() + std::abs(r(2, 1)) * shape.size.y() +
+                         std::abs(r(2, 2)) * shape.size.z());
+    case ShapeType::kSphere:
+      return cz - shape.size.x();
+    case ShapeType::kCylinder: {
+      const double along = std::abs(r(2, 2));
+      const double across = std::sqrt(std::max(0.0, 1.0 - along * along));
+      return cz - 0.5 * shape.size.z() * along - shape.size.x() * across;
+    }
+    case ShapeType::kMesh: {
+      double lowest = std::numeric_limits<double>::infinity();
+      const std::vector<float>& v = shape.mesh->vertices;
+      for (std::size_t i = 0; i + 2 < v.size(); i += 3) {
+        lowest = std::min(lowest, (pose * Eigen::Vector3d(v[i], v[i + 1], v[i + 2])).z());
+      }
+      return lowest;
+    }
+  }
+  return cz;
+}
+
+Eigen::Matrix3d Skew2(const Eigen::Vector3d& d) {
+  return d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose();
+}
+
+}  // namespace
+
+Model Compile(const RobotSpec& spec) {
+  Model model;
+  model.name = spec.name;
+  model.file = spec.file;
+  model.fixed_to_world = spec.fixed_to_world;
+  model.docks = spec.docks;
+
+  const int n = static_cast<int>(spec.links.size());
+  std::unordered_map<std::string, int> index;
+  for (int i = 0; i < n; ++i) index[spec.links[i].name] = i;
+  auto where = [&](const std::string& element, int line) {
+    return SourceLocation{spec.file, line, element};
+  };
+
+  // link poses at the zero configuration, root at the origin; groups of fused links
+  std::vector<Eigen::Isometry3d> pose(n, Eigen::Isometry3d::Identity());
+  std::vector<int> group(n, -1);
+  std::vector<int> group_root;
+  const int root = index.at(spec.root_link);
+  group[root] = 0;
+  group_root.push_back(root);
+  for (const JointSpec& joint : spec.joints) {
+    const int parent = index.at(joint.parent), child = index.at(joint.child);
+    pose[child] = pose[parent] * joint.origin;
+    if (joint.type == JointType::kFixed) {
+      group[child] = group[parent];
+    } else {
+      group[child] = static_cast<int>(group_root.size());
+      group_root.push_back(child);
+    }
+  }
+  const bool static_root = spec.fixed_to_world;
+
+  // modules: the extension elements, or one per link
+  std::vector<int> module_of(n, -1);
+  if (spec.modules.empty()) {
+    for (int i = 0; i < n; ++i) {
+      if (spec.links[i].name == "world") continue;
+      ModelModule m;
+      m.name = spec.links[i].name;
+      m.type = "link";
+      m.links = {i};
+      m.main_link = i;
+      module_of[i] = static_cast<int>(model.modules.size());
+      model.modules.push_back(m);
+    }
+  } else {
+    for (const ModuleSpec& ms : spec.modules) {
+      ModelModule m;
+      m.name = ms.name;
+      m.type = ms.type;
+      for (const std::string& l : ms.links) {
+        m.links.push_back(index.at(l));
+        module_of[index.at(l)] = static_cast<int>(model.modules.size());
+      }
+      m.main_link = index.at(ms.main_link);
+      for (const PortSpec& p : ms.ports) m.ports.push_back({p.name, index.at(p.link), p.origin});
+      model.modules.push_back(m);
+    }
+  }
+
+  // bodies: mass properties about the COM, frame at the COM with the group root's axes
+  std::vector<int> body_of_group(group_root.size(), -1);
+  for (std::size_t g = 0; g < group_root.size(); ++g) {
+    if (g == 0 && static_root) continue;
+    ModelBody body;
+    Eigen::Vector3d weighted = Eigen::Vector3d::Zero();
+    for (int i = 0; i < n; ++i) {
+      if (group[i] != static_cast<int>(g)) continue;
+      body.links.push_back(i);
+      const LinkSpec& link = spec.links[i];
+      if (link.mass <= 0) continue;
+      body.mass += link.mass;
+      weighted += link.mass * (pose[i] * link.inertial_origin).translation();
+    }
+    const LinkSpec& first = spec.links[group_root[g]];
+    if (!(body.mass > 0)) {
+      throw Error(where("link '" + first.name + "'", first.line),
+                  "a moving body has no mass: give it or a link fixed to it an <inertial>");
+    }
+    const Eigen::Vector3d com = weighted / body.mass;
+    Eigen::Matrix3d inertia_world = Eigen::Matrix3d::Zero();
+    for (int i : body.links) {
+      const LinkSpec& link = spec.links[i];
+      if (link.mass <= 0) continue;
+      const Eigen::Isometry3d frame = pose[i] * link.inertial_origin;
+      const Eigen::Matrix3d r = frame.linear();
+      inertia_world +=
+          r * link.inertia * r.transpose() + link.mass * Skew2(frame.translation() - com);
+    }
+    body.spawn = Eigen::Isometry3d::Identity();
+    body.spawn.linear() = pose[group_root[g]].linear();
+    body.spawn.translation() = com;
+    const Eigen::Matrix3d rb = body.spawn.linear();
+    body.inertia = rb.transpose() * inertia_world * rb;
+    body.inertia = 0.5 * (body.inertia + body.inertia.transpose()).eval();
+    body.module = module_of[body.links.front()];
+    body_of_group[g] = static_cast<int>(model.bodies.size());
+    model.total_mass += body.mass;
+    model.bodies.push_back(body);
+  }
+  model.root_body = body_of_group[0];
+  if (static_root) {
+    // massless links on the world are fine; count the mass of what moves only
+    for (int i = 0; i < n; ++i) {
+      if (group[i] == 0 && spec.links[i].mass > 0) model.total_mass += 0.0;
+    }
+  }
+
+  // links and geoms relative to their body (or the world when static)
+  model.lowest_point = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < n; ++i) {
+    const int b = body_of_group[group[i]];
+    ModelLink link;
+    link.name = spec.links[i].name;
+    link.body = b;
+    link.module = module_of[i];
+    link.offset = b < 0 ? pose[i] : model.bodies[b].spawn.inverse() * pose[i];
+    for (const GeomSpec& g : spec.links[i].collisions) {
+      model.collisions.push_back({g.shape, link.offset * g.origin, b, i, module_of[i]});
+      if (b >= 0)
+        model.lowest_point = std::min(model.lowest_point, LowestPoint(g.shape, pose[i] * g.origin));
+    }
+    for (const GeomSpec& g : spec.links[i].visuals) {
+      model.visuals.push_back({g.shape, link.offset * g.origin, b, i, module_of[i]});
+    }
+    model.links.push_back(link);
+  }
+  if (!std::isfinite(model.lowest_point)) model.lowest_point = 0.0;
+
+  // non-fixed joints, depth-first
+  std::unordered_map<std::string, double> kp;
+  for (const ServoSpec& s : spec.servos) kp[s.joint] = s.kp;
+  for (const JointSpec& js : spec.joints) {
+    const int parent = index.at(js.parent), child = index.at(js.child);
+    if (module_of[parent] >= 0 && module_of[child] >= 0 && module_of[parent] != module_of[child]) {
+      model.modules[module_of[parent]].neighbours.push_back(module_of[child]);
+      model.modules[module_of[child]].neighbours.push_back(module_of[parent]);
+    }
+    if (js.type == JointType::kFixed) continue;
+    ModelJoint j;
+    j.name = js.name;
+    j.type = js.type;
+    j.parent_body = body_of_group[group[parent]];
+    j.child_body = body_of_group[group[child]];
+    j.child_link = child;
+    j.anchor = pose[child].translation();
+    j.axis = pose[child].linear() * js.axis;
+    j.limited = (js.type == JointType::kRevolute || js.type == JointType::kPrismatic) &&
+                js.lower < js.upper;
+    j.lower = js.lower;
+    j.upper = js.upper;
+    j.effort = js.effort;
+    j.velocity = js.velocity;
+    j.damping = js.damping;
+    j.friction = js.friction;
+    if (auto it = kp.find(js.name); it != kp.end()) j.kp = it->second;
+    j.module = module_of[child] >= 0 ? module_of[child] : module_of[parent];
+    if (j.module >= 0)
+      model.modules[j.module].joints.push_back(static_cast<int>(model.joints.size()));
+    model.joints.push_back(j);
+  }
+  for (ModelModule& m : model.modules) {
+    std::sort(m.neighbours.begin(), m.neighbours.end());
+    m.neighbours.erase(std::unique(m.neighbours.begin(), m.neighbours.end()), m.neighbours.end());
+  }
+
+  // IR sensors ride on the body of their link
+  for (const IrSensorSpec& ir : spec.ir_sensors) {
+    const int l = index.at(ir.link);
+    ModelIrSensor s;
+    s.name = ir.name;
+    s.body = model.links[l].body;
+    s.module = module_of[l];
+    s.offset = model.links[l].offset * ir.origin;
+    s.range = ir.range;
+    s.noise = ir.noise;
+    if (s.module >= 0)
+      model.modules[s.module].ir_sensors.push_back(static_cast<int>(model.ir_sensors.size()));
+    model.ir_sensors.push_back(s);
+  }
+  return model;
+}
+
+Model LoadModel(const std::string& path, const LoadOptions& options) {
+  return Compile(LoadUrdfFile(path, options));
+}
+
+}  // namespace robot3d

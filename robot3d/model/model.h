@@ -1,0 +1,118 @@
+#pragma once
+// Model: the immutable, compiled organism. Links joined by fixed joints are
+// fused into one rigid body whose frame sits at its centre of mass (as ODE
+// requires); geoms, links and sensors keep their offsets from that frame.
+// Everything that changes while simulating lives in State (sim/state.h).
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "robot3d/model/robot_spec.h"
+#include "robot3d/model/urdf_loader.h"
+
+namespace robot3d {
+
+/// A geometry element attached to a body (or static, body == -1).
+struct ModelGeom {
+  Shape shape;
+  Eigen::Isometry3d offset;  ///< body frame -> geom frame (world frame when static)
+  int body = -1;             ///< -1: fixed to the world
+  int link = -1;             ///< link it came from
+  int module = -1;           ///< module of that link
+};
+
+/// One rigid body: links fused by fixed joints.
+struct ModelBody {
+  std::vector<int> links;
+  double mass = 0.0;                                        ///< kg
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();        ///< kg m^2 about the COM, body axes
+  Eigen::Isometry3d spawn = Eigen::Isometry3d::Identity();  ///< world pose at spawn (COM frame)
+  int module = -1;                                          ///< module of the body's first link
+};
+
+/// Where a link sits: on which body, with which offset.
+struct ModelLink {
+  std::string name;
+  int body = -1;                                             ///< -1: fixed to the world
+  Eigen::Isometry3d offset = Eigen::Isometry3d::Identity();  ///< body frame -> link frame
+  int module = -1;
+};
+
+/// A non-fixed joint between two bodies (parent_body -1: the world).
+struct ModelJoint {
+  std::string name;
+  JointType type = JointType::kRevolute;
+  int parent_body = -1;
+  int child_body = -1;
+  int child_link = -1;
+  Eigen::Vector3d anchor = Eigen::Vector3d::Zero();  ///< world, at spawn (m)
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitX();   ///< world, at spawn (unit)
+  bool limited = false;                              ///< revolute / prismatic with lower < upper
+  double lower = 0.0, upper = 0.0;                   ///< rad or m
+  double effort = 0.0;                               ///< N m or N
+  double velocity = 0.0;                             ///< rad/s or m/s; 0 = unlimited
+  double damping = 0.0, friction = 0.0;
+  double kp = 20.0;  ///< 1/s servo gain: commanded velocity = kp * (target - position)
+  int module = -1;   ///< module it belongs to (the child link's)
+  bool actuated() const { return type == JointType::kRevolute || type == JointType::kContinuous; }
+};
+
+struct ModelPort {
+  std::string name;
+  int link = -1;
+  Eigen::Isometry3d offset;  ///< link frame -> port frame
+};
+
+struct ModelModule {
+  std::string name;
+  std::string type;  ///< "backbone", "scout", "activewheel", or "link" (plain URDF)
+  std::vector<int> links;
+  int main_link = -1;
+  std::vector<int> joints;      ///< joints (Model::joints indices) the module drives
+  std::vector<int> neighbours;  ///< modules joined to this one (docked), ascending
+  std::vector<int> ir_sensors;  ///< indices into Model::ir_sensors
+  std::vector<ModelPort> ports;
+};
+
+struct ModelIrSensor {
+  std::string name;
+  int body = -1;
+  int module = -1;
+  Eigen::Isometry3d offset;  ///< body frame -> sensor frame, ray along +x
+  double range = 0.3;        ///< m
+  double noise = 0.0;        ///< m, standard deviation
+};
+
+/// The compiled organism; cheap to share, never changed by simulation.
+struct Model {
+  std::string name;
+  std::string file;
+  bool fixed_to_world = false;
+  std::vector<ModelBody> bodies;
+  std::vector<ModelLink> links;
+  std::vector<ModelJoint> joints;  ///< non-fixed joints, depth-first URDF order
+  std::vector<ModelGeom> collisions;
+  std::vector<ModelGeom> visuals;
+  std::vector<ModelModule> modules;
+  std::vector<ModelIrSensor> ir_sensors;
+  std::vector<DockSpec> docks;
+  double total_mass = 0.0;  ///< kg
+  /// lowest collision point at the zero configuration with the root at the origin (m)
+  double lowest_point = 0.0;
+  int root_body = -1;
+
+  int FindJoint(const std::string& name) const;   ///< -1 when absent
+  int FindModule(const std::string& name) const;  ///< -1 when absent
+  int FindLink(const std::string& name) const;    ///< -1 when absent
+};
+
+/// Compiles a spec: fuses fixed joints, moves bodies to their COM, checks
+/// that every moving body has mass. Throws robot3d::Error naming the element.
+Model Compile(const RobotSpec& spec);
+
+/// LoadUrdfFile + Compile.
+Model LoadModel(const std::string& path, const LoadOptions& options = {});
+
+}  // namespace robot3d

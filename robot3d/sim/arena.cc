@@ -1,0 +1,139 @@
+#include "robot3d/sim/arena.h"
+
+#include <cmath>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+#include "robot3d/common/error.h"
+
+namespace robot3d {
+namespace {
+
+struct LineReader {
+  std::string file;
+  int line;
+  std::string keyword;
+  std::vector<std::string> words;
+
+  [[noreturn]] void Fail(const std::string& message) const {
+    throw Error(SourceLocation{file, line, keyword}, message);
+  }
+  void Expect(std::size_t lo, std::size_t hi, const char* usage) const {
+    if (words.size() < lo || words.size() > hi) Fail(std::string("usage: ") + usage);
+  }
+  double Number(std::size_t k) const {
+    char* end = nullptr;
+    const double value = std::strtod(words[k].c_str(), &end);
+    if (end == words[k].c_str() || *end != '\0') Fail("'" + words[k] + "' is not a number");
+    if (!std::isfinite(value)) Fail("'" + words[k] + "' is not finite");
+    return value;
+  }
+  double Positive(std::size_t k) const {
+    const double value = Number(k);
+    if (!(value > 0)) Fail("'" + words[k] + "' must be > 0");
+    return value;
+  }
+};
+
+}  // namespace
+
+Arena ParseArena(const std::string& text, const std::string& file) {
+  Arena arena;
+  arena.file = file;
+  std::istringstream in(text);
+  std::string raw;
+  int number = 0;
+  // an open maze block: origin, cell size, height and the next row index
+  bool in_maze = false;
+  double maze_x = 0, maze_y = 0, maze_cell = 0, maze_height = 0;
+  int maze_row = 0;
+  while (std::getline(in, raw)) {
+    ++number;
+    const std::size_t hash = raw.find('#');
+    std::string content = raw;
+    LineReader r{file, number, "", {}};
+    std::istringstream words(content);
+    std::string word;
+    while (words >> word) r.words.push_back(word);
+    if (r.words.empty() || r.words[0][0] == '#') continue;
+    r.keyword = r.words[0];
+    if (r.keyword != "row") in_maze = false;
+    if (r.keyword == "ground") {
+      r.Expect(2, 3, "ground none | ground friction MU");
+      if (r.words[1] == "none") {
+        arena.ground = false;
+      } else if (r.words[1] == "friction" && r.words.size() == 3) {
+        arena.ground_friction = r.Number(2);
+        if (arena.ground_friction < 0) r.Fail("friction must be >= 0");
+      } else {
+        r.Fail("usage: ground none | ground friction MU");
+      }
+    } else if (r.keyword == "obstacle_friction") {
+      r.Expect(2, 2, "obstacle_friction MU");
+      arena.obstacle_friction = r.Number(1);
+      if (arena.obstacle_friction < 0) r.Fail("friction must be >= 0");
+    } else if (r.keyword == "wall") {
+      r.Expect(7, 7, "wall X0 Y0 X1 Y1 HEIGHT THICKNESS");
+      const Eigen::Vector2d a(r.Number(1), r.Number(2)), b(r.Number(3), r.Number(4));
+      const double height = r.Positive(5), thickness = r.Positive(6);
+      const double length = (b - a).norm();
+      if (!(length > 0)) r.Fail("the wall's two ends coincide");
+      ArenaBox box{"wall",
+                   Eigen::Vector3d(0.5 * (a.x() + b.x()), 0.5 * (a.y() + b.y()), 0.5 * height),
+                   Eigen::Vector3d(length + thickness, thickness, height),
+                   std::atan2(b.y() - a.y(), b.x() - a.x()), number};
+      arena.boxes.push_back(box);
+    } else if (r.keyword == "box") {
+      r.Expect(6, 7, "box CX CY SX SY SZ [YAW_DEG]");
+      const double sz = r.Positive(5);
+      ArenaBox box{"box", Eigen::Vector3d(r.Number(1), r.Number(2), 0.5 * sz),
+                   Eigen::Vector3d(r.Positive(3), r.Positive(4), sz),
+                   r.words.size() == 7 ? r.Number(6) * std::numbers::pi / 180.0 : 0.0, number};
+      arena.boxes.push_back(box);
+    } else if (r.keyword == "target") {
+      r.Expect(5, 5, "target NAME CX CY RADIUS");
+      for (const TargetZone& t : arena.targets) {
+        if (t.name == r.words[1]) r.Fail("duplicate target zone '" + r.words[1] + "'");
+      }
+      arena.targets.push_back(
+          {r.words[1], Eigen::Vector2d(r.Number(2), r.Number(3)), r.Positive(4)});
+    } else if (r.keyword == "maze") {
+      r.Expect(5, 5, "maze X0 Y0 CELL HEIGHT   (then one 'row' line per maze row)");
+      maze_x = r.Number(1);
+      maze_y = r.Number(2);
+      maze_cell = r.Positive(3);
+      maze_height = r.Positive(4);
+      maze_row = 0;
+      in_maze = true;
+    } else if (r.keyword == "row") {
+      if (!in_maze) r.Fail("'row' must follow a 'maze' line or another 'row'");
+      r.Expect(2, 2, "row CELLS   (X = wall cell, . = free)");
+      const std::string& cells = r.words[1];
+      for (std::size_t c = 0; c < cells.size(); ++c) {
+        if (cells[c] == '.') continue;
+        if (cells[c] != 'X') r.Fail("maze cells are 'X' (wall) or '.' (free), got '" + cells + "'");
+        arena.boxes.push_back(
+            {"maze",
+             Eigen::Vector3d(maze_x + (static_cast<double>(c) + 0.5) * maze_cell,
+                             maze_y - (maze_row + 0.5) * maze_cell, 0.5 * maze_height),
+             Eigen::Vector3d(maze_cell, maze_cell, maze_height), 0.0, number});
+      }
+      ++maze_row;
+    } else {
+      r.Fail("unknown arena keyword (ground, obstacle_friction, wall, box, target, maze, row)");
+    }
+    (void)hash;
+  }
+  return arena;
+}
+
+Arena LoadArenaFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw Error(SourceLocation{path, 0, ""}, "cannot open the arena file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return ParseArena(text.str(), path);
+}
+
+}  // namespace robot3d

@@ -1,0 +1,46 @@
+#pragma once
+// Arenas: the ground and the static obstacles around the organism (walls,
+// boxes, maze cells) plus target zones, read from a small line-based file
+// (format in docs/robot3d.md). The default arena is flat ground.
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+namespace robot3d {
+
+struct ArenaBox {
+  std::string kind;                                  ///< "wall", "box" or "maze"
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();  ///< m, world
+  Eigen::Vector3d size = Eigen::Vector3d::Ones();    ///< m, full edge lengths
+  double yaw = 0.0;                                  ///< rad about +z
+  int line = 0;
+};
+
+/// A circular zone on the ground, e.g. the goal of a locomotion task.
+struct TargetZone {
+  std::string name;
+  Eigen::Vector2d center = Eigen::Vector2d::Zero();  ///< m
+  double radius = 0.1;                               ///< m
+  bool Contains(const Eigen::Vector3d& point) const {
+    return (point.head<2>() - center).norm() <= radius;
+  }
+};
+
+struct Arena {
+  std::string file;  ///< empty for the default arena
+  bool ground = true;
+  double ground_friction = 1.0;  ///< Coulomb coefficient against the organism
+  double obstacle_friction = 1.0;
+  std::vector<ArenaBox> boxes;
+  std::vector<TargetZone> targets;
+};
+
+/// Reads an arena file; throws robot3d::Error with file:line for bad lines.
+Arena LoadArenaFile(const std::string& path);
+
+/// Same from text; `file` names it in messages.
+Arena ParseArena(const std::string& text, const std::string& file);
+
+}  // namespace robot3d

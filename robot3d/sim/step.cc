@@ -1,0 +1,151 @@
+// One physics step: actuators, collision detection with contact filtering,
+// QuickStep, divergence guard. This is the hot loop of every experiment, so
+// it allocates nothing and touches only flat arrays.
+
+#include <cmath>
+#include <exception>
+#include <stdexcept>
+
+#include "robot3d/sim/ode_world.h"
+#include "robot3d/sim/state.h"
+
+namespace robot3d {
+namespace {
+
+constexpr unsigned long kGroundCategory = 2, kObstacleCategory = 4;
+
+int BodySlot(dBodyID body, int static_slot) {
+  return body ? static_cast<int>(reinterpret_cast<std::intptr_t>(dBodyGetData(body))) : static_slot;
+}
+
+}  // namespace
+
+void State::ApplyActuators() {
+  const std::vector<ModelJoint>& joints = model_->joints;
+  for (std::size_t j = 0; j < joints.size(); ++j) {
+    const ModelJoint& mj = joints[j];
+    const JointState& js = joints_[j];
+    double velocity = 0.0;
+    double force = mj.friction;
+    if (js.mode != JointMode::kPassive && (mj.module < 0 || alive_[mj.module])) {
+      velocity =
+          js.mode == JointMode::kPosition
+              ? ServoVelocity(mj.kp, js.target, JointPosition(static_cast<int>(j)), mj.velocity)
+              : (mj.velocity > 0 ? std::clamp(js.target, -mj.velocity, mj.velocity) : js.target);
+      force = mj.effort;
+    }
+    if (js.hinge) {
+      dJointSetHingeParam(js.id, dParamVel, velocity);
+      dJointSetHingeParam(js.id, dParamFMax, force);
+      if (mj.damping > 0) dJointAddHingeTorque(js.id, -mj.damping * dJointGetHingeAngleRate(js.id));
+    } else {
+      dJointSetSliderParam(js.id, dParamVel, velocity);
+      dJointSetSliderParam(js.id, dParamFMax, force);
+      if (mj.damping > 0)
+        dJointAddSliderForce(js.id, -mj.damping * dJointGetSliderPositionRate(js.id));
+    }
+  }
+}
+
+void State::AddContacts(dGeomID a, dGeomID b, double friction) {
+  const int n = dCollide(a, b, static_cast<int>(contact_buffer_.size()), &contact_buffer_[0].geom,
+                         sizeof(dContact));
+  if (n == 0) return;
+  const dBodyID ba = dGeomGetBody(a), bb = dGeomGetBody(b);
+  for (int i = 0; i < n; ++i) {
+    dContact& c = contact_buffer_[i];
+    c.surface.mu = friction;
+    dJointID joint = dJointCreateContact(ode_->world, ode_->contacts, &c);
+    dJointAttach(joint, ba, bb);
+  }
+  contact_count_ += n;
+  // touch: the organism geoms on either side
+  for (dGeomID g : {a, b}) {
+    if (dGeomGetCategoryBits(g) == 1) {
+      const int module =
+          model_->collisions[reinterpret_cast<std::intptr_t>(dGeomGetData(g))].module;
+      if (module >= 0) touching_[module] = 1;
+    }
+  }
+}
+
+void State::NearCallback(void* data, dGeomID a, dGeomID b) {
+  State& s = *static_cast<State*>(data);
+  const dBodyID ba = dGeomGetBody(a), bb = dGeomGetBody(b);
+  if (ba == bb) return;
+  const unsigned long ca = dGeomGetCategoryBits(a), cb = dGeomGetCategoryBits(b);
+  double friction = s.options_.contact.friction;
+  if ((ca | cb) & kGroundCategory) {
+    friction = s.options_.arena.ground_friction;
+  } else if ((ca | cb) & kObstacleCategory) {
+    friction = s.options_.arena.obstacle_friction;
+  } else {
+    const int slot = s.ode_->slots - 1;
+    if (s.ode_->Excluded(BodySlot(ba, slot), BodySlot(bb, slot))) return;
+  }
+  s.AddContacts(a, b, friction);
+}
+
+void State::Collide() {
+  Ode& o = *ode_;
+  contact_count_ = 0;
+  std::fill(touching_.begin(), touching_.end(), 0);
+  if (options_.self_collision) dSpaceCollide(o.organism, this, &NearCallback);
+  if (o.ground)
+    dSpaceCollide2(reinterpret_cast<dGeomID>(o.organism), o.ground, this, &NearCallback);
+  if (!options_.arena.boxes.empty()) {
+    dSpaceCollide2(reinterpret_cast<dGeomID>(o.organism), reinterpret_cast<dGeomID>(o.obstacles),
+                   this, &NearCallback);
+  }
+}
+
+void State::CheckDivergence() {
+  const double far = options_.max_distance, fast = options_.max_speed;
+  for (std::size_t b = 0; b < bodies_.size(); ++b) {
+    const dReal* p = dBodyGetPosition(bodies_[b]);
+    const dReal* v = dBodyGetLinearVel(bodies_[b]);
+    const dReal* w = dBodyGetAngularVel(bodies_[b]);
+    // NaN fails every comparison, so "not below the limit" catches it too
+    const bool ok = std::abs(p[0]) < far && std::abs(p[1]) < far && std::abs(p[2]) < far &&
+                    std::abs(v[0]) < fast && std::abs(v[1]) < fast && std::abs(v[2]) < fast &&
+                    std::abs(w[0]) < fast && std::abs(w[1]) < fast && std::abs(w[2]) < fast;
+    if (!ok) {
+      diverged_ = true;
+      const std::string link = model_->links[model_->bodies[b].links.front()].name;
+      const bool finite =
+          std::isfinite(p[0] + p[1] + p[2] + v[0] + v[1] + v[2] + w[0] + w[1] + w[2]);
+      divergence_ = finite ? "body of link '" + link + "' left the limits (position " +
+                                 std::to_string(far) + " m, speed " + std::to_string(fast) + ")"
+                           : "body of link '" + link + "' has a non-finite state";
+      return;
+    }
+  }
+}
+
+void State::StepOnce(double dt) {
+  if (diverged_) return;
+  if (!(dt > 0) || !std::isfinite(dt)) throw std::invalid_argument("time step must be > 0");
+  try {
+    ApplyActuators();
+    Collide();
+    dWorldQuickStep(ode_->world, dt);
+    dJointGroupEmpty(ode_->contacts);
+  } catch (const std::exception& e) {
+    // ODE reported an internal failure (its handlers throw): the run stops here
+    dJointGroupEmpty(ode_->contacts);
+    diverged_ = true;
+    divergence_ = std::string("ODE failed: ") + e.what();
+    return;
+  }
+  time_ += dt;
+  ++steps_;
+  CheckDivergence();
+}
+
+void Step(const Model& model, State& state, double dt) {
+  if (&model != &state.model())
+    throw std::invalid_argument("Step(): the state belongs to another model");
+  state.StepOnce(dt);
+}
+
+}  // namespace robot3d
