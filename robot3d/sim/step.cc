@@ -26,23 +26,25 @@ void State::ApplyActuators() {
     const ModelJoint& mj = joints[j];
     const JointState& js = joints_[j];
     double velocity = 0.0;
-    double force = mj.friction;
+    double force;
     if (js.mode != JointMode::kPassive && (mj.module < 0 || alive_[mj.module])) {
       velocity =
           js.mode == JointMode::kPosition
               ? ServoVelocity(mj.kp, js.target, JointPosition(static_cast<int>(j)), mj.velocity)
               : (mj.velocity > 0 ? std::clamp(js.target, -mj.velocity, mj.velocity) : js.target);
       force = mj.effort;
+    } else {
+      // passive: Coulomb friction plus viscous damping as a brake towards zero
+      // velocity; a brake never adds energy, so any damping stays stable
+      force = mj.friction;
+      if (mj.damping > 0) force += mj.damping * std::abs(JointVelocity(static_cast<int>(j)));
     }
     if (js.hinge) {
       dJointSetHingeParam(js.id, dParamVel, velocity);
       dJointSetHingeParam(js.id, dParamFMax, force);
-      if (mj.damping > 0) dJointAddHingeTorque(js.id, -mj.damping * dJointGetHingeAngleRate(js.id));
     } else {
       dJointSetSliderParam(js.id, dParamVel, velocity);
       dJointSetSliderParam(js.id, dParamFMax, force);
-      if (mj.damping > 0)
-        dJointAddSliderForce(js.id, -mj.damping * dJointGetSliderPositionRate(js.id));
     }
   }
 }

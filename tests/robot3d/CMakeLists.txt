@@ -1,5 +1,17 @@
 project_test(robot3d_common_test SOURCES common/ode_library_test.cc LIBS robot3d::robot3d)
-project_test(robot3d_sim_test SOURCES sim/physics_test.cc sim/locomotion_test.cc LIBS robot3d::robot3d)
+project_test(robot3d_model_test SOURCES model/urdf_loader_test.cc LIBS robot3d::robot3d)
+project_test(robot3d_sim_test SOURCES sim/physics_test.cc sim/locomotion_test.cc sim/state_test.cc
+             LIBS robot3d::robot3d)
+
+# the command line end to end (run, bench, check, exit codes, CSV hash)
+add_test(NAME robot3d_cli COMMAND ${PROJECT_SOURCE_DIR}/tests/robot3d/app/robot3d_cli_test.sh
+                                  ${PROJECT_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
+set_tests_properties(robot3d_cli PROPERTIES LABELS integration)
+# the committed morphology URDFs are what tools/build_morphology makes of morphologies/src
+add_test(NAME robot3d_morphologies_up_to_date COMMAND ${SYSTEM_PYTHON3}
+                                                      ${PROJECT_SOURCE_DIR}/tools/build_morphology --check
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(robot3d_morphologies_up_to_date PROPERTIES LABELS integration)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/render/CMakeLists.txt)
   add_subdirectory(render)

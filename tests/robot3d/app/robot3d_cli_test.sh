@@ -1,0 +1,112 @@
+#!/usr/bin/env bash
+# build/bin/robot3d end to end: run/bench/check output contract, CSV layout,
+# determinism by CSV hash, bad input (exit 2, one line naming file and
+# element), divergence (exit 3, "diverged": true).
+set -u
+bin=$1/robot3d root=$2
+cd "$root" || exit 1
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fail=0
+py=/usr/bin/python3
+say() { echo "FAIL: $*"; fail=1; }
+
+# the last stdout line is a JSON object with the documented keys
+check_json() {  # file keys...
+  local file=$1; shift
+  $py - "$file" "$@" <<'PY' || return 1
+import json, sys
+last = open(sys.argv[1]).read().strip().splitlines()[-1]
+d = json.loads(last)
+missing = [k for k in sys.argv[2:] if k not in d]
+if missing:
+    sys.exit("missing keys %s in %s" % (missing, last))
+PY
+}
+keys="morphology modules joints dt steps sim_time wall_time steps_per_second displacement diverged"
+
+# run: JSON summary and CSV
+"$bin" run morphologies/caterpillar.urdf --duration 1 --csv "$tmp/a.csv" >"$tmp/run.out" 2>"$tmp/run.err" \
+  || say "run exited $?"
+check_json "$tmp/run.out" $keys || say "run summary"
+$py - "$tmp/run.out" "$tmp/a.csv" <<'PY' || say "run summary values / CSV layout"
+import json, sys
+d = json.loads(open(sys.argv[1]).read().strip().splitlines()[-1])
+assert d["modules"] == 5 and d["joints"] == 5 and d["steps"] == 200 and d["dt"] == 0.005, d
+assert d["diverged"] is False and len(d["displacement"]) == 3, d
+rows = open(sys.argv[2]).read().splitlines()
+header = rows[0].split(",")
+assert header == ["t"] + ["m%d_hinge.angle" % i for i in range(5)] + ["com.x", "com.y", "com.z"], header
+assert len(rows) == 1 + 200, len(rows)
+last = [float(v) for v in rows[-1].split(",")]
+assert abs(last[0] - 1.0) < 1e-9 and len(last) == len(header), last
+PY
+
+# determinism: same inputs and seed, same CSV bytes; another seed changes ODE's reordering
+"$bin" run morphologies/caterpillar.urdf --duration 1 --csv "$tmp/b.csv" >/dev/null || say "second run"
+[ "$(sha256sum <"$tmp/a.csv")" = "$(sha256sum <"$tmp/b.csv")" ] || say "same seed gave different CSVs"
+"$bin" run morphologies/caterpillar.urdf --duration 1 --seed 2 --csv "$tmp/c.csv" >/dev/null || say "seed 2 run"
+[ "$(sha256sum <"$tmp/a.csv")" != "$(sha256sum <"$tmp/c.csv")" ] || say "seed 2 gave the same CSV as seed 1"
+
+# controller none: joints stay passive, nothing drives the organism forwards
+"$bin" run morphologies/caterpillar.urdf --controller none --duration 1 >"$tmp/none.out" || say "run none"
+$py -c "
+import json,sys; d=json.loads(open('$tmp/none.out').read().splitlines()[-1])
+assert abs(d['displacement'][0]) < 0.01, d" || say "passive caterpillar moved"
+
+# bench and check
+"$bin" bench morphologies/caterpillar.urdf --duration 1 >"$tmp/bench.out" || say "bench exited $?"
+check_json "$tmp/bench.out" $keys || say "bench summary"
+for m in caterpillar hexapod snake cross t_shape; do
+  "$bin" check morphologies/$m.urdf >"$tmp/check.out" || say "check $m exited $?"
+  grep -q "total mass" "$tmp/check.out" || say "check $m prints no total mass"
+  check_json "$tmp/check.out" modules links joints total_mass || say "check $m summary"
+done
+
+# bad input: exit 2 and exactly one stderr line naming the file and the element
+expect_bad() {  # name element args...
+  local name=$1 element=$2; shift 2
+  "$bin" "$@" >"$tmp/out" 2>"$tmp/err"; local rc=$?
+  [ $rc -eq 2 ] || { say "$name: exit $rc, expected 2"; return; }
+  [ "$(wc -l <"$tmp/err")" -eq 1 ] || say "$name: stderr has $(wc -l <"$tmp/err") lines"
+  grep -qF -- "$element" "$tmp/err" || say "$name: stderr does not name '$element': $(cat "$tmp/err")"
+}
+write() { printf '%s\n' "$2" >"$tmp/$1"; }
+I='<inertial><mass value="1"/><inertia ixx="0.01" iyy="0.01" izz="0.01"/></inertial>'
+write zero_mass.urdf "<robot name='r'><link name='a'><inertial><mass value='0'/><inertia ixx='1' iyy='1' izz='1'/></inertial></link></robot>"
+write bad_inertia.urdf "<robot name='r'><link name='a'><inertial><mass value='1'/><inertia ixx='1' iyy='-1' izz='1'/></inertial></link></robot>"
+write nan.urdf "<robot name='r'><link name='a'>$I</link><link name='b'>$I</link><joint name='j' type='fixed'><parent link='a'/><child link='b'/><origin xyz='0 0 nan'/></joint></robot>"
+write axis.urdf "<robot name='r'><link name='a'>$I</link><link name='b'>$I</link><joint name='j' type='continuous'><parent link='a'/><child link='b'/><axis xyz='0 0 0'/></joint></robot>"
+write mesh.urdf "<robot name='r'><link name='a'>$I<collision><geometry><mesh filename='missing.stl'/></geometry></collision></link></robot>"
+write dup.urdf "<robot name='r'><link name='a'>$I</link><link name='a'>$I</link></robot>"
+write roots.urdf "<robot name='r'><link name='a'>$I</link><link name='b'>$I</link></robot>"
+write ghost.urdf "<robot name='r'><link name='a'>$I</link><joint name='j' type='fixed'><parent link='a'/><child link='ghost'/></joint></robot>"
+write broken.urdf "<robot name='r'><link name='a'>"
+expect_bad "zero mass" "zero_mass.urdf:1: link 'a'/inertial/mass" check "$tmp/zero_mass.urdf"
+expect_bad "inertia" "bad_inertia.urdf:1: link 'a'/inertial/inertia" run "$tmp/bad_inertia.urdf"
+expect_bad "nan" "nan.urdf:1: joint 'j'/origin" run "$tmp/nan.urdf"
+expect_bad "zero axis" "axis.urdf:1: joint 'j'/axis" check "$tmp/axis.urdf"
+expect_bad "missing mesh" "mesh.urdf:1: link 'a'/collision/geometry/mesh" check "$tmp/mesh.urdf"
+expect_bad "duplicate" "dup.urdf:1: link 'a'" check "$tmp/dup.urdf"
+expect_bad "two roots" "roots.urdf:1: link 'b'" bench "$tmp/roots.urdf"
+expect_bad "missing link" "ghost.urdf:1: joint 'j'/child" check "$tmp/ghost.urdf"
+expect_bad "broken xml" "broken.urdf" check "$tmp/broken.urdf"
+expect_bad "missing file" "no_such.urdf" run "$tmp/no_such.urdf"
+expect_bad "bad dt" "--dt" run morphologies/caterpillar.urdf --dt -1
+expect_bad "bad spawn" "--spawn" run morphologies/caterpillar.urdf --spawn 1,2
+expect_bad "bad package" "--package" run morphologies/caterpillar.urdf --package nodir
+write bad.arena "box 0 0 1 1 nan"
+expect_bad "bad arena" "bad.arena:1: box" run morphologies/caterpillar.urdf --arena "$tmp/bad.arena"
+
+# divergence: without ground the organism falls past the 1 km guard (exit 3)
+write void.arena "ground none"
+"$bin" run morphologies/caterpillar.urdf --arena "$tmp/void.arena" --duration 20 --csv "$tmp/d.csv" \
+  >"$tmp/div.out" 2>"$tmp/div.err"; rc=$?
+[ $rc -eq 3 ] || say "falling organism exited $rc, expected 3"
+$py -c "
+import json; d=json.loads(open('$tmp/div.out').read().splitlines()[-1])
+assert d['diverged'] is True and d['steps'] < 4000, d" || say "diverged summary"
+[ "$(wc -l <"$tmp/d.csv")" -gt 100 ] || say "rows before the divergence were lost"
+
+[ $fail -eq 0 ] && echo "robot3d cli: all checks passed"
+exit $fail

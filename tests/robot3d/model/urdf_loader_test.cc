@@ -1,0 +1,306 @@
+// URDF loading: the tree, inertial offsets, fused fixed joints, extension
+// elements, and every kind of bad input named by file, line and element.
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "robot3d/common/error.h"
+#include "robot3d/model/model.h"
+#include "robot3d/model/urdf_loader.h"
+
+namespace robot3d {
+namespace {
+
+using ::testing::HasSubstr;
+
+constexpr const char* kInertial =
+    "<inertial><mass value='1'/><inertia ixx='0.01' iyy='0.01' izz='0.01'/></inertial>";
+
+std::string Link(const std::string& name, const std::string& extra = "") {
+  return "<link name='" + name + "'>" + kInertial +
+         "<collision><geometry><box size='0.1 0.1 0.1'/></geometry></collision>" + extra +
+         "</link>";
+}
+
+std::string Joint(const std::string& name, const std::string& parent, const std::string& child,
+                  const std::string& type = "revolute", const std::string& extra = "") {
+  return "<joint name='" + name + "' type='" + type + "'><parent link='" + parent +
+         "'/><child link='" + child + "'/><origin xyz='0.2 0 0'/><axis xyz='0 1 0'/>" +
+         (type == "revolute" || type == "prismatic"
+              ? "<limit lower='-1' upper='1' effort='1' velocity='1'/>"
+              : "") +
+         extra + "</joint>";
+}
+
+std::string Robot(const std::string& body) { return "<robot name='r'>\n" + body + "\n</robot>"; }
+
+// the message of the error a load throws ("" when it loads)
+std::string LoadError(const std::string& xml) {
+  try {
+    Compile(LoadUrdfString(xml, "bad.urdf"));
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(UrdfLoaderTest, ReadsTreeInDepthFirstFileOrder) {
+  // a -> b -> c and a -> d: depth first gives j_ab, j_bc, j_ad
+  const RobotSpec spec =
+      LoadUrdfString(Robot(Link("a") + Link("b") + Link("c") + Link("d") + Joint("j_ab", "a", "b") +
+                           Joint("j_ad", "a", "d") + Joint("j_bc", "b", "c")),
+                     "tree.urdf");
+  ASSERT_EQ(spec.joints.size(), 3u);
+  EXPECT_EQ(spec.joints[0].name, "j_ab");
+  EXPECT_EQ(spec.joints[1].name, "j_bc");
+  EXPECT_EQ(spec.joints[2].name, "j_ad");
+  EXPECT_EQ(spec.root_link, "a");
+  EXPECT_FALSE(spec.has_extensions);
+}
+
+TEST(UrdfLoaderTest, PlainUrdfMakesOneModulePerLinkWithJointNeighbours) {
+  const Model model = Compile(LoadUrdfString(
+      Robot(Link("a") + Link("b") + Link("c") + Joint("j1", "a", "b") + Joint("j2", "b", "c")),
+      "plain.urdf"));
+  ASSERT_EQ(model.modules.size(), 3u);
+  EXPECT_EQ(model.modules[0].type, "link");
+  EXPECT_EQ(model.modules[1].neighbours, (std::vector<int>{0, 2}));
+  EXPECT_EQ(model.modules[0].neighbours, (std::vector<int>{1}));
+}
+
+TEST(UrdfLoaderTest, FixedJointsFuseIntoOneBodyAtTheCombinedCentreOfMass) {
+  // two 1 kg links 0.2 m apart on a fixed joint: one 2 kg body at x = 0.1,
+  // inertia about y: 2 * 0.01 + 2 * 1 kg * (0.1 m)^2
+  const Model model = Compile(LoadUrdfString(
+      Robot(Link("a") + Link("b") + Joint("weld", "a", "b", "fixed")), "fused.urdf"));
+  ASSERT_EQ(model.bodies.size(), 1u);
+  EXPECT_DOUBLE_EQ(model.bodies[0].mass, 2.0);
+  EXPECT_NEAR(model.bodies[0].spawn.translation().x(), 0.1, 1e-12);
+  EXPECT_NEAR(model.bodies[0].inertia(1, 1), 0.02 + 2 * 0.01, 1e-12);
+  EXPECT_NEAR(model.bodies[0].inertia(0, 0), 0.02, 1e-12);
+  EXPECT_TRUE(model.joints.empty());
+  // geoms keep their place: link b's box is 0.1 m from the body frame
+  ASSERT_EQ(model.collisions.size(), 2u);
+  EXPECT_NEAR(model.collisions[1].offset.translation().x(), 0.1, 1e-12);
+  EXPECT_NEAR(model.collisions[0].offset.translation().x(), -0.1, 1e-12);
+}
+
+TEST(UrdfLoaderTest, InertialOriginMovesTheBodyFrameAndOffsetsGeoms) {
+  const std::string link =
+      "<link name='a'><inertial><origin xyz='0 0 0.3' rpy='0 0 0.5'/><mass value='2'/>"
+      "<inertia ixx='0.01' iyy='0.02' izz='0.03'/></inertial>"
+      "<collision><geometry><sphere radius='0.1'/></geometry></collision></link>";
+  const Model model = Compile(LoadUrdfString(Robot(link), "offset.urdf"));
+  ASSERT_EQ(model.bodies.size(), 1u);
+  EXPECT_NEAR(model.bodies[0].spawn.translation().z(), 0.3, 1e-12);
+  EXPECT_NEAR(model.collisions[0].offset.translation().z(), -0.3, 1e-12);
+  // inertia rotated by 0.5 rad about z into the link axes: trace and izz kept
+  EXPECT_NEAR(model.bodies[0].inertia.trace(), 0.06, 1e-12);
+  EXPECT_NEAR(model.bodies[0].inertia(2, 2), 0.03, 1e-12);
+  EXPECT_GT(std::abs(model.bodies[0].inertia(0, 1)), 1e-4);
+  // lowest point: the sphere's bottom, 0.1 below the link origin
+  EXPECT_NEAR(model.lowest_point, -0.1, 1e-12);
+}
+
+TEST(UrdfLoaderTest, JointLimitsDynamicsAndServoGainAreRead) {
+  const std::string xml =
+      "<robot name='r' xmlns:robot3d='urn:robot3d:extensions:1'>" + Link("a") + Link("b") +
+      "<joint name='j' type='revolute'><parent link='a'/><child link='b'/><axis xyz='0 0 2'/>"
+      "<limit lower='-0.5' upper='0.7' effort='3' velocity='4'/>"
+      "<dynamics damping='0.1' friction='0.2'/></joint><robot3d:servo joint='j' kp='7'/></robot>";
+  const Model model = Compile(LoadUrdfString(xml, "limits.urdf"));
+  ASSERT_EQ(model.joints.size(), 1u);
+  const ModelJoint& j = model.joints[0];
+  EXPECT_DOUBLE_EQ(j.lower, -0.5);
+  EXPECT_DOUBLE_EQ(j.upper, 0.7);
+  EXPECT_DOUBLE_EQ(j.effort, 3);
+  EXPECT_DOUBLE_EQ(j.velocity, 4);
+  EXPECT_DOUBLE_EQ(j.damping, 0.1);
+  EXPECT_DOUBLE_EQ(j.friction, 0.2);
+  EXPECT_DOUBLE_EQ(j.kp, 7);
+  EXPECT_NEAR(j.axis.z(), 1.0, 1e-12);  // normalised
+}
+
+TEST(UrdfLoaderTest, WorldLinkFixesTheRoot) {
+  const Model model = Compile(LoadUrdfString(
+      Robot("<link name='world'/>" + Link("base") + Link("arm") +
+            Joint("anchor", "world", "base", "fixed") + Joint("shoulder", "base", "arm")),
+      "arm.urdf"));
+  EXPECT_TRUE(model.fixed_to_world);
+  EXPECT_EQ(model.bodies.size(), 1u);  // base is static, only the arm moves
+  EXPECT_EQ(model.joints[0].parent_body, -1);
+}
+
+TEST(UrdfLoaderTest, ReadsModulesPortsDocksSensors) {
+  const Model model = LoadModel("morphologies/caterpillar.urdf");
+  ASSERT_EQ(model.modules.size(), 5u);
+  EXPECT_EQ(model.modules[2].type, "backbone");
+  EXPECT_EQ(model.modules[2].neighbours, (std::vector<int>{1, 3}));
+  EXPECT_EQ(model.modules[0].neighbours, (std::vector<int>{1}));
+  EXPECT_EQ(model.modules[2].ports.size(), 4u);
+  EXPECT_EQ(model.modules[2].joints.size(), 1u);
+  EXPECT_EQ(model.docks.size(), 4u);
+  EXPECT_EQ(model.ir_sensors.size(), 20u);
+  EXPECT_EQ(model.bodies.size(), 6u);  // docked halves fuse
+  EXPECT_NEAR(model.total_mass, 3.0, 1e-9);
+}
+
+// ---- bad input: one case per kind, each names the file, line and element
+
+struct BadCase {
+  const char* what;
+  std::string xml;
+  const char* element;    // expected in the message
+  const char* complaint;  // expected in the message
+};
+
+class BadUrdfTest : public ::testing::TestWithParam<BadCase> {};
+
+TEST_P(BadUrdfTest, IsRejectedWithFileAndElement) {
+  const std::string message = LoadError(GetParam().xml);
+  ASSERT_FALSE(message.empty()) << GetParam().what << " was accepted";
+  EXPECT_THAT(message, HasSubstr("bad.urdf:"));
+  EXPECT_THAT(message, HasSubstr(GetParam().element));
+  EXPECT_THAT(message, HasSubstr(GetParam().complaint));
+  EXPECT_EQ(message.find('\n'), std::string::npos) << "one line";
+}
+
+std::string LinkWithInertial(const std::string& inertial) {
+  return "<link name='a'><inertial>" + inertial + "</inertial></link>";
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, BadUrdfTest,
+    ::testing::Values(
+        BadCase{"zero mass",
+                Robot(LinkWithInertial("<mass value='0'/><inertia ixx='1' iyy='1' izz='1'/>")),
+                "link 'a'/inertial/mass", "mass must be > 0"},
+        BadCase{"negative mass",
+                Robot(LinkWithInertial("<mass value='-2'/><inertia ixx='1' iyy='1' izz='1'/>")),
+                "link 'a'/inertial/mass", "mass must be > 0"},
+        BadCase{
+            "indefinite inertia",
+            Robot(LinkWithInertial("<mass value='1'/><inertia ixx='1' iyy='1' izz='1' ixy='2'/>")),
+            "link 'a'/inertial/inertia", "not positive definite"},
+        BadCase{"zero inertia",
+                Robot(LinkWithInertial("<mass value='1'/><inertia ixx='0' iyy='1' izz='1'/>")),
+                "link 'a'/inertial/inertia", "not positive definite"},
+        BadCase{"nan in an origin",
+                Robot(Link("a") + Link("b") +
+                      "<joint name='j' type='fixed'><parent link='a'/><child link='b'/>"
+                      "<origin xyz='0 nan 0'/></joint>"),
+                "joint 'j'/origin", "not finite"},
+        BadCase{"inf in an inertia",
+                Robot(LinkWithInertial("<mass value='1'/><inertia ixx='inf' iyy='1' izz='1'/>")),
+                "link 'a'/inertial/inertia", "not finite"},
+        BadCase{"nan mass",
+                Robot(LinkWithInertial("<mass value='NaN'/><inertia ixx='1' iyy='1' izz='1'/>")),
+                "link 'a'/inertial/mass", "not finite"},
+        BadCase{"zero-length axis",
+                Robot(Link("a") + Link("b") +
+                      "<joint name='j' type='continuous'><parent link='a'/><child link='b'/>"
+                      "<axis xyz='0 0 0'/></joint>"),
+                "joint 'j'/axis", "zero length"},
+        BadCase{
+            "missing mesh",
+            Robot("<link name='a'>" + std::string(kInertial) +
+                  "<visual><geometry><mesh filename='no/such.stl'/></geometry></visual></link>"),
+            "link 'a'/visual/geometry/mesh", "not found"},
+        BadCase{"duplicate link", Robot(Link("a") + Link("a")), "link 'a'", "duplicate link name"},
+        BadCase{
+            "duplicate joint",
+            Robot(Link("a") + Link("b") + Link("c") + Joint("j", "a", "b") + Joint("j", "a", "c")),
+            "joint 'j'", "duplicate joint name"},
+        BadCase{"two roots", Robot(Link("a") + Link("b")), "link 'b'", "more than one root"},
+        BadCase{"missing child link", Robot(Link("a") + Joint("j", "a", "ghost")),
+                "joint 'j'/child", "'ghost' does not exist"},
+        BadCase{"missing parent link", Robot(Link("a") + Joint("j", "ghost", "a")),
+                "joint 'j'/parent", "'ghost' does not exist"},
+        BadCase{"cycle",
+                Robot(Link("a") + Link("b") + Joint("j1", "a", "b") + Joint("j2", "b", "a")),
+                "robot", "cycle"},
+        BadCase{"two parents",
+                Robot(Link("a") + Link("b") + Link("c") + Joint("j1", "a", "c") +
+                      Joint("j2", "b", "c")),
+                "joint 'j2'", "already has parent joint"},
+        BadCase{"unknown joint type", Robot(Link("a") + Link("b") + Joint("j", "a", "b", "ball")),
+                "joint 'j'", "not supported"},
+        BadCase{
+            "revolute without limit",
+            Robot(Link("a") + Link("b") +
+                  "<joint name='j' type='revolute'><parent link='a'/><child link='b'/></joint>"),
+            "joint 'j'", "needs <limit"},
+        BadCase{"negative box",
+                Robot("<link name='a'>" + std::string(kInertial) +
+                      "<collision><geometry><box size='1 -1 1'/></geometry>"
+                      "</collision></link>"),
+                "link 'a'/collision/geometry/box", "must be > 0"},
+        BadCase{"not a number", Robot(LinkWithInertial("<mass value='heavy'/>")),
+                "link 'a'/inertial/mass", "not a number"},
+        BadCase{"moving massless body",
+                Robot("<link name='a'/><link name='b'/>" + Joint("j", "a", "b")), "link 'a'",
+                "no mass"},
+        BadCase{"not xml", "<robot name='r'><link name='a'>", "xml", "not well-formed"},
+        BadCase{"not a robot", "<world/>", "robot", "root element must be <robot>"},
+        BadCase{"unknown extension",
+                "<robot name='r'>" + Link("a") + "<robot3d:modul name='m'/></robot>",
+                "robot3d:modul 'm'", "unknown extension element"},
+        BadCase{"module with a missing link",
+                "<robot name='r'>" + Link("a") +
+                    "<robot3d:module name='m' type='backbone' links='a zz'/></robot>",
+                "robot3d:module 'm'", "'zz' does not exist"},
+        BadCase{"link outside every module",
+                "<robot name='r'>" + Link("a") + Link("b") + Joint("j", "a", "b") +
+                    "<robot3d:module name='m' type='backbone' links='a'/></robot>",
+                "link 'b'", "belongs to no <robot3d:module>"},
+        BadCase{
+            "ir with zero range",
+            "<robot name='r'>" + Link("a") + "<robot3d:ir name='s' link='a' range='0'/></robot>",
+            "robot3d:ir 's'", "range must be > 0"}),
+    [](const ::testing::TestParamInfo<BadCase>& info) {
+      std::string name = info.param.what;
+      for (char& c : name) {
+        if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+      }
+      return name;
+    });
+
+TEST(UrdfLoaderTest, MissingFileIsBadInput) {
+  try {
+    LoadUrdfFile("no/such/robot.urdf");
+    FAIL() << "loaded a missing file";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("no/such/robot.urdf"));
+  }
+}
+
+TEST(UrdfLoaderTest, ErrorsCarryTheLineNumber) {
+  const std::string message =
+      LoadError("<robot name='r'>\n" + Link("a") + "\n\n" +
+                "<link name='b'><inertial><mass value='-1'/></inertial></link>\n</robot>");
+  EXPECT_THAT(message, HasSubstr("bad.urdf:4:"));
+}
+
+TEST(UrdfLoaderTest, ResolvesPackageUrisThroughOptionsAndRosPackagePath) {
+  LoadOptions options;
+  options.packages["arm_description"] = "/opt/arm";
+  EXPECT_EQ(ResolveMeshPath("package://arm_description/meshes/a.stl", "x/robot.urdf", options),
+            "/opt/arm/meshes/a.stl");
+  EXPECT_EQ(ResolveMeshPath("meshes/a.stl", "x/robot.urdf", options), "x/meshes/a.stl");
+  EXPECT_EQ(ResolveMeshPath("file:///m/a.stl", "x/robot.urdf", options), "/m/a.stl");
+  const auto dir = std::filesystem::temp_directory_path() / "robot3d_ros_path_test";
+  std::filesystem::create_directories(dir / "other_description");
+  setenv("ROS_PACKAGE_PATH", ("/nonexistent:" + dir.string()).c_str(), 1);
+  EXPECT_EQ(ResolveMeshPath("package://other_description/m.dae", "r.urdf", options),
+            (dir / "other_description" / "m.dae").string());
+  unsetenv("ROS_PACKAGE_PATH");
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace robot3d

@@ -1,0 +1,124 @@
+// State: determinism (same seed, same trajectory bit for bit, also after
+// Reset), the divergence guard, spawn placement.
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+#include <gtest/gtest.h>
+
+#include "robot3d/actuation/servo.h"
+#include "robot3d/model/model.h"
+#include "robot3d/sim/state.h"
+
+namespace robot3d {
+namespace {
+
+// FNV-1a over the bytes of every joint angle and the COM after each step
+std::uint64_t TrajectoryHash(const Model& model, State& state, int steps) {
+  std::uint64_t hash = 1469598103934665603ull;
+  auto mix = [&hash](double value) {
+    unsigned char bytes[sizeof(double)];
+    std::memcpy(bytes, &value, sizeof(double));
+    for (unsigned char b : bytes) hash = (hash ^ b) * 1099511628211ull;
+  };
+  for (int k = 0; k < steps; ++k) {
+    for (std::size_t j = 0; j < model.joints.size(); ++j) {
+      state.SetJointTarget(static_cast<int>(j),
+                           TravellingSine(static_cast<int>(j), state.time(), 0.6, 0.5, 1.57));
+    }
+    Step(model, state, 0.005);
+    for (std::size_t j = 0; j < model.joints.size(); ++j)
+      mix(state.JointPosition(static_cast<int>(j)));
+    const Eigen::Vector3d com = state.CenterOfMass();
+    mix(com.x());
+    mix(com.y());
+    mix(com.z());
+  }
+  return hash;
+}
+
+TEST(StateTest, SameSeedGivesBitIdenticalTrajectories) {
+  const Model model = LoadModel("morphologies/hexapod.urdf");
+  SimOptions options;
+  options.seed = 42;
+  State a(model, options);
+  const std::uint64_t first = TrajectoryHash(model, a, 600);
+  State b(model, options);
+  EXPECT_EQ(TrajectoryHash(model, b, 600), first);
+  // Reset starts the same run again
+  a.Reset();
+  EXPECT_EQ(TrajectoryHash(model, a, 600), first);
+}
+
+TEST(StateTest, SpawnsLowestPointOneMillimetreAboveGround) {
+  const Model model = LoadModel("morphologies/hexapod.urdf");
+  State state(model);
+  double lowest = std::numeric_limits<double>::infinity();
+  for (std::size_t g = 0; g < model.collisions.size(); ++g) {
+    const Eigen::Isometry3d pose = state.CollisionGeomPose(static_cast<int>(g));
+    const Eigen::Vector3d half = 0.5 * model.collisions[g].shape.size;
+    for (int corner = 0; corner < 8; ++corner) {
+      const Eigen::Vector3d c((corner & 1 ? 1 : -1) * half.x(), (corner & 2 ? 1 : -1) * half.y(),
+                              (corner & 4 ? 1 : -1) * half.z());
+      lowest = std::min(lowest, (pose * c).z());
+    }
+  }
+  EXPECT_NEAR(lowest, 0.001, 1e-12);
+}
+
+TEST(StateTest, SpawnOptionPlacesTheRootLink) {
+  const Model model = LoadModel("morphologies/caterpillar.urdf");
+  SimOptions options;
+  options.spawn = Eigen::Vector3d(1, 2, 0.3);
+  State state(model, options);
+  const Eigen::Vector3d root = state.LinkPose(model.FindLink("m0_front")).translation();
+  EXPECT_NEAR((root - Eigen::Vector3d(1, 2, 0.3)).norm(), 0.0, 1e-12);
+}
+
+TEST(StateTest, NonFiniteStateIsDivergenceNotACrash) {
+  const Model model = LoadModel("morphologies/caterpillar.urdf");
+  SimOptions options;
+  options.gravity = Eigen::Vector3d(0, 0, std::numeric_limits<double>::quiet_NaN());
+  State state(model, options);
+  for (int k = 0; k < 10; ++k) Step(model, state, 0.005);
+  EXPECT_TRUE(state.diverged());
+  EXPECT_FALSE(state.divergence().empty());
+  // stepping after divergence does nothing
+  const double t = state.time();
+  Step(model, state, 0.005);
+  EXPECT_EQ(state.time(), t);
+}
+
+TEST(StateTest, BodyFlyingOffIsDivergence) {
+  const Model model = LoadModel("models/backbone.urdf");
+  SimOptions options;
+  options.arena.ground = false;
+  options.max_distance = 5.0;  // falls past 5 m after about 1 s
+  State state(model, options);
+  int steps = 0;
+  while (!state.diverged() && steps < 1000) {
+    Step(model, state, 0.005);
+    ++steps;
+  }
+  EXPECT_TRUE(state.diverged());
+  EXPECT_NEAR(state.time(), std::sqrt(2 * 5.0 / 9.81), 0.02);
+  EXPECT_NE(state.divergence().find("left the limits"), std::string::npos) << state.divergence();
+}
+
+TEST(StateTest, ModulePositionsAndCentreOfMass) {
+  const Model model = LoadModel("morphologies/caterpillar.urdf");
+  State state(model);
+  // modules 0.1 m apart along -x, all at the same height
+  for (int m = 1; m < 5; ++m) {
+    const Eigen::Vector3d d = state.ModulePosition(m) - state.ModulePosition(m - 1);
+    EXPECT_NEAR(d.x(), -0.1, 1e-12);
+    EXPECT_NEAR(d.y(), 0.0, 1e-12);
+    EXPECT_NEAR(d.z(), 0.0, 1e-12);
+  }
+  EXPECT_NEAR(state.CenterOfMass().x(), state.ModulePosition(2).x() - 0.026 + 0.026, 0.03);
+  EXPECT_NEAR(state.CenterOfMass().z(), 0.051, 1e-12);
+}
+
+}  // namespace
+}  // namespace robot3d
