@@ -123,6 +123,7 @@ void Engine::EvaluatePending(RunSummary& summary, bool& stop) {
       row.genome_size = ind.controller->size();
       directory_->AppendEvaluation(row);
     }
+    if (has_champion_test && fitness >= settings_.fitness_threshold) KeepCandidate(island, ind);
     if (!island.best.controller || fitness > island.best.fitness) {
       island.best = ind.Copy();
       island.best_changed = true;
@@ -167,22 +168,27 @@ void Engine::EvaluatePending(RunSummary& summary, bool& stop) {
   }
 }
 
+void Engine::KeepCandidate(IslandState& island, const Individual& individual) const {
+  // the best `champion_tests` evaluations of the generation, best first
+  auto& list = island.candidates;
+  const std::size_t limit = static_cast<std::size_t>(settings_.champion_tests);
+  if (list.size() >= limit && !RanksBefore(individual, list.back())) return;
+  auto at =
+      std::upper_bound(list.begin(), list.end(), individual,
+                       [](const Individual& a, const Individual& b) { return RanksBefore(a, b); });
+  list.insert(at, individual.Copy());
+  if (list.size() > limit) list.pop_back();
+}
+
 bool Engine::EndGeneration(std::int64_t generation, RunSummary& summary) {
   Environment* environment = wrapper_.environment();
   if (summary.solved || !environment || !environment->has_champion_test()) return false;
-  // the best members of each island face the champion test, each member once
+  // the generation's champions (its best evaluations) face the champion test
   for (int i = 0; i < settings_.islands; ++i) {
     IslandState& island = islands_[static_cast<std::size_t>(i)];
-    std::vector<const Individual*> ranked;
-    for (const Individual& ind : island.population) ranked.push_back(&ind);
-    std::stable_sort(ranked.begin(), ranked.end(),
-                     [](const Individual* a, const Individual* b) { return RanksBefore(*a, *b); });
-    const std::size_t count =
-        std::min(ranked.size(), static_cast<std::size_t>(settings_.champion_tests));
-    for (std::size_t c = 0; c < count; ++c) {
-      const Individual& candidate = *ranked[c];
-      if (candidate.fitness < settings_.fitness_threshold) break;
-      if (!island.champion_tested.insert(candidate.id).second) continue;
+    std::vector<Individual> candidates = std::move(island.candidates);
+    island.candidates.clear();
+    for (const Individual& candidate : candidates) {
       std::unique_ptr<Evolvable> copy = candidate.controller->Clone();
       ChampionReport report = environment->ChampionTest(
           *copy, StreamSeed(settings_.seed, i, generation, candidate.id, SeedPurpose::kChampion));

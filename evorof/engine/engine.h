@@ -6,7 +6,6 @@
 #include <functional>
 #include <limits>
 #include <memory>
-#include <set>
 #include <string>
 #include <vector>
 
@@ -35,8 +34,9 @@ struct EngineSettings {
   std::int64_t max_generations = 10000;
   FitnessFunction fitness;    ///< record -> fitness
   double size_penalty = 0.0;  ///< subtracted per gene from the fitness
-  /// how many of each island's best members face the environment's champion
-  /// test (if it has one) at the end of every generation
+  /// how many of each island's best evaluations of a generation (at or above
+  /// the fitness threshold) face the environment's champion test, if it has
+  /// one, at the end of that generation
   int champion_tests = 1;
 };
 
@@ -103,11 +103,14 @@ class Engine {
     std::int64_t births_in_generation = 0;
     Individual best;  ///< best ever (controller null before the first evaluation)
     bool best_changed = false;
-    std::set<std::uint64_t> champion_tested;  ///< ids that faced the champion test
+    /// the generation's best evaluations at or above the threshold, best first
+    /// (at most champion_tests), for the champion test
+    std::vector<Individual> candidates;
   };
 
   bool Structural(std::int64_t generation) const;
   void EvaluatePending(RunSummary& summary, bool& stop);
+  void KeepCandidate(IslandState& island, const Individual& individual) const;
   bool EndGeneration(std::int64_t generation, RunSummary& summary);
   GenerationStats Stats(std::int64_t generation, const RunSummary& summary, double seconds) const;
   void WriteBest();

@@ -124,10 +124,12 @@ TEST(ExperimentTest, LoadReportsMissingFilesAndAppliesTheSeed) {
   }
   ExperimentOptions options;
   options.seed = 1234;
-  options.overrides = {"controller.type=vector"};
-  Experiment e = LoadExperiment("experiments/xor.toml", options, VectorControllers());
+  options.overrides = {"controller.sigma=0.5"};
+  Experiment e =
+      LoadExperiment("tests/evorof/engine/vector_xor.toml", options, VectorControllers());
   EXPECT_EQ(e.settings.seed, 1234u);
   EXPECT_EQ(e.resolved["run"]["seed"].value<std::int64_t>(), 1234);
+  EXPECT_EQ(e.resolved["controller"]["sigma"].value<double>(), 0.5);
 }
 
 }  // namespace
