@@ -2,37 +2,37 @@
 <!-- a plain chain of 7 0.1 m boxes (0.3 kg) joined by pitch hinges: no robot3d elements -->
 <robot name="chain7">
   <link name="link0">
-    <inertial><mass value="0.3"/><inertia ixx="0.0005" iyy="0.0005" izz="0.0005"/></inertial>
+    <inertial><mass value="0.3"/><inertia ixx="0.0005" iyy="0.0005" izz="0.0005" ixy="0" ixz="0" iyz="0"/></inertial>
     <visual><geometry><box size="0.1 0.1 0.1"/></geometry></visual>
     <collision><geometry><box size="0.1 0.1 0.1"/></geometry></collision>
   </link>
   <link name="link1">
-    <inertial><mass value="0.3"/><inertia ixx="0.0005" iyy="0.0005" izz="0.0005"/></inertial>
+    <inertial><mass value="0.3"/><inertia ixx="0.0005" iyy="0.0005" izz="0.0005" ixy="0" ixz="0" iyz="0"/></inertial>
     <visual><geometry><box size="0.1 0.1 0.1"/></geometry></visual>
     <collision><geometry><box size="0.1 0.1 0.1"/></geometry></collision>
   </link>
   <link name="link2">
-    <inertial><mass value="0.3"/><inertia ixx="0.0005" iyy="0.0005" izz="0.0005"/></inertial>
+    <inertial><mass value="0.3"/><inertia ixx="0.0005" iyy="0.0005" izz="0.0005" ixy="0" ixz="0" iyz="0"/></inertial>
     <visual><geometry><box size="0.1 0.1 0.1"/></geometry></visual>
     <collision><geometry><box size="0.1 0.1 0.1"/></geometry></collision>
   </link>
   <link name="link3">
-    <inertial><mass value="0.3"/><inertia ixx="0.0005" iyy="0.0005" izz="0.0005"/></inertial>
+    <inertial><mass value="0.3"/><inertia ixx="0.0005" iyy="0.0005" izz="0.0005" ixy="0" ixz="0" iyz="0"/></inertial>
     <visual><geometry><box size="0.1 0.1 0.1"/></geometry></visual>
     <collision><geometry><box size="0.1 0.1 0.1"/></geometry></collision>
   </link>
   <link name="link4">
-    <inertial><mass value="0.3"/><inertia ixx="0.0005" iyy="0.0005" izz="0.0005"/></inertial>
+    <inertial><mass value="0.3"/><inertia ixx="0.0005" iyy="0.0005" izz="0.0005" ixy="0" ixz="0" iyz="0"/></inertial>
     <visual><geometry><box size="0.1 0.1 0.1"/></geometry></visual>
     <collision><geometry><box size="0.1 0.1 0.1"/></geometry></collision>
   </link>
   <link name="link5">
-    <inertial><mass value="0.3"/><inertia ixx="0.0005" iyy="0.0005" izz="0.0005"/></inertial>
+    <inertial><mass value="0.3"/><inertia ixx="0.0005" iyy="0.0005" izz="0.0005" ixy="0" ixz="0" iyz="0"/></inertial>
     <visual><geometry><box size="0.1 0.1 0.1"/></geometry></visual>
     <collision><geometry><box size="0.1 0.1 0.1"/></geometry></collision>
   </link>
   <link name="link6">
-    <inertial><mass value="0.3"/><inertia ixx="0.0005" iyy="0.0005" izz="0.0005"/></inertial>
+    <inertial><mass value="0.3"/><inertia ixx="0.0005" iyy="0.0005" izz="0.0005" ixy="0" ixz="0" iyz="0"/></inertial>
     <visual><geometry><box size="0.1 0.1 0.1"/></geometry></visual>
     <collision><geometry><box size="0.1 0.1 0.1"/></geometry></collision>
   </link>

@@ -1,6 +1,6 @@
 project_test(robot3d_render_test
              SOURCES image_test.cc font_test.cc camera_test.cc frame_schedule_test.cc
-                     renderer_test.cc video_writer_test.cc lsan_options.cc
+                     renderer_test.cc video_writer_test.cc state_scene_test.cc lsan_options.cc
              LIBS robot3d::render)
 # LeakSanitizer suppressions for Mesa's own leaks (see lsan.supp)
 target_compile_definitions(robot3d_render_test

@@ -93,8 +93,10 @@ TEST(CameraTest, FixedTopAndOrbitViews) {
 TEST(CameraTest, AutomaticDistanceFramesTheOrganism) {
   Camera camera;
   const CameraView view = camera.Update(0, Eigen::Vector3d::Zero(), 0.5);
-  // radius 0.5 m at 45 degrees: 2 r / tan(22.5 deg)
-  EXPECT_NEAR((view.eye - view.centre).norm(), 2 * 0.5 / std::tan(22.5 * M_PI / 180), 1e-9);
+  // radius 0.5 m at 45 degrees: 1.4 r / tan(22.5 deg)
+  EXPECT_NEAR((view.eye - view.centre).norm(), 1.4 * 0.5 / std::tan(22.5 * M_PI / 180), 1e-9);
+  Camera small;
+  EXPECT_NEAR((small.Update(0, Eigen::Vector3d::Zero(), 0.01).eye).norm(), 0.4, 1e-9);
 }
 
 TEST(CameraTest, ProjectionPutsTheCentreInTheImageCentre) {

@@ -1,0 +1,130 @@
+// The message bus: delivery next tick, latency, seeded drops, module failure.
+
+#include <cmath>
+#include <stdexcept>
+
+#include <gtest/gtest.h>
+
+#include "robot3d/comm/message_bus.h"
+#include "robot3d/model/model.h"
+#include "robot3d/sim/state.h"
+
+namespace robot3d {
+namespace {
+
+// a chain 0 - 1 - 2
+std::vector<std::vector<int>> Chain() { return {{1}, {0, 2}, {1}}; }
+
+TEST(MessageBusTest, DeliversAtTheNextTickNotTheSame) {
+  MessageBus bus(Chain(), {}, 1);
+  bus.AdvanceTick();
+  bus.Send(0, 1, {1.f, 2.f, 3.f, 4.f});
+  EXPECT_TRUE(bus.Inbox(1).empty());
+  bus.AdvanceTick();
+  ASSERT_EQ(bus.Inbox(1).size(), 1u);
+  EXPECT_EQ(bus.Inbox(1)[0].from, 0);
+  EXPECT_EQ(bus.Inbox(1)[0].data[2], 3.f);
+  EXPECT_TRUE(bus.Inbox(0).empty());
+  bus.AdvanceTick();
+  EXPECT_TRUE(bus.Inbox(1).empty());  // delivered once
+}
+
+TEST(MessageBusTest, BroadcastReachesEveryNeighbourOnly) {
+  MessageBus bus(Chain(), {}, 1);
+  bus.Broadcast(1, {5.f, 0.f, 0.f, 0.f});
+  bus.AdvanceTick();
+  EXPECT_EQ(bus.Inbox(0).size(), 1u);
+  EXPECT_EQ(bus.Inbox(2).size(), 1u);
+  EXPECT_TRUE(bus.Inbox(1).empty());
+  EXPECT_THROW(bus.Send(0, 2, {}), std::invalid_argument);  // not docked
+}
+
+TEST(MessageBusTest, LatencyDelaysDelivery) {
+  MessageBusOptions options;
+  options.latency_ticks = 3;
+  MessageBus bus(Chain(), options, 1);
+  bus.Send(2, 1, {});
+  for (int k = 1; k < 3; ++k) {
+    bus.AdvanceTick();
+    EXPECT_TRUE(bus.Inbox(1).empty()) << "tick " << k;
+  }
+  bus.AdvanceTick();
+  EXPECT_EQ(bus.Inbox(1).size(), 1u);
+}
+
+TEST(MessageBusTest, DropsWithTheConfiguredProbabilityReproducibly) {
+  MessageBusOptions options;
+  options.drop_probability = 0.3;
+  auto delivered = [&](std::uint64_t seed) {
+    MessageBus bus(Chain(), options, seed);
+    std::vector<int> pattern;
+    for (int k = 0; k < 10000; ++k) {
+      bus.Send(0, 1, {});
+      bus.AdvanceTick();
+      pattern.push_back(static_cast<int>(bus.Inbox(1).size()));
+    }
+    return pattern;
+  };
+  const std::vector<int> a = delivered(5);
+  int received = 0;
+  for (int r : a) received += r;
+  // binomial(10000, 0.7): sd 46
+  EXPECT_NEAR(received, 7000, 5 * 46);
+  EXPECT_EQ(delivered(5), a);
+  EXPECT_NE(delivered(6), a);
+}
+
+TEST(MessageBusTest, DeadModuleSendsAndReceivesNothing) {
+  MessageBus bus(Chain(), {}, 1);
+  bus.Send(1, 0, {});
+  bus.SetAlive(1, false);  // what it had sent is lost
+  bus.Send(1, 2, {});
+  bus.Send(0, 1, {});
+  bus.AdvanceTick();
+  EXPECT_TRUE(bus.Inbox(0).empty());
+  EXPECT_TRUE(bus.Inbox(2).empty());
+  EXPECT_TRUE(bus.Inbox(1).empty());
+  bus.SetAlive(1, true);
+  bus.Send(1, 2, {});
+  bus.AdvanceTick();
+  EXPECT_EQ(bus.Inbox(2).size(), 1u);
+}
+
+TEST(MessageBusTest, StateBusFollowsTheDockingConnections) {
+  const Model model = LoadModel("morphologies/t_shape.urdf");
+  State state(model);
+  const int a1 = model.FindModule("a1"), b0 = model.FindModule("b0"), a0 = model.FindModule("a0");
+  const int b1 = model.FindModule("b1");
+  EXPECT_EQ(state.bus().neighbours(a1).size(), 3u);  // a0, a2, b0
+  state.bus().Send(a1, b0, {1.f, 0.f, 0.f, 0.f});
+  EXPECT_THROW(state.bus().Send(a0, b1, {}), std::invalid_argument);
+  state.BeginControlTick();
+  ASSERT_EQ(state.bus().Inbox(b0).size(), 1u);
+  EXPECT_EQ(state.bus().Inbox(b0)[0].from, a1);
+}
+
+TEST(MessageBusTest, DeadModuleServoGoesLimp) {
+  // a horizontal arm on a vertical hinge: no gravity torque, so only the servo moves it
+  const std::string urdf =
+      "<robot name='arm'><link name='world'/><link name='arm'><inertial><origin xyz='0.1 0 0'/>"
+      "<mass value='0.2'/><inertia ixx='1e-4' iyy='7e-4' izz='7e-4'/></inertial></link>"
+      "<joint name='pivot' type='revolute'><parent link='world'/><child link='arm'/>"
+      "<origin xyz='0 0 1'/><axis xyz='0 0 1'/><limit lower='-1.5' upper='1.5' effort='5' "
+      "velocity='2'/>"
+      "</joint></robot>";
+  const Model model = Compile(LoadUrdfString(urdf, "arm.urdf"));
+  for (bool alive : {true, false}) {
+    State state(model);
+    state.SetModuleAlive(model.joints[0].module, alive);
+    state.SetJointTarget(0, 1.0);
+    for (int k = 0; k < 300; ++k) Step(model, state, 0.005);
+    if (alive) {
+      EXPECT_NEAR(state.JointPosition(0), 1.0, 1e-3);
+    } else {
+      EXPECT_NEAR(state.JointPosition(0), 0.0, 1e-3);  // drift only
+    }
+  }
+}
+
+}  // namespace
+}  // namespace robot3d

@@ -1,0 +1,178 @@
+#include "robot3d/render/state_scene.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <numbers>
+#include <set>
+
+#include "robot3d/actuation/servo.h"
+#include "robot3d/common/error.h"
+#include "robot3d/model/model.h"
+#include "robot3d/render/renderer.h"
+#include "robot3d/sim/arena.h"
+
+namespace robot3d::render {
+namespace {
+
+using ::testing::HasSubstr;
+
+TEST(StateSceneTest, CaterpillarGeomsBecomeBackboneDrawablesAtTheirPoses) {
+  const Model model = LoadModel("morphologies/caterpillar.urdf");
+  State state(model);
+  StateSceneBuilder builder;
+  Scene scene;
+  builder.Build(state, scene);
+  const std::vector<SceneGeom> geoms = ListGeoms(state);
+  ASSERT_EQ(scene.drawables.size(), geoms.size());
+  std::set<int> modules;
+  for (std::size_t i = 0; i < geoms.size(); ++i) {
+    const Drawable& d = scene.drawables[i];
+    EXPECT_TRUE(d.position.isApprox(geoms[i].pose.translation()));
+    EXPECT_TRUE(d.rotation.isApprox(geoms[i].pose.linear()));
+    EXPECT_EQ(d.module_id, geoms[i].module);
+    EXPECT_EQ(d.module_type, ModuleType::kBackbone);
+    if (geoms[i].type == ShapeType::kBox) {
+      EXPECT_TRUE(d.half_extents.isApprox(0.5 * geoms[i].size));
+    }
+    modules.insert(d.module_id);
+  }
+  EXPECT_EQ(modules.size(), 5u);
+  EXPECT_TRUE(scene.ground.visible);
+  // the organism's extent covers its five modules in a line, about half a metre
+  const Extent extent = OrganismExtent(scene);
+  EXPECT_GT(extent.radius, 0.2);
+  EXPECT_LT(extent.radius, 1.0);
+}
+
+TEST(StateSceneTest, ArenaBoxesAndTargetsAreDrawn) {
+  const Model model = LoadModel("morphologies/caterpillar.urdf");
+  SimOptions options;
+  options.arena = ParseArena(
+      "wall -1 -1 1 -1 0.2 0.05\nbox 1 1 0.2 0.4 0.3 90\ntarget goal 2 0 0.3\n", "test.arena");
+  State state(model, options);
+  StateSceneBuilder builder;
+  Scene scene;
+  builder.Build(state, scene);
+  int arena = 0;
+  for (const Drawable& d : scene.drawables) {
+    if (d.module_type != ModuleType::kArena) continue;
+    ++arena;
+    if (std::abs(d.position.x() - 1) < 1e-9) {
+      // the box of 0.2 x 0.4 x 0.3 turned by 90 degrees, resting on the ground
+      EXPECT_NEAR(d.position.z(), 0.15, 1e-9);
+      EXPECT_TRUE(d.half_extents.isApprox(Eigen::Vector3d(0.1, 0.2, 0.15)));
+      EXPECT_NEAR(d.rotation(1, 0), 1.0, 1e-9);
+    }
+  }
+  EXPECT_EQ(arena, 2);
+  ASSERT_EQ(scene.zones.size(), 1u);
+  EXPECT_NEAR(scene.zones[0].centre.x(), 2, 1e-12);
+  EXPECT_NEAR(scene.zones[0].radius, 0.3, 1e-12);
+}
+
+TEST(StateSceneTest, RenderedCaterpillarIsBackboneBlueInTheCentre) {
+  const Model model = LoadModel("morphologies/caterpillar.urdf");
+  State state(model);
+  StateSceneBuilder builder;
+  Scene scene;
+  builder.Build(state, scene);
+  scene.ground.grid_spacing = 0;
+  RenderOptions options;
+  options.supersample = 1;
+  Renderer renderer(options);
+  CameraOptions top;
+  top.mode = CameraMode::kTop;
+  Camera camera(top);
+  const Image image = renderer.Render(
+      scene, camera.Update(0, state.CenterOfMass(), OrganismExtent(scene).radius), {160, 120});
+  // more blue than red and green in the middle, ground at the corners
+  const Rgb8 centre = image.at(80, 60);
+  EXPECT_GT(centre.b, centre.r + 40);
+  EXPECT_GT(centre.b, centre.g + 20);
+  EXPECT_EQ(image.at(2, 2), image.at(157, 117));
+  if (const char* out = std::getenv("ROBOT3D_RENDER_TEST_PNG")) {
+    Camera follow;
+    Renderer fine;
+    scene.ground.grid_spacing = 0.25;
+    WritePng(out, fine.Render(scene,
+                              follow.Update(0, state.CenterOfMass(), OrganismExtent(scene).radius),
+                              {640, 360}));
+  }
+}
+
+TEST(StateSceneTest, ModuleTypeNames) {
+  EXPECT_EQ(ModuleTypeFromName("backbone"), ModuleType::kBackbone);
+  EXPECT_EQ(ModuleTypeFromName("scout"), ModuleType::kScout);
+  EXPECT_EQ(ModuleTypeFromName("activewheel"), ModuleType::kActiveWheel);
+  EXPECT_EQ(ModuleTypeFromName("link"), ModuleType::kOther);
+}
+
+TEST(StateRecorderTest, RecordsARunFromStatesAtTheFrameSteps) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("robot3d-state-recorder-" + std::to_string(getpid()));
+  std::filesystem::remove_all(dir);
+  RecordingFlags flags;
+  flags.video = (dir / "run.mp4").string();
+  flags.frames = (dir / "frames").string();
+  flags.size = "96x64";
+  flags.fps = 25;
+  flags.snapshot = "0.2";
+  flags.snapshot_dir = dir.string();
+  flags.filmstrip = (dir / "strip.png").string();
+  flags.every = 0.5;
+  flags.progress = false;
+  std::filesystem::create_directories(dir);
+  const double dt = 0.005, duration = 1.0;
+  RecordingOptions options = ResolveRecordingFlags(flags);
+  options.video_supersample = 1;
+  StateRecorder recorder(options, dt, duration);
+  ASSERT_TRUE(recorder.active());
+  const Model model = LoadModel("morphologies/caterpillar.urdf");
+  State state(model);
+  recorder.Observe(state);
+  const auto steps = static_cast<std::int64_t>(std::llround(duration / dt));
+  for (std::int64_t k = 0; k < steps; ++k) {
+    for (std::size_t j = 0, a = 0; j < model.joints.size(); ++j) {
+      if (!model.joints[j].actuated()) continue;
+      state.SetJointTarget(static_cast<int>(j), TravellingSine(static_cast<int>(a++), state.time(),
+                                                               0.6, 0.5, std::numbers::pi / 2));
+    }
+    Step(model, state, dt);
+    recorder.Observe(state);
+  }
+  const RecordingSummary summary = recorder.Finish();
+  EXPECT_EQ(summary.video_frames, 25);
+  EXPECT_EQ(summary.sequence_frames, 25);
+  EXPECT_EQ(summary.filmstrip_frames, 3);
+  ASSERT_EQ(summary.snapshots.size(), 1u);
+  EXPECT_TRUE(std::filesystem::exists(dir / "snapshot_0.200s.png"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "frames" / "frame_000024.png"));
+  EXPECT_GT(std::filesystem::file_size(dir / "run.mp4"), 1000u);
+  EXPECT_EQ(ReadPng((dir / "strip.png").string()).width(), 3 * 96 + 4 * 4);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(StateRecorderTest, FlagErrorsNameTheFlag) {
+  auto error_of = [](const std::function<void(RecordingFlags&)>& edit) {
+    RecordingFlags flags;
+    flags.video = "/tmp/x.mp4";
+    edit(flags);
+    try {
+      ResolveRecordingFlags(flags);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_THAT(error_of([](auto& f) { f.size = "12x"; }), HasSubstr("--size: image size '12x'"));
+  EXPECT_THAT(error_of([](auto& f) { f.camera = "side"; }), HasSubstr("--camera: camera 'side'"));
+  EXPECT_THAT(error_of([](auto& f) { f.colour = "red"; }), HasSubstr("--colour"));
+  EXPECT_THAT(error_of([](auto& f) { f.snapshot = "1,x"; }), HasSubstr("--snapshot: time list"));
+  EXPECT_EQ(ResolveRecordingFlags(RecordingFlags{}).video_options.preset, "ultrafast");
+}
+
+}  // namespace
+}  // namespace robot3d::render

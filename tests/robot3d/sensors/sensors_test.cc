@@ -1,0 +1,113 @@
+// Sensors: IR distance against the geometry and its seeded noise, IMU,
+// touch, hinge angle and velocity.
+
+#include <cmath>
+#include <numbers>
+
+#include <gtest/gtest.h>
+
+#include "robot3d/model/model.h"
+#include "robot3d/sim/arena.h"
+#include "robot3d/sim/state.h"
+
+namespace robot3d {
+namespace {
+
+// a Backbone alone with a box whose near face is 0.15 m ahead of the module
+// centre: the front IR sensor (at x = 0.0505) sees it 0.0995 m away
+SimOptions BoxAhead(std::uint64_t seed) {
+  SimOptions options;
+  options.seed = seed;
+  options.arena = ParseArena("box 0.2 0 0.1 0.4 0.3\n", "ahead.arena");
+  return options;
+}
+
+TEST(SensorsTest, InfraredMeasuresTheDistanceWithSeededNoise) {
+  const Model model = LoadModel("models/backbone.urdf");
+  State state(model, BoxAhead(7));
+  const int front = 0, back = 1;
+  ASSERT_EQ(model.ir_sensors[front].name, "ir_front");
+  ASSERT_EQ(model.ir_sensors[back].name, "ir_back");
+  const double sigma = model.ir_sensors[front].noise;
+  double sum = 0, sum2 = 0;
+  const int n = 2000;
+  std::vector<double> first;
+  for (int k = 0; k < n; ++k) {
+    state.UpdateIrSensors();
+    const double d = state.ir_distance(front);
+    sum += d;
+    sum2 += d * d;
+    if (k < 10) first.push_back(d);
+    EXPECT_EQ(state.ir_distance(back), model.ir_sensors[back].range);  // nothing behind
+  }
+  const double mean = sum / n, sd = std::sqrt(sum2 / n - mean * mean);
+  EXPECT_NEAR(mean, 0.15 - 0.0505, 4 * sigma / std::sqrt(n));
+  EXPECT_NEAR(sd, sigma, 0.1 * sigma);
+  // the same seed draws the same noise, another seed other noise
+  State again(model, BoxAhead(7));
+  State other(model, BoxAhead(8));
+  for (int k = 0; k < 10; ++k) {
+    again.UpdateIrSensors();
+    other.UpdateIrSensors();
+    EXPECT_EQ(again.ir_distance(front), first[k]);
+    EXPECT_NE(other.ir_distance(front), first[k]);
+  }
+}
+
+TEST(SensorsTest, InfraredIgnoresItsOwnBodyButSeesOtherModules) {
+  // in the caterpillar, m1's front sensor looks into m0 (fused to it: ignored)
+  // and m0's left sensor sees nothing; a wall beside m0 is seen by the left one
+  const Model model = LoadModel("morphologies/caterpillar.urdf");
+  SimOptions options;
+  options.arena = ParseArena("wall -1 0.15 1 0.15 0.3 0.02\n", "wall.arena");
+  State state(model, options);
+  state.UpdateIrSensors();
+  int left = -1;
+  for (std::size_t s = 0; s < model.ir_sensors.size(); ++s) {
+    if (model.ir_sensors[s].name == "m0_ir_left") left = static_cast<int>(s);
+  }
+  ASSERT_GE(left, 0);
+  // the wall's near face is at y = 0.14; the sensor at y = 0.0505
+  EXPECT_NEAR(state.ir_distance(left), 0.14 - 0.0505, 5 * model.ir_sensors[left].noise);
+}
+
+TEST(SensorsTest, TouchIsSetByGroundContact) {
+  const Model model = LoadModel("models/backbone.urdf");
+  State resting(model);
+  for (int k = 0; k < 20; ++k) Step(model, resting, 0.005);
+  EXPECT_TRUE(resting.Touching(0));
+  EXPECT_GT(resting.contact_count(), 0);
+  SimOptions high;
+  high.spawn = Eigen::Vector3d(0, 0, 1);
+  State falling(model, high);
+  for (int k = 0; k < 20; ++k) Step(model, falling, 0.005);
+  EXPECT_FALSE(falling.Touching(0));
+}
+
+TEST(SensorsTest, ImuReadsOrientationAndAngularVelocityInTheLinkFrame) {
+  // a module turned by a wheel-like joint about the world z axis at 2 rad/s
+  const std::string urdf =
+      "<robot name='turntable'><link name='world'/><link name='plate'><inertial><mass value='1'/>"
+      "<inertia ixx='0.01' iyy='0.01' izz='0.02'/></inertial></link>"
+      "<joint name='spin' type='continuous'><parent link='world'/><child link='plate'/>"
+      "<origin xyz='0 0 1' rpy='1.5707963267949 0 0'/><axis xyz='0 0 1'/>"
+      "<limit effort='10' velocity='5'/></joint></robot>";
+  const Model model = Compile(LoadUrdfString(urdf, "turntable.urdf"));
+  State state(model);
+  state.SetJointVelocity(0, 2.0);
+  for (int k = 0; k < 100; ++k) Step(model, state, 0.005);
+  const ImuReading imu = state.Imu(0);
+  // the link's z axis is the joint axis: angular velocity (0, 0, 2) in the link frame
+  EXPECT_NEAR(imu.angular_velocity.x(), 0.0, 1e-3);
+  EXPECT_NEAR(imu.angular_velocity.y(), 0.0, 1e-3);
+  EXPECT_NEAR(imu.angular_velocity.z(), 2.0, 1e-2);
+  EXPECT_NEAR(state.JointVelocity(0), 2.0, 1e-2);
+  // orientation: roll of 90 degrees, then the accumulated spin about the link z
+  const Eigen::Quaterniond expected =
+      Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitX()) *
+      Eigen::AngleAxisd(state.JointPosition(0), Eigen::Vector3d::UnitZ());
+  EXPECT_NEAR(std::abs(imu.orientation.dot(expected)), 1.0, 1e-6);
+}
+
+}  // namespace
+}  // namespace robot3d

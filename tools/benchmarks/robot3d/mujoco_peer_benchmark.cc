@@ -1,0 +1,226 @@
+// robot3d against MuJoCo: the same URDF morphologies, the same time step, the
+// same travelling sine on every actuated joint, one core. Prints steps per
+// second of each (thread CPU time of the stepping loop: one core, robust
+// against other load on the machine) and the ratio robot3d / MuJoCo.
+//
+//   build/bin/robot3d_mujoco_benchmark [--duration S] [--dt S] [--repeat N]
+//                                      [--iterations N] URDF...
+//
+// MuJoCo loads the URDF (robot3d extension elements stripped) with
+// mj_loadXML, which welds the root to the world; the benchmark saves that
+// model as MJCF, frees the root with a free joint, adds the ground plane and
+// one position servo per actuated joint (force capped at the URDF effort),
+// and reloads it. MuJoCo runs with its defaults (Newton solver, Euler).
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <ctime>
+#include <filesystem>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include <mujoco/mujoco.h>
+#include <tinyxml2.h>
+
+#include "robot3d/actuation/servo.h"
+#include "robot3d/model/model.h"
+#include "robot3d/sim/state.h"
+
+namespace {
+
+struct Settings {
+  double duration = 20.0;
+  double dt = 0.005;
+  int repeat = 5;
+  int iterations = 10;
+  double amplitude = 0.6, frequency = 0.5, phase_lag = std::numbers::pi / 2;
+};
+
+struct Result {
+  double steps_per_second = 0;
+  double displacement_x = 0;
+};
+
+// CPU time of this thread (s): what one core spends, whatever else runs on the machine
+double ThreadSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+Result RunRobot3d(const robot3d::Model& model, const Settings& s) {
+  robot3d::SimOptions options;
+  options.iterations = s.iterations;
+  robot3d::State state(model, options);
+  std::vector<int> actuated;
+  for (std::size_t j = 0; j < model.joints.size(); ++j) {
+    if (model.joints[j].actuated()) actuated.push_back(static_cast<int>(j));
+  }
+  const auto steps = static_cast<long>(std::llround(s.duration / s.dt));
+  const double x0 = state.CenterOfMass().x();
+  const double start = ThreadSeconds();
+  for (long k = 0; k < steps; ++k) {
+    const double t = state.time();
+    for (std::size_t a = 0; a < actuated.size(); ++a) {
+      state.SetJointTarget(actuated[a], robot3d::TravellingSine(static_cast<int>(a), t, s.amplitude,
+                                                                s.frequency, s.phase_lag));
+    }
+    robot3d::Step(model, state, s.dt);
+  }
+  const double wall = ThreadSeconds() - start;
+  if (state.diverged()) std::fprintf(stderr, "robot3d diverged: %s\n", state.divergence().c_str());
+  return {static_cast<double>(steps) / wall, state.CenterOfMass().x() - x0};
+}
+
+// the URDF without robot3d:* elements, with MuJoCo's compiler options
+std::string MujocoUrdf(const std::string& path, const std::string& out) {
+  tinyxml2::XMLDocument doc;
+  if (doc.LoadFile(path.c_str()) != tinyxml2::XML_SUCCESS)
+    throw std::runtime_error("cannot read " + path);
+  tinyxml2::XMLElement* robot = doc.RootElement();
+  for (tinyxml2::XMLElement* e = robot->FirstChildElement(); e != nullptr;) {
+    tinyxml2::XMLElement* next = e->NextSiblingElement();
+    if (std::string(e->Name()).rfind("robot3d:", 0) == 0) robot->DeleteChild(e);
+    e = next;
+  }
+  robot->DeleteAttribute("xmlns:robot3d");
+  tinyxml2::XMLElement* mujoco = doc.NewElement("mujoco");
+  tinyxml2::XMLElement* compiler = doc.NewElement("compiler");
+  compiler->SetAttribute("discardvisual", "true");
+  compiler->SetAttribute("fusestatic", "false");
+  compiler->SetAttribute("meshdir", std::filesystem::path(path).parent_path().c_str());
+  mujoco->InsertEndChild(compiler);
+  robot->InsertFirstChild(mujoco);
+  doc.SaveFile(out.c_str());
+  return out;
+}
+
+struct MujocoModel {
+  mjModel* model = nullptr;
+  ~MujocoModel() {
+    if (model) mj_deleteModel(model);
+  }
+};
+
+void LoadMujoco(const robot3d::Model& r3d, const std::string& urdf, MujocoModel& out) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "robot3d_mujoco_bench";
+  std::filesystem::create_directories(dir);
+  char error[1000] = "";
+  mjModel* welded = mj_loadXML(MujocoUrdf(urdf, (dir / "model.urdf").string()).c_str(), nullptr,
+                               error, sizeof(error));
+  if (welded == nullptr) throw std::runtime_error(std::string("MuJoCo: ") + error);
+  const std::string mjcf = (dir / "model.xml").string();
+  mj_saveLastXML(mjcf.c_str(), welded, error, sizeof(error));
+  mj_deleteModel(welded);
+
+  // free root at robot3d's spawn pose, ground plane, servos, time step
+  tinyxml2::XMLDocument doc;
+  doc.LoadFile(mjcf.c_str());
+  tinyxml2::XMLElement* root = doc.RootElement();
+  tinyxml2::XMLElement* option = root->FirstChildElement("option");
+  if (option == nullptr) option = root->InsertNewChildElement("option");
+  robot3d::SimOptions defaults;
+  const robot3d::State probe(r3d, defaults);
+  const Eigen::Vector3d spawn = probe.spawn_offset();
+  tinyxml2::XMLElement* world = root->FirstChildElement("worldbody");
+  tinyxml2::XMLElement* body = world->FirstChildElement("body");
+  body->SetAttribute("pos", (std::to_string(spawn.x()) + " " + std::to_string(spawn.y()) + " " +
+                             std::to_string(spawn.z()))
+                                .c_str());
+  body->InsertFirstChild(doc.NewElement("freejoint"));
+  tinyxml2::XMLElement* plane = doc.NewElement("geom");
+  plane->SetAttribute("type", "plane");
+  plane->SetAttribute("size", "0 0 1");
+  world->InsertFirstChild(plane);
+  tinyxml2::XMLElement* actuators = root->InsertNewChildElement("actuator");
+  for (const robot3d::ModelJoint& j : r3d.joints) {
+    if (!j.actuated()) continue;
+    tinyxml2::XMLElement* servo = actuators->InsertNewChildElement("position");
+    servo->SetAttribute("joint", j.name.c_str());
+    servo->SetAttribute("kp", 10.0);
+    servo->SetAttribute("forcelimited", "true");
+    servo->SetAttribute("forcerange",
+                        (std::to_string(-j.effort) + " " + std::to_string(j.effort)).c_str());
+  }
+  doc.SaveFile(mjcf.c_str());
+  out.model = mj_loadXML(mjcf.c_str(), nullptr, error, sizeof(error));
+  if (out.model == nullptr) throw std::runtime_error(std::string("MuJoCo MJCF: ") + error);
+}
+
+Result RunMujoco(const mjModel* model, const Settings& s) {
+  mjModel* m = mj_copyModel(nullptr, model);
+  m->opt.timestep = s.dt;
+  mjData* d = mj_makeData(m);
+  mj_forward(m, d);
+  const double x0 = d->subtree_com[3 * 1 + 0];  // the free root's subtree: the whole organism
+  const auto steps = static_cast<long>(std::llround(s.duration / s.dt));
+  const double start = ThreadSeconds();
+  for (long k = 0; k < steps; ++k) {
+    for (int a = 0; a < m->nu; ++a) {
+      d->ctrl[a] = robot3d::TravellingSine(a, d->time, s.amplitude, s.frequency, s.phase_lag);
+    }
+    mj_step(m, d);
+  }
+  const double wall = ThreadSeconds() - start;
+  Result r{static_cast<double>(steps) / wall, d->subtree_com[3 * 1 + 0] - x0};
+  mj_deleteData(d);
+  mj_deleteModel(m);
+  return r;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Settings s;
+  std::vector<std::string> files;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> double {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "%s needs a value\n", a.c_str());
+        std::exit(2);
+      }
+      return std::atof(argv[++i]);
+    };
+    if (a == "--duration")
+      s.duration = value();
+    else if (a == "--dt")
+      s.dt = value();
+    else if (a == "--repeat")
+      s.repeat = static_cast<int>(value());
+    else if (a == "--iterations")
+      s.iterations = static_cast<int>(value());
+    else
+      files.push_back(a);
+  }
+  if (files.empty()) files = {"morphologies/caterpillar.urdf", "tests/robot3d/data/chain7.urdf"};
+  std::printf("# %g s at dt %g s, best of %d alternating runs, robot3d QuickStep %d iterations\n",
+              s.duration, s.dt, s.repeat, s.iterations);
+  std::printf("%-36s %14s %14s %7s %10s %10s\n", "model", "robot3d st/s", "MuJoCo st/s", "ratio",
+              "r3d dx m", "mj dx m");
+  int status = 0;
+  for (const std::string& file : files) {
+    try {
+      const robot3d::Model model = robot3d::LoadModel(file);
+      MujocoModel mj;
+      LoadMujoco(model, file, mj);
+      Result best_r3d, best_mj;
+      for (int r = 0; r < s.repeat; ++r) {
+        const Result a = RunRobot3d(model, s);
+        const Result b = RunMujoco(mj.model, s);
+        if (a.steps_per_second > best_r3d.steps_per_second) best_r3d = a;
+        if (b.steps_per_second > best_mj.steps_per_second) best_mj = b;
+      }
+      std::printf("%-36s %14.0f %14.0f %7.2f %10.3f %10.3f\n", file.c_str(),
+                  best_r3d.steps_per_second, best_mj.steps_per_second,
+                  best_r3d.steps_per_second / best_mj.steps_per_second, best_r3d.displacement_x,
+                  best_mj.displacement_x);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "%s: %s\n", file.c_str(), e.what());
+      status = 2;
+    }
+  }
+  return status;
+}
