@@ -3,3 +3,12 @@ add_test(NAME evorof_cli_run COMMAND ${PROJECT_SOURCE_DIR}/tests/evorof/app/cli_
                                      ${PROJECT_BINARY_DIR}/bin
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(evorof_cli_run PROPERTIES LABELS integration TIMEOUT 120)
+
+# a reduced neuroevolution benchmark (3 seeds per task) against the required medians;
+# label slow: not part of tools/test, run with ctest -L slow
+add_test(NAME neuroevolution_benchmark
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/benchmark_neuroevolution --seeds 3
+                 --jobs 2 --evorof ${PROJECT_BINARY_DIR}/bin/evorof
+                 --out ${PROJECT_BINARY_DIR}/runs/benchmark-reduced --check
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(neuroevolution_benchmark PROPERTIES LABELS slow TIMEOUT 1800)
