@@ -4,7 +4,8 @@
 find_package(Threads REQUIRED)
 
 add_library(robot3d_render STATIC image.cc font.cc scene.cc camera.cc renderer.cc
-                                  frame_schedule.cc video_writer.cc recorder.cc)
+                                  frame_schedule.cc video_writer.cc recorder.cc state_scene.cc)
 add_library(robot3d::render ALIAS robot3d_render)
-target_link_libraries(robot3d_render PUBLIC evorof::common Eigen3::Eigen Threads::Threads
+# robot3d for the adapter from simulation states (state_scene.h); robot3d itself never links GL
+target_link_libraries(robot3d_render PUBLIC robot3d evorof::common Eigen3::Eigen Threads::Threads
                                      PRIVATE PkgConfig::OSMESA PNG::PNG project_warnings)

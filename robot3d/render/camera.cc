@@ -48,11 +48,11 @@ CameraView Camera::Update(double time, const Eigen::Vector3d& target, double tar
     started_ = true;
     smoothed_ = target;
     last_time_ = time;
-    // frame the organism: its radius takes about a quarter of the image height
+    // frame the organism: its diameter takes about 70% of the image height
     const double half_fov = 0.5 * options_.fov_deg * kDegree;
     distance_ = options_.distance > 0
                     ? options_.distance
-                    : std::max(0.6, 4.0 * std::max(target_radius, 0.05) / std::tan(half_fov) * 0.5);
+                    : std::max(0.4, 1.4 * std::max(target_radius, 0.05) / std::tan(half_fov));
   } else if (target.allFinite()) {
     const double dt = std::max(time - last_time_, 0.0);
     last_time_ = std::max(time, last_time_);

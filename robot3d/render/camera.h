@@ -19,7 +19,8 @@ struct CameraOptions {
   CameraMode mode = CameraMode::kFollow;
   double fov_deg = 45;  ///< vertical field of view, degrees
   /// Distance from the target (follow, orbit) or height above it (top), m; <= 0: chosen at the
-  /// first frame from the organism's radius so that it fills about half the image height.
+  /// first frame from the organism's radius r: 1.4 r / tan(fov / 2), at least 0.4 m (its
+  /// diameter then spans about 70% of the image height).
   double distance = 0;
   double elevation_deg = 30;    ///< follow and orbit: angle of the eye above the horizontal
   double azimuth_deg = -70;     ///< follow, orbit start: direction target -> eye, from +x, CCW

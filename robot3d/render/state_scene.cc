@@ -1,0 +1,123 @@
+#include "robot3d/render/state_scene.h"
+
+#include <utility>
+
+#include "robot3d/common/error.h"
+
+namespace robot3d::render {
+
+ModuleType ModuleTypeFromName(std::string_view name) {
+  if (name == "backbone") return ModuleType::kBackbone;
+  if (name == "scout") return ModuleType::kScout;
+  if (name == "activewheel") return ModuleType::kActiveWheel;
+  return ModuleType::kOther;
+}
+
+void StateSceneBuilder::Build(const State& state, Scene& scene) {
+  scene.drawables.clear();
+  scene.zones.clear();
+  ListGeoms(state, set_, geoms_);
+  for (const SceneGeom& g : geoms_) {
+    Drawable d;
+    switch (g.type) {
+      case ShapeType::kBox:
+        d.shape = Drawable::Shape::kBox;
+        d.half_extents = 0.5 * g.size;
+        break;
+      case ShapeType::kCylinder:
+        d.shape = Drawable::Shape::kCylinder;
+        d.radius = g.size.x();
+        d.length = g.size.z();
+        break;
+      case ShapeType::kSphere:
+        d.shape = Drawable::Shape::kSphere;
+        d.radius = g.size.x();
+        break;
+      case ShapeType::kMesh: {
+        if (g.mesh == nullptr) continue;
+        auto& converted = meshes_[g.mesh];
+        if (!converted) {
+          // vertices are already scaled by the loader
+          std::vector<Eigen::Vector3f> vertices;
+          vertices.reserve(g.mesh->vertices.size() / 3);
+          for (std::size_t i = 0; i + 2 < g.mesh->vertices.size(); i += 3) {
+            vertices.emplace_back(g.mesh->vertices[i], g.mesh->vertices[i + 1],
+                                  g.mesh->vertices[i + 2]);
+          }
+          std::vector<std::array<std::uint32_t, 3>> triangles;
+          triangles.reserve(g.mesh->triangle_count());
+          for (std::size_t t = 0; t < g.mesh->triangle_count(); ++t) {
+            triangles.push_back({static_cast<std::uint32_t>(g.mesh->indices[3 * t]),
+                                 static_cast<std::uint32_t>(g.mesh->indices[3 * t + 1]),
+                                 static_cast<std::uint32_t>(g.mesh->indices[3 * t + 2])});
+          }
+          converted = MakeTriangleMesh(std::move(vertices), std::move(triangles));
+        }
+        d.shape = Drawable::Shape::kMesh;
+        d.mesh = converted;
+        break;
+      }
+    }
+    d.position = g.pose.translation();
+    d.rotation = g.pose.linear();
+    d.module_id = g.module;
+    d.module_type =
+        g.module_type != nullptr ? ModuleTypeFromName(*g.module_type) : ModuleType::kOther;
+    scene.drawables.push_back(std::move(d));
+  }
+
+  // the arena: boxes (walls, boxes, maze cells) turned by their yaw, target discs
+  const Arena& arena = SceneArena(state);
+  scene.ground.visible = arena.ground;
+  for (const ArenaBox& box : arena.boxes) {
+    Drawable d = Drawable::Box(0.5 * box.size, box.center);
+    d.rotation = Eigen::AngleAxisd(box.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    d.module_type = ModuleType::kArena;
+    scene.drawables.push_back(std::move(d));
+  }
+  for (const robot3d::TargetZone& target : arena.targets) {
+    TargetZone zone;
+    zone.centre = target.center;
+    zone.radius = target.radius;
+    scene.zones.push_back(zone);
+  }
+}
+
+RecordingOptions ResolveRecordingFlags(const RecordingFlags& flags) {
+  auto with_flag = [](const char* flag, auto&& parse) {
+    try {
+      return parse();
+    } catch (const Error& e) {
+      throw Error(std::string(flag) + ": " + e.what());
+    }
+  };
+  RecordingOptions options;
+  options.video = flags.video;
+  options.frames_dir = flags.frames;
+  options.filmstrip = flags.filmstrip;
+  options.filmstrip_every = flags.every;
+  options.snapshot_dir = flags.snapshot_dir;
+  options.fps = flags.fps;
+  options.overlay = flags.overlay;
+  options.progress = flags.progress;
+  options.video_options.preset = "ultrafast";
+  options.size = with_flag("--size", [&] { return ParseImageSize(flags.size); });
+  options.camera.mode = with_flag("--camera", [&] { return ParseCameraMode(flags.camera); });
+  options.render.colour_mode = with_flag("--colour", [&] { return ParseColourMode(flags.colour); });
+  if (!flags.snapshot.empty()) {
+    options.snapshot_times = with_flag("--snapshot", [&] { return ParseTimeList(flags.snapshot); });
+  }
+  if (options.camera.mode == CameraMode::kTop) options.camera.smoothing_time = 1.0;
+  return options;
+}
+
+StateRecorder::StateRecorder(const RecordingOptions& options, double dt, double duration)
+    : recorder_(options, dt, duration) {}
+
+void StateRecorder::Observe(const State& state) {
+  if (!recorder_.WantsStep(state.steps())) return;
+  builder_.Build(state, scene_);
+  recorder_.Record(state.steps(), scene_, state.CenterOfMass());
+}
+
+}  // namespace robot3d::render

@@ -1,0 +1,89 @@
+#pragma once
+// The adapter from the simulator to the renderer: a State's geoms (world
+// poses, shapes, module ids and types) and its arena become a render Scene,
+// and StateRecorder records a run from the states it is shown.
+//
+// Command-line wiring (robot3d run): fill RecordingFlags from the flags,
+// build a StateRecorder from ResolveRecordingFlags(...) before simulating,
+// call Observe(state) once after building the State and after every Step,
+// and Finish() at the end.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <unordered_map>
+#include <vector>
+
+#include "robot3d/render/recorder.h"
+#include "robot3d/render/scene.h"
+#include "robot3d/sim/scene.h"
+#include "robot3d/sim/state.h"
+
+namespace robot3d::render {
+
+/// The module type of a Model module type name: "backbone", "scout", "activewheel"; anything
+/// else (e.g. "link" of plain URDF) is kOther.
+ModuleType ModuleTypeFromName(std::string_view name);
+
+/// Builds scenes from states; keeps the converted meshes of one Model between frames (the
+/// Model must outlive the builder).
+class StateSceneBuilder {
+ public:
+  explicit StateSceneBuilder(GeomSet set = GeomSet::kVisual) : set_(set) {}
+
+  /// Fills `scene` (its drawables and zones replaced) with the organism's geoms at the state's
+  /// pose, the arena's walls, boxes and maze cells, and its target zones (discs); the ground
+  /// is hidden when the arena has none.
+  void Build(const State& state, Scene& scene);
+
+ private:
+  GeomSet set_;
+  std::vector<SceneGeom> geoms_;
+  std::unordered_map<const robot3d::TriangleMesh*, std::shared_ptr<const TriangleMesh>> meshes_;
+};
+
+/// The rendering flags of `robot3d run`, as typed.
+struct RecordingFlags {
+  std::string video;               ///< --video OUT.mp4
+  double fps = 30;                 ///< --fps
+  std::string size = "1280x720";   ///< --size WxH
+  std::string camera = "follow";   ///< --camera follow|fixed|top|orbit
+  std::string colour = "type";     ///< --colour type|id
+  std::string frames;              ///< --frames DIR
+  std::string snapshot;            ///< --snapshot T1,T2,...
+  std::string snapshot_dir = ".";  ///< --snapshot-dir DIR
+  std::string filmstrip;           ///< --filmstrip OUT.png
+  double every = 1.0;              ///< --every S
+  bool overlay = true;             ///< --no-overlay clears it
+  bool progress = true;            ///< progress line on stderr
+};
+
+/// Parses the flags into recording options (video preset ultrafast, see docs/rendering.md);
+/// throws robot3d::Error naming the flag (e.g. "--size: image size '12x': ...").
+RecordingOptions ResolveRecordingFlags(const RecordingFlags& flags);
+
+/// A Recorder fed with simulation states.
+class StateRecorder {
+ public:
+  /// Checks the options and opens the outputs for a run of `duration` s stepped by `dt` s;
+  /// throws robot3d::Error before anything is simulated.
+  StateRecorder(const RecordingOptions& options, double dt, double duration);
+
+  /// True when at least one output is on.
+  bool active() const { return recorder_.active(); }
+  /// Records the state if one of the outputs wants its step (state.steps()); the camera
+  /// follows the organism's centre of mass.
+  void Observe(const State& state);
+  /// Closes the video and writes the filmstrip; throws robot3d::Error.
+  RecordingSummary Finish() { return recorder_.Finish(); }
+
+  Recorder& recorder() { return recorder_; }
+
+ private:
+  Recorder recorder_;
+  StateSceneBuilder builder_;
+  Scene scene_;
+};
+
+}  // namespace robot3d::render
