@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include <assimp/config.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 #include <assimp/Importer.hpp>
@@ -43,6 +44,9 @@ std::shared_ptr<const TriangleMesh> LoadMesh(const std::string& path, const Eige
     throw Error(where, "mesh file '" + path + "' not found");
   }
   Assimp::Importer importer;
+  // URDF meshes are z-up in metres: keep COLLADA's axes (assimp would turn them
+  // y-up) but apply its <unit meter=...>
+  importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
   const aiScene* scene = importer.ReadFile(
       path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType);
   if (scene == nullptr || scene->mRootNode == nullptr) {

@@ -154,6 +154,10 @@ void State::Build() {
         dJointSetSliderParam(js.id, dParamLoStop, mj.lower);
         dJointSetSliderParam(js.id, dParamHiStop, mj.upper);
       }
+      js.motor = dJointCreateLMotor(o.world, nullptr);
+      dJointAttach(js.motor, child, parent);
+      dJointSetLMotorNumAxes(js.motor, 1);
+      dJointSetLMotorAxis(js.motor, 0, 1, mj.axis.x(), mj.axis.y(), mj.axis.z());
     } else {
       js.id = dJointCreateHinge(o.world, nullptr);
       dJointAttach(js.id, child, parent);
@@ -166,6 +170,14 @@ void State::Build() {
         dJointSetHingeParam(js.id, dParamLoStop, std::max(mj.lower, -std::numbers::pi));
         dJointSetHingeParam(js.id, dParamHiStop, std::min(mj.upper, std::numbers::pi));
       }
+      // the motor is a separate joint: a hinge's own motor, when it pushes away
+      // from a stop the joint rests on, applies its whole force explicitly
+      // (ODE's addLimot), which flings light links (fingers) off at once
+      js.motor = dJointCreateAMotor(o.world, nullptr);
+      dJointAttach(js.motor, child, parent);
+      dJointSetAMotorMode(js.motor, dAMotorUser);
+      dJointSetAMotorNumAxes(js.motor, 1);
+      dJointSetAMotorAxis(js.motor, 0, 1, mj.axis.x(), mj.axis.y(), mj.axis.z());
     }
   }
 

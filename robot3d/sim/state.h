@@ -103,7 +103,8 @@ class State {
  private:
   struct Ode;
   struct JointState {
-    dJointID id = nullptr;
+    dJointID id = nullptr;     ///< hinge or slider (with the URDF stops)
+    dJointID motor = nullptr;  ///< AMotor / LMotor on the same axis: servo, wheel, brake
     JointMode mode = JointMode::kPassive;
     double target = 0.0;
     bool hinge = true;

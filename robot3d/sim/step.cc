@@ -40,11 +40,11 @@ void State::ApplyActuators() {
       if (mj.damping > 0) force += mj.damping * std::abs(JointVelocity(static_cast<int>(j)));
     }
     if (js.hinge) {
-      dJointSetHingeParam(js.id, dParamVel, velocity);
-      dJointSetHingeParam(js.id, dParamFMax, force);
+      dJointSetAMotorParam(js.motor, dParamVel, velocity);
+      dJointSetAMotorParam(js.motor, dParamFMax, force);
     } else {
-      dJointSetSliderParam(js.id, dParamVel, velocity);
-      dJointSetSliderParam(js.id, dParamFMax, force);
+      dJointSetLMotorParam(js.motor, dParamVel, velocity);
+      dJointSetLMotorParam(js.motor, dParamFMax, force);
     }
   }
 }

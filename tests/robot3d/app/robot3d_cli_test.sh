@@ -63,6 +63,17 @@ for m in caterpillar hexapod snake cross t_shape; do
   check_json "$tmp/check.out" modules links joints total_mass || say "check $m summary"
 done
 
+# robot descriptions shaped like published ones: package:// meshes, 50 links
+arm=tests/robot3d/data/arm_description
+"$bin" check $arm/urdf/arm.urdf --package arm_description=$arm >"$tmp/arm.out" || say "check arm exited $?"
+"$bin" run $arm/urdf/arm.urdf --package arm_description=$arm --duration 2 >"$tmp/arm.out" || say "run arm exited $?"
+ROS_PACKAGE_PATH=$root/tests/robot3d/data "$bin" check $arm/urdf/arm.urdf >/dev/null || say "arm via ROS_PACKAGE_PATH"
+for controller in sine none; do
+  "$bin" run tests/robot3d/data/humanoid50.urdf --controller $controller --duration 2 >"$tmp/h.out" \
+    || say "humanoid ($controller) exited $?"
+done
+check_json "$tmp/h.out" $keys || say "humanoid summary"
+
 # bad input: exit 2 and exactly one stderr line naming the file and the element
 expect_bad() {  # name element args...
   local name=$1 element=$2; shift 2
