@@ -39,6 +39,10 @@ find_package(benchmark QUIET)
 require_found(benchmark_FOUND libbenchmark-dev "Google Benchmark")
 find_package(mujoco QUIET)
 require_found(mujoco_FOUND libmujoco-dev "MuJoCo (benchmark peer)")
+# Debian's mujoco target names the qhull headers, which come with another package
+if(NOT EXISTS /usr/include/libqhull_r)
+  message(FATAL_ERROR "qhull headers not found: install the Debian package 'libqhull-dev' (or run tools/setup)")
+endif()
 
 # pkg-config packages
 pkg_check_modules(ODE QUIET IMPORTED_TARGET ode)
