@@ -49,7 +49,7 @@ int RunCommand(const RunOptions& options) {
   experiment_options.seed = options.seed;
   experiment_options.overrides = options.overrides;
   Experiment experiment =
-      LoadExperiment(options.experiment, experiment_options, FactoryControllers());
+      LoadExperiment(options.experiment, experiment_options, FactoryControllers(), FactoryLoader());
   const std::uint64_t seed = experiment.settings.seed;
   std::string out = options.out;
   if (out.empty()) {

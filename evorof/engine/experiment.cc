@@ -44,7 +44,8 @@ void ApplyOverride(toml::table& table, const std::string& assignment) {
 }
 
 Experiment BuildExperiment(const toml::table& table, const std::string& file,
-                           const ControllerMakeFunction& make_controller) {
+                           const ControllerMakeFunction& make_controller,
+                           const ControllerLoadFunction& load_controller) {
   Experiment experiment;
   experiment.file = file;
   toml::table* resolved = &experiment.resolved;
@@ -75,11 +76,15 @@ Experiment BuildExperiment(const toml::table& table, const std::string& file,
                   "only used with type = \"external\"");
     std::unique_ptr<Environment> task = EnvironmentRegistry::Instance().Make(type, environment);
     environment.Finish();
-    if (workers != 1)
+    if (workers == 1) {
+      experiment.wrapper = std::make_unique<PlainWrapper>(std::move(task));
+    } else if (!load_controller) {
       throw Error(SourceLocation{file, 0, "environment.workers"},
-                  "in-process environments run with workers = 1; parallel workers need "
-                  "type = \"external\"");
-    experiment.wrapper = std::make_unique<PlainWrapper>(std::move(task));
+                  "worker processes need controllers that can be restored from their text");
+    } else {
+      experiment.wrapper =
+          std::make_unique<ParallelPlainWrapper>(std::move(task), workers, load_controller);
+    }
   }
 
   ConfigSection stop = root.Section("stop");
@@ -129,7 +134,8 @@ Experiment BuildExperiment(const toml::table& table, const std::string& file,
 }
 
 Experiment LoadExperiment(const std::string& path, const ExperimentOptions& options,
-                          const ControllerMakeFunction& make_controller) {
+                          const ControllerMakeFunction& make_controller,
+                          const ControllerLoadFunction& load_controller) {
   toml::table table = ParseTomlFile(path);
   for (const std::string& assignment : options.overrides) ApplyOverride(table, assignment);
   if (options.seed) {
@@ -137,7 +143,7 @@ Experiment LoadExperiment(const std::string& path, const ExperimentOptions& opti
       throw Error(SourceLocation{"--seed", 0, ""}, "must be below 2^63");
     ApplyOverride(table, "run.seed=" + std::to_string(*options.seed));
   }
-  return BuildExperiment(table, path, make_controller);
+  return BuildExperiment(table, path, make_controller, load_controller);
 }
 
 }  // namespace evorof

@@ -14,6 +14,7 @@
 #include "evorof/control/evolvable.h"
 #include "evorof/engine/engine.h"
 #include "evorof/engine/selection.h"
+#include "evorof/wrapper/parallel_plain_wrapper.h"
 #include "evorof/wrapper/wrapper.h"
 
 namespace evorof {
@@ -24,6 +25,8 @@ using ControllerMakeFunction = std::function<std::unique_ptr<Evolvable>(
 
 /// The registered controller types (ControllerFactory::Instance()).
 ControllerMakeFunction FactoryControllers();
+/// Restores controllers of the registered types (ControllerFactory::Load).
+ControllerLoadFunction FactoryLoader();
 
 struct ExperimentOptions {
   std::optional<std::uint64_t> seed;   ///< replaces [run] seed
@@ -46,12 +49,16 @@ struct Experiment {
 void ApplyOverride(toml::table& table, const std::string& assignment);
 
 /// Reads an experiment table (`file` names it in errors). Throws evorof::Error
-/// for unknown keys, values out of range and unknown types.
+/// for unknown keys, values out of range and unknown types. `load_controller`
+/// restores controllers in worker processes (in-process environments with
+/// workers > 1); without it such a configuration is an error.
 Experiment BuildExperiment(const toml::table& table, const std::string& file,
-                           const ControllerMakeFunction& make_controller);
+                           const ControllerMakeFunction& make_controller,
+                           const ControllerLoadFunction& load_controller = nullptr);
 
 /// Parses `path`, applies `options`, builds the experiment.
 Experiment LoadExperiment(const std::string& path, const ExperimentOptions& options,
-                          const ControllerMakeFunction& make_controller);
+                          const ControllerMakeFunction& make_controller,
+                          const ControllerLoadFunction& load_controller = nullptr);
 
 }  // namespace evorof

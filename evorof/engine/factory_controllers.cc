@@ -8,4 +8,10 @@ ControllerMakeFunction FactoryControllers() {
   };
 }
 
+ControllerLoadFunction FactoryLoader() {
+  return [](const std::string& text, const std::string& source) {
+    return ControllerFactory::Instance().Load(text, source);
+  };
+}
+
 }  // namespace evorof

@@ -46,6 +46,13 @@ check "grep -q '^generation [0-9]* *evaluations [0-9]* *best .* mean .* eval/s' 
 check "[ \"\$(sha256sum < '$tmp/a/fitness.csv')\" != \"\$(sha256sum < '$tmp/c/fitness.csv')\" ]" \
   "another seed gave the same fitness.csv"
 
+# in-process tasks with worker processes: the same fitness.csv as in one process
+"$evorof" run experiments/xor.toml --seed 7 --out "$tmp/w3" --quiet --set stop.max_evaluations=20000 \
+  --set environment.workers=3 >/dev/null 2>"$tmp/w3.err"
+check "[ \$? -eq 0 ]" "xor with 3 workers failed: $(cat "$tmp/w3.err")"
+check "[ \"\$(sha256sum < '$tmp/a/fitness.csv')\" = \"\$(sha256sum < '$tmp/w3/fitness.csv')\" ]" \
+  "xor: fitness.csv differs between 1 and 3 worker processes"
+
 # replay the best genome on the four XOR inputs: it answers XOR
 "$evorof" replay "$tmp/a/best/champion.genome" --inputs tests/evorof/app/xor_inputs.csv >"$tmp/r.csv"
 check "[ \$? -eq 0 ]" "replay failed"

@@ -20,6 +20,10 @@ class VectorEvolvable : public Evolvable {
   explicit VectorEvolvable(int n, double sigma = 0.1)
       : genes_(static_cast<std::size_t>(n), 0.0), sigma_(sigma) {}
 
+  /// A vector with the given genes (as restored from Serialize()).
+  explicit VectorEvolvable(std::vector<double> genes, double sigma = 0.1)
+      : genes_(std::move(genes)), sigma_(sigma) {}
+
   std::string type() const override { return "vector"; }
   void Initialize(Rng& rng) override {
     for (double& g : genes_) g = rng.Uniform(-1.0, 1.0);
