@@ -2,6 +2,7 @@
 // the organism.
 
 #include <cmath>
+#include <filesystem>
 #include <numbers>
 
 #include <gmock/gmock.h>
@@ -90,6 +91,33 @@ TEST(ArenaTest, WallStopsASlidingBox) {
   ASSERT_FALSE(state.diverged());
   // resting against the wall face at x = 0.5: centre at 0.45
   EXPECT_NEAR(state.CenterOfMass().x(), 0.45, 2e-3);
+}
+
+TEST(ArenaTest, ShippedArenasLoadAndHoldTheCaterpillar) {
+  const Model model = LoadModel("morphologies/caterpillar.urdf");
+  int files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator("models/arenas")) {
+    if (entry.path().extension() != ".arena") continue;
+    ++files;
+    SimOptions options;
+    options.arena = LoadArenaFile(entry.path().string());
+    State state(model, options);
+    // no obstacle covers a module (0.05 m half size) at the spawn pose
+    for (int m = 0; m < 5; ++m) {
+      const Eigen::Vector3d p = state.ModulePosition(m);
+      for (const ArenaBox& box : options.arena.boxes) {
+        const Eigen::Vector2d local =
+            Eigen::Rotation2Dd(-box.yaw) * Eigen::Vector2d((p - box.center).head<2>());
+        const bool inside = std::abs(local.x()) < 0.5 * box.size.x() + 0.05 &&
+                            std::abs(local.y()) < 0.5 * box.size.y() + 0.05;
+        EXPECT_FALSE(inside) << entry.path() << ": module " << m << " in a box of line "
+                             << box.line;
+      }
+    }
+    for (int k = 0; k < 400; ++k) Step(model, state, 0.005);
+    EXPECT_FALSE(state.diverged()) << entry.path();
+  }
+  EXPECT_EQ(files, 5);
 }
 
 }  // namespace
