@@ -38,7 +38,53 @@ std::string FormatNumber(double value) {
   return buffer;
 }
 
+// BT.709 luma and chroma weights scaled to limited range (219 and 224 steps), 16-bit fixed point
+constexpr double kKr = 0.2126, kKb = 0.0722, kKg = 1 - kKr - kKb;
+constexpr int Fixed(double v) { return static_cast<int>(v * 65536.0 + (v < 0 ? -0.5 : 0.5)); }
+constexpr int kYr = Fixed(219.0 / 255 * kKr), kYg = Fixed(219.0 / 255 * kKg),
+              kYb = Fixed(219.0 / 255 * kKb);
+constexpr int kUr = Fixed(-224.0 / 255 * 0.5 * kKr / (1 - kKb)),
+              kUg = Fixed(-224.0 / 255 * 0.5 * kKg / (1 - kKb)), kUb = Fixed(224.0 / 255 * 0.5);
+constexpr int kVr = Fixed(224.0 / 255 * 0.5), kVg = Fixed(-224.0 / 255 * 0.5 * kKg / (1 - kKr)),
+              kVb = Fixed(-224.0 / 255 * 0.5 * kKb / (1 - kKr));
+
 }  // namespace
+
+void RgbToYuv420(const std::uint8_t* rgb, int width, int height, std::uint8_t* yuv) {
+  std::uint8_t* y_plane = yuv;
+  std::uint8_t* u_plane = yuv + static_cast<std::size_t>(width) * height;
+  std::uint8_t* v_plane = u_plane + static_cast<std::size_t>(width / 2) * (height / 2);
+  const std::size_t stride = static_cast<std::size_t>(width) * 3;
+  for (int y = 0; y < height; y += 2) {
+    const std::uint8_t* row0 = rgb + static_cast<std::size_t>(y) * stride;
+    const std::uint8_t* row1 = row0 + stride;
+    std::uint8_t* y0 = y_plane + static_cast<std::size_t>(y) * width;
+    std::uint8_t* y1 = y0 + width;
+    std::uint8_t* u = u_plane + static_cast<std::size_t>(y / 2) * (width / 2);
+    std::uint8_t* v = v_plane + static_cast<std::size_t>(y / 2) * (width / 2);
+    for (int x = 0; x < width; x += 2) {
+      const std::uint8_t* a = row0 + 3 * x;
+      const std::uint8_t* b = row1 + 3 * x;
+      // luma per pixel: 16 + weights . rgb, rounded
+      y0[x] = static_cast<std::uint8_t>(
+          (kYr * a[0] + kYg * a[1] + kYb * a[2] + (16 << 16) + 32768) >> 16);
+      y0[x + 1] = static_cast<std::uint8_t>(
+          (kYr * a[3] + kYg * a[4] + kYb * a[5] + (16 << 16) + 32768) >> 16);
+      y1[x] = static_cast<std::uint8_t>(
+          (kYr * b[0] + kYg * b[1] + kYb * b[2] + (16 << 16) + 32768) >> 16);
+      y1[x + 1] = static_cast<std::uint8_t>(
+          (kYr * b[3] + kYg * b[4] + kYb * b[5] + (16 << 16) + 32768) >> 16);
+      // chroma of the 2x2 block's mean colour (sums of four, weights divided by 4 in the shift)
+      const int r = a[0] + a[3] + b[0] + b[3];
+      const int g = a[1] + a[4] + b[1] + b[4];
+      const int bl = a[2] + a[5] + b[2] + b[5];
+      u[x / 2] =
+          static_cast<std::uint8_t>((kUr * r + kUg * g + kUb * bl + (128 << 18) + (1 << 17)) >> 18);
+      v[x / 2] =
+          static_cast<std::uint8_t>((kVr * r + kVg * g + kVb * bl + (128 << 18) + (1 << 17)) >> 18);
+    }
+  }
+}
 
 std::string FindExecutable(const std::string& name) {
   if (name.empty()) return "";
@@ -128,12 +174,17 @@ VideoWriter::VideoWriter(const std::string& path, ImageSize size, const VideoOpt
   const std::string video_size = std::to_string(size.width) + "x" + std::to_string(size.height);
   const std::string fps = FormatNumber(options.fps);
   const std::string crf = std::to_string(options.crf);
-  std::vector<std::string> args = {
-      ffmpeg,      "-hide_banner", "-loglevel", "error",       "-y",       "-f",
-      "rawvideo",  "-pix_fmt",     "rgb24",     "-video_size", video_size, "-framerate",
-      fps,         "-i",           "pipe:0",    "-an",         "-c:v",     "libx264",
-      "-preset",   options.preset, "-crf",      crf,           "-pix_fmt", "yuv420p",
-      "-movflags", "+faststart",   "-f",        "mp4",         path};
+  // input: raw yuv420p frames on stdin; output: H.264 in MP4, tagged BT.709 limited range
+  std::vector<std::string> args = {ffmpeg, "-hide_banner", "-loglevel", "error", "-y"};
+  for (const char* a : {"-f", "rawvideo", "-pix_fmt", "yuv420p", "-video_size"}) args.push_back(a);
+  args.insert(args.end(), {video_size, "-framerate", fps, "-i", "pipe:0", "-an"});
+  args.insert(args.end(), {"-c:v", "libx264", "-preset", options.preset, "-crf", crf});
+  for (const char* a :
+       {"-pix_fmt", "yuv420p", "-colorspace", "bt709", "-color_primaries", "bt709", "-color_trc",
+        "bt709", "-color_range", "tv", "-movflags", "+faststart", "-f", "mp4"}) {
+    args.push_back(a);
+  }
+  args.push_back(path);
   std::vector<char*> argv;
   for (std::string& arg : args) argv.push_back(arg.data());
   argv.push_back(nullptr);
@@ -160,7 +211,7 @@ VideoWriter::VideoWriter(const std::string& path, ImageSize size, const VideoOpt
 
 VideoWriter::~VideoWriter() { Finish(false); }
 
-void VideoWriter::Write(Image frame) {
+void VideoWriter::Write(const Image& frame) {
   if (closed_) throw Error("video '" + path_ + "': write after close");
   if (frame.size() != size_) {
     throw Error("video '" + path_ + "': frame of " + std::to_string(frame.width()) + "x" +
@@ -174,7 +225,13 @@ void VideoWriter::Write(Image frame) {
     lock.unlock();
     throw Error("video '" + path_ + "': ffmpeg stopped (" + failure_ + "): " + FfmpegMessage());
   }
-  queue_.push_back(std::move(frame));
+  std::vector<std::uint8_t> buffer;
+  if (!spare_.empty()) {
+    buffer = std::move(spare_.back());
+    spare_.pop_back();
+  }
+  buffer.assign(frame.data(), frame.data() + frame.byte_size());
+  queue_.push_back(std::move(buffer));
   ++frames_queued_;
   changed_.notify_all();
 }
@@ -185,8 +242,9 @@ void VideoWriter::WriterLoop() {
   sigemptyset(&pipe_signal);
   sigaddset(&pipe_signal, SIGPIPE);
   pthread_sigmask(SIG_BLOCK, &pipe_signal, nullptr);
+  std::vector<std::uint8_t> yuv(static_cast<std::size_t>(size_.width) * size_.height * 3 / 2);
   for (;;) {
-    Image frame;
+    std::vector<std::uint8_t> frame;
     {
       std::unique_lock lock(mutex_);
       changed_.wait(lock, [&] { return done_ || !queue_.empty(); });
@@ -194,9 +252,14 @@ void VideoWriter::WriterLoop() {
       frame = std::move(queue_.front());
       queue_.pop_front();
     }
+    RgbToYuv420(frame.data(), size_.width, size_.height, yuv.data());
+    {
+      std::lock_guard lock(mutex_);
+      spare_.push_back(std::move(frame));
+    }
     changed_.notify_all();
-    const std::uint8_t* data = frame.data();
-    std::size_t left = frame.byte_size();
+    const std::uint8_t* data = yuv.data();
+    std::size_t left = yuv.size();
     while (left > 0) {
       const ssize_t n = write(pipe_fd_, data, left);
       if (n < 0 && errno == EINTR) continue;

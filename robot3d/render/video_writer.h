@@ -1,7 +1,8 @@
 #pragma once
-// H.264 video through an ffmpeg child process: raw RGB24 frames are piped to
-// its stdin from a writer thread (so the next frame renders while ffmpeg
-// encodes), and ffmpeg writes an MP4 (yuv420p, plays everywhere).
+// H.264 video through an ffmpeg child process. A writer thread converts each
+// RGB frame to YUV 4:2:0 (BT.709, limited range) and pipes it to ffmpeg's
+// stdin, so the next frame renders while this one is converted and encoded;
+// ffmpeg writes an MP4 (H.264, yuv420p, tagged BT.709: plays everywhere).
 
 #include <condition_variable>
 #include <cstdint>
@@ -9,6 +10,7 @@
 #include <mutex>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "robot3d/render/image.h"
 
@@ -31,6 +33,11 @@ std::string FindExecutable(const std::string& name);
 /// (install the Debian package 'ffmpeg') when it cannot be found. Call it before simulating.
 std::string RequireFfmpeg(const VideoOptions& options);
 
+/// Converts an RGB8 image with even width and height to planar YUV 4:2:0 (BT.709 limited
+/// range: Y 16..235, Cb/Cr 16..240; chroma from the mean of each 2x2 block) into `yuv`
+/// (width * height * 3 / 2 bytes: the Y plane, then Cb, then Cr).
+void RgbToYuv420(const std::uint8_t* rgb, int width, int height, std::uint8_t* yuv);
+
 /// Throws robot3d::Error when a file cannot be created at `path` (missing directory, no
 /// permission); `what` names the output ("--video"). Leaves no file behind.
 void CheckWritable(const std::string& path, const std::string& what);
@@ -46,9 +53,9 @@ class VideoWriter {
   VideoWriter(const VideoWriter&) = delete;
   VideoWriter& operator=(const VideoWriter&) = delete;
 
-  /// Queues one frame (must have the video's size); blocks while the queue is full. Throws
-  /// robot3d::Error when ffmpeg has failed, with its last message.
-  void Write(Image frame);
+  /// Queues a copy of one frame (must have the video's size); blocks while the queue is full.
+  /// Throws robot3d::Error when ffmpeg has failed, with its last message.
+  void Write(const Image& frame);
 
   /// Sends the last frames, closes the pipe and waits for ffmpeg. Throws robot3d::Error when
   /// ffmpeg failed or fewer than 2 frames were written (the file is then removed).
@@ -73,7 +80,8 @@ class VideoWriter {
 
   std::mutex mutex_;
   std::condition_variable changed_;
-  std::deque<Image> queue_;
+  std::deque<std::vector<std::uint8_t>> queue_;   // RGB frames waiting for the writer
+  std::vector<std::vector<std::uint8_t>> spare_;  // RGB buffers to reuse
   bool done_ = false;
   bool failed_ = false;
   std::string failure_;

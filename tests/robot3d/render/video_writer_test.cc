@@ -83,6 +83,78 @@ TEST(VideoWriterTest, WritesH264Yuv420pWithTheFrameCountFpsAndSize) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(VideoWriterTest, YuvConversionFollowsBt709LimitedRange) {
+  // Rec. ITU-R BT.709: Y' = Kr R + Kg G + Kb B, Cb = (B - Y') / 1.8556, Cr = (R - Y') / 1.5748;
+  // 8-bit limited range: Y 16 + 219 Y', C 128 + 224 C
+  Image image(4, 2);
+  const Rgb8 colours[4] = {{255, 0, 0}, {0, 255, 0}, {20, 40, 250}, {255, 255, 255}};
+  for (int block = 0; block < 2; ++block) {
+    for (int y = 0; y < 2; ++y) {
+      for (int x = 0; x < 2; ++x) image.set(2 * block + x, y, colours[block + 2 * (x ^ y)]);
+    }
+  }
+  std::vector<std::uint8_t> yuv(4 * 2 * 3 / 2);
+  RgbToYuv420(image.data(), 4, 2, yuv.data());
+  auto luma = [](Rgb8 c) { return 0.2126 * c.r / 255 + 0.7152 * c.g / 255 + 0.0722 * c.b / 255; };
+  for (int y = 0; y < 2; ++y) {
+    for (int x = 0; x < 4; ++x) {
+      EXPECT_NEAR(yuv[y * 4 + x], 16 + 219 * luma(image.at(x, y)), 0.51) << x << "," << y;
+    }
+  }
+  for (int block = 0; block < 2; ++block) {
+    double r = 0, g = 0, b = 0;
+    for (int y = 0; y < 2; ++y) {
+      for (int x = 0; x < 2; ++x) {
+        const Rgb8 c = image.at(2 * block + x, y);
+        r += c.r / 255.0 / 4;
+        g += c.g / 255.0 / 4;
+        b += c.b / 255.0 / 4;
+      }
+    }
+    const double l = 0.2126 * r + 0.7152 * g + 0.0722 * b;
+    EXPECT_NEAR(yuv[8 + block], 128 + 224 * (b - l) / 1.8556, 0.51) << "Cb of block " << block;
+    EXPECT_NEAR(yuv[10 + block], 128 + 224 * (r - l) / 1.5748, 0.51) << "Cr of block " << block;
+  }
+  // white is Y 235, Cb = Cr = 128; black Y 16
+  Image white(2, 2, {255, 255, 255});
+  RgbToYuv420(white.data(), 2, 2, yuv.data());
+  EXPECT_EQ(yuv[0], 235);
+  EXPECT_EQ(yuv[4], 128);
+  EXPECT_EQ(yuv[5], 128);
+}
+
+TEST(VideoWriterTest, DecodedColoursMatchTheFramesWritten) {
+  // ffmpeg decodes the file (tagged BT.709) back to RGB: flat colours come back within a few
+  // levels; a BT.601/709 mix-up would shift saturated red or green by 20 or more
+  const auto dir = TempDir("colours");
+  const std::string path = (dir / "colours.mp4").string();
+  const Rgb8 colours[4] = {{220, 30, 30}, {30, 200, 40}, {40, 60, 210}, {128, 128, 128}};
+  {
+    VideoWriter video(path, {64, 64}, {.fps = 10, .crf = 10});
+    for (const Rgb8& c : colours) {
+      video.Write(Image(64, 64, c));
+      video.Write(Image(64, 64, c));
+    }
+    video.Close();
+  }
+  const std::string command = "ffmpeg -v error -i '" + path + "' -f rawvideo -pix_fmt rgb24 -";
+  FILE* pipe = popen(command.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  std::vector<std::uint8_t> frame(64 * 64 * 3);
+  int k = 0;
+  while (std::fread(frame.data(), 1, frame.size(), pipe) == frame.size()) {
+    const Rgb8& want = colours[k / 2];
+    const std::uint8_t* centre = &frame[(32 * 64 + 32) * 3];
+    EXPECT_NEAR(centre[0], want.r, 4) << "frame " << k;
+    EXPECT_NEAR(centre[1], want.g, 4) << "frame " << k;
+    EXPECT_NEAR(centre[2], want.b, 4) << "frame " << k;
+    ++k;
+  }
+  pclose(pipe);
+  EXPECT_EQ(k, 8);
+  std::filesystem::remove_all(dir);
+}
+
 TEST(VideoWriterTest, EmptyAndOneFrameVideosAreErrorsAndLeaveNoFile) {
   const auto dir = TempDir("short");
   for (int frames : {0, 1}) {
