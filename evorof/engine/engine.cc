@@ -293,7 +293,11 @@ RunSummary Engine::Run() {
         }
         if (stop) break;
         ++generation_;
-        for (IslandState& island : islands_) island.births_in_generation = 0;
+        // steady state: births beyond a generation count towards the next one
+        for (IslandState& island : islands_)
+          island.births_in_generation = island.selection->generational()
+                                            ? 0
+                                            : island.births_in_generation - settings_.population;
       }
       // breed what is evaluated next
       for (int i = 0; i < settings_.islands; ++i) {

@@ -77,6 +77,20 @@ TEST(EngineTest, TournamentImprovesTheSphere) {
   EXPECT_GT(summary.best_fitness, -0.01);
 }
 
+TEST(EngineTest, SteadyStateGenerationsArePopulationSizedWithSeveralOffspringPerStep) {
+  PlainWrapper wrapper(std::make_unique<SphereEnvironment>(3));
+  VectorEvolvable prototype(3);
+  EngineSettings s = Settings();
+  s.population = 10;
+  s.max_evaluations = 1000;
+  Engine engine(s, Selections("tournament", 1, 10, "offspring = 3"), wrapper, prototype, nullptr);
+  const RunSummary summary = engine.Run();
+  EXPECT_EQ(summary.evaluations, 1000);
+  // 10 initial + 990 offspring in steps of 3: generation ends carry the surplus over
+  EXPECT_GE(summary.generations, 99);
+  EXPECT_LE(summary.generations, 101);
+}
+
 TEST(EngineTest, StopsAtTheFirstCriterionReached) {
   PlainWrapper wrapper(std::make_unique<SphereEnvironment>(3));
   VectorEvolvable prototype(3);
