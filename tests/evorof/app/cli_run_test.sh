@@ -63,6 +63,14 @@ check "[ '$answers' = '0110' ]" "replayed XOR answers $answers"
 "$evorof" replay "$tmp/a/best/champion.genome" --inputs tests/evorof/app/xor_inputs.csv --out "$tmp/r2.csv"
 check "cmp -s '$tmp/r.csv' '$tmp/r2.csv'" "replay --out differs from stdout"
 
+# the fitness plot of a run directory is a PNG
+/usr/bin/python3 tools/plot_fitness "$tmp/a" --out "$tmp/fitness.png" >/dev/null
+check "[ \$? -eq 0 ]" "plot_fitness failed"
+check "[ \"\$(head -c 8 '$tmp/fitness.png' | od -An -tx1 | tr -d ' ')\" = 89504e470d0a1a0a ]" \
+  "plot_fitness did not write a PNG"
+/usr/bin/python3 tools/plot_fitness "$tmp/none" >/dev/null 2>&1
+check "[ \$? -ne 0 ]" "plot_fitness accepted a missing run directory"
+
 # user mistakes: exit code 2 and one line on stderr
 expect_error() {  # expected-text command...
   local want=$1; shift
