@@ -10,6 +10,7 @@ add_library(robot3d STATIC
   sim/state.cc
   sim/step.cc
   sim/scene.cc
+  sensors/sensors.cc
   comm/message_bus.cc)
 add_library(robot3d::robot3d ALIAS robot3d)
 target_link_libraries(robot3d PUBLIC evorof::common PkgConfig::ODE Eigen3::Eigen urdfdom::urdfdom_model
