@@ -33,7 +33,7 @@ CgeOptions ReadCgeOptions(ConfigSection& config) {
   StructuralMutationOptions& s = o.structure;
   s.add_forward_probability =
       config.Number("add_forward_jumper_probability", s.add_forward_probability, 0.0, 1.0);
-  s.add_recurrent_probability = config.Number("add_recurrent_jumper_probability", 0.05, 0.0, 1.0);
+  s.add_recurrent_probability = config.Number("add_recurrent_jumper_probability", 0.2, 0.0, 1.0);
   s.add_subgenome_probability =
       config.Number("add_subgenome_probability", s.add_subgenome_probability, 0.0, 1.0);
   s.remove_gene_probability =
