@@ -140,7 +140,7 @@ Experiment LoadExperiment(const std::string& path, const ExperimentOptions& opti
   for (const std::string& assignment : options.overrides) ApplyOverride(table, assignment);
   if (options.seed) {
     if (*options.seed > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max()))
-      throw Error(SourceLocation{"--seed", 0, ""}, "must be below 2^63");
+      throw Error(SourceLocation{"--seed", 0, ""}, "must be an integer in [0, 2^63 - 1]");
     ApplyOverride(table, "run.seed=" + std::to_string(*options.seed));
   }
   return BuildExperiment(table, path, make_controller, load_controller);
