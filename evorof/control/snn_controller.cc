@@ -137,15 +137,18 @@ std::unique_ptr<SnnController> SnnController::Load(const std::string& text,
       if (value == a) return value;
     parsed.Fail(*parsed.Find(key), "unknown value '" + value + "'");
   };
-  auto positive = [&](const std::string& key, double default_value) {
+  // the ranges of the [controller] keys (docs/controllers.md)
+  auto ranged = [&](const std::string& key, double default_value, double min, double max) {
     const double value = parsed.Number(key, default_value);
-    if (value <= 0) parsed.Fail(*parsed.Find(key), "must be positive");
+    if (value < min || value > max)
+      parsed.Fail(*parsed.Find(key), "value " + FormatExact(value) + " is out of range [" +
+                                         FormatExact(min) + ", " + FormatExact(max) + "]");
     return value;
   };
   o.model = word("model", {"izhikevich", "lif"}, "izhikevich") == "lif" ? NeuronModel::kLif
                                                                         : NeuronModel::kIzhikevich;
-  o.dt_ms = positive("dt_ms", o.dt_ms);
-  o.step_ms = positive("step_ms", o.step_ms);
+  o.dt_ms = ranged("dt_ms", o.dt_ms, 0.001, 10.0);
+  o.step_ms = ranged("step_ms", o.step_ms, 0.001, 100000.0);
   CheckStep(o.step_ms, o.dt_ms, [&](const std::string& m) {
     const GenomeSetting* at =
         parsed.Find("step_ms") ? parsed.Find("step_ms") : parsed.Find("dt_ms");
@@ -155,23 +158,23 @@ std::unique_ptr<SnnController> SnnController::Load(const std::string& text,
                          ? InputEncoding::kRate
                          : InputEncoding::kCurrent;
   o.input_current = parsed.Number("input_current", o.input_current);
-  o.input_rate_max_hz = parsed.Number("input_rate_max_hz", o.input_rate_max_hz);
+  o.input_rate_max_hz = ranged("input_rate_max_hz", o.input_rate_max_hz, 0.0, 1e5);
   o.synapse_kick_mv = parsed.Number("synapse_kick_mv", o.synapse_kick_mv);
   o.output_decoding = word("output_decoding", {"rate", "membrane"}, "rate") == "membrane"
                           ? OutputDecoding::kMembrane
                           : OutputDecoding::kRate;
-  const double window = positive("rate_window_steps", o.rate_window_steps);
-  if (window != std::floor(window) || window > 10000)
-    parsed.Fail(*parsed.Find("rate_window_steps"), "expected an integer in [1, 10000]");
+  const double window = ranged("rate_window_steps", o.rate_window_steps, 1, 10000);
+  if (window != std::floor(window))
+    parsed.Fail(*parsed.Find("rate_window_steps"), "expected an integer");
   o.rate_window_steps = static_cast<int>(window);
-  o.output_rate_max_hz = positive("output_rate_max_hz", o.output_rate_max_hz);
-  o.membrane_tau_ms = positive("membrane_tau_ms", o.membrane_tau_ms);
+  o.output_rate_max_hz = ranged("output_rate_max_hz", o.output_rate_max_hz, 1e-3, 1e6);
+  o.membrane_tau_ms = ranged("membrane_tau_ms", o.membrane_tau_ms, 1e-3, 1e6);
   o.membrane_min_mv = parsed.Number("membrane_min_mv", o.membrane_min_mv);
   o.membrane_max_mv = parsed.Number("membrane_max_mv", o.membrane_max_mv);
   if (o.membrane_max_mv <= o.membrane_min_mv)
     parsed.Fail(*parsed.Find("membrane_max_mv"), "must be above membrane_min_mv");
   o.lif_rest_mv = parsed.Number("lif_rest_mv", o.lif_rest_mv);
-  o.lif_resistance = parsed.Number("lif_resistance", o.lif_resistance);
+  o.lif_resistance = ranged("lif_resistance", o.lif_resistance, 1e-6, 1e6);
   // every neuron's parameters must make sense for the model
   for (std::size_t i = 0; i < parsed.genome.genes.size(); ++i) {
     const Gene& g = parsed.genome.genes[i];

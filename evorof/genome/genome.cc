@@ -70,6 +70,9 @@ std::optional<GenomeProblem> FindProblem(const Genome& genome) {
   };
   if (genome.inputs < 0 || genome.outputs < 1)
     return problem(0, "a genome needs inputs >= 0 and outputs >= 1");
+  if (genome.next_id > kMaxNeuronId)
+    return problem(0, "next_id " + std::to_string(genome.next_id) + " is above the limit " +
+                          std::to_string(kMaxNeuronId));
 
   // completeness: exactly `outputs` neuron trees
   std::vector<std::pair<std::size_t, int>> open;

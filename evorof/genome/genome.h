@@ -26,6 +26,9 @@ enum class GeneKind : std::uint8_t {
   kRecurrent,  ///< recurrent jumper: output of neuron `ref` in the previous step
 };
 
+/// Neuron ids (and next_id) stay at or below this bound, so that tables indexed by id stay small.
+inline constexpr int kMaxNeuronId = 1 << 24;
+
 /// Number of neuron parameters a neuron gene carries (spiking models use them).
 inline constexpr int kNeuronParameters = 4;
 
@@ -64,7 +67,7 @@ struct GenomeProblem {
 
 /// Checks every rule of a valid genome: complete (exactly `outputs`
 /// top-level neuron trees, every neuron has its arity >= 1 inputs), closed
-/// (input indices in range, unique neuron ids below next_id, every jumper
+/// (input indices in range, unique neuron ids below next_id <= kMaxNeuronId, every jumper
 /// names an existing neuron), no two identical links into one neuron, every
 /// forward jumper's source lies to its right in the genome (it is evaluated
 /// first, so forward links form no cycle), finite weights and parameters.

@@ -147,7 +147,7 @@ GenomeText ParseGenomeText(const std::string& text, const std::string& source) {
     if (key == "inputs" || key == "outputs" || key == "next_id") {
       count(2, 2, (key + " <integer>").c_str());
       const int value = integer(1, "");
-      if (value < 0 || (key == "outputs" && value < 1))
+      if (value < 0 || (key == "outputs" && value < 1) || value > kMaxNeuronId)
         fail("value " + words[1] + " is out of range");
       if (key == "inputs") {
         if (has_inputs) fail("given twice");
@@ -168,6 +168,8 @@ GenomeText ParseGenomeText(const std::string& text, const std::string& source) {
              std::to_string(kNeuronParameters) + " neuron parameters");
       gene.kind = GeneKind::kNeuron;
       gene.ref = integer(1, "neuron id");
+      if (gene.ref < 0 || gene.ref >= kMaxNeuronId)
+        fail("neuron id " + words[1] + " outside [0, " + std::to_string(kMaxNeuronId) + ")");
       gene.weight = number(2, "weight");
       gene.arity = integer(3, "number of inputs");
       for (int p = 0; p < kNeuronParameters && words.size() > 4; ++p)

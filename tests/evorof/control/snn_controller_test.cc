@@ -111,6 +111,11 @@ TEST(SnnControllerTest, LoadRejectsBadSettingsAndParameters) {
                   head + "dt_ms 0.3\nneuron 0 0 1 0.02 0.2 -65 8\n bias 1\n", "b.txt");
             }),
             "b.txt:4: dt_ms: step_ms must be a whole multiple of dt_ms");
+  EXPECT_EQ(ErrorOf([&] {
+              ControllerFactory::Instance().Load(
+                  head + "dt_ms 1e-300\nneuron 0 0 1 0.02 0.2 -65 8\n bias 1\n", "b.txt");
+            }),
+            "b.txt:4: dt_ms: value 1e-300 is out of range [0.001, 10]");
 }
 
 TEST(SnnControllerTest, ParameterMutationStaysInRange) {

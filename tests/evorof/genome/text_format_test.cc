@@ -4,10 +4,13 @@
 
 #include <cmath>
 #include <functional>
+#include <iterator>
+#include <sstream>
 
 #include "evorof/common/error.h"
 #include "evorof/common/rng.h"
 #include "evorof/genome/initialization.h"
+#include "evorof/genome/mutation.h"
 
 namespace evorof {
 namespace {
@@ -107,6 +110,9 @@ TEST(TextFormatTest, ErrorsNameTheLine) {
   EXPECT_EQ(error("evorof-genome 1 ann\ninputs 1\nneuron 0 0 1\n bias 1\n"),
             "e.txt:4: outputs: the genome's shape line is missing");
   EXPECT_EQ(error(head + "inputs 2\n"), "e.txt:4: inputs: given twice");
+  EXPECT_EQ(error(head + "next_id 99999999\n"), "e.txt:4: next_id: value 99999999 is out of range");
+  EXPECT_EQ(error(head + "neuron 99999999 0 1\n bias 1\n"),
+            "e.txt:4: neuron: neuron id 99999999 outside [0, 16777216)");
   EXPECT_EQ(ErrorOf([] { ReadGenomeType("hello\n", "r.txt"); }),
             "r.txt:1: header: expected the header line 'evorof-genome 1 <controller type>'");
 }
@@ -115,6 +121,74 @@ TEST(TextFormatTest, NextIdDefaultsAboveTheLargestId) {
   const GenomeText t = ParseGenomeText(
       "evorof-genome 1 ann\ninputs 0\noutputs 1\nneuron 4 0 1\n neuron 9 1 1\n  bias 1\n", "n.txt");
   EXPECT_EQ(t.genome.next_id, 10);
+}
+
+}  // namespace
+}  // namespace evorof
+
+namespace evorof {
+namespace {
+
+// damaged files never crash the reader: they load as a valid genome or
+// raise evorof::Error naming the file
+TEST(TextFormatTest, DamagedFilesAreRejectedCleanly) {
+  Rng rng(99);
+  StructuralMutationOptions s;
+  s.add_recurrent_probability = 0.5;
+  const Genome g = EantGenome(3, 2, 8, rng, 1.0, s);
+  const std::string text = WriteGenomeText("ann", {}, g);
+  std::vector<std::string> lines;
+  for (std::size_t at = 0, next; at < text.size(); at = next + 1) {
+    next = text.find('\n', at);
+    lines.push_back(text.substr(at, next - at));
+  }
+  const char* words[] = {"-1",          "0",     "1",   "7", "2147483647",
+                         "99999999999", "nan",   "inf", "x", "neuron",
+                         "forward",     "1e308", "",    "#"};
+  int rejected = 0, accepted = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    std::vector<std::string> damaged = lines;
+    const int edits = 1 + static_cast<int>(rng.Below(3));
+    for (int e = 0; e < edits; ++e) {
+      const std::size_t k = 1 + rng.Below(damaged.size() - 1);
+      switch (rng.Below(4)) {
+        case 0:
+          damaged.erase(damaged.begin() + static_cast<std::ptrdiff_t>(k));
+          break;
+        case 1:
+          damaged.insert(damaged.begin() + static_cast<std::ptrdiff_t>(k), damaged[k]);
+          break;
+        case 2: {
+          // replace one word of the line
+          std::vector<std::string> w;
+          std::istringstream in(damaged[k]);
+          for (std::string x; in >> x;) w.push_back(x);
+          if (w.empty()) break;
+          w[rng.Below(w.size())] = words[rng.Below(std::size(words))];
+          std::string line;
+          for (const std::string& x : w) line += x + " ";
+          damaged[k] = line;
+          break;
+        }
+        default:
+          std::swap(damaged[k], damaged[1 + rng.Below(damaged.size() - 1)]);
+          break;
+      }
+      if (damaged.size() < 2) break;
+    }
+    std::string joined;
+    for (const std::string& l : damaged) joined += l + "\n";
+    try {
+      const GenomeText t = ParseGenomeText(joined, "d.txt");
+      EXPECT_FALSE(FindProblem(t.genome));
+      ++accepted;
+    } catch (const Error& e) {
+      EXPECT_EQ(std::string(e.what()).rfind("d.txt:", 0), 0u) << e.what();
+      ++rejected;
+    }
+  }
+  EXPECT_GT(rejected, 2000);
+  EXPECT_GT(accepted, 10);  // e.g. a changed weight
 }
 
 }  // namespace
