@@ -1,6 +1,8 @@
-// Rendering speed at 1280x720: time per frame of caterpillar-like and
-// hexapod-like scenes (OSMesa llvmpipe), and a whole 20 s video at 30 fps
-// rendered and encoded through ffmpeg (rendering pipelined with encoding).
+// Rendering speed at 1280x720 (OSMesa llvmpipe): time per frame of synthetic
+// caterpillar-like and hexapod-like scenes and of the simulated caterpillar and
+// hexapod morphologies; whole 20 s videos at 30 fps rendered and encoded
+// through ffmpeg (rendering pipelined with encoding), alone and as part of a
+// simulated run. Run from the repository root (it reads morphologies/).
 //
 //   build-*/bin/render_benchmark [--benchmark_filter=...]
 
@@ -11,10 +13,13 @@
 #include <filesystem>
 #include <string>
 
+#include "robot3d/actuation/servo.h"
+#include "robot3d/model/model.h"
 #include "robot3d/render/camera.h"
 #include "robot3d/render/font.h"
 #include "robot3d/render/frame_schedule.h"
 #include "robot3d/render/renderer.h"
+#include "robot3d/render/state_scene.h"
 #include "robot3d/render/video_writer.h"
 
 namespace robot3d::render {
@@ -133,6 +138,68 @@ void BM_Video20s(benchmark::State& state) {
   state.counters["frames"] = static_cast<double>(schedule.frame_count());
 }
 
+// the travelling sine of `robot3d run` (A 0.6 rad, f 0.5 Hz, lag 90 degrees), one step
+void SineStep(const Model& model, State& state, double dt) {
+  int k = 0;
+  for (std::size_t j = 0; j < model.joints.size(); ++j) {
+    if (!model.joints[j].actuated()) continue;
+    state.SetJointTarget(static_cast<int>(j),
+                         TravellingSine(k++, state.time(), 0.6, 0.5, M_PI / 2));
+  }
+  Step(model, state, dt);
+}
+
+const char* kMorphologies[] = {"morphologies/caterpillar.urdf", "morphologies/hexapod.urdf"};
+
+// one frame of a simulated morphology at 1280x720 (scene from the state + render + overlay);
+// args: morphology (0 caterpillar, 1 hexapod), supersampling x 10
+void BM_RenderMorphology(benchmark::State& state) {
+  const Model model = LoadModel(kMorphologies[state.range(0)]);
+  State sim(model);
+  for (int k = 0; k < 400; ++k) SineStep(model, sim, 0.005);  // 2 s into the gait
+  RenderOptions options;
+  options.supersample = state.range(1) / 10.0;
+  Renderer renderer(options);
+  Camera camera;
+  StateSceneBuilder builder;
+  Scene scene;
+  Image image;
+  for (auto _ : state) {
+    builder.Build(sim, scene);
+    renderer.RenderInto(scene, camera.Update(sim.time(), sim.CenterOfMass(), 0.3), kSize, image);
+    DrawOverlay(image, OverlayLines(sim.time()));
+    benchmark::DoNotOptimize(image.data());
+  }
+  state.SetLabel(kMorphologies[state.range(0)]);
+}
+
+// what `robot3d run MORPHOLOGY --duration 20 --video out.mp4` does: load, simulate 20 s at
+// dt 5 ms with the sine gait, render 600 frames at 1280x720 and encode them (defaults of the
+// command line: 1.5x supersampling, x264 ultrafast); args: morphology
+void BM_RunWithVideo20s(benchmark::State& state) {
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("render-benchmark-run-" + std::to_string(getpid()) + ".mp4"))
+                               .string();
+  RecordingFlags flags;
+  flags.video = path;
+  flags.progress = false;
+  std::int64_t frames = 0;
+  for (auto _ : state) {
+    StateRecorder recorder(ResolveRecordingFlags(flags), 0.005, 20.0);
+    const Model model = LoadModel(kMorphologies[state.range(0)]);
+    State sim(model);
+    recorder.Observe(sim);
+    for (int k = 0; k < 4000; ++k) {
+      SineStep(model, sim, 0.005);
+      recorder.Observe(sim);
+    }
+    frames = recorder.Finish().video_frames;
+  }
+  std::filesystem::remove(path);
+  state.SetLabel(kMorphologies[state.range(0)]);
+  state.counters["frames"] = static_cast<double>(frames);
+}
+
 void FrameArgs(benchmark::internal::Benchmark* b) {
   for (int which : {0, 1}) {
     for (int ss : {10, 15, 20}) b->Args({which, ss});
@@ -152,6 +219,22 @@ BENCHMARK(BM_RenderFrame)
     ->Apply(FrameArgs)
     ->Unit(benchmark::kMillisecond)
     ->MinTime(1.0)
+    ->UseRealTime();
+BENCHMARK(BM_RenderMorphology)
+    ->Args({0, 10})
+    ->Args({0, 15})
+    ->Args({0, 20})
+    ->Args({1, 10})
+    ->Args({1, 15})
+    ->Args({1, 20})
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(1.0)
+    ->UseRealTime();
+BENCHMARK(BM_RunWithVideo20s)
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1)
     ->UseRealTime();
 BENCHMARK(BM_Video20s)->Apply(VideoArgs)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 
