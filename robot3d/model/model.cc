@@ -166,12 +166,6 @@ Model Compile(const RobotSpec& spec) {
     model.bodies.push_back(body);
   }
   model.root_body = body_of_group[0];
-  if (static_root) {
-    // massless links on the world are fine; count the mass of what moves only
-    for (int i = 0; i < n; ++i) {
-      if (group[i] == 0 && spec.links[i].mass > 0) model.total_mass += 0.0;
-    }
-  }
 
   // links and geoms relative to their body (or the world when static)
   model.lowest_point = std::numeric_limits<double>::infinity();

@@ -108,7 +108,7 @@ struct IrSensorSpec {
 /// Per-joint servo settings from the extension element <robot3d:servo>.
 struct ServoSpec {
   std::string joint;
-  double kp = 10.0;  ///< 1/s: commanded joint velocity = kp * (target - angle)
+  double kp = 20.0;  ///< 1/s: commanded joint velocity = kp * (target - angle)
   int line = 0;
 };
 

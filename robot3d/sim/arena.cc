@@ -50,10 +50,8 @@ Arena ParseArena(const std::string& text, const std::string& file) {
   int maze_row = 0;
   while (std::getline(in, raw)) {
     ++number;
-    const std::size_t hash = raw.find('#');
-    std::string content = raw;
     LineReader r{file, number, "", {}};
-    std::istringstream words(content);
+    std::istringstream words(raw);
     std::string word;
     while (words >> word) r.words.push_back(word);
     if (r.words.empty() || r.words[0][0] == '#') continue;
@@ -123,7 +121,6 @@ Arena ParseArena(const std::string& text, const std::string& file) {
     } else {
       r.Fail("unknown arena keyword (ground, obstacle_friction, wall, box, target, maze, row)");
     }
-    (void)hash;
   }
   return arena;
 }
