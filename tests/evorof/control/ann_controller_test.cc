@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <functional>
 
 #include "evorof/common/error.h"
@@ -218,6 +219,37 @@ TEST(AnnControllerTest, HiddenLayerInitialization) {
   c->Initialize(rng);
   EXPECT_EQ(Count(*c, "neuron "), 6);
   EXPECT_EQ(c->size(), 1u + 5u * (1u + 4u + 1u) + 1u);
+}
+
+}  // namespace
+}  // namespace evorof
+
+namespace evorof {
+namespace {
+
+// the example of docs/genome-format.md loads and is an XOR network
+TEST(AnnControllerTest, DocumentedExampleGenomeSolvesXor) {
+  std::ifstream doc("docs/genome-format.md");
+  ASSERT_TRUE(doc) << "run from the repository root";
+  std::string line, text;
+  bool inside = false;
+  while (std::getline(doc, line)) {
+    if (line.rfind("```", 0) == 0) {
+      if (inside) break;
+      inside = true;
+      continue;
+    }
+    if (inside) text += line + "\n";
+  }
+  ASSERT_EQ(text.rfind("evorof-genome 1 ann\n", 0), 0u) << text;
+  auto c = ControllerFactory::Instance().Load(text, "docs/genome-format.md");
+  const std::vector<double> y = Outputs(*c, kXorInputs);
+  ASSERT_EQ(y.size(), 4u);
+  EXPECT_LT(y[0], 0.5);
+  EXPECT_GT(y[1], 0.5);
+  EXPECT_GT(y[2], 0.5);
+  EXPECT_LT(y[3], 0.5);
+  EXPECT_EQ(c->Serialize(), text);  // the example is in the writer's own form
 }
 
 }  // namespace
