@@ -1,5 +1,6 @@
 #include "evorof/engine/experiment.h"
 
+#include <algorithm>
 #include <limits>
 
 #include "evorof/common/error.h"
@@ -43,6 +44,30 @@ void ApplyOverride(toml::table& table, const std::string& assignment) {
   target->insert_or_assign(parts.back(), *snippet.get("v"));
 }
 
+namespace {
+
+// "LEVEL[,MODULE=LEVEL]..." as SetLogLevels reads it, checked without applying it
+void CheckLogLevels(const std::string& spec, const std::string& file) {
+  static const std::vector<std::string> kLevels = {"trace", "debug",    "info", "warn",
+                                                   "error", "critical", "off"};
+  std::size_t start = 0;
+  while (start <= spec.size()) {
+    std::size_t end = spec.find(',', start);
+    if (end == std::string::npos) end = spec.size();
+    const std::string entry = spec.substr(start, end - start);
+    const std::size_t eq = entry.find('=');
+    const std::string level = eq == std::string::npos ? entry : entry.substr(eq + 1);
+    if (std::find(kLevels.begin(), kLevels.end(), level) == kLevels.end() || eq == 0)
+      throw Error(SourceLocation{file, 0, "run.log_level"},
+                  "'" + entry +
+                      "': expected LEVEL or MODULE=LEVEL with a level of trace, debug, "
+                      "info, warn, error, critical, off");
+    start = end + 1;
+  }
+}
+
+}  // namespace
+
 Experiment BuildExperiment(const toml::table& table, const std::string& file,
                            const ControllerMakeFunction& make_controller,
                            const ControllerLoadFunction& load_controller) {
@@ -55,8 +80,8 @@ Experiment BuildExperiment(const toml::table& table, const std::string& file,
   ConfigSection run = root.Section("run");
   settings.seed = static_cast<std::uint64_t>(
       run.Integer("seed", 1, 0, std::numeric_limits<std::int64_t>::max()));
-  experiment.log_level = run.String("log_level", "info",
-                                    {"trace", "debug", "info", "warn", "error", "critical", "off"});
+  experiment.log_level = run.String("log_level", "info");
+  CheckLogLevels(experiment.log_level, file);
   run.Finish();
 
   // the environment: an external process or an in-process task

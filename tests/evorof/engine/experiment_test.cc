@@ -93,6 +93,16 @@ TEST(ExperimentTest, OutOfRangeAndUnknownNamesAreErrors) {
             std::string::npos);
 }
 
+TEST(ExperimentTest, LogLevelsPerModule) {
+  Experiment e = BuildExperiment(
+      toml::parse(std::string(kMinimal) + "[run]\nlog_level = \"warn,engine=debug\"\n"), "e.toml",
+      VectorControllers());
+  EXPECT_EQ(e.log_level, "warn,engine=debug");
+  EXPECT_NE(ErrorOf(std::string(kMinimal) + "[run]\nlog_level = \"info,engine=loud\"\n")
+                .find("run.log_level: 'engine=loud'"),
+            std::string::npos);
+}
+
 TEST(ExperimentTest, OverridesSetValuesAndRejectMalformedOnes) {
   toml::table table = toml::parse(kMinimal);
   ApplyOverride(table, "stop.max_evaluations=250");
