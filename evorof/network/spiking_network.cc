@@ -139,16 +139,17 @@ bool SpikingNetwork::Integrate(std::size_t slot, double current, double kick) {
     }
     return false;
   }
-  // leaky integrate-and-fire: p = tau_m, V_th, V_reset, t_ref
-  if (refractory_[slot] > 0.5 * dt) {
-    refractory_[slot] -= dt;
+  // leaky integrate-and-fire: p = tau_m, V_th, V_reset, t_ref. After a spike
+  // in step n the neuron rests until step n + round(t_ref / dt), as in Brian2
+  if (refractory_[slot] > 0.5) {
+    refractory_[slot] -= 1.0;
     v = p[2];
     return false;
   }
-  v += dt / p[0] * (options_.lif_rest_mv - v + options_.lif_resistance * current) + kick;
+  v = ((dt / p[0]) * ((options_.lif_rest_mv + options_.lif_resistance * current) - v) + v) + kick;
   if (v >= p[1] || !std::isfinite(v)) {
     v = p[2];
-    refractory_[slot] = p[3];
+    refractory_[slot] = std::max(0.0, std::floor((p[3] + 1e-3 * dt) / dt) - 1.0);
     return true;
   }
   return false;

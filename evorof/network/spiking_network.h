@@ -15,8 +15,10 @@
 // gene, v' = 0.04 v^2 + 5 v + 140 - u + I, u' = a (b v - u), spike at
 // v >= 30 mV: v <- c, u <- u + d; and leaky integrate-and-fire, parameters
 // (tau_m ms, V_th mV, V_reset mV, t_ref ms), tau_m V' = -(V - E_L) + R I,
-// spike at V >= V_th: V <- V_reset, held for t_ref. Both by forward Euler
-// with step dt_ms, in ms and mV.
+// spike at V >= V_th: V <- V_reset, held for t_ref (integration resumes in
+// the step that starts t_ref after the spike's time; spikes arriving
+// meanwhile are lost). Both by forward Euler with step dt_ms, in ms and mV,
+// in the order of operations of Brian2's generated code.
 
 #include <array>
 #include <cstdint>
@@ -113,7 +115,8 @@ class SpikingNetwork {
   std::vector<Drive> stack_;
   // per neuron slot
   std::vector<std::array<double, kNeuronParameters>> params_;
-  std::vector<double> v_, u_, filtered_, refractory_;
+  std::vector<double> v_, u_, filtered_;
+  std::vector<double> refractory_;  // LIF: integration steps still to rest
   std::vector<std::uint8_t> fired_, fired_previous_;
   std::vector<std::int32_t> counts_;
   // per input (rate coding)

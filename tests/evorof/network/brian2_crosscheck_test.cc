@@ -1,6 +1,6 @@
 // Cross-check against Brian2 (Debian python3-brian): single Izhikevich
-// neurons under constant current fire at the same times, within one
-// integration step, over one second. Runs /usr/bin/python3 once.
+// (and LIF) neurons under constant current fire at the same times, within
+// one integration step, over one second. Runs /usr/bin/python3 once.
 
 #include <gtest/gtest.h>
 
@@ -20,13 +20,14 @@ struct BrianCase {
 };
 
 std::vector<BrianCase> RunBrian() {
-  FILE* pipe = popen("/usr/bin/python3 tests/evorof/network/brian2_izhikevich.py 2>/dev/null", "r");
+  FILE* pipe =
+      popen("/usr/bin/python3 tests/evorof/network/brian2_single_neurons.py 2>/dev/null", "r");
   if (!pipe) return {};
   std::string text;
   char buffer[4096];
   while (std::size_t n = fread(buffer, 1, sizeof buffer, pipe)) text.append(buffer, n);
   const int status = pclose(pipe);
-  EXPECT_EQ(status, 0) << "brian2_izhikevich.py failed";
+  EXPECT_EQ(status, 0) << "brian2_single_neurons.py failed";
   std::vector<BrianCase> cases;
   std::istringstream in(text);
   std::string line;
@@ -46,11 +47,17 @@ std::vector<BrianCase> RunBrian() {
 TEST(Brian2CrossCheckTest, IzhikevichSpikeTimesWithinOneStep) {
   const std::vector<BrianCase> cases = RunBrian();
   ASSERT_GE(cases.size(), 4u);
-  bool rs = false, fs = false;
+  bool rs = false, fs = false, lif_seen = false;
   for (const BrianCase& c : cases) {
     std::array<double, 4> params{};
-    ASSERT_TRUE(IzhikevichPreset(c.preset, params)) << c.preset;
-    const std::vector<double> ours = testing::IzhikevichSpikeTimes(params, c.current, c.dt);
+    const bool lif = c.preset == "LIF";
+    if (lif) {
+      params = {10.0, -50.0, -65.0, 2.0};
+    } else {
+      ASSERT_TRUE(IzhikevichPreset(c.preset, params)) << c.preset;
+    }
+    const std::vector<double> ours = lif ? testing::LifSpikeTimes(params, c.current, c.dt)
+                                         : testing::IzhikevichSpikeTimes(params, c.current, c.dt);
     SCOPED_TRACE(c.preset + " I=" + std::to_string(c.current) + " dt=" + std::to_string(c.dt));
     ASSERT_FALSE(c.times.empty());
     ASSERT_EQ(ours.size(), c.times.size());
@@ -58,8 +65,9 @@ TEST(Brian2CrossCheckTest, IzhikevichSpikeTimesWithinOneStep) {
       EXPECT_LE(std::abs(ours[k] - c.times[k]), c.dt + 1e-9) << "spike " << k;
     rs |= c.preset == "RS";
     fs |= c.preset == "FS";
+    lif_seen |= lif;
   }
-  EXPECT_TRUE(rs && fs);
+  EXPECT_TRUE(rs && fs && lif_seen);
 }
 
 }  // namespace

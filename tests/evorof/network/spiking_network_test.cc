@@ -75,13 +75,18 @@ TEST(LifTest, ConstantCurrentFiresAtTheEulerRate) {
   net.Step({}, out);
   const double ratio = (-45.0 - -50.0) / (-45.0 - -65.0);
   const int n = static_cast<int>(std::ceil(std::log(ratio) / std::log(1.0 - 0.1 / 10.0) - 1e-9));
-  const int refractory = 20;  // steps held at V_reset
+  const int refractory =
+      19;  // steps held at V_reset: integration resumes 2 ms after the spike step
   const int period = n + refractory;
   ASSERT_GT(net.spikes().size(), 5u);
   EXPECT_NEAR(net.spikes()[0].time_ms, (n - 1) * 0.1, 1e-9);
   EXPECT_NEAR(net.spikes()[1].time_ms - net.spikes()[0].time_ms, period * 0.1, 1e-9);
   // the continuous model: ISI = t_ref + tau ln(RI / (RI - (V_th - E_L))) = 2 + 10 ln 4
   EXPECT_NEAR(net.spikes()[1].time_ms - net.spikes()[0].time_ms, 2.0 + 10.0 * std::log(4.0), 0.2);
+  // Brian2 2.5.1, the same model (euler, dt 0.1 ms, refractory 2 ms): spikes at 13.7, 29.4, 45.1 ms
+  EXPECT_NEAR(net.spikes()[0].time_ms, 13.7, 1e-9);
+  EXPECT_NEAR(net.spikes()[1].time_ms, 29.4, 1e-9);
+  EXPECT_NEAR(net.spikes()[2].time_ms, 45.1, 1e-9);
   EXPECT_EQ(static_cast<int>(net.spikes().size()), 1 + (10000 - n) / period);
   EXPECT_NEAR(out[0], static_cast<double>(net.spikes().size()) / (1.0 * o.output_rate_max_hz),
               1e-12);

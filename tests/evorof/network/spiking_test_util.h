@@ -9,11 +9,11 @@
 
 namespace evorof::testing {
 
-/// Spike times (ms) of one Izhikevich neuron with `params` under the constant
+/// Spike times (ms) of one neuron of `model` with `params` under the constant
 /// current `current` for `duration_ms`, integrated with step `dt_ms`, started
-/// at rest (v = c, u = b c). The current enters through the bias gene.
-inline std::vector<double> IzhikevichSpikeTimes(const std::array<double, 4>& params, double current,
-                                                double dt_ms, double duration_ms = 1000.0) {
+/// at rest. The current enters through the bias gene.
+inline std::vector<double> SpikeTimes(NeuronModel model, const std::array<double, 4>& params,
+                                      double current, double dt_ms, double duration_ms) {
   Genome g;
   g.inputs = 0;
   g.outputs = 1;
@@ -27,6 +27,7 @@ inline std::vector<double> IzhikevichSpikeTimes(const std::array<double, 4>& par
   bias.weight = 1.0;
   g.genes = {neuron, bias};
   SpikingOptions o;
+  o.model = model;
   o.dt_ms = dt_ms;
   o.step_ms = 10.0;
   o.input_current = current;
@@ -39,6 +40,17 @@ inline std::vector<double> IzhikevichSpikeTimes(const std::array<double, 4>& par
   std::vector<double> times;
   for (const Spike& spike : net.spikes()) times.push_back(spike.time_ms);
   return times;
+}
+
+inline std::vector<double> IzhikevichSpikeTimes(const std::array<double, 4>& params, double current,
+                                                double dt_ms, double duration_ms = 1000.0) {
+  return SpikeTimes(NeuronModel::kIzhikevich, params, current, dt_ms, duration_ms);
+}
+
+/// The same for a LIF neuron (E_L -65 mV, R 1; params tau_m, V_th, V_reset, t_ref).
+inline std::vector<double> LifSpikeTimes(const std::array<double, 4>& params, double current,
+                                         double dt_ms, double duration_ms = 1000.0) {
+  return SpikeTimes(NeuronModel::kLif, params, current, dt_ms, duration_ms);
 }
 
 }  // namespace evorof::testing

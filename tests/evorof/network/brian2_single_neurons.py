@@ -1,11 +1,13 @@
 #!/usr/bin/python3
-"""Spike times of single Izhikevich (2003) neurons under constant current, from Brian2.
+"""Spike times of single Izhikevich (2003) and LIF neurons under constant current, from Brian2.
 
 The reference for evorof's spiking network (tests/evorof/network/brian2_crosscheck_test.cc).
 Every case is simulated in this one invocation (brian2 starts slowly). Each output line:
     <preset> <current> <dt_ms> <count> <t1_ms> <t2_ms> ...
 for one second of simulated time, forward Euler, threshold v >= 30, reset v = c; u += d,
 starting from v = c, u = b*c. Spike times are Brian's (the start of the step that crossed).
+Lines whose preset is LIF are a leaky integrate-and-fire neuron: tau_m 10 ms, E_L = V_reset
+= -65 mV, V_th -50 mV, R 1, refractory 2 ms, tau_m dV/dt = -(V - E_L) + R*I, from V = E_L.
 """
 import sys
 
@@ -23,7 +25,8 @@ PRESETS = {  # a, b, c, d (Izhikevich 2003)
 
 # (preset, current, dt in ms)
 CASES = [("RS", 10.0, 0.1), ("FS", 10.0, 0.1), ("RS", 5.0, 0.1), ("FS", 4.0, 0.1),
-         ("RS", 10.0, 0.5), ("FS", 10.0, 0.5), ("CH", 10.0, 0.1), ("IB", 10.0, 0.1)]
+         ("RS", 10.0, 0.5), ("FS", 10.0, 0.5), ("CH", 10.0, 0.1), ("IB", 10.0, 0.1),
+         ("LIF", 20.0, 0.1), ("LIF", 16.0, 0.1), ("LIF", 40.0, 0.5)]
 
 
 def main():
@@ -38,15 +41,26 @@ def main():
     d : 1
     I : 1
     """
+    lif_equations = """
+    dv/dt = (-(v - EL) + R*I)/tau : 1 (unless refractory)
+    I : 1
+    """
     for preset, current, dt in CASES:
         b2.start_scope()
         b2.defaultclock.dt = dt * b2.ms
-        a, b, c, d = PRESETS[preset]
-        group = b2.NeuronGroup(1, equations, threshold="v >= 30", reset="v = c; u += d",
-                               method="euler")
-        group.a, group.b, group.c, group.d, group.I = a, b, c, d, current
-        group.v = c
-        group.u = b * c
+        if preset == "LIF":
+            namespace = {"EL": -65.0, "R": 1.0, "tau": 10 * b2.ms}
+            group = b2.NeuronGroup(1, lif_equations, threshold="v >= -50", reset="v = -65",
+                                   refractory=2 * b2.ms, method="euler", namespace=namespace)
+            group.v = -65.0
+            group.I = current
+        else:
+            a, b, c, d = PRESETS[preset]
+            group = b2.NeuronGroup(1, equations, threshold="v >= 30", reset="v = c; u += d",
+                                   method="euler")
+            group.a, group.b, group.c, group.d, group.I = a, b, c, d, current
+            group.v = c
+            group.u = b * c
         monitor = b2.SpikeMonitor(group)
         b2.run(1 * b2.second)
         times = [f"{t / b2.ms:.6f}" for t in monitor.t]
