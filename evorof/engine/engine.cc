@@ -292,6 +292,18 @@ RunSummary Engine::Run() {
           stop = true;
         }
         if (stop) break;
+        if (settings_.migration_interval > 0 && settings_.islands > 1 &&
+            (generation_ + 1) % settings_.migration_interval == 0) {
+          std::vector<std::vector<Individual>*> populations;
+          std::vector<std::uint64_t*> next_ids;
+          for (IslandState& island : islands_) {
+            populations.push_back(&island.population);
+            next_ids.push_back(&island.next_id);
+          }
+          MigrateRing(populations, next_ids, settings_.migrants);
+          log->info("generation {}: {} migrant(s) from every island to the next", generation_,
+                    settings_.migrants);
+        }
         ++generation_;
         // steady state: births beyond a generation count towards the next one
         for (IslandState& island : islands_)

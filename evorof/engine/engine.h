@@ -38,6 +38,9 @@ struct EngineSettings {
   /// the fitness threshold) face the environment's champion test, if it has
   /// one, at the end of that generation
   int champion_tests = 1;
+  /// ring migration every this many generations (0: never), `migrants` per island
+  int migration_interval = 0;
+  int migrants = 1;
 };
 
 /// What the progress line shows, once per generation.

@@ -128,6 +128,10 @@ Experiment BuildExperiment(const toml::table& table, const std::string& file,
   settings.exploration_generations =
       static_cast<int>(evolution.Integer("exploration_generations", 1, 1, 1000000));
   settings.champion_tests = static_cast<int>(evolution.Integer("champion_tests", 1, 1, 1000000));
+  settings.migration_interval =
+      static_cast<int>(evolution.Integer("migration_interval", 0, 0, 1000000));
+  settings.migrants =
+      static_cast<int>(evolution.Integer("migrants", 1, 1, std::max(1, settings.population)));
   evolution.Finish();
 
   ConfigSection selection = root.Section("selection");

@@ -1,5 +1,6 @@
 #include "evorof/engine/engine.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -183,6 +184,33 @@ TEST(EngineTest, SameSeedSameFitnessFileOtherSeedOther) {
     EXPECT_EQ(a, b) << scheme;
     EXPECT_NE(a, c) << scheme;
   }
+}
+
+TEST(EngineTest, MigrationChangesTheRunAndStaysDeterministic) {
+  auto run = [](int interval) {
+    PlainWrapper wrapper(std::make_unique<SphereEnvironment>(4));
+    VectorEvolvable prototype(4);
+    EngineSettings s = Settings(21);
+    s.islands = 3;
+    s.population = 10;
+    s.max_evaluations = 600;
+    s.migration_interval = interval;
+    const std::string dir = TempDir("migration");
+    {
+      RunDirectory directory(dir);
+      Engine engine(s, Selections("generational", 3, 10), wrapper, prototype, &directory);
+      engine.Run();
+    }
+    const std::string csv = ReadFile(dir + "/fitness.csv");
+    std::filesystem::remove_all(dir);
+    return csv;
+  };
+  const std::string off = run(0), every_two = run(2);
+  EXPECT_NE(off, every_two);
+  EXPECT_EQ(every_two, run(2));
+  // migrants are not evaluated again: the same number of rows
+  EXPECT_EQ(std::count(off.begin(), off.end(), '\n'),
+            std::count(every_two.begin(), every_two.end(), '\n'));
 }
 
 TEST(EngineTest, EpisodeSeedsComeFromIslandGenerationAndIndividual) {
