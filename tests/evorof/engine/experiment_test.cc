@@ -1,5 +1,8 @@
 #include "evorof/engine/experiment.h"
 
+#include <fstream>
+#include <sstream>
+
 #include <gtest/gtest.h>
 
 #include "evorof/common/error.h"
@@ -91,6 +94,43 @@ TEST(ExperimentTest, OutOfRangeAndUnknownNamesAreErrors) {
             std::string::npos);
   EXPECT_NE(ErrorOf("[environment]\ntype = \"xor\"\nworkers = 2\n").find("environment.workers"),
             std::string::npos);
+}
+
+// every key read outside [controller] (documented in controllers.md) is in configuration.md
+TEST(ExperimentTest, EveryKeyIsDocumented) {
+  std::ifstream in("docs/configuration.md");
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string docs = text.str();
+  ASSERT_FALSE(docs.empty());
+  const std::vector<std::string> files = {
+      "[environment]\ntype = \"xor\"\n",
+      "[environment]\ntype = \"pole_single\"\n[selection]\ntype = \"tournament\"\n",
+      "[environment]\ntype = \"pole_double_markov\"\n",
+      "[environment]\ntype = \"pole_double_nonmarkov\"\n",
+      "[environment]\ntype = \"external\"\n"
+      "command = \"/usr/bin/python3 tests/evorof/wrapper/env_target.py\"\n"};
+  int keys = 0;
+  for (const std::string& file : files) {
+    Experiment e = BuildExperiment(toml::parse(file + "[controller]\ntype = \"vector\"\n"),
+                                   "e.toml", VectorControllers());
+    e.wrapper->Close();
+    for (auto&& [section, table] : e.resolved) {
+      if (section.str() == "controller") continue;
+      ASSERT_TRUE(table.is_table());
+      std::string heading = "## `[";
+      heading.append(section.str()).append("]`");
+      EXPECT_NE(docs.find(heading), std::string::npos) << heading;
+      for (auto&& [key, value] : *table.as_table()) {
+        ++keys;
+        std::string quoted = "`";
+        quoted.append(key.str()).push_back('`');
+        EXPECT_NE(docs.find(quoted), std::string::npos)
+            << section.str() << "." << key.str() << " is not in docs/configuration.md";
+      }
+    }
+  }
+  EXPECT_GT(keys, 60);
 }
 
 TEST(ExperimentTest, LogLevelsPerModule) {
