@@ -35,6 +35,13 @@ Eigen::Isometry3d PoseOf(const dReal* p, const dReal* q) {
 State::State(const Model& model, SimOptions options)
     : model_(&model), options_(std::move(options)), ir_rng_(0) {
   if (!(options_.iterations >= 1)) throw Error("QuickStep iterations must be >= 1");
+  const bool finite =
+      options_.gravity.allFinite() && std::isfinite(options_.over_relaxation) &&
+      std::isfinite(options_.erp) && std::isfinite(options_.cfm) &&
+      std::isfinite(options_.contact.friction) && std::isfinite(options_.contact.soft_erp) &&
+      std::isfinite(options_.contact.soft_cfm) && std::isfinite(options_.contact.bounce) &&
+      std::isfinite(options_.spawn_clearance) && (!options_.spawn || options_.spawn->allFinite());
+  if (!finite) throw Error("simulation options must be finite (gravity, solver, contacts, spawn)");
   if (!(options_.contact.max_contacts >= 1 && options_.contact.max_contacts <= 64)) {
     throw Error("contact points per pair must be in [1, 64]");
   }
@@ -262,11 +269,24 @@ void State::Build() {
 void State::SetJointTarget(int joint, double position) {
   joints_.at(joint).mode = JointMode::kPosition;
   joints_[joint].target = position;
+  if (!std::isfinite(position)) RejectTarget(joint);
 }
 
 void State::SetJointVelocity(int joint, double velocity) {
   joints_.at(joint).mode = JointMode::kVelocity;
   joints_[joint].target = velocity;
+  if (!std::isfinite(velocity)) RejectTarget(joint);
+}
+
+void State::RejectTarget(int joint) {
+  // a controller that computes NaN ends the run like a blow-up would, before
+  // the value reaches ODE
+  joints_[joint].mode = JointMode::kPassive;
+  joints_[joint].target = 0.0;
+  if (!diverged_) {
+    diverged_ = true;
+    divergence_ = "non-finite target for joint '" + model_->joints[joint].name + "'";
+  }
 }
 
 void State::SetJointPassive(int joint) {

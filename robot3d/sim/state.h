@@ -51,6 +51,7 @@ class State {
 
   // actuators (joint indices into Model::joints)
   /// Servo joint `joint` to `position` (rad or m) with its kp and URDF limits.
+  /// A non-finite target marks the state diverged (a broken controller).
   void SetJointTarget(int joint, double position);
   /// Drive joint `joint` at `velocity` (rad/s or m/s), capped by its URDF limits (wheels).
   void SetJointVelocity(int joint, double velocity);
@@ -110,6 +111,7 @@ class State {
     bool hinge = true;
   };
   void Build();
+  void RejectTarget(int joint);
   void Collide();
   void ApplyActuators();
   void CheckDivergence();

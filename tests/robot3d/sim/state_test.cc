@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "robot3d/actuation/servo.h"
+#include "robot3d/common/error.h"
 #include "robot3d/model/model.h"
 #include "robot3d/sim/state.h"
 
@@ -76,18 +77,25 @@ TEST(StateTest, SpawnOptionPlacesTheRootLink) {
   EXPECT_NEAR((root - Eigen::Vector3d(1, 2, 0.3)).norm(), 0.0, 1e-12);
 }
 
-TEST(StateTest, NonFiniteStateIsDivergenceNotACrash) {
+TEST(StateTest, NonFiniteTargetIsDivergenceNotACrash) {
   const Model model = LoadModel("morphologies/caterpillar.urdf");
-  SimOptions options;
-  options.gravity = Eigen::Vector3d(0, 0, std::numeric_limits<double>::quiet_NaN());
-  State state(model, options);
+  State state(model);
   for (int k = 0; k < 10; ++k) Step(model, state, 0.005);
+  state.SetJointTarget(2, std::numeric_limits<double>::quiet_NaN());
   EXPECT_TRUE(state.diverged());
-  EXPECT_FALSE(state.divergence().empty());
+  EXPECT_NE(state.divergence().find("m2_hinge"), std::string::npos) << state.divergence();
   // stepping after divergence does nothing
   const double t = state.time();
   Step(model, state, 0.005);
   EXPECT_EQ(state.time(), t);
+  EXPECT_TRUE(state.CenterOfMass().allFinite());
+}
+
+TEST(StateTest, NonFiniteOptionsAreBadInput) {
+  const Model model = LoadModel("morphologies/caterpillar.urdf");
+  SimOptions options;
+  options.gravity = Eigen::Vector3d(0, 0, std::numeric_limits<double>::quiet_NaN());
+  EXPECT_THROW(State(model, options), Error);
 }
 
 TEST(StateTest, BodyFlyingOffIsDivergence) {
