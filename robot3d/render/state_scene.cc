@@ -101,6 +101,10 @@ RecordingOptions ResolveRecordingFlags(const RecordingFlags& flags) {
   options.overlay = flags.overlay;
   options.progress = flags.progress;
   options.video_options.preset = "ultrafast";
+  if (!(flags.supersample >= 1 && flags.supersample <= 4)) {
+    throw Error("--supersample: " + std::to_string(flags.supersample) + " is out of range (1..4)");
+  }
+  options.video_supersample = flags.supersample;
   options.size = with_flag("--size", [&] { return ParseImageSize(flags.size); });
   options.camera.mode = with_flag("--camera", [&] { return ParseCameraMode(flags.camera); });
   options.render.colour_mode = with_flag("--colour", [&] { return ParseColourMode(flags.colour); });

@@ -50,6 +50,7 @@ struct RecordingFlags {
   std::string size = "1280x720";   ///< --size WxH
   std::string camera = "follow";   ///< --camera follow|fixed|top|orbit
   std::string colour = "type";     ///< --colour type|id
+  double supersample = 1.5;        ///< --supersample: anti-aliasing of video frames, 1..4
   std::string frames;              ///< --frames DIR
   std::string snapshot;            ///< --snapshot T1,T2,...
   std::string snapshot_dir = ".";  ///< --snapshot-dir DIR

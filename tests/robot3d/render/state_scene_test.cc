@@ -171,7 +171,12 @@ TEST(StateRecorderTest, FlagErrorsNameTheFlag) {
   EXPECT_THAT(error_of([](auto& f) { f.camera = "side"; }), HasSubstr("--camera: camera 'side'"));
   EXPECT_THAT(error_of([](auto& f) { f.colour = "red"; }), HasSubstr("--colour"));
   EXPECT_THAT(error_of([](auto& f) { f.snapshot = "1,x"; }), HasSubstr("--snapshot: time list"));
-  EXPECT_EQ(ResolveRecordingFlags(RecordingFlags{}).video_options.preset, "ultrafast");
+  EXPECT_THAT(error_of([](auto& f) { f.supersample = 0.5; }), HasSubstr("--supersample"));
+  const RecordingOptions defaults = ResolveRecordingFlags(RecordingFlags{});
+  EXPECT_EQ(defaults.video_options.preset, "ultrafast");
+  EXPECT_EQ(defaults.video_supersample, 1.5);
+  EXPECT_EQ(defaults.size, (ImageSize{1280, 720}));
+  EXPECT_EQ(defaults.fps, 30);
 }
 
 }  // namespace

@@ -214,11 +214,12 @@ void VideoArgs(benchmark::internal::Benchmark* b) {
   }
 }
 
-// wall time: llvmpipe rasterises in its own threads
+// wall time, and CPU time of the whole process: llvmpipe rasterises in its own threads
 BENCHMARK(BM_RenderFrame)
     ->Apply(FrameArgs)
     ->Unit(benchmark::kMillisecond)
     ->MinTime(1.0)
+    ->MeasureProcessCPUTime()
     ->UseRealTime();
 BENCHMARK(BM_RenderMorphology)
     ->Args({0, 10})
@@ -229,6 +230,7 @@ BENCHMARK(BM_RenderMorphology)
     ->Args({1, 20})
     ->Unit(benchmark::kMillisecond)
     ->MinTime(1.0)
+    ->MeasureProcessCPUTime()
     ->UseRealTime();
 BENCHMARK(BM_RunWithVideo20s)
     ->Arg(0)
