@@ -100,7 +100,7 @@ RecordingOptions ResolveRecordingFlags(const RecordingFlags& flags) {
   options.fps = flags.fps;
   options.overlay = flags.overlay;
   options.progress = flags.progress;
-  options.video_options.preset = "ultrafast";
+  options.video_options.preset = flags.preset;
   if (!(flags.supersample >= 1 && flags.supersample <= 4)) {
     throw Error("--supersample: " + std::to_string(flags.supersample) + " is out of range (1..4)");
   }

@@ -45,22 +45,23 @@ class StateSceneBuilder {
 
 /// The rendering flags of `robot3d run`, as typed.
 struct RecordingFlags {
-  std::string video;               ///< --video OUT.mp4
-  double fps = 30;                 ///< --fps
-  std::string size = "1280x720";   ///< --size WxH
-  std::string camera = "follow";   ///< --camera follow|fixed|top|orbit
-  std::string colour = "type";     ///< --colour type|id
-  double supersample = 1.5;        ///< --supersample: anti-aliasing of video frames, 1..4
-  std::string frames;              ///< --frames DIR
-  std::string snapshot;            ///< --snapshot T1,T2,...
-  std::string snapshot_dir = ".";  ///< --snapshot-dir DIR
-  std::string filmstrip;           ///< --filmstrip OUT.png
-  double every = 1.0;              ///< --every S
-  bool overlay = true;             ///< --no-overlay clears it
-  bool progress = true;            ///< progress line on stderr
+  std::string video;                 ///< --video OUT.mp4
+  double fps = 30;                   ///< --fps
+  std::string size = "1280x720";     ///< --size WxH
+  std::string camera = "follow";     ///< --camera follow|fixed|top|orbit
+  std::string colour = "type";       ///< --colour type|id
+  double supersample = 1.5;          ///< --supersample: anti-aliasing of video frames, 1..4
+  std::string preset = "ultrafast";  ///< --preset: x264 preset (veryfast: smaller, slower)
+  std::string frames;                ///< --frames DIR
+  std::string snapshot;              ///< --snapshot T1,T2,...
+  std::string snapshot_dir = ".";    ///< --snapshot-dir DIR
+  std::string filmstrip;             ///< --filmstrip OUT.png
+  double every = 1.0;                ///< --every S
+  bool overlay = true;               ///< --no-overlay clears it
+  bool progress = true;              ///< progress line on stderr
 };
 
-/// Parses the flags into recording options (video preset ultrafast, see docs/rendering.md);
+/// Parses the flags into recording options (see docs/rendering.md);
 /// throws robot3d::Error naming the flag (e.g. "--size: image size '12x': ...").
 RecordingOptions ResolveRecordingFlags(const RecordingFlags& flags);
 

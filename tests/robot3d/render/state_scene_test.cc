@@ -172,6 +172,16 @@ TEST(StateRecorderTest, FlagErrorsNameTheFlag) {
   EXPECT_THAT(error_of([](auto& f) { f.colour = "red"; }), HasSubstr("--colour"));
   EXPECT_THAT(error_of([](auto& f) { f.snapshot = "1,x"; }), HasSubstr("--snapshot: time list"));
   EXPECT_THAT(error_of([](auto& f) { f.supersample = 0.5; }), HasSubstr("--supersample"));
+  // the preset is checked when the video opens, before simulating
+  RecordingFlags bad_preset;
+  bad_preset.video = "/tmp/robot3d-preset-test.mp4";
+  bad_preset.preset = "quick";
+  try {
+    StateRecorder recorder(ResolveRecordingFlags(bad_preset), 0.005, 1);
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("unknown x264 preset 'quick'"));
+  }
   const RecordingOptions defaults = ResolveRecordingFlags(RecordingFlags{});
   EXPECT_EQ(defaults.video_options.preset, "ultrafast");
   EXPECT_EQ(defaults.video_supersample, 1.5);
