@@ -644,8 +644,11 @@ RobotSpec LoadUrdfString(const std::string& xml, const std::string& file,
       joint.origin = FromUrdf(j->parent_to_joint_origin_transform);
       joint.axis = Eigen::Vector3d(j->axis.x, j->axis.y, j->axis.z);
       if (joint.type != JointType::kFixed) {
-        if (joint.axis.norm() < 1e-9) Fail(ctx, e, "joint axis has zero length");
-        joint.axis.normalize();
+        // stable: an axis like (-1e300 1 0) must not overflow to zero
+        joint.axis = joint.axis.stableNormalized();
+        if (!joint.axis.allFinite() || std::abs(joint.axis.norm() - 1.0) > 1e-9) {
+          Fail(ctx, e, "joint axis is not a usable direction");
+        }
       }
       if (j->limits) {
         joint.lower = j->limits->lower;
