@@ -11,6 +11,7 @@
 #include "evorof/genome/mutation.h"
 #include "evorof/genome/text_format.h"
 #include "evorof/network/rate_network.h"
+#include "evorof/network/spiking_network.h"
 #include "tests/evorof/genome/reference_network.h"
 
 namespace evorof {
@@ -80,6 +81,25 @@ void ExpectSameAsReference(const Genome& g, Rng& rng) {
   }
 }
 
+// the same genome as a spiking network: finite, non-negative rates, deterministic
+void ExpectSpikingRuns(Genome g, Rng& rng) {
+  for (Gene& gene : g.genes)
+    if (gene.kind == GeneKind::kNeuron) IzhikevichPreset("FS", gene.params);
+  SpikingOptions o;
+  o.input_encoding = rng.Bernoulli(0.5) ? InputEncoding::kRate : InputEncoding::kCurrent;
+  SpikingNetwork a, b;
+  a.Build(g, o);
+  b.Build(g, o);
+  std::vector<double> ya(static_cast<std::size_t>(g.outputs)), yb(ya.size());
+  for (int t = 0; t < 3; ++t) {
+    const std::vector<double> x = RandomInputs(rng, g.inputs);
+    a.Step(x, ya);
+    b.Step(x, yb);
+    ASSERT_EQ(ya, yb);
+    for (double y : ya) ASSERT_TRUE(std::isfinite(y) && y >= 0.0);
+  }
+}
+
 TEST(GenomePropertyTest, RandomOperatorSequencesKeepGenomesValid) {
   constexpr int kSequences = 1500;
   constexpr int kSteps = 40;
@@ -106,6 +126,7 @@ TEST(GenomePropertyTest, RandomOperatorSequencesKeepGenomesValid) {
     }
     max_size = std::max(max_size, g.genes.size());
     if (s % 10 == 0) ExpectSameAsReference(g, rng);
+    if (s % 10 == 5) ExpectSpikingRuns(g, rng);
     // what is written reads back as the same genome
     if (s % 50 == 0) {
       ASSERT_EQ(ParseGenomeText(WriteGenomeText("ann", {}, g), "p").genome, g);
