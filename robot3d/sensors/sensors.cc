@@ -4,6 +4,7 @@
 
 #include <algorithm>
 
+#include "robot3d/sensors/sensors.h"
 #include "robot3d/sim/ode_world.h"
 #include "robot3d/sim/state.h"
 
@@ -68,6 +69,26 @@ void State::UpdateIrSensors() {
     }
     ir_distance_[s] = distance;
   }
+}
+
+}  // namespace robot3d
+
+namespace robot3d {
+
+void ReadModuleSensors(const State& state, int module, ModuleSensors& out) {
+  const ModelModule& m = state.model().modules[module];
+  out.ir.resize(m.ir_sensors.size());
+  for (std::size_t s = 0; s < m.ir_sensors.size(); ++s)
+    out.ir[s] = state.ir_distance(m.ir_sensors[s]);
+  out.joint_positions.resize(m.joints.size());
+  out.joint_velocities.resize(m.joints.size());
+  for (std::size_t j = 0; j < m.joints.size(); ++j) {
+    out.joint_positions[j] = state.JointPosition(m.joints[j]);
+    out.joint_velocities[j] = state.JointVelocity(m.joints[j]);
+  }
+  out.imu = state.Imu(module);
+  out.touching = state.Touching(module);
+  out.position = state.ModulePosition(module);
 }
 
 }  // namespace robot3d

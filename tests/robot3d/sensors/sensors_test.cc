@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "robot3d/model/model.h"
+#include "robot3d/sensors/sensors.h"
 #include "robot3d/sim/arena.h"
 #include "robot3d/sim/state.h"
 
@@ -107,6 +108,32 @@ TEST(SensorsTest, ImuReadsOrientationAndAngularVelocityInTheLinkFrame) {
       Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitX()) *
       Eigen::AngleAxisd(state.JointPosition(0), Eigen::Vector3d::UnitZ());
   EXPECT_NEAR(std::abs(imu.orientation.dot(expected)), 1.0, 1e-6);
+}
+
+TEST(SensorsTest, ModuleSensorsGatherWhatTheModuleSees) {
+  const Model model = LoadModel("morphologies/caterpillar.urdf");
+  SimOptions options;
+  options.arena = ParseArena("wall -1 0.15 1 0.15 0.3 0.02\n", "wall.arena");
+  State state(model, options);
+  const int m = 1;
+  state.SetJointTarget(model.modules[m].joints[0], 0.4);
+  for (int k = 0; k < 100; ++k) Step(model, state, 0.005);
+  state.BeginControlTick();
+  ModuleSensors sensors;
+  ReadModuleSensors(state, m, sensors);
+  ASSERT_EQ(sensors.ir.size(), 4u);
+  ASSERT_EQ(sensors.joint_positions.size(), 1u);
+  EXPECT_EQ(sensors.joint_positions[0], state.JointPosition(model.modules[m].joints[0]));
+  EXPECT_GT(sensors.joint_positions[0], 0.3);
+  EXPECT_EQ(sensors.joint_velocities[0], state.JointVelocity(model.modules[m].joints[0]));
+  for (std::size_t s = 0; s < sensors.ir.size(); ++s) {
+    EXPECT_EQ(sensors.ir[s], state.ir_distance(model.modules[m].ir_sensors[s]));
+  }
+  EXPECT_LT(sensors.ir[2],
+            model.ir_sensors[model.modules[m].ir_sensors[2]].range);  // the wall, left
+  EXPECT_EQ(sensors.position, state.ModulePosition(m));
+  EXPECT_TRUE(sensors.touching);
+  EXPECT_NEAR(sensors.imu.orientation.norm(), 1.0, 1e-12);
 }
 
 }  // namespace
