@@ -37,10 +37,12 @@ void SpikingNetwork::Build(const Genome& genome, const SpikingOptions& options) 
   const std::vector<Gene>& genes = genome.genes;
   std::vector<std::int32_t> slot_of(static_cast<std::size_t>(genome.next_id), -1);
   params_.clear();
+  ids_.clear();
   for (const Gene& g : genes) {
     if (g.kind != GeneKind::kNeuron) continue;
     slot_of[static_cast<std::size_t>(g.ref)] = static_cast<std::int32_t>(params_.size());
     params_.push_back(g.params);
+    ids_.push_back(g.ref);
   }
   output_slots_.clear();
   for (std::size_t i = 0; i < genes.size(); i = SubtreeEnd(genome, i))

@@ -85,6 +85,8 @@ class SpikingNetwork {
   void RecordSpikes(bool on) { record_ = on; }
   const std::vector<Spike>& spikes() const { return spikes_; }
   void ClearSpikes() { spikes_.clear(); }
+  /// The neuron id of each slot (slots number the neurons in genome order).
+  const std::vector<std::int32_t>& neuron_ids() const { return ids_; }
   /// Spikes of each neuron slot in the last control step.
   const std::vector<std::int32_t>& last_spike_counts() const { return counts_; }
   /// Membrane potential (mV) of a neuron slot.
@@ -115,6 +117,7 @@ class SpikingNetwork {
   std::vector<Drive> stack_;
   // per neuron slot
   std::vector<std::array<double, kNeuronParameters>> params_;
+  std::vector<std::int32_t> ids_;
   std::vector<double> v_, u_, filtered_;
   std::vector<double> refractory_;  // LIF: integration steps still to rest
   std::vector<std::uint8_t> fired_, fired_previous_;

@@ -119,6 +119,7 @@ TEST(SpikingNetworkTest, ForwardSpikesArriveInTheSameStepRecurrentOneStepLater) 
     }
   }
   EXPECT_EQ(net.last_spike_counts()[0], static_cast<int>(t[0].size()));
+  EXPECT_EQ(net.neuron_ids(), (std::vector<std::int32_t>{0, 1, 2}));
 }
 
 TEST(SpikingNetworkTest, RateCodedInputsAreRegularSpikeTrains) {
