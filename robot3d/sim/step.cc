@@ -28,10 +28,14 @@ void State::ApplyActuators() {
     double velocity = 0.0;
     double force;
     if (js.mode != JointMode::kPassive && (mj.module < 0 || alive_[mj.module])) {
-      velocity =
-          js.mode == JointMode::kPosition
-              ? ServoVelocity(mj.kp, js.target, JointPosition(static_cast<int>(j)), mj.velocity)
-              : (mj.velocity > 0 ? std::clamp(js.target, -mj.velocity, mj.velocity) : js.target);
+      if (js.mode == JointMode::kPosition) {
+        // a servo never aims past its joint's range: fighting the stop only
+        // costs solver accuracy
+        const double target = mj.limited ? std::clamp(js.target, mj.lower, mj.upper) : js.target;
+        velocity = ServoVelocity(mj.kp, target, JointPosition(static_cast<int>(j)), mj.velocity);
+      } else {
+        velocity = mj.velocity > 0 ? std::clamp(js.target, -mj.velocity, mj.velocity) : js.target;
+      }
       force = mj.effort;
     } else {
       // passive: Coulomb friction plus viscous damping as a brake towards zero
