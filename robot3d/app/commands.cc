@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <map>
 #include <numbers>
 
@@ -57,6 +58,13 @@ class CsvWriter {
   std::FILE* file_;
 };
 
+// CPU time of this thread (s): one core's work, whatever else runs
+double ThreadSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
 void CheckFinite(double value, const char* flag, bool positive) {
   if (!std::isfinite(value) || (positive && !(value > 0))) {
     throw Error(SourceLocation{"command line", 0, flag},
@@ -105,6 +113,7 @@ int Run(const RunSettings& s, bool bench) {
   const auto steps = static_cast<std::int64_t>(std::llround(s.duration / s.dt));
   const Eigen::Vector3d start = state.CenterOfMass();
   const auto clock_start = std::chrono::steady_clock::now();
+  const double cpu_start = ThreadSeconds();
   for (std::int64_t k = 0; k < steps && !state.diverged(); ++k) {
     if (sine) {
       const double t = state.time();
@@ -147,6 +156,8 @@ int Run(const RunSettings& s, bool bench) {
   summary["sim_time"] = state.time();
   summary["wall_time"] = wall;
   summary["steps_per_second"] = wall > 0 ? static_cast<double>(state.steps()) / wall : 0.0;
+  summary["cpu_time"] = cpu;
+  summary["cpu_steps_per_second"] = cpu > 0 ? static_cast<double>(state.steps()) / cpu : 0.0;
   if (std::isfinite(d.x() + d.y() + d.z())) {
     summary["displacement"] = {d.x(), d.y(), d.z()};
   } else {
