@@ -135,6 +135,7 @@ int Run(const RunSettings& s, bool bench) {
       csv->EndRow();
     }
   }
+  const double cpu = ThreadSeconds() - cpu_start;
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
   if (csv) csv->Flush();
