@@ -113,7 +113,9 @@ void ExternalWrapper::Start(Worker& worker) {
     throw Error(SourceLocation{settings_.command, 0, ""}, "external: cannot fork");
   }
   if (pid == 0) {
-    // the child: the pipes become stdin and stdout, then the shell runs the command
+    // the child: its own process group (so that everything the command starts can be
+    // ended together), the pipes as stdin and stdout, then the shell runs the command
+    setpgid(0, 0);
     dup2(to_child[0], STDIN_FILENO);
     dup2(from_child[1], STDOUT_FILENO);
     execl("/bin/sh", "sh", "-c", settings_.command.c_str(), static_cast<char*>(nullptr));
@@ -312,8 +314,14 @@ void ExternalWrapper::Shutdown(double grace_s) {
       worker.to_child = -1;
     }
   }
+  // one grace period for all workers together
+  const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                        std::chrono::duration<double>(grace_s));
   for (Worker& worker : workers_) {
-    if (worker.pid > 0 && WaitStatus(worker, grace_s) == "still running") {
+    const double left = std::max(0.0, std::chrono::duration<double>(until - Clock::now()).count());
+    if (worker.pid > 0 && WaitStatus(worker, left) == "still running") {
+      // the worker's whole process group: the shell and what it started
+      kill(-worker.pid, SIGKILL);
       kill(worker.pid, SIGKILL);
       waitpid(worker.pid, nullptr, 0);
       worker.pid = -1;

@@ -2,6 +2,10 @@
 
 #include <chrono>
 #include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -151,6 +155,42 @@ TEST(ExternalWrapperTest, AFailureKeepsTheEpisodesThatFinished) {
     EXPECT_NEAR(e.finished()[1]->reported, Expected(c, 2), 1e-12);
     EXPECT_NE(std::string(e.what()).find("exit status 3"), std::string::npos) << e.what();
   }
+}
+
+TEST(ExternalWrapperTest, CloseEndsWhatTheCommandStarted) {
+  const std::string file = "/tmp/evorof_close_test_" + std::to_string(getpid());
+  std::remove(file.c_str());
+  {
+    // the shell starts a long sleep in the background and waits for it, ignoring quit
+    ExternalWrapper wrapper({"echo env 1 1; sleep 30 & echo $! > " + file + "; wait", 1, 5.0});
+    const auto start = std::chrono::steady_clock::now();
+    wrapper.Close();
+    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 3.0);
+  }
+  FILE* f = std::fopen(file.c_str(), "r");
+  ASSERT_NE(f, nullptr);
+  long pid = 0;
+  ASSERT_EQ(std::fscanf(f, "%ld", &pid), 1);
+  std::fclose(f);
+  std::remove(file.c_str());
+  // the background sleep has ended (killed with its process group); a zombie waiting for
+  // init to reap it counts as ended
+  auto ended = [pid] {
+    if (kill(static_cast<pid_t>(pid), 0) != 0) return true;
+    FILE* stat = std::fopen(("/proc/" + std::to_string(pid) + "/stat").c_str(), "r");
+    if (!stat) return true;
+    char buffer[256] = {0};
+    const bool read = std::fgets(buffer, sizeof buffer, stat) != nullptr;
+    std::fclose(stat);
+    const char* close_paren = read ? std::strrchr(buffer, ')') : nullptr;
+    return close_paren && close_paren[1] == ' ' && close_paren[2] == 'Z';
+  };
+  bool gone = false;
+  for (int k = 0; k < 100 && !gone; ++k) {
+    gone = ended();
+    if (!gone) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  EXPECT_TRUE(gone) << "process " << pid << " still runs";
 }
 
 TEST(ExternalWrapperTest, WorkersMustAgreeOnTheShape) {
