@@ -114,7 +114,6 @@ double SlideAcceleration(double alpha_deg, double mu) {
   const double alpha = alpha_deg * std::numbers::pi / 180.0;
   options.gravity = Eigen::Vector3d(kG * std::sin(alpha), 0, -kG * std::cos(alpha));
   options.arena.ground_friction = mu;
-  options.iterations = 20;
   State state(model, options);
   const double dt = 0.005;
   RunUntil(model, state, 0.5, dt);  // settle onto the slope
