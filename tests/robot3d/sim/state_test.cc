@@ -10,6 +10,7 @@
 #include "robot3d/actuation/servo.h"
 #include "robot3d/common/error.h"
 #include "robot3d/model/model.h"
+#include "robot3d/sim/scene.h"
 #include "robot3d/sim/state.h"
 
 namespace robot3d {
@@ -126,6 +127,32 @@ TEST(StateTest, ModulePositionsAndCentreOfMass) {
   }
   EXPECT_NEAR(state.CenterOfMass().x(), state.ModulePosition(2).x() - 0.026 + 0.026, 0.03);
   EXPECT_NEAR(state.CenterOfMass().z(), 0.051, 1e-12);
+}
+
+TEST(StateTest, SceneListsEveryGeomWithItsWorldPoseAndModule) {
+  const Model model = LoadModel("morphologies/hexapod.urdf");
+  SimOptions options;
+  options.arena = LoadArenaFile("models/arenas/boxes.arena");
+  State state(model, options);
+  for (int k = 0; k < 200; ++k) Step(model, state, 0.005);
+  std::vector<SceneGeom> geoms;
+  ListGeoms(state, GeomSet::kCollision, geoms);
+  ASSERT_EQ(geoms.size(), model.collisions.size());
+  for (std::size_t g = 0; g < geoms.size(); ++g) {
+    const SceneGeom& s = geoms[g];
+    EXPECT_TRUE(s.pose.isApprox(state.CollisionGeomPose(static_cast<int>(g))));
+    ASSERT_GE(s.module, 0);
+    EXPECT_EQ(*s.module_type, "backbone");
+    EXPECT_EQ(model.links[s.link].module, s.module);
+    // boxes rest on the ground, none sinks into it by more than a millimetre
+    ASSERT_EQ(s.type, ShapeType::kBox);
+    const Eigen::Vector3d half = 0.5 * s.size;
+    const double lowest = s.pose.translation().z() - (s.pose.linear().row(2).cwiseAbs() * half)(0);
+    EXPECT_GT(lowest, -1e-3) << "geom " << g;
+  }
+  // visuals: one per link in the Backbone models
+  EXPECT_EQ(ListGeoms(state).size(), model.visuals.size());
+  EXPECT_EQ(SceneArena(state).boxes.size(), 8u);
 }
 
 }  // namespace
