@@ -246,20 +246,34 @@ void Recorder::Progress(bool last) {
   }
 }
 
-RecordingSummary Recorder::Finish() {
+RecordingSummary Recorder::Finish(bool run_complete) {
   if (finished_ || !active_) return summary_;
   finished_ = true;
   if (video_) {
-    video_->Close();
-    summary_.video_frames = video_->frames_written();
+    if (!run_complete && video_->frames_written() < 2) {
+      // the destructor closes ffmpeg without throwing; a 0- or 1-frame file is no video
+      video_.reset();
+      std::filesystem::remove(options_.video);
+      summary_.notes.push_back("--video '" + options_.video +
+                               "': not written, the run stopped after " +
+                               std::to_string(summary_.video_frames) + " frame(s)");
+      summary_.video_frames = 0;
+    } else {
+      video_->Close();
+      summary_.video_frames = video_->frames_written();
+    }
   }
   if (!options_.filmstrip.empty()) {
-    if (filmstrip_frames_.empty()) {
+    if (filmstrip_frames_.empty() && !run_complete) {
+      summary_.notes.push_back("--filmstrip '" + options_.filmstrip +
+                               "': not written, no frame was recorded");
+    } else if (filmstrip_frames_.empty()) {
       throw Error("--filmstrip '" + options_.filmstrip + "': no frame was recorded");
+    } else {
+      WritePng(options_.filmstrip,
+               MakeFilmstrip(filmstrip_frames_, {options_.filmstrip_columns, 4, {255, 255, 255}}));
+      summary_.filmstrip_frames = static_cast<std::int64_t>(filmstrip_frames_.size());
     }
-    WritePng(options_.filmstrip,
-             MakeFilmstrip(filmstrip_frames_, {options_.filmstrip_columns, 4, {255, 255, 255}}));
-    summary_.filmstrip_frames = static_cast<std::int64_t>(filmstrip_frames_.size());
   }
   Progress(true);
   return summary_;

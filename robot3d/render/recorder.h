@@ -11,7 +11,7 @@
 //     if (step == recorder.total_steps()) break;
 //     ... advance the simulation by dt ...
 //   }
-//   recorder.Finish();                               // closes the video, writes the filmstrip
+//   recorder.Finish();  // closes the video, writes the filmstrip; Finish(false): stopped early
 
 #include <chrono>
 #include <cstdint>
@@ -65,6 +65,8 @@ struct RecordingSummary {
   std::vector<std::string> snapshots;
   std::int64_t filmstrip_frames = 0;
   double render_seconds = 0;  ///< wall time spent rendering and writing frames, s
+  /// What could not be written because the run stopped early (e.g. a video of one frame).
+  std::vector<std::string> notes;
 };
 
 class Recorder {
@@ -84,7 +86,10 @@ class Recorder {
   /// the organism's centre of mass) into every output that wants it. Steps must increase.
   void Record(std::int64_t step, const Scene& scene, const Eigen::Vector3d& target);
   /// Closes the video, writes the filmstrip, ends the progress line; throws robot3d::Error.
-  RecordingSummary Finish();
+  /// `run_complete` false (the simulation stopped early, e.g. diverged): what was recorded is
+  /// kept, and an output with too few frames (a video of 0 or 1 frame, a filmstrip of none)
+  /// is left out with a note in the summary instead of an error.
+  RecordingSummary Finish(bool run_complete = true);
 
   const RecordingOptions& options() const { return options_; }
 

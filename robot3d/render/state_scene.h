@@ -6,7 +6,7 @@
 // Command-line wiring (robot3d run): fill RecordingFlags from the flags,
 // build a StateRecorder from ResolveRecordingFlags(...) before simulating,
 // call Observe(state) once after building the State and after every Step,
-// and Finish() at the end.
+// and Finish(state) at the end.
 
 #include <cstdint>
 #include <memory>
@@ -77,8 +77,12 @@ class StateRecorder {
   /// Records the state if one of the outputs wants its step (state.steps()); the camera
   /// follows the organism's centre of mass.
   void Observe(const State& state);
-  /// Closes the video and writes the filmstrip; throws robot3d::Error.
-  RecordingSummary Finish() { return recorder_.Finish(); }
+  /// Closes the video and writes the filmstrip; throws robot3d::Error. A run that stopped
+  /// before its last step (state.steps() < total steps, e.g. diverged) keeps what was
+  /// recorded and notes what could not be written (Recorder::Finish(false)).
+  RecordingSummary Finish(const State& state) {
+    return recorder_.Finish(state.steps() >= recorder_.total_steps());
+  }
 
   Recorder& recorder() { return recorder_; }
 

@@ -143,7 +143,8 @@ TEST(StateRecorderTest, RecordsARunFromStatesAtTheFrameSteps) {
     Step(model, state, dt);
     recorder.Observe(state);
   }
-  const RecordingSummary summary = recorder.Finish();
+  const RecordingSummary summary = recorder.Finish(state);
+  EXPECT_TRUE(summary.notes.empty());
   EXPECT_EQ(summary.video_frames, 25);
   EXPECT_EQ(summary.sequence_frames, 25);
   EXPECT_EQ(summary.filmstrip_frames, 3);

@@ -358,6 +358,46 @@ TEST(RecorderTest, ChecksEverythingBeforeTheSimulationStarts) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(RecorderTest, ARunThatStoppedEarlyKeepsWhatWasRecorded) {
+  const auto dir = TempDir("recorder-early");
+  RecordingOptions options;
+  options.video = (dir / "run.mp4").string();
+  options.filmstrip = (dir / "strip.png").string();
+  options.size = {64, 48};
+  options.progress = false;
+  options.video_supersample = 1;
+  {
+    // stopped after step 3 (diverged): one video frame, one filmstrip frame
+    Recorder recorder(options, 0.005, 1.0);
+    for (std::int64_t step = 0; step <= 3; ++step) {
+      if (recorder.WantsStep(step)) recorder.Record(step, MovingScene(0), Eigen::Vector3d::Zero());
+    }
+    const RecordingSummary summary = recorder.Finish(false);
+    EXPECT_EQ(summary.video_frames, 0);
+    ASSERT_EQ(summary.notes.size(), 1u);
+    EXPECT_THAT(summary.notes[0], HasSubstr("not written, the run stopped after 1 frame"));
+    EXPECT_FALSE(std::filesystem::exists(options.video));
+    EXPECT_EQ(summary.filmstrip_frames, 1);
+    EXPECT_TRUE(std::filesystem::exists(options.filmstrip));
+  }
+  {
+    // the same as a complete run is an error
+    Recorder recorder(options, 0.005, 1.0);
+    recorder.Record(0, MovingScene(0), Eigen::Vector3d::Zero());
+    EXPECT_THAT(ErrorOf([&] { recorder.Finish(); }), HasSubstr("a video needs at least 2"));
+  }
+  {
+    // stopped after 10 frames: the partial video is kept
+    Recorder recorder(options, 0.005, 1.0);
+    for (std::int64_t step = 0; step <= 60; ++step) {
+      if (recorder.WantsStep(step)) recorder.Record(step, MovingScene(0), Eigen::Vector3d::Zero());
+    }
+    EXPECT_EQ(recorder.Finish(false).video_frames, 10);  // frames at steps 0, 7, 13, ..., 60
+    EXPECT_EQ(Probe(options.video).at("nb_read_frames"), "10");
+  }
+  std::filesystem::remove_all(dir);
+}
+
 TEST(RecorderTest, ParsesTimeLists) {
   EXPECT_EQ(ParseTimeList("0,2.5,10"), (std::vector<double>{0, 2.5, 10}));
   EXPECT_EQ(ParseTimeList("3"), (std::vector<double>{3}));
