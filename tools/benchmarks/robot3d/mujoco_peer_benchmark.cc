@@ -4,7 +4,10 @@
 // against other load on the machine) and the ratio robot3d / MuJoCo.
 //
 //   build/bin/robot3d_mujoco_benchmark [--duration S] [--dt S] [--repeat N]
-//                                      [--iterations N] URDF...
+//                                      [--iterations N] [--min-ratio R] URDF...
+//
+// --min-ratio R: exit 1 when robot3d is slower than R times MuJoCo on any file
+// (the ctest robot3d_faster_than_mujoco, label slow, runs it with R = 1).
 //
 // MuJoCo loads the URDF (robot3d extension elements stripped) with
 // mj_loadXML, which welds the root to the world; the benchmark saves that
@@ -35,6 +38,7 @@ struct Settings {
   double dt = 0.005;
   int repeat = 5;
   int iterations = 10;
+  double min_ratio = 0.0;
   double amplitude = 0.6, frequency = 0.5, phase_lag = std::numbers::pi / 2;
 };
 
@@ -192,6 +196,8 @@ int main(int argc, char** argv) {
       s.repeat = static_cast<int>(value());
     else if (a == "--iterations")
       s.iterations = static_cast<int>(value());
+    else if (a == "--min-ratio")
+      s.min_ratio = value();
     else
       files.push_back(a);
   }
@@ -213,10 +219,15 @@ int main(int argc, char** argv) {
         if (a.steps_per_second > best_r3d.steps_per_second) best_r3d = a;
         if (b.steps_per_second > best_mj.steps_per_second) best_mj = b;
       }
+      const double ratio = best_r3d.steps_per_second / best_mj.steps_per_second;
       std::printf("%-36s %14.0f %14.0f %7.2f %10.3f %10.3f\n", file.c_str(),
-                  best_r3d.steps_per_second, best_mj.steps_per_second,
-                  best_r3d.steps_per_second / best_mj.steps_per_second, best_r3d.displacement_x,
-                  best_mj.displacement_x);
+                  best_r3d.steps_per_second, best_mj.steps_per_second, ratio,
+                  best_r3d.displacement_x, best_mj.displacement_x);
+      if (ratio < s.min_ratio) {
+        std::fprintf(stderr, "%s: robot3d at %.2fx MuJoCo, below the required %.2fx\n",
+                     file.c_str(), ratio, s.min_ratio);
+        if (status == 0) status = 1;
+      }
     } catch (const std::exception& e) {
       std::fprintf(stderr, "%s: %s\n", file.c_str(), e.what());
       status = 2;
