@@ -2,7 +2,7 @@
 <!-- Active Wheel module (after the Replicator Active Wheel, paper Fig. 1 bottom and
      Fig. 5). Figures chosen here, approximate: two 0.06 x 0.12 x 0.05 m halves of
      0.35 kg joined by a hinge about y (+-90 degrees, 3 N m, 2 rad/s); each half on
-     two 0.03 m wheels (continuous, 0.4 N m, 12 rad/s) -- the real robot's omni-wheels
+     two 0.03 m wheels (continuous, 0.4 N m, 12 rad/s); the real robot's omni-wheels
      are modelled as plain wheels; six IR sensors on the front face and six on the
      back face, fanned at -50..50 degrees (0.3 m range) for collision avoidance.
      Sources and reasoning: docs/models.md. -->

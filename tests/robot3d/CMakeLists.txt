@@ -15,6 +15,11 @@ add_test(NAME robot3d_morphologies_up_to_date COMMAND ${SYSTEM_PYTHON3}
                                                       ${PROJECT_SOURCE_DIR}/tools/build_morphology --check
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(robot3d_morphologies_up_to_date PROPERTIES LABELS integration)
+# the builder's errors, and a mixed organism it builds that robot3d accepts
+add_test(NAME robot3d_build_morphology
+         COMMAND ${PROJECT_SOURCE_DIR}/tests/robot3d/app/build_morphology_test.sh ${PROJECT_BINARY_DIR}/bin
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(robot3d_build_morphology PROPERTIES LABELS integration)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/render/CMakeLists.txt)
   add_subdirectory(render)
