@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <numbers>
+#include <optional>
 #include <set>
 
 #include "robot3d/actuation/servo.h"
@@ -101,6 +102,77 @@ TEST(StateSceneTest, RenderedCaterpillarIsBackboneBlueInTheCentre) {
                               follow.Update(0, state.CenterOfMass(), OrganismExtent(scene).radius),
                               {640, 360}));
   }
+}
+
+// the organism's pixels (Backbone blue, not the grey ground): count and centroid
+struct Blob {
+  int pixels = 0;
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+};
+Blob FindOrganism(const Image& image) {
+  Blob blob;
+  for (int y = 0; y < image.height(); ++y) {
+    for (int x = 0; x < image.width(); ++x) {
+      const Rgb8 c = image.at(x, y);
+      if (c.b > c.r + 40) {
+        blob.centre += Eigen::Vector2d(x, y);
+        ++blob.pixels;
+      }
+    }
+  }
+  if (blob.pixels > 0) blob.centre /= blob.pixels;
+  return blob;
+}
+
+TEST(StateSceneTest, FollowCameraKeepsASimulatedSnakeInFrameFor10Seconds) {
+  // the snake under the travelling sine travels about 1.7 m in 10 s
+  const Model model = LoadModel("morphologies/snake.urdf");
+  State state(model);
+  StateSceneBuilder builder;
+  Scene scene;
+  RenderOptions options;
+  options.supersample = 1;
+  options.shadows = false;
+  Renderer renderer(options);
+  Camera follow;
+  // the control: a camera fixed where the follow camera starts
+  std::optional<Camera> still;
+  const ImageSize size{96, 54};
+  const Eigen::Vector3d start = state.CenterOfMass();
+  int still_off_centre = 0;
+  for (int k = 0; k <= 2000; ++k) {
+    if (k % 20 == 0) {
+      builder.Build(state, scene);
+      const CameraView view =
+          follow.Update(state.time(), state.CenterOfMass(), OrganismExtent(scene).radius);
+      if (!still) {
+        CameraOptions fixed;
+        fixed.mode = CameraMode::kFixed;
+        fixed.position = view.eye;
+        fixed.look_at = view.centre;
+        still.emplace(fixed);
+      }
+      const Blob seen = FindOrganism(renderer.Render(scene, view, size));
+      ASSERT_GT(seen.pixels, 20) << "the snake left the frame at t = " << state.time();
+      EXPECT_NEAR(seen.centre.x(), size.width / 2.0, 0.25 * size.width) << state.time();
+      EXPECT_NEAR(seen.centre.y(), size.height / 2.0, 0.25 * size.height) << state.time();
+      const Blob control =
+          FindOrganism(renderer.Render(scene, still->Update(state.time(), start), size));
+      still_off_centre += control.pixels <= 20 ||
+                          std::abs(control.centre.x() - size.width / 2.0) > 0.25 * size.width ||
+                          std::abs(control.centre.y() - size.height / 2.0) > 0.25 * size.height;
+    }
+    for (std::size_t j = 0, a = 0; j < model.joints.size(); ++j) {
+      if (!model.joints[j].actuated()) continue;
+      state.SetJointTarget(static_cast<int>(j), TravellingSine(static_cast<int>(a++), state.time(),
+                                                               0.6, 0.5, std::numbers::pi / 2));
+    }
+    Step(model, state, 0.005);
+  }
+  ASSERT_FALSE(state.diverged());
+  EXPECT_GT((state.CenterOfMass() - start).head<2>().norm(), 0.5);
+  // the same run leaves the centre of the fixed view for a good part of the 10 s
+  EXPECT_GT(still_off_centre, 20);
 }
 
 TEST(StateSceneTest, ModuleTypeNames) {
