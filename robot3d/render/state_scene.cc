@@ -1,5 +1,7 @@
 #include "robot3d/render/state_scene.h"
 
+#include <cmath>
+#include <cstdio>
 #include <utility>
 
 #include "robot3d/common/error.h"
@@ -83,6 +85,21 @@ void StateSceneBuilder::Build(const State& state, Scene& scene) {
   }
 }
 
+namespace {
+
+// "X,Y,Z" in metres
+Eigen::Vector3d ParsePoint(const std::string& text) {
+  Eigen::Vector3d p;
+  char tail = 0;
+  if (std::sscanf(text.c_str(), "%lf,%lf,%lf%c", &p.x(), &p.y(), &p.z(), &tail) != 3 ||
+      !p.allFinite()) {
+    throw Error("'" + text + "': expected three finite numbers X,Y,Z (m)");
+  }
+  return p;
+}
+
+}  // namespace
+
 RecordingOptions ResolveRecordingFlags(const RecordingFlags& flags) {
   auto with_flag = [](const char* flag, auto&& parse) {
     try {
@@ -111,7 +128,20 @@ RecordingOptions ResolveRecordingFlags(const RecordingFlags& flags) {
   if (!flags.snapshot.empty()) {
     options.snapshot_times = with_flag("--snapshot", [&] { return ParseTimeList(flags.snapshot); });
   }
+  if (!flags.camera_position.empty()) {
+    options.camera.position =
+        with_flag("--camera-position", [&] { return ParsePoint(flags.camera_position); });
+  }
+  if (!flags.look_at.empty()) {
+    options.camera.look_at = with_flag("--look-at", [&] { return ParsePoint(flags.look_at); });
+  }
+  if (!(std::isfinite(flags.camera_distance) && flags.camera_distance >= 0)) {
+    throw Error("--camera-distance: must be a finite distance >= 0 m (0: automatic)");
+  }
+  options.camera.distance = flags.camera_distance;
   if (options.camera.mode == CameraMode::kTop) options.camera.smoothing_time = 1.0;
+  // the camera's own checks (e.g. a fixed camera looking at its own position), up front
+  with_flag("--camera", [&] { return Camera(options.camera).options().mode; });
   return options;
 }
 

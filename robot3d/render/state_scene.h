@@ -49,6 +49,9 @@ struct RecordingFlags {
   double fps = 30;                   ///< --fps
   std::string size = "1280x720";     ///< --size WxH
   std::string camera = "follow";     ///< --camera follow|fixed|top|orbit
+  std::string camera_position;       ///< --camera-position X,Y,Z (fixed camera), m
+  std::string look_at;               ///< --look-at X,Y,Z (fixed camera), m
+  double camera_distance = 0;        ///< --camera-distance (follow, orbit, top), m; 0: automatic
   std::string colour = "type";       ///< --colour type|id
   double supersample = 1.5;          ///< --supersample: anti-aliasing of video frames, 1..4
   std::string preset = "ultrafast";  ///< --preset: x264 preset (veryfast: smaller, slower)

@@ -245,6 +245,27 @@ TEST(StateRecorderTest, FlagErrorsNameTheFlag) {
   EXPECT_THAT(error_of([](auto& f) { f.colour = "red"; }), HasSubstr("--colour"));
   EXPECT_THAT(error_of([](auto& f) { f.snapshot = "1,x"; }), HasSubstr("--snapshot: time list"));
   EXPECT_THAT(error_of([](auto& f) { f.supersample = 0.5; }), HasSubstr("--supersample"));
+  EXPECT_THAT(error_of([](auto& f) { f.camera_position = "1,2"; }),
+              HasSubstr("--camera-position: '1,2': expected three finite numbers"));
+  EXPECT_THAT(error_of([](auto& f) { f.look_at = "1,2,nan"; }), HasSubstr("--look-at"));
+  EXPECT_THAT(error_of([](auto& f) { f.camera_distance = -1; }), HasSubstr("--camera-distance"));
+  EXPECT_THAT(
+      error_of([](auto& f) {
+        f.camera = "fixed";
+        f.camera_position = "1,1,1";
+        f.look_at = "1,1,1";
+      }),
+      HasSubstr("--camera: camera: the fixed camera's position and look-at point coincide"));
+  RecordingFlags fixed;
+  fixed.camera = "fixed";
+  fixed.camera_position = "2,-1,0.5";
+  fixed.look_at = "0.5,0,0";
+  fixed.camera_distance = 3;
+  const RecordingOptions resolved = ResolveRecordingFlags(fixed);
+  EXPECT_EQ(resolved.camera.mode, CameraMode::kFixed);
+  EXPECT_TRUE(resolved.camera.position.isApprox(Eigen::Vector3d(2, -1, 0.5)));
+  EXPECT_TRUE(resolved.camera.look_at.isApprox(Eigen::Vector3d(0.5, 0, 0)));
+  EXPECT_EQ(resolved.camera.distance, 3);
   // the preset is checked when the video opens, before simulating
   RecordingFlags bad_preset;
   bad_preset.video = "/tmp/robot3d-preset-test.mp4";
