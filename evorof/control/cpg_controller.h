@@ -1,0 +1,88 @@
+#pragma once
+// The `cpg` controller: one module's central pattern generator.
+//
+// An oscillator drives the module's hinge, target(t) = A·sin(ϕ(t) + Δϕ) + θ0, its
+// phase ϕ advancing at the base frequency f (+ δf). Every control tick an embedded
+// CGE network (`snn` by default, or `ann`) reads the module's inputs (its sensors
+// and its neighbours' messages, arranged by the caller) plus sin ϕ and cos ϕ, and
+// sets the phase shift Δϕ and the amplitude A (and optionally δf and θ0). The
+// network's genome is what evolves: Initialize, Mutate and Crossover act on it.
+// docs/locomotion.md describes the keys, outputs and the text format.
+
+#include <memory>
+#include <string>
+
+#include "evorof/control/evolvable.h"
+
+namespace evorof {
+
+/// Settings of the oscillator and of the mapping from network outputs to it.
+struct CpgOptions {
+  std::string network = "snn";     ///< type of the embedded network ("snn" or "ann")
+  double frequency_hz = 1.0;       ///< base frequency f, Hz
+  double tick_s = 0.005;           ///< control tick, s (phase advance per Step)
+  double amplitude_max_rad = 1.0;  ///< A at the top of the output range, rad
+  double phase_shift_max_rad = 3.14159265358979323846;  ///< |Δϕ| at the ends of the range, rad
+  bool frequency_output = false;                        ///< a third output sets δf
+  double frequency_range_hz = 0.5;                      ///< |δf| at the ends of the range, Hz
+  bool offset_output = false;                           ///< a further output sets θ0
+  double offset_max_rad = 0.5;                          ///< |θ0| at the ends of the range, rad
+  double output_min = 0.0;  ///< network output mapped to the bottom of each range
+  double output_max = 1.0;  ///< network output mapped to the top of each range
+};
+
+/// What one Step() writes, in this order (CpgController::kOutputs values).
+enum CpgOutput : int {
+  kCpgTarget = 0,     ///< hinge target A·sin(ϕ + Δϕ) + θ0, rad
+  kCpgPhase = 1,      ///< effective phase ϕ + Δϕ wrapped to [0, 2π), rad
+  kCpgAmplitude = 2,  ///< A, rad
+  kCpgOffset = 3,     ///< θ0, rad
+};
+
+class CpgController : public Evolvable {
+ public:
+  static constexpr int kOutputs = 4;
+
+  /// Reads the cpg keys of `config` ([controller]) and makes the network from
+  /// its [controller.network] table; shape.inputs are the caller's inputs,
+  /// shape.outputs must be kOutputs.
+  CpgController(ConfigSection& config, const ControllerShape& shape);
+  CpgController(const CpgOptions& options, std::unique_ptr<Evolvable> network, int inputs);
+  /// Restores a controller from Serialize() text (network types through the factory).
+  static std::unique_ptr<CpgController> Load(const std::string& text, const std::string& source);
+
+  std::string type() const override { return "cpg"; }
+  void Initialize(Rng& rng) override { network_->Initialize(rng); }
+  void Mutate(Rng& rng, bool structural) override { network_->Mutate(rng, structural); }
+  std::unique_ptr<Evolvable> Crossover(const Evolvable& other, Rng& rng) const override;
+  std::unique_ptr<Evolvable> Clone() const override;
+  /// Network state cleared, oscillator phase ϕ back to 0.
+  void Reset() override;
+  void Step(std::span<const double> inputs, std::span<double> outputs) override;
+  std::string Serialize() const override;
+  std::size_t size() const override { return network_->size(); }
+  ControllerShape shape() const override { return {inputs_, kOutputs}; }
+
+  /// Number of network outputs the options need (2, 3 or 4).
+  static int NetworkOutputs(const CpgOptions& options);
+
+  const CpgOptions& options() const { return options_; }
+  Evolvable& network() { return *network_; }
+  const Evolvable& network() const { return *network_; }
+  /// The free-running phase ϕ, rad in [0, 2π).
+  double phase() const { return phase_; }
+  /// Continues from phase ϕ (a candidate swapped in while the organism moves).
+  void set_phase(double phase);
+
+ private:
+  CpgOptions options_;
+  std::unique_ptr<Evolvable> network_;
+  int inputs_ = 0;
+  double phase_ = 0.0;
+  std::vector<double> net_in_, net_out_;
+};
+
+/// Registers the `cpg` type in `factory` unless it is there already.
+void RegisterCpgController(ControllerFactory& factory);
+
+}  // namespace evorof

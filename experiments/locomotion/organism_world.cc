@@ -1,0 +1,242 @@
+#include "experiments/locomotion/organism_world.h"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "evorof/common/error.h"
+#include "evorof/control/cpg_controller.h"
+#include "robot3d/common/error.h"
+
+namespace evorof::locomotion {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Seconds(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+// inputs per neighbour slot: present, sin and cos of the phase difference, amplitude
+constexpr int kSlotInputs = 4;
+
+}  // namespace
+
+int InputCount(const InputOptions& o) {
+  return (o.hinge ? 2 : 0) + (o.imu ? 2 : 0) + (o.touch ? 1 : 0) + o.ir_slots +
+         kSlotInputs * o.port_slots;
+}
+
+OrganismWorld::OrganismWorld(const WorldOptions& options, const FitnessOptions& fitness)
+    : options_(options), fitness_(fitness) {
+  robot3d::Model model;
+  try {
+    model = robot3d::LoadModel(options.morphology);
+  } catch (const robot3d::Error& e) {
+    throw Error(SourceLocation{options.morphology, 0, "morphology"}, e.what());
+  }
+  if (options.ir_noise_m >= 0)
+    for (auto& s : model.ir_sensors) s.noise = options.ir_noise_m;
+  model_ = std::make_unique<robot3d::Model>(std::move(model));
+  robot3d::SimOptions sim;
+  sim.iterations = options.iterations;
+  sim.seed = options.seed;
+  sim.messages.latency_ticks = options.latency_ticks;
+  sim.messages.drop_probability = options.drop_probability;
+  state_ = std::make_unique<robot3d::State>(*model_, sim);
+
+  const std::size_t n = model_->modules.size();
+  hinges_.assign(n, -1);
+  slot_of_.assign(n, std::vector<int>(n, -1));
+  slots_.assign(n, std::vector<Slot>(static_cast<std::size_t>(options.inputs.port_slots)));
+  own_phase_.assign(n, 0.0);
+  for (std::size_t m = 0; m < n; ++m) {
+    const robot3d::ModelModule& module = model_->modules[m];
+    // the module's hinge: its first revolute (or continuous) joint
+    for (int j : module.joints) {
+      if (model_->joints[static_cast<std::size_t>(j)].actuated()) {
+        hinges_[m] = j;
+        break;
+      }
+    }
+    // each neighbour into the slot of the port it is docked at (by the module's port order);
+    // neighbours without a known port take the free slots in ascending order
+    for (const robot3d::DockSpec& dock : model_->docks) {
+      const bool a = dock.module_a == module.name, b = dock.module_b == module.name;
+      if (!a && !b) continue;
+      const int other = model_->FindModule(a ? dock.module_b : dock.module_a);
+      const std::string& port = a ? dock.port_a : dock.port_b;
+      if (other < 0) continue;
+      for (std::size_t p = 0; p < module.ports.size(); ++p) {
+        if (module.ports[p].name != port) continue;
+        if (static_cast<int>(p) < options.inputs.port_slots)
+          slot_of_[m][static_cast<std::size_t>(other)] = static_cast<int>(p);
+      }
+    }
+    for (int other : module.neighbours) {
+      if (slot_of_[m][static_cast<std::size_t>(other)] >= 0) continue;
+      for (int s = 0; s < options.inputs.port_slots; ++s) {
+        bool used = false;
+        for (int o2 : slot_of_[m]) used = used || o2 == s;
+        if (!used) {
+          slot_of_[m][static_cast<std::size_t>(other)] = s;
+          break;
+        }
+      }
+    }
+  }
+  input_.assign(static_cast<std::size_t>(InputCount(options.inputs)), 0.0);
+  output_.assign(CpgController::kOutputs, 0.0);
+}
+
+void OrganismWorld::Reset() {
+  std::vector<bool> failed(static_cast<std::size_t>(modules()));
+  for (int m = 0; m < modules(); ++m) failed[static_cast<std::size_t>(m)] = !alive(m);
+  state_->Reset();
+  for (int m = 0; m < modules(); ++m)
+    if (failed[static_cast<std::size_t>(m)]) state_->SetModuleAlive(m, false);
+  for (auto& module_slots : slots_)
+    for (Slot& s : module_slots) s = Slot{};
+  std::fill(own_phase_.begin(), own_phase_.end(), 0.0);
+}
+
+void OrganismWorld::FailModule(int m) { state_->SetModuleAlive(m, false); }
+
+Eigen::Vector3d OrganismWorld::Position(int m) const {
+  return fitness_.global ? state_->CenterOfMass() : state_->ModulePosition(m);
+}
+
+double OrganismWorld::Project(const Eigen::Vector3d& d) const {
+  if (fitness_.direction.squaredNorm() == 0.0) return d.head<2>().norm();
+  return d.head<2>().dot(fitness_.direction);
+}
+
+void OrganismWorld::ReadMessages() {
+  for (int m = 0; m < modules(); ++m) {
+    auto& module_slots = slots_[static_cast<std::size_t>(m)];
+    for (Slot& s : module_slots) ++s.silent;
+    for (const robot3d::Message& msg : state_->bus().Inbox(m)) {
+      const int s = slot_of_[static_cast<std::size_t>(m)][static_cast<std::size_t>(msg.from)];
+      if (s < 0) continue;
+      Slot& slot = module_slots[static_cast<std::size_t>(s)];
+      slot.phase = msg.data[0];
+      slot.amplitude = msg.data[1];
+      slot.silent = 0;
+    }
+  }
+}
+
+void OrganismWorld::BuildInputs(int m, std::span<double> out) const {
+  const InputOptions& o = options_.inputs;
+  const robot3d::ModelModule& module = model_->modules[static_cast<std::size_t>(m)];
+  std::size_t k = 0;
+  const int j = hinges_[static_cast<std::size_t>(m)];
+  if (o.hinge) {
+    const robot3d::ModelJoint* joint =
+        j >= 0 ? &model_->joints[static_cast<std::size_t>(j)] : nullptr;
+    out[k++] = joint ? state_->JointPosition(j) / (0.5 * std::numbers::pi) : 0.0;
+    const double vmax = joint && joint->velocity > 0 ? joint->velocity : 3.0;
+    out[k++] = joint ? state_->JointVelocity(j) / vmax : 0.0;
+  }
+  if (o.imu) {
+    const robot3d::ImuReading imu = state_->Imu(m);
+    const Eigen::Vector3d down = imu.orientation.conjugate() * Eigen::Vector3d(0, 0, -1);
+    out[k++] = down.x();
+    out[k++] = down.y();
+  }
+  if (o.touch) out[k++] = state_->Touching(m) ? 1.0 : 0.0;
+  for (int s = 0; s < o.ir_slots; ++s) {
+    double v = 0.0;
+    if (s < static_cast<int>(module.ir_sensors.size())) {
+      const int id = module.ir_sensors[static_cast<std::size_t>(s)];
+      const double range = model_->ir_sensors[static_cast<std::size_t>(id)].range;
+      v = range > 0 ? 1.0 - state_->ir_distance(id) / range : 0.0;
+    }
+    out[k++] = v;
+  }
+  const double own = own_phase_[static_cast<std::size_t>(m)];
+  for (const Slot& slot : slots_[static_cast<std::size_t>(m)]) {
+    if (slot.silent >= o.message_timeout_ticks) {
+      for (int i = 0; i < kSlotInputs; ++i) out[k++] = 0.0;
+      continue;
+    }
+    out[k++] = slot.silent == 0 ? 1.0 : 0.0;
+    out[k++] = std::sin(slot.phase - own);
+    out[k++] = std::cos(slot.phase - own);
+    out[k++] = slot.amplitude / o.amplitude_scale_rad;
+  }
+}
+
+void OrganismWorld::Tick(const std::vector<Evolvable*>& controllers) {
+  const Clock::time_point t0 = Clock::now();
+  state_->BeginControlTick();
+  ReadMessages();
+  const Clock::time_point t1 = Clock::now();
+  double messaging = 0.0;
+  for (int m = 0; m < modules(); ++m) {
+    Evolvable* c = controllers[static_cast<std::size_t>(m)];
+    if (!c || !alive(m)) continue;
+    BuildInputs(m, input_);
+    c->Step(input_, output_);
+    const int j = hinges_[static_cast<std::size_t>(m)];
+    if (j >= 0) state_->SetJointTarget(j, output_[kCpgTarget]);
+    own_phase_[static_cast<std::size_t>(m)] = output_[kCpgPhase];
+    const Clock::time_point b0 = Clock::now();
+    state_->bus().Broadcast(
+        m, {static_cast<float>(output_[kCpgPhase]), static_cast<float>(output_[kCpgAmplitude]),
+            static_cast<float>(output_[kCpgOffset]),
+            static_cast<float>(j >= 0 ? state_->JointPosition(j) : 0.0)});
+    messaging += Seconds(b0, Clock::now());
+  }
+  const Clock::time_point t2 = Clock::now();
+  for (int s = 0; s < options_.steps_per_tick; ++s)
+    robot3d::Step(*model_, *state_, options_.physics_dt_s);
+  const Clock::time_point t3 = Clock::now();
+  times_.messaging += Seconds(t0, t1) + messaging;
+  times_.controllers += Seconds(t1, t2) - messaging;
+  times_.physics += Seconds(t2, t3);
+  ++times_.ticks;
+}
+
+WindowResult OrganismWorld::RunWindow(const std::vector<Evolvable*>& controllers, int settle_ticks,
+                                      int ticks, Trace* trace) {
+  WindowResult result;
+  const int n = modules();
+  for (int t = 0; t < settle_ticks && !state_->diverged(); ++t) Tick(controllers);
+  std::vector<Eigen::Vector3d> start(static_cast<std::size_t>(n));
+  for (int m = 0; m < n; ++m) start[static_cast<std::size_t>(m)] = Position(m);
+  result.com_start = state_->CenterOfMass();
+  const double t_start = state_->time();
+  auto record = [&] {
+    trace->time.push_back(state_->time() - t_start);
+    std::vector<double> angles(static_cast<std::size_t>(n));
+    for (int m = 0; m < n; ++m) {
+      const int j = hinges_[static_cast<std::size_t>(m)];
+      angles[static_cast<std::size_t>(m)] =
+          j >= 0 ? state_->JointPosition(j) : std::numeric_limits<double>::quiet_NaN();
+    }
+    trace->hinges.push_back(std::move(angles));
+    trace->com.push_back(state_->CenterOfMass());
+  };
+  if (trace) record();
+  for (int t = 0; t < ticks && !state_->diverged(); ++t) {
+    Tick(controllers);
+    if (trace) record();
+  }
+  result.com_end = state_->CenterOfMass();
+  result.duration_s = state_->time() - t_start;
+  result.diverged = state_->diverged();
+  result.divergence = state_->divergence();
+  result.fitness.assign(static_cast<std::size_t>(n), 0.0);
+  for (int m = 0; m < n; ++m) {
+    // a diverged window is worth nothing
+    result.fitness[static_cast<std::size_t>(m)] =
+        result.diverged ? -std::numeric_limits<double>::infinity()
+                        : Project(Position(m) - start[static_cast<std::size_t>(m)]);
+  }
+  result.com_displacement = result.diverged ? 0.0 : Project(result.com_end - result.com_start);
+  return result;
+}
+
+}  // namespace evorof::locomotion

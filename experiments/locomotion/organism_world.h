@@ -1,0 +1,134 @@
+#pragma once
+// The organism world: a robot3d organism whose every module runs a cpg
+// controller. Per module the world model turns the module's own sensors and
+// the messages received from its docked neighbours into controller inputs,
+// drives the module's hinge with the controller's target and broadcasts the
+// module's phase and amplitude. A module knows only its own joint, sensors
+// and ports, never the organism's shape (docs/locomotion.md).
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "evorof/control/evolvable.h"
+#include "robot3d/model/model.h"
+#include "robot3d/sim/state.h"
+
+namespace evorof::locomotion {
+
+/// Which inputs a module's controller reads (docs/locomotion.md, "Inputs").
+struct InputOptions {
+  bool hinge = true;   ///< hinge angle and velocity
+  bool imu = true;     ///< tilt: gravity's x and y in the module frame
+  bool touch = true;   ///< touch flag
+  int ir_slots = 4;    ///< IR sensors read (the module's first ir_slots; missing ones read 0)
+  int port_slots = 4;  ///< neighbour slots, one per port of the module
+  int message_timeout_ticks = 10;    ///< a slot's values are cleared after this many silent ticks
+  double amplitude_scale_rad = 1.0;  ///< neighbour amplitude input = A / this
+};
+
+/// Number of controller inputs the options give.
+int InputCount(const InputOptions& options);
+
+/// Settings of the simulated organism.
+struct WorldOptions {
+  std::string morphology;
+  double physics_dt_s = 0.005;  ///< physics step, s
+  int steps_per_tick = 1;       ///< physics steps per control tick
+  int iterations = 10;          ///< QuickStep iterations
+  std::uint64_t seed = 1;       ///< simulator seed (ODE, IR noise, message drops)
+  int latency_ticks = 1;
+  double drop_probability = 0.0;
+  double ir_noise_m = -1.0;  ///< < 0: the model's own IR noise
+  InputOptions inputs;
+};
+
+/// How a module's fitness is measured over an evaluation window.
+struct FitnessOptions {
+  bool global = false;                  ///< centre of mass instead of the module's own position
+  Eigen::Vector2d direction{1.0, 0.0};  ///< unit direction in the ground plane; zero: any direction
+};
+
+/// Accumulated wall time of the parts of a control tick, s.
+struct TickTimes {
+  double physics = 0.0;      ///< robot3d::Step
+  double controllers = 0.0;  ///< inputs built, controllers stepped, targets set
+  double messaging = 0.0;    ///< BeginControlTick (delivery, IR rays) and broadcasts
+  std::int64_t ticks = 0;
+};
+
+/// Per-tick record of one window (for hinges.csv and com.csv).
+struct Trace {
+  std::vector<double> time;  ///< s since the window's start
+  std::vector<std::vector<double>>
+      hinges;                        ///< per tick: angle of every module's hinge (rad; NaN: none)
+  std::vector<Eigen::Vector3d> com;  ///< organism centre of mass, m
+};
+
+/// What one evaluation window measured.
+struct WindowResult {
+  std::vector<double> fitness;  ///< per module, m (displacement along the direction)
+  Eigen::Vector3d com_start = Eigen::Vector3d::Zero();
+  Eigen::Vector3d com_end = Eigen::Vector3d::Zero();
+  double duration_s = 0.0;  ///< the counted part (after settling)
+  bool diverged = false;
+  std::string divergence;
+  /// centre-of-mass displacement along the fitness direction (or its length), m
+  double com_displacement = 0.0;
+};
+
+class OrganismWorld {
+ public:
+  OrganismWorld(const WorldOptions& options, const FitnessOptions& fitness);
+
+  const robot3d::Model& model() const { return *model_; }
+  robot3d::State& state() { return *state_; }
+  int modules() const { return static_cast<int>(model_->modules.size()); }
+  const WorldOptions& options() const { return options_; }
+  double tick_s() const { return options_.physics_dt_s * options_.steps_per_tick; }
+  /// Hinge joint driven by module m (-1: none).
+  int hinge(int m) const { return hinges_[static_cast<std::size_t>(m)]; }
+
+  /// Back to the spawn pose; failed modules stay failed; message slots cleared.
+  void Reset();
+  /// Fails module m from now on (no messages, limp hinge, controller not stepped).
+  void FailModule(int m);
+  bool alive(int m) const { return state_->module_alive(m); }
+
+  /// Runs `settle_ticks` uncounted and then `ticks` counted control ticks with
+  /// controllers[m] on module m (null for a failed module); fills `trace` when not null.
+  WindowResult RunWindow(const std::vector<evorof::Evolvable*>& controllers, int settle_ticks,
+                         int ticks, Trace* trace = nullptr);
+
+  /// The inputs module m's controller gets now (for tests), InputCount() values.
+  void BuildInputs(int m, std::span<double> out) const;
+
+  const TickTimes& times() const { return times_; }
+
+ private:
+  struct Slot {
+    float phase = 0, amplitude = 0;
+    int silent = 1 << 20;  ///< ticks since the last message
+  };
+  void Tick(const std::vector<evorof::Evolvable*>& controllers);
+  void ReadMessages();
+  Eigen::Vector3d Position(int m) const;
+  double Project(const Eigen::Vector3d& d) const;
+
+  WorldOptions options_;
+  FitnessOptions fitness_;
+  std::unique_ptr<robot3d::Model> model_;
+  std::unique_ptr<robot3d::State> state_;
+  std::vector<int> hinges_;
+  std::vector<std::vector<int>> slot_of_;  ///< per module: sender module -> slot (-1 none)
+  std::vector<std::vector<Slot>> slots_;
+  std::vector<double> own_phase_;  ///< last phase each module broadcast
+  std::vector<double> input_, output_;
+  TickTimes times_;
+};
+
+}  // namespace evorof::locomotion

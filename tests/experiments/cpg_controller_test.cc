@@ -1,0 +1,192 @@
+#include "evorof/control/cpg_controller.h"
+
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <toml++/toml.h>
+
+#include "evorof/common/error.h"
+#include "evorof/common/rng.h"
+
+namespace evorof {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+std::unique_ptr<Evolvable> Make(const std::string& toml, int inputs) {
+  RegisterCpgController(ControllerFactory::Instance());
+  const toml::table table = toml::parse(toml);
+  ConfigSection section(&table, "test.toml", "controller", nullptr);
+  auto c = ControllerFactory::Instance().Make("cpg", section, {inputs, CpgController::kOutputs});
+  section.Finish();
+  return c;
+}
+
+// a cpg whose ann network has the given bias weights on its two outputs and no other
+// weight: linear outputs, so the network outputs are exactly the bias weights
+std::string AnnCpgText(double shift_bias, double amplitude_bias) {
+  return "evorof-genome 1 cpg\n"
+         "inputs 1\n"
+         "network_type ann\n"
+         "frequency_hz 0.5\n"
+         "tick_s 0.01\n"
+         "amplitude_max_rad 0.8\n"
+         "phase_shift_max_rad 3.141592653589793\n"
+         "output_min -1\n"
+         "output_max 1\n"
+         "network\n"
+         "evorof-genome 1 ann\n"
+         "inputs 3\n"
+         "outputs 2\n"
+         "output_activation linear\n"
+         "output_steepness 1\n"
+         "neuron 0 0 2\n"
+         "  input 0 0\n"
+         "  bias " +
+         std::to_string(shift_bias) +
+         "\n"
+         "neuron 1 0 2\n"
+         "  input 0 0\n"
+         "  bias " +
+         std::to_string(amplitude_bias) + "\n";
+}
+
+TEST(CpgController, ZeroShiftFollowsTheBaseSine) {
+  // network output at the middle of [output_min, output_max]: no shift, half amplitude
+  auto c = CpgController::Load(AnnCpgText(0.0, 0.0), "zero");
+  c->Reset();
+  std::vector<double> in{0.3}, out(4);
+  for (int k = 0; k < 500; ++k) {
+    c->Step(in, out);
+    const double phase = 2 * kPi * 0.5 * 0.01 * k;
+    EXPECT_NEAR(out[kCpgTarget], 0.4 * std::sin(phase), 1e-12) << k;
+    EXPECT_NEAR(std::sin(out[kCpgPhase]), std::sin(phase), 1e-12);
+    EXPECT_DOUBLE_EQ(out[kCpgAmplitude], 0.4);
+    EXPECT_EQ(out[kCpgOffset], 0.0);
+  }
+}
+
+TEST(CpgController, OutputsSetPhaseShiftAndAmplitude) {
+  // shift output 0.5 of [-1, 1] -> u = 0.75 -> +pi/2; amplitude output 1 -> A_max
+  auto c = CpgController::Load(AnnCpgText(0.5, 1.0), "shifted");
+  std::vector<double> in{0.0}, out(4);
+  for (int k = 0; k < 200; ++k) {
+    c->Step(in, out);
+    const double phase = 2 * kPi * 0.5 * 0.01 * k;
+    EXPECT_NEAR(out[kCpgTarget], 0.8 * std::cos(phase), 1e-12) << k;
+    EXPECT_DOUBLE_EQ(out[kCpgAmplitude], 0.8);
+  }
+  // outputs beyond the range are clamped
+  auto d = CpgController::Load(AnnCpgText(5.0, -3.0), "clamped");
+  d->Step(in, out);
+  EXPECT_EQ(out[kCpgAmplitude], 0.0);
+  EXPECT_NEAR(out[kCpgPhase], kPi, 1e-12);
+}
+
+TEST(CpgController, FrequencyAndOffsetOutputs) {
+  auto c = Make(
+      "network_type = 'ann'\nfrequency_hz = 1.0\ntick_s = 0.01\nfrequency_output = true\n"
+      "frequency_range_hz = 0.5\noffset_output = true\noffset_max_rad = 0.4\n"
+      "output_min = -1.0\noutput_max = 1.0\n"
+      "[network]\noutput_activation = 'linear'\noutput_steepness = 1.0\ninitial_weight_range = "
+      "0.0\n",
+      2);
+  Rng rng(1);
+  c->Initialize(rng);
+  EXPECT_EQ(c->shape().inputs, 2);
+  EXPECT_EQ(c->shape().outputs, 4);
+  auto& cpg = dynamic_cast<CpgController&>(*c);
+  EXPECT_EQ(cpg.network().shape().inputs, 4);
+  EXPECT_EQ(cpg.network().shape().outputs, 4);
+  // zero weights: middle of every range, so the base frequency and no offset
+  std::vector<double> in{1.0, -1.0}, out(4);
+  for (int k = 0; k < 137; ++k) c->Step(in, out);
+  EXPECT_NEAR(cpg.phase(), std::fmod(2 * kPi * 1.0 * 0.01 * 137, 2 * kPi), 1e-9);
+  EXPECT_LT(cpg.phase(), 2 * kPi);
+  EXPECT_EQ(out[kCpgOffset], 0.0);
+}
+
+TEST(CpgController, SerializeLoadRoundTripIsExact) {
+  auto c = Make("network_type = 'snn'\n[network]\ninitialization = 'eant'\nrecurrent = true\n", 6);
+  Rng rng(7);
+  c->Initialize(rng);
+  for (int k = 0; k < 5; ++k) c->Mutate(rng, true);
+  const std::string text = c->Serialize();
+  std::unique_ptr<Evolvable> back = ControllerFactory::Instance().Load(text, "round-trip");
+  EXPECT_EQ(back->type(), "cpg");
+  EXPECT_EQ(back->Serialize(), text);
+  EXPECT_EQ(back->size(), c->size());
+  c->Reset();
+  back->Reset();
+  std::vector<double> in(6), a(4), b(4);
+  for (int t = 0; t < 300; ++t) {
+    for (int i = 0; i < 6; ++i) in[static_cast<std::size_t>(i)] = std::sin(0.1 * t + i);
+    c->Step(in, a);
+    back->Step(in, b);
+    ASSERT_EQ(a, b) << t;
+  }
+}
+
+TEST(CpgController, EvolvesTheNetworkGenome) {
+  auto c = Make("network_type = 'ann'\n", 3);
+  Rng rng(3);
+  c->Initialize(rng);
+  auto other = c->Clone();
+  other->Mutate(rng, true);
+  auto child = c->Crossover(*other, rng);
+  EXPECT_EQ(child->type(), "cpg");
+  EXPECT_EQ(child->shape().inputs, 3);
+  const std::string before = other->Serialize();
+  for (int k = 0; k < 10; ++k) other->Mutate(rng, true);
+  EXPECT_NE(other->Serialize(), before);
+  EXPECT_GT(other->size(), 0u);
+}
+
+TEST(CpgController, BadTextIsAnError) {
+  std::string text = AnnCpgText(0, 0);
+  auto replaced = [&](const std::string& from, const std::string& to) {
+    std::string t = text;
+    t.replace(t.find(from), from.size(), to);
+    return t;
+  };
+  EXPECT_THROW(CpgController::Load(replaced("frequency_hz 0.5", "frequency_hz -1"), "t"), Error);
+  EXPECT_THROW(CpgController::Load(replaced("frequency_hz 0.5", "speed 3"), "t"), Error);
+  EXPECT_THROW(CpgController::Load(replaced("inputs 1\n", "inputs 2\n"), "t"), Error);
+  EXPECT_THROW(CpgController::Load(replaced("output_min -1", "output_min 2"), "t"), Error);
+  EXPECT_THROW(CpgController::Load(text.substr(0, text.find("network\n")), "t"), Error);
+  EXPECT_THROW(CpgController::Load(replaced("network_type ann", "network_type snn"), "t"), Error);
+  try {
+    CpgController::Load(replaced("tick_s 0.01", "tick_s abc"), "bad.genome");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.genome:5"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(Make("amplitude_max_rad = 9.0\n", 2), Error);
+  EXPECT_THROW(Make("[network]\nno_such_key = 1\n", 2), Error);
+}
+
+}  // namespace
+}  // namespace evorof
+
+namespace evorof {
+namespace {
+
+void CloneAfterSteps(const std::string& config, int inputs) {
+  auto c = Make(config, inputs);
+  Rng rng(5);
+  c->Initialize(rng);
+  std::vector<double> in(static_cast<std::size_t>(inputs), 0.5), out(4);
+  for (int t = 0; t < 100; ++t) c->Step(in, out);
+  auto copy = c->Clone();
+  EXPECT_EQ(copy->Serialize(), c->Serialize());
+}
+
+TEST(CpgController, ClonesAfterStepping) {
+  CloneAfterSteps("network_type = 'ann'\n", 25);
+  CloneAfterSteps("[network]\noutput_decoding = 'membrane'\ndt_ms = 1.0\nstep_ms = 5.0\n", 25);
+}
+
+}  // namespace
+}  // namespace evorof

@@ -1,0 +1,309 @@
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <toml++/toml.h>
+#include <nlohmann/json.hpp>
+
+#include "evorof/common/error.h"
+#include "evorof/common/rng.h"
+#include "evorof/control/cpg_controller.h"
+#include "evorof/engine/experiment.h"
+#include "evorof/engine/run_directory.h"
+#include "experiments/locomotion/organism_experiment.h"
+#include "experiments/locomotion/organism_world.h"
+
+namespace evorof::locomotion {
+namespace {
+
+constexpr const char* kChain2 = "tests/experiments/data/chain2.urdf";
+constexpr const char* kSingle = "tests/experiments/data/single.urdf";
+constexpr const char* kCaterpillar = "morphologies/caterpillar.urdf";
+
+// a small experiment: a few short windows of small populations
+OrganismExperiment Small(const std::string& morphology, std::vector<std::string> overrides = {}) {
+  toml::table table = toml::parse(
+      "[organism]\npopulation = 4\ngenerations = 3\nticks = 100\n"
+      "[selection]\ntype = 'generational'\n"
+      "[controller]\ntype = 'cpg'\n[controller.network]\noutput_decoding = 'membrane'\n"
+      "dt_ms = 1.0\nstep_ms = 5.0\n");
+  table.insert_or_assign("morphology", morphology);
+  for (const std::string& o : overrides) ApplyOverride(table, o);
+  return BuildOrganismExperiment(table, "small.toml");
+}
+
+std::string Read(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::vector<std::vector<std::string>> Csv(const std::string& path) {
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream in(Read(path));
+  std::string line;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream cs(line);
+    std::string c;
+    while (std::getline(cs, c, ',')) cells.push_back(c);
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+std::string TempDir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / ("organism_test_" + name);
+  std::filesystem::remove_all(dir);
+  return dir.string();
+}
+
+// controllers made from the experiment's prototype, initialised from seeds
+std::vector<std::unique_ptr<Evolvable>> Controllers(const OrganismExperiment& e, int n) {
+  std::vector<std::unique_ptr<Evolvable>> list;
+  for (int m = 0; m < n; ++m) {
+    list.push_back(e.prototype->Clone());
+    Rng rng(DeriveSeed(11, {static_cast<std::uint64_t>(m)}));
+    list.back()->Initialize(rng);
+  }
+  return list;
+}
+
+std::vector<Evolvable*> Pointers(const std::vector<std::unique_ptr<Evolvable>>& list) {
+  std::vector<Evolvable*> p;
+  for (const auto& c : list) p.push_back(c.get());
+  return p;
+}
+
+TEST(OrganismWorld, PhaseMessagesAreBroadcastEveryTick) {
+  const OrganismExperiment e = Small(kCaterpillar);
+  OrganismWorld world(e.world, e.fitness);
+  ASSERT_EQ(world.modules(), 5);
+  auto controllers = Controllers(e, 5);
+  world.RunWindow(Pointers(controllers), 0, 50);
+  // every module to each neighbour every tick: 2 * 4 links in the chain
+  EXPECT_EQ(world.state().bus().sent(), 50 * 8);
+  EXPECT_EQ(world.state().bus().dropped(), 0);
+  // module 1's slots for its neighbours (front port: m0, back port: m1's back -> m2) are fresh,
+  // and carry the phase difference of what they sent last tick
+  std::vector<double> in(static_cast<std::size_t>(InputCount(e.world.inputs)));
+  world.BuildInputs(1, in);
+  const int first_slot = 2 + 2 + 1 + 4;
+  const auto& inbox = world.state().bus().Inbox(1);
+  ASSERT_EQ(inbox.size(), 2u);
+  int fresh = 0;
+  for (int s = 0; s < 4; ++s) fresh += in[static_cast<std::size_t>(first_slot + 4 * s)] == 1.0;
+  EXPECT_EQ(fresh, 2);
+  for (int s = 0; s < 4; ++s) {
+    const double sn = in[static_cast<std::size_t>(first_slot + 4 * s + 1)];
+    const double cs = in[static_cast<std::size_t>(first_slot + 4 * s + 2)];
+    if (in[static_cast<std::size_t>(first_slot + 4 * s)] == 1.0) {
+      EXPECT_NEAR(sn * sn + cs * cs, 1.0, 1e-9);
+    } else {
+      EXPECT_EQ(sn, 0.0);
+      EXPECT_EQ(cs, 0.0);
+    }
+  }
+}
+
+TEST(OrganismWorld, ModuleWithoutNeighboursStillWorks) {
+  const OrganismExperiment e = Small(kSingle);
+  OrganismWorld world(e.world, e.fitness);
+  ASSERT_EQ(world.modules(), 1);
+  auto controllers = Controllers(e, 1);
+  const WindowResult r = world.RunWindow(Pointers(controllers), 0, 200);
+  EXPECT_FALSE(r.diverged);
+  EXPECT_EQ(world.state().bus().sent(), 0);
+  // the hinge follows the oscillator's target
+  EXPECT_NE(world.state().joint_target(world.hinge(0)), 0.0);
+  EXPECT_TRUE(std::isfinite(r.fitness[0]));
+}
+
+TEST(OrganismWorld, FailedModuleSendsNothingAndGoesLimp) {
+  const OrganismExperiment e = Small(kCaterpillar);
+  OrganismWorld world(e.world, e.fitness);
+  auto controllers = Controllers(e, 5);
+  world.FailModule(2);
+  auto pointers = Pointers(controllers);
+  pointers[2] = nullptr;
+  world.RunWindow(pointers, 0, 40);
+  // m2's two links are silent: 8 - 2 messages per tick
+  EXPECT_EQ(world.state().bus().sent(), 40 * 6);
+  EXPECT_EQ(world.state().joint_mode(world.hinge(2)), robot3d::JointMode::kPassive);
+  // a reset keeps the failure
+  world.Reset();
+  EXPECT_FALSE(world.alive(2));
+  EXPECT_TRUE(world.alive(1));
+}
+
+TEST(OrganismRun, SameSeedSameFitnessFile) {
+  const OrganismExperiment e = Small(kChain2);
+  const std::string a = TempDir("seed_a"), b = TempDir("seed_b");
+  {
+    RunDirectory da(a), db(b);
+    RunOrganism(e, &da);
+    RunOrganism(e, &db);
+  }
+  const std::string fa = Read(a + "/fitness.csv");
+  EXPECT_EQ(fa, Read(b + "/fitness.csv"));
+  // 2 modules x (4 + 3 + 3) evaluations (one elite kept per generation)
+  EXPECT_EQ(Csv(a + "/fitness.csv").size(), 1u + 2 * 10);
+  EXPECT_EQ(Read(a + "/hinges.csv"), Read(b + "/hinges.csv"));
+  const OrganismExperiment other = Small(kChain2, {"run.seed=2"});
+  const std::string c = TempDir("seed_c");
+  {
+    RunDirectory dc(c);
+    RunOrganism(other, &dc);
+  }
+  EXPECT_NE(fa, Read(c + "/fitness.csv"));
+}
+
+TEST(OrganismRun, OnBoardEqualsOffBoard) {
+  for (const char* selection : {"generational", "tournament"}) {
+    for (const char* mode : {"off-line", "on-line"}) {
+      std::map<std::tuple<std::string, std::string, std::string>, std::string> rows[2];
+      for (int k = 0; k < 2; ++k) {
+        const OrganismExperiment e =
+            Small(kChain2,
+                  {std::string("selection.type=") + selection, std::string("organism.mode=") + mode,
+                   std::string("organism.evolution=") + (k ? "off-board" : "on-board")});
+        const std::string dir = TempDir("board" + std::to_string(k));
+        {
+          RunDirectory d(dir);
+          RunOrganism(e, &d);
+        }
+        // generation, island, individual -> fitness (rows of one batch come in another order)
+        const auto csv = Csv(dir + "/fitness.csv");
+        for (std::size_t r = 1; r < csv.size(); ++r)
+          rows[k][{csv[r][1], csv[r][2], csv[r][3]}] = csv[r][5];
+      }
+      EXPECT_FALSE(rows[0].empty());
+      EXPECT_EQ(rows[0], rows[1]) << selection << " " << mode;
+    }
+  }
+}
+
+TEST(OrganismRun, OnLineNeverResets) {
+  const std::string off = TempDir("offline"), on = TempDir("online");
+  {
+    RunDirectory d1(off), d2(on);
+    RunOrganism(Small(kChain2), &d1);
+    RunOrganism(Small(kChain2, {"organism.mode=on-line", "organism.settle_ticks=20"}), &d2);
+  }
+  const auto w_off = Csv(off + "/windows.csv"), w_on = Csv(on + "/windows.csv");
+  ASSERT_EQ(w_off.size(), w_on.size());
+  ASSERT_GT(w_on.size(), 3u);
+  for (std::size_t r = 1; r < w_on.size(); ++r) {
+    // off-line: every window starts at t = 0; on-line: the clock runs on (settling included)
+    EXPECT_NEAR(std::stod(w_off[r][2]), 100 * 0.005, 1e-9);
+    EXPECT_NEAR(std::stod(w_on[r][2]), static_cast<double>(r) * 120 * 0.005, 1e-6);
+  }
+}
+
+TEST(OrganismRun, ModuleFailureKeepsTheOthersRunning) {
+  const std::string dir = TempDir("failure");
+  nlohmann::json summary;
+  {
+    RunDirectory d(dir);
+    summary = RunOrganism(Small(kCaterpillar, {"organism.mode=on-line", "organism.failure_module=2",
+                                               "organism.failure_window=3"}),
+                          &d)
+                  .summary;
+  }
+  // module 2 was evaluated in windows 0-2 only, the others in every window
+  std::map<std::string, int> per_module;
+  for (const auto& row : Csv(dir + "/fitness.csv"))
+    if (row[0] != "evaluation") ++per_module[row[2]];
+  const int windows = 4 + 3 + 3;
+  EXPECT_EQ(per_module["2"], 3);
+  for (const char* m : {"0", "1", "3", "4"}) EXPECT_EQ(per_module[m], windows) << m;
+  const auto w = Csv(dir + "/windows.csv");
+  ASSERT_EQ(w.size(), 1u + windows);
+  EXPECT_EQ(w[3][7], "5");
+  EXPECT_EQ(w[4][7], "4");
+  EXPECT_EQ(summary["modules"], 5);
+}
+
+TEST(OrganismRun, OutputsAndReplay) {
+  const std::string dir = TempDir("outputs");
+  const OrganismExperiment e = Small(kChain2, {"selection.type=tournament"});
+  nlohmann::json summary;
+  {
+    RunDirectory d(dir);
+    d.WriteConfig(e.resolved);
+    summary = RunOrganism(e, &d).summary;
+  }
+  for (const char* f :
+       {"config.toml", "fitness.csv", "generations.csv", "windows.csv", "hinges.csv", "com.csv",
+        "summary.json", "best/island-0.genome", "best/island-1.genome", "best/organism.json"})
+    EXPECT_TRUE(std::filesystem::exists(dir + "/" + f)) << f;
+  const auto file = nlohmann::json::parse(Read(dir + "/summary.json"));
+  EXPECT_EQ(file, summary);
+  EXPECT_EQ(summary["morphology"], kChain2);
+  EXPECT_EQ(summary["generations"], 3);
+  EXPECT_TRUE(summary.contains("best_displacement_m"));
+  EXPECT_TRUE(summary.contains("best_speed_m_per_s"));
+  // generations.csv: one row per generation and module
+  EXPECT_EQ(Csv(dir + "/generations.csv").size(), 1u + 3 * 2);
+  // hinges.csv: a header and one row per tick plus the start
+  const auto hinges = Csv(dir + "/hinges.csv");
+  EXPECT_EQ(hinges.size(), 1u + 101);
+  EXPECT_EQ(hinges[0][1], "m0_hinge");
+  // the organism file replays the best organism exactly
+  const auto organism = nlohmann::json::parse(Read(dir + "/best/organism.json"));
+  Trace trace;
+  const nlohmann::json replay = ReplayOrganismFile(organism, "organism.json", 0, &trace);
+  EXPECT_EQ(replay["displacement_m"], summary["best_displacement_m"]);
+  EXPECT_EQ(replay["speed_m_per_s"], summary["best_speed_m_per_s"]);
+  // each best genome loads through the factory
+  const std::unique_ptr<Evolvable> c =
+      ControllerFactory::Instance().Load(Read(dir + "/best/island-1.genome"), "island-1");
+  EXPECT_EQ(c->type(), "cpg");
+  // a config.toml written by the run reads back as the same experiment
+  const OrganismExperiment again =
+      BuildOrganismExperiment(toml::parse(Read(dir + "/config.toml")), "config.toml");
+  EXPECT_EQ(again.selection_type, "tournament");
+  EXPECT_EQ(again.ticks, 100);
+}
+
+TEST(OrganismExperimentFile, BadKeysAreErrors) {
+  EXPECT_THROW(Small(kChain2, {"organism.no_such_key=1"}), Error);
+  EXPECT_THROW(Small(kChain2, {"organism.population=0"}), Error);
+  EXPECT_THROW(Small(kChain2, {"organism.mode=sometimes"}), Error);
+  EXPECT_THROW(Small(kChain2, {"organism.failure_module=2"}), Error);
+  EXPECT_THROW(Small(kChain2, {"controller.tick_s=0.01"}), Error);
+  EXPECT_THROW(Small(kChain2, {"controller.type=ann"}), Error);
+  EXPECT_THROW(Small("no/such.urdf"), Error);
+  EXPECT_NO_THROW(Small(kChain2, {"controller.tick_s=0.005"}));
+  try {
+    Small(kChain2, {"inputs.ir=3"});
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("inputs.ir"), std::string::npos) << e.what();
+  }
+}
+
+TEST(OrganismExperimentFile, ShippedFilesLoad) {
+  for (const char* f : {"experiments/caterpillar_cpg.toml", "experiments/hexapod_cpg.toml"}) {
+    const OrganismExperiment e = LoadOrganismExperiment(f, std::nullopt, {});
+    EXPECT_EQ(e.population, 10) << f;
+    EXPECT_EQ(e.generations, 30) << f;
+    EXPECT_EQ(e.ticks, 800) << f;
+    EXPECT_EQ(e.prototype->type(), "cpg");
+  }
+  const OrganismExperiment e = LoadOrganismExperiment("experiments/caterpillar_cpg.toml", 5,
+                                                      {"morphology=morphologies/cross.urdf"});
+  EXPECT_EQ(e.seed, 5u);
+  EXPECT_EQ(e.world.morphology, "morphologies/cross.urdf");
+}
+
+}  // namespace
+}  // namespace evorof::locomotion
