@@ -23,4 +23,5 @@ endif()
 
 add_executable(robot3d_cli app/robot3d_main.cc app/commands.cc)
 set_target_properties(robot3d_cli PROPERTIES OUTPUT_NAME robot3d)
-target_link_libraries(robot3d_cli PRIVATE robot3d CLI11::CLI11 nlohmann_json::nlohmann_json project_warnings)
+target_link_libraries(robot3d_cli PRIVATE robot3d robot3d::render CLI11::CLI11 nlohmann_json::nlohmann_json
+                                          project_warnings)

@@ -87,6 +87,8 @@ int Run(const RunSettings& s, bool bench) {
   if (s.iterations < 1 || s.iterations > 1000) {
     throw Error(SourceLocation{"command line", 0, "--iterations"}, "must be in [1, 1000]");
   }
+  // rendering outputs are checked (ffmpeg, paths, sizes) before anything is loaded or simulated
+  render::StateRecorder recorder(render::ResolveRecordingFlags(s.recording), s.dt, s.duration);
   const Model model = LoadModel(s.morphology, PackageOptions(s.packages));
   SimOptions options;
   options.seed = s.seed;
@@ -94,6 +96,7 @@ int Run(const RunSettings& s, bool bench) {
   options.spawn = s.spawn;
   if (!s.arena.empty()) options.arena = LoadArenaFile(s.arena);
   State state(model, options);
+  recorder.Observe(state);
   std::optional<CsvWriter> csv;
   if (!s.csv.empty()) {
     csv.emplace(s.csv);
@@ -123,6 +126,7 @@ int Run(const RunSettings& s, bool bench) {
       }
     }
     Step(model, state, s.dt);
+    recorder.Observe(state);
     if (csv && !state.diverged()) {
       csv->Number(state.time(), true);
       for (std::size_t j = 0; j < model.joints.size(); ++j) {
@@ -139,6 +143,8 @@ int Run(const RunSettings& s, bool bench) {
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
   if (csv) csv->Flush();
+  const render::RecordingSummary recording = recorder.Finish(state);
+  for (const std::string& note : recording.notes) std::fprintf(stderr, "robot3d: %s\n", note.c_str());
   const Eigen::Vector3d end = state.CenterOfMass();
   const Eigen::Vector3d d = end - start;
   nlohmann::ordered_json summary;
@@ -156,6 +162,10 @@ int Run(const RunSettings& s, bool bench) {
   summary["steps"] = state.steps();
   summary["sim_time"] = state.time();
   summary["wall_time"] = wall;
+  if (recorder.active()) {
+    summary["render_time"] = recording.render_seconds;
+    summary["video_frames"] = recording.video_frames;
+  }
   summary["steps_per_second"] = wall > 0 ? static_cast<double>(state.steps()) / wall : 0.0;
   summary["cpu_time"] = cpu;
   summary["cpu_steps_per_second"] = cpu > 0 ? static_cast<double>(state.steps()) / cpu : 0.0;

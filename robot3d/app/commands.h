@@ -8,6 +8,8 @@
 
 #include <Eigen/Core>
 
+#include "robot3d/render/state_scene.h"
+
 namespace robot3d::app {
 
 struct RunSettings {
@@ -24,6 +26,7 @@ struct RunSettings {
   std::optional<Eigen::Vector3d> spawn;
   std::string csv;
   std::vector<std::string> packages;  ///< NAME=DIR
+  render::RecordingFlags recording;   ///< --video, --frames, --snapshot, --filmstrip, ...
 };
 
 /// Simulates and prints the summary JSON as the last stdout line; returns the exit code.
