@@ -5,3 +5,6 @@ set_tests_properties(cli_version PROPERTIES LABELS unit)
 add_test(NAME dependency_check COMMAND ${PROJECT_SOURCE_DIR}/tests/tools/dependency_check_test.sh
                                        ${PROJECT_SOURCE_DIR})
 set_tests_properties(dependency_check PROPERTIES LABELS integration)
+add_test(NAME robot3d_video COMMAND ${PROJECT_SOURCE_DIR}/tests/tools/robot3d_video_test.sh
+                                    ${PROJECT_BINARY_DIR}/bin)
+set_tests_properties(robot3d_video PROPERTIES LABELS integration WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
