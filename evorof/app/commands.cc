@@ -13,6 +13,7 @@
 #include "evorof/common/error.h"
 #include "evorof/common/log.h"
 #include "evorof/control/evolvable.h"
+#include "evorof/control/snn_controller.h"
 #include "evorof/engine/engine.h"
 #include "evorof/engine/experiment.h"
 #include "evorof/engine/run_directory.h"
@@ -150,11 +151,16 @@ int ReplayCommand(const ReplayOptions& options) {
   const ControllerShape shape = controller->shape();
   const auto rows = ReadNumberCsv(options.inputs, shape.inputs);
 
+  // spiking controllers also report each neuron's spikes per step
+  auto* snn = dynamic_cast<SnnController*>(controller.get());
   std::ostringstream csv;
   csv << "step";
   for (int k = 0; k < shape.outputs; ++k) csv << ",y" << k;
-  csv << '\n';
   controller->Reset();
+  if (snn) {
+    for (std::int32_t id : snn->network().neuron_ids()) csv << ",spikes.n" << id;
+  }
+  csv << '\n';
   std::vector<double> outputs(static_cast<std::size_t>(shape.outputs));
   char number[40];
   for (std::size_t step = 0; step < rows.size(); ++step) {
@@ -164,6 +170,9 @@ int ReplayCommand(const ReplayOptions& options) {
     for (double y : outputs) {
       std::snprintf(number, sizeof number, "%.17g", y);
       csv << ',' << number;
+    }
+    if (snn) {
+      for (std::int32_t count : snn->network().last_spike_counts()) csv << ',' << count;
     }
     csv << '\n';
   }

@@ -63,6 +63,21 @@ check "[ '$answers' = '0110' ]" "replayed XOR answers $answers"
 "$evorof" replay "$tmp/a/best/champion.genome" --inputs tests/evorof/app/xor_inputs.csv --out "$tmp/r2.csv"
 check "cmp -s '$tmp/r.csv' '$tmp/r2.csv'" "replay --out differs from stdout"
 
+# replaying a spiking controller also writes each neuron's spikes per step
+"$evorof" run experiments/xor.toml --seed 3 --out "$tmp/snn" --quiet --set 'controller.type="snn"' \
+  --set stop.max_evaluations=300 >/dev/null 2>&1
+"$evorof" replay "$tmp/snn/best/island-0.genome" --inputs tests/evorof/app/xor_inputs.csv >"$tmp/s.csv"
+check "[ \$? -eq 0 ]" "snn replay failed"
+spike_check=$(/usr/bin/python3 -c "
+import csv
+rows = list(csv.DictReader(open('$tmp/s.csv')))
+cols = [c for c in rows[0] if c.startswith('spikes.n')]
+genome = open('$tmp/snn/best/island-0.genome').read().split()
+neurons = sum(1 for w in genome if w == 'neuron')
+ok = len(rows) == 4 and len(cols) == neurons and all(int(r[c]) >= 0 for r in rows for c in cols)
+print('ok' if ok else 'bad: %d rows, %d spike columns, %d neurons' % (len(rows), len(cols), neurons))")
+check "[ '$spike_check' = ok ]" "snn replay spikes: $spike_check"
+
 # the fitness plot of a run directory is a PNG
 /usr/bin/python3 tools/plot_fitness "$tmp/a" --out "$tmp/fitness.png" >/dev/null
 check "[ \$? -eq 0 ]" "plot_fitness failed"
