@@ -7,9 +7,6 @@
 #include <fstream>
 #include <sstream>
 
-#include <spdlog/sinks/dist_sink.h>
-#include <spdlog/sinks/stdout_sinks.h>
-
 #include "evorof/common/error.h"
 #include "evorof/common/log.h"
 #include "evorof/control/evolvable.h"
@@ -20,18 +17,6 @@
 
 namespace evorof {
 namespace {
-
-// log.txt gets the configured level; the terminal only warnings and errors
-void QuietTerminalLog() {
-  for (const auto& sink : Logger("engine")->sinks()) {
-    auto dist = std::dynamic_pointer_cast<spdlog::sinks::dist_sink_mt>(sink);
-    if (!dist) continue;
-    for (const auto& child : dist->sinks()) {
-      if (std::dynamic_pointer_cast<spdlog::sinks::stderr_sink_mt>(child))
-        child->set_level(spdlog::level::warn);
-    }
-  }
-}
 
 std::string ReadText(const std::string& path) {
   if (!std::filesystem::is_regular_file(path))
@@ -60,7 +45,7 @@ int RunCommand(const RunOptions& options) {
   RunDirectory directory(out);
   directory.WriteConfig(experiment.resolved);
   SetLogLevels(experiment.log_level);
-  QuietTerminalLog();
+  SetConsoleLogLevel(spdlog::level::warn);  // log.txt gets the configured level
   SetLogFile(directory.log_path());
   Logger("engine")->info("experiment {} -> {}", options.experiment, out);
 

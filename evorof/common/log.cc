@@ -15,13 +15,16 @@ namespace {
 struct LogRegistry {
   std::mutex mutex;
   std::shared_ptr<spdlog::sinks::dist_sink_mt> sinks;
+  std::shared_ptr<spdlog::sinks::sink> console_sink;
   std::shared_ptr<spdlog::sinks::sink> file_sink;
   std::map<std::string, std::shared_ptr<spdlog::logger>> loggers;
   std::map<std::string, spdlog::level::level_enum> module_levels;
   spdlog::level::level_enum default_level = spdlog::level::warn;
 
-  LogRegistry() : sinks(std::make_shared<spdlog::sinks::dist_sink_mt>()) {
-    sinks->add_sink(std::make_shared<spdlog::sinks::stderr_sink_mt>());
+  LogRegistry()
+      : sinks(std::make_shared<spdlog::sinks::dist_sink_mt>()),
+        console_sink(std::make_shared<spdlog::sinks::stderr_sink_mt>()) {
+    sinks->add_sink(console_sink);
   }
 
   spdlog::level::level_enum LevelOf(const std::string& module) const {
@@ -86,6 +89,12 @@ void SetLogLevels(std::string_view spec) {
   registry.default_level = default_level;
   for (auto& [module, level] : module_levels) registry.module_levels[module] = level;
   for (auto& [module, logger] : registry.loggers) logger->set_level(registry.LevelOf(module));
+}
+
+void SetConsoleLogLevel(spdlog::level::level_enum level) {
+  LogRegistry& registry = Registry();
+  std::lock_guard lock(registry.mutex);
+  registry.console_sink->set_level(level);
 }
 
 void SetLogFile(const std::string& path) {

@@ -23,4 +23,9 @@ void SetLogLevels(std::string_view spec);
 /// Also writes every logger's output to `path` (appending); empty stops it.
 void SetLogFile(const std::string& path);
 
+/// The least severe level shown on stderr (the loggers' levels still decide
+/// what reaches the log file), e.g. warn so the terminal stays quiet while
+/// log.txt gets info messages. Default: trace (no extra filtering).
+void SetConsoleLogLevel(spdlog::level::level_enum level);
+
 }  // namespace evorof

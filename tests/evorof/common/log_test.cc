@@ -46,5 +46,28 @@ TEST(LogTest, WritesToFile) {
   std::filesystem::remove(path);
 }
 
+// the console filter hides info lines from stderr while the file still gets them
+TEST(LogTest, ConsoleLevelFiltersOnlyTheTerminal) {
+  const auto path = std::filesystem::temp_directory_path() / "evorof_log_console_test.txt";
+  std::filesystem::remove(path);
+  SetLogFile(path.string());
+  SetLogLevels("warn,consoletest=info");
+  SetConsoleLogLevel(spdlog::level::warn);
+  testing::internal::CaptureStderr();
+  Logger("consoletest")->info("only in the file");
+  Logger("consoletest")->warn("in both");
+  Logger("consoletest")->flush();
+  const std::string console = testing::internal::GetCapturedStderr();
+  SetConsoleLogLevel(spdlog::level::trace);
+  SetLogFile("");
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  EXPECT_EQ(console.find("only in the file"), std::string::npos) << console;
+  EXPECT_NE(console.find("in both"), std::string::npos) << console;
+  EXPECT_NE(text.str().find("only in the file"), std::string::npos) << text.str();
+  std::filesystem::remove(path);
+}
+
 }  // namespace
 }  // namespace evorof
