@@ -2,6 +2,11 @@
 //
 //   evorof run EXPERIMENT.toml [--seed N] [--out DIR] [--set key=value]... [--quiet]
 //   evorof replay GENOME --inputs CSV [--out FILE]
+//   evorof replay-organism RUN_DIR [--duration S] [--csv FILE] [--video OUT.mp4 [--fps N] [--size
+//   WxH]]
+//
+// Organism experiment files (docs/locomotion.md) are run by the experiments
+// library; every other experiment by the engine.
 
 #include <cstdio>
 #include <exception>
@@ -11,6 +16,7 @@
 #include "evorof/app/commands.h"
 #include "evorof/common/error.h"
 #include "evorof/common/version.h"
+#include "experiments/organism_commands.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"evorof: evolve controllers (CGE genomes as rate or spiking networks)"};
@@ -35,13 +41,35 @@ int main(int argc, char** argv) {
       ->required();
   replay_command->add_option("--out", replay.out, "write the outputs here instead of stdout");
 
+  evorof::ReplayOrganismOptions replay_organism;
+  CLI::App* replay_organism_command = app.add_subcommand(
+      "replay-organism", "re-simulate the best evolved organism of a run from a reset");
+  replay_organism_command
+      ->add_option("run_dir", replay_organism.run_dir, "run directory (or its best/organism.json)")
+      ->required();
+  replay_organism_command->add_option("--duration", replay_organism.duration_s,
+                                      "simulated time (s); default: one evaluation window");
+  replay_organism_command->add_option("--csv", replay_organism.csv,
+                                      "hinge angles and centre of mass per tick");
+  replay_organism_command->add_option("--video", replay_organism.video, "H.264 MP4 of the replay");
+  replay_organism_command->add_option("--fps", replay_organism.fps, "video frames per second");
+  replay_organism_command->add_option("--size", replay_organism.size, "video size WIDTHxHEIGHT");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? evorof::kExitOk : evorof::kExitBadInput;
   }
   try {
-    if (run_command->parsed()) return evorof::RunCommand(run);
+    if (run_command->parsed()) {
+      if (evorof::IsOrganismExperiment(run.experiment)) {
+        evorof::OrganismRunOptions organism{run.experiment, run.seed, run.out, run.overrides,
+                                            run.quiet};
+        return evorof::RunOrganismExperiment(organism);
+      }
+      return evorof::RunCommand(run);
+    }
+    if (replay_organism_command->parsed()) return evorof::ReplayOrganismCommand(replay_organism);
     if (replay_command->parsed()) return evorof::ReplayCommand(replay);
     std::fputs(app.help().c_str(), stdout);
   } catch (const evorof::Error& e) {
