@@ -9,4 +9,4 @@ add_library(experiments STATIC
   locomotion/organism_experiment.cc
   organism_commands.cc)
 add_library(experiments::experiments ALIAS experiments)
-target_link_libraries(experiments PUBLIC evorof::evorof robot3d::robot3d PRIVATE project_warnings)
+target_link_libraries(experiments PUBLIC evorof::evorof robot3d::robot3d PRIVATE robot3d::render project_warnings)

@@ -17,6 +17,8 @@
 #include "evorof/engine/run_directory.h"
 #include "evorof/genome/text_format.h"
 #include "experiments/locomotion/organism_experiment.h"
+#include "robot3d/common/error.h"
+#include "robot3d/render/state_scene.h"
 
 namespace evorof {
 
@@ -104,7 +106,32 @@ int ReplayOrganismCommand(const ReplayOrganismOptions& options) {
     ticks = std::max(1L, std::lround(options.duration_s / tick));
   }
   locomotion::Trace trace;
-  nlohmann::json result = locomotion::ReplayOrganismFile(organism, path, ticks, &trace);
+  std::unique_ptr<robot3d::render::StateRecorder> recorder;
+  auto prepare = [&](locomotion::OrganismWorld& world) {
+    if (options.video.empty()) return;
+    robot3d::render::RecordingFlags flags;
+    flags.video = options.video;
+    flags.fps = options.fps;
+    flags.size = options.size;
+    const long n = ticks > 0 ? ticks : organism.value("ticks", 800L);
+    const double dt = world.options().physics_dt_s;
+    try {
+      recorder = std::make_unique<robot3d::render::StateRecorder>(
+          robot3d::render::ResolveRecordingFlags(flags), dt,
+          dt * world.options().steps_per_tick * static_cast<double>(n));
+    } catch (const robot3d::Error& e) {
+      throw Error(SourceLocation{"--video", 0, ""}, e.what());
+    }
+    recorder->Observe(world.state());
+    world.set_observer([&](const robot3d::State& state) { recorder->Observe(state); });
+  };
+  nlohmann::json result = locomotion::ReplayOrganismFile(organism, path, ticks, &trace, prepare);
+  if (recorder) {
+    // the world is gone: finish from the recorder's own step count
+    const robot3d::render::RecordingSummary video =
+        recorder->recorder().Finish(!result.value("diverged", false));
+    result["video_frames"] = video.video_frames;
+  }
   if (!options.csv.empty()) {
     std::ofstream csv(options.csv);
     if (!csv) throw Error(SourceLocation{options.csv, 0, ""}, "cannot write");

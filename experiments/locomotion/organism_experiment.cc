@@ -416,7 +416,8 @@ nlohmann::json OrganismFile(const OrganismExperiment& e,
 }
 
 nlohmann::json ReplayOrganismFile(const nlohmann::json& organism, const std::string& source,
-                                  long ticks, Trace* trace) {
+                                  long ticks, Trace* trace,
+                                  const std::function<void(OrganismWorld&)>& prepare) {
   RegisterCpgController(ControllerFactory::Instance());
   WorldOptions w;
   FitnessOptions f;
@@ -476,6 +477,7 @@ nlohmann::json ReplayOrganismFile(const nlohmann::json& organism, const std::str
     pointers.push_back(controllers[m].get());
   }
   if (failure_module >= 0 && failure_module < world.modules()) world.FailModule(failure_module);
+  if (prepare) prepare(world);
   const WindowResult r = world.RunWindow(pointers, 0, static_cast<int>(ticks), trace);
   return {{"morphology", w.morphology},
           {"modules", world.modules()},

@@ -73,7 +73,9 @@ nlohmann::json OrganismFile(const OrganismExperiment& experiment,
 
 /// Re-simulates an organism file for `ticks` control ticks from a reset;
 /// returns {displacement_m, speed_m_per_s, ...}; fills `trace` when not null.
+/// `prepare` (when set) sees the world before the first tick, e.g. to attach an observer.
 nlohmann::json ReplayOrganismFile(const nlohmann::json& organism, const std::string& source,
-                                  long ticks, Trace* trace);
+                                  long ticks, Trace* trace,
+                                  const std::function<void(OrganismWorld&)>& prepare = {});
 
 }  // namespace evorof::locomotion

@@ -190,8 +190,10 @@ void OrganismWorld::Tick(const std::vector<Evolvable*>& controllers) {
     messaging += Seconds(b0, Clock::now());
   }
   const Clock::time_point t2 = Clock::now();
-  for (int s = 0; s < options_.steps_per_tick; ++s)
+  for (int s = 0; s < options_.steps_per_tick; ++s) {
     robot3d::Step(*model_, *state_, options_.physics_dt_s);
+    if (observer_) observer_(*state_);
+  }
   const Clock::time_point t3 = Clock::now();
   times_.messaging += Seconds(t0, t1) + messaging;
   times_.controllers += Seconds(t1, t2) - messaging;

@@ -7,6 +7,7 @@
 // and ports, never the organism's shape (docs/locomotion.md).
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <span>
 #include <string>
@@ -109,6 +110,11 @@ class OrganismWorld {
 
   const TickTimes& times() const { return times_; }
 
+  /// Called with the state after every physics step (e.g. a video recorder); empty: none.
+  void set_observer(std::function<void(const robot3d::State&)> observer) {
+    observer_ = std::move(observer);
+  }
+
  private:
   struct Slot {
     float phase = 0, amplitude = 0;
@@ -129,6 +135,7 @@ class OrganismWorld {
   std::vector<double> own_phase_;  ///< last phase each module broadcast
   std::vector<double> input_, output_;
   TickTimes times_;
+  std::function<void(const robot3d::State&)> observer_;
 };
 
 }  // namespace evorof::locomotion

@@ -2,7 +2,8 @@
 // the same subcommands build/bin/evorof offers for organism experiments:
 //
 //   organism_cli run EXPERIMENT.toml [--seed N] [--out DIR] [--set key=value]... [--quiet]
-//   organism_cli replay-organism RUN_DIR [--duration S] [--csv FILE]
+//   organism_cli replay-organism RUN_DIR [--duration S] [--csv FILE] [--video OUT.mp4]
+//       [--fps N] [--size WxH]
 
 #include <cstdio>
 #include <exception>
@@ -27,6 +28,9 @@ int main(int argc, char** argv) {
   replay_command->add_option("run_dir", replay.run_dir, "run directory")->required();
   replay_command->add_option("--duration", replay.duration_s, "simulated time, s");
   replay_command->add_option("--csv", replay.csv, "hinges and centre of mass per tick");
+  replay_command->add_option("--video", replay.video, "MP4 of the replay");
+  replay_command->add_option("--fps", replay.fps, "video frames per second");
+  replay_command->add_option("--size", replay.size, "video size WxH");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
