@@ -6,3 +6,6 @@ project_test(organism_test SOURCES organism_test.cc LIBS experiments::experiment
 add_executable(organism_cli organism_cli.cc)
 target_link_libraries(organism_cli PRIVATE experiments::experiments CLI11::CLI11 project_warnings)
 set_target_properties(organism_cli PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
+project_test(organism_cli_test SOURCES organism_cli_test.cc LIBS nlohmann_json::nlohmann_json
+             LABELS integration)
+add_dependencies(organism_cli_test organism_cli)

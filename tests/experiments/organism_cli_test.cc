@@ -1,0 +1,80 @@
+// The organism entry points behind a command line (organism_cli, the same functions the
+// evorof executable calls): exit codes, the summary as the last stdout line, the replay.
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace {
+
+std::string Cli() {
+  const char* bin = std::getenv("EVOROF_BIN");
+  return std::string(bin ? bin : "build/bin") + "/../tests/organism_cli";
+}
+
+// runs `args`, returns the exit code; stdout into `out`
+int RunCli(const std::string& args, std::string& out) {
+  const std::string file = std::filesystem::temp_directory_path() / "organism_cli_test.out";
+  const int status = std::system((Cli() + " " + args + " > " + file + " 2>/dev/null").c_str());
+  std::ifstream in(file);
+  std::ostringstream s;
+  s << in.rdbuf();
+  out = s.str();
+  return WEXITSTATUS(status);
+}
+
+nlohmann::json LastLine(const std::string& text) {
+  std::istringstream in(text);
+  std::string line, last;
+  while (std::getline(in, line))
+    if (!line.empty()) last = line;
+  return nlohmann::json::parse(last);
+}
+
+const std::string kSmall =
+    "experiments/caterpillar_cpg.toml --quiet --set morphology=tests/experiments/data/chain2.urdf "
+    "--set organism.population=3 --set organism.generations=2 --set organism.ticks=60";
+
+TEST(OrganismCli, RunThenReplay) {
+  const std::string dir = std::filesystem::temp_directory_path() / "organism_cli_run";
+  std::string out;
+  ASSERT_EQ(RunCli("run " + kSmall + " --seed 4 --out " + dir, out), 0) << out;
+  const nlohmann::json summary = LastLine(out);
+  EXPECT_EQ(summary["seed"], 4);
+  EXPECT_EQ(summary["modules"], 2);
+  EXPECT_EQ(summary["generations"], 2);
+  ASSERT_EQ(RunCli("replay-organism " + dir + " --csv " + dir + "/replay.csv", out), 0) << out;
+  const nlohmann::json replay = LastLine(out);
+  EXPECT_EQ(replay["displacement_m"], summary["best_displacement_m"]);
+  // the replay's hinge column of module 0 equals the run's hinges.csv column
+  std::ifstream a(dir + "/hinges.csv"), b(dir + "/replay.csv");
+  std::string la, lb;
+  std::getline(a, la);
+  std::getline(b, lb);
+  int rows = 0;
+  while (std::getline(a, la) && std::getline(b, lb)) {
+    EXPECT_EQ(la.substr(0, la.find(',', la.find(',') + 1)),
+              lb.substr(0, lb.find(',', lb.find(',') + 1)));
+    ++rows;
+  }
+  EXPECT_EQ(rows, 61);
+  // a longer replay
+  ASSERT_EQ(RunCli("replay-organism " + dir + " --duration 1.0", out), 0);
+  EXPECT_EQ(LastLine(out)["ticks"], 200);
+}
+
+TEST(OrganismCli, BadInputIsExitCodeTwo) {
+  std::string out;
+  EXPECT_EQ(RunCli("run " + kSmall + " --set organism.bogus=1 --out /tmp/organism_cli_bad", out),
+            2);
+  EXPECT_EQ(RunCli("run no/such/file.toml", out), 2);
+  EXPECT_EQ(RunCli("replay-organism /no/such/run", out), 2);
+  EXPECT_EQ(RunCli("replay-organism /tmp --duration -1", out), 2);
+}
+
+}  // namespace
