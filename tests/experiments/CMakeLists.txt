@@ -9,3 +9,6 @@ set_target_properties(organism_cli PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT
 project_test(organism_cli_test SOURCES organism_cli_test.cc LIBS nlohmann_json::nlohmann_json
              LABELS integration)
 add_dependencies(organism_cli_test organism_cli)
+# experiment checks of the shipped caterpillar file (tens of seconds): not in tools/test
+project_test(locomotion_slow_test SOURCES locomotion_slow_test.cc LIBS experiments::experiments
+             LABELS slow)
