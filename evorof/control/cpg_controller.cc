@@ -25,7 +25,11 @@ CpgOptions ReadCpgOptions(ConfigSection& config) {
   o.network = config.String("network_type", "snn", {"snn", "ann"});
   o.frequency_hz = config.Number("frequency_hz", o.frequency_hz, 0.0, 100.0);
   o.tick_s = config.Number("tick_s", o.tick_s, 1e-5, 1.0);
+  o.amplitude_min_rad = config.Number("amplitude_min_rad", o.amplitude_min_rad, 0.0, 3.2);
   o.amplitude_max_rad = config.Number("amplitude_max_rad", o.amplitude_max_rad, 0.0, 3.2);
+  if (o.amplitude_min_rad > o.amplitude_max_rad)
+    throw Error(SourceLocation{config.file(), 0, config.path() + ".amplitude_min_rad"},
+                "must not be above amplitude_max_rad");
   o.phase_shift_max_rad =
       config.Number("phase_shift_max_rad", o.phase_shift_max_rad, 0.0, 2 * kTwoPi);
   o.frequency_output = config.Boolean("frequency_output", o.frequency_output);
@@ -45,6 +49,7 @@ std::vector<std::pair<std::string, std::string>> Settings(const CpgOptions& o) {
   return {{"network_type", o.network},
           {"frequency_hz", FormatExact(o.frequency_hz)},
           {"tick_s", FormatExact(o.tick_s)},
+          {"amplitude_min_rad", FormatExact(o.amplitude_min_rad)},
           {"amplitude_max_rad", FormatExact(o.amplitude_max_rad)},
           {"phase_shift_max_rad", FormatExact(o.phase_shift_max_rad)},
           {"frequency_output", o.frequency_output ? "true" : "false"},
@@ -120,7 +125,8 @@ void CpgController::Step(std::span<const double> inputs, std::span<double> outpu
     return std::isfinite(u) ? std::clamp(u, 0.0, 1.0) : 0.5;
   };
   const double shift = options_.phase_shift_max_rad * (2.0 * unit(0) - 1.0);
-  const double amplitude = options_.amplitude_max_rad * unit(1);
+  const double amplitude = options_.amplitude_min_rad +
+                           (options_.amplitude_max_rad - options_.amplitude_min_rad) * unit(1);
   std::size_t next = 2;
   double frequency = options_.frequency_hz;
   if (options_.frequency_output)
@@ -201,6 +207,8 @@ std::unique_ptr<CpgController> CpgController::Load(const std::string& text,
       o.frequency_hz = number_value(0.0, 100.0);
     } else if (key == "tick_s") {
       o.tick_s = number_value(1e-5, 1.0);
+    } else if (key == "amplitude_min_rad") {
+      o.amplitude_min_rad = number_value(0.0, 3.2);
     } else if (key == "amplitude_max_rad") {
       o.amplitude_max_rad = number_value(0.0, 3.2);
     } else if (key == "phase_shift_max_rad") {
@@ -225,6 +233,9 @@ std::unique_ptr<CpgController> CpgController::Load(const std::string& text,
   if (!network) throw Error(SourceLocation{source, number, "network"}, "missing network genome");
   if (!(o.output_max > o.output_min))
     throw Error(SourceLocation{source, 0, "output_max"}, "must be above output_min");
+  if (o.amplitude_min_rad > o.amplitude_max_rad)
+    throw Error(SourceLocation{source, 0, "amplitude_min_rad"},
+                "must not be above amplitude_max_rad");
   std::string rest((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   std::unique_ptr<Evolvable> net = ControllerFactory::Instance().Load(
       rest, source + " (network, after line " + std::to_string(number) + ")");

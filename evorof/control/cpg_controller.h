@@ -21,6 +21,7 @@ struct CpgOptions {
   std::string network = "snn";     ///< type of the embedded network ("snn" or "ann")
   double frequency_hz = 1.0;       ///< base frequency f, Hz
   double tick_s = 0.005;           ///< control tick, s (phase advance per Step)
+  double amplitude_min_rad = 0.0;  ///< A at the bottom of the output range, rad
   double amplitude_max_rad = 1.0;  ///< A at the top of the output range, rad
   double phase_shift_max_rad = 3.14159265358979323846;  ///< |Δϕ| at the ends of the range, rad
   bool frequency_output = false;                        ///< a third output sets δf

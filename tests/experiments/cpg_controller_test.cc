@@ -108,6 +108,24 @@ TEST(CpgController, FrequencyAndOffsetOutputs) {
   EXPECT_EQ(out[kCpgOffset], 0.0);
 }
 
+TEST(CpgController, AmplitudeRangeHasAFloor) {
+  // zero network output (middle of [-1, 1]): A half-way between the floor and the top
+  auto c = Make(
+      "network_type = 'ann'\ntick_s = 0.01\namplitude_min_rad = 0.6\namplitude_max_rad = 1.0\n"
+      "output_min = -1.0\noutput_max = 1.0\n"
+      "[network]\noutput_activation = 'linear'\noutput_steepness = 1.0\ninitial_weight_range = "
+      "0.0\n",
+      1);
+  Rng rng(2);
+  c->Initialize(rng);
+  std::vector<double> in{0.0}, out(4);
+  c->Step(in, out);
+  EXPECT_DOUBLE_EQ(out[kCpgAmplitude], 0.8);
+  auto back = CpgController::Load(c->Serialize(), "floor");
+  EXPECT_EQ(back->options().amplitude_min_rad, 0.6);
+  EXPECT_THROW(Make("amplitude_min_rad = 1.2\namplitude_max_rad = 1.0\n", 1), Error);
+}
+
 TEST(CpgController, SerializeLoadRoundTripIsExact) {
   auto c = Make("network_type = 'snn'\n[network]\ninitialization = 'eant'\nrecurrent = true\n", 6);
   Rng rng(7);
