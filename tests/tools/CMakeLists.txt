@@ -8,3 +8,6 @@ set_tests_properties(dependency_check PROPERTIES LABELS integration)
 add_test(NAME robot3d_video COMMAND ${PROJECT_SOURCE_DIR}/tests/tools/robot3d_video_test.sh
                                     ${PROJECT_BINARY_DIR}/bin)
 set_tests_properties(robot3d_video PROPERTIES LABELS integration WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+add_test(NAME published_robots COMMAND ${PROJECT_SOURCE_DIR}/tests/tools/published_robots_test.sh
+                                       ${PROJECT_BINARY_DIR}/bin)
+set_tests_properties(published_robots PROPERTIES LABELS integration WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
