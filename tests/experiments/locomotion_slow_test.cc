@@ -61,19 +61,19 @@ TEST(LocomotionSlow, OnLineOrganismKeepsMovingAfterAFailure) {
   const OrganismExperiment e =
       LoadOrganismExperiment("experiments/caterpillar_cpg.toml", 1,
                              {"organism.mode=on-line", "organism.settle_ticks=100",
-                              "organism.failure_module=2", "organism.failure_window=135"});
+                              "organism.failure_module=2", "organism.failure_window=150"});
   const std::string dir = std::filesystem::temp_directory_path() / "locomotion_slow_failure";
   {
     RunDirectory d(dir);
     RunOrganism(e, &d);
   }
   const auto w = Rows(dir + "/windows.csv");
-  ASSERT_EQ(w.size(), 271u);
-  EXPECT_EQ(w[134][7], 5);
-  EXPECT_EQ(w[135][7], 4);
+  ASSERT_EQ(w.size(), 300u);  // tournament: 10 x 30 windows
+  EXPECT_EQ(w[149][7], 5);
+  EXPECT_EQ(w[150][7], 4);
   // net centre-of-mass speed over the windows after the failure (any direction)
-  const double dx = w.back()[3] - w[134][3], dy = w.back()[4] - w[134][4];
-  const double speed = std::hypot(dx, dy) / (w.back()[2] - w[134][2]);
+  const double dx = w.back()[3] - w[149][3], dy = w.back()[4] - w[149][4];
+  const double speed = std::hypot(dx, dy) / (w.back()[2] - w[149][2]);
   EXPECT_GT(speed, 0.002);
 }
 
