@@ -1,9 +1,6 @@
 # experiments: the tasks that bind evorof controllers to robot3d organisms.
 # Experiment files (*.toml) sit beside the C++ sources.
 
-# the cpg controller type (evorof/control), compiled into evorof from here for now
-target_sources(evorof PRIVATE ${PROJECT_SOURCE_DIR}/evorof/control/cpg_controller.cc)
-
 add_library(experiments STATIC
   locomotion/organism_world.cc
   locomotion/organism_experiment.cc

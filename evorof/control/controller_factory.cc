@@ -3,6 +3,7 @@
 
 #include "evorof/common/error.h"
 #include "evorof/control/ann_controller.h"
+#include "evorof/control/cpg_controller.h"
 #include "evorof/control/evolvable.h"
 #include "evorof/control/snn_controller.h"
 #include "evorof/genome/text_format.h"
@@ -30,6 +31,7 @@ ControllerFactory& ControllerFactory::Instance() {
         [](const std::string& text, const std::string& source) -> std::unique_ptr<Evolvable> {
           return SnnController::Load(text, source);
         });
+    RegisterCpgController(*f);
     return f;
   }();
   return *factory;

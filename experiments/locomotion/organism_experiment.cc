@@ -299,7 +299,6 @@ nlohmann::json WorldJson(const WorldOptions& w, const FitnessOptions& f) {
 }  // namespace
 
 OrganismExperiment BuildOrganismExperiment(const toml::table& input, const std::string& file) {
-  RegisterCpgController(ControllerFactory::Instance());
   OrganismExperiment e;
   e.file = file;
   toml::table* resolved = &e.resolved;
@@ -418,7 +417,6 @@ nlohmann::json OrganismFile(const OrganismExperiment& e,
 nlohmann::json ReplayOrganismFile(const nlohmann::json& organism, const std::string& source,
                                   long ticks, Trace* trace,
                                   const std::function<void(OrganismWorld&)>& prepare) {
-  RegisterCpgController(ControllerFactory::Instance());
   WorldOptions w;
   FitnessOptions f;
   std::vector<std::unique_ptr<Evolvable>> controllers;

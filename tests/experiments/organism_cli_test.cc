@@ -1,5 +1,5 @@
-// The organism entry points behind a command line (organism_cli, the same functions the
-// evorof executable calls): exit codes, the summary as the last stdout line, the replay.
+// The organism commands of build/bin/evorof (`run` of an organism experiment file and
+// `replay-organism`): exit codes, the summary as the last stdout line, the replay.
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -14,7 +14,7 @@ namespace {
 
 std::string Cli() {
   const char* bin = std::getenv("EVOROF_BIN");
-  return std::string(bin ? bin : "build/bin") + "/../tests/organism_cli";
+  return std::string(bin ? bin : "build/bin") + "/evorof";
 }
 
 // runs `args`, returns the exit code; stdout into `out`

@@ -193,7 +193,7 @@ void BM_RunWithVideo20s(benchmark::State& state) {
       SineStep(model, sim, 0.005);
       recorder.Observe(sim);
     }
-    frames = recorder.Finish().video_frames;
+    frames = recorder.Finish(sim).video_frames;
   }
   std::filesystem::remove(path);
   state.SetLabel(kMorphologies[state.range(0)]);

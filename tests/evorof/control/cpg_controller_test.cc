@@ -16,7 +16,6 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 
 std::unique_ptr<Evolvable> Make(const std::string& toml, int inputs) {
-  RegisterCpgController(ControllerFactory::Instance());
   const toml::table table = toml::parse(toml);
   ConfigSection section(&table, "test.toml", "controller", nullptr);
   auto c = ControllerFactory::Instance().Make("cpg", section, {inputs, CpgController::kOutputs});
