@@ -3,20 +3,14 @@
 #include <gtest/gtest.h>
 
 #include "evorof/common/error.h"
+#include "tests/common/error_of.h"
 
 namespace evorof {
 namespace {
 
 using namespace std::string_view_literals;
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+const auto ErrorOf = &test_support::ErrorOf<Error>;
 
 TEST(ConfigSectionTest, ReadsValuesAndDefaultsIntoResolved) {
   toml::table file = toml::parse("[stop]\nmax_evaluations = 500\nfitness_threshold = 3.9\n"sv);

@@ -6,20 +6,14 @@
 
 #include "evorof/common/error.h"
 #include "evorof/control/evolvable.h"
+#include "tests/common/error_of.h"
 
 namespace evorof {
 namespace {
 
 using namespace std::string_view_literals;
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+const auto ErrorOf = &test_support::ErrorOf<Error>;
 
 std::unique_ptr<Evolvable> Make(const std::string& toml, ControllerShape shape,
                                 toml::table* resolved = nullptr) {

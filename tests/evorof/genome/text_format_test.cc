@@ -11,18 +11,12 @@
 #include "evorof/common/rng.h"
 #include "evorof/genome/initialization.h"
 #include "evorof/genome/mutation.h"
+#include "tests/common/error_of.h"
 
 namespace evorof {
 namespace {
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+const auto ErrorOf = &test_support::ErrorOf<Error>;
 
 constexpr const char* kExample = R"(evorof-genome 1 ann
 # a comment line

@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "robot3d/common/error.h"
+#include "tests/common/error_of.h"
 
 namespace robot3d::render {
 namespace {
@@ -22,14 +23,7 @@ std::filesystem::path TempDir(const std::string& name) {
   return dir;
 }
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "no error";
-}
+const auto ErrorOf = &test_support::ErrorOf<Error>;
 
 TEST(ImageSizeTest, ParsesWidthTimesHeight) {
   EXPECT_EQ(ParseImageSize("1280x720"), (ImageSize{1280, 720}));

@@ -11,6 +11,7 @@
 
 #include "robot3d/common/error.h"
 #include "robot3d/render/recorder.h"
+#include "tests/common/error_of.h"
 
 namespace robot3d::render {
 namespace {
@@ -25,14 +26,7 @@ std::filesystem::path TempDir(const std::string& name) {
   return dir;
 }
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "no error";
-}
+const auto ErrorOf = &test_support::ErrorOf<Error>;
 
 // ffprobe's view of the first video stream and the container: key -> value
 std::map<std::string, std::string> Probe(const std::string& path) {
