@@ -3,7 +3,12 @@
 
 add_library(experiments STATIC
   locomotion/organism_world.cc
-  locomotion/organism_experiment.cc
-  organism_commands.cc)
+  locomotion/organism_environment.cc)
 add_library(experiments::experiments ALIAS experiments)
-target_link_libraries(experiments PUBLIC evorof::evorof robot3d::robot3d PRIVATE robot3d::render project_warnings)
+target_link_libraries(experiments PUBLIC evorof::evorof robot3d::robot3d PRIVATE project_warnings)
+
+# build/bin/evorof: the framework's commands with the experiments' environments registered
+add_executable(evorof_cli app/evorof_main.cc app/organism_commands.cc)
+set_target_properties(evorof_cli PROPERTIES OUTPUT_NAME evorof)
+target_link_libraries(evorof_cli PRIVATE evorof::commands experiments robot3d::render CLI11::CLI11
+                                         project_warnings)

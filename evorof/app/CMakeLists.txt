@@ -1,4 +1,5 @@
-add_executable(evorof_cli evorof_main.cc commands.cc)
-set_target_properties(evorof_cli PROPERTIES OUTPUT_NAME evorof)
-# the executable (not the evorof library) binds the organism experiments, which use robot3d
-target_link_libraries(evorof_cli PRIVATE evorof experiments::experiments CLI11::CLI11 project_warnings)
+# the commands of build/bin/evorof that need only the framework (run, replay);
+# the executable itself sits above both libraries (experiments/app/)
+add_library(evorof_commands STATIC commands.cc)
+add_library(evorof::commands ALIAS evorof_commands)
+target_link_libraries(evorof_commands PUBLIC evorof PRIVATE project_warnings)

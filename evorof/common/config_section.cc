@@ -54,7 +54,9 @@ double ConfigSection::Number(std::string_view key, double default_value, double 
     } else {
       Fail(key, "expected a number");
     }
-    if (!std::isfinite(value)) Fail(key, "must be a finite number");
+    // an infinity only where the range itself is unbounded (e.g. no fitness threshold)
+    if (std::isnan(value) || (std::isinf(value) && value != min && value != max))
+      Fail(key, "must be a finite number");
     if (value < min || value > max) {
       std::ostringstream range;
       range << "value " << value << " is out of range [" << min << ", " << max << "]";

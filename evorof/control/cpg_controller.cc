@@ -20,11 +20,16 @@ double Wrap(double phase) {
   return phase < kTwoPi ? phase : 0.0;
 }
 
-CpgOptions ReadCpgOptions(ConfigSection& config) {
+// `tick_s` > 0: the environment's control tick, which the key may only repeat
+CpgOptions ReadCpgOptions(ConfigSection& config, double tick_s) {
   CpgOptions o;
   o.network = config.String("network_type", "snn", {"snn", "ann"});
   o.frequency_hz = config.Number("frequency_hz", o.frequency_hz, 0.0, 100.0);
-  o.tick_s = config.Number("tick_s", o.tick_s, 1e-5, 1.0);
+  o.tick_s = config.Number("tick_s", tick_s > 0 ? tick_s : o.tick_s, 1e-5, 1.0);
+  if (tick_s > 0 && std::abs(o.tick_s - tick_s) > 1e-12 * tick_s)
+    throw Error(SourceLocation{config.file(), 0, config.path() + ".tick_s"},
+                "must equal the environment's control tick (" + FormatExact(tick_s) +
+                    " s) or be left out");
   o.amplitude_min_rad = config.Number("amplitude_min_rad", o.amplitude_min_rad, 0.0, 3.2);
   o.amplitude_max_rad = config.Number("amplitude_max_rad", o.amplitude_max_rad, 0.0, 3.2);
   if (o.amplitude_min_rad > o.amplitude_max_rad)
@@ -84,7 +89,7 @@ CpgController::CpgController(ConfigSection& config, const ControllerShape& shape
                 "the cpg controller drives " + std::to_string(kOutputs) +
                     " outputs (target, phase, amplitude, offset), the environment asks for " +
                     std::to_string(shape.outputs));
-  options_ = ReadCpgOptions(config);
+  options_ = ReadCpgOptions(config, shape.tick_s);
   inputs_ = shape.inputs;
   ConfigSection net = config.Section("network");
   network_ = ControllerFactory::Instance().Make(options_.network, net,

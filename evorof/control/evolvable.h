@@ -24,6 +24,7 @@ namespace evorof {
 struct ControllerShape {
   int inputs = 0;   ///< sensor values per step (without the bias)
   int outputs = 0;  ///< actuator values per step
+  double tick_s = 0.0;  ///< control tick, s, for controllers that keep time (0: untimed)
 };
 
 class Evolvable {

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <optional>
+#include <stdexcept>
 
 #include "evorof/common/error.h"
 #include "evorof/common/log.h"
@@ -32,6 +33,9 @@ nlohmann::json RunSummary::ToJson(std::uint64_t seed) const {
                     {"genome_size", islands[i].genome_size}});
   }
   j["islands"] = list;
+  j["selection"] = selection;
+  j["evolution"] = placement;
+  for (const auto& [key, value] : environment.items()) j[key] = value;
   if (!error.empty()) j["error"] = error;
   return j;
 }
@@ -44,16 +48,14 @@ Engine::Engine(EngineSettings settings, std::vector<std::unique_ptr<Selection>> 
       directory_(directory) {
   if (static_cast<int>(selections.size()) != settings_.islands)
     throw std::logic_error("Engine: one selection scheme per island");
-  for (auto& selection : selections) {
-    IslandState island;
-    island.selection = std::move(selection);
-    islands_.push_back(std::move(island));
-  }
+  if (wrapper_.agents() > 1 && settings_.islands != wrapper_.agents())
+    throw std::logic_error("Engine: one island per agent");
+  for (std::size_t i = 0; i < selections.size(); ++i)
+    islands_.emplace_back(static_cast<int>(i), settings_.population, std::move(selections[i]));
 }
 
 const Individual* Engine::best(int island) const {
-  const IslandState& state = islands_.at(static_cast<std::size_t>(island));
-  return state.best.controller ? &state.best : nullptr;
+  return islands_.at(static_cast<std::size_t>(island)).best();
 }
 
 bool Engine::Structural(std::int64_t generation) const {
@@ -63,31 +65,66 @@ bool Engine::Structural(std::int64_t generation) const {
   return phase >= settings_.exploitation_generations;
 }
 
-void Engine::EvaluatePending(RunSummary& summary, bool& stop) {
-  // the jobs of every island, in island order, cut to the remaining budget
-  struct Slot {
-    int island;
-    std::size_t index;
-  };
-  std::vector<Slot> slots;
+std::vector<EvaluationJob> Engine::Jobs(std::int64_t evaluations,
+                                        std::vector<std::vector<Slot>>& slots) {
   std::vector<EvaluationJob> jobs;
-  const std::int64_t budget = settings_.max_evaluations - summary.evaluations;
-  for (int i = 0; i < settings_.islands; ++i) {
-    auto& pending = islands_[static_cast<std::size_t>(i)].pending;
-    for (std::size_t k = 0; k < pending.size(); ++k) {
-      if (static_cast<std::int64_t>(jobs.size()) >= budget) break;
-      const Individual& ind = pending[k];
-      jobs.push_back({ind.controller.get(), StreamSeed(settings_.seed, i, ind.generation, ind.id,
-                                                       SeedPurpose::kEpisode)});
-      slots.push_back({i, k});
+  const std::int64_t budget = settings_.max_evaluations - evaluations;
+  const int agents = wrapper_.agents();
+  if (agents == 1) {
+    // every island's offspring, in island order, cut to the remaining budget
+    for (Island& island : islands_) {
+      for (std::size_t k : island.Unevaluated()) {
+        if (static_cast<std::int64_t>(jobs.size()) >= budget) break;
+        const Individual& ind = island.pending()[k];
+        jobs.push_back({{ind.controller.get()},
+                        StreamSeed(settings_.seed, island.index(), ind.generation, ind.id,
+                                   SeedPurpose::kEpisode)});
+        slots.push_back({Slot{island.index(), static_cast<std::ptrdiff_t>(k)}});
+      }
     }
+    return jobs;
   }
-  std::vector<EpisodeRecord> records;
+  // several agents: episode k brings together the k-th offspring still to
+  // evaluate of every island (agent a's controller from island a)
+  std::vector<std::vector<std::size_t>> todo;
+  std::size_t episodes = 0;
+  for (const Island& island : islands_) {
+    todo.push_back(island.Unevaluated());
+    episodes = std::max(episodes, todo.back().size());
+  }
+  std::int64_t planned = 0;
+  for (std::size_t k = 0; k < episodes && planned < budget; ++k) {
+    EvaluationJob job;
+    std::vector<Slot> slot;
+    const Individual* first = nullptr;
+    for (std::size_t a = 0; a < islands_.size(); ++a) {
+      Evolvable* controller = nullptr;
+      slot.push_back(Slot{static_cast<int>(a), -1});
+      if (k < todo[a].size()) {
+        const Individual& ind = islands_[a].pending()[todo[a][k]];
+        controller = ind.controller.get();
+        slot.back().index = static_cast<std::ptrdiff_t>(todo[a][k]);
+        if (!first) first = &ind;
+        ++planned;
+      }
+      job.controllers.push_back(controller);
+    }
+    job.seed = StreamSeed(settings_.seed, 0, first->generation, first->id, SeedPurpose::kEpisode);
+    jobs.push_back(std::move(job));
+    slots.push_back(std::move(slot));
+  }
+  return jobs;
+}
+
+std::vector<bool> Engine::EvaluatePending(RunSummary& summary, bool& stop) {
+  std::vector<std::vector<Slot>> slots;
+  const std::vector<EvaluationJob> jobs = Jobs(summary.evaluations, slots);
+  std::vector<EpisodeRecords> records;
   std::optional<Error> failure;
   try {
     records = wrapper_.Evaluate(jobs);
   } catch (const EvaluationError& e) {
-    // keep the evaluations that finished before the failure, in job order
+    // keep the episodes that finished before the failure, in job order
     for (const auto& record : e.finished()) {
       if (!record) break;
       records.push_back(*record);
@@ -97,98 +134,98 @@ void Engine::EvaluatePending(RunSummary& summary, bool& stop) {
   Environment* environment = wrapper_.environment();
   const bool needs_success = environment && environment->has_success_criterion();
   const bool has_champion_test = environment && environment->has_champion_test();
+  const std::int64_t evaluations_before = summary.evaluations;
 
-  for (std::size_t k = 0; k < records.size(); ++k) {
-    IslandState& island = islands_[static_cast<std::size_t>(slots[k].island)];
-    Individual& ind = island.pending[slots[k].index];
-    double fitness = settings_.fitness(records[k]) -
-                     settings_.size_penalty * static_cast<double>(ind.controller->size());
-    if (std::isnan(fitness)) fitness = -std::numeric_limits<double>::infinity();
-    ind.fitness = fitness;
-    ind.evaluated = true;
-    ind.success = records[k].success;
-    ++summary.evaluations;
+  for (std::size_t j = 0; j < records.size() && !stop; ++j) {
+    if (records[j].size() != jobs[j].controllers.size())
+      throw std::logic_error("Engine: an episode returned " + std::to_string(records[j].size()) +
+                             " records for " + std::to_string(jobs[j].controllers.size()) +
+                             " agents");
+    if (environment) environment->EpisodeFinished(generation_, records[j]);
+    for (std::size_t a = 0; a < records[j].size() && !stop; ++a) {
+      const Slot slot = slots[j][a];
+      const EpisodeRecord& record = records[j][a];
+      if (slot.index < 0 || !record.took_part) continue;
+      const int island_index = slot.island;
+      const std::size_t k = static_cast<std::size_t>(slot.index);
+      Island& island = islands_[static_cast<std::size_t>(island_index)];
+      double fitness = settings_.fitness(record) -
+                       settings_.size_penalty *
+                           static_cast<double>(island.pending()[k].controller->size());
+      island.Accept(k, fitness, record.success);
+      const Individual& ind = island.pending()[k];
+      fitness = ind.fitness;
+      ++summary.evaluations;
 
-    if (directory_) {
-      EvaluationRow row;
-      row.evaluation = summary.evaluations;
-      row.generation = ind.generation;
-      row.island = slots[k].island;
-      row.individual = ind.id;
-      for (std::size_t p = 0; p < ind.parents.size(); ++p) {
-        if (p > 0) row.parents.push_back(';');
-        row.parents.append(std::to_string(ind.parents[p]));
+      if (directory_) {
+        EvaluationRow row;
+        row.evaluation = summary.evaluations;
+        row.generation = ind.generation;
+        row.island = island_index;
+        row.individual = ind.id;
+        for (std::size_t p = 0; p < ind.parents.size(); ++p) {
+          if (p > 0) row.parents.push_back(';');
+          row.parents.append(std::to_string(ind.parents[p]));
+        }
+        row.fitness = fitness;
+        row.genome_size = ind.controller->size();
+        row.metrics = &record.metrics;
+        directory_->AppendEvaluation(row);
       }
-      row.fitness = fitness;
-      row.genome_size = ind.controller->size();
-      directory_->AppendEvaluation(row);
+      if (has_champion_test && fitness >= settings_.fitness_threshold)
+        island.KeepCandidate(ind, settings_.champion_tests);
+      if (fitness > summary.best_fitness) {
+        summary.best_fitness = fitness;
+        summary.best_island = island_index;
+        summary.best_genome_size = ind.controller->size();
+      }
+      const bool solved = fitness >= settings_.fitness_threshold &&
+                          (!needs_success || ind.success) && !has_champion_test;
+      if (solved) {
+        summary.solved = true;
+        summary.solved_at_evaluation = summary.evaluations;
+        summary.stop_reason = "fitness_threshold";
+        summary.solution = {{"island", island_index},
+                            {"individual", ind.id},
+                            {"fitness", fitness},
+                            {"genome_size", ind.controller->size()}};
+        if (directory_) directory_->WriteChampion(ind.controller->Serialize());
+        Logger("engine")->info("solved at evaluation {} (island {}, individual {}, fitness {})",
+                               summary.evaluations, island_index, ind.id, fitness);
+        stop = true;
+      } else if (summary.evaluations >= settings_.max_evaluations) {
+        summary.stop_reason = "max_evaluations";
+        stop = true;
+      }
     }
-    if (has_champion_test && fitness >= settings_.fitness_threshold) KeepCandidate(island, ind);
-    if (!island.best.controller || fitness > island.best.fitness) {
-      island.best = ind.Copy();
-      island.best_changed = true;
-    }
-    if (fitness > summary.best_fitness) {
-      summary.best_fitness = fitness;
-      summary.best_island = slots[k].island;
-      summary.best_genome_size = ind.controller->size();
-    }
-    const bool solved = fitness >= settings_.fitness_threshold && (!needs_success || ind.success) &&
-                        !has_champion_test;
-    if (solved) {
-      summary.solved = true;
-      summary.solved_at_evaluation = summary.evaluations;
-      summary.stop_reason = "fitness_threshold";
-      summary.solution = {{"island", slots[k].island},
-                          {"individual", ind.id},
-                          {"fitness", fitness},
-                          {"genome_size", ind.controller->size()}};
-      if (directory_) directory_->WriteChampion(ind.controller->Serialize());
-      Logger("engine")->info("solved at evaluation {} (island {}, individual {}, fitness {})",
-                             summary.evaluations, slots[k].island, ind.id, fitness);
-      stop = true;
-    } else if (summary.evaluations >= settings_.max_evaluations) {
-      summary.stop_reason = "max_evaluations";
-      stop = true;
-    }
-    if (stop) break;
   }
   if (directory_) directory_->Flush();
   if (failure) throw *failure;
-  if (stop) return;
-
-  // the evaluated offspring join their islands
-  for (IslandState& island : islands_) {
-    if (island.population.empty()) {
-      island.population = std::move(island.pending);
-    } else {
-      island.selection->Merge(island.population, std::move(island.pending));
-    }
-    island.pending.clear();
+  std::vector<bool> merged(islands_.size(), false);
+  if (stop) return merged;
+  if (!jobs.empty() && summary.evaluations == evaluations_before) {
+    // no agent took part: nothing can evolve any more
+    summary.stop_reason = "no_agents";
+    stop = true;
+    Logger("engine")->warn("no agent took part in the last episodes: the run stops");
+    return merged;
   }
-}
-
-void Engine::KeepCandidate(IslandState& island, const Individual& individual) const {
-  // the best `champion_tests` evaluations of the generation, best first
-  auto& list = island.candidates;
-  const std::size_t limit = static_cast<std::size_t>(settings_.champion_tests);
-  if (list.size() >= limit && !RanksBefore(individual, list.back())) return;
-  auto at =
-      std::upper_bound(list.begin(), list.end(), individual,
-                       [](const Individual& a, const Individual& b) { return RanksBefore(a, b); });
-  list.insert(at, individual.Copy());
-  if (list.size() > limit) list.pop_back();
+  // the islands whose offspring are all evaluated take them in
+  for (std::size_t i = 0; i < islands_.size(); ++i) {
+    if (!islands_[i].ready()) continue;
+    islands_[i].Merge();
+    merged[i] = true;
+  }
+  return merged;
 }
 
 bool Engine::EndGeneration(std::int64_t generation, RunSummary& summary) {
   Environment* environment = wrapper_.environment();
   if (summary.solved || !environment || !environment->has_champion_test()) return false;
   // the generation's champions (its best evaluations) face the champion test
-  for (int i = 0; i < settings_.islands; ++i) {
-    IslandState& island = islands_[static_cast<std::size_t>(i)];
-    std::vector<Individual> candidates = std::move(island.candidates);
-    island.candidates.clear();
-    for (const Individual& candidate : candidates) {
+  for (Island& island : islands_) {
+    const int i = island.index();
+    for (const Individual& candidate : island.TakeCandidates()) {
       std::unique_ptr<Evolvable> copy = candidate.controller->Clone();
       ChampionReport report = environment->ChampionTest(
           *copy, StreamSeed(settings_.seed, i, generation, candidate.id, SeedPurpose::kChampion));
@@ -214,22 +251,27 @@ bool Engine::EndGeneration(std::int64_t generation, RunSummary& summary) {
   return false;
 }
 
+std::pair<double, double> MeanAndBest(const std::vector<Individual>& population) {
+  double sum = 0.0, best = -std::numeric_limits<double>::infinity();
+  std::size_t n = 0;
+  for (const Individual& ind : population) {
+    if (!ind.evaluated || !std::isfinite(ind.fitness)) continue;
+    sum += ind.fitness;
+    best = std::max(best, ind.fitness);
+    ++n;
+  }
+  return {n ? sum / static_cast<double>(n) : 0.0, best};
+}
+
 GenerationStats Engine::Stats(std::int64_t generation, const RunSummary& summary,
                               double seconds) const {
   GenerationStats stats;
   stats.generation = generation;
   stats.evaluations = summary.evaluations;
   stats.best = summary.best_fitness;
-  for (const IslandState& island : islands_) {
-    double sum = 0.0, best = -std::numeric_limits<double>::infinity();
-    std::size_t n = 0;
-    for (const Individual& ind : island.population) {
-      if (!ind.evaluated || !std::isfinite(ind.fitness)) continue;
-      sum += ind.fitness;
-      best = std::max(best, ind.fitness);
-      ++n;
-    }
-    stats.island_mean.push_back(n ? sum / static_cast<double>(n) : 0.0);
+  for (const Island& island : islands_) {
+    const auto [mean, best] = MeanAndBest(island.population());
+    stats.island_mean.push_back(mean);
     stats.island_best.push_back(best);
   }
   stats.evaluations_per_second =
@@ -239,11 +281,9 @@ GenerationStats Engine::Stats(std::int64_t generation, const RunSummary& summary
 
 void Engine::WriteBest() {
   if (!directory_) return;
-  for (std::size_t i = 0; i < islands_.size(); ++i) {
-    IslandState& island = islands_[i];
-    if (!island.best_changed || !island.best.controller) continue;
-    directory_->WriteBest(static_cast<int>(i), island.best.controller->Serialize());
-    island.best_changed = false;
+  for (Island& island : islands_) {
+    if (!island.TakeBestChanged()) continue;
+    directory_->WriteBest(island.index(), island.best()->controller->Serialize());
   }
 }
 
@@ -254,34 +294,37 @@ RunSummary Engine::Run() {
   };
   auto log = Logger("engine");
   RunSummary summary;
+  summary.selection = islands_[0].selection().name();
+  summary.placement = settings_.placement;
+  Environment* environment = wrapper_.environment();
   try {
+    if (directory_)
+      directory_->BeginEvaluations(environment ? environment->metric_names()
+                                               : std::vector<std::string>{});
+    if (environment) environment->BeginRun(directory_ ? directory_->path() : "");
     // generation 0: the initial population of every island
-    for (int i = 0; i < settings_.islands; ++i) {
-      IslandState& island = islands_[static_cast<std::size_t>(i)];
-      for (int k = 0; k < settings_.population; ++k) {
-        Individual ind;
-        ind.controller = prototype_.Clone();
-        ind.id = island.next_id++;
-        Rng rng(StreamSeed(settings_.seed, i, 0, ind.id, SeedPurpose::kInitialize));
-        ind.controller->Initialize(rng);
-        island.pending.push_back(std::move(ind));
-      }
-      island.births_in_generation = settings_.population;
-    }
+    for (Island& island : islands_) island.Initialize(prototype_, settings_.seed);
     log->info("run: seed {}, {} island(s) of {}, selection {}, environment {}", settings_.seed,
-              settings_.islands, settings_.population, islands_[0].selection->name(),
-              wrapper_.description());
+              settings_.islands, settings_.population, summary.selection, wrapper_.description());
     generation_ = 0;
     bool stop = false;
     while (true) {
-      EvaluatePending(summary, stop);
-      const bool generation_done = islands_[0].selection->generational() ||
-                                   islands_[0].births_in_generation >= settings_.population;
+      const std::vector<bool> merged = EvaluatePending(summary, stop);
+      // the generation ends when the islands that took in offspring filled it
+      bool generation_done = false;
+      for (std::size_t i = 0; i < islands_.size(); ++i) {
+        if (!merged[i]) continue;
+        generation_done = islands_[i].GenerationFull();
+        break;
+      }
       if (generation_done || stop) {
         summary.generations = generation_ + 1;
         if (!stop && EndGeneration(generation_, summary)) stop = true;
         const GenerationStats stats = Stats(generation_, summary, seconds());
         if (progress_) progress_(stats);
+        if (directory_)
+          directory_->AppendGeneration(generation_, summary.evaluations, stats.island_mean,
+                                       stats.island_best, stats.best);
         std::string means;
         for (double m : stats.island_mean) means += fmt::format(" {:.6g}", m);
         log->info("generation {}: evaluations {}, best {:.6g}, mean{}", generation_,
@@ -294,31 +337,24 @@ RunSummary Engine::Run() {
         if (stop) break;
         if (settings_.migration_interval > 0 && settings_.islands > 1 &&
             (generation_ + 1) % settings_.migration_interval == 0) {
-          std::vector<std::vector<Individual>*> populations;
-          std::vector<std::uint64_t*> next_ids;
-          for (IslandState& island : islands_) {
-            populations.push_back(&island.population);
-            next_ids.push_back(&island.next_id);
-          }
-          MigrateRing(populations, next_ids, settings_.migrants);
+          MigrateRing(islands_, settings_.migrants);
           log->info("generation {}: {} migrant(s) from every island to the next", generation_,
                     settings_.migrants);
         }
         ++generation_;
         // steady state: births beyond a generation count towards the next one
-        for (IslandState& island : islands_)
-          island.births_in_generation = island.selection->generational()
-                                            ? 0
-                                            : island.births_in_generation - settings_.population;
+        for (std::size_t i = 0; i < islands_.size(); ++i)
+          if (merged[i]) islands_[i].NextGeneration();
       }
-      // breed what is evaluated next
-      for (int i = 0; i < settings_.islands; ++i) {
-        IslandState& island = islands_[static_cast<std::size_t>(i)];
-        BreedContext context{settings_.seed, i, generation_, Structural(generation_),
-                             &island.next_id};
-        island.pending = island.selection->Breed(island.population, context);
-        island.births_in_generation += static_cast<std::int64_t>(island.pending.size());
-      }
+      // breed what is evaluated next (an island still waiting for evaluations keeps them)
+      for (std::size_t i = 0; i < islands_.size(); ++i)
+        if (merged[i]) islands_[i].Breed(settings_.seed, generation_, Structural(generation_));
+    }
+    if (environment) {
+      std::vector<Evolvable*> best;
+      for (const Island& island : islands_)
+        best.push_back(island.best() ? island.best()->controller.get() : nullptr);
+      summary.environment = environment->FinishRun(best, directory_ ? directory_->path() : "");
     }
   } catch (const Error& e) {
     summary.error = e.what();
@@ -338,12 +374,12 @@ RunSummary Engine::Run() {
 void Engine::Finish(RunSummary& summary, double seconds) {
   summary.wall_time_s = seconds;
   summary.islands.clear();
-  for (const IslandState& island : islands_) {
+  for (const Island& island : islands_) {
     RunSummary::IslandBest best;
-    if (island.best.controller) {
-      best.fitness = island.best.fitness;
-      best.individual = island.best.id;
-      best.genome_size = island.best.controller->size();
+    if (const Individual* b = island.best()) {
+      best.fitness = b->fitness;
+      best.individual = b->id;
+      best.genome_size = b->controller->size();
     }
     summary.islands.push_back(best);
   }

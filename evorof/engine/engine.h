@@ -1,6 +1,8 @@
 #pragma once
-// The evolutionary engine: islands of individuals, evaluated through a
-// wrapper, bred by a selection scheme, until a stop criterion is reached.
+// The evolutionary engine: it schedules islands (evorof/engine/island.h),
+// hands their offspring to a wrapper as episodes -- one controller per agent,
+// from one island per agent when the environment has several -- and feeds
+// the records back to the islands, until a stop criterion is reached.
 
 #include <cstdint>
 #include <functional>
@@ -13,6 +15,7 @@
 
 #include "evorof/control/evolvable.h"
 #include "evorof/engine/individual.h"
+#include "evorof/engine/island.h"
 #include "evorof/engine/run_directory.h"
 #include "evorof/engine/selection.h"
 #include "evorof/fitness/fitness.h"
@@ -41,6 +44,9 @@ struct EngineSettings {
   /// ring migration every this many generations (0: never), `migrants` per island
   int migration_interval = 0;
   int migrants = 1;
+  /// where the islands run, recorded in summary.json: "on-board" (each island on its
+  /// own agent) or "off-board" (a central computer); the engine runs both alike
+  std::string placement = "off-board";
 };
 
 /// What the progress line shows, once per generation.
@@ -53,6 +59,10 @@ struct GenerationStats {
   double evaluations_per_second = 0.0;
 };
 
+/// Mean and best fitness over the evaluated members with a finite fitness
+/// (0 and -inf when there are none).
+std::pair<double, double> MeanAndBest(const std::vector<Individual>& population);
+
 struct RunSummary {
   std::int64_t evaluations = 0;
   std::int64_t generations = 0;
@@ -61,7 +71,9 @@ struct RunSummary {
   int best_island = -1;
   std::size_t best_genome_size = 0;
   std::int64_t solved_at_evaluation = 0;  ///< 0 when not solved
-  std::string stop_reason;       ///< fitness_threshold, max_evaluations, max_generations, error
+  /// fitness_threshold, max_evaluations, max_generations, no_agents (every agent
+  /// stopped taking part) or error
+  std::string stop_reason;
   nlohmann::json champion_test;  ///< details of the last champion test, if any
   /// the individual that solved the task (island, individual, fitness,
   /// genome_size), saved as best/champion.genome; null when not solved
@@ -74,6 +86,10 @@ struct RunSummary {
     std::size_t genome_size = 0;
   };
   std::vector<IslandBest> islands;  ///< best ever per island
+  std::string selection;            ///< the selection scheme's name
+  std::string placement;            ///< EngineSettings::placement
+  /// what the environment reported on the best controllers (Environment::FinishRun)
+  nlohmann::json environment = nlohmann::json::object();
 
   nlohmann::json ToJson(std::uint64_t seed) const;
 };
@@ -96,34 +112,32 @@ class Engine {
 
   /// The best individual ever seen on `island` (null before any evaluation).
   const Individual* best(int island) const;
+  /// The islands (one per agent of a multi-agent environment).
+  const std::vector<Island>& islands() const { return islands_; }
 
  private:
-  struct IslandState {
-    std::unique_ptr<Selection> selection;
-    std::vector<Individual> population;
-    std::vector<Individual> pending;  ///< bred, waiting for evaluation
-    std::uint64_t next_id = 0;
-    std::int64_t births_in_generation = 0;
-    Individual best;  ///< best ever (controller null before the first evaluation)
-    bool best_changed = false;
-    /// the generation's best evaluations at or above the threshold, best first
-    /// (at most champion_tests), for the champion test
-    std::vector<Individual> candidates;
-  };
-
   bool Structural(std::int64_t generation) const;
-  void EvaluatePending(RunSummary& summary, bool& stop);
-  void KeepCandidate(IslandState& island, const Individual& individual) const;
+  /// Evaluates the islands' unevaluated offspring; the islands whose offspring
+  /// are all evaluated merge them. Returns the islands that merged.
+  std::vector<bool> EvaluatePending(RunSummary& summary, bool& stop);
   bool EndGeneration(std::int64_t generation, RunSummary& summary);
   GenerationStats Stats(std::int64_t generation, const RunSummary& summary, double seconds) const;
   void WriteBest();
   void Finish(RunSummary& summary, double seconds);
+  /// Where an agent's controller of an episode comes from (index -1: no controller).
+  struct Slot {
+    int island = 0;
+    std::ptrdiff_t index = -1;  ///< into the island's pending()
+  };
+  /// The next episodes: every island's offspring still to evaluate, cut to the
+  /// evaluation budget; slots[job][agent] says whose controller each agent got.
+  std::vector<EvaluationJob> Jobs(std::int64_t evaluations, std::vector<std::vector<Slot>>& slots);
 
   EngineSettings settings_;
   Wrapper& wrapper_;
   const Evolvable& prototype_;
   RunDirectory* directory_;
-  std::vector<IslandState> islands_;
+  std::vector<Island> islands_;
   std::function<void(const GenerationStats&)> progress_;
   std::int64_t generation_ = 0;
 };

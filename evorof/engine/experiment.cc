@@ -99,8 +99,12 @@ Experiment BuildExperiment(const toml::table& table, const std::string& file,
     if (environment.Has("command"))
       throw Error(SourceLocation{file, 0, "environment.command"},
                   "only used with type = \"external\"");
-    std::unique_ptr<Environment> task = EnvironmentRegistry::Instance().Make(type, environment);
+    std::unique_ptr<Environment> task = EnvironmentRegistry::Instance().Make(type, environment, {settings.seed});
     environment.Finish();
+    if (workers > 1 && task->carries_state())
+      throw Error(SourceLocation{file, 0, "environment.workers"},
+                  "this environment's episodes carry on from one another: they run in one "
+                  "process (workers = 1)");
     if (workers == 1) {
       experiment.wrapper = std::make_unique<PlainWrapper>(std::move(task));
     } else if (!load_controller) {
@@ -121,7 +125,16 @@ Experiment BuildExperiment(const toml::table& table, const std::string& file,
   stop.Finish();
 
   ConfigSection evolution = root.Section("evolution");
-  settings.islands = static_cast<int>(evolution.Integer("islands", 1, 1, 1024));
+  // an environment of several agents evolves one island per agent
+  const int agents = experiment.wrapper->agents();
+  settings.islands = static_cast<int>(evolution.Integer("islands", agents, 1, std::max(1024, agents)));
+  if (agents > 1 && settings.islands != agents)
+    throw Error(SourceLocation{file, 0, "evolution.islands"},
+                "the environment has " + std::to_string(agents) +
+                    " agents, each evolving its own island: leave islands out or set " +
+                    std::to_string(agents));
+  settings.placement = evolution.String("placement", agents > 1 ? "on-board" : "off-board",
+                                        {"on-board", "off-board"});
   settings.population = static_cast<int>(evolution.Integer("population", 50, 1, 1000000));
   settings.exploitation_generations =
       static_cast<int>(evolution.Integer("exploitation_generations", 0, 0, 1000000));
@@ -157,6 +170,8 @@ Experiment BuildExperiment(const toml::table& table, const std::string& file,
   const std::string controller_type = controller.String("type", "ann");
   experiment.prototype = make_controller(controller_type, controller, experiment.wrapper->shape());
   controller.Finish();
+  if (task)
+    task->CheckController(*experiment.prototype, SourceLocation{file, 0, "controller.type"});
 
   root.Finish();
   return experiment;

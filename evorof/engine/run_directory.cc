@@ -1,10 +1,12 @@
 #include "evorof/engine/run_directory.h"
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
 
 #include "evorof/common/error.h"
+#include "evorof/wrapper/environment.h"
 
 namespace evorof {
 
@@ -14,7 +16,44 @@ RunDirectory::RunDirectory(std::string path) : path_(std::move(path)) {
   if (ec) throw Error(SourceLocation{path_, 0, ""}, "cannot create run directory: " + ec.message());
   fitness_.open(path_ + "/fitness.csv", std::ios::trunc);
   if (!fitness_) throw Error(SourceLocation{path_ + "/fitness.csv", 0, ""}, "cannot write");
-  fitness_ << "evaluation,generation,island,individual,parents,fitness,genome_size\n";
+  BeginEvaluations({});
+}
+
+void RunDirectory::BeginEvaluations(const std::vector<std::string>& metric_names) {
+  metric_names_ = metric_names;
+  fitness_.close();
+  fitness_.open(path_ + "/fitness.csv", std::ios::trunc);
+  if (!fitness_) throw Error(SourceLocation{path_ + "/fitness.csv", 0, ""}, "cannot write");
+  fitness_ << "evaluation,generation,island,individual,parents,fitness,genome_size";
+  for (const std::string& name : metric_names_) fitness_ << ',' << name;
+  fitness_ << '\n';
+}
+
+namespace {
+
+std::string Number(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char text[40];
+  std::snprintf(text, sizeof text, "%.17g", v);
+  return text;
+}
+
+}  // namespace
+
+void RunDirectory::AppendGeneration(std::int64_t generation, std::int64_t evaluations,
+                                    const std::vector<double>& island_mean,
+                                    const std::vector<double>& island_best, double best_ever) {
+  if (!generations_.is_open()) {
+    generations_.open(path_ + "/generations.csv", std::ios::trunc);
+    if (!generations_)
+      throw Error(SourceLocation{path_ + "/generations.csv", 0, ""}, "cannot write");
+    generations_ << "generation,evaluations,island,mean,best,best_ever\n";
+  }
+  for (std::size_t i = 0; i < island_mean.size(); ++i)
+    generations_ << generation << ',' << evaluations << ',' << i << ',' << Number(island_mean[i])
+                 << ',' << Number(island_best[i]) << ',' << Number(best_ever) << '\n';
+  generations_.flush();
 }
 
 RunDirectory::~RunDirectory() { fitness_.flush(); }
@@ -43,7 +82,18 @@ void RunDirectory::AppendEvaluation(const EvaluationRow& row) {
   char fitness[40];
   std::snprintf(fitness, sizeof fitness, "%.17g", row.fitness);
   fitness_ << row.evaluation << ',' << row.generation << ',' << row.island << ',' << row.individual
-           << ',' << row.parents << ',' << fitness << ',' << row.genome_size << '\n';
+           << ',' << row.parents << ',' << fitness << ',' << row.genome_size;
+  // the metrics in the declared column order (an absent one is left empty)
+  for (const std::string& name : metric_names_) {
+    fitness_ << ',';
+    if (!row.metrics) continue;
+    for (const Metric& m : *row.metrics)
+      if (m.name == name) {
+        fitness_ << Number(m.value);
+        break;
+      }
+  }
+  fitness_ << '\n';
 }
 
 void RunDirectory::Flush() { fitness_.flush(); }

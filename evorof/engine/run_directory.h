@@ -1,15 +1,18 @@
 #pragma once
-// The run directory (docs/run-directory.md): config.toml, fitness.csv, best/,
-// summary.json, log.txt.
+// The run directory (docs/run-directory.md): config.toml, fitness.csv,
+// generations.csv, best/, summary.json, log.txt.
 
 #include <cstdint>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include <toml++/toml.h>
 #include <nlohmann/json.hpp>
 
 namespace evorof {
+
+struct Metric;  // evorof/wrapper/environment.h
 
 /// One row of fitness.csv.
 struct EvaluationRow {
@@ -20,6 +23,8 @@ struct EvaluationRow {
   std::string parents;           ///< parent ids joined by ';', empty for the initial population
   double fitness = 0.0;
   std::size_t genome_size = 0;
+  /// the episode's named metrics for this agent (columns after genome_size); may be null
+  const std::vector<Metric>* metrics = nullptr;
 };
 
 class RunDirectory {
@@ -33,7 +38,14 @@ class RunDirectory {
   std::string log_path() const { return path_ + "/log.txt"; }
 
   void WriteConfig(const toml::table& resolved);
+  /// Starts fitness.csv (anew) with a column per metric after the standard ones.
+  void BeginEvaluations(const std::vector<std::string>& metric_names);
   void AppendEvaluation(const EvaluationRow& row);
+  /// Rows of generations.csv: per island the population's mean and best
+  /// fitness at the end of `generation`, and the best so far over all islands.
+  void AppendGeneration(std::int64_t generation, std::int64_t evaluations,
+                        const std::vector<double>& island_mean,
+                        const std::vector<double>& island_best, double best_ever);
   /// Pushes the rows written so far to the file.
   void Flush();
   /// best/island-N.genome
@@ -47,6 +59,8 @@ class RunDirectory {
 
   std::string path_;
   std::ofstream fitness_;
+  std::ofstream generations_;
+  std::vector<std::string> metric_names_;
 };
 
 }  // namespace evorof

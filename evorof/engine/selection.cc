@@ -143,35 +143,6 @@ class TournamentSelection : public Selection {
 
 }  // namespace
 
-void MigrateRing(const std::vector<std::vector<Individual>*>& populations,
-                 const std::vector<std::uint64_t*>& next_ids, int migrants) {
-  const std::size_t n = populations.size();
-  if (n < 2 || migrants <= 0) return;
-  // the emigrants of every island, chosen before anything moves
-  std::vector<std::vector<Individual>> emigrants(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const auto ranked = Ranked(*populations[i]);
-    const std::size_t count = std::min(ranked.size(), static_cast<std::size_t>(migrants));
-    for (std::size_t k = 0; k < count; ++k) emigrants[i].push_back(ranked[k]->Copy());
-  }
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::size_t target = (i + 1) % n;
-    std::vector<Individual>& population = *populations[target];
-    // the places of the worst members, chosen before the first migrant arrives
-    std::vector<std::size_t> places(population.size());
-    for (std::size_t k = 0; k < places.size(); ++k) places[k] = k;
-    std::stable_sort(places.begin(), places.end(), [&](std::size_t a, std::size_t b) {
-      return RanksBefore(population[b], population[a]);
-    });
-    for (std::size_t k = 0; k < emigrants[i].size() && k < places.size(); ++k) {
-      Individual& migrant = emigrants[i][k];
-      migrant.parents = {migrant.id};
-      migrant.id = (*next_ids[target])++;
-      population[places[k]] = std::move(migrant);
-    }
-  }
-}
-
 std::vector<std::string> SelectionNames() { return {"generational", "tournament"}; }
 
 std::unique_ptr<Selection> MakeSelection(const std::string& name, ConfigSection& config,

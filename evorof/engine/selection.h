@@ -50,13 +50,6 @@ std::unique_ptr<Selection> MakeSelection(const std::string& name, ConfigSection&
 /// The names MakeSelection knows.
 std::vector<std::string> SelectionNames();
 
-/// Ring migration between islands: copies of the best `migrants` members of
-/// island i replace the worst members of island (i + 1) mod n, all chosen
-/// before any island changes. Migrants keep their fitness and get the next
-/// birth number of the island they join (next_ids[i] belongs to populations[i]).
-void MigrateRing(const std::vector<std::vector<Individual>*>& populations,
-                 const std::vector<std::uint64_t*>& next_ids, int migrants);
-
 /// A child of `first` (and `second`, when not null, by crossover with the
 /// fitter one first), mutated; born in context.generation with the next id.
 Individual MakeChild(const Individual& first, const Individual* second, Rng& rng,

@@ -6,13 +6,13 @@
 namespace evorof {
 
 void RegisterBuiltinTasks(EnvironmentRegistry& registry) {
-  registry.Register("xor", [](ConfigSection& c) { return std::make_unique<XorTask>(c); });
+  registry.Register("xor", [](ConfigSection& c, const EnvironmentContext&) { return std::make_unique<XorTask>(c); });
   registry.Register("pole_single",
-                    [](ConfigSection& c) { return std::make_unique<PoleSingleTask>(c); });
+                    [](ConfigSection& c, const EnvironmentContext&) { return std::make_unique<PoleSingleTask>(c); });
   registry.Register("pole_double_markov",
-                    [](ConfigSection& c) { return std::make_unique<PoleDoubleTask>(c, true); });
+                    [](ConfigSection& c, const EnvironmentContext&) { return std::make_unique<PoleDoubleTask>(c, true); });
   registry.Register("pole_double_nonmarkov",
-                    [](ConfigSection& c) { return std::make_unique<PoleDoubleTask>(c, false); });
+                    [](ConfigSection& c, const EnvironmentContext&) { return std::make_unique<PoleDoubleTask>(c, false); });
 }
 
 }  // namespace evorof

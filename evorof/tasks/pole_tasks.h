@@ -12,7 +12,7 @@ namespace evorof {
 /// (theta'+1)/2. Output > 0.5 pushes right with 10 N, else left. The start
 /// state is random (NEAT's ranges) from the episode seed unless
 /// random_start = false. Success: max_steps (default 100,000) balanced.
-class PoleSingleTask : public Environment {
+class PoleSingleTask : public SingleAgentEnvironment {
  public:
   explicit PoleSingleTask(ConfigSection& config);
   std::string type() const override { return "pole_single"; }
@@ -35,7 +35,7 @@ class PoleSingleTask : public Environment {
 /// generalization_steps (1,000) in at least generalization_required (200).
 /// The output in [0, 1] sets the force (out - 0.5) * 20 N (clamped to [0, 1];
 /// a non-finite output ends the episode as a failure).
-class PoleDoubleTask : public Environment {
+class PoleDoubleTask : public SingleAgentEnvironment {
  public:
   PoleDoubleTask(ConfigSection& config, bool markov);
   std::string type() const override {

@@ -8,7 +8,7 @@ namespace evorof {
 /// The four XOR cases, each presented after Reset() for one step. The record
 /// holds |target - output| per case; success: every output on the correct
 /// side of 0.5. Default fitness: xor_neat, (4 - sum |error|)^2.
-class XorTask : public Environment {
+class XorTask : public SingleAgentEnvironment {
  public:
   explicit XorTask(ConfigSection& config);
 

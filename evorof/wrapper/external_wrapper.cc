@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <sstream>
+#include <stdexcept>
 #include <thread>
 
 #include "evorof/common/error.h"
@@ -194,10 +195,19 @@ std::string ExternalWrapper::WaitStatus(Worker& worker, double seconds) {
   return "stopped";
 }
 
-std::vector<EpisodeRecord> ExternalWrapper::Evaluate(const std::vector<EvaluationJob>& jobs) {
+std::vector<EpisodeRecords> ExternalWrapper::Evaluate(const std::vector<EvaluationJob>& jobs) {
+  // the protocol speaks for one agent
+  for (const EvaluationJob& job : jobs)
+    if (job.controllers.size() != 1 || !job.controllers[0])
+      throw std::logic_error("external: an episode has exactly one controller");
   std::vector<EpisodeRecord> records(jobs.size());
   std::vector<bool> finished(jobs.size(), false);
-  if (jobs.empty()) return records;
+  auto per_job = [&] {
+    std::vector<EpisodeRecords> list;
+    for (EpisodeRecord& r : records) list.push_back({std::move(r)});
+    return list;
+  };
+  if (jobs.empty()) return {};
   const auto timeout = std::chrono::duration_cast<Clock::duration>(
       std::chrono::duration<double>(settings_.timeout_s));
   std::size_t next = 0, done = 0;
@@ -208,7 +218,7 @@ std::vector<EpisodeRecord> ExternalWrapper::Evaluate(const std::vector<Evaluatio
     if (next >= jobs.size()) return;
     worker.job = static_cast<int>(next++);
     worker.steps = 0;
-    jobs[static_cast<std::size_t>(worker.job)].controller->Reset();
+    jobs[static_cast<std::size_t>(worker.job)].controllers[0]->Reset();
     Send(worker, "reset " + std::to_string(jobs[static_cast<std::size_t>(worker.job)].seed) + "\n");
     worker.deadline = Clock::now() + timeout;
   };
@@ -229,7 +239,7 @@ std::vector<EpisodeRecord> ExternalWrapper::Evaluate(const std::vector<Evaluatio
               "value " + std::to_string(k + 1) + " '" + tokens[k + 1] + "' is not a finite number");
       }
       std::fill(outputs.begin(), outputs.end(), 0.0);
-      jobs[static_cast<std::size_t>(worker.job)].controller->Step(inputs, outputs);
+      jobs[static_cast<std::size_t>(worker.job)].controllers[0]->Step(inputs, outputs);
       std::string act = "act";
       char number[40];
       for (double y : outputs) {
@@ -293,12 +303,12 @@ std::vector<EpisodeRecord> ExternalWrapper::Evaluate(const std::vector<Evaluatio
     }
   } catch (const Error& e) {
     Shutdown(0.2);
-    std::vector<std::optional<EpisodeRecord>> done(jobs.size());
+    std::vector<std::optional<EpisodeRecords>> done(jobs.size());
     for (std::size_t k = 0; k < jobs.size(); ++k)
-      if (finished[k]) done[k] = records[k];
+      if (finished[k]) done[k] = EpisodeRecords{records[k]};
     throw EvaluationError(e, std::move(done));
   }
-  return records;
+  return per_job();
 }
 
 void ExternalWrapper::Close() { Shutdown(1.0); }

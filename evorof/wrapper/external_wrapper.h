@@ -40,7 +40,7 @@ class ExternalWrapper : public Wrapper {
 
   std::string description() const override { return "external:" + settings_.command; }
   ControllerShape shape() const override { return shape_; }
-  std::vector<EpisodeRecord> Evaluate(const std::vector<EvaluationJob>& jobs) override;
+  std::vector<EpisodeRecords> Evaluate(const std::vector<EvaluationJob>& jobs) override;
   /// Sends quit, waits briefly for every worker to exit, kills the rest.
   void Close() override;
 

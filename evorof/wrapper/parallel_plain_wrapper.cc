@@ -59,8 +59,11 @@ std::string ParallelPlainWrapper::EncodeRecord(const EpisodeRecord& r) {
   std::ostringstream line;
   line.precision(17);
   line << "rec " << r.steps << ' ' << r.max_steps << ' ' << (r.success ? 1 : 0) << ' '
-       << r.damping_sum << ' ' << r.reported << ' ' << r.errors.size();
+       << (r.took_part ? 1 : 0) << ' ' << r.damping_sum << ' ' << r.reported << ' '
+       << r.errors.size();
   for (double e : r.errors) line << ' ' << e;
+  line << ' ' << r.metrics.size();
+  for (const Metric& m : r.metrics) line << ' ' << m.name << ' ' << m.value;
   line << '\n';
   return line.str();
 }
@@ -77,13 +80,24 @@ EpisodeRecord ParallelPlainWrapper::DecodeRecord(const std::string& line) {
     in >> token;
     return std::strtod(token.c_str(), nullptr);
   };
-  in >> tag >> r.steps >> r.max_steps >> success;
+  int took_part = 1;
+  in >> tag >> r.steps >> r.max_steps >> success >> took_part;
   r.success = success != 0;
+  r.took_part = took_part != 0;
   r.damping_sum = number();
   r.reported = number();
   in >> errors;
   if (!in || tag != "rec") throw Error(SourceLocation{"worker", 0, ""}, "bad record line");
   for (std::size_t k = 0; k < errors; ++k) r.errors.push_back(number());
+  std::size_t metrics = 0;
+  in >> metrics;
+  for (std::size_t k = 0; k < metrics && in; ++k) {
+    Metric m;
+    in >> m.name;
+    m.value = number();
+    r.metrics.push_back(std::move(m));
+  }
+  if (!in) throw Error(SourceLocation{"worker", 0, ""}, "bad record line");
   return r;
 }
 
@@ -126,17 +140,37 @@ ParallelPlainWrapper::ParallelPlainWrapper(std::unique_ptr<Environment> environm
 ParallelPlainWrapper::~ParallelPlainWrapper() { Close(); }
 
 void ParallelPlainWrapper::WorkerLoop(int in, int out) {
-  // job: "<seed> <bytes>\n<genome text>"; reply: one record line or "err <message>"
+  // job: "<seed> <agents>\n", then per agent "<bytes>\n<genome text>" (bytes -1: no
+  // controller); reply: "ok <agents>\n" and one record line per agent, or "err <message>"
   std::string header, text;
   while (ReadLine(in, header)) {
     unsigned long long seed = 0;
-    std::size_t bytes = 0;
-    if (std::sscanf(header.c_str(), "%llu %zu", &seed, &bytes) != 2) break;
-    if (!ReadExactly(in, text, bytes)) break;
+    std::size_t agents = 0;
+    if (std::sscanf(header.c_str(), "%llu %zu", &seed, &agents) != 2) break;
+    std::vector<std::string> texts(agents);
+    std::vector<bool> present(agents, false);
+    bool read = true;
+    for (std::size_t a = 0; a < agents && read; ++a) {
+      long long bytes = 0;
+      read = ReadLine(in, header) && std::sscanf(header.c_str(), "%lld", &bytes) == 1;
+      if (read && bytes >= 0) {
+        read = ReadExactly(in, texts[a], static_cast<std::size_t>(bytes));
+        present[a] = true;
+      }
+    }
+    if (!read) break;
     std::string reply;
     try {
-      std::unique_ptr<Evolvable> controller = load_(text, "worker genome");
-      reply = EncodeRecord(environment_->RunEpisode(*controller, seed));
+      std::vector<std::unique_ptr<Evolvable>> controllers(agents);
+      std::vector<Evolvable*> pointers(agents, nullptr);
+      for (std::size_t a = 0; a < agents; ++a) {
+        if (!present[a]) continue;
+        controllers[a] = load_(texts[a], "worker genome");
+        pointers[a] = controllers[a].get();
+      }
+      const EpisodeRecords records = environment_->RunEpisode(pointers, seed);
+      reply = "ok " + std::to_string(records.size()) + "\n";
+      for (const EpisodeRecord& r : records) reply += EncodeRecord(r);
     } catch (const std::exception& e) {
       std::string message = e.what();
       for (char& c : message)
@@ -148,12 +182,12 @@ void ParallelPlainWrapper::WorkerLoop(int in, int out) {
   _exit(0);
 }
 
-std::vector<EpisodeRecord> ParallelPlainWrapper::Evaluate(const std::vector<EvaluationJob>& jobs) {
-  std::vector<EpisodeRecord> records(jobs.size());
+std::vector<EpisodeRecords> ParallelPlainWrapper::Evaluate(const std::vector<EvaluationJob>& jobs) {
+  std::vector<EpisodeRecords> records(jobs.size());
   std::vector<bool> finished(jobs.size(), false);
   std::size_t next = 0, done = 0;
   auto fail = [&](const std::string& message) {
-    std::vector<std::optional<EpisodeRecord>> kept(jobs.size());
+    std::vector<std::optional<EpisodeRecords>> kept(jobs.size());
     for (std::size_t k = 0; k < jobs.size(); ++k)
       if (finished[k]) kept[k] = records[k];
     throw EvaluationError(Error(SourceLocation{description(), 0, ""}, message), std::move(kept));
@@ -162,9 +196,16 @@ std::vector<EpisodeRecord> ParallelPlainWrapper::Evaluate(const std::vector<Eval
     if (next >= jobs.size()) return;
     worker.job = static_cast<int>(next++);
     const EvaluationJob& job = jobs[static_cast<std::size_t>(worker.job)];
-    const std::string text = job.controller->Serialize();
     std::ostringstream message;
-    message << job.seed << ' ' << text.size() << '\n' << text;
+    message << job.seed << ' ' << job.controllers.size() << '\n';
+    for (const Evolvable* controller : job.controllers) {
+      if (!controller) {
+        message << "-1\n";
+        continue;
+      }
+      const std::string text = controller->Serialize();
+      message << text.size() << '\n' << text;
+    }
     if (!WriteAll(worker.to_child, message.str())) fail("a worker process ended early");
   };
   for (Worker& worker : workers_) start(worker);
@@ -190,10 +231,22 @@ std::vector<EpisodeRecord> ParallelPlainWrapper::Evaluate(const std::vector<Eval
       const std::size_t end = worker.buffer.find('\n');
       if (end == std::string::npos) continue;
       const std::string line = worker.buffer.substr(0, end);
-      worker.buffer.erase(0, end + 1);
       if (line.rfind("err ", 0) == 0) fail(line.substr(4));
+      std::size_t agents = 0;
+      if (std::sscanf(line.c_str(), "ok %zu", &agents) != 1) fail("bad reply from a worker");
+      // the reply is complete when every agent's record line has arrived
+      std::vector<std::string> lines;
+      std::size_t at = end + 1;
+      while (lines.size() < agents) {
+        const std::size_t stop = worker.buffer.find('\n', at);
+        if (stop == std::string::npos) break;
+        lines.push_back(worker.buffer.substr(at, stop - at));
+        at = stop + 1;
+      }
+      if (lines.size() < agents) continue;
+      worker.buffer.erase(0, at);
       const std::size_t job = static_cast<std::size_t>(worker.job);
-      records[job] = DecodeRecord(line);
+      for (const std::string& record : lines) records[job].push_back(DecodeRecord(record));
       finished[job] = true;
       ++done;
       worker.job = -1;

@@ -3,9 +3,9 @@
 //
 // The workers are forked once, after the environment is made, so each owns a
 // copy of it (and of any simulator state: ODE's globals are per process). For
-// each evaluation the engine sends the controller's genome text and the
-// episode seed; the worker restores the controller, runs the episode and sends
-// the record back. Results depend only on the genome and the seed, never on
+// each episode the engine sends every agent's genome text and the episode
+// seed; the worker restores the controllers, runs the episode and sends the
+// records back. Results depend only on the genome and the seed, never on
 // the worker: a saved genome evaluates bit-identically after loading
 // (docs/genome-format.md).
 
@@ -35,7 +35,8 @@ class ParallelPlainWrapper : public Wrapper {
     return "plain:" + environment_->type() + " (" + std::to_string(workers_.size()) + " processes)";
   }
   ControllerShape shape() const override { return environment_->shape(); }
-  std::vector<EpisodeRecord> Evaluate(const std::vector<EvaluationJob>& jobs) override;
+  int agents() const override { return environment_->agents(); }
+  std::vector<EpisodeRecords> Evaluate(const std::vector<EvaluationJob>& jobs) override;
   Environment* environment() override { return environment_.get(); }
   void Close() override;
 

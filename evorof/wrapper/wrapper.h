@@ -1,11 +1,12 @@
 #pragma once
 // Wrapper: the engine's interface to where controllers are evaluated.
 //
-// The engine hands a batch of evaluations (controller + episode seed) to the
-// wrapper and gets one EpisodeRecord per job back, in the same order. The
-// plain wrapper runs an in-process Environment; the external wrapper drives
-// child processes over a line protocol (docs/external-protocol.md), several in
-// parallel. Results never depend on how many workers there are.
+// The engine hands a batch of episodes (the controllers of every agent + the
+// episode seed) to the wrapper and gets the records of each back (one per
+// agent), in the same order. The plain wrapper runs an in-process Environment;
+// the parallel plain wrapper runs it in forked workers; the external wrapper
+// drives child processes over a line protocol (docs/external-protocol.md),
+// several in parallel. Results never depend on how many workers there are.
 
 #include <cstdint>
 #include <memory>
@@ -19,9 +20,10 @@
 
 namespace evorof {
 
-/// One evaluation: a controller and the seed of its episode.
+/// One episode: the controller of every agent (null: the agent takes no
+/// part) and the seed of the episode.
 struct EvaluationJob {
-  Evolvable* controller = nullptr;
+  std::vector<Evolvable*> controllers;
   std::uint64_t seed = 0;
 };
 
@@ -30,12 +32,12 @@ struct EvaluationJob {
 /// nothing already measured is lost.
 class EvaluationError : public Error {
  public:
-  EvaluationError(const Error& error, std::vector<std::optional<EpisodeRecord>> finished)
+  EvaluationError(const Error& error, std::vector<std::optional<EpisodeRecords>> finished)
       : Error(error), finished_(std::move(finished)) {}
-  const std::vector<std::optional<EpisodeRecord>>& finished() const { return finished_; }
+  const std::vector<std::optional<EpisodeRecords>>& finished() const { return finished_; }
 
  private:
-  std::vector<std::optional<EpisodeRecord>> finished_;
+  std::vector<std::optional<EpisodeRecords>> finished_;
 };
 
 class Wrapper {
@@ -46,9 +48,11 @@ class Wrapper {
   virtual std::string description() const = 0;
   /// Inputs and outputs of the controllers this wrapper evaluates.
   virtual ControllerShape shape() const = 0;
-  /// Runs every job; the i-th record belongs to the i-th job. Failures throw
-  /// EvaluationError.
-  virtual std::vector<EpisodeRecord> Evaluate(const std::vector<EvaluationJob>& jobs) = 0;
+  /// Agents per episode.
+  virtual int agents() const { return 1; }
+  /// Runs every job; the i-th records belong to the i-th job, one per agent.
+  /// Failures throw EvaluationError.
+  virtual std::vector<EpisodeRecords> Evaluate(const std::vector<EvaluationJob>& jobs) = 0;
   /// The in-process environment, when there is one (success criterion,
   /// champion test, default fitness); null for external environments.
   virtual Environment* environment() { return nullptr; }
@@ -64,14 +68,15 @@ class PlainWrapper : public Wrapper {
 
   std::string description() const override { return "plain:" + environment_->type(); }
   ControllerShape shape() const override { return environment_->shape(); }
-  std::vector<EpisodeRecord> Evaluate(const std::vector<EvaluationJob>& jobs) override {
-    std::vector<EpisodeRecord> records;
+  int agents() const override { return environment_->agents(); }
+  std::vector<EpisodeRecords> Evaluate(const std::vector<EvaluationJob>& jobs) override {
+    std::vector<EpisodeRecords> records;
     records.reserve(jobs.size());
     for (const EvaluationJob& job : jobs) {
       try {
-        records.push_back(environment_->RunEpisode(*job.controller, job.seed));
+        records.push_back(environment_->RunEpisode(job.controllers, job.seed));
       } catch (const Error& e) {
-        std::vector<std::optional<EpisodeRecord>> finished(records.begin(), records.end());
+        std::vector<std::optional<EpisodeRecords>> finished(records.begin(), records.end());
         finished.resize(jobs.size());
         throw EvaluationError(e, std::move(finished));
       }

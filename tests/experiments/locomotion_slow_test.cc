@@ -12,7 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "evorof/engine/run_directory.h"
-#include "experiments/locomotion/organism_experiment.h"
+#include "tests/experiments/organism_run.h"
 
 namespace evorof::locomotion {
 namespace {
@@ -34,12 +34,13 @@ std::vector<std::vector<double>> Rows(const std::string& path) {
 
 TEST(LocomotionSlow, CaterpillarFitnessRises) {
   for (std::uint64_t seed : {1u, 2u}) {
-    const OrganismExperiment e =
-        LoadOrganismExperiment("experiments/caterpillar_cpg.toml", seed, {});
+    ExperimentOptions options;
+    options.seed = seed;
+    Experiment e = testing::Load("experiments/caterpillar_cpg.toml", options);
     const std::string dir = std::filesystem::temp_directory_path() / "locomotion_slow_rise";
     {
       RunDirectory d(dir);
-      RunOrganism(e, &d);
+      testing::RunOrganism(std::move(e), &d);
     }
     // mean over modules of the population mean, per generation
     std::map<int, std::vector<double>> means;
@@ -58,14 +59,15 @@ TEST(LocomotionSlow, CaterpillarFitnessRises) {
 }
 
 TEST(LocomotionSlow, OnLineOrganismKeepsMovingAfterAFailure) {
-  const OrganismExperiment e =
-      LoadOrganismExperiment("experiments/caterpillar_cpg.toml", 1,
-                             {"organism.mode=on-line", "organism.settle_ticks=100",
-                              "organism.failure_module=2", "organism.failure_window=150"});
+  ExperimentOptions options;
+  options.seed = 1;
+  options.overrides = {"environment.mode=on-line", "environment.settle_ticks=100",
+                       "environment.failure_module=2", "environment.failure_window=150"};
+  Experiment e = testing::Load("experiments/caterpillar_cpg.toml", options);
   const std::string dir = std::filesystem::temp_directory_path() / "locomotion_slow_failure";
   {
     RunDirectory d(dir);
-    RunOrganism(e, &d);
+    testing::RunOrganism(std::move(e), &d);
   }
   const auto w = Rows(dir + "/windows.csv");
   ASSERT_EQ(w.size(), 300u);  // tournament: 10 x 30 windows

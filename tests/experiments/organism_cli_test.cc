@@ -37,8 +37,9 @@ nlohmann::json LastLine(const std::string& text) {
 }
 
 const std::string kSmall =
-    "experiments/caterpillar_cpg.toml --quiet --set morphology=tests/experiments/data/chain2.urdf "
-    "--set organism.population=3 --set organism.generations=2 --set organism.ticks=60";
+    "experiments/caterpillar_cpg.toml --quiet "
+    "--set environment.morphology=tests/experiments/data/chain2.urdf "
+    "--set evolution.population=3 --set stop.max_generations=2 --set environment.ticks=60";
 
 TEST(OrganismCli, RunThenReplay) {
   const std::string dir = std::filesystem::temp_directory_path() / "organism_cli_run";
@@ -70,7 +71,7 @@ TEST(OrganismCli, RunThenReplay) {
 
 TEST(OrganismCli, BadInputIsExitCodeTwo) {
   std::string out;
-  EXPECT_EQ(RunCli("run " + kSmall + " --set organism.bogus=1 --out /tmp/organism_cli_bad", out),
+  EXPECT_EQ(RunCli("run " + kSmall + " --set environment.bogus=1 --out /tmp/organism_cli_bad", out),
             2);
   EXPECT_EQ(RunCli("run no/such/file.toml", out), 2);
   EXPECT_EQ(RunCli("replay-organism /no/such/run", out), 2);

@@ -15,28 +15,35 @@
 #include "evorof/common/error.h"
 #include "evorof/common/rng.h"
 #include "evorof/control/cpg_controller.h"
+#include "evorof/engine/engine.h"
 #include "evorof/engine/experiment.h"
 #include "evorof/engine/run_directory.h"
-#include "experiments/locomotion/organism_experiment.h"
+#include "experiments/locomotion/organism_environment.h"
+#include "tests/experiments/organism_run.h"
 #include "experiments/locomotion/organism_world.h"
 
 namespace evorof::locomotion {
 namespace {
+
+using testing::Organism;
+using testing::RunOrganism;
 
 constexpr const char* kChain2 = "tests/experiments/data/chain2.urdf";
 constexpr const char* kSingle = "tests/experiments/data/single.urdf";
 constexpr const char* kCaterpillar = "morphologies/caterpillar.urdf";
 
 // a small experiment: a few short windows of small populations
-OrganismExperiment Small(const std::string& morphology, std::vector<std::string> overrides = {}) {
+Experiment Small(const std::string& morphology, std::vector<std::string> overrides = {}) {
+  testing::RegisterOrganism();
   toml::table table = toml::parse(
-      "[organism]\npopulation = 4\ngenerations = 3\nticks = 100\n"
+      "[environment]\ntype = 'organism'\nticks = 100\n"
+      "[evolution]\npopulation = 4\n[stop]\nmax_generations = 3\n"
       "[selection]\ntype = 'generational'\n"
       "[controller]\ntype = 'cpg'\n[controller.network]\noutput_decoding = 'membrane'\n"
       "dt_ms = 1.0\nstep_ms = 5.0\n");
-  table.insert_or_assign("morphology", morphology);
+  table["environment"].as_table()->insert_or_assign("morphology", morphology);
   for (const std::string& o : overrides) ApplyOverride(table, o);
-  return BuildOrganismExperiment(table, "small.toml");
+  return BuildExperiment(table, "small.toml", FactoryControllers(), FactoryLoader());
 }
 
 std::string Read(const std::string& path) {
@@ -67,7 +74,7 @@ std::string TempDir(const std::string& name) {
 }
 
 // controllers made from the experiment's prototype, initialised from seeds
-std::vector<std::unique_ptr<Evolvable>> Controllers(const OrganismExperiment& e, int n) {
+std::vector<std::unique_ptr<Evolvable>> Controllers(const Experiment& e, int n) {
   std::vector<std::unique_ptr<Evolvable>> list;
   for (int m = 0; m < n; ++m) {
     list.push_back(e.prototype->Clone());
@@ -84,8 +91,8 @@ std::vector<Evolvable*> Pointers(const std::vector<std::unique_ptr<Evolvable>>& 
 }
 
 TEST(OrganismWorld, PhaseMessagesAreBroadcastEveryTick) {
-  const OrganismExperiment e = Small(kCaterpillar);
-  OrganismWorld world(e.world, e.fitness);
+  Experiment e = Small(kCaterpillar);
+  OrganismWorld world(Organism(e).settings().world, Organism(e).settings().fitness);
   ASSERT_EQ(world.modules(), 5);
   auto controllers = Controllers(e, 5);
   world.RunWindow(Pointers(controllers), 0, 50);
@@ -94,7 +101,7 @@ TEST(OrganismWorld, PhaseMessagesAreBroadcastEveryTick) {
   EXPECT_EQ(world.state().bus().dropped(), 0);
   // module 1's slots for its neighbours (front port: m0, back port: m1's back -> m2) are fresh,
   // and carry the phase difference of what they sent last tick
-  std::vector<double> in(static_cast<std::size_t>(InputCount(e.world.inputs)));
+  std::vector<double> in(static_cast<std::size_t>(InputCount(Organism(e).settings().world.inputs)));
   world.BuildInputs(1, in);
   const int first_slot = 2 + 2 + 1 + 4;
   const auto& inbox = world.state().bus().Inbox(1);
@@ -115,8 +122,8 @@ TEST(OrganismWorld, PhaseMessagesAreBroadcastEveryTick) {
 }
 
 TEST(OrganismWorld, ModuleWithoutNeighboursStillWorks) {
-  const OrganismExperiment e = Small(kSingle);
-  OrganismWorld world(e.world, e.fitness);
+  Experiment e = Small(kSingle);
+  OrganismWorld world(Organism(e).settings().world, Organism(e).settings().fitness);
   ASSERT_EQ(world.modules(), 1);
   auto controllers = Controllers(e, 1);
   const WindowResult r = world.RunWindow(Pointers(controllers), 0, 200);
@@ -128,8 +135,8 @@ TEST(OrganismWorld, ModuleWithoutNeighboursStillWorks) {
 }
 
 TEST(OrganismWorld, FailedModuleSendsNothingAndGoesLimp) {
-  const OrganismExperiment e = Small(kCaterpillar);
-  OrganismWorld world(e.world, e.fitness);
+  Experiment e = Small(kCaterpillar);
+  OrganismWorld world(Organism(e).settings().world, Organism(e).settings().fitness);
   auto controllers = Controllers(e, 5);
   world.FailModule(2);
   auto pointers = Pointers(controllers);
@@ -145,23 +152,23 @@ TEST(OrganismWorld, FailedModuleSendsNothingAndGoesLimp) {
 }
 
 TEST(OrganismRun, SameSeedSameFitnessFile) {
-  const OrganismExperiment e = Small(kChain2);
+  Experiment e = Small(kChain2);
   const std::string a = TempDir("seed_a"), b = TempDir("seed_b");
   {
     RunDirectory da(a), db(b);
-    RunOrganism(e, &da);
-    RunOrganism(e, &db);
+    RunOrganism(std::move(e), &da);
+    RunOrganism(Small(kChain2), &db);
   }
   const std::string fa = Read(a + "/fitness.csv");
   EXPECT_EQ(fa, Read(b + "/fitness.csv"));
   // 2 modules x (4 + 3 + 3) evaluations (one elite kept per generation)
   EXPECT_EQ(Csv(a + "/fitness.csv").size(), 1u + 2 * 10);
   EXPECT_EQ(Read(a + "/hinges.csv"), Read(b + "/hinges.csv"));
-  const OrganismExperiment other = Small(kChain2, {"run.seed=2"});
+  Experiment other = Small(kChain2, {"run.seed=2"});
   const std::string c = TempDir("seed_c");
   {
     RunDirectory dc(c);
-    RunOrganism(other, &dc);
+    RunOrganism(std::move(other), &dc);
   }
   EXPECT_NE(fa, Read(c + "/fitness.csv"));
 }
@@ -171,14 +178,14 @@ TEST(OrganismRun, OnBoardEqualsOffBoard) {
     for (const char* mode : {"off-line", "on-line"}) {
       std::map<std::tuple<std::string, std::string, std::string>, std::string> rows[2];
       for (int k = 0; k < 2; ++k) {
-        const OrganismExperiment e =
-            Small(kChain2,
-                  {std::string("selection.type=") + selection, std::string("organism.mode=") + mode,
-                   std::string("organism.evolution=") + (k ? "off-board" : "on-board")});
+        Experiment e =
+            Small(kChain2, {std::string("selection.type=") + selection,
+                            std::string("environment.mode=") + mode,
+                            std::string("evolution.placement=") + (k ? "off-board" : "on-board")});
         const std::string dir = TempDir("board" + std::to_string(k));
         {
           RunDirectory d(dir);
-          RunOrganism(e, &d);
+          RunOrganism(std::move(e), &d);
         }
         // generation, island, individual -> fitness (rows of one batch come in another order)
         const auto csv = Csv(dir + "/fitness.csv");
@@ -196,7 +203,7 @@ TEST(OrganismRun, OnLineNeverResets) {
   {
     RunDirectory d1(off), d2(on);
     RunOrganism(Small(kChain2), &d1);
-    RunOrganism(Small(kChain2, {"organism.mode=on-line", "organism.settle_ticks=20"}), &d2);
+    RunOrganism(Small(kChain2, {"environment.mode=on-line", "environment.settle_ticks=20"}), &d2);
   }
   const auto w_off = Csv(off + "/windows.csv"), w_on = Csv(on + "/windows.csv");
   ASSERT_EQ(w_off.size(), w_on.size());
@@ -213,10 +220,10 @@ TEST(OrganismRun, ModuleFailureKeepsTheOthersRunning) {
   nlohmann::json summary;
   {
     RunDirectory d(dir);
-    summary = RunOrganism(Small(kCaterpillar, {"organism.mode=on-line", "organism.failure_module=2",
-                                               "organism.failure_window=3"}),
-                          &d)
-                  .summary;
+    summary = RunOrganism(Small(kCaterpillar, {"environment.mode=on-line",
+                                               "environment.failure_module=2",
+                                               "environment.failure_window=3"}),
+                          &d);
   }
   // module 2 was evaluated in windows 0-2 only, the others in every window
   std::map<std::string, int> per_module;
@@ -234,12 +241,12 @@ TEST(OrganismRun, ModuleFailureKeepsTheOthersRunning) {
 
 TEST(OrganismRun, OutputsAndReplay) {
   const std::string dir = TempDir("outputs");
-  const OrganismExperiment e = Small(kChain2, {"selection.type=tournament"});
+  Experiment e = Small(kChain2, {"selection.type=tournament"});
   nlohmann::json summary;
   {
     RunDirectory d(dir);
     d.WriteConfig(e.resolved);
-    summary = RunOrganism(e, &d).summary;
+    summary = RunOrganism(std::move(e), &d);
   }
   for (const char* f :
        {"config.toml", "fitness.csv", "generations.csv", "windows.csv", "hinges.csv", "com.csv",
@@ -268,41 +275,66 @@ TEST(OrganismRun, OutputsAndReplay) {
       ControllerFactory::Instance().Load(Read(dir + "/best/island-1.genome"), "island-1");
   EXPECT_EQ(c->type(), "cpg");
   // a config.toml written by the run reads back as the same experiment
-  const OrganismExperiment again =
-      BuildOrganismExperiment(toml::parse(Read(dir + "/config.toml")), "config.toml");
-  EXPECT_EQ(again.selection_type, "tournament");
-  EXPECT_EQ(again.ticks, 100);
+  Experiment again = BuildExperiment(toml::parse(Read(dir + "/config.toml")), "config.toml",
+                                     FactoryControllers(), FactoryLoader());
+  EXPECT_EQ(again.selections[0]->name(), "tournament");
+  EXPECT_EQ(Organism(again).settings().ticks, 100);
+  // the fitness rows carry each module's displacement and the window's metrics
+  const auto rows = Csv(dir + "/fitness.csv");
+  EXPECT_EQ(rows[0][7], "displacement_m");
+  EXPECT_EQ(rows[1][7], rows[1][5]);
 }
 
 TEST(OrganismExperimentFile, BadKeysAreErrors) {
-  EXPECT_THROW(Small(kChain2, {"organism.no_such_key=1"}), Error);
-  EXPECT_THROW(Small(kChain2, {"organism.population=0"}), Error);
-  EXPECT_THROW(Small(kChain2, {"organism.mode=sometimes"}), Error);
-  EXPECT_THROW(Small(kChain2, {"organism.failure_module=2"}), Error);
+  EXPECT_THROW(Small(kChain2, {"environment.no_such_key=1"}), Error);
+  EXPECT_THROW(Small(kChain2, {"evolution.population=0"}), Error);
+  EXPECT_THROW(Small(kChain2, {"evolution.islands=3"}), Error);
+  EXPECT_THROW(Small(kChain2, {"environment.mode=sometimes"}), Error);
+  EXPECT_THROW(Small(kChain2, {"environment.failure_module=2"}), Error);
+  // on-line windows carry on from one another: one process
+  EXPECT_THROW(Small(kChain2, {"environment.mode=on-line", "environment.workers=2"}), Error);
   EXPECT_THROW(Small(kChain2, {"controller.tick_s=0.01"}), Error);
   EXPECT_THROW(Small(kChain2, {"controller.type=ann"}), Error);
   EXPECT_THROW(Small("no/such.urdf"), Error);
   EXPECT_NO_THROW(Small(kChain2, {"controller.tick_s=0.005"}));
   try {
-    Small(kChain2, {"inputs.ir=3"});
+    Small(kChain2, {"environment.inputs.ir=3"});
     FAIL();
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("inputs.ir"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("environment.inputs.ir"), std::string::npos) << e.what();
   }
 }
 
 TEST(OrganismExperimentFile, ShippedFilesLoad) {
   for (const char* f : {"experiments/caterpillar_cpg.toml", "experiments/hexapod_cpg.toml"}) {
-    const OrganismExperiment e = LoadOrganismExperiment(f, std::nullopt, {});
-    EXPECT_EQ(e.population, 10) << f;
-    EXPECT_EQ(e.generations, 30) << f;
-    EXPECT_EQ(e.ticks, 800) << f;
+    Experiment e = testing::Load(f);
+    EXPECT_EQ(e.settings.population, 10) << f;
+    EXPECT_EQ(e.settings.max_generations, 30) << f;
+    EXPECT_EQ(Organism(e).settings().ticks, 800) << f;
+    EXPECT_EQ(e.settings.islands, Organism(e).agents()) << f;
     EXPECT_EQ(e.prototype->type(), "cpg");
   }
-  const OrganismExperiment e = LoadOrganismExperiment("experiments/caterpillar_cpg.toml", 5,
-                                                      {"morphology=morphologies/cross.urdf"});
-  EXPECT_EQ(e.seed, 5u);
-  EXPECT_EQ(e.world.morphology, "morphologies/cross.urdf");
+  ExperimentOptions options;
+  options.seed = 5;
+  options.overrides = {"environment.morphology=morphologies/cross.urdf"};
+  Experiment e = testing::Load("experiments/caterpillar_cpg.toml", options);
+  EXPECT_EQ(e.settings.seed, 5u);
+  EXPECT_EQ(Organism(e).settings().world.morphology, "morphologies/cross.urdf");
+}
+
+TEST(OrganismRun, WorkerProcessesGiveTheSameRows) {
+  std::string rows[2];
+  for (int k = 0; k < 2; ++k) {
+    const std::string dir = TempDir("workers" + std::to_string(k));
+    {
+      RunDirectory d(dir);
+      RunOrganism(Small(kChain2, {k ? "environment.workers=2" : "environment.workers=1"}), &d);
+    }
+    rows[k] = Read(dir + "/fitness.csv");
+    EXPECT_EQ(Csv(dir + "/windows.csv").size(), 1u + 4 + 3 + 3);
+  }
+  EXPECT_FALSE(rows[0].empty());
+  EXPECT_EQ(rows[0], rows[1]);
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -14,6 +15,7 @@
 namespace evorof {
 namespace {
 
+using testing::PairEnvironment;
 using testing::SphereEnvironment;
 using testing::VectorEvolvable;
 
@@ -335,6 +337,105 @@ TEST(EngineTest, AnErrorStopsTheRunAfterFlushingWhatWasDone) {
   EXPECT_EQ(summary["stop_reason"], "error");
   EXPECT_NE(summary["error"].get<std::string>().find("broken"), std::string::npos);
   std::filesystem::remove_all(dir);
+}
+
+std::vector<std::vector<std::string>> CsvRows(const std::string& path) {
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream in(ReadFile(path));
+  std::string line;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream cs(line);
+    std::string c;
+    while (std::getline(cs, c, ',')) cells.push_back(c);
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+TEST(EngineTest, SeveralAgentsEvolveOneIslandEachFromSharedEpisodes) {
+  auto owned = std::make_unique<PairEnvironment>();
+  PairEnvironment* pair = owned.get();
+  PlainWrapper wrapper(std::move(owned));
+  VectorEvolvable prototype(2);
+  EngineSettings settings = Settings();
+  settings.islands = 2;
+  settings.population = 8;
+  settings.max_generations = 30;
+  settings.max_evaluations = 1000000;
+  const std::string dir = TempDir("pair");
+  RunSummary summary;
+  {
+    RunDirectory directory(dir);
+    Engine engine(settings, Selections("generational", 2, 8), wrapper, prototype, &directory);
+    summary = engine.Run();
+    ASSERT_EQ(engine.islands().size(), 2u);
+  }
+  EXPECT_EQ(summary.stop_reason, "max_generations");
+  // one episode per pair of offspring: 8 + 29 * 7 episodes, two evaluations each
+  EXPECT_EQ(pair->finished.size(), 8u + 29 * 7);
+  EXPECT_EQ(summary.evaluations, 2 * (8 + 29 * 7));
+  EXPECT_EQ(pair->finished.back().first, 29);
+  EXPECT_EQ(pair->best_seen, 2);
+  EXPECT_EQ(summary.ToJson(5)["pair_best_count"], 2);
+  // both objectives are reachable together: each island learns its part
+  EXPECT_GT(summary.islands[0].fitness, -0.01);
+  EXPECT_GT(summary.islands[1].fitness, -0.01);
+  // fitness.csv: the rows of an episode follow each other, agents in order, metrics at the end
+  const auto rows = CsvRows(dir + "/fitness.csv");
+  ASSERT_EQ(rows[0].size(), 9u);
+  EXPECT_EQ(rows[0][7], "own");
+  EXPECT_EQ(rows[0][8], "other");
+  EXPECT_EQ(rows[1][2], "0");
+  EXPECT_EQ(rows[2][2], "1");
+  EXPECT_EQ(rows[1][7], rows[2][8]);  // agent 0's own output is what agent 1 saw
+  // generations.csv: a row per island and generation
+  EXPECT_EQ(CsvRows(dir + "/generations.csv").size(), 1u + 30 * 2);
+  EXPECT_TRUE(std::filesystem::exists(dir + "/best/island-1.genome"));
+}
+
+TEST(EngineTest, AnAgentThatStopsTakingPartLeavesItsIslandWaiting) {
+  PlainWrapper wrapper(std::make_unique<PairEnvironment>(/*decline_after=*/5));
+  VectorEvolvable prototype(2);
+  EngineSettings settings = Settings();
+  settings.islands = 2;
+  settings.population = 4;
+  settings.max_generations = 6;
+  settings.max_evaluations = 1000000;
+  const std::string dir = TempDir("decline");
+  RunSummary summary;
+  {
+    RunDirectory directory(dir);
+    Engine engine(settings, Selections("generational", 2, 4), wrapper, prototype, &directory);
+    summary = engine.Run();
+    // island 1 evaluated the first 4 episodes' members and one of generation 1, then waits
+    EXPECT_EQ(engine.islands()[1].Unevaluated().size(), 2u);
+  }
+  std::map<std::string, int> per_island;
+  for (const auto& row : CsvRows(dir + "/fitness.csv"))
+    if (row[0] != "evaluation") ++per_island[row[2]];
+  EXPECT_EQ(per_island["0"], 4 + 5 * 3);
+  EXPECT_EQ(per_island["1"], 5);
+  EXPECT_EQ(summary.generations, 6);
+}
+
+TEST(EngineTest, EveryAgentDecliningStopsTheRun) {
+  // one agent whose controller never takes part
+  class Idle : public SphereEnvironment {
+   public:
+    Idle() : SphereEnvironment(1) {}
+    EpisodeRecord RunEpisode(Evolvable&, std::uint64_t) override {
+      EpisodeRecord r;
+      r.took_part = false;
+      return r;
+    }
+  };
+  PlainWrapper wrapper(std::make_unique<Idle>());
+  VectorEvolvable prototype(1);
+  Engine engine(Settings(), Selections("tournament", 1, 20), wrapper, prototype, nullptr);
+  const RunSummary summary = engine.Run();
+  EXPECT_EQ(summary.stop_reason, "no_agents");
+  EXPECT_EQ(summary.evaluations, 0);
 }
 
 }  // namespace

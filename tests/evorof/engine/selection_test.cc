@@ -1,7 +1,6 @@
 #include "evorof/engine/selection.h"
 
 #include <algorithm>
-#include <set>
 
 #include <gtest/gtest.h>
 
@@ -132,37 +131,6 @@ TEST(TournamentSelectionTest, TournamentFavoursTheFitAndMatingTakesTwoParents) {
   }
   // uniform choice would average 4.5; the best of 4 draws averages about 7
   EXPECT_GT(parent_sum / parents, 6.0);
-}
-
-TEST(MigrationTest, TheBestOfEachIslandReplaceTheWorstOfTheNext) {
-  // island a: fitness 0..4; island b: 10..14; island c: 20..24
-  std::vector<Individual> a = Population(5), b = Population(5), c = Population(5);
-  for (Individual& ind : b) ind.fitness += 10;
-  for (Individual& ind : c) ind.fitness += 20;
-  std::uint64_t na = 5, nb = 5, nc = 5;
-  MigrateRing({&a, &b, &c}, {&na, &nb, &nc}, 2);
-  auto fitnesses = [](const std::vector<Individual>& p) {
-    std::multiset<double> f;
-    for (const Individual& ind : p) f.insert(ind.fitness);
-    return f;
-  };
-  // a got c's best two (24, 23) in place of its worst (0, 1); b got a's 4 and 3; c got b's
-  EXPECT_EQ(fitnesses(a), (std::multiset<double>{2, 3, 4, 23, 24}));
-  EXPECT_EQ(fitnesses(b), (std::multiset<double>{3, 4, 12, 13, 14}));
-  EXPECT_EQ(fitnesses(c), (std::multiset<double>{13, 14, 22, 23, 24}));
-  // migrants are new members of the island they join, descended from the emigrant
-  EXPECT_EQ(na, 7u);
-  for (const Individual& ind : b) {
-    if (ind.fitness == 4.0) {
-      EXPECT_GE(ind.id, 5u);
-      EXPECT_EQ(ind.parents, std::vector<std::uint64_t>{4});
-    }
-  }
-  // one island: nothing moves
-  std::vector<Individual> alone = Population(3);
-  std::uint64_t n = 3;
-  MigrateRing({&alone}, {&n}, 1);
-  EXPECT_EQ(n, 3u);
 }
 
 TEST(SelectionTest, UnknownSchemeAndBadKeys) {

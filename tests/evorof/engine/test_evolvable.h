@@ -68,8 +68,19 @@ class VectorEvolvable : public Evolvable {
   double sigma_;
 };
 
+/// Restores a VectorEvolvable from its Serialize() text.
+inline std::unique_ptr<Evolvable> LoadVector(const std::string& text, const std::string&) {
+  std::istringstream in(text);
+  std::string word;
+  in >> word;
+  std::vector<double> genes;
+  std::string number;
+  while (in >> number) genes.push_back(std::strtod(number.c_str(), nullptr));
+  return std::make_unique<VectorEvolvable>(std::move(genes));
+}
+
 /// Fitness -sum (x_i - 0.5)^2 of the controller's outputs: 0 at the optimum.
-class SphereEnvironment : public Environment {
+class SphereEnvironment : public SingleAgentEnvironment {
  public:
   explicit SphereEnvironment(int n) : n_(n) {}
   std::string type() const override { return "sphere"; }
@@ -89,6 +100,54 @@ class SphereEnvironment : public Environment {
 
  private:
   int n_;
+};
+
+/// Two agents with 2-vector controllers: agent a's objective is
+/// -(x_a0 - 0.5)^2 - (x_a1 - x_b0)^2 (its second gene should copy the other's
+/// first); metrics "own" (its first output) and "other" (the other's). With
+/// `decline_after` >= 0 the second agent takes no part from that episode on.
+class PairEnvironment : public Environment {
+ public:
+  explicit PairEnvironment(int decline_after = -1) : decline_after_(decline_after) {}
+  std::string type() const override { return "pair"; }
+  ControllerShape shape() const override { return {0, 2}; }
+  int agents() const override { return 2; }
+  std::vector<std::string> metric_names() const override { return {"own", "other"}; }
+  bool carries_state() const override { return decline_after_ >= 0; }
+  EpisodeRecords RunEpisode(std::span<Evolvable* const> controllers, std::uint64_t) override {
+    double out[2][2] = {{0, 0}, {0, 0}};
+    for (int a = 0; a < 2; ++a) {
+      if (!controllers[static_cast<std::size_t>(a)]) continue;
+      controllers[static_cast<std::size_t>(a)]->Reset();
+      controllers[static_cast<std::size_t>(a)]->Step({}, out[a]);
+    }
+    EpisodeRecords records(2);
+    for (int a = 0; a < 2; ++a) {
+      const int b = 1 - a;
+      EpisodeRecord& r = records[static_cast<std::size_t>(a)];
+      r.took_part = controllers[static_cast<std::size_t>(a)] != nullptr &&
+                    !(a == 1 && decline_after_ >= 0 && episodes_ >= decline_after_);
+      r.reported = -(out[a][0] - 0.5) * (out[a][0] - 0.5) -
+                   (out[a][1] - out[b][0]) * (out[a][1] - out[b][0]);
+      r.metrics = {{"own", out[a][0]}, {"other", out[b][0]}};
+    }
+    ++episodes_;
+    return records;
+  }
+  std::string default_fitness() const override { return "reported"; }
+  void EpisodeFinished(std::int64_t generation, const EpisodeRecords& records) override {
+    finished.push_back({generation, static_cast<int>(records.size())});
+  }
+  nlohmann::json FinishRun(std::span<Evolvable* const> best, const std::string&) override {
+    best_seen = static_cast<int>(best.size());
+    return {{"pair_best_count", best_seen}};
+  }
+  std::vector<std::pair<std::int64_t, int>> finished;  ///< (generation, records) per episode
+  int best_seen = -1;
+
+ private:
+  int decline_after_;
+  int episodes_ = 0;
 };
 
 }  // namespace evorof::testing

@@ -59,7 +59,7 @@ std::string ErrorOf(const std::string& command, double timeout_s = 5.0) {
   try {
     ExternalWrapper wrapper({command, 1, timeout_s});
     Affine c(1, 0, 0);
-    wrapper.Evaluate({{&c, 11}, {&c, 12}});
+    wrapper.Evaluate({{{&c}, 11}, {{&c}, 12}});
   } catch (const Error& e) {
     return e.what();
   }
@@ -72,12 +72,12 @@ TEST(ExternalWrapperTest, RunsEpisodesOverTheProtocol) {
   EXPECT_EQ(wrapper.shape().outputs, 1);
   EXPECT_EQ(wrapper.environment(), nullptr);
   Affine a(0.3, -0.2, 0.1), b(0.0, 0.5, 0.2);
-  const auto records = wrapper.Evaluate({{&a, 1234}, {&b, 987654321}, {&a, 5}});
+  const auto records = wrapper.Evaluate({{{&a}, 1234}, {{&b}, 987654321}, {{&a}, 5}});
   ASSERT_EQ(records.size(), 3u);
-  EXPECT_NEAR(records[0].reported, Expected(a, 1234), 1e-12);
-  EXPECT_NEAR(records[1].reported, Expected(b, 987654321), 1e-12);
-  EXPECT_NEAR(records[2].reported, Expected(a, 5), 1e-12);
-  EXPECT_EQ(records[0].steps, 3);
+  EXPECT_NEAR(records[0][0].reported, Expected(a, 1234), 1e-12);
+  EXPECT_NEAR(records[1][0].reported, Expected(b, 987654321), 1e-12);
+  EXPECT_NEAR(records[2][0].reported, Expected(a, 5), 1e-12);
+  EXPECT_EQ(records[0][0].steps, 3);
   EXPECT_EQ(a.resets, 2);  // reset before each of its episodes
   wrapper.Close();
 }
@@ -91,10 +91,10 @@ TEST(ExternalWrapperTest, WorkersInParallelGiveTheSameRecords) {
     ExternalWrapper wrapper({kEnv, workers, 5.0});
     std::vector<EvaluationJob> jobs;
     for (std::size_t k = 0; k < controllers.size(); ++k)
-      jobs.push_back({&controllers[k], DeriveSeed(7, {k})});
+      jobs.push_back({{&controllers[k]}, DeriveSeed(7, {k})});
     std::vector<double> fitness;
     for (int batch = 0; batch < 2; ++batch)
-      for (const EpisodeRecord& r : wrapper.Evaluate(jobs)) fitness.push_back(r.reported);
+      for (const EpisodeRecords& r : wrapper.Evaluate(jobs)) fitness.push_back(r[0].reported);
     return fitness;
   };
   const std::vector<double> one = run(1), four = run(4);
@@ -145,14 +145,14 @@ TEST(ExternalWrapperTest, AFailureKeepsTheEpisodesThatFinished) {
   ExternalWrapper wrapper({std::string(kEnv) + " --die-after 3", 1, 5.0});
   Affine c(0.1, 0.1, 0.1);
   try {
-    wrapper.Evaluate({{&c, 1}, {&c, 2}, {&c, 3}, {&c, 4}});
+    wrapper.Evaluate({{{&c}, 1}, {{&c}, 2}, {{&c}, 3}, {{&c}, 4}});
     FAIL() << "no error";
   } catch (const EvaluationError& e) {
     ASSERT_EQ(e.finished().size(), 4u);
     EXPECT_TRUE(e.finished()[0].has_value());
     EXPECT_TRUE(e.finished()[1].has_value());
     EXPECT_FALSE(e.finished()[2].has_value());
-    EXPECT_NEAR(e.finished()[1]->reported, Expected(c, 2), 1e-12);
+    EXPECT_NEAR((*e.finished()[1])[0].reported, Expected(c, 2), 1e-12);
     EXPECT_NE(std::string(e.what()).find("exit status 3"), std::string::npos) << e.what();
   }
 }

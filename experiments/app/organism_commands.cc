@@ -1,90 +1,20 @@
-#include "experiments/organism_commands.h"
+#include "experiments/app/organism_commands.h"
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
-#include <spdlog/sinks/dist_sink.h>
-#include <spdlog/sinks/stdout_sinks.h>
 #include <nlohmann/json.hpp>
 
-#include "evorof/common/config_section.h"
 #include "evorof/common/error.h"
-#include "evorof/common/log.h"
-#include "evorof/engine/run_directory.h"
 #include "evorof/genome/text_format.h"
-#include "experiments/locomotion/organism_experiment.h"
+#include "experiments/locomotion/organism_environment.h"
 #include "robot3d/common/error.h"
 #include "robot3d/render/state_scene.h"
 
 namespace evorof {
-
-namespace {
-
-// log.txt gets the configured level; the terminal only warnings and errors
-void QuietTerminalLog() {
-  for (const auto& sink : Logger("locomotion")->sinks()) {
-    auto dist = std::dynamic_pointer_cast<spdlog::sinks::dist_sink_mt>(sink);
-    if (!dist) continue;
-    for (const auto& child : dist->sinks())
-      if (std::dynamic_pointer_cast<spdlog::sinks::stderr_sink_mt>(child))
-        child->set_level(spdlog::level::warn);
-  }
-}
-
-}  // namespace
-
-bool IsOrganismExperiment(const std::string& path) {
-  try {
-    const toml::table table = ParseTomlFile(path);
-    return table.contains("morphology") || table["organism"].is_table();
-  } catch (const Error&) {
-    return false;
-  }
-}
-
-int RunOrganismExperiment(const OrganismRunOptions& options) {
-  locomotion::OrganismExperiment experiment =
-      locomotion::LoadOrganismExperiment(options.experiment, options.seed, options.overrides);
-  std::string out = options.out;
-  if (out.empty())
-    out = "runs/" + std::filesystem::path(options.experiment).stem().string() + "-seed" +
-          std::to_string(experiment.seed);
-  RunDirectory directory(out);
-  directory.WriteConfig(experiment.resolved);
-  SetLogLevels(experiment.log_level);
-  QuietTerminalLog();
-  SetLogFile(directory.log_path());
-  Logger("locomotion")->info("experiment {} -> {}", options.experiment, out);
-  auto last = std::chrono::steady_clock::now() - std::chrono::hours(1);
-  auto progress = [&](const locomotion::OrganismProgress& p) {
-    if (options.quiet) return;
-    const auto now = std::chrono::steady_clock::now();
-    const bool final = p.generation + 1 >= experiment.generations;
-    if (!final && now - last < std::chrono::milliseconds(500)) return;
-    last = now;
-    double mean = 0.0;
-    for (double m : p.module_mean) mean += m;
-    if (!p.module_mean.empty()) mean /= static_cast<double>(p.module_mean.size());
-    std::fprintf(stderr, "generation %lld  evaluations %lld  best %.6g  mean %.6g  %.0f ticks/s\n",
-                 static_cast<long long>(p.generation), static_cast<long long>(p.evaluations),
-                 p.best, mean, p.ticks_per_second);
-  };
-  locomotion::OrganismResult result;
-  try {
-    result = locomotion::RunOrganism(experiment, &directory, progress);
-  } catch (...) {
-    SetLogFile("");
-    throw;
-  }
-  SetLogFile("");
-  std::printf("%s\n", result.summary.dump().c_str());
-  std::fflush(stdout);
-  return kExitOk;
-}
 
 int ReplayOrganismCommand(const ReplayOrganismOptions& options) {
   std::string path = options.run_dir;

@@ -5,8 +5,9 @@
 //   evorof replay-organism RUN_DIR [--duration S] [--csv FILE] [--video OUT.mp4 [--fps N] [--size
 //   WxH]]
 //
-// Organism experiment files (docs/locomotion.md) are run by the experiments
-// library; every other experiment by the engine.
+// It sits above both libraries: it registers the experiments' environments
+// (organism locomotion, docs/locomotion.md) with the framework, whose engine
+// runs every experiment file.
 
 #include <cstdio>
 #include <exception>
@@ -16,9 +17,13 @@
 #include "evorof/app/commands.h"
 #include "evorof/common/error.h"
 #include "evorof/common/version.h"
-#include "experiments/organism_commands.h"
+#include "evorof/wrapper/environment.h"
+#include "experiments/app/organism_commands.h"
+#include "experiments/locomotion/organism_environment.h"
 
 int main(int argc, char** argv) {
+  evorof::locomotion::RegisterOrganismEnvironment(evorof::EnvironmentRegistry::Instance());
+
   CLI::App app{"evorof: evolve controllers (CGE genomes as rate or spiking networks)"};
   app.set_version_flag("--version", std::string("evorof ") + evorof::kVersion);
   app.require_subcommand(0, 1);
@@ -61,14 +66,7 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? evorof::kExitOk : evorof::kExitBadInput;
   }
   try {
-    if (run_command->parsed()) {
-      if (evorof::IsOrganismExperiment(run.experiment)) {
-        evorof::OrganismRunOptions organism{run.experiment, run.seed, run.out, run.overrides,
-                                            run.quiet};
-        return evorof::RunOrganismExperiment(organism);
-      }
-      return evorof::RunCommand(run);
-    }
+    if (run_command->parsed()) return evorof::RunCommand(run);
     if (replay_organism_command->parsed()) return evorof::ReplayOrganismCommand(replay_organism);
     if (replay_command->parsed()) return evorof::ReplayCommand(replay);
     std::fputs(app.help().c_str(), stdout);

@@ -1,0 +1,360 @@
+#include "experiments/locomotion/organism_environment.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "evorof/common/error.h"
+#include "evorof/common/log.h"
+#include "evorof/common/rng.h"
+#include "evorof/control/cpg_controller.h"
+#include "evorof/genome/text_format.h"
+
+namespace evorof::locomotion {
+
+namespace {
+
+std::string Number(double v) {
+  return std::isfinite(v) ? FormatExact(v) : (v > 0 ? "inf" : "-inf");
+}
+
+void WriteTraces(const std::string& directory, const OrganismWorld& world, const Trace& trace) {
+  std::ofstream hinges(directory + "/hinges.csv"), com(directory + "/com.csv");
+  if (!hinges || !com) throw Error(SourceLocation{directory, 0, ""}, "cannot write traces");
+  hinges << "t";
+  for (int m = 0; m < world.modules(); ++m) {
+    const int j = world.hinge(m);
+    hinges << ','
+           << (j >= 0 ? world.model().joints[static_cast<std::size_t>(j)].name
+                      : world.model().modules[static_cast<std::size_t>(m)].name + ".none");
+  }
+  hinges << '\n';
+  com << "t,x,y,z\n";
+  for (std::size_t t = 0; t < trace.time.size(); ++t) {
+    hinges << FormatExact(trace.time[t]);
+    for (double a : trace.hinges[t]) hinges << ',' << (std::isfinite(a) ? FormatExact(a) : "nan");
+    hinges << '\n';
+    com << FormatExact(trace.time[t]) << ',' << FormatExact(trace.com[t].x()) << ','
+        << FormatExact(trace.com[t].y()) << ',' << FormatExact(trace.com[t].z()) << '\n';
+  }
+}
+
+nlohmann::json WorldJson(const WorldOptions& w, const FitnessOptions& f) {
+  return {{"morphology", w.morphology},
+          {"physics_dt_s", w.physics_dt_s},
+          {"steps_per_tick", w.steps_per_tick},
+          {"iterations", w.iterations},
+          {"seed", w.seed},
+          {"latency_ticks", w.latency_ticks},
+          {"drop_probability", w.drop_probability},
+          {"ir_noise_m", w.ir_noise_m},
+          {"inputs",
+           {{"hinge", w.inputs.hinge},
+            {"imu", w.inputs.imu},
+            {"touch", w.inputs.touch},
+            {"ir_slots", w.inputs.ir_slots},
+            {"port_slots", w.inputs.port_slots},
+            {"message_timeout_ticks", w.inputs.message_timeout_ticks},
+            {"amplitude_scale_rad", w.inputs.amplitude_scale_rad}}},
+          {"fitness", {{"global", f.global}, {"direction", {f.direction.x(), f.direction.y()}}}}};
+}
+
+// the metrics of every record, in metric_names() order after displacement_m
+const std::vector<std::string> kWindowMetrics = {"com_displacement_m", "duration_s", "sim_time_s",
+                                                 "com_x", "com_y", "alive_modules"};
+
+}  // namespace
+
+OrganismSettings ReadOrganismSettings(ConfigSection& config, const EnvironmentContext& context) {
+  OrganismSettings e;
+  const std::string file = config.file();
+  e.world.morphology = config.RequiredString("morphology");
+  e.online = config.String("mode", "off-line", {"off-line", "on-line"}) == "on-line";
+  e.ticks = static_cast<int>(config.Integer("ticks", 800, 1, 100000000));
+  e.settle_ticks = static_cast<int>(config.Integer("settle_ticks", 0, 0, 100000000));
+  e.fitness.global = config.String("fitness", "local", {"local", "global"}) == "global";
+  const std::vector<double> direction = config.Numbers("direction", {1.0, 0.0}, 2);
+  e.fitness.direction = Eigen::Vector2d(direction[0], direction[1]);
+  if (!e.fitness.direction.allFinite())
+    throw Error(SourceLocation{file, 0, config.path() + ".direction"}, "must be finite");
+  if (e.fitness.direction.squaredNorm() > 0) e.fitness.direction.normalize();
+  e.failure_module = static_cast<int>(config.Integer("failure_module", -1, -1, 100000));
+  e.failure_window = config.Integer("failure_window", 0, 0, 1000000000);
+  ConfigSection sim = config.Section("simulation");
+  e.world.physics_dt_s = sim.Number("physics_dt_s", 0.005, 1e-5, 0.05);
+  e.world.steps_per_tick = static_cast<int>(sim.Integer("steps_per_tick", 1, 1, 1000));
+  e.world.iterations = static_cast<int>(sim.Integer("iterations", 10, 1, 1000));
+  e.world.seed = static_cast<std::uint64_t>(
+      sim.Integer("seed", static_cast<std::int64_t>(DeriveSeed(context.run_seed, "organism-simulation") >> 1),
+                  0, std::numeric_limits<std::int64_t>::max()));
+  e.world.latency_ticks = static_cast<int>(sim.Integer("latency_ticks", 1, 1, 10000));
+  e.world.drop_probability = sim.Number("drop_probability", 0.0, 0.0, 1.0);
+  e.world.ir_noise_m = sim.Number("ir_noise_m", -1.0, -1.0, 10.0);
+  sim.Finish();
+
+  ConfigSection inputs = config.Section("inputs");
+  InputOptions& in = e.world.inputs;
+  in.hinge = inputs.Boolean("hinge", true);
+  in.imu = inputs.Boolean("imu", true);
+  in.touch = inputs.Boolean("touch", true);
+  in.ir_slots = static_cast<int>(inputs.Integer("ir_slots", 4, 0, 64));
+  in.port_slots = static_cast<int>(inputs.Integer("port_slots", 4, 0, 64));
+  in.message_timeout_ticks =
+      static_cast<int>(inputs.Integer("message_timeout_ticks", 10, 1, 1000000));
+  in.amplitude_scale_rad = inputs.Number("amplitude_scale_rad", 1.0, 1e-6, 100.0);
+  inputs.Finish();
+
+  return e;
+}
+
+OrganismEnvironment::OrganismEnvironment(OrganismSettings settings)
+    : settings_(std::move(settings)),
+      world_(settings_.world, settings_.fitness),
+      phases_(static_cast<std::size_t>(world_.modules()), 0.0) {
+  if (settings_.failure_module >= world_.modules())
+    throw Error(SourceLocation{"", 0, "environment.failure_module"},
+                "the morphology has " + std::to_string(world_.modules()) + " modules");
+}
+
+ControllerShape OrganismEnvironment::shape() const {
+  return {InputCount(settings_.world.inputs), CpgController::kOutputs, world_.tick_s()};
+}
+
+std::vector<std::string> OrganismEnvironment::metric_names() const {
+  std::vector<std::string> names = {"displacement_m"};
+  names.insert(names.end(), kWindowMetrics.begin(), kWindowMetrics.end());
+  return names;
+}
+
+void OrganismEnvironment::CheckController(const Evolvable& prototype,
+                                          const SourceLocation& where) const {
+  if (prototype.type() != "cpg")
+    throw Error(where, "organism modules are driven by the cpg controller, not '" +
+                           prototype.type() + "'");
+}
+
+EpisodeRecords OrganismEnvironment::RunEpisode(std::span<Evolvable* const> controllers,
+                                               std::uint64_t /*seed*/) {
+  const int n = world_.modules();
+  if (static_cast<int>(controllers.size()) != n)
+    throw Error("organism: " + std::to_string(controllers.size()) + " controllers for " +
+                std::to_string(n) + " modules");
+  if (settings_.failure_module >= 0 && window_ == settings_.failure_window)
+    world_.FailModule(settings_.failure_module);
+  const bool reset = !settings_.online || window_ == 0 || world_.state().diverged();
+  if (reset && window_ > 0) world_.Reset();
+  std::vector<Evolvable*> active(static_cast<std::size_t>(n), nullptr);
+  for (int m = 0; m < n; ++m) {
+    Evolvable* c = controllers[static_cast<std::size_t>(m)];
+    if (!c || !world_.alive(m)) continue;
+    active[static_cast<std::size_t>(m)] = c;
+    c->Reset();
+    // on-line: the new candidate takes over the module's running phase
+    if (!reset)
+      if (auto* cpg = dynamic_cast<CpgController*>(c)) cpg->set_phase(phases_[static_cast<std::size_t>(m)]);
+  }
+  const WindowResult r =
+      world_.RunWindow(active, settings_.online ? settings_.settle_ticks : 0, settings_.ticks);
+  for (int m = 0; m < n; ++m)
+    if (auto* cpg = dynamic_cast<CpgController*>(active[static_cast<std::size_t>(m)]))
+      phases_[static_cast<std::size_t>(m)] = cpg->phase();
+  if (r.diverged)
+    Logger("locomotion")
+        ->warn("window {}: simulation diverged ({}); the organism is reset", window_,
+               r.divergence);
+  ++window_;
+  int alive = 0;
+  for (int m = 0; m < n; ++m) alive += world_.alive(m) ? 1 : 0;
+  const std::vector<double> window = {r.com_displacement, r.duration_s, world_.state().time(),
+                                      r.com_end.x(),      r.com_end.y(), static_cast<double>(alive)};
+  EpisodeRecords records(static_cast<std::size_t>(n));
+  for (int m = 0; m < n; ++m) {
+    EpisodeRecord& record = records[static_cast<std::size_t>(m)];
+    record.took_part = active[static_cast<std::size_t>(m)] != nullptr;
+    record.reported = r.fitness[static_cast<std::size_t>(m)];
+    record.steps = settings_.ticks;
+    record.max_steps = settings_.ticks;
+    record.metrics.push_back({"displacement_m", r.fitness[static_cast<std::size_t>(m)]});
+    for (std::size_t k = 0; k < window.size(); ++k)
+      record.metrics.push_back({kWindowMetrics[k], window[k]});
+  }
+  return records;
+}
+
+void OrganismEnvironment::BeginRun(const std::string& run_directory) {
+  windows_observed_ = 0;
+  if (run_directory.empty()) return;
+  windows_path_ = run_directory + "/windows.csv";
+  windows_csv_.open(windows_path_, std::ios::trunc);
+  if (!windows_csv_) throw Error(SourceLocation{windows_path_, 0, ""}, "cannot write");
+  windows_csv_ << "window,generation,sim_time_s,com_x,com_y,com_displacement_m,speed_m_per_s,"
+                  "alive_modules\n";
+}
+
+void OrganismEnvironment::EpisodeFinished(std::int64_t generation, const EpisodeRecords& records) {
+  const std::int64_t window = windows_observed_++;
+  if (!windows_csv_.is_open() || records.empty()) return;
+  const EpisodeRecord& r = records[0];
+  const double duration = r.metric("duration_s");
+  const double displacement = r.metric("com_displacement_m");
+  windows_csv_ << window << ',' << generation << ',' << Number(r.metric("sim_time_s")) << ','
+               << Number(r.metric("com_x")) << ',' << Number(r.metric("com_y")) << ','
+               << Number(displacement) << ','
+               << Number(duration > 0 ? displacement / duration : 0.0) << ','
+               << static_cast<int>(r.metric("alive_modules")) << '\n';
+  windows_csv_.flush();
+  if (!windows_csv_) throw Error(SourceLocation{windows_path_, 0, ""}, "cannot write");
+}
+
+nlohmann::json OrganismEnvironment::FinishRun(std::span<Evolvable* const> best,
+                                              const std::string& run_directory) {
+  const TickTimes evolution_times = world_.times();
+  // the final best controllers of all modules together, from a reset, for one window
+  world_.Reset();
+  const int n = world_.modules();
+  std::vector<std::unique_ptr<Evolvable>> copies(static_cast<std::size_t>(n));
+  std::vector<Evolvable*> pointers(static_cast<std::size_t>(n), nullptr);
+  for (int m = 0; m < n && m < static_cast<int>(best.size()); ++m) {
+    const Evolvable* c = best[static_cast<std::size_t>(m)];
+    if (!c || !world_.alive(m)) continue;
+    copies[static_cast<std::size_t>(m)] = c->Clone();
+    pointers[static_cast<std::size_t>(m)] = copies[static_cast<std::size_t>(m)].get();
+    pointers[static_cast<std::size_t>(m)]->Reset();
+  }
+  Trace trace;
+  const WindowResult final_run = world_.RunWindow(pointers, 0, settings_.ticks, &trace);
+  const double speed =
+      final_run.duration_s > 0 ? final_run.com_displacement / final_run.duration_s : 0.0;
+  nlohmann::json j;
+  j["morphology"] = settings_.world.morphology;
+  j["modules"] = n;
+  j["mode"] = settings_.online ? "on-line" : "off-line";
+  j["windows"] = windows_observed_;
+  j["best_displacement_m"] = final_run.com_displacement;
+  j["best_speed_m_per_s"] = speed;
+  j["best_diverged"] = final_run.diverged;
+  const double ticks = static_cast<double>(std::max<std::int64_t>(1, evolution_times.ticks));
+  j["ticks"] = evolution_times.ticks;
+  j["tick_time_us"] = {{"physics", 1e6 * evolution_times.physics / ticks},
+                       {"controllers", 1e6 * evolution_times.controllers / ticks},
+                       {"messaging", 1e6 * evolution_times.messaging / ticks}};
+  Logger("locomotion")
+      ->info("best organism: displacement {:.6g} m, speed {:.6g} m/s", final_run.com_displacement,
+             speed);
+  if (!run_directory.empty()) {
+    WriteTraces(run_directory, world_, trace);
+    const std::string path = run_directory + "/best/organism.json";
+    const std::string temporary = path + ".tmp";
+    {
+      std::ofstream organism(temporary, std::ios::trunc);
+      organism << OrganismFile(settings_, pointers).dump(1) << '\n';
+      if (!organism) throw Error(SourceLocation{temporary, 0, ""}, "cannot write");
+    }
+    std::error_code ec;
+    std::filesystem::rename(temporary, path, ec);
+    if (ec) throw Error(SourceLocation{path, 0, ""}, "cannot write: " + ec.message());
+  }
+  return j;
+}
+
+void RegisterOrganismEnvironment(EnvironmentRegistry& registry) {
+  registry.Register("organism", [](ConfigSection& config, const EnvironmentContext& context) {
+    OrganismSettings settings = ReadOrganismSettings(config, context);
+    try {
+      return std::make_unique<OrganismEnvironment>(std::move(settings));
+    } catch (const Error& e) {
+      // name the experiment file
+      throw Error(SourceLocation{config.file(), 0, ""}, e.what());
+    }
+  });
+}
+
+nlohmann::json OrganismFile(const OrganismSettings& e, std::span<Evolvable* const> best) {
+  nlohmann::json j;
+  j["format"] = "evorof-organism 1";
+  j["world"] = WorldJson(e.world, e.fitness);
+  j["ticks"] = e.ticks;
+  j["failure_module"] = e.failure_module;
+  nlohmann::json modules = nlohmann::json::array();
+  for (const Evolvable* c : best)
+    modules.push_back(c ? nlohmann::json(c->Serialize()) : nlohmann::json());
+  j["modules"] = modules;
+  return j;
+}
+
+nlohmann::json ReplayOrganismFile(const nlohmann::json& organism, const std::string& source,
+                                  long ticks, Trace* trace,
+                                  const std::function<void(OrganismWorld&)>& prepare) {
+  WorldOptions w;
+  FitnessOptions f;
+  std::vector<std::unique_ptr<Evolvable>> controllers;
+  int failure_module = -1;
+  try {
+    if (organism.at("format") != "evorof-organism 1")
+      throw Error(SourceLocation{source, 0, "format"}, "not an organism file");
+    const auto& world = organism.at("world");
+    w.morphology = world.at("morphology").get<std::string>();
+    w.physics_dt_s = world.at("physics_dt_s").get<double>();
+    w.steps_per_tick = world.at("steps_per_tick").get<int>();
+    w.iterations = world.at("iterations").get<int>();
+    w.seed = world.at("seed").get<std::uint64_t>();
+    w.latency_ticks = world.at("latency_ticks").get<int>();
+    w.drop_probability = world.at("drop_probability").get<double>();
+    w.ir_noise_m = world.at("ir_noise_m").get<double>();
+    const auto& in = world.at("inputs");
+    w.inputs.hinge = in.at("hinge").get<bool>();
+    w.inputs.imu = in.at("imu").get<bool>();
+    w.inputs.touch = in.at("touch").get<bool>();
+    w.inputs.ir_slots = in.at("ir_slots").get<int>();
+    w.inputs.port_slots = in.at("port_slots").get<int>();
+    w.inputs.message_timeout_ticks = in.at("message_timeout_ticks").get<int>();
+    w.inputs.amplitude_scale_rad = in.at("amplitude_scale_rad").get<double>();
+    f.global = world.at("fitness").at("global").get<bool>();
+    f.direction = {world.at("fitness").at("direction").at(0).get<double>(),
+                   world.at("fitness").at("direction").at(1).get<double>()};
+    if (ticks <= 0) ticks = organism.at("ticks").get<long>();
+    failure_module = organism.value("failure_module", -1);
+    int index = 0;
+    for (const auto& m : organism.at("modules")) {
+      const std::string where = source + " (module " + std::to_string(index++) + ")";
+      controllers.push_back(
+          m.is_null() ? nullptr : ControllerFactory::Instance().Load(m.get<std::string>(), where));
+    }
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(SourceLocation{source, 0, ""}, std::string("malformed organism file: ") + e.what());
+  }
+  if (!(w.physics_dt_s > 0 && w.physics_dt_s <= 0.05) || w.steps_per_tick < 1 || w.iterations < 1 ||
+      w.latency_ticks < 1)
+    throw Error(SourceLocation{source, 0, "world"}, "settings out of range");
+  OrganismWorld world(w, f);
+  if (static_cast<int>(controllers.size()) != world.modules())
+    throw Error(SourceLocation{source, 0, "modules"},
+                std::to_string(controllers.size()) + " controllers for " +
+                    std::to_string(world.modules()) + " modules of " + w.morphology);
+  const int inputs = InputCount(w.inputs);
+  std::vector<Evolvable*> pointers;
+  for (std::size_t m = 0; m < controllers.size(); ++m) {
+    if (controllers[m] && controllers[m]->shape().inputs != inputs)
+      throw Error(SourceLocation{source, 0, "modules"},
+                  "module " + std::to_string(m) + ": controller has " +
+                      std::to_string(controllers[m]->shape().inputs) + " inputs, the inputs give " +
+                      std::to_string(inputs));
+    if (controllers[m]) controllers[m]->Reset();
+    pointers.push_back(controllers[m].get());
+  }
+  if (failure_module >= 0 && failure_module < world.modules()) world.FailModule(failure_module);
+  if (prepare) prepare(world);
+  const WindowResult r = world.RunWindow(pointers, 0, static_cast<int>(ticks), trace);
+  return {{"morphology", w.morphology},
+          {"modules", world.modules()},
+          {"ticks", ticks},
+          {"duration_s", r.duration_s},
+          {"displacement_m", r.com_displacement},
+          {"speed_m_per_s", r.duration_s > 0 ? r.com_displacement / r.duration_s : 0.0},
+          {"com_displacement",
+           {r.com_end.x() - r.com_start.x(), r.com_end.y() - r.com_start.y(),
+            r.com_end.z() - r.com_start.z()}},
+          {"diverged", r.diverged}};
+}
+
+}  // namespace evorof::locomotion

@@ -1,0 +1,90 @@
+#pragma once
+// Organism locomotion as an environment (docs/locomotion.md): every module of
+// a robot3d organism is an agent with its own cpg controller; an episode is
+// one evaluation window; each module's record holds its own displacement.
+// The engine runs one island per module (on-board: no information crosses
+// islands but through the organism and its messages).
+//
+// Off-line, every window starts from a reset; on-line, the organism carries
+// on (a new candidate takes over its module's running phase) -- then the
+// windows run in one process. A module can fail before a given window: it
+// goes limp, sends nothing, and its island waits (its records do not count).
+
+#include <cstdint>
+#include <fstream>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "evorof/wrapper/environment.h"
+#include "experiments/locomotion/organism_world.h"
+
+namespace evorof::locomotion {
+
+/// The environment's settings ([environment] with type = "organism").
+struct OrganismSettings {
+  WorldOptions world;
+  FitnessOptions fitness;
+  bool online = false;              ///< never reset between windows
+  int ticks = 800;                  ///< counted control ticks per evaluation window
+  int settle_ticks = 0;             ///< uncounted ticks at the start of each on-line window
+  int failure_module = -1;          ///< module that fails (-1: none) ...
+  std::int64_t failure_window = 0;  ///< ... before this window (0-based, over the run)
+};
+
+/// Reads the [environment] keys of an organism experiment (the caller reads
+/// `type` and `workers` and calls Finish()); throws evorof::Error for unknown
+/// keys, values out of range, a morphology that does not load.
+OrganismSettings ReadOrganismSettings(ConfigSection& config, const EnvironmentContext& context);
+
+class OrganismEnvironment : public Environment {
+ public:
+  explicit OrganismEnvironment(OrganismSettings settings);
+
+  std::string type() const override { return "organism"; }
+  ControllerShape shape() const override;
+  int agents() const override { return world_.modules(); }
+  EpisodeRecords RunEpisode(std::span<Evolvable* const> controllers, std::uint64_t seed) override;
+  std::vector<std::string> metric_names() const override;
+  std::string default_fitness() const override { return "reported"; }
+  bool carries_state() const override {
+    return settings_.online || settings_.failure_module >= 0;
+  }
+  void CheckController(const Evolvable& prototype, const SourceLocation& where) const override;
+  void BeginRun(const std::string& run_directory) override;
+  void EpisodeFinished(std::int64_t generation, const EpisodeRecords& records) override;
+  nlohmann::json FinishRun(std::span<Evolvable* const> best,
+                           const std::string& run_directory) override;
+
+  const OrganismSettings& settings() const { return settings_; }
+  OrganismWorld& world() { return world_; }
+
+ private:
+  OrganismSettings settings_;
+  OrganismWorld world_;
+  std::vector<double> phases_;  ///< each module's oscillator phase at the end of the last window
+  std::int64_t window_ = 0;     ///< windows run by this process
+  std::int64_t windows_observed_ = 0;  ///< windows the engine reported (all processes)
+  std::ofstream windows_csv_;
+  std::string windows_path_;
+};
+
+/// Registers the "organism" environment.
+void RegisterOrganismEnvironment(EnvironmentRegistry& registry);
+
+/// What best/organism.json holds: everything needed to re-simulate the best organism.
+nlohmann::json OrganismFile(const OrganismSettings& settings,
+                            std::span<Evolvable* const> best);
+
+/// Re-simulates an organism file for `ticks` control ticks from a reset
+/// (0: its window length); returns {displacement_m, speed_m_per_s, ...};
+/// fills `trace` when not null. `prepare` (when set) sees the world before the
+/// first tick, e.g. to attach an observer.
+nlohmann::json ReplayOrganismFile(const nlohmann::json& organism, const std::string& source,
+                                  long ticks, Trace* trace,
+                                  const std::function<void(OrganismWorld&)>& prepare = {});
+
+}  // namespace evorof::locomotion

@@ -1,0 +1,148 @@
+#include "evorof/engine/island.h"
+
+#include <set>
+
+#include <gtest/gtest.h>
+#include <toml++/toml.h>
+
+#include "evorof/common/error.h"
+#include "tests/evorof/engine/test_evolvable.h"
+
+namespace evorof {
+namespace {
+
+using testing::LoadVector;
+using testing::VectorEvolvable;
+
+std::unique_ptr<Selection> Scheme(const std::string& name, int size) {
+  toml::table config;
+  ConfigSection section(&config, "t.toml", "selection", nullptr);
+  return MakeSelection(name, section, size);
+}
+
+// island `index` of `n` members evaluated with fitness offset + birth number
+Island Evaluated(int index, int n, double offset, const std::string& scheme = "tournament") {
+  Island island(index, n, Scheme(scheme, n));
+  island.Initialize(VectorEvolvable(3), 7);
+  for (std::size_t k = 0; k < island.pending().size(); ++k)
+    island.Accept(k, offset + static_cast<double>(island.pending()[k].id), false);
+  island.Merge();
+  return island;
+}
+
+std::multiset<double> Fitnesses(const Island& island) {
+  std::multiset<double> f;
+  for (const Individual& ind : island.population()) f.insert(ind.fitness);
+  return f;
+}
+
+TEST(IslandTest, InitialPopulationAcceptAndBest) {
+  Island island(2, 4, Scheme("generational", 4));
+  island.Initialize(VectorEvolvable(3), 7);
+  ASSERT_EQ(island.pending().size(), 4u);
+  EXPECT_EQ(island.Unevaluated().size(), 4u);
+  EXPECT_FALSE(island.ready());
+  EXPECT_EQ(island.best(), nullptr);
+  EXPECT_TRUE(island.Accept(1, 3.0, false));
+  EXPECT_FALSE(island.Accept(0, 2.0, false));
+  EXPECT_TRUE(island.Accept(2, std::nan(""), false) == false);  // NaN counts as -inf
+  EXPECT_EQ(island.pending()[2].fitness, -std::numeric_limits<double>::infinity());
+  EXPECT_EQ(island.Unevaluated(), std::vector<std::size_t>{3});
+  island.Accept(3, 1.0, true);
+  EXPECT_TRUE(island.ready());
+  ASSERT_NE(island.best(), nullptr);
+  EXPECT_EQ(island.best()->id, 1u);
+  EXPECT_TRUE(island.TakeBestChanged());
+  EXPECT_FALSE(island.TakeBestChanged());
+  island.Merge();
+  EXPECT_EQ(island.population().size(), 4u);
+  EXPECT_TRUE(island.pending().empty());
+  // generational: the elite survives, three children are born in generation 1
+  island.Breed(7, 1, true);
+  EXPECT_EQ(island.pending().size(), 3u);
+  for (const Individual& child : island.pending()) EXPECT_EQ(child.generation, 1);
+  EXPECT_EQ(island.next_id(), 7u);
+}
+
+TEST(IslandTest, RingMigrationReplacesTheWorstOfTheNextIsland) {
+  // island a: fitness 0..4; island b: 10..14; island c: 20..24
+  std::vector<Island> islands;
+  islands.push_back(Evaluated(0, 5, 0));
+  islands.push_back(Evaluated(1, 5, 10));
+  islands.push_back(Evaluated(2, 5, 20));
+  MigrateRing(islands, 2);
+  // a got c's best two (24, 23) in place of its worst (0, 1); b got a's 4 and 3; c got b's
+  EXPECT_EQ(Fitnesses(islands[0]), (std::multiset<double>{2, 3, 4, 23, 24}));
+  EXPECT_EQ(Fitnesses(islands[1]), (std::multiset<double>{3, 4, 12, 13, 14}));
+  EXPECT_EQ(Fitnesses(islands[2]), (std::multiset<double>{13, 14, 22, 23, 24}));
+  // migrants are new members of the island they join, descended from the emigrant
+  EXPECT_EQ(islands[0].next_id(), 7u);
+  for (const Individual& ind : islands[1].population()) {
+    if (ind.fitness == 4.0) {
+      EXPECT_GE(ind.id, 5u);
+      EXPECT_EQ(ind.parents, std::vector<std::uint64_t>{4});
+    }
+  }
+  // one island: nothing moves
+  std::vector<Island> alone;
+  alone.push_back(Evaluated(0, 3, 0));
+  MigrateRing(alone, 1);
+  EXPECT_EQ(alone[0].next_id(), 3u);
+}
+
+TEST(IslandTest, TextRoundTripContinuesExactly) {
+  for (const char* scheme : {"generational", "tournament"}) {
+    Island island = Evaluated(1, 6, 0.5, scheme);
+    for (std::int64_t g = 1; g < 4; ++g) {
+      island.Breed(9, g, true);
+      for (std::size_t k = 0; k < island.pending().size(); ++k)
+        island.Accept(k, 0.25 * static_cast<double>(k) - static_cast<double>(g), false);
+      island.Merge();
+      island.NextGeneration();
+    }
+    island.Breed(9, 4, true);  // offspring waiting: part of the text too
+    island.Accept(0, 1e-300, true);
+    const std::string text = island.Serialize();
+    Island copy = Island::Deserialize(text, "island.txt", Scheme(scheme, 6), LoadVector);
+    EXPECT_EQ(copy.Serialize(), text) << scheme;
+    EXPECT_EQ(copy.next_id(), island.next_id());
+    EXPECT_EQ(copy.births_in_generation(), island.births_in_generation());
+    // both continue alike
+    for (Island* i : {&island, &copy}) {
+      for (std::size_t k : i->Unevaluated()) i->Accept(k, 2.0, false);
+      i->Merge();
+      i->Breed(9, 5, true);
+    }
+    EXPECT_EQ(copy.Serialize(), island.Serialize()) << scheme;
+  }
+}
+
+TEST(IslandTest, BadTextIsAnErrorNamingTheLine) {
+  const std::string text = Evaluated(0, 2, 0).Serialize();
+  auto load = [&](const std::string& t, const std::string& scheme = "tournament") {
+    try {
+      Island::Deserialize(t, "island.txt", Scheme(scheme, 2), LoadVector);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(load("nonsense\n").find("island.txt:1"), std::string::npos);
+  EXPECT_NE(load(text, "generational").find("'tournament'"), std::string::npos);
+  EXPECT_NE(load(text.substr(0, text.size() / 2)).find("island.txt"), std::string::npos);
+  std::string bad = text;
+  bad.replace(bad.find("next_id 2"), 9, "next_id x");
+  EXPECT_NE(load(bad).find("island.txt:5"), std::string::npos);
+  // any byte sequence: an error, never a crash
+  for (std::size_t cut = 0; cut < text.size(); cut += 7) {
+    std::string flipped = text;
+    flipped[cut] = static_cast<char>(flipped[cut] ^ 0x5a);
+    try {
+      Island::Deserialize(flipped, "island.txt", Scheme("tournament", 2), LoadVector);
+    } catch (const Error&) {
+    }
+  }
+}
+
+}  // namespace
+}  // namespace evorof
