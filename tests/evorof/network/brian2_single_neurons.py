@@ -2,9 +2,12 @@
 """Spike times of single Izhikevich (2003) and LIF neurons under constant current, from Brian2.
 
 The reference for evorof's spiking network (tests/evorof/network/brian2_crosscheck_test.cc).
-Every case is simulated in this one invocation (brian2 starts slowly). Each output line:
-    <preset> <current> <dt_ms> <count> <t1_ms> <t2_ms> ...
-for one second of simulated time, forward Euler, threshold v >= 30, reset v = c; u += d,
+Every case is simulated in this one invocation (brian2 starts slowly); the Izhikevich cases of
+one dt share one NeuronGroup (one neuron per case: elementwise, the same arithmetic as one
+group per case). Each output line:
+    <preset> <current> <dt_ms> <v_end> <count> <t1_ms> <t2_ms> ...
+for one second of simulated time (v_end: the membrane potential after it, as the shortest
+decimal that reads back as the same double), forward Euler, threshold v >= 30, reset v = c; u += d,
 starting from v = c, u = b*c. Spike times are Brian's (the start of the step that crossed).
 Lines whose preset is LIF are a leaky integrate-and-fire neuron: tau_m 10 ms, E_L = V_reset
 = -65 mV, V_th -50 mV, R 1, refractory 2 ms, tau_m dV/dt = -(V - E_L) + R*I, from V = E_L.
@@ -23,10 +26,15 @@ PRESETS = {  # a, b, c, d (Izhikevich 2003)
     "RZ": (0.1, 0.26, -65.0, 2.0),
 }
 
-# (preset, current, dt in ms)
-CASES = [("RS", 10.0, 0.1), ("FS", 10.0, 0.1), ("RS", 5.0, 0.1), ("FS", 4.0, 0.1),
-         ("RS", 10.0, 0.5), ("FS", 10.0, 0.5), ("CH", 10.0, 0.1), ("IB", 10.0, 0.1),
-         ("LIF", 20.0, 0.1), ("LIF", 16.0, 0.1), ("LIF", 40.0, 0.5)]
+# Izhikevich: every preset at every current and dt (4 is just above the rheobase of RS, IB, FS)
+CURRENTS = (4.0, 5.0, 10.0, 20.0)
+DTS_MS = (0.1, 0.25, 0.5)
+# LIF: (current, dt in ms)
+LIF_CASES = [(20.0, 0.1), (16.0, 0.1), (40.0, 0.5)]
+
+
+def times_ms(monitor, index):
+    return [f"{t / b2.ms:.6f}" for t in monitor.spike_trains()[index]]
 
 
 def main():
@@ -45,26 +53,37 @@ def main():
     dv/dt = (-(v - EL) + R*I)/tau : 1 (unless refractory)
     I : 1
     """
-    for preset, current, dt in CASES:
+    cases = [(preset, current) for preset in PRESETS for current in CURRENTS]
+    for dt in DTS_MS:
         b2.start_scope()
         b2.defaultclock.dt = dt * b2.ms
-        if preset == "LIF":
-            namespace = {"EL": -65.0, "R": 1.0, "tau": 10 * b2.ms}
-            group = b2.NeuronGroup(1, lif_equations, threshold="v >= -50", reset="v = -65",
-                                   refractory=2 * b2.ms, method="euler", namespace=namespace)
-            group.v = -65.0
-            group.I = current
-        else:
-            a, b, c, d = PRESETS[preset]
-            group = b2.NeuronGroup(1, equations, threshold="v >= 30", reset="v = c; u += d",
-                                   method="euler")
-            group.a, group.b, group.c, group.d, group.I = a, b, c, d, current
-            group.v = c
-            group.u = b * c
+        group = b2.NeuronGroup(len(cases), equations, threshold="v >= 30",
+                               reset="v = c; u += d", method="euler")
+        params = [PRESETS[preset] for preset, _ in cases]
+        group.a = [p[0] for p in params]
+        group.b = [p[1] for p in params]
+        group.c = [p[2] for p in params]
+        group.d = [p[3] for p in params]
+        group.I = [current for _, current in cases]
+        group.v = [p[2] for p in params]
+        group.u = [p[1] * p[2] for p in params]
         monitor = b2.SpikeMonitor(group)
         b2.run(1 * b2.second)
-        times = [f"{t / b2.ms:.6f}" for t in monitor.t]
-        print(preset, current, dt, len(times), *times)
+        for k, (preset, current) in enumerate(cases):
+            times = times_ms(monitor, k)
+            print(preset, current, dt, repr(float(group.v[k])), len(times), *times)
+    for current, dt in LIF_CASES:
+        b2.start_scope()
+        b2.defaultclock.dt = dt * b2.ms
+        namespace = {"EL": -65.0, "R": 1.0, "tau": 10 * b2.ms}
+        group = b2.NeuronGroup(1, lif_equations, threshold="v >= -50", reset="v = -65",
+                               refractory=2 * b2.ms, method="euler", namespace=namespace)
+        group.v = -65.0
+        group.I = current
+        monitor = b2.SpikeMonitor(group)
+        b2.run(1 * b2.second)
+        times = times_ms(monitor, 0)
+        print("LIF", current, dt, repr(float(group.v[0])), len(times), *times)
     sys.stdout.flush()
 
 
