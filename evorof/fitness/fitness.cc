@@ -2,37 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
+#include <limits>
 
 #include "evorof/common/error.h"
 
 namespace evorof {
-namespace {
-
-const std::map<std::string, FitnessFunction>& Registry() {
-  static const std::map<std::string, FitnessFunction> registry = {
-      {"xor_neat", XorNeatFitness},
-      // 4 minus the sum of squared errors: 4 for a perfect answer
-      {"sum_squared_error",
-       [](const EpisodeRecord& r) {
-         double sum = 0.0;
-         for (double e : r.errors) sum += e * e;
-         return static_cast<double>(r.errors.size()) - sum;
-       }},
-      {"balance_steps", [](const EpisodeRecord& r) { return static_cast<double>(r.steps); }},
-      {"balance_fraction",
-       [](const EpisodeRecord& r) {
-         return r.max_steps > 0 ? static_cast<double>(r.steps) / static_cast<double>(r.max_steps)
-                                : 0.0;
-       }},
-      {"gruau_damping", GruauDampingFitness},
-      {"reported", [](const EpisodeRecord& r) { return r.reported; }},
-  };
-  return registry;
-}
-
-}  // namespace
-
 double XorNeatFitness(const EpisodeRecord& record) {
   double sum = 0.0;
   for (double e : record.errors) sum += std::abs(e);
@@ -49,22 +23,71 @@ double GruauDampingFitness(const EpisodeRecord& record) {
   return f1 + 0.9 * 0.75 / damping;
 }
 
-FitnessFunction FitnessByName(const std::string& name) {
-  const auto& registry = Registry();
-  auto it = registry.find(name);
-  if (it == registry.end()) {
-    std::string list;
-    for (const auto& [n, f] : registry) list += (list.empty() ? "" : ", ") + n;
-    throw Error(SourceLocation{"", 0, "fitness function '" + name + "'"},
-                "unknown; known: " + list);
-  }
-  return it->second;
+FitnessRegistry::FitnessRegistry() {
+  Register("xor_neat", XorNeatFitness);
+  // 4 minus the sum of squared errors: 4 for a perfect answer
+  Register("sum_squared_error", [](const EpisodeRecord& r) {
+    double sum = 0.0;
+    for (double e : r.errors) sum += e * e;
+    return static_cast<double>(r.errors.size()) - sum;
+  });
+  Register("balance_steps", [](const EpisodeRecord& r) { return static_cast<double>(r.steps); });
+  Register("balance_fraction", [](const EpisodeRecord& r) {
+    return r.max_steps > 0 ? static_cast<double>(r.steps) / static_cast<double>(r.max_steps)
+                           : 0.0;
+  });
+  Register("gruau_damping", GruauDampingFitness);
+  Register("reported", [](const EpisodeRecord& r) { return r.reported; });
 }
 
-std::vector<std::string> FitnessNames() {
+FitnessRegistry& FitnessRegistry::Instance() {
+  static FitnessRegistry registry;
+  return registry;
+}
+
+void FitnessRegistry::Register(const std::string& name, FitnessFunction function) {
+  for (auto& [n, f] : entries_) {
+    if (n == name) {
+      f = std::move(function);
+      return;
+    }
+  }
+  entries_.emplace_back(name, std::move(function));
+}
+
+bool FitnessRegistry::Has(const std::string& name) const {
+  return std::any_of(entries_.begin(), entries_.end(),
+                     [&](const auto& entry) { return entry.first == name; });
+}
+
+std::vector<std::string> FitnessRegistry::Names() const {
   std::vector<std::string> names;
-  for (const auto& [n, f] : Registry()) names.push_back(n);
+  for (const auto& entry : entries_) names.push_back(entry.first);
+  std::sort(names.begin(), names.end());
   return names;
 }
+
+FitnessFunction FitnessRegistry::Get(const std::string& name) const {
+  for (const auto& [n, f] : entries_)
+    if (n == name) return f;
+  const std::string prefix = "metric:";
+  if (name.rfind(prefix, 0) == 0 && name.size() > prefix.size()) {
+    const std::string metric = name.substr(prefix.size());
+    return [metric](const EpisodeRecord& r) {
+      const double v = r.metric(metric);
+      return std::isnan(v) ? -std::numeric_limits<double>::infinity() : v;
+    };
+  }
+  std::string list;
+  for (const std::string& n : Names()) list += (list.empty() ? "" : ", ") + n;
+  throw Error(SourceLocation{"", 0, "fitness function '" + name + "'"},
+              "unknown; known: " + list + ", metric:NAME");
+}
+
+FitnessFunction FitnessByName(const std::string& name) {
+  return FitnessRegistry::Instance().Get(name);
+}
+
+std::vector<std::string> FitnessNames() { return FitnessRegistry::Instance().Names(); }
 
 }  // namespace evorof

@@ -1,5 +1,7 @@
 #include "evorof/fitness/fitness.h"
 
+#include <limits>
+
 #include <gtest/gtest.h>
 
 #include "evorof/common/error.h"
@@ -22,7 +24,7 @@ TEST(FitnessTest, NamesAndFormulas) {
   r.reported = -3.5;
   EXPECT_DOUBLE_EQ(FitnessByName("reported")(r), -3.5);
   EXPECT_THROW(FitnessByName("fastest"), Error);
-  EXPECT_EQ(FitnessNames().size(), 6u);
+  EXPECT_GE(FitnessNames().size(), 6u);
 }
 
 TEST(FitnessTest, UnknownNameListsTheKnownOnes) {
@@ -32,6 +34,21 @@ TEST(FitnessTest, UnknownNameListsTheKnownOnes) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("gruau_damping"), std::string::npos) << e.what();
   }
+}
+
+TEST(FitnessTest, FunctionsAreRegisteredByNameAndMetricsAreFitnesses) {
+  FitnessRegistry::Instance().Register("twice_reported",
+                                       [](const EpisodeRecord& r) { return 2 * r.reported; });
+  EpisodeRecord r;
+  r.reported = 1.25;
+  r.metrics = {{"speed_m_per_s", 0.5}, {"collisions", 3}};
+  EXPECT_DOUBLE_EQ(FitnessByName("twice_reported")(r), 2.5);
+  EXPECT_TRUE(FitnessRegistry::Instance().Has("twice_reported"));
+  EXPECT_DOUBLE_EQ(FitnessByName("metric:speed_m_per_s")(r), 0.5);
+  EXPECT_DOUBLE_EQ(FitnessByName("metric:collisions")(r), 3.0);
+  // a record without the metric is worth nothing
+  EXPECT_EQ(FitnessByName("metric:absent")(r), -std::numeric_limits<double>::infinity());
+  EXPECT_THROW(FitnessByName("metric:"), Error);
 }
 
 }  // namespace
