@@ -10,7 +10,6 @@
 #include "evorof/common/error.h"
 #include "evorof/common/log.h"
 #include "evorof/control/evolvable.h"
-#include "evorof/control/snn_controller.h"
 #include "evorof/engine/engine.h"
 #include "evorof/engine/experiment.h"
 #include "evorof/engine/run_directory.h"
@@ -136,28 +135,33 @@ int ReplayCommand(const ReplayOptions& options) {
   const ControllerShape shape = controller->shape();
   const auto rows = ReadNumberCsv(options.inputs, shape.inputs);
 
-  // spiking controllers also report each neuron's spikes per step
-  auto* snn = dynamic_cast<SnnController*>(controller.get());
+  if (controller->keeps_time() && !(options.dt_s > 0))
+    throw Error(SourceLocation{"--dt", 0, ""},
+                "a '" + controller->type() +
+                    "' controller keeps time: give the control tick in seconds (e.g. --dt 0.005)");
+  // the brain's probes (a spiking network's spikes per neuron, a cpg's phase) follow the outputs
+  const std::unique_ptr<Brain> brain = controller->MakeBrain();
+  const std::vector<std::string> probes = brain->probe_names();
   std::ostringstream csv;
   csv << "step";
   for (int k = 0; k < shape.outputs; ++k) csv << ",y" << k;
-  controller->Reset();
-  if (snn) {
-    for (std::int32_t id : snn->network().neuron_ids()) csv << ",spikes.n" << id;
-  }
+  for (const std::string& name : probes) csv << ',' << name;
   csv << '\n';
   std::vector<double> outputs(static_cast<std::size_t>(shape.outputs));
+  std::vector<double> probed(probes.size());
   char number[40];
   for (std::size_t step = 0; step < rows.size(); ++step) {
     std::fill(outputs.begin(), outputs.end(), 0.0);
-    controller->Step(rows[step], outputs);
+    brain->Step(options.dt_s, rows[step], outputs);
+    brain->Probe(probed);
     csv << step;
     for (double y : outputs) {
       std::snprintf(number, sizeof number, "%.17g", y);
       csv << ',' << number;
     }
-    if (snn) {
-      for (std::int32_t count : snn->network().last_spike_counts()) csv << ',' << count;
+    for (double v : probed) {
+      std::snprintf(number, sizeof number, "%.17g", v);
+      csv << ',' << number;
     }
     csv << '\n';
   }

@@ -24,6 +24,7 @@ struct ReplayOptions {
   std::string genome;  ///< a saved controller (Serialize() text)
   std::string inputs;  ///< CSV, one row of input values per step
   std::string out;     ///< output CSV; empty: stdout
+  double dt_s = 0.0;   ///< control tick handed to the brain, s (0: untimed; needed by cpg)
 };
 
 /// Runs a saved controller on recorded inputs and writes its outputs per step.

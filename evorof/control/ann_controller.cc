@@ -27,6 +27,20 @@ Activation LoadActivation(const GenomeText& text, const std::string& kind_key,
   return a;
 }
 
+// a rate network running: its activations are the state
+class AnnBrain : public Brain {
+ public:
+  explicit AnnBrain(const RateNetwork& network) : network_(network) { network_.Reset(); }
+  void Reset() override { network_.Reset(); }
+  void Step(double, std::span<const double> inputs, std::span<double> outputs) override {
+    network_.Step(inputs, outputs);
+  }
+  ControllerShape shape() const override { return {network_.inputs(), network_.outputs()}; }
+
+ private:
+  RateNetwork network_;
+};
+
 }  // namespace
 
 AnnController::AnnController(ConfigSection& config, const ControllerShape& shape)
@@ -59,9 +73,11 @@ std::unique_ptr<AnnController> AnnController::Load(const std::string& text,
 }
 
 std::unique_ptr<Evolvable> AnnController::Clone() const {
-  auto copy = std::make_unique<AnnController>(*this);
-  copy->Reset();
-  return copy;
+  return std::make_unique<AnnController>(*this);
+}
+
+std::unique_ptr<Brain> AnnController::MakeBrain() const {
+  return std::make_unique<AnnBrain>(network_);
 }
 
 std::string AnnController::Serialize() const {

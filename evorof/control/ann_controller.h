@@ -23,10 +23,8 @@ class AnnController : public CgeController {
 
   std::string type() const override { return "ann"; }
   std::unique_ptr<Evolvable> Clone() const override;
-  void Reset() override { network_.Reset(); }
-  void Step(std::span<const double> inputs, std::span<double> outputs) override {
-    network_.Step(inputs, outputs);
-  }
+  /// A brain running a copy of the compiled rate network.
+  std::unique_ptr<Brain> MakeBrain() const override;
   std::string Serialize() const override;
 
   const RateNetwork& network() const { return network_; }

@@ -20,16 +20,10 @@ double Wrap(double phase) {
   return phase < kTwoPi ? phase : 0.0;
 }
 
-// `tick_s` > 0: the environment's control tick, which the key may only repeat
-CpgOptions ReadCpgOptions(ConfigSection& config, double tick_s) {
+CpgOptions ReadCpgOptions(ConfigSection& config) {
   CpgOptions o;
   o.network = config.String("network_type", "snn", {"snn", "ann"});
   o.frequency_hz = config.Number("frequency_hz", o.frequency_hz, 0.0, 100.0);
-  o.tick_s = config.Number("tick_s", tick_s > 0 ? tick_s : o.tick_s, 1e-5, 1.0);
-  if (tick_s > 0 && std::abs(o.tick_s - tick_s) > 1e-12 * tick_s)
-    throw Error(SourceLocation{config.file(), 0, config.path() + ".tick_s"},
-                "must equal the environment's control tick (" + FormatExact(tick_s) +
-                    " s) or be left out");
   o.amplitude_min_rad = config.Number("amplitude_min_rad", o.amplitude_min_rad, 0.0, 3.2);
   o.amplitude_max_rad = config.Number("amplitude_max_rad", o.amplitude_max_rad, 0.0, 3.2);
   if (o.amplitude_min_rad > o.amplitude_max_rad)
@@ -53,7 +47,6 @@ CpgOptions ReadCpgOptions(ConfigSection& config, double tick_s) {
 std::vector<std::pair<std::string, std::string>> Settings(const CpgOptions& o) {
   return {{"network_type", o.network},
           {"frequency_hz", FormatExact(o.frequency_hz)},
-          {"tick_s", FormatExact(o.tick_s)},
           {"amplitude_min_rad", FormatExact(o.amplitude_min_rad)},
           {"amplitude_max_rad", FormatExact(o.amplitude_max_rad)},
           {"phase_shift_max_rad", FormatExact(o.phase_shift_max_rad)},
@@ -64,6 +57,65 @@ std::vector<std::pair<std::string, std::string>> Settings(const CpgOptions& o) {
           {"output_min", FormatExact(o.output_min)},
           {"output_max", FormatExact(o.output_max)}};
 }
+
+// the running oscillator of one module
+class CpgBrain : public Brain {
+ public:
+  CpgBrain(const CpgOptions& options, std::unique_ptr<Brain> network, int inputs)
+      : options_(options),
+        network_(std::move(network)),
+        inputs_(inputs),
+        net_in_(static_cast<std::size_t>(inputs + 2), 0.0),
+        net_out_(static_cast<std::size_t>(CpgController::NetworkOutputs(options)), 0.0) {}
+
+  void Reset() override {
+    network_->Reset();
+    phase_ = 0.0;
+  }
+  ControllerShape shape() const override { return {inputs_, CpgController::kOutputs}; }
+  std::vector<double> HandoverState() const override { return {phase_}; }
+  void TakeOver(std::span<const double> state) override {
+    if (state.size() == 1) phase_ = Wrap(state[0]);
+  }
+  std::vector<std::string> probe_names() const override { return {"phase"}; }
+  void Probe(std::span<double> values) const override { values[0] = phase_; }
+
+  void Step(double dt_s, std::span<const double> inputs, std::span<double> outputs) override {
+    // the caller's inputs, then the oscillator's own phase
+    std::copy(inputs.begin(), inputs.begin() + inputs_, net_in_.begin());
+    net_in_[static_cast<std::size_t>(inputs_)] = std::sin(phase_);
+    net_in_[static_cast<std::size_t>(inputs_) + 1] = std::cos(phase_);
+    network_->Step(dt_s, net_in_, net_out_);
+    // each output mapped to u in [0, 1] over [output_min, output_max], then to its range
+    const double span = options_.output_max - options_.output_min;
+    auto unit = [&](std::size_t k) {
+      const double u = (net_out_[k] - options_.output_min) / span;
+      return std::isfinite(u) ? std::clamp(u, 0.0, 1.0) : 0.5;
+    };
+    const double shift = options_.phase_shift_max_rad * (2.0 * unit(0) - 1.0);
+    const double amplitude = options_.amplitude_min_rad +
+                             (options_.amplitude_max_rad - options_.amplitude_min_rad) * unit(1);
+    std::size_t next = 2;
+    double frequency = options_.frequency_hz;
+    if (options_.frequency_output)
+      frequency += options_.frequency_range_hz * (2.0 * unit(next++) - 1.0);
+    double offset = 0.0;
+    if (options_.offset_output) offset = options_.offset_max_rad * (2.0 * unit(next++) - 1.0);
+    const double effective = Wrap(phase_ + shift);
+    outputs[kCpgTarget] = amplitude * std::sin(effective) + offset;
+    outputs[kCpgPhase] = effective;
+    outputs[kCpgAmplitude] = amplitude;
+    outputs[kCpgOffset] = offset;
+    phase_ = Wrap(phase_ + kTwoPi * std::max(0.0, frequency) * dt_s);
+  }
+
+ private:
+  CpgOptions options_;
+  std::unique_ptr<Brain> network_;
+  int inputs_;
+  double phase_ = 0.0;
+  std::vector<double> net_in_, net_out_;
+};
 
 }  // namespace
 
@@ -79,8 +131,6 @@ CpgController::CpgController(const CpgOptions& options, std::unique_ptr<Evolvabl
     throw Error("cpg: the network has " + std::to_string(net.inputs) + " inputs and " +
                 std::to_string(net.outputs) + " outputs, expected " + std::to_string(inputs + 2) +
                 " and " + std::to_string(NetworkOutputs(options)));
-  net_in_.assign(static_cast<std::size_t>(inputs + 2), 0.0);
-  net_out_.assign(static_cast<std::size_t>(net.outputs), 0.0);
 }
 
 CpgController::CpgController(ConfigSection& config, const ControllerShape& shape) {
@@ -89,14 +139,12 @@ CpgController::CpgController(ConfigSection& config, const ControllerShape& shape
                 "the cpg controller drives " + std::to_string(kOutputs) +
                     " outputs (target, phase, amplitude, offset), the environment asks for " +
                     std::to_string(shape.outputs));
-  options_ = ReadCpgOptions(config, shape.tick_s);
+  options_ = ReadCpgOptions(config);
   inputs_ = shape.inputs;
   ConfigSection net = config.Section("network");
   network_ = ControllerFactory::Instance().Make(options_.network, net,
                                                 {shape.inputs + 2, NetworkOutputs(options_)});
   net.Finish();
-  net_in_.assign(static_cast<std::size_t>(inputs_ + 2), 0.0);
-  net_out_.assign(static_cast<std::size_t>(NetworkOutputs(options_)), 0.0);
 }
 
 std::unique_ptr<Evolvable> CpgController::Crossover(const Evolvable& other, Rng& rng) const {
@@ -110,40 +158,8 @@ std::unique_ptr<Evolvable> CpgController::Clone() const {
   return std::make_unique<CpgController>(options_, network_->Clone(), inputs_);
 }
 
-void CpgController::Reset() {
-  network_->Reset();
-  phase_ = 0.0;
-}
-
-void CpgController::set_phase(double phase) { phase_ = Wrap(phase); }
-
-void CpgController::Step(std::span<const double> inputs, std::span<double> outputs) {
-  // the caller's inputs, then the oscillator's own phase
-  std::copy(inputs.begin(), inputs.begin() + inputs_, net_in_.begin());
-  net_in_[static_cast<std::size_t>(inputs_)] = std::sin(phase_);
-  net_in_[static_cast<std::size_t>(inputs_) + 1] = std::cos(phase_);
-  network_->Step(net_in_, net_out_);
-  // each output mapped to u in [0, 1] over [output_min, output_max], then to its range
-  const double span = options_.output_max - options_.output_min;
-  auto unit = [&](std::size_t k) {
-    const double u = (net_out_[k] - options_.output_min) / span;
-    return std::isfinite(u) ? std::clamp(u, 0.0, 1.0) : 0.5;
-  };
-  const double shift = options_.phase_shift_max_rad * (2.0 * unit(0) - 1.0);
-  const double amplitude = options_.amplitude_min_rad +
-                           (options_.amplitude_max_rad - options_.amplitude_min_rad) * unit(1);
-  std::size_t next = 2;
-  double frequency = options_.frequency_hz;
-  if (options_.frequency_output)
-    frequency += options_.frequency_range_hz * (2.0 * unit(next++) - 1.0);
-  double offset = 0.0;
-  if (options_.offset_output) offset = options_.offset_max_rad * (2.0 * unit(next++) - 1.0);
-  const double effective = Wrap(phase_ + shift);
-  outputs[kCpgTarget] = amplitude * std::sin(effective) + offset;
-  outputs[kCpgPhase] = effective;
-  outputs[kCpgAmplitude] = amplitude;
-  outputs[kCpgOffset] = offset;
-  phase_ = Wrap(phase_ + kTwoPi * std::max(0.0, frequency) * options_.tick_s);
+std::unique_ptr<Brain> CpgController::MakeBrain() const {
+  return std::make_unique<CpgBrain>(options_, network_->MakeBrain(), inputs_);
 }
 
 std::string CpgController::Serialize() const {
@@ -211,7 +227,8 @@ std::unique_ptr<CpgController> CpgController::Load(const std::string& text,
     } else if (key == "frequency_hz") {
       o.frequency_hz = number_value(0.0, 100.0);
     } else if (key == "tick_s") {
-      o.tick_s = number_value(1e-5, 1.0);
+      // written by earlier versions; the tick is the environment's now
+      number_value(1e-5, 1.0);
     } else if (key == "amplitude_min_rad") {
       o.amplitude_min_rad = number_value(0.0, 3.2);
     } else if (key == "amplitude_max_rad") {

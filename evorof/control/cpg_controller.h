@@ -2,7 +2,8 @@
 // The `cpg` controller: one module's central pattern generator.
 //
 // An oscillator drives the module's hinge, target(t) = A·sin(ϕ(t) + Δϕ) + θ0, its
-// phase ϕ advancing at the base frequency f (+ δf). Every control tick an embedded
+// phase ϕ advancing at the base frequency f (+ δf) by the control tick the
+// environment passes to Brain::Step. Every control tick an embedded
 // CGE network (`snn` by default, or `ann`) reads the module's inputs (its sensors
 // and its neighbours' messages, arranged by the caller) plus sin ϕ and cos ϕ, and
 // sets the phase shift Δϕ and the amplitude A (and optionally δf and θ0). The
@@ -20,7 +21,6 @@ namespace evorof {
 struct CpgOptions {
   std::string network = "snn";     ///< type of the embedded network ("snn" or "ann")
   double frequency_hz = 1.0;       ///< base frequency f, Hz
-  double tick_s = 0.005;           ///< control tick, s (phase advance per Step)
   double amplitude_min_rad = 0.0;  ///< A at the bottom of the output range, rad
   double amplitude_max_rad = 1.0;  ///< A at the top of the output range, rad
   double phase_shift_max_rad = 3.14159265358979323846;  ///< |Δϕ| at the ends of the range, rad
@@ -32,7 +32,7 @@ struct CpgOptions {
   double output_max = 1.0;  ///< network output mapped to the top of each range
 };
 
-/// What one Step() writes, in this order (CpgController::kOutputs values).
+/// What one Brain::Step() writes, in this order (CpgController::kOutputs values).
 enum CpgOutput : int {
   kCpgTarget = 0,     ///< hinge target A·sin(ϕ + Δϕ) + θ0, rad
   kCpgPhase = 1,      ///< effective phase ϕ + Δϕ wrapped to [0, 2π), rad
@@ -57,9 +57,10 @@ class CpgController : public Evolvable {
   void Mutate(Rng& rng, bool structural) override { network_->Mutate(rng, structural); }
   std::unique_ptr<Evolvable> Crossover(const Evolvable& other, Rng& rng) const override;
   std::unique_ptr<Evolvable> Clone() const override;
-  /// Network state cleared, oscillator phase ϕ back to 0.
-  void Reset() override;
-  void Step(std::span<const double> inputs, std::span<double> outputs) override;
+  /// The oscillator with the network's brain: phase ϕ 0; its HandoverState()
+  /// is {ϕ}, so a successor continues the phase.
+  std::unique_ptr<Brain> MakeBrain() const override;
+  bool keeps_time() const override { return true; }
   std::string Serialize() const override;
   std::size_t size() const override { return network_->size(); }
   ControllerShape shape() const override { return {inputs_, kOutputs}; }
@@ -70,17 +71,11 @@ class CpgController : public Evolvable {
   const CpgOptions& options() const { return options_; }
   Evolvable& network() { return *network_; }
   const Evolvable& network() const { return *network_; }
-  /// The free-running phase ϕ, rad in [0, 2π).
-  double phase() const { return phase_; }
-  /// Continues from phase ϕ (a candidate swapped in while the organism moves).
-  void set_phase(double phase);
 
  private:
   CpgOptions options_;
   std::unique_ptr<Evolvable> network_;
   int inputs_ = 0;
-  double phase_ = 0.0;
-  std::vector<double> net_in_, net_out_;
 };
 
 /// Registers the `cpg` type in `factory` unless it is there already.

@@ -1,11 +1,11 @@
 #pragma once
-// The Evolvable interface: what the engine needs of a controller.
+// The Evolvable interface: a controller's genotype, what the engine evolves.
 //
-// A controller owns its genome and the state of the network built from it.
-// The engine never looks inside: it initialises, mutates, recombines,
-// clones, resets and steps controllers, and serialises the good ones.
-// Controller types are made by name through the ControllerFactory, so a new
-// type is added without touching the engine.
+// A controller owns its genome and configuration. The engine never looks
+// inside: it initialises, mutates, recombines, clones and serialises
+// controllers; environments make a brain from one (MakeBrain, evorof/control/
+// brain.h) and step the brain. Controller types are made by name through the
+// ControllerFactory, so a new type is added without touching the engine.
 
 #include <cstddef>
 #include <functional>
@@ -17,15 +17,9 @@
 
 #include "evorof/common/config_section.h"
 #include "evorof/common/rng.h"
+#include "evorof/control/brain.h"
 
 namespace evorof {
-
-/// The shape of the problem a controller is made for, taken from the environment.
-struct ControllerShape {
-  int inputs = 0;   ///< sensor values per step (without the bias)
-  int outputs = 0;  ///< actuator values per step
-  double tick_s = 0.0;  ///< control tick, s, for controllers that keep time (0: untimed)
-};
 
 class Evolvable {
  public:
@@ -41,14 +35,12 @@ class Evolvable {
   virtual void Mutate(Rng& rng, bool structural) = 0;
   /// A child of this (the fitter parent) and `other` (same type).
   virtual std::unique_ptr<Evolvable> Crossover(const Evolvable& other, Rng& rng) const = 0;
-  /// An exact copy, genome and configuration (network state reset).
+  /// An exact copy, genome and configuration.
   virtual std::unique_ptr<Evolvable> Clone() const = 0;
-
-  /// Clears the network's state (activations, membranes) before an episode.
-  virtual void Reset() = 0;
-  /// One control step: `inputs` (shape().inputs values) to `outputs`
-  /// (shape().outputs values).
-  virtual void Step(std::span<const double> inputs, std::span<double> outputs) = 0;
+  /// A fresh (reset) brain running this genome.
+  virtual std::unique_ptr<Brain> MakeBrain() const = 0;
+  /// True when its brains need the control tick (Brain::Step's dt_s > 0), e.g. an oscillator.
+  virtual bool keeps_time() const { return false; }
 
   /// The genome in its documented text format (docs/genome-format.md).
   virtual std::string Serialize() const = 0;

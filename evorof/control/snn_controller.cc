@@ -198,10 +198,44 @@ std::unique_ptr<SnnController> SnnController::Load(const std::string& text,
   return controller;
 }
 
+namespace {
+
+// a spiking network running: membranes, recovery variables and filters are the state
+class SnnBrain : public Brain {
+ public:
+  SnnBrain(const SpikingNetwork& network, const ControllerShape& shape)
+      : network_(network), shape_(shape) {
+    network_.Reset();
+  }
+  void Reset() override { network_.Reset(); }
+  void Step(double, std::span<const double> inputs, std::span<double> outputs) override {
+    network_.Step(inputs, outputs);
+  }
+  ControllerShape shape() const override { return shape_; }
+  std::vector<std::string> probe_names() const override {
+    std::vector<std::string> names;
+    for (std::int32_t id : network_.neuron_ids()) names.push_back("spikes.n" + std::to_string(id));
+    return names;
+  }
+  void Probe(std::span<double> values) const override {
+    const auto& counts = network_.last_spike_counts();
+    for (std::size_t k = 0; k < counts.size() && k < values.size(); ++k)
+      values[k] = static_cast<double>(counts[k]);
+  }
+
+ private:
+  SpikingNetwork network_;
+  ControllerShape shape_;
+};
+
+}  // namespace
+
 std::unique_ptr<Evolvable> SnnController::Clone() const {
-  auto copy = std::make_unique<SnnController>(*this);
-  copy->Reset();
-  return copy;
+  return std::make_unique<SnnController>(*this);
+}
+
+std::unique_ptr<Brain> SnnController::MakeBrain() const {
+  return std::make_unique<SnnBrain>(network_, shape());
 }
 
 std::string SnnController::Serialize() const {

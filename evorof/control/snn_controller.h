@@ -25,13 +25,13 @@ class SnnController : public CgeController {
 
   std::string type() const override { return "snn"; }
   std::unique_ptr<Evolvable> Clone() const override;
-  void Reset() override { network_.Reset(); }
-  void Step(std::span<const double> inputs, std::span<double> outputs) override {
-    network_.Step(inputs, outputs);
-  }
+  /// A brain running a copy of the compiled spiking network (reset); it probes
+  /// the spikes of each neuron per step ("spikes.n<id>"). The network's own
+  /// step_ms, not the environment's tick, sets the simulated time per step.
+  std::unique_ptr<Brain> MakeBrain() const override;
   std::string Serialize() const override;
 
-  SpikingNetwork& network() { return network_; }
+  const SpikingNetwork& network() const { return network_; }
   const SpikingOptions& spiking_options() const { return spiking_; }
 
   /// The ranges and Gaussian sigmas of neuron-parameter mutation for `model`,

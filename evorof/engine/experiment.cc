@@ -93,6 +93,7 @@ Experiment BuildExperiment(const toml::table& table, const std::string& file,
     external.command = environment.RequiredString("command");
     external.workers = workers;
     external.timeout_s = environment.Number("timeout_s", 10.0, 0.001, 86400.0);
+    external.tick_s = environment.Number("tick_s", 0.0, 0.0, 3600.0);
     environment.Finish();
     experiment.wrapper = std::make_unique<ExternalWrapper>(external);
   } else {

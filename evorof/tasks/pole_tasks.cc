@@ -22,7 +22,7 @@ EpisodeRecord PoleSingleTask::RunEpisode(Evolvable& controller, std::uint64_t se
                   static_cast<double>(rng.Below(400)) / 1000.0 - 0.2,
                   static_cast<double>(rng.Below(3000)) / 1000.0 - 1.5};
   }
-  controller.Reset();
+  const std::unique_ptr<Brain> brain = controller.MakeBrain();
   EpisodeRecord record;
   record.max_steps = max_steps_;
   double in[4], out[1];
@@ -33,7 +33,7 @@ EpisodeRecord PoleSingleTask::RunEpisode(Evolvable& controller, std::uint64_t se
     in[2] = (s[2] + SinglePole::kAngleLimit) / 0.41;
     in[3] = (s[3] + 1.0) / 2.0;
     out[0] = 0.0;
-    controller.Step(in, out);
+    brain->Step(SinglePole::kTau, in, out);
     if (!std::isfinite(out[0])) break;
     pole.Step(out[0] > 0.5);
     if (pole.Failed()) break;
@@ -56,7 +56,7 @@ PoleDoubleTask::PoleDoubleTask(ConfigSection& config, bool markov)
 
 long PoleDoubleTask::Balance(Evolvable& controller, DoublePole& pole, long max_steps,
                              double* damping_sum) const {
-  controller.Reset();
+  const std::unique_ptr<Brain> brain = controller.MakeBrain();
   // |x|+|x'|+|th1|+|th1'| of the last 100 balanced steps, as a ring
   std::vector<double> last(damping_sum ? 100 : 0, 0.0);
   double in[6], out[1];
@@ -76,7 +76,7 @@ long PoleDoubleTask::Balance(Evolvable& controller, DoublePole& pole, long max_s
       in[2] = s[4] / 0.52;
     }
     out[0] = 0.5;
-    controller.Step(std::span<const double>(in, markov_ ? 6 : 3), out);
+    brain->Step(2 * DoublePole::kH, std::span<const double>(in, markov_ ? 6 : 3), out);
     if (!std::isfinite(out[0])) break;
     pole.Act(std::clamp(out[0], 0.0, 1.0));
     if (pole.Failed()) break;

@@ -16,7 +16,7 @@ class PoleSingleTask : public SingleAgentEnvironment {
  public:
   explicit PoleSingleTask(ConfigSection& config);
   std::string type() const override { return "pole_single"; }
-  ControllerShape shape() const override { return {4, 1}; }
+  ControllerShape shape() const override { return {4, 1, SinglePole::kTau}; }
   EpisodeRecord RunEpisode(Evolvable& controller, std::uint64_t seed) override;
   std::string default_fitness() const override { return "balance_steps"; }
   bool has_success_criterion() const override { return true; }
@@ -41,7 +41,7 @@ class PoleDoubleTask : public SingleAgentEnvironment {
   std::string type() const override {
     return markov_ ? "pole_double_markov" : "pole_double_nonmarkov";
   }
-  ControllerShape shape() const override { return {markov_ ? 6 : 3, 1}; }
+  ControllerShape shape() const override { return {markov_ ? 6 : 3, 1, 2 * DoublePole::kH}; }
   EpisodeRecord RunEpisode(Evolvable& controller, std::uint64_t seed) override;
   std::string default_fitness() const override {
     return markov_ ? "balance_steps" : "gruau_damping";

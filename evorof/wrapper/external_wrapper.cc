@@ -84,6 +84,7 @@ ExternalWrapper::ExternalWrapper(ExternalSettings settings) : settings_(std::mov
         Fail(worker, line, "expected 'env <n_inputs> <n_outputs>' (n_outputs >= 1)");
       if (i == 0) {
         shape_ = shape;
+        shape_.tick_s = settings_.tick_s;
       } else if (shape.inputs != shape_.inputs || shape.outputs != shape_.outputs) {
         Fail(worker, line,
              "workers disagree on the shape: worker 0 said env " + std::to_string(shape_.inputs) +
@@ -218,7 +219,7 @@ std::vector<EpisodeRecords> ExternalWrapper::Evaluate(const std::vector<Evaluati
     if (next >= jobs.size()) return;
     worker.job = static_cast<int>(next++);
     worker.steps = 0;
-    jobs[static_cast<std::size_t>(worker.job)].controllers[0]->Reset();
+    worker.brain = jobs[static_cast<std::size_t>(worker.job)].controllers[0]->MakeBrain();
     Send(worker, "reset " + std::to_string(jobs[static_cast<std::size_t>(worker.job)].seed) + "\n");
     worker.deadline = Clock::now() + timeout;
   };
@@ -239,7 +240,7 @@ std::vector<EpisodeRecords> ExternalWrapper::Evaluate(const std::vector<Evaluati
               "value " + std::to_string(k + 1) + " '" + tokens[k + 1] + "' is not a finite number");
       }
       std::fill(outputs.begin(), outputs.end(), 0.0);
-      jobs[static_cast<std::size_t>(worker.job)].controllers[0]->Step(inputs, outputs);
+      worker.brain->Step(settings_.tick_s, inputs, outputs);
       std::string act = "act";
       char number[40];
       for (double y : outputs) {

@@ -28,6 +28,7 @@ struct ExternalSettings {
   std::string command;      ///< run through /bin/sh -c
   int workers = 1;          ///< processes in parallel
   double timeout_s = 10.0;  ///< longest wait for any reply [s]
+  double tick_s = 0.0;      ///< the environment's control tick handed to the brains [s] (0: untimed)
 };
 
 class ExternalWrapper : public Wrapper {
@@ -55,6 +56,7 @@ class ExternalWrapper : public Wrapper {
     int job = -1;         ///< the job it is running, -1 when idle
     long steps = 0;
     Clock::time_point deadline;
+    std::unique_ptr<Brain> brain;  ///< the running controller of its job
   };
 
   void Start(Worker& worker);

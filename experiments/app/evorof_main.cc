@@ -1,7 +1,7 @@
 // build/bin/evorof: the evolutionary framework's command line.
 //
 //   evorof run EXPERIMENT.toml [--seed N] [--out DIR] [--set key=value]... [--quiet]
-//   evorof replay GENOME --inputs CSV [--out FILE]
+//   evorof replay GENOME --inputs CSV [--out FILE] [--dt S]
 //   evorof replay-organism RUN_DIR [--duration S] [--csv FILE] [--video OUT.mp4 [--fps N] [--size
 //   WxH]]
 //
@@ -45,6 +45,8 @@ int main(int argc, char** argv) {
   replay_command->add_option("--inputs", replay.inputs, "CSV of input rows, one row per step")
       ->required();
   replay_command->add_option("--out", replay.out, "write the outputs here instead of stdout");
+  replay_command->add_option("--dt", replay.dt_s,
+                             "control tick in s handed to the controller (needed by cpg)");
 
   evorof::ReplayOrganismOptions replay_organism;
   CLI::App* replay_organism_command = app.add_subcommand(

@@ -110,7 +110,7 @@ OrganismSettings ReadOrganismSettings(ConfigSection& config, const EnvironmentCo
 OrganismEnvironment::OrganismEnvironment(OrganismSettings settings)
     : settings_(std::move(settings)),
       world_(settings_.world, settings_.fitness),
-      phases_(static_cast<std::size_t>(world_.modules()), 0.0) {
+      handover_(static_cast<std::size_t>(world_.modules())) {
   if (settings_.failure_module >= world_.modules())
     throw Error(SourceLocation{"", 0, "environment.failure_module"},
                 "the morphology has " + std::to_string(world_.modules()) + " modules");
@@ -143,21 +143,22 @@ EpisodeRecords OrganismEnvironment::RunEpisode(std::span<Evolvable* const> contr
     world_.FailModule(settings_.failure_module);
   const bool reset = !settings_.online || window_ == 0 || world_.state().diverged();
   if (reset && window_ > 0) world_.Reset();
-  std::vector<Evolvable*> active(static_cast<std::size_t>(n), nullptr);
+  std::vector<std::unique_ptr<Brain>> brains(static_cast<std::size_t>(n));
+  std::vector<Brain*> active(static_cast<std::size_t>(n), nullptr);
   for (int m = 0; m < n; ++m) {
-    Evolvable* c = controllers[static_cast<std::size_t>(m)];
+    const Evolvable* c = controllers[static_cast<std::size_t>(m)];
     if (!c || !world_.alive(m)) continue;
-    active[static_cast<std::size_t>(m)] = c;
-    c->Reset();
-    // on-line: the new candidate takes over the module's running phase
-    if (!reset)
-      if (auto* cpg = dynamic_cast<CpgController*>(c)) cpg->set_phase(phases_[static_cast<std::size_t>(m)]);
+    auto& brain = brains[static_cast<std::size_t>(m)];
+    brain = c->MakeBrain();
+    // on-line: the new candidate takes over the module's running state (its phase)
+    if (!reset) brain->TakeOver(handover_[static_cast<std::size_t>(m)]);
+    active[static_cast<std::size_t>(m)] = brain.get();
   }
   const WindowResult r =
       world_.RunWindow(active, settings_.online ? settings_.settle_ticks : 0, settings_.ticks);
   for (int m = 0; m < n; ++m)
-    if (auto* cpg = dynamic_cast<CpgController*>(active[static_cast<std::size_t>(m)]))
-      phases_[static_cast<std::size_t>(m)] = cpg->phase();
+    if (Brain* brain = active[static_cast<std::size_t>(m)])
+      handover_[static_cast<std::size_t>(m)] = brain->HandoverState();
   if (r.diverged)
     Logger("locomotion")
         ->warn("window {}: simulation diverged ({}); the organism is reset", window_,
@@ -212,14 +213,15 @@ nlohmann::json OrganismEnvironment::FinishRun(std::span<Evolvable* const> best,
   // the final best controllers of all modules together, from a reset, for one window
   world_.Reset();
   const int n = world_.modules();
-  std::vector<std::unique_ptr<Evolvable>> copies(static_cast<std::size_t>(n));
-  std::vector<Evolvable*> pointers(static_cast<std::size_t>(n), nullptr);
+  std::vector<std::unique_ptr<Brain>> brains(static_cast<std::size_t>(n));
+  std::vector<Brain*> pointers(static_cast<std::size_t>(n), nullptr);
+  std::vector<Evolvable*> kept(static_cast<std::size_t>(n), nullptr);
   for (int m = 0; m < n && m < static_cast<int>(best.size()); ++m) {
-    const Evolvable* c = best[static_cast<std::size_t>(m)];
+    Evolvable* c = best[static_cast<std::size_t>(m)];
     if (!c || !world_.alive(m)) continue;
-    copies[static_cast<std::size_t>(m)] = c->Clone();
-    pointers[static_cast<std::size_t>(m)] = copies[static_cast<std::size_t>(m)].get();
-    pointers[static_cast<std::size_t>(m)]->Reset();
+    brains[static_cast<std::size_t>(m)] = c->MakeBrain();
+    pointers[static_cast<std::size_t>(m)] = brains[static_cast<std::size_t>(m)].get();
+    kept[static_cast<std::size_t>(m)] = c;
   }
   Trace trace;
   const WindowResult final_run = world_.RunWindow(pointers, 0, settings_.ticks, &trace);
@@ -247,7 +249,7 @@ nlohmann::json OrganismEnvironment::FinishRun(std::span<Evolvable* const> best,
     const std::string temporary = path + ".tmp";
     {
       std::ofstream organism(temporary, std::ios::trunc);
-      organism << OrganismFile(settings_, pointers).dump(1) << '\n';
+      organism << OrganismFile(settings_, kept).dump(1) << '\n';
       if (!organism) throw Error(SourceLocation{temporary, 0, ""}, "cannot write");
     }
     std::error_code ec;
@@ -332,15 +334,16 @@ nlohmann::json ReplayOrganismFile(const nlohmann::json& organism, const std::str
                 std::to_string(controllers.size()) + " controllers for " +
                     std::to_string(world.modules()) + " modules of " + w.morphology);
   const int inputs = InputCount(w.inputs);
-  std::vector<Evolvable*> pointers;
+  std::vector<std::unique_ptr<Brain>> brains;
+  std::vector<Brain*> pointers;
   for (std::size_t m = 0; m < controllers.size(); ++m) {
     if (controllers[m] && controllers[m]->shape().inputs != inputs)
       throw Error(SourceLocation{source, 0, "modules"},
                   "module " + std::to_string(m) + ": controller has " +
                       std::to_string(controllers[m]->shape().inputs) + " inputs, the inputs give " +
                       std::to_string(inputs));
-    if (controllers[m]) controllers[m]->Reset();
-    pointers.push_back(controllers[m].get());
+    brains.push_back(controllers[m] ? controllers[m]->MakeBrain() : nullptr);
+    pointers.push_back(brains.back().get());
   }
   if (failure_module >= 0 && failure_module < world.modules()) world.FailModule(failure_module);
   if (prepare) prepare(world);

@@ -65,7 +65,8 @@ class OrganismEnvironment : public Environment {
  private:
   OrganismSettings settings_;
   OrganismWorld world_;
-  std::vector<double> phases_;  ///< each module's oscillator phase at the end of the last window
+  /// each module's brain state at the end of the last window (its phase), for on-line successors
+  std::vector<std::vector<double>> handover_;
   std::int64_t window_ = 0;     ///< windows run by this process
   std::int64_t windows_observed_ = 0;  ///< windows the engine reported (all processes)
   std::ofstream windows_csv_;

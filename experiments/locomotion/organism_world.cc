@@ -168,17 +168,17 @@ void OrganismWorld::BuildInputs(int m, std::span<double> out) const {
   }
 }
 
-void OrganismWorld::Tick(const std::vector<Evolvable*>& controllers) {
+void OrganismWorld::Tick(const std::vector<Brain*>& brains) {
   const Clock::time_point t0 = Clock::now();
   state_->BeginControlTick();
   ReadMessages();
   const Clock::time_point t1 = Clock::now();
   double messaging = 0.0;
   for (int m = 0; m < modules(); ++m) {
-    Evolvable* c = controllers[static_cast<std::size_t>(m)];
+    Brain* c = brains[static_cast<std::size_t>(m)];
     if (!c || !alive(m)) continue;
     BuildInputs(m, input_);
-    c->Step(input_, output_);
+    c->Step(tick_s(), input_, output_);
     const int j = hinges_[static_cast<std::size_t>(m)];
     if (j >= 0) state_->SetJointTarget(j, output_[kCpgTarget]);
     own_phase_[static_cast<std::size_t>(m)] = output_[kCpgPhase];
@@ -201,11 +201,11 @@ void OrganismWorld::Tick(const std::vector<Evolvable*>& controllers) {
   ++times_.ticks;
 }
 
-WindowResult OrganismWorld::RunWindow(const std::vector<Evolvable*>& controllers, int settle_ticks,
+WindowResult OrganismWorld::RunWindow(const std::vector<Brain*>& brains, int settle_ticks,
                                       int ticks, Trace* trace) {
   WindowResult result;
   const int n = modules();
-  for (int t = 0; t < settle_ticks && !state_->diverged(); ++t) Tick(controllers);
+  for (int t = 0; t < settle_ticks && !state_->diverged(); ++t) Tick(brains);
   std::vector<Eigen::Vector3d> start(static_cast<std::size_t>(n));
   for (int m = 0; m < n; ++m) start[static_cast<std::size_t>(m)] = Position(m);
   result.com_start = state_->CenterOfMass();
@@ -223,7 +223,7 @@ WindowResult OrganismWorld::RunWindow(const std::vector<Evolvable*>& controllers
   };
   if (trace) record();
   for (int t = 0; t < ticks && !state_->diverged(); ++t) {
-    Tick(controllers);
+    Tick(brains);
     if (trace) record();
   }
   result.com_end = state_->CenterOfMass();

@@ -15,7 +15,7 @@
 
 #include <Eigen/Core>
 
-#include "evorof/control/evolvable.h"
+#include "evorof/control/brain.h"
 #include "robot3d/model/model.h"
 #include "robot3d/sim/state.h"
 
@@ -101,8 +101,9 @@ class OrganismWorld {
   bool alive(int m) const { return state_->module_alive(m); }
 
   /// Runs `settle_ticks` uncounted and then `ticks` counted control ticks with
-  /// controllers[m] on module m (null for a failed module); fills `trace` when not null.
-  WindowResult RunWindow(const std::vector<evorof::Evolvable*>& controllers, int settle_ticks,
+  /// brains[m] on module m (null for a failed module), each stepped with the
+  /// control tick; fills `trace` when not null.
+  WindowResult RunWindow(const std::vector<evorof::Brain*>& brains, int settle_ticks,
                          int ticks, Trace* trace = nullptr);
 
   /// The inputs module m's controller gets now (for tests), InputCount() values.
@@ -120,7 +121,7 @@ class OrganismWorld {
     float phase = 0, amplitude = 0;
     int silent = 1 << 20;  ///< ticks since the last message
   };
-  void Tick(const std::vector<evorof::Evolvable*>& controllers);
+  void Tick(const std::vector<evorof::Brain*>& brains);
   void ReadMessages();
   Eigen::Vector3d Position(int m) const;
   double Project(const Eigen::Vector3d& d) const;

@@ -84,10 +84,20 @@ std::vector<std::unique_ptr<Evolvable>> Controllers(const Experiment& e, int n) 
   return list;
 }
 
-std::vector<Evolvable*> Pointers(const std::vector<std::unique_ptr<Evolvable>>& list) {
-  std::vector<Evolvable*> p;
-  for (const auto& c : list) p.push_back(c.get());
-  return p;
+// fresh brains of the controllers, and pointers to them
+struct Brains {
+  explicit Brains(const std::vector<std::unique_ptr<Evolvable>>& list) {
+    for (const auto& c : list) owned.push_back(c->MakeBrain());
+    for (const auto& b : owned) pointers.push_back(b.get());
+  }
+  std::vector<std::unique_ptr<Brain>> owned;
+  std::vector<Brain*> pointers;
+};
+
+std::vector<Brain*> Pointers(const std::vector<std::unique_ptr<Evolvable>>& list) {
+  static std::vector<std::unique_ptr<Brains>> kept;  // alive until the test program ends
+  kept.push_back(std::make_unique<Brains>(list));
+  return kept.back()->pointers;
 }
 
 TEST(OrganismWorld, PhaseMessagesAreBroadcastEveryTick) {
@@ -296,7 +306,8 @@ TEST(OrganismExperimentFile, BadKeysAreErrors) {
   EXPECT_THROW(Small(kChain2, {"controller.tick_s=0.01"}), Error);
   EXPECT_THROW(Small(kChain2, {"controller.type=ann"}), Error);
   EXPECT_THROW(Small("no/such.urdf"), Error);
-  EXPECT_NO_THROW(Small(kChain2, {"controller.tick_s=0.005"}));
+  // the control tick is the environment's: no controller key
+  EXPECT_THROW(Small(kChain2, {"controller.tick_s=0.005"}), Error);
   try {
     Small(kChain2, {"environment.inputs.ir=3"});
     FAIL();

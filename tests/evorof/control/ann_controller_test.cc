@@ -27,9 +27,9 @@ std::unique_ptr<Evolvable> Make(const std::string& toml, ControllerShape shape,
 
 std::vector<double> Outputs(Evolvable& c, const std::vector<std::vector<double>>& inputs) {
   std::vector<double> all, out(static_cast<std::size_t>(c.shape().outputs));
-  c.Reset();
+  const std::unique_ptr<Brain> brain = c.MakeBrain();
   for (const auto& in : inputs) {
-    c.Step(in, out);
+    brain->Step(0.0, in, out);
     all.insert(all.end(), out.begin(), out.end());
   }
   return all;

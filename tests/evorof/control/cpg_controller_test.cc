@@ -30,7 +30,7 @@ std::string AnnCpgText(double shift_bias, double amplitude_bias) {
          "inputs 1\n"
          "network_type ann\n"
          "frequency_hz 0.5\n"
-         "tick_s 0.01\n"
+         "tick_s 0.01\n"  // written by earlier versions: read and ignored
          "amplitude_max_rad 0.8\n"
          "phase_shift_max_rad 3.141592653589793\n"
          "output_min -1\n"
@@ -54,11 +54,10 @@ std::string AnnCpgText(double shift_bias, double amplitude_bias) {
 
 TEST(CpgController, ZeroShiftFollowsTheBaseSine) {
   // network output at the middle of [output_min, output_max]: no shift, half amplitude
-  auto c = CpgController::Load(AnnCpgText(0.0, 0.0), "zero");
-  c->Reset();
+  auto c = CpgController::Load(AnnCpgText(0.0, 0.0), "zero")->MakeBrain();
   std::vector<double> in{0.3}, out(4);
   for (int k = 0; k < 500; ++k) {
-    c->Step(in, out);
+    c->Step(0.01, in, out);
     const double phase = 2 * kPi * 0.5 * 0.01 * k;
     EXPECT_NEAR(out[kCpgTarget], 0.4 * std::sin(phase), 1e-12) << k;
     EXPECT_NEAR(std::sin(out[kCpgPhase]), std::sin(phase), 1e-12);
@@ -69,24 +68,24 @@ TEST(CpgController, ZeroShiftFollowsTheBaseSine) {
 
 TEST(CpgController, OutputsSetPhaseShiftAndAmplitude) {
   // shift output 0.5 of [-1, 1] -> u = 0.75 -> +pi/2; amplitude output 1 -> A_max
-  auto c = CpgController::Load(AnnCpgText(0.5, 1.0), "shifted");
+  auto c = CpgController::Load(AnnCpgText(0.5, 1.0), "shifted")->MakeBrain();
   std::vector<double> in{0.0}, out(4);
   for (int k = 0; k < 200; ++k) {
-    c->Step(in, out);
+    c->Step(0.01, in, out);
     const double phase = 2 * kPi * 0.5 * 0.01 * k;
     EXPECT_NEAR(out[kCpgTarget], 0.8 * std::cos(phase), 1e-12) << k;
     EXPECT_DOUBLE_EQ(out[kCpgAmplitude], 0.8);
   }
   // outputs beyond the range are clamped
-  auto d = CpgController::Load(AnnCpgText(5.0, -3.0), "clamped");
-  d->Step(in, out);
+  auto d = CpgController::Load(AnnCpgText(5.0, -3.0), "clamped")->MakeBrain();
+  d->Step(0.01, in, out);
   EXPECT_EQ(out[kCpgAmplitude], 0.0);
   EXPECT_NEAR(out[kCpgPhase], kPi, 1e-12);
 }
 
 TEST(CpgController, FrequencyAndOffsetOutputs) {
   auto c = Make(
-      "network_type = 'ann'\nfrequency_hz = 1.0\ntick_s = 0.01\nfrequency_output = true\n"
+      "network_type = 'ann'\nfrequency_hz = 1.0\nfrequency_output = true\n"
       "frequency_range_hz = 0.5\noffset_output = true\noffset_max_rad = 0.4\n"
       "output_min = -1.0\noutput_max = 1.0\n"
       "[network]\noutput_activation = 'linear'\noutput_steepness = 1.0\ninitial_weight_range = "
@@ -101,16 +100,31 @@ TEST(CpgController, FrequencyAndOffsetOutputs) {
   EXPECT_EQ(cpg.network().shape().outputs, 4);
   // zero weights: middle of every range, so the base frequency and no offset
   std::vector<double> in{1.0, -1.0}, out(4);
-  for (int k = 0; k < 137; ++k) c->Step(in, out);
-  EXPECT_NEAR(cpg.phase(), std::fmod(2 * kPi * 1.0 * 0.01 * 137, 2 * kPi), 1e-9);
-  EXPECT_LT(cpg.phase(), 2 * kPi);
+  auto brain = c->MakeBrain();
+  for (int k = 0; k < 137; ++k) brain->Step(0.01, in, out);
+  // the phase is the brain's state, handed over through its own interface
+  const std::vector<double> state = brain->HandoverState();
+  ASSERT_EQ(state.size(), 1u);
+  EXPECT_NEAR(state[0], std::fmod(2 * kPi * 1.0 * 0.01 * 137, 2 * kPi), 1e-9);
+  EXPECT_LT(state[0], 2 * kPi);
   EXPECT_EQ(out[kCpgOffset], 0.0);
+  // a successor continues the phase: its next step is the predecessor's next step
+  auto successor = c->MakeBrain();
+  successor->TakeOver(state);
+  std::vector<double> a(4), b(4);
+  brain->Step(0.01, in, a);
+  successor->Step(0.01, in, b);
+  EXPECT_NEAR(a[kCpgPhase], b[kCpgPhase], 1e-12);
+  // the tick comes from the environment: twice the tick, twice the phase advance
+  auto fast = c->MakeBrain();
+  fast->Step(0.02, in, out);
+  EXPECT_NEAR(fast->HandoverState()[0], 2 * kPi * 1.0 * 0.02, 1e-12);
 }
 
 TEST(CpgController, AmplitudeRangeHasAFloor) {
   // zero network output (middle of [-1, 1]): A half-way between the floor and the top
   auto c = Make(
-      "network_type = 'ann'\ntick_s = 0.01\namplitude_min_rad = 0.6\namplitude_max_rad = 1.0\n"
+      "network_type = 'ann'\namplitude_min_rad = 0.6\namplitude_max_rad = 1.0\n"
       "output_min = -1.0\noutput_max = 1.0\n"
       "[network]\noutput_activation = 'linear'\noutput_steepness = 1.0\ninitial_weight_range = "
       "0.0\n",
@@ -118,7 +132,7 @@ TEST(CpgController, AmplitudeRangeHasAFloor) {
   Rng rng(2);
   c->Initialize(rng);
   std::vector<double> in{0.0}, out(4);
-  c->Step(in, out);
+  c->MakeBrain()->Step(0.01, in, out);
   EXPECT_DOUBLE_EQ(out[kCpgAmplitude], 0.8);
   auto back = CpgController::Load(c->Serialize(), "floor");
   EXPECT_EQ(back->options().amplitude_min_rad, 0.6);
@@ -135,13 +149,12 @@ TEST(CpgController, SerializeLoadRoundTripIsExact) {
   EXPECT_EQ(back->type(), "cpg");
   EXPECT_EQ(back->Serialize(), text);
   EXPECT_EQ(back->size(), c->size());
-  c->Reset();
-  back->Reset();
+  auto bc = c->MakeBrain(), bb = back->MakeBrain();
   std::vector<double> in(6), a(4), b(4);
   for (int t = 0; t < 300; ++t) {
     for (int i = 0; i < 6; ++i) in[static_cast<std::size_t>(i)] = std::sin(0.1 * t + i);
-    c->Step(in, a);
-    back->Step(in, b);
+    bc->Step(0.005, in, a);
+    bb->Step(0.005, in, b);
     ASSERT_EQ(a, b) << t;
   }
 }
@@ -181,6 +194,8 @@ TEST(CpgController, BadTextIsAnError) {
     EXPECT_NE(std::string(e.what()).find("bad.genome:5"), std::string::npos) << e.what();
   }
   EXPECT_THROW(Make("amplitude_max_rad = 9.0\n", 2), Error);
+  // the tick is the environment's, not a key
+  EXPECT_THROW(Make("tick_s = 0.01\n", 2), Error);
   EXPECT_THROW(Make("[network]\nno_such_key = 1\n", 2), Error);
 }
 
@@ -195,7 +210,8 @@ void CloneAfterSteps(const std::string& config, int inputs) {
   Rng rng(5);
   c->Initialize(rng);
   std::vector<double> in(static_cast<std::size_t>(inputs), 0.5), out(4);
-  for (int t = 0; t < 100; ++t) c->Step(in, out);
+  auto brain = c->MakeBrain();
+  for (int t = 0; t < 100; ++t) brain->Step(0.005, in, out);
   auto copy = c->Clone();
   EXPECT_EQ(copy->Serialize(), c->Serialize());
 }

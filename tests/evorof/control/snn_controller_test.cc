@@ -27,10 +27,10 @@ std::unique_ptr<Evolvable> Make(const std::string& toml, ControllerShape shape,
 std::vector<double> Outputs(Evolvable& c, int steps) {
   std::vector<double> all, in(static_cast<std::size_t>(c.shape().inputs)),
       out(static_cast<std::size_t>(c.shape().outputs));
-  c.Reset();
+  const std::unique_ptr<Brain> brain = c.MakeBrain();
   for (int s = 0; s < steps; ++s) {
     for (std::size_t i = 0; i < in.size(); ++i) in[i] = 0.5 + 0.5 * std::sin(0.3 * s + i);
-    c.Step(in, out);
+    brain->Step(0.0, in, out);
     all.insert(all.end(), out.begin(), out.end());
   }
   return all;

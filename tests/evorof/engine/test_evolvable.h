@@ -10,6 +10,7 @@
 
 #include "evorof/control/evolvable.h"
 #include "evorof/wrapper/environment.h"
+#include "tests/common/forwarding_brain.h"
 
 namespace evorof::testing {
 
@@ -43,8 +44,12 @@ class VectorEvolvable : public Evolvable {
   std::unique_ptr<Evolvable> Clone() const override {
     return std::make_unique<VectorEvolvable>(*this);
   }
-  void Reset() override { ++resets; }
-  void Step(std::span<const double>, std::span<double> outputs) override {
+  std::unique_ptr<Brain> MakeBrain() const override {
+    ++made;
+    return std::make_unique<ForwardingBrain<VectorEvolvable>>(*this);
+  }
+  void OnReset() const { ++resets; }
+  void OnStep(double, std::span<const double>, std::span<double> outputs) const {
     for (std::size_t i = 0; i < outputs.size() && i < genes_.size(); ++i) outputs[i] = genes_[i];
   }
   std::string Serialize() const override {
@@ -61,7 +66,8 @@ class VectorEvolvable : public Evolvable {
   const std::vector<double>& genes() const { return genes_; }
   std::vector<bool> mutations;
   bool crossed = false;
-  int resets = 0;
+  mutable int resets = 0;
+  mutable int made = 0;  ///< brains made
 
  private:
   std::vector<double> genes_;
@@ -86,9 +92,8 @@ class SphereEnvironment : public SingleAgentEnvironment {
   std::string type() const override { return "sphere"; }
   ControllerShape shape() const override { return {0, n_}; }
   EpisodeRecord RunEpisode(Evolvable& controller, std::uint64_t seed) override {
-    controller.Reset();
     std::vector<double> out(static_cast<std::size_t>(n_), 0.0);
-    controller.Step({}, out);
+    controller.MakeBrain()->Step(0.0, {}, out);
     EpisodeRecord record;
     for (double x : out) record.reported -= (x - 0.5) * (x - 0.5);
     record.steps = 1;
@@ -118,8 +123,7 @@ class PairEnvironment : public Environment {
     double out[2][2] = {{0, 0}, {0, 0}};
     for (int a = 0; a < 2; ++a) {
       if (!controllers[static_cast<std::size_t>(a)]) continue;
-      controllers[static_cast<std::size_t>(a)]->Reset();
-      controllers[static_cast<std::size_t>(a)]->Step({}, out[a]);
+      controllers[static_cast<std::size_t>(a)]->MakeBrain()->Step(0.0, {}, out[a]);
     }
     EpisodeRecords records(2);
     for (int a = 0; a < 2; ++a) {

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/common/forwarding_brain.h"
+
 #include "evorof/common/error.h"
 #include "evorof/common/rng.h"
 #include "evorof/fitness/fitness.h"
@@ -25,18 +27,25 @@ class FunctionController : public Evolvable {
   std::unique_ptr<Evolvable> Clone() const override {
     return std::make_unique<FunctionController>(shape_, f_);
   }
-  void Reset() override { ++resets; }
-  void Step(std::span<const double> in, std::span<double> out) override {
+  std::unique_ptr<Brain> MakeBrain() const override {
+    ++made;
+    return std::make_unique<testing::ForwardingBrain<FunctionController>>(*this);
+  }
+  void OnReset() const { ++resets; }
+  void OnStep(double dt_s, std::span<const double> in, std::span<double> out) const {
     if (seen.size() < 3) seen.emplace_back(in.begin(), in.end());
     ++steps;
+    last_dt_s = dt_s;
     f_(in, out);
   }
   std::string Serialize() const override { return ""; }
   std::size_t size() const override { return 1; }
   ControllerShape shape() const override { return shape_; }
-  std::vector<std::vector<double>> seen;
-  int resets = 0;
-  long steps = 0;
+  mutable std::vector<std::vector<double>> seen;
+  mutable int resets = 0;
+  mutable int made = 0;  ///< brains made: one fresh start each
+  mutable long steps = 0;
+  mutable double last_dt_s = -1.0;
 
  private:
   ControllerShape shape_;
@@ -247,6 +256,7 @@ TEST(PoleDoubleTaskTest, NonMarkovSeesPositionsOnlyAndRecordsDamping) {
   });
   EpisodeRecord r = task.RunEpisode(push, 0);
   EXPECT_EQ(push.seen[0], (std::vector<double>{0.0, 0.07 / 0.52, 0.0}));
+  EXPECT_EQ(push.last_dt_s, 0.02);  // the brain steps with the decision interval
   EXPECT_EQ(r.max_steps, 1000);
   // recompute the damping sum over the last 100 balanced steps independently
   DoublePole pole;
@@ -255,7 +265,7 @@ TEST(PoleDoubleTaskTest, NonMarkovSeesPositionsOnlyAndRecordsDamping) {
   for (long t = 0; t < r.steps; ++t) {
     const double in[3] = {pole.state[0] / 4.8, pole.state[2] / 0.52, pole.state[4] / 0.52};
     double out[1];
-    push.Step(in, out);
+    push.OnStep(0.02, in, out);
     pole.Act(std::clamp(out[0], 0.0, 1.0));
     sums.push_back(std::abs(pole.state[0]) + std::abs(pole.state[1]) + std::abs(pole.state[2]) +
                    std::abs(pole.state[3]));
@@ -286,7 +296,7 @@ TEST(PoleDoubleTaskTest, ChampionTestNeedsTheLongRunThenCountsGeneralization) {
   PoleDoubleTask markov(config2, true);
   FunctionController solution({6, 1}, MarkovSolution);
   const int balanced = markov.Generalization(solution, 1000);
-  EXPECT_EQ(solution.resets, 625);
+  EXPECT_EQ(solution.made, 625);  // a fresh brain for every start
   EXPECT_GT(balanced, 0);
   EXPECT_LE(balanced, 625);
 }

@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/common/forwarding_brain.h"
+
 #include "evorof/common/error.h"
 #include "evorof/common/rng.h"
 
@@ -24,14 +26,18 @@ class Affine : public Evolvable {
   void Mutate(Rng&, bool) override {}
   std::unique_ptr<Evolvable> Crossover(const Evolvable&, Rng&) const override { return Clone(); }
   std::unique_ptr<Evolvable> Clone() const override { return std::make_unique<Affine>(*this); }
-  void Reset() override { ++resets; }
-  void Step(std::span<const double> in, std::span<double> out) override {
+  std::unique_ptr<Brain> MakeBrain() const override {
+    ++made;
+    return std::make_unique<testing::ForwardingBrain<Affine>>(*this);
+  }
+  void OnReset() const {}
+  void OnStep(double, std::span<const double> in, std::span<double> out) const {
     out[0] = w0_ * in[0] + w1_ * in[1] + b_;
   }
   std::string Serialize() const override { return ""; }
   std::size_t size() const override { return 3; }
   ControllerShape shape() const override { return {2, 1}; }
-  int resets = 0;
+  mutable int made = 0;  ///< brains made: one per episode
 
  private:
   double w0_, w1_, b_;
@@ -45,7 +51,7 @@ double Expected(const Affine& proto, std::uint64_t seed) {
   for (int step = 1; step <= 3; ++step) {
     const double in[2] = {a, second};
     double out[1];
-    c.Step(in, out);
+    c.OnStep(0.0, in, out);
     const double target = 0.25 + 0.5 * a * step / 3.0;
     total -= (out[0] - target) * (out[0] - target);
     second = step / 3.0;
@@ -78,7 +84,7 @@ TEST(ExternalWrapperTest, RunsEpisodesOverTheProtocol) {
   EXPECT_NEAR(records[1][0].reported, Expected(b, 987654321), 1e-12);
   EXPECT_NEAR(records[2][0].reported, Expected(a, 5), 1e-12);
   EXPECT_EQ(records[0][0].steps, 3);
-  EXPECT_EQ(a.resets, 2);  // reset before each of its episodes
+  EXPECT_EQ(a.made, 2);  // a fresh brain for each of its episodes
   wrapper.Close();
 }
 
