@@ -35,13 +35,17 @@ require_found(GTest_FOUND "libgtest-dev libgmock-dev" "GoogleTest")
 if(NOT TARGET GTest::gmock)
   message(FATAL_ERROR "GoogleMock not found: install the Debian package 'libgmock-dev' (or run tools/setup)")
 endif()
-find_package(benchmark QUIET)
-require_found(benchmark_FOUND libbenchmark-dev "Google Benchmark")
-find_package(mujoco QUIET)
-require_found(mujoco_FOUND libmujoco-dev "MuJoCo (benchmark peer)")
-# Debian's mujoco target names the qhull headers, which come with another package
-if(NOT EXISTS /usr/include/libqhull_r)
-  message(FATAL_ERROR "qhull headers not found: install the Debian package 'libqhull-dev' (or run tools/setup)")
+# the benchmarks (tools/benchmarks) alone need Google Benchmark and MuJoCo:
+# with -DEVOROF_BENCHMARKS=OFF they are not looked for
+if(EVOROF_BENCHMARKS)
+  find_package(benchmark QUIET)
+  require_found(benchmark_FOUND libbenchmark-dev "Google Benchmark (EVOROF_BENCHMARKS=ON)")
+  find_package(mujoco QUIET)
+  require_found(mujoco_FOUND libmujoco-dev "MuJoCo (benchmark peer, EVOROF_BENCHMARKS=ON)")
+  # Debian's mujoco target names the qhull headers, which come with another package
+  if(NOT EXISTS /usr/include/libqhull_r)
+    message(FATAL_ERROR "qhull headers not found: install the Debian package 'libqhull-dev' (or run tools/setup)")
+  endif()
 endif()
 
 # pkg-config packages

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# configure fails, naming the Debian package, when one dependency is missing
+# configure fails, naming the Debian package, when one dependency is missing;
+# the benchmark peers (MuJoCo, Google Benchmark) are missing only with EVOROF_BENCHMARKS=ON
 set -u
 src=$1 fail=0
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
@@ -16,6 +17,13 @@ expect libtinyxml2-dev -DCMAKE_DISABLE_FIND_PACKAGE_tinyxml2=ON
 expect liburdfdom-dev -DCMAKE_DISABLE_FIND_PACKAGE_urdfdom=ON
 expect libtomlplusplus-dev -DCMAKE_DISABLE_FIND_PACKAGE_tomlplusplus=ON
 expect libspdlog-dev -DCMAKE_DISABLE_FIND_PACKAGE_spdlog=ON
-expect libmujoco-dev -DCMAKE_DISABLE_FIND_PACKAGE_mujoco=ON
+expect libmujoco-dev -DEVOROF_BENCHMARKS=ON -DCMAKE_DISABLE_FIND_PACKAGE_mujoco=ON
+expect libbenchmark-dev -DEVOROF_BENCHMARKS=ON -DCMAKE_DISABLE_FIND_PACKAGE_benchmark=ON
+# ... and only then: with EVOROF_BENCHMARKS=OFF configure succeeds without both
+no_peers=(-DCMAKE_DISABLE_FIND_PACKAGE_mujoco=ON -DCMAKE_DISABLE_FIND_PACKAGE_benchmark=ON)
+if ! out=$(cmake -S "$src" -B "$tmp/nobench" -DEVOROF_BENCHMARKS=OFF "${no_peers[@]}" 2>&1); then
+  echo "configure with EVOROF_BENCHMARKS=OFF failed without MuJoCo and Google Benchmark:"
+  echo "$out" | tail -5; fail=1
+fi
 PKG_CONFIG_LIBDIR=$tmp/none PKG_CONFIG_PATH= expect libode-dev
 exit $fail
