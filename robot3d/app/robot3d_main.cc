@@ -92,7 +92,7 @@ int main(int argc, char** argv) {
     if (bench_command->parsed()) return robot3d::app::Run(bench, true);
     if (check_command->parsed()) return robot3d::app::Check(check_file, check_packages);
     std::fputs(app.help().c_str(), stdout);
-  } catch (const robot3d::Error& e) {
+  } catch (const evorof::Error& e) {  // robot3d::Error too
     std::fprintf(stderr, "robot3d: %s\n", e.what());
     return evorof::kExitBadInput;
   } catch (const std::exception& e) {

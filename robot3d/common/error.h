@@ -1,10 +1,11 @@
 #pragma once
 // The error type of robot3d: bad input (URDF, arena, command line) with
-// the file and element it concerns. Executables print what() as one line on
-// stderr and exit with code 2.
+// the file and element it concerns. It is an evorof::Error, so one
+// `catch (const evorof::Error&)` reports bad input (exit code 2) for both;
+// a handler for robot3d::Error alone must come before one for evorof::Error.
 
-#include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "evorof/common/error.h"
 
@@ -14,16 +15,12 @@ using evorof::FormatError;
 using evorof::SourceLocation;
 
 /// Bad input to robot3d: a URDF element, an arena line, a command-line value.
-class Error : public std::runtime_error {
+class Error : public evorof::Error {
  public:
-  explicit Error(const std::string& message) : std::runtime_error(message) {}
+  explicit Error(const std::string& message) : evorof::Error(message) {}
   Error(SourceLocation where, const std::string& message)
-      : std::runtime_error(FormatError(where, message)), where_(std::move(where)) {}
-
-  const SourceLocation& where() const { return where_; }
-
- private:
-  SourceLocation where_;
+      : evorof::Error(std::move(where), message) {}
+  // what() and where() are evorof::Error's
 };
 
 }  // namespace robot3d
