@@ -1,0 +1,97 @@
+#!/usr/bin/env bash
+# The include layering of docs/architecture.md, checked on the sources:
+#   evorof/   includes no robot3d/ or experiments/ header, no ODE (<ode/...>), no GL/OSMesa;
+#   robot3d/  includes no experiments/ header; GL/OSMesa only in robot3d/render/ and robot3d/app/.
+# Every offending include is printed as FILE:LINE: INCLUDE-LINE (why); any one fails the test.
+#
+#   layering_test.sh ROOT [SKIP-PREFIX...]   check the tree at ROOT, skipping files whose path
+#                                            (relative to ROOT) starts with a SKIP-PREFIX
+#   layering_test.sh --self-check            plant forbidden includes in temporary trees and
+#                                            check that each is caught (and a clean tree passes)
+set -u
+exts=(--include='*.h' --include='*.hh' --include='*.hpp' --include='*.inc' --include='*.c'
+      --include='*.cc' --include='*.cpp' --include='*.cxx')
+include_of='^[[:space:]]*#[[:space:]]*include[[:space:]]*[<"](\.\./)*'
+project_headers='(robot3d|experiments)/'
+ode_headers='ode/'
+gl_headers='(GL|GLES[0-9]*|EGL|KHR)/|[^">]*[Oo][Ss][Mm]esa'
+
+check() {  # check ROOT [SKIP-PREFIX...]: prints offences, returns 1 when there are any
+  local root=$1; shift
+  local skip=("$@") found=0
+  for s in "${skip[@]}"; do echo "layering: not checking $s (skipped by the caller)"; done
+  # rule FOLDER PATTERN WHY [EXEMPT-PREFIX...]
+  rule() {
+    local folder=$1 pattern=$2 why=$3; shift 3
+    local exempt=("$@" "${skip[@]}") line file p
+    [ -d "$root/$folder" ] || return 0
+    while IFS= read -r line; do
+      file=${line%%:*}
+      for p in "${exempt[@]}"; do [[ $file == "$p"* ]] && continue 2; done
+      echo "$line   ($why)"; found=1
+    done < <(cd "$root" && grep -rnE "${exts[@]}" "$include_of($pattern)" "$folder" | sort)
+  }
+  rule evorof "$project_headers" "evorof must not include robot3d or experiments"
+  rule evorof "$ode_headers" "evorof must not include ODE"
+  rule evorof "$gl_headers" "evorof must not include GL or OSMesa"
+  rule robot3d 'experiments/' "robot3d must not include experiments"
+  rule robot3d "$gl_headers" "GL/OSMesa only in robot3d/render/ and robot3d/app/" \
+       robot3d/render/ robot3d/app/
+  return $found
+}
+
+self_check() {
+  local fail=0
+  tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT  # global: the trap runs after we return
+  tree() {  # tree NAME: a clean little tree
+    local t=$tmp/$1
+    mkdir -p "$t"/evorof/genome "$t"/evorof/app "$t"/robot3d/sim "$t"/robot3d/render \
+             "$t"/robot3d/app "$t"/experiments
+    printf '#include "evorof/genome/genome.h"\n#include <vector>\n' >"$t"/evorof/genome/genome.cc
+    printf '#include "evorof/common/error.h"\n#include <ode/ode.h>\n' >"$t"/robot3d/sim/state.cc
+    printf '#include <GL/osmesa.h>\n#include <GL/gl.h>\n' >"$t"/robot3d/render/renderer.cc
+    printf '#include <GL/gl.h>\n' >"$t"/robot3d/app/main.cc
+    printf '#include "robot3d/sim/state.h"\n#include "evorof/control/evolvable.h"\n' \
+           >"$t"/experiments/task.cc
+    echo "$t"
+  }
+  expect_clean() {  # expect_clean ROOT [SKIP...]
+    local out
+    if ! out=$(check "$@"); then echo "self-check: a clean tree failed:"; echo "$out"; fail=1; fi
+  }
+  expect_caught() {  # expect_caught NAME FILE LINE-TEXT [SKIP...]: plant LINE-TEXT as line 3 of FILE
+    local name=$1 file=$2 text=$3; shift 3
+    local t out; t=$(tree "$name")
+    mkdir -p "$(dirname "$t/$file")"
+    printf '// planted\n#include <string>\n%s\n' "$text" >"$t/$file"
+    if out=$(check "$t" "$@"); then
+      echo "self-check: '$text' in $file was not caught"; fail=1
+    elif ! grep -qF "$file:3:$text" <<<"$out"; then
+      echo "self-check: '$text' in $file was caught without naming $file:3:"; echo "$out"; fail=1
+    fi
+  }
+  expect_clean "$(tree clean)"
+  expect_caught a evorof/genome/genome.cc '#include "robot3d/sim/state.h"'
+  expect_caught b evorof/engine/engine.h '#include "experiments/locomotion/organism.h"'
+  expect_caught c evorof/network/rate_network.cc '#include <ode/ode.h>'
+  expect_caught d evorof/common/log.cc '#include <GL/osmesa.h>'
+  expect_caught e evorof/tasks/xor_task.h '#  include <GL/gl.h>'
+  expect_caught f robot3d/sim/step.cc '#include "experiments/organism_commands.h"'
+  expect_caught g robot3d/render/recorder.cc '#include "experiments/organism_commands.h"'
+  expect_caught h robot3d/sim/scene.cc '#include <GL/gl.h>'
+  expect_caught i robot3d/model/model.h '#include <GL/osmesa.h>'
+  # a skip prefix skips only the files under it
+  expect_caught j evorof/genome/genome.cc '#include "experiments/task.h"' evorof/app/
+  local t; t=$(tree k)
+  printf '#include "experiments/organism_commands.h"\n' >"$t"/evorof/app/main.cc
+  expect_clean "$t" evorof/app/
+  [ $fail -eq 0 ] && echo "layering self-check: every planted include was caught"
+  return $fail
+}
+
+if [ "${1:-}" = "--self-check" ]; then
+  self_check
+else
+  [ $# -ge 1 ] || { echo "usage: layering_test.sh ROOT [SKIP-PREFIX...] | --self-check" >&2; exit 2; }
+  if check "$@"; then echo "layering: no forbidden includes"; else exit 1; fi
+fi
