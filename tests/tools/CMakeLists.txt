@@ -20,3 +20,13 @@ add_test(NAME layering COMMAND ${PROJECT_SOURCE_DIR}/tests/tools/layering_test.s
                                ${layering_skip})
 add_test(NAME layering_self_check COMMAND ${PROJECT_SOURCE_DIR}/tests/tools/layering_test.sh --self-check)
 set_tests_properties(layering layering_self_check PROPERTIES LABELS unit)
+
+# a program linked with the evorof library alone runs and loads no ODE, GL/OSMesa or assimp;
+# --no-as-needed keeps every library of its link line a dependency that ldd reports
+add_executable(evorof_alone evorof_alone.cc)
+target_link_libraries(evorof_alone PRIVATE evorof::evorof project_warnings)
+target_link_options(evorof_alone PRIVATE LINKER:--no-as-needed)
+set_target_properties(evorof_alone PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
+add_test(NAME evorof_alone COMMAND ${PROJECT_SOURCE_DIR}/tests/tools/evorof_alone_test.sh
+                                   $<TARGET_FILE:evorof_alone> $<TARGET_FILE:robot3d_cli>)
+set_tests_properties(evorof_alone PROPERTIES LABELS unit)
