@@ -13,11 +13,7 @@ add_test(NAME published_robots COMMAND ${PROJECT_SOURCE_DIR}/tests/tools/publish
 set_tests_properties(published_robots PROPERTIES LABELS integration WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 
 # include layering (docs/architecture.md) on the real tree, and the check catching planted includes
-# layering_skip: folders the real-tree check skips. TEMPORARY: evorof/app/evorof_main.cc includes
-# experiments/ until the evorof executable moves out of evorof/; empty this list then.
-set(layering_skip evorof/app/)
-add_test(NAME layering COMMAND ${PROJECT_SOURCE_DIR}/tests/tools/layering_test.sh ${PROJECT_SOURCE_DIR}
-                               ${layering_skip})
+add_test(NAME layering COMMAND ${PROJECT_SOURCE_DIR}/tests/tools/layering_test.sh ${PROJECT_SOURCE_DIR})
 add_test(NAME layering_self_check COMMAND ${PROJECT_SOURCE_DIR}/tests/tools/layering_test.sh --self-check)
 set_tests_properties(layering layering_self_check PROPERTIES LABELS unit)
 

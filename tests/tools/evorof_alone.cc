@@ -25,13 +25,11 @@ int main() {
 
     const std::vector<double> inputs = {0.5, -0.25};
     std::vector<double> out(1), copy_out(1);
-    controller->Reset();
-    controller->Step(inputs, out);
+    controller->MakeBrain()->Step(0.0, inputs, out);
 
     std::unique_ptr<evorof::Evolvable> copy =
         factory.Load(controller->Serialize(), "evorof_alone genome");
-    copy->Reset();
-    copy->Step(inputs, copy_out);
+    copy->MakeBrain()->Step(0.0, inputs, copy_out);
 
     std::printf("%s genes=%zu out=%.17g copy=%.17g\n", controller->type().c_str(),
                 controller->size(), out[0], copy_out[0]);
