@@ -3,7 +3,8 @@
 
 add_library(experiments STATIC
   locomotion/organism_world.cc
-  locomotion/organism_environment.cc)
+  locomotion/organism_environment.cc
+  target_zone/target_zone_environment.cc)
 add_library(experiments::experiments ALIAS experiments)
 target_link_libraries(experiments PUBLIC evorof::evorof robot3d::robot3d PRIVATE project_warnings)
 

@@ -6,7 +6,8 @@
 //   WxH]]
 //
 // It sits above both libraries: it registers the experiments' environments
-// (organism locomotion, docs/locomotion.md) with the framework, whose engine
+// (organism locomotion, docs/locomotion.md; the target_zone example,
+// docs/extending.md) with the framework, whose engine
 // runs every experiment file.
 
 #include <cstdio>
@@ -20,9 +21,11 @@
 #include "evorof/wrapper/environment.h"
 #include "experiments/app/organism_commands.h"
 #include "experiments/locomotion/organism_environment.h"
+#include "experiments/target_zone/target_zone_environment.h"
 
 int main(int argc, char** argv) {
   evorof::locomotion::RegisterOrganismEnvironment(evorof::EnvironmentRegistry::Instance());
+  evorof::target_zone::RegisterTargetZoneEnvironment(evorof::EnvironmentRegistry::Instance());
 
   CLI::App app{"evorof: evolve controllers (CGE genomes as rate or spiking networks)"};
   app.set_version_flag("--version", std::string("evorof ") + evorof::kVersion);

@@ -8,3 +8,5 @@ add_dependencies(organism_cli_test evorof_cli)
 # experiment checks of the shipped caterpillar file (tens of seconds): not in tools/test
 project_test(locomotion_slow_test SOURCES locomotion_slow_test.cc LIBS experiments::experiments
              LABELS slow)
+# the target_zone example of docs/extending.md: wheel physics, inputs, evolution, bad input
+project_test(target_zone_test SOURCES target_zone_test.cc LIBS experiments::experiments)

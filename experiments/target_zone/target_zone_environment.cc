@@ -1,0 +1,267 @@
+#include "experiments/target_zone/target_zone_environment.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "evorof/common/error.h"
+#include "evorof/common/log.h"
+#include "evorof/common/rng.h"
+#include "robot3d/common/error.h"
+#include "robot3d/model/model.h"
+#include "robot3d/sim/state.h"
+
+namespace evorof::target_zone {
+
+namespace {
+
+// A joint counts as a wheel when its axis is within 45 degrees of the robot's y axis.
+constexpr double kLateralAxis = std::numbers::sqrt2 / 2;
+// A wheel this close to the centre line (m) drives with the mean of both sides.
+constexpr double kCentreLine = 1e-3;
+
+// ---------------------------------------------------------------------------
+// Everything this environment asks of robot3d::State is in this block.
+// ---------------------------------------------------------------------------
+
+// The robot's position (x, y) and heading (rad) from its main link's pose.
+Eigen::Vector3d ReadPose(const robot3d::State& state, int module) {
+  const Eigen::Vector3d p = state.ModulePosition(module);
+  const Eigen::Vector3d forward = state.Imu(module).orientation * Eigen::Vector3d::UnitX();
+  return {p.x(), p.y(), std::atan2(forward.y(), forward.x())};
+}
+
+// Holds the other actuated joints (e.g. the Scout's head hinge) straight.
+void HoldJoints(robot3d::State& state, const std::vector<int>& joints) {
+  for (int j : joints) state.SetJointTarget(j, 0.0);
+}
+
+// Wheel speeds from the outputs (left, right) in [-1, 1], then one control tick.
+void DriveAndStep(const robot3d::Model& model, robot3d::State& state,
+                  const std::vector<Wheel>& wheels, double left, double right,
+                  const TargetZoneSettings& s) {
+  for (const Wheel& w : wheels) {
+    const double u = w.side > 0 ? left : w.side < 0 ? right : 0.5 * (left + right);
+    state.SetJointVelocity(w.joint, w.forward * u * w.max_speed);
+  }
+  for (int k = 0; k < s.steps_per_tick && !state.diverged(); ++k)
+    robot3d::Step(model, state, s.physics_dt_s);
+}
+
+// 1 - distance / range of each IR sensor (0: nothing in range).
+void ReadIr(robot3d::State& state, const robot3d::Model& model, const std::vector<int>& sensors,
+            std::span<double> out) {
+  state.UpdateIrSensors();
+  for (std::size_t k = 0; k < sensors.size(); ++k) {
+    const double range = model.ir_sensors[static_cast<std::size_t>(sensors[k])].range;
+    out[k] = 1.0 - state.ir_distance(sensors[k]) / range;
+  }
+}
+
+// ---------------------------------------------------------------------------
+
+double Clamp(double o) { return std::isfinite(o) ? std::clamp(o, -1.0, 1.0) : 0.0; }
+
+double Wrap(double a) { return std::remainder(a, 2 * std::numbers::pi); }
+
+const std::vector<std::string> kMetrics = {"progress_m", "final_distance_m", "in_zone",
+                                           "time_in_zone_s", "final_x_m", "final_y_m"};
+
+}  // namespace
+
+TargetZoneSettings ReadTargetZoneSettings(ConfigSection& c, const EnvironmentContext& context) {
+  TargetZoneSettings s;
+  s.robot = c.String("robot", s.robot);
+  s.arena = c.String("arena", "");
+  const std::string name = c.String("target_name", "");
+  const bool named = !name.empty();
+  const bool explicit_target = c.Has("target");
+  const std::vector<double> target = c.Numbers("target", {s.target.x(), s.target.y()}, 2);
+  const bool explicit_radius = c.Has("target_radius_m");
+  s.target_radius_m = c.Number("target_radius_m", s.target_radius_m, 1e-3, 1e3);
+  s.episode_s = c.Number("episode_s", s.episode_s, 0.01, 3600.0);
+  s.physics_dt_s = c.Number("physics_dt_s", s.physics_dt_s, 1e-4, 0.05);
+  s.steps_per_tick = static_cast<int>(c.Integer("steps_per_tick", s.steps_per_tick, 1, 1000));
+  s.iterations = static_cast<int>(c.Integer("iterations", s.iterations, 1, 1000));
+  s.zone_bonus = c.Number("zone_bonus", s.zone_bonus, 0.0, 1e6);
+  s.ir_inputs = c.Boolean("ir_inputs", s.ir_inputs);
+  s.wheel_speed_rad_s = c.Number("wheel_speed_rad_s", 0.0, 0.0, 1e4);
+  s.seed = static_cast<std::uint64_t>(c.Integer(
+      "seed", static_cast<std::int64_t>(DeriveSeed(context.run_seed, "target-zone-simulation") >> 1),
+      0, std::numeric_limits<std::int64_t>::max()));
+
+  auto where = [&](const std::string& key) {
+    return SourceLocation{c.file(), 0, c.path() + "." + key};
+  };
+  // the target: explicit, or a `target` line of the arena (by name, or its first)
+  robot3d::Arena arena;
+  if (!s.arena.empty()) {
+    try {
+      arena = robot3d::LoadArenaFile(s.arena);
+    } catch (const robot3d::Error& e) {
+      throw Error(where("arena"), e.what());
+    }
+  }
+  if (explicit_target) {
+    if (named) throw Error(where("target_name"), "give either target or target_name, not both");
+    s.target = {target[0], target[1]};
+  } else if (!arena.targets.empty() || named) {
+    if (explicit_radius)
+      throw Error(where("target_radius_m"), "the arena's target zone has its own radius");
+    const robot3d::TargetZone* zone = nullptr;
+    std::string names;
+    for (const robot3d::TargetZone& t : arena.targets) {
+      if (!zone && (!named || t.name == name)) zone = &t;
+      names += (names.empty() ? "" : ", ") + t.name;
+    }
+    if (!zone)
+      throw Error(where("target_name"),
+                  "no target '" + name + "' in " + (s.arena.empty() ? "the default arena" : s.arena) +
+                      (names.empty() ? " (it has none)" : " (it has: " + names + ")"));
+    s.target = zone->center;
+    s.target_radius_m = zone->radius;
+  }
+  return s;
+}
+
+TargetZoneEnvironment::TargetZoneEnvironment(TargetZoneSettings settings, std::string file)
+    : settings_(std::move(settings)) {
+  const SourceLocation robot_key{file, 0, "environment.robot"};
+  try {
+    model_ = std::make_unique<robot3d::Model>(robot3d::LoadModel(settings_.robot));
+  } catch (const robot3d::Error& e) {
+    throw Error(robot_key, e.what());
+  }
+  const robot3d::Model& m = *model_;
+  // the robot frame: the main link of the module that owns the root body, at spawn
+  module_ = m.root_body >= 0 ? std::max(0, m.bodies[static_cast<std::size_t>(m.root_body)].module) : 0;
+  const robot3d::ModelLink& frame_link =
+      m.links[static_cast<std::size_t>(m.modules[static_cast<std::size_t>(module_)].main_link)];
+  const Eigen::Isometry3d frame =
+      frame_link.body >= 0 ? m.bodies[static_cast<std::size_t>(frame_link.body)].spawn * frame_link.offset
+                           : frame_link.offset;
+  // wheels: continuous joints with a sideways axis; forward is +x of the robot frame
+  bool continuous = false;
+  for (std::size_t j = 0; j < m.joints.size(); ++j) {
+    const robot3d::ModelJoint& joint = m.joints[j];
+    if (joint.type != robot3d::JointType::kContinuous) {
+      if (joint.actuated()) held_joints_.push_back(static_cast<int>(j));
+      continue;
+    }
+    continuous = true;
+    const Eigen::Vector3d anchor = frame.inverse() * joint.anchor;
+    const Eigen::Vector3d axis = frame.linear().transpose() * joint.axis;
+    if (std::abs(axis.y()) < kLateralAxis) continue;  // not a drive wheel: left passive
+    Wheel w;
+    w.joint = static_cast<int>(j);
+    w.side = anchor.y() > kCentreLine ? 1 : anchor.y() < -kCentreLine ? -1 : 0;
+    // spinning by w about a sideways axis a rolls the robot along +x at w * r * a.y
+    w.forward = axis.y() > 0 ? 1.0 : -1.0;
+    w.max_speed = settings_.wheel_speed_rad_s > 0 ? settings_.wheel_speed_rad_s : joint.velocity;
+    if (!(w.max_speed > 0))
+      throw Error(SourceLocation{file, 0, "environment.wheel_speed_rad_s"},
+                  "joint '" + joint.name + "' of " + settings_.robot +
+                      " has no velocity limit: give the wheel speed");
+    wheels_.push_back(w);
+  }
+  if (wheels_.empty())
+    throw Error(robot_key, settings_.robot + (continuous ? ": no continuous joint turns about the robot's "
+                                                          "y axis (a wheel)"
+                                                        : ": no continuous joints (wheels) to drive"));
+  const bool left = std::any_of(wheels_.begin(), wheels_.end(), [](const Wheel& w) { return w.side > 0; });
+  const bool right = std::any_of(wheels_.begin(), wheels_.end(), [](const Wheel& w) { return w.side < 0; });
+  if (!left || !right)
+    throw Error(robot_key, settings_.robot + ": wheels on one side only (" + (left ? "left" : "right") +
+                               "); the robot cannot steer");
+  if (settings_.ir_inputs)
+    for (std::size_t k = 0; k < m.ir_sensors.size(); ++k) ir_sensors_.push_back(static_cast<int>(k));
+
+  robot3d::SimOptions options;
+  options.iterations = settings_.iterations;
+  options.seed = settings_.seed;
+  if (!settings_.arena.empty()) {
+    try {
+      options.arena = robot3d::LoadArenaFile(settings_.arena);
+    } catch (const robot3d::Error& e) {
+      throw Error(SourceLocation{file, 0, "environment.arena"}, e.what());
+    }
+  }
+  state_ = std::make_unique<robot3d::State>(*model_, options);
+  Reset();
+}
+
+TargetZoneEnvironment::~TargetZoneEnvironment() = default;
+
+ControllerShape TargetZoneEnvironment::shape() const {
+  return {3 + static_cast<int>(ir_sensors_.size()), 2,
+          settings_.physics_dt_s * settings_.steps_per_tick};
+}
+
+std::vector<std::string> TargetZoneEnvironment::metric_names() const { return kMetrics; }
+
+void TargetZoneEnvironment::Reset() {
+  state_->Reset();
+  HoldJoints(*state_, held_joints_);
+  const Eigen::Vector3d pose = Pose();
+  initial_distance_ = std::max(1e-6, (settings_.target - pose.head<2>()).norm());
+}
+
+Eigen::Vector3d TargetZoneEnvironment::Pose() const { return ReadPose(*state_, module_); }
+
+void TargetZoneEnvironment::Observe(std::span<double> in) {
+  const Eigen::Vector3d pose = Pose();
+  const Eigen::Vector2d to_target = settings_.target - pose.head<2>();
+  const double bearing = Wrap(std::atan2(to_target.y(), to_target.x()) - pose.z());
+  in[0] = to_target.norm() / initial_distance_;
+  in[1] = std::sin(bearing);
+  in[2] = std::cos(bearing);
+  if (!ir_sensors_.empty()) ReadIr(*state_, *model_, ir_sensors_, in.subspan(3));
+}
+
+void TargetZoneEnvironment::Act(std::span<const double> out) {
+  DriveAndStep(*model_, *state_, wheels_, Clamp(out[0]), Clamp(out[1]), settings_);
+}
+
+EpisodeRecord TargetZoneEnvironment::RunEpisode(Evolvable& controller, std::uint64_t /*seed*/) {
+  Reset();
+  controller.Reset();
+  const double tick = settings_.physics_dt_s * settings_.steps_per_tick;
+  const long ticks = std::max(1L, std::lround(settings_.episode_s / tick));
+  std::vector<double> in(static_cast<std::size_t>(shape().inputs)), out(2);
+  auto inside = [&] { return (settings_.target - Pose().head<2>()).norm() <= settings_.target_radius_m; };
+  double time_in_zone = 0.0;
+  long t = 0;
+  for (; t < ticks && !state_->diverged(); ++t) {
+    Observe(in);
+    controller.Step(in, out);
+    Act(out);
+    if (inside()) time_in_zone += tick;
+  }
+  EpisodeRecord r;
+  r.steps = t;
+  r.max_steps = ticks;
+  const Eigen::Vector3d pose = Pose();
+  const double final_distance = (settings_.target - pose.head<2>()).norm();
+  const bool in_zone = !state_->diverged() && final_distance <= settings_.target_radius_m;
+  const double progress = initial_distance_ - final_distance;
+  r.success = in_zone;
+  r.reported = progress + (in_zone ? settings_.zone_bonus : 0.0);
+  if (state_->diverged()) {
+    Logger("target_zone")->warn("simulation diverged ({})", state_->divergence());
+    r.reported = -std::numeric_limits<double>::infinity();
+  }
+  const double values[] = {progress,     final_distance, in_zone ? 1.0 : 0.0,
+                           time_in_zone, pose.x(),       pose.y()};
+  for (std::size_t k = 0; k < kMetrics.size(); ++k) r.metrics.push_back({kMetrics[k], values[k]});
+  return r;
+}
+
+void RegisterTargetZoneEnvironment(EnvironmentRegistry& registry) {
+  registry.Register("target_zone", [](ConfigSection& config, const EnvironmentContext& context) {
+    return std::make_unique<TargetZoneEnvironment>(ReadTargetZoneSettings(config, context),
+                                                   config.file());
+  });
+}
+
+}  // namespace evorof::target_zone

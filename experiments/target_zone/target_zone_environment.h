@@ -1,0 +1,102 @@
+#pragma once
+// Driving a wheeled robot to a target zone: the worked example of
+// docs/extending.md (one environment file, one registration line).
+//
+// One agent: a wheeled robot3d robot (models/scout.urdf by default) whose
+// controller sees the distance and bearing to a target zone and sets one wheel
+// speed per side. The episode starts from the robot's spawn pose (at the origin,
+// facing +x) and lasts `episode_s`; the reported objective is the progress
+// towards the target (initial - final distance) plus `zone_bonus` when the
+// episode ends inside the zone, which is the success criterion.
+//
+// Any URDF with continuous joints works: a continuous joint whose axis points
+// sideways in the robot frame is a wheel, on the left or the right by where it
+// sits (y of its anchor in the robot frame), never by its name.
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "evorof/wrapper/environment.h"
+
+namespace robot3d {
+struct Model;
+class State;
+}  // namespace robot3d
+
+namespace evorof::target_zone {
+
+/// The [environment] keys of type = "target_zone" (docs/extending.md).
+struct TargetZoneSettings {
+  std::string robot = "models/scout.urdf";  ///< URDF path, relative to the working directory
+  std::string arena;                        ///< arena file ("": flat ground)
+  Eigen::Vector2d target{0.8, 0.6};         ///< zone centre (m, world)
+  double target_radius_m = 0.2;             ///< zone radius (m)
+  double episode_s = 8.0;                   ///< simulated time per episode (s)
+  double physics_dt_s = 0.005;              ///< physics step (s)
+  int steps_per_tick = 4;                   ///< physics steps per control tick
+  int iterations = 20;                      ///< QuickStep iterations (10: wheels track poorly)
+  double zone_bonus = 1.0;                  ///< added to the objective when ending in the zone
+  bool ir_inputs = false;                   ///< the robot's IR sensors as further inputs
+  double wheel_speed_rad_s = 0.0;           ///< output 1 (0: each wheel's URDF velocity limit)
+  std::uint64_t seed = 1;                   ///< simulator seed (ODE, IR noise)
+};
+
+/// Reads the keys (the caller reads `type` and `workers` and calls Finish()).
+TargetZoneSettings ReadTargetZoneSettings(ConfigSection& config, const EnvironmentContext& context);
+
+/// What the robot's controller drives: its wheels, found in the model.
+struct Wheel {
+  int joint = -1;       ///< index into robot3d::Model::joints
+  int side = 0;         ///< +1 left (y > 0 in the robot frame), -1 right, 0 on the centre line
+  double forward = 1;   ///< +1 or -1: the sign of a joint velocity that drives the robot forward
+  double max_speed = 0; ///< rad/s at output 1
+};
+
+class TargetZoneEnvironment : public SingleAgentEnvironment {
+ public:
+  /// Loads the robot and the arena; throws evorof::Error naming the key
+  /// (`environment.robot`, `environment.arena`, ...) when they do not fit.
+  explicit TargetZoneEnvironment(TargetZoneSettings settings, std::string file = "");
+  ~TargetZoneEnvironment() override;
+
+  std::string type() const override { return "target_zone"; }
+  /// inputs: distance / initial distance, sin and cos of the bearing, then the IR
+  /// sensors (with ir_inputs); outputs: left and right wheel speed in [-1, 1]
+  ControllerShape shape() const override;
+  EpisodeRecord RunEpisode(Evolvable& controller, std::uint64_t seed) override;
+  std::vector<std::string> metric_names() const override;
+  std::string default_fitness() const override { return "reported"; }
+  bool has_success_criterion() const override { return true; }
+
+  // for tests and tools
+  const TargetZoneSettings& settings() const { return settings_; }
+  const std::vector<Wheel>& wheels() const { return wheels_; }
+  /// Back to the spawn pose.
+  void Reset();
+  /// The controller's inputs in the current state.
+  void Observe(std::span<double> inputs);
+  /// Sets the wheels from outputs (left, right) and runs one control tick.
+  void Act(std::span<const double> outputs);
+  /// The robot's position (m, ground plane) and heading (rad, its +x from world +x).
+  Eigen::Vector3d Pose() const;
+
+ private:
+  TargetZoneSettings settings_;
+  std::unique_ptr<robot3d::Model> model_;
+  std::unique_ptr<robot3d::State> state_;
+  int module_ = 0;                  ///< the module whose main link is the robot frame
+  std::vector<Wheel> wheels_;
+  std::vector<int> held_joints_;    ///< other actuated joints, held at 0
+  std::vector<int> ir_sensors_;
+  double initial_distance_ = 1.0;
+};
+
+/// Registers "target_zone".
+void RegisterTargetZoneEnvironment(EnvironmentRegistry& registry);
+
+}  // namespace evorof::target_zone
