@@ -76,10 +76,6 @@ TargetZoneSettings ReadTargetZoneSettings(ConfigSection& c, const EnvironmentCon
   s.arena = c.String("arena", "");
   const std::string name = c.String("target_name", "");
   const bool named = !name.empty();
-  const bool explicit_target = c.Has("target");
-  const std::vector<double> target = c.Numbers("target", {s.target.x(), s.target.y()}, 2);
-  const bool explicit_radius = c.Has("target_radius_m");
-  s.target_radius_m = c.Number("target_radius_m", s.target_radius_m, 1e-3, 1e3);
   s.episode_s = c.Number("episode_s", s.episode_s, 0.01, 3600.0);
   s.physics_dt_s = c.Number("physics_dt_s", s.physics_dt_s, 1e-4, 0.05);
   s.steps_per_tick = static_cast<int>(c.Integer("steps_per_tick", s.steps_per_tick, 1, 1000));
@@ -103,12 +99,16 @@ TargetZoneSettings ReadTargetZoneSettings(ConfigSection& c, const EnvironmentCon
       throw Error(where("arena"), e.what());
     }
   }
-  if (explicit_target) {
+  // `target` and `target_radius_m` are read (and so written to config.toml) only when
+  // they are used: then the resolved file reproduces the run
+  if (c.Has("target") || (arena.targets.empty() && !named)) {
     if (named) throw Error(where("target_name"), "give either target or target_name, not both");
+    const std::vector<double> target = c.Numbers("target", {s.target.x(), s.target.y()}, 2);
     s.target = {target[0], target[1]};
-  } else if (!arena.targets.empty() || named) {
-    if (explicit_radius)
-      throw Error(where("target_radius_m"), "the arena's target zone has its own radius");
+    s.target_radius_m = c.Number("target_radius_m", s.target_radius_m, 1e-3, 1e3);
+  } else {
+    if (c.Has("target_radius_m"))
+      throw Error(where("target_radius_m"), "only with target: the arena's zone has its own radius");
     const robot3d::TargetZone* zone = nullptr;
     std::string names;
     for (const robot3d::TargetZone& t : arena.targets) {

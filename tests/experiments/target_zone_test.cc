@@ -2,6 +2,8 @@
 // evolution of the shipped experiment, and bad input.
 
 #include <cmath>
+#include <fstream>
+#include <sstream>
 #include <memory>
 #include <numbers>
 #include <string>
@@ -145,6 +147,10 @@ TEST(TargetZone, TargetFromTheArena) {
   Experiment e = Build("arena = 'models/arenas/targets.arena'\ntarget_name = 'left'");
   EXPECT_EQ(Env(e).settings().target, Eigen::Vector2d(0.0, 1.0));
   EXPECT_EQ(Env(e).settings().target_radius_m, 0.2);
+  // the resolved configuration (config.toml) builds the same environment again
+  Experiment again = BuildExperiment(e.resolved, "config.toml", FactoryControllers(), FactoryLoader());
+  EXPECT_EQ(Env(again).settings().target, Eigen::Vector2d(0.0, 1.0));
+  EXPECT_EQ(Env(again).settings().seed, Env(e).settings().seed);
   Experiment first = Build("arena = 'models/arenas/targets.arena'");
   EXPECT_EQ(Env(first).settings().target, Eigen::Vector2d(1.0, 0.0));  // "ahead", the first
 }
@@ -193,6 +199,25 @@ TEST(TargetZone, ShippedExperimentSolvesIt) {
     EXPECT_TRUE(s.solved) << "seed " << seed;
     EXPECT_LE(s.evaluations, 300) << "seed " << seed;
   }
+}
+
+// every [environment] key it reads is in the keys table of docs/extending.md
+TEST(TargetZone, EveryKeyIsDocumented) {
+  std::ifstream in("docs/extending.md");
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string docs = text.str();
+  ASSERT_FALSE(docs.empty());
+  int keys = 0;
+  for (const char* target : {"target = [1.0, 0.0]", "arena = 'models/arenas/targets.arena'"}) {
+    Experiment e = Build(target);
+    for (auto&& [key, value] : *e.resolved["environment"].as_table()) {
+      ++keys;
+      EXPECT_NE(docs.find("| `" + std::string(key.str()) + "` |"), std::string::npos)
+          << "environment." << key.str() << " is not in docs/extending.md";
+    }
+  }
+  EXPECT_GT(keys, 25);
 }
 
 TEST(TargetZone, BadInputNamesTheKey) {
