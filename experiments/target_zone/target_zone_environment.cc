@@ -32,9 +32,10 @@ Eigen::Vector3d ReadPose(const robot3d::State& state, int module) {
   return {p.x(), p.y(), std::atan2(forward.y(), forward.x())};
 }
 
-// Holds the other actuated joints (e.g. the Scout's head hinge) straight.
-void HoldJoints(robot3d::State& state, const std::vector<int>& joints) {
-  for (int j : joints) state.SetJointTarget(j, 0.0);
+// Back to the spawn pose; the other actuated joints (e.g. the Scout's head hinge) held straight.
+void ResetToSpawn(robot3d::State& state, const std::vector<int>& held_joints) {
+  state.Reset();
+  for (int j : held_joints) state.SetJointTarget(j, 0.0);
 }
 
 // Wheel speeds from the outputs (left, right) in [-1, 1], then one control tick.
@@ -201,8 +202,7 @@ ControllerShape TargetZoneEnvironment::shape() const {
 std::vector<std::string> TargetZoneEnvironment::metric_names() const { return kMetrics; }
 
 void TargetZoneEnvironment::Reset() {
-  state_->Reset();
-  HoldJoints(*state_, held_joints_);
+  ResetToSpawn(*state_, held_joints_);
   const Eigen::Vector3d pose = Pose();
   initial_distance_ = std::max(1e-6, (settings_.target - pose.head<2>()).norm());
 }
