@@ -225,7 +225,7 @@ void TargetZoneEnvironment::Act(std::span<const double> out) {
 
 EpisodeRecord TargetZoneEnvironment::RunEpisode(Evolvable& controller, std::uint64_t /*seed*/) {
   Reset();
-  controller.Reset();
+  const std::unique_ptr<Brain> brain = controller.MakeBrain();
   const double tick = settings_.physics_dt_s * settings_.steps_per_tick;
   const long ticks = std::max(1L, std::lround(settings_.episode_s / tick));
   std::vector<double> in(static_cast<std::size_t>(shape().inputs)), out(2);
@@ -234,7 +234,7 @@ EpisodeRecord TargetZoneEnvironment::RunEpisode(Evolvable& controller, std::uint
   long t = 0;
   for (; t < ticks && !state_->diverged(); ++t) {
     Observe(in);
-    controller.Step(in, out);
+    brain->Step(tick, in, out);
     Act(out);
     if (inside()) time_in_zone += tick;
   }
