@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "evorof/common/error.h"
+#include "evorof/common/options.h"
 #include "evorof/genome/text_format.h"
 
 namespace evorof {
@@ -20,42 +21,21 @@ double Wrap(double phase) {
   return phase < kTwoPi ? phase : 0.0;
 }
 
-CpgOptions ReadCpgOptions(ConfigSection& config) {
-  CpgOptions o;
-  o.network = config.String("network_type", "snn", {"snn", "ann"});
-  o.frequency_hz = config.Number("frequency_hz", o.frequency_hz, 0.0, 100.0);
-  o.amplitude_min_rad = config.Number("amplitude_min_rad", o.amplitude_min_rad, 0.0, 3.2);
-  o.amplitude_max_rad = config.Number("amplitude_max_rad", o.amplitude_max_rad, 0.0, 3.2);
+// the cross-field rules of the options, `fail` naming the key
+template <class Fail>
+void CheckCpgOptions(const CpgOptions& o, Fail fail) {
   if (o.amplitude_min_rad > o.amplitude_max_rad)
-    throw Error(SourceLocation{config.file(), 0, config.path() + ".amplitude_min_rad"},
-                "must not be above amplitude_max_rad");
-  o.phase_shift_max_rad =
-      config.Number("phase_shift_max_rad", o.phase_shift_max_rad, 0.0, 2 * kTwoPi);
-  o.frequency_output = config.Boolean("frequency_output", o.frequency_output);
-  o.frequency_range_hz = config.Number("frequency_range_hz", o.frequency_range_hz, 0.0, 100.0);
-  o.offset_output = config.Boolean("offset_output", o.offset_output);
-  o.offset_max_rad = config.Number("offset_max_rad", o.offset_max_rad, 0.0, 3.2);
-  o.output_min = config.Number("output_min", o.output_min, -1e6, 1e6);
-  o.output_max = config.Number("output_max", o.output_max, -1e6, 1e6);
-  if (!(o.output_max > o.output_min))
-    throw Error(SourceLocation{config.file(), 0, config.path() + ".output_max"},
-                "must be above output_min");
-  return o;
+    fail("amplitude_min_rad", "must not be above amplitude_max_rad");
+  if (!(o.output_max > o.output_min)) fail("output_max", "must be above output_min");
 }
 
-// the settings lines of the text format, in order
-std::vector<std::pair<std::string, std::string>> Settings(const CpgOptions& o) {
-  return {{"network_type", o.network},
-          {"frequency_hz", FormatExact(o.frequency_hz)},
-          {"amplitude_min_rad", FormatExact(o.amplitude_min_rad)},
-          {"amplitude_max_rad", FormatExact(o.amplitude_max_rad)},
-          {"phase_shift_max_rad", FormatExact(o.phase_shift_max_rad)},
-          {"frequency_output", o.frequency_output ? "true" : "false"},
-          {"frequency_range_hz", FormatExact(o.frequency_range_hz)},
-          {"offset_output", o.offset_output ? "true" : "false"},
-          {"offset_max_rad", FormatExact(o.offset_max_rad)},
-          {"output_min", FormatExact(o.output_min)},
-          {"output_max", FormatExact(o.output_max)}};
+CpgOptions ReadCpgOptions(ConfigSection& config) {
+  CpgOptions o;
+  ReadFields(o, config);
+  CheckCpgOptions(o, [&](const std::string& key, const std::string& message) {
+    throw Error(SourceLocation{config.file(), 0, config.path() + "." + key}, message);
+  });
+  return o;
 }
 
 // the running oscillator of one module
@@ -166,7 +146,7 @@ std::string CpgController::Serialize() const {
   std::ostringstream out;
   out << "evorof-genome 1 cpg\n";
   out << "inputs " << inputs_ << "\n";
-  for (const auto& [key, value] : Settings(options_)) out << key << ' ' << value << "\n";
+  for (const auto& [key, value] : FieldsToText(options_)) out << key << ' ' << value << "\n";
   out << "network\n" << network_->Serialize();
   return out.str();
 }
@@ -179,9 +159,7 @@ std::unique_ptr<CpgController> CpgController::Load(const std::string& text,
   std::string line;
   std::getline(in, line);
   int number = 1;
-  CpgOptions o;
-  int inputs = -1;
-  std::vector<std::string> seen;
+  std::vector<TextSetting> settings;
   bool network = false;
   while (std::getline(in, line)) {
     ++number;
@@ -194,70 +172,28 @@ std::unique_ptr<CpgController> CpgController::Load(const std::string& text,
       network = true;
       break;
     }
-    auto fail = [&](const std::string& message) {
-      throw Error(SourceLocation{source, number, key}, message);
-    };
-    if (!(words >> value) || (words >> extra)) fail("expected one value");
-    if (std::find(seen.begin(), seen.end(), key) != seen.end()) fail("given twice");
-    seen.push_back(key);
-    auto number_value = [&](double min, double max) {
-      std::size_t used = 0;
-      double v = 0.0;
-      try {
-        v = std::stod(value, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used != value.size() || !std::isfinite(v)) fail("not a number: '" + value + "'");
-      if (v < min || v > max)
-        fail("value " + value + " is out of range [" + FormatExact(min) + ", " + FormatExact(max) +
-             "]");
-      return v;
-    };
-    auto boolean = [&] {
-      if (value != "true" && value != "false") fail("expected true or false");
-      return value == "true";
-    };
-    if (key == "inputs") {
-      inputs = static_cast<int>(number_value(0, 100000));
-      if (std::to_string(inputs) != value) fail("expected an integer");
-    } else if (key == "network_type") {
-      if (value != "snn" && value != "ann") fail("unknown network type '" + value + "'");
-      o.network = value;
-    } else if (key == "frequency_hz") {
-      o.frequency_hz = number_value(0.0, 100.0);
-    } else if (key == "tick_s") {
-      // written by earlier versions; the tick is the environment's now
-      number_value(1e-5, 1.0);
-    } else if (key == "amplitude_min_rad") {
-      o.amplitude_min_rad = number_value(0.0, 3.2);
-    } else if (key == "amplitude_max_rad") {
-      o.amplitude_max_rad = number_value(0.0, 3.2);
-    } else if (key == "phase_shift_max_rad") {
-      o.phase_shift_max_rad = number_value(0.0, 2 * kTwoPi);
-    } else if (key == "frequency_output") {
-      o.frequency_output = boolean();
-    } else if (key == "frequency_range_hz") {
-      o.frequency_range_hz = number_value(0.0, 100.0);
-    } else if (key == "offset_output") {
-      o.offset_output = boolean();
-    } else if (key == "offset_max_rad") {
-      o.offset_max_rad = number_value(0.0, 3.2);
-    } else if (key == "output_min") {
-      o.output_min = number_value(-1e6, 1e6);
-    } else if (key == "output_max") {
-      o.output_max = number_value(-1e6, 1e6);
-    } else {
-      fail("unknown cpg setting");
-    }
+    if (!(words >> value) || (words >> extra))
+      throw Error(SourceLocation{source, number, key}, "expected one value");
+    settings.push_back({key, value, number});
   }
+  // the shape's inputs, then the options (tick_s, written by earlier versions, is ignored:
+  // the tick is the environment's)
+  int inputs = -1;
+  for (const TextSetting& s : settings) {
+    if (s.key != "inputs") continue;
+    if (inputs >= 0) throw Error(SourceLocation{source, s.line, s.key}, "given twice");
+    if (s.value.empty() || s.value.size() > 6 ||
+        s.value.find_first_not_of("0123456789") != std::string::npos)
+      throw Error(SourceLocation{source, s.line, s.key}, "expected an integer");
+    inputs = std::stoi(s.value);
+  }
+  CpgOptions o;
+  FieldsFromText(o, settings, source, {"inputs", "tick_s"});
   if (inputs < 0) throw Error(SourceLocation{source, 0, "inputs"}, "missing");
   if (!network) throw Error(SourceLocation{source, number, "network"}, "missing network genome");
-  if (!(o.output_max > o.output_min))
-    throw Error(SourceLocation{source, 0, "output_max"}, "must be above output_min");
-  if (o.amplitude_min_rad > o.amplitude_max_rad)
-    throw Error(SourceLocation{source, 0, "amplitude_min_rad"},
-                "must not be above amplitude_max_rad");
+  CheckCpgOptions(o, [&](const std::string& key, const std::string& message) {
+    throw Error(SourceLocation{source, 0, key}, message);
+  });
   std::string rest((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   std::unique_ptr<Evolvable> net = ControllerFactory::Instance().Load(
       rest, source + " (network, after line " + std::to_string(number) + ")");

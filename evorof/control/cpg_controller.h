@@ -30,6 +30,27 @@ struct CpgOptions {
   double offset_max_rad = 0.5;                          ///< |θ0| at the ends of the range, rad
   double output_min = 0.0;  ///< network output mapped to the bottom of each range
   double output_max = 1.0;  ///< network output mapped to the top of each range
+
+  /// Every option once: [controller] keys, genome text settings and the docs
+  /// table (docs/locomotion.md) are made from this (evorof/common/options.h).
+  template <class Visitor>
+  void Fields(Visitor& v) {
+    v.Choice("network_type", network, {"snn", "ann"},
+             "the embedded network; its keys go in `[controller.network]`");
+    v.Number("frequency_hz", frequency_hz, 0.0, 100.0, "base frequency f, Hz");
+    v.Number("amplitude_min_rad", amplitude_min_rad, 0.0, 3.2,
+             "amplitude at u₁ = 0, rad (at most `amplitude_max_rad`)");
+    v.Number("amplitude_max_rad", amplitude_max_rad, 0.0, 3.2, "amplitude at u₁ = 1, rad");
+    v.Number("phase_shift_max_rad", phase_shift_max_rad, 0.0, 4 * 3.14159265358979323846,
+             "\\|Δϕ\\| at u₀ = 0 or 1, rad");
+    v.Boolean("frequency_output", frequency_output, "a third network output sets δf");
+    v.Number("frequency_range_hz", frequency_range_hz, 0.0, 100.0, "\\|δf\\| at the ends, Hz");
+    v.Boolean("offset_output", offset_output, "a further network output sets θ₀");
+    v.Number("offset_max_rad", offset_max_rad, 0.0, 3.2, "\\|θ₀\\| at the ends, rad");
+    v.Number("output_min", output_min, -1e6, 1e6, "network output mapped to u = 0");
+    v.Number("output_max", output_max, -1e6, 1e6,
+             "network output mapped to u = 1 (above `output_min`)");
+  }
 };
 
 /// What one Brain::Step() writes, in this order (CpgController::kOutputs values).

@@ -8,7 +8,9 @@
 #include <toml++/toml.h>
 
 #include "evorof/common/error.h"
+#include "evorof/common/options.h"
 #include "evorof/common/rng.h"
+#include "tests/common/docs_block.h"
 
 namespace evorof {
 namespace {
@@ -174,6 +176,34 @@ TEST(CpgController, EvolvesTheNetworkGenome) {
   EXPECT_GT(other->size(), 0u);
 }
 
+TEST(CpgController, OptionsAreDeclaredOnceAndDocumented) {
+  // the docs table is the declaration's
+  EXPECT_EQ(testing::DocsBlock("docs/locomotion.md", "cpg"), FieldsMarkdown(CpgOptions{}))
+      << "paste this table into docs/locomotion.md:\n"
+      << FieldsMarkdown(CpgOptions{});
+  // a genome's settings are the declaration's fields, and read back to the same options
+  CpgOptions o;
+  o.frequency_hz = 0.75;
+  o.offset_output = true;
+  o.network = "ann";
+  std::vector<TextSetting> settings;
+  int line = 2;
+  for (const auto& [key, value] : FieldsToText(o)) settings.push_back({key, value, line++});
+  ASSERT_EQ(settings.size(), 11u);
+  CpgOptions back;
+  FieldsFromText(back, settings, "t.genome");
+  EXPECT_EQ(FieldsToText(back), FieldsToText(o));
+  // a value out of the declared range names the line and the key
+  settings[1].value = "101";
+  try {
+    FieldsFromText(back, settings, "t.genome");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("t.genome:3: frequency_hz"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(CpgController, BadTextIsAnError) {
   std::string text = AnnCpgText(0, 0);
   auto replaced = [&](const std::string& from, const std::string& to) {
@@ -188,10 +218,10 @@ TEST(CpgController, BadTextIsAnError) {
   EXPECT_THROW(CpgController::Load(text.substr(0, text.find("network\n")), "t"), Error);
   EXPECT_THROW(CpgController::Load(replaced("network_type ann", "network_type snn"), "t"), Error);
   try {
-    CpgController::Load(replaced("tick_s 0.01", "tick_s abc"), "bad.genome");
+    CpgController::Load(replaced("frequency_hz 0.5", "frequency_hz abc"), "bad.genome");
     FAIL();
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("bad.genome:5"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("bad.genome:4"), std::string::npos) << e.what();
   }
   EXPECT_THROW(Make("amplitude_max_rad = 9.0\n", 2), Error);
   // the tick is the environment's, not a key
