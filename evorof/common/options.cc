@@ -43,6 +43,18 @@ double FieldTextReader::ParseNumber(const TextSetting& s, double min, double max
   return v;
 }
 
+std::int64_t FieldTextReader::ParseInteger(const TextSetting& s, std::int64_t min,
+                                           std::int64_t max) const {
+  std::int64_t v = 0;
+  const char* end = s.value.data() + s.value.size();
+  auto [ptr, ec] = std::from_chars(s.value.data(), end, v);
+  if (ec != std::errc() || ptr != end) Fail(s, "expected an integer: '" + s.value + "'");
+  if (v < min || v > max)
+    Fail(s, "value " + s.value + " is out of range [" + std::to_string(min) + ", " +
+                std::to_string(max) + "]");
+  return v;
+}
+
 void FieldTextReader::Finish(std::initializer_list<std::string_view> tolerated) const {
   for (std::size_t k = 0; k < settings_.size(); ++k) {
     if (used_[k]) continue;

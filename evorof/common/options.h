@@ -164,11 +164,7 @@ class FieldTextReader {
   template <class T>
   void Integer(std::string_view key, T& field, std::int64_t min, std::int64_t max,
                std::string_view) {
-    if (const TextSetting* s = Find(key)) {
-      const double v = ParseNumber(*s, static_cast<double>(min), static_cast<double>(max));
-      if (v != std::floor(v)) Fail(*s, "expected an integer");
-      field = static_cast<T>(v);
-    }
+    if (const TextSetting* s = Find(key)) field = static_cast<T>(ParseInteger(*s, min, max));
   }
   void Boolean(std::string_view key, bool& field, std::string_view) {
     if (const TextSetting* s = Find(key)) {
@@ -218,6 +214,7 @@ class FieldTextReader {
  private:
   const TextSetting* Find(std::string_view key);
   double ParseNumber(const TextSetting& s, double min, double max) const;
+  std::int64_t ParseInteger(const TextSetting& s, std::int64_t min, std::int64_t max) const;
   [[noreturn]] void Fail(const TextSetting& s, const std::string& message) const {
     throw Error(SourceLocation{source_, s.line, s.key}, message);
   }
@@ -287,10 +284,18 @@ class FieldJsonReader {
   void Integer(std::string_view key, T& field, std::int64_t min, std::int64_t max,
                std::string_view) {
     if (const nlohmann::json* v = Find(key)) {
-      const double d = InRange(key, Get<double>(key, *v), static_cast<double>(min),
-                               static_cast<double>(max));
-      if (d != std::floor(d)) Fail(key, "expected an integer");
-      field = static_cast<T>(d);
+      // exactly, as a 64-bit integer (a double would round large seeds)
+      if (!v->is_number_integer()) Fail(key, "expected an integer");
+      const bool negative = v->is_number_unsigned() ? false : v->get<std::int64_t>() < 0;
+      if (v->is_number_unsigned() &&
+          v->get<std::uint64_t>() > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max()))
+        Fail(key, "out of range");
+      const std::int64_t i = negative ? v->get<std::int64_t>()
+                                      : static_cast<std::int64_t>(v->get<std::uint64_t>());
+      if (i < min || i > max)
+        Fail(key, "value " + std::to_string(i) + " is out of range [" + std::to_string(min) +
+                      ", " + std::to_string(max) + "]");
+      field = static_cast<T>(i);
     }
   }
   void Boolean(std::string_view key, bool& field, std::string_view) {

@@ -29,10 +29,10 @@ int ReplayOrganismCommand(const ReplayOrganismOptions& options) {
   }
   if (!(options.duration_s >= 0) || !std::isfinite(options.duration_s))
     throw Error(SourceLocation{"--duration", 0, ""}, "must be a finite time >= 0");
+  const locomotion::OrganismSettings settings = locomotion::ReadOrganismFile(organism, path);
   long ticks = 0;
   if (options.duration_s > 0) {
-    const auto& w = organism.value("world", nlohmann::json::object());
-    const double tick = w.value("physics_dt_s", 0.005) * w.value("steps_per_tick", 1);
+    const double tick = settings.world.physics_dt_s * settings.world.steps_per_tick;
     ticks = std::max(1L, std::lround(options.duration_s / tick));
   }
   locomotion::Trace trace;
@@ -43,7 +43,7 @@ int ReplayOrganismCommand(const ReplayOrganismOptions& options) {
     flags.video = options.video;
     flags.fps = options.fps;
     flags.size = options.size;
-    const long n = ticks > 0 ? ticks : organism.value("ticks", 800L);
+    const long n = ticks > 0 ? ticks : settings.ticks;
     const double dt = world.options().physics_dt_s;
     try {
       recorder = std::make_unique<robot3d::render::StateRecorder>(

@@ -6,6 +6,7 @@
 
 #include "evorof/common/error.h"
 #include "evorof/common/log.h"
+#include "evorof/common/options.h"
 #include "evorof/common/rng.h"
 #include "evorof/control/cpg_controller.h"
 #include "evorof/genome/text_format.h"
@@ -39,25 +40,6 @@ void WriteTraces(const std::string& directory, const OrganismWorld& world, const
   }
 }
 
-nlohmann::json WorldJson(const WorldOptions& w, const FitnessOptions& f) {
-  return {{"morphology", w.morphology},
-          {"physics_dt_s", w.physics_dt_s},
-          {"steps_per_tick", w.steps_per_tick},
-          {"iterations", w.iterations},
-          {"seed", w.seed},
-          {"latency_ticks", w.latency_ticks},
-          {"drop_probability", w.drop_probability},
-          {"ir_noise_m", w.ir_noise_m},
-          {"inputs",
-           {{"hinge", w.inputs.hinge},
-            {"imu", w.inputs.imu},
-            {"touch", w.inputs.touch},
-            {"ir_slots", w.inputs.ir_slots},
-            {"port_slots", w.inputs.port_slots},
-            {"message_timeout_ticks", w.inputs.message_timeout_ticks},
-            {"amplitude_scale_rad", w.inputs.amplitude_scale_rad}}},
-          {"fitness", {{"global", f.global}, {"direction", {f.direction.x(), f.direction.y()}}}}};
-}
 
 // the metrics of every record, in metric_names() order after displacement_m
 const std::vector<std::string> kWindowMetrics = {"com_displacement_m", "duration_s", "sim_time_s",
@@ -65,51 +47,30 @@ const std::vector<std::string> kWindowMetrics = {"com_displacement_m", "duration
 
 }  // namespace
 
+namespace {
+
+// normalises the direction; `where` names the key
+void CheckDirection(OrganismSettings& e, const SourceLocation& where) {
+  Eigen::Vector2d d(e.direction[0], e.direction[1]);
+  if (!d.allFinite()) throw Error(where, "must be finite");
+  if (d.squaredNorm() > 0) d.normalize();
+  e.direction = {d.x(), d.y()};
+}
+
+}  // namespace
+
 OrganismSettings ReadOrganismSettings(ConfigSection& config, const EnvironmentContext& context) {
   OrganismSettings e;
-  const std::string file = config.file();
-  e.world.morphology = config.RequiredString("morphology");
-  e.online = config.String("mode", "off-line", {"off-line", "on-line"}) == "on-line";
-  e.ticks = static_cast<int>(config.Integer("ticks", 800, 1, 100000000));
-  e.settle_ticks = static_cast<int>(config.Integer("settle_ticks", 0, 0, 100000000));
-  e.fitness.global = config.String("fitness", "local", {"local", "global"}) == "global";
-  const std::vector<double> direction = config.Numbers("direction", {1.0, 0.0}, 2);
-  e.fitness.direction = Eigen::Vector2d(direction[0], direction[1]);
-  if (!e.fitness.direction.allFinite())
-    throw Error(SourceLocation{file, 0, config.path() + ".direction"}, "must be finite");
-  if (e.fitness.direction.squaredNorm() > 0) e.fitness.direction.normalize();
-  e.failure_module = static_cast<int>(config.Integer("failure_module", -1, -1, 100000));
-  e.failure_window = config.Integer("failure_window", 0, 0, 1000000000);
-  ConfigSection sim = config.Section("simulation");
-  e.world.physics_dt_s = sim.Number("physics_dt_s", 0.005, 1e-5, 0.05);
-  e.world.steps_per_tick = static_cast<int>(sim.Integer("steps_per_tick", 1, 1, 1000));
-  e.world.iterations = static_cast<int>(sim.Integer("iterations", 10, 1, 1000));
-  e.world.seed = static_cast<std::uint64_t>(
-      sim.Integer("seed", static_cast<std::int64_t>(DeriveSeed(context.run_seed, "organism-simulation") >> 1),
-                  0, std::numeric_limits<std::int64_t>::max()));
-  e.world.latency_ticks = static_cast<int>(sim.Integer("latency_ticks", 1, 1, 10000));
-  e.world.drop_probability = sim.Number("drop_probability", 0.0, 0.0, 1.0);
-  e.world.ir_noise_m = sim.Number("ir_noise_m", -1.0, -1.0, 10.0);
-  sim.Finish();
-
-  ConfigSection inputs = config.Section("inputs");
-  InputOptions& in = e.world.inputs;
-  in.hinge = inputs.Boolean("hinge", true);
-  in.imu = inputs.Boolean("imu", true);
-  in.touch = inputs.Boolean("touch", true);
-  in.ir_slots = static_cast<int>(inputs.Integer("ir_slots", 4, 0, 64));
-  in.port_slots = static_cast<int>(inputs.Integer("port_slots", 4, 0, 64));
-  in.message_timeout_ticks =
-      static_cast<int>(inputs.Integer("message_timeout_ticks", 10, 1, 1000000));
-  in.amplitude_scale_rad = inputs.Number("amplitude_scale_rad", 1.0, 1e-6, 100.0);
-  inputs.Finish();
-
+  // the simulator's seed defaults to a stream of the run seed
+  e.world.seed = DeriveSeed(context.run_seed, "organism-simulation") >> 1;
+  ReadFields(e, config);
+  CheckDirection(e, SourceLocation{config.file(), 0, config.path() + ".direction"});
   return e;
 }
 
 OrganismEnvironment::OrganismEnvironment(OrganismSettings settings)
     : settings_(std::move(settings)),
-      world_(settings_.world, settings_.fitness),
+      world_(settings_.world, settings_.fitness_options()),
       handover_(static_cast<std::size_t>(world_.modules())) {
   if (settings_.failure_module >= world_.modules())
     throw Error(SourceLocation{"", 0, "environment.failure_module"},
@@ -141,7 +102,7 @@ EpisodeRecords OrganismEnvironment::RunEpisode(std::span<Evolvable* const> contr
                 std::to_string(n) + " modules");
   if (settings_.failure_module >= 0 && window_ == settings_.failure_window)
     world_.FailModule(settings_.failure_module);
-  const bool reset = !settings_.online || window_ == 0 || world_.state().diverged();
+  const bool reset = !settings_.online() || window_ == 0 || world_.state().diverged();
   if (reset && window_ > 0) world_.Reset();
   std::vector<std::unique_ptr<Brain>> brains(static_cast<std::size_t>(n));
   std::vector<Brain*> active(static_cast<std::size_t>(n), nullptr);
@@ -155,7 +116,7 @@ EpisodeRecords OrganismEnvironment::RunEpisode(std::span<Evolvable* const> contr
     active[static_cast<std::size_t>(m)] = brain.get();
   }
   const WindowResult r =
-      world_.RunWindow(active, settings_.online ? settings_.settle_ticks : 0, settings_.ticks);
+      world_.RunWindow(active, settings_.online() ? settings_.settle_ticks : 0, settings_.ticks);
   for (int m = 0; m < n; ++m)
     if (Brain* brain = active[static_cast<std::size_t>(m)])
       handover_[static_cast<std::size_t>(m)] = brain->HandoverState();
@@ -230,7 +191,7 @@ nlohmann::json OrganismEnvironment::FinishRun(std::span<Evolvable* const> best,
   nlohmann::json j;
   j["morphology"] = settings_.world.morphology;
   j["modules"] = n;
-  j["mode"] = settings_.online ? "on-line" : "off-line";
+  j["mode"] = settings_.online() ? "on-line" : "off-line";
   j["windows"] = windows_observed_;
   j["best_displacement_m"] = final_run.com_displacement;
   j["best_speed_m_per_s"] = speed;
@@ -273,10 +234,8 @@ void RegisterOrganismEnvironment(EnvironmentRegistry& registry) {
 
 nlohmann::json OrganismFile(const OrganismSettings& e, std::span<Evolvable* const> best) {
   nlohmann::json j;
-  j["format"] = "evorof-organism 1";
-  j["world"] = WorldJson(e.world, e.fitness);
-  j["ticks"] = e.ticks;
-  j["failure_module"] = e.failure_module;
+  j["format"] = "evorof-organism 2";
+  j["settings"] = FieldsToJson(e);
   nlohmann::json modules = nlohmann::json::array();
   for (const Evolvable* c : best)
     modules.push_back(c ? nlohmann::json(c->Serialize()) : nlohmann::json());
@@ -284,51 +243,68 @@ nlohmann::json OrganismFile(const OrganismSettings& e, std::span<Evolvable* cons
   return j;
 }
 
-nlohmann::json ReplayOrganismFile(const nlohmann::json& organism, const std::string& source,
-                                  long ticks, Trace* trace,
-                                  const std::function<void(OrganismWorld&)>& prepare) {
-  WorldOptions w;
-  FitnessOptions f;
-  std::vector<std::unique_ptr<Evolvable>> controllers;
-  int failure_module = -1;
+namespace {
+
+// format 1 (earlier versions) laid the same settings out as "world", "ticks", "failure_module"
+nlohmann::json SettingsOfFormat1(const nlohmann::json& organism) {
+  const nlohmann::json& world = organism.at("world");
+  nlohmann::json settings;
+  settings["morphology"] = world.at("morphology");
+  settings["ticks"] = organism.at("ticks");
+  settings["failure_module"] = organism.value("failure_module", -1);
+  settings["fitness"] = world.at("fitness").at("global").get<bool>() ? "global" : "local";
+  settings["direction"] = world.at("fitness").at("direction");
+  nlohmann::json simulation;
+  for (const char* key : {"physics_dt_s", "steps_per_tick", "iterations", "seed", "latency_ticks",
+                          "drop_probability", "ir_noise_m"})
+    simulation[key] = world.at(key);
+  settings["simulation"] = simulation;
+  settings["inputs"] = world.at("inputs");
+  return settings;
+}
+
+}  // namespace
+
+OrganismSettings ReadOrganismFile(const nlohmann::json& organism, const std::string& source,
+                                  std::vector<std::unique_ptr<Evolvable>>* controllers) {
+  OrganismSettings settings;
   try {
-    if (organism.at("format") != "evorof-organism 1")
-      throw Error(SourceLocation{source, 0, "format"}, "not an organism file");
-    const auto& world = organism.at("world");
-    w.morphology = world.at("morphology").get<std::string>();
-    w.physics_dt_s = world.at("physics_dt_s").get<double>();
-    w.steps_per_tick = world.at("steps_per_tick").get<int>();
-    w.iterations = world.at("iterations").get<int>();
-    w.seed = world.at("seed").get<std::uint64_t>();
-    w.latency_ticks = world.at("latency_ticks").get<int>();
-    w.drop_probability = world.at("drop_probability").get<double>();
-    w.ir_noise_m = world.at("ir_noise_m").get<double>();
-    const auto& in = world.at("inputs");
-    w.inputs.hinge = in.at("hinge").get<bool>();
-    w.inputs.imu = in.at("imu").get<bool>();
-    w.inputs.touch = in.at("touch").get<bool>();
-    w.inputs.ir_slots = in.at("ir_slots").get<int>();
-    w.inputs.port_slots = in.at("port_slots").get<int>();
-    w.inputs.message_timeout_ticks = in.at("message_timeout_ticks").get<int>();
-    w.inputs.amplitude_scale_rad = in.at("amplitude_scale_rad").get<double>();
-    f.global = world.at("fitness").at("global").get<bool>();
-    f.direction = {world.at("fitness").at("direction").at(0).get<double>(),
-                   world.at("fitness").at("direction").at(1).get<double>()};
-    if (ticks <= 0) ticks = organism.at("ticks").get<long>();
-    failure_module = organism.value("failure_module", -1);
-    int index = 0;
-    for (const auto& m : organism.at("modules")) {
-      const std::string where = source + " (module " + std::to_string(index++) + ")";
-      controllers.push_back(
-          m.is_null() ? nullptr : ControllerFactory::Instance().Load(m.get<std::string>(), where));
+    if (!organism.is_object()) throw Error(SourceLocation{source, 0, ""}, "not an organism file");
+    const std::string format = organism.value("format", "");
+    nlohmann::json fields;
+    if (format == "evorof-organism 2")
+      fields = organism.at("settings");
+    else if (format == "evorof-organism 1")
+      fields = SettingsOfFormat1(organism);
+    else
+      throw Error(SourceLocation{source, 0, "format"},
+                  "not an organism file (expected 'evorof-organism 2')");
+    FieldsFromJson(settings, fields, source);
+    CheckDirection(settings, SourceLocation{source, 0, "direction"});
+    if (controllers) {
+      int index = 0;
+      for (const auto& m : organism.at("modules")) {
+        const std::string where = source + " (module " + std::to_string(index++) + ")";
+        controllers->push_back(m.is_null() ? nullptr
+                                           : ControllerFactory::Instance().Load(
+                                                 m.get<std::string>(), where));
+      }
     }
   } catch (const nlohmann::json::exception& e) {
     throw Error(SourceLocation{source, 0, ""}, std::string("malformed organism file: ") + e.what());
   }
-  if (!(w.physics_dt_s > 0 && w.physics_dt_s <= 0.05) || w.steps_per_tick < 1 || w.iterations < 1 ||
-      w.latency_ticks < 1)
-    throw Error(SourceLocation{source, 0, "world"}, "settings out of range");
-  OrganismWorld world(w, f);
+  return settings;
+}
+
+nlohmann::json ReplayOrganismFile(const nlohmann::json& organism, const std::string& source,
+                                  long ticks, Trace* trace,
+                                  const std::function<void(OrganismWorld&)>& prepare) {
+  std::vector<std::unique_ptr<Evolvable>> controllers;
+  const OrganismSettings settings = ReadOrganismFile(organism, source, &controllers);
+  const WorldOptions& w = settings.world;
+  if (ticks <= 0) ticks = settings.ticks;
+  const int failure_module = settings.failure_module;
+  OrganismWorld world(w, settings.fitness_options());
   if (static_cast<int>(controllers.size()) != world.modules())
     throw Error(SourceLocation{source, 0, "modules"},
                 std::to_string(controllers.size()) + " controllers for " +

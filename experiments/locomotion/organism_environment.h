@@ -10,6 +10,7 @@
 // windows run in one process. A module can fail before a given window: it
 // goes limp, sends nothing, and its island waits (its records do not count).
 
+#include <array>
 #include <cstdint>
 #include <fstream>
 #include <functional>
@@ -24,15 +25,40 @@
 
 namespace evorof::locomotion {
 
-/// The environment's settings ([environment] with type = "organism").
+/// The environment's settings ([environment] with type = "organism"); also
+/// the settings of best/organism.json.
 struct OrganismSettings {
   WorldOptions world;
-  FitnessOptions fitness;
-  bool online = false;              ///< never reset between windows
-  int ticks = 800;                  ///< counted control ticks per evaluation window
-  int settle_ticks = 0;             ///< uncounted ticks at the start of each on-line window
-  int failure_module = -1;          ///< module that fails (-1: none) ...
-  std::int64_t failure_window = 0;  ///< ... before this window (0-based, over the run)
+  std::string mode = "off-line";          ///< "on-line": never reset between windows
+  int ticks = 800;                        ///< counted control ticks per evaluation window
+  int settle_ticks = 0;                   ///< uncounted ticks at the start of each on-line window
+  std::string fitness = "local";          ///< "global": the centre of mass's displacement
+  std::array<double, 2> direction{1, 0};  ///< in the ground plane (normalised when read)
+  int failure_module = -1;                ///< module that fails (-1: none) ...
+  std::int64_t failure_window = 0;        ///< ... before this window (0-based, over the run)
+
+  bool online() const { return mode == "on-line"; }
+  FitnessOptions fitness_options() const {
+    return {fitness == "global", Eigen::Vector2d(direction[0], direction[1])};
+  }
+
+  /// Every option once ([environment] keys, best/organism.json, the docs table).
+  template <class Visitor>
+  void Fields(Visitor& v) {
+    v.Text("morphology", world.morphology,
+           "a URDF path (relative to the working directory): the organism");
+    v.Choice("mode", mode, {"off-line", "on-line"}, "reset between windows or never");
+    v.Integer("ticks", ticks, 1, 100000000, "counted control ticks per window");
+    v.Integer("settle_ticks", settle_ticks, 0, 100000000,
+              "on-line: uncounted ticks at the start of each window");
+    v.Choice("fitness", fitness, {"local", "global"}, "module position or centre of mass");
+    v.Numbers("direction", direction,
+              "direction in the ground plane (normalised); `[0, 0]`: any direction");
+    v.Integer("failure_module", failure_module, -1, 100000, "module that fails (−1: none)");
+    v.Integer("failure_window", failure_window, 0, 1000000000, "before this window");
+    v.Table("simulation", world, "the simulation");
+    v.Table("inputs", world.inputs, "the modules' inputs");
+  }
 };
 
 /// Reads the [environment] keys of an organism experiment (the caller reads
@@ -51,7 +77,7 @@ class OrganismEnvironment : public Environment {
   std::vector<std::string> metric_names() const override;
   std::string default_fitness() const override { return "reported"; }
   bool carries_state() const override {
-    return settings_.online || settings_.failure_module >= 0;
+    return settings_.online() || settings_.failure_module >= 0;
   }
   void CheckController(const Evolvable& prototype, const SourceLocation& where) const override;
   void BeginRun(const std::string& run_directory) override;
@@ -79,6 +105,11 @@ void RegisterOrganismEnvironment(EnvironmentRegistry& registry);
 /// What best/organism.json holds: everything needed to re-simulate the best organism.
 nlohmann::json OrganismFile(const OrganismSettings& settings,
                             std::span<Evolvable* const> best);
+
+/// The settings and the controllers (null: none) of an organism file (format
+/// 2, or 1 of earlier versions); throws evorof::Error naming `source` and the key.
+OrganismSettings ReadOrganismFile(const nlohmann::json& organism, const std::string& source,
+                                  std::vector<std::unique_ptr<Evolvable>>* controllers = nullptr);
 
 /// Re-simulates an organism file for `ticks` control ticks from a reset
 /// (0: its window length); returns {displacement_m, speed_m_per_s, ...};

@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <span>
 #include <string>
@@ -30,6 +31,20 @@ struct InputOptions {
   int port_slots = 4;  ///< neighbour slots, one per port of the module
   int message_timeout_ticks = 10;    ///< a slot's values are cleared after this many silent ticks
   double amplitude_scale_rad = 1.0;  ///< neighbour amplitude input = A / this
+
+  /// Every option once ([environment.inputs], organism files, docs; evorof/common/options.h).
+  template <class Visitor>
+  void Fields(Visitor& v) {
+    v.Boolean("hinge", hinge, "hinge angle and velocity inputs");
+    v.Boolean("imu", imu, "tilt inputs: gravity's x and y in the module frame");
+    v.Boolean("touch", touch, "touch input");
+    v.Integer("ir_slots", ir_slots, 0, 64, "IR inputs (the module's first ones; missing read 0)");
+    v.Integer("port_slots", port_slots, 0, 64, "neighbour slots (ports beyond are not read)");
+    v.Integer("message_timeout_ticks", message_timeout_ticks, 1, 1000000,
+              "silent ticks until a slot reads zeros");
+    v.Number("amplitude_scale_rad", amplitude_scale_rad, 1e-6, 100.0,
+             "neighbour amplitude input scale, rad");
+  }
 };
 
 /// Number of controller inputs the options give.
@@ -46,6 +61,20 @@ struct WorldOptions {
   double drop_probability = 0.0;
   double ir_noise_m = -1.0;  ///< < 0: the model's own IR noise
   InputOptions inputs;
+
+  /// The simulation's options once ([environment.simulation]; the morphology and the
+  /// inputs are declared by the organism's settings).
+  template <class Visitor>
+  void Fields(Visitor& v) {
+    v.Number("physics_dt_s", physics_dt_s, 1e-5, 0.05, "physics step, s");
+    v.Integer("steps_per_tick", steps_per_tick, 1, 1000, "physics steps per control tick");
+    v.Integer("iterations", iterations, 1, 1000, "QuickStep iterations");
+    v.Integer("seed", seed, 0, std::numeric_limits<std::int64_t>::max(),
+              "simulator seed (ODE, IR noise, drops); default derived from `run.seed`");
+    v.Integer("latency_ticks", latency_ticks, 1, 10000, "message latency, ticks");
+    v.Number("drop_probability", drop_probability, 0.0, 1.0, "message loss");
+    v.Number("ir_noise_m", ir_noise_m, -1.0, 10.0, "IR noise sd, m (−1: the model's)");
+  }
 };
 
 /// How a module's fitness is measured over an evaluation window.

@@ -13,12 +13,14 @@
 #include <nlohmann/json.hpp>
 
 #include "evorof/common/error.h"
+#include "evorof/common/options.h"
 #include "evorof/common/rng.h"
 #include "evorof/control/cpg_controller.h"
 #include "evorof/engine/engine.h"
 #include "evorof/engine/experiment.h"
 #include "evorof/engine/run_directory.h"
 #include "experiments/locomotion/organism_environment.h"
+#include "tests/common/docs_block.h"
 #include "tests/experiments/organism_run.h"
 #include "experiments/locomotion/organism_world.h"
 
@@ -102,7 +104,7 @@ std::vector<Brain*> Pointers(const std::vector<std::unique_ptr<Evolvable>>& list
 
 TEST(OrganismWorld, PhaseMessagesAreBroadcastEveryTick) {
   Experiment e = Small(kCaterpillar);
-  OrganismWorld world(Organism(e).settings().world, Organism(e).settings().fitness);
+  OrganismWorld world(Organism(e).settings().world, Organism(e).settings().fitness_options());
   ASSERT_EQ(world.modules(), 5);
   auto controllers = Controllers(e, 5);
   world.RunWindow(Pointers(controllers), 0, 50);
@@ -133,7 +135,7 @@ TEST(OrganismWorld, PhaseMessagesAreBroadcastEveryTick) {
 
 TEST(OrganismWorld, ModuleWithoutNeighboursStillWorks) {
   Experiment e = Small(kSingle);
-  OrganismWorld world(Organism(e).settings().world, Organism(e).settings().fitness);
+  OrganismWorld world(Organism(e).settings().world, Organism(e).settings().fitness_options());
   ASSERT_EQ(world.modules(), 1);
   auto controllers = Controllers(e, 1);
   const WindowResult r = world.RunWindow(Pointers(controllers), 0, 200);
@@ -146,7 +148,7 @@ TEST(OrganismWorld, ModuleWithoutNeighboursStillWorks) {
 
 TEST(OrganismWorld, FailedModuleSendsNothingAndGoesLimp) {
   Experiment e = Small(kCaterpillar);
-  OrganismWorld world(Organism(e).settings().world, Organism(e).settings().fitness);
+  OrganismWorld world(Organism(e).settings().world, Organism(e).settings().fitness_options());
   auto controllers = Controllers(e, 5);
   world.FailModule(2);
   auto pointers = Pointers(controllers);
@@ -331,6 +333,35 @@ TEST(OrganismExperimentFile, ShippedFilesLoad) {
   Experiment e = testing::Load("experiments/caterpillar_cpg.toml", options);
   EXPECT_EQ(e.settings.seed, 5u);
   EXPECT_EQ(Organism(e).settings().world.morphology, "morphologies/cross.urdf");
+}
+
+TEST(OrganismExperimentFile, SettingsAreDeclaredOnce) {
+  // the docs table is the declaration's
+  const OrganismSettings defaults;
+  const std::string table = FieldsMarkdown(defaults);
+  EXPECT_EQ(evorof::testing::DocsBlock("docs/locomotion.md", "organism"), table)
+      << "paste this table into docs/locomotion.md:\n"
+      << table;
+  // the settings of an organism file read back exactly (a 63-bit seed included)
+  Experiment e = Small(kChain2, {"environment.mode=on-line", "environment.simulation.seed=9007199254740993",
+                                 "environment.direction=[0.0, -2.0]"});
+  const OrganismSettings& s = Organism(e).settings();
+  EXPECT_EQ(s.world.seed, 9007199254740993u);
+  EXPECT_EQ(s.direction[1], -1.0);  // normalised
+  const nlohmann::json file = OrganismFile(s, {});
+  EXPECT_EQ(file["format"], "evorof-organism 2");
+  const OrganismSettings back = ReadOrganismFile(file, "organism.json");
+  EXPECT_EQ(FieldsToJson(back), FieldsToJson(s));
+  // a value out of the declared range in a file names the key
+  nlohmann::json bad = file;
+  bad["settings"]["simulation"]["physics_dt_s"] = 1.0;
+  try {
+    ReadOrganismFile(bad, "organism.json");
+    FAIL();
+  } catch (const Error& err) {
+    EXPECT_NE(std::string(err.what()).find("physics_dt_s"), std::string::npos) << err.what();
+  }
+  EXPECT_THROW(ReadOrganismFile(nlohmann::json::array(), "organism.json"), Error);
 }
 
 TEST(OrganismRun, WorkerProcessesGiveTheSameRows) {
