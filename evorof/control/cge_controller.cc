@@ -33,7 +33,8 @@ CgeOptions ReadCgeOptions(ConfigSection& config) {
   StructuralMutationOptions& s = o.structure;
   s.add_forward_probability =
       config.Number("add_forward_jumper_probability", s.add_forward_probability, 0.0, 1.0);
-  s.add_recurrent_probability = config.Number("add_recurrent_jumper_probability", 0.2, 0.0, 1.0);
+  s.add_recurrent_probability =
+      config.Number("add_recurrent_jumper_probability", s.add_recurrent_probability, 0.0, 1.0);
   s.add_subgenome_probability =
       config.Number("add_subgenome_probability", s.add_subgenome_probability, 0.0, 1.0);
   s.remove_gene_probability =
@@ -50,6 +51,9 @@ CgeOptions ReadCgeOptions(ConfigSection& config) {
 
 CgeController::CgeController(const CgeOptions& options, const ControllerShape& shape)
     : options_(options) {
+  // operators the options forbid never run, whatever their probabilities
+  if (!options_.recurrent) options_.structure.add_recurrent_probability = 0.0;
+  if (!options_.hidden) options_.structure.add_subgenome_probability = 0.0;
   if (shape.inputs < 0 || shape.outputs < 1)
     throw std::invalid_argument("CgeController: a controller needs inputs >= 0 and outputs >= 1");
   // until Initialize: the minimal structure with zero weights

@@ -136,7 +136,7 @@ Experiment BuildExperiment(const toml::table& table, const std::string& file,
                     std::to_string(agents));
   settings.placement = evolution.String("placement", agents > 1 ? "on-board" : "off-board",
                                         {"on-board", "off-board"});
-  settings.population = static_cast<int>(evolution.Integer("population", 50, 1, 1000000));
+  settings.population = static_cast<int>(evolution.Integer("population", 10, 1, 1000000));
   settings.exploitation_generations =
       static_cast<int>(evolution.Integer("exploitation_generations", 0, 0, 1000000));
   settings.exploration_generations =
@@ -150,7 +150,7 @@ Experiment BuildExperiment(const toml::table& table, const std::string& file,
 
   ConfigSection selection = root.Section("selection");
   const std::string scheme =
-      selection.String("type", "generational", {"generational", "tournament"});
+      selection.String("type", "tournament", {"generational", "tournament"});
   for (int i = 0; i < settings.islands; ++i)
     experiment.selections.push_back(MakeSelection(scheme, selection, settings.population));
   selection.Finish();

@@ -9,7 +9,8 @@
 
 namespace evorof {
 
-/// Parametric mutation of link weights.
+/// Parametric mutation of link weights. The one place their defaults are declared
+/// (docs/controllers.md, docs/configuration.md "Defaults").
 struct WeightMutationOptions {
   double probability = 0.9;          ///< per gene: chance its weight is changed
   double sigma = 3.0;                ///< standard deviation of the Gaussian perturbation
@@ -18,10 +19,12 @@ struct WeightMutationOptions {
   double limit = 8.0;                ///< weights are clamped to [-limit, limit]
 };
 
-/// Structural mutation: each operator is applied with its probability per call.
+/// Structural mutation: each operator is applied with its probability per call. The one
+/// place their defaults are declared; CgeController zeroes the operators its options forbid
+/// (recurrent jumpers without recurrent = true, subgenomes without hidden = true).
 struct StructuralMutationOptions {
   double add_forward_probability = 0.3;    ///< add a forward jumper
-  double add_recurrent_probability = 0.0;  ///< add a recurrent jumper
+  double add_recurrent_probability = 0.2;  ///< add a recurrent jumper (only with recurrent = true)
   double add_subgenome_probability = 0.2;  ///< add a neuron with some inputs
   double remove_gene_probability = 0.0;    ///< remove one link or hidden subtree
   double subgenome_input_fraction = 1.0;   ///< chance each input feeds a new neuron (at least one)

@@ -41,14 +41,14 @@ TEST(ExperimentTest, OnlyEnvironmentAndStopGiveARunnableExperimentWithDefaults) 
   Experiment e = BuildExperiment(toml::parse(kMinimal), "e.toml", VectorControllers());
   EXPECT_EQ(e.settings.max_evaluations, 100);
   EXPECT_EQ(e.settings.islands, 1);
-  EXPECT_EQ(e.settings.population, 50);
+  EXPECT_EQ(e.settings.population, 10);
   EXPECT_EQ(e.selections.size(), 1u);
-  EXPECT_EQ(e.selections[0]->name(), "generational");
+  EXPECT_EQ(e.selections[0]->name(), "tournament");
   EXPECT_EQ(e.wrapper->shape().inputs, 2);
   EXPECT_EQ(e.prototype->shape().outputs, 1);
   // every key is in the resolved configuration
   EXPECT_EQ(e.resolved["run"]["seed"].value<std::int64_t>(), 1);
-  EXPECT_EQ(e.resolved["selection"]["parent_fraction"].value<double>(), 0.5);
+  EXPECT_EQ(e.resolved["selection"]["tournament_size"].value<std::int64_t>(), 2);
   EXPECT_EQ(e.resolved["fitness"]["function"].value<std::string>(), "xor_neat");
   EXPECT_EQ(e.resolved["controller"]["sigma"].value<double>(), 0.1);
   EXPECT_EQ(e.resolved["environment"]["workers"].value<std::int64_t>(), 1);
