@@ -13,9 +13,11 @@ add_library(robot3d STATIC
   sensors/sensors.cc
   comm/message_bus.cc)
 add_library(robot3d::robot3d ALIAS robot3d)
-target_link_libraries(robot3d PUBLIC evorof::common PkgConfig::ODE Eigen3::Eigen urdfdom::urdfdom_model
+# ODE is private: no robot3d header includes it (its handles live in sim/ode_world.h, which only
+# robot3d's .cc files include), so code above robot3d neither compiles nor links against it
+target_link_libraries(robot3d PUBLIC evorof::common Eigen3::Eigen urdfdom::urdfdom_model
                                      tinyxml2::tinyxml2
-                              PRIVATE assimp::assimp project_warnings)
+                              PRIVATE PkgConfig::ODE assimp::assimp project_warnings)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/render/CMakeLists.txt)
   add_subdirectory(render)

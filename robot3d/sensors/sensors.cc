@@ -11,12 +11,12 @@
 namespace robot3d {
 
 double State::JointPosition(int joint) const {
-  const JointState& js = joints_[joint];
+  const Ode::Joint& js = ode_->joints[joint];
   return js.hinge ? dJointGetHingeAngle(js.id) : dJointGetSliderPosition(js.id);
 }
 
 double State::JointVelocity(int joint) const {
-  const JointState& js = joints_[joint];
+  const Ode::Joint& js = ode_->joints[joint];
   return js.hinge ? dJointGetHingeAngleRate(js.id) : dJointGetSliderPositionRate(js.id);
 }
 
@@ -26,11 +26,11 @@ ImuReading State::Imu(int module) const {
   const Eigen::Isometry3d pose = LinkPose(model_->modules[module].main_link);
   imu.orientation = Eigen::Quaterniond(pose.linear());
   if (l.body >= 0) {
-    const dReal* w = dBodyGetAngularVel(bodies_[l.body]);
+    const dReal* w = dBodyGetAngularVel(ode_->bodies[l.body]);
     imu.angular_velocity = pose.linear().transpose() * Eigen::Vector3d(w[0], w[1], w[2]);
     dVector3 v;
     const Eigen::Vector3d p = pose.translation();
-    dBodyGetPointVel(bodies_[l.body], p.x(), p.y(), p.z(), v);
+    dBodyGetPointVel(ode_->bodies[l.body], p.x(), p.y(), p.z(), v);
     imu.linear_velocity = Eigen::Vector3d(v[0], v[1], v[2]);
   }
   return imu;
@@ -38,19 +38,20 @@ ImuReading State::Imu(int module) const {
 
 void State::UpdateIrSensors() {
   const Model& m = *model_;
+  const std::vector<dGeomID>& rays = ode_->rays;
   struct RayHit {
     const State* state;
     dBodyID own;
     double best;
   };
-  for (std::size_t s = 0; s < rays_.size(); ++s) {
+  for (std::size_t s = 0; s < rays.size(); ++s) {
     const ModelIrSensor& ir = m.ir_sensors[s];
     const Eigen::Isometry3d pose = ir.body >= 0 ? BodyPose(ir.body) * ir.offset
                                                 : Eigen::Translation3d(spawn_offset_) * ir.offset;
     const Eigen::Vector3d p = pose.translation(), d = pose.linear().col(0);
-    dGeomRaySet(rays_[s], p.x(), p.y(), p.z(), d.x(), d.y(), d.z());
-    dGeomRaySetLength(rays_[s], ir.range);
-    RayHit hit{this, ir.body >= 0 ? bodies_[ir.body] : nullptr, ir.range + 1.0};
+    dGeomRaySet(rays[s], p.x(), p.y(), p.z(), d.x(), d.y(), d.z());
+    dGeomRaySetLength(rays[s], ir.range);
+    RayHit hit{this, ir.body >= 0 ? ode_->bodies[ir.body] : nullptr, ir.range + 1.0};
     auto callback = [](void* data, dGeomID a, dGeomID b) {
       auto* h = static_cast<RayHit*>(data);
       const dGeomID other = dGeomGetClass(a) == dRayClass ? b : a;
@@ -59,9 +60,9 @@ void State::UpdateIrSensors() {
       if (dCollide(a, b, 1, &contact, sizeof(contact)) > 0)
         h->best = std::min(h->best, contact.depth);
     };
-    if (ode_->ground) callback(&hit, rays_[s], ode_->ground);
-    dSpaceCollide2(rays_[s], reinterpret_cast<dGeomID>(ode_->obstacles), &hit, callback);
-    dSpaceCollide2(rays_[s], reinterpret_cast<dGeomID>(ode_->organism), &hit, callback);
+    if (ode_->ground) callback(&hit, rays[s], ode_->ground);
+    dSpaceCollide2(rays[s], reinterpret_cast<dGeomID>(ode_->obstacles), &hit, callback);
+    dSpaceCollide2(rays[s], reinterpret_cast<dGeomID>(ode_->organism), &hit, callback);
     double distance = ir.range;
     if (hit.best <= ir.range) {
       distance = hit.best + (ir.noise > 0 ? ir.noise * ir_rng_.Normal() : 0.0);

@@ -1,6 +1,10 @@
 #pragma once
-// The ODE objects of one State (internal to robot3d/sim): world, spaces,
-// contact group, ground, meshes; destroyed together.
+// The ODE objects of one State: world, spaces, contact group, ground, meshes,
+// and the handles of the organism's bodies, geoms, joints and rays; destroyed
+// together.
+//
+// Private to robot3d: included only by robot3d's own .cc files (sim/,
+// sensors/), never by a header. Nothing outside robot3d sees an ODE type.
 
 #include <unordered_map>
 #include <vector>
@@ -14,11 +18,23 @@ namespace robot3d {
 
 // the ODE objects of one world; destroyed together
 struct State::Ode {
+  /// the ODE side of one non-fixed joint
+  struct Joint {
+    dJointID id = nullptr;     ///< hinge or slider (with the URDF stops)
+    dJointID motor = nullptr;  ///< AMotor / LMotor on the same axis: servo, wheel, brake
+    bool hinge = true;
+  };
+
   dWorldID world = nullptr;
   dSpaceID organism = nullptr;
   dSpaceID obstacles = nullptr;
   dJointGroupID contacts = nullptr;
   dGeomID ground = nullptr;
+  std::vector<dBodyID> bodies;  ///< per Model::bodies
+  std::vector<dGeomID> geoms;   ///< per Model::collisions
+  std::vector<dGeomID> rays;    ///< per Model::ir_sensors
+  std::vector<Joint> joints;    ///< per Model::joints
+  std::vector<dContact> contact_buffer;
   std::vector<dGeomID> free_geoms;  ///< geoms in no space (rays)
   std::vector<dTriMeshDataID> meshes;
   std::unordered_map<const TriangleMesh*, dTriMeshDataID> mesh_data;
@@ -40,11 +56,18 @@ struct State::Ode {
     dJointGroupDestroy(contacts);
     dWorldDestroy(world);
   }
+  Ode(const Ode&) = delete;
+  Ode& operator=(const Ode&) = delete;
+
   bool Excluded(int a, int b) const { return excluded[a * slots + b] != 0; }
   void Exclude(int a, int b) {
     excluded[a * slots + b] = 1;
     excluded[b * slots + a] = 1;
   }
+
+  // the collision callbacks of a step (sim/step.cc)
+  static void NearCallback(void* data, dGeomID a, dGeomID b);
+  static void AddContacts(State& state, dGeomID a, dGeomID b, double friction);
 };
 
 }  // namespace robot3d

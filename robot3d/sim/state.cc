@@ -50,8 +50,6 @@ State::State(const Model& model, SimOptions options)
 
 State::~State() = default;
 
-dWorldID State::ode_world() const { return ode_->world; }
-
 void State::Reset() { Build(); }
 
 void State::Build() {
@@ -77,7 +75,7 @@ void State::Build() {
   }
 
   // bodies at their COM frames
-  bodies_.assign(m.bodies.size(), nullptr);
+  o.bodies.assign(m.bodies.size(), nullptr);
   for (std::size_t b = 0; b < m.bodies.size(); ++b) {
     const ModelBody& mb = m.bodies[b];
     dBodyID body = dBodyCreate(o.world);
@@ -92,11 +90,11 @@ void State::Build() {
                        i(1, 2));
     dBodySetMass(body, &mass);
     dBodySetData(body, reinterpret_cast<void*>(static_cast<std::intptr_t>(b)));
-    bodies_[b] = body;
+    o.bodies[b] = body;
   }
 
   // collision geoms, offset from their body (static ones placed in the world)
-  geoms_.assign(m.collisions.size(), nullptr);
+  o.geoms.assign(m.collisions.size(), nullptr);
   for (std::size_t g = 0; g < m.collisions.size(); ++g) {
     const ModelGeom& mg = m.collisions[g];
     const Eigen::Vector3d& s = mg.shape.size;
@@ -132,7 +130,7 @@ void State::Build() {
     dMatrix3 r;
     ToOde(mg.offset.linear(), r);
     if (mg.body >= 0) {
-      dGeomSetBody(geom, bodies_[mg.body]);
+      dGeomSetBody(geom, o.bodies[mg.body]);
       dGeomSetOffsetPosition(geom, mg.offset.translation().x(), mg.offset.translation().y(),
                              mg.offset.translation().z());
       dGeomSetOffsetRotation(geom, r);
@@ -141,16 +139,17 @@ void State::Build() {
       dGeomSetPosition(geom, p.x(), p.y(), p.z());
       dGeomSetRotation(geom, r);
     }
-    geoms_[g] = geom;
+    o.geoms[g] = geom;
   }
 
   // joints: body 1 is the child, so positions and velocities follow the URDF sign
-  joints_.assign(m.joints.size(), JointState{});
+  joints_.assign(m.joints.size(), JointCommand{});
+  o.joints.assign(m.joints.size(), Ode::Joint{});
   for (std::size_t j = 0; j < m.joints.size(); ++j) {
     const ModelJoint& mj = m.joints[j];
-    JointState& js = joints_[j];
-    const dBodyID child = bodies_[mj.child_body];
-    const dBodyID parent = mj.parent_body >= 0 ? bodies_[mj.parent_body] : nullptr;
+    Ode::Joint& js = o.joints[j];
+    const dBodyID child = o.bodies[mj.child_body];
+    const dBodyID parent = mj.parent_body >= 0 ? o.bodies[mj.parent_body] : nullptr;
     const Eigen::Vector3d a = mj.anchor + spawn_offset_;
     if (mj.type == JointType::kPrismatic) {
       js.id = dJointCreateSlider(o.world, nullptr);
@@ -231,22 +230,22 @@ void State::Build() {
   }
 
   // IR rays, outside every space
-  rays_.assign(m.ir_sensors.size(), nullptr);
+  o.rays.assign(m.ir_sensors.size(), nullptr);
   for (std::size_t s = 0; s < m.ir_sensors.size(); ++s) {
     dGeomID ray = dCreateRay(nullptr, m.ir_sensors[s].range);
     dGeomRaySetClosestHit(ray, 1);
     dGeomSetCategoryBits(ray, kRay);
     dGeomSetCollideBits(ray, kOrganism | kGround | kObstacle);
     o.free_geoms.push_back(ray);
-    rays_[s] = ray;
+    o.rays[s] = ray;
   }
   ir_distance_.assign(m.ir_sensors.size(), 0.0);
   for (std::size_t s = 0; s < m.ir_sensors.size(); ++s) ir_distance_[s] = m.ir_sensors[s].range;
   ir_rng_ = evorof::Rng(evorof::DeriveSeed(options_.seed, "ir-noise"));
 
   // contact surface: the same for every contact but the friction
-  contact_buffer_.assign(static_cast<std::size_t>(options_.contact.max_contacts), dContact{});
-  for (dContact& c : contact_buffer_) {
+  o.contact_buffer.assign(static_cast<std::size_t>(options_.contact.max_contacts), dContact{});
+  for (dContact& c : o.contact_buffer) {
     c.surface.mode = dContactApprox1 | dContactSoftERP | dContactSoftCFM;
     if (options_.contact.bounce > 0) c.surface.mode |= dContactBounce;
     c.surface.soft_erp = options_.contact.soft_erp;
@@ -300,7 +299,7 @@ void State::SetModuleAlive(int module, bool alive) {
 }
 
 Eigen::Isometry3d State::BodyPose(int body) const {
-  const dBodyID b = bodies_[body];
+  const dBodyID b = ode_->bodies[body];
   return PoseOf(dBodyGetPosition(b), dBodyGetQuaternion(b));
 }
 
@@ -317,8 +316,8 @@ Eigen::Vector3d State::ModulePosition(int module) const {
 Eigen::Vector3d State::CenterOfMass() const {
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   double mass = 0.0;
-  for (std::size_t b = 0; b < bodies_.size(); ++b) {
-    const dReal* p = dBodyGetPosition(bodies_[b]);
+  for (std::size_t b = 0; b < ode_->bodies.size(); ++b) {
+    const dReal* p = dBodyGetPosition(ode_->bodies[b]);
     sum += model_->bodies[b].mass * Eigen::Vector3d(p[0], p[1], p[2]);
     mass += model_->bodies[b].mass;
   }
@@ -339,7 +338,7 @@ Eigen::Isometry3d State::VisualGeomPose(int g) const {
 
 void State::BeginControlTick() {
   bus_->AdvanceTick();
-  if (!rays_.empty()) UpdateIrSensors();
+  if (!ode_->rays.empty()) UpdateIrSensors();
 }
 
 }  // namespace robot3d

@@ -1,17 +1,20 @@
 #pragma once
-// State: everything that changes while an organism is simulated -- the ODE
-// world with its bodies, joints, geoms and contacts, the time, actuator
-// targets, sensor readings, the message bus and the divergence flag. It is
-// built from an immutable Model (which must outlive it) and stepped by Step().
+// State: everything that changes while an organism is simulated -- the
+// physics world with its bodies, joints, geoms and contacts, the time,
+// actuator targets, sensor readings, the message bus and the divergence flag.
+// It is built from an immutable Model (which must outlive it) and stepped by
+// Step().
 //
-// ODE keeps process-global state: step one world at a time per process.
+// The physics engine (ODE) is private to robot3d: its handles live in
+// State::Ode (robot3d/sim/ode_world.h, included by robot3d's .cc files only),
+// so nothing that includes this header sees an ODE type. ODE keeps
+// process-global state: step one world at a time per process.
 
 #include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
 
-#include <ode/ode.h>
 #include <Eigen/Geometry>
 
 #include "evorof/common/rng.h"
@@ -99,35 +102,25 @@ class State {
   /// Contacts created in the last step.
   int contact_count() const { return contact_count_; }
 
-  dWorldID ode_world() const;
-
  private:
-  struct Ode;
-  struct JointState {
-    dJointID id = nullptr;     ///< hinge or slider (with the URDF stops)
-    dJointID motor = nullptr;  ///< AMotor / LMotor on the same axis: servo, wheel, brake
+  struct Ode;  ///< every ODE handle (robot3d/sim/ode_world.h)
+  /// what the controller asked of a joint
+  struct JointCommand {
     JointMode mode = JointMode::kPassive;
     double target = 0.0;
-    bool hinge = true;
   };
   void Build();
   void RejectTarget(int joint);
   void Collide();
   void ApplyActuators();
   void CheckDivergence();
-  static void NearCallback(void* data, dGeomID a, dGeomID b);
-  void AddContacts(dGeomID a, dGeomID b, double friction);
 
   const Model* model_;
   SimOptions options_;
   std::unique_ptr<Ode> ode_;
-  std::vector<dBodyID> bodies_;
-  std::vector<dGeomID> geoms_;  ///< per Model::collisions
-  std::vector<dGeomID> rays_;   ///< per Model::ir_sensors
-  std::vector<JointState> joints_;
+  std::vector<JointCommand> joints_;  ///< per Model::joints
   std::vector<unsigned char> touching_;
   std::vector<double> ir_distance_;
-  std::vector<dContact> contact_buffer_;
   std::unique_ptr<MessageBus> bus_;
   std::vector<unsigned char> alive_;
   evorof::Rng ir_rng_;

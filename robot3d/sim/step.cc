@@ -24,7 +24,8 @@ void State::ApplyActuators() {
   const std::vector<ModelJoint>& joints = model_->joints;
   for (std::size_t j = 0; j < joints.size(); ++j) {
     const ModelJoint& mj = joints[j];
-    const JointState& js = joints_[j];
+    const JointCommand& js = joints_[j];
+    const Ode::Joint& oj = ode_->joints[j];
     double velocity = 0.0;
     double force;
     if (js.mode != JointMode::kPassive && (mj.module < 0 || alive_[mj.module])) {
@@ -43,39 +44,40 @@ void State::ApplyActuators() {
       force = mj.friction;
       if (mj.damping > 0) force += mj.damping * std::abs(JointVelocity(static_cast<int>(j)));
     }
-    if (js.hinge) {
-      dJointSetAMotorParam(js.motor, dParamVel, velocity);
-      dJointSetAMotorParam(js.motor, dParamFMax, force);
+    if (oj.hinge) {
+      dJointSetAMotorParam(oj.motor, dParamVel, velocity);
+      dJointSetAMotorParam(oj.motor, dParamFMax, force);
     } else {
-      dJointSetLMotorParam(js.motor, dParamVel, velocity);
-      dJointSetLMotorParam(js.motor, dParamFMax, force);
+      dJointSetLMotorParam(oj.motor, dParamVel, velocity);
+      dJointSetLMotorParam(oj.motor, dParamFMax, force);
     }
   }
 }
 
-void State::AddContacts(dGeomID a, dGeomID b, double friction) {
-  const int n = dCollide(a, b, static_cast<int>(contact_buffer_.size()), &contact_buffer_[0].geom,
-                         sizeof(dContact));
+void State::Ode::AddContacts(State& s, dGeomID a, dGeomID b, double friction) {
+  Ode& o = *s.ode_;
+  const int n = dCollide(a, b, static_cast<int>(o.contact_buffer.size()),
+                         &o.contact_buffer[0].geom, sizeof(dContact));
   if (n == 0) return;
   const dBodyID ba = dGeomGetBody(a), bb = dGeomGetBody(b);
   for (int i = 0; i < n; ++i) {
-    dContact& c = contact_buffer_[i];
+    dContact& c = o.contact_buffer[i];
     c.surface.mu = friction;
-    dJointID joint = dJointCreateContact(ode_->world, ode_->contacts, &c);
+    dJointID joint = dJointCreateContact(o.world, o.contacts, &c);
     dJointAttach(joint, ba, bb);
   }
-  contact_count_ += n;
+  s.contact_count_ += n;
   // touch: the organism geoms on either side
   for (dGeomID g : {a, b}) {
     if (dGeomGetCategoryBits(g) == 1) {
       const int module =
-          model_->collisions[reinterpret_cast<std::intptr_t>(dGeomGetData(g))].module;
-      if (module >= 0) touching_[module] = 1;
+          s.model_->collisions[reinterpret_cast<std::intptr_t>(dGeomGetData(g))].module;
+      if (module >= 0) s.touching_[module] = 1;
     }
   }
 }
 
-void State::NearCallback(void* data, dGeomID a, dGeomID b) {
+void State::Ode::NearCallback(void* data, dGeomID a, dGeomID b) {
   State& s = *static_cast<State*>(data);
   const dBodyID ba = dGeomGetBody(a), bb = dGeomGetBody(b);
   if (ba == bb) return;
@@ -89,28 +91,29 @@ void State::NearCallback(void* data, dGeomID a, dGeomID b) {
     const int slot = s.ode_->slots - 1;
     if (s.ode_->Excluded(BodySlot(ba, slot), BodySlot(bb, slot))) return;
   }
-  s.AddContacts(a, b, friction);
+  AddContacts(s, a, b, friction);
 }
 
 void State::Collide() {
   Ode& o = *ode_;
   contact_count_ = 0;
   std::fill(touching_.begin(), touching_.end(), 0);
-  if (options_.self_collision) dSpaceCollide(o.organism, this, &NearCallback);
+  if (options_.self_collision) dSpaceCollide(o.organism, this, &Ode::NearCallback);
   if (o.ground)
-    dSpaceCollide2(reinterpret_cast<dGeomID>(o.organism), o.ground, this, &NearCallback);
+    dSpaceCollide2(reinterpret_cast<dGeomID>(o.organism), o.ground, this, &Ode::NearCallback);
   if (!options_.arena.boxes.empty()) {
     dSpaceCollide2(reinterpret_cast<dGeomID>(o.organism), reinterpret_cast<dGeomID>(o.obstacles),
-                   this, &NearCallback);
+                   this, &Ode::NearCallback);
   }
 }
 
 void State::CheckDivergence() {
   const double far = options_.max_distance, fast = options_.max_speed;
-  for (std::size_t b = 0; b < bodies_.size(); ++b) {
-    const dReal* p = dBodyGetPosition(bodies_[b]);
-    const dReal* v = dBodyGetLinearVel(bodies_[b]);
-    const dReal* w = dBodyGetAngularVel(bodies_[b]);
+  const std::vector<dBodyID>& bodies = ode_->bodies;
+  for (std::size_t b = 0; b < bodies.size(); ++b) {
+    const dReal* p = dBodyGetPosition(bodies[b]);
+    const dReal* v = dBodyGetLinearVel(bodies[b]);
+    const dReal* w = dBodyGetAngularVel(bodies[b]);
     // NaN fails every comparison, so "not below the limit" catches it too
     const bool ok = std::abs(p[0]) < far && std::abs(p[1]) < far && std::abs(p[2]) < far &&
                     std::abs(v[0]) < fast && std::abs(v[1]) < fast && std::abs(v[2]) < fast &&

@@ -1,5 +1,6 @@
+# the one test that calls ODE itself (its global generator) links ODE itself
 project_test(robot3d_common_test SOURCES common/ode_library_test.cc common/error_test.cc
-             LIBS robot3d::robot3d)
+             LIBS robot3d::robot3d PkgConfig::ODE)
 project_test(robot3d_model_test SOURCES model/urdf_loader_test.cc model/mesh_test.cc
              model/corrupt_input_test.cc model/modules_test.cc common/ode_lsan_suppressions.cc LIBS robot3d::robot3d)
 project_test(robot3d_sim_test SOURCES sim/physics_test.cc sim/locomotion_test.cc sim/state_test.cc
@@ -25,3 +26,7 @@ set_tests_properties(robot3d_build_morphology PROPERTIES LABELS integration)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/render/CMakeLists.txt)
   add_subdirectory(render)
 endif()
+# ODE stays private to robot3d (a check of the sources)
+add_test(NAME robot3d_ode_boundary COMMAND ${PROJECT_SOURCE_DIR}/tests/robot3d/common/ode_boundary_test.sh
+                                           ${PROJECT_SOURCE_DIR})
+set_tests_properties(robot3d_ode_boundary PROPERTIES LABELS unit)
