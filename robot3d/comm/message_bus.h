@@ -47,6 +47,8 @@ class MessageBus {
   /// Messages delivered to `module` at the current tick (in send order).
   std::span<const Message> Inbox(int module) const;
 
+  /// The one liveness flag of a module: a dead module sends and receives nothing (what it
+  /// had in flight is lost), and a State's actuators read the same flag (its joints go limp).
   void SetAlive(int module, bool alive);
   bool alive(int module) const { return alive_[module] != 0; }
   const std::vector<int>& neighbours(int module) const { return neighbours_[module]; }
@@ -60,7 +62,7 @@ class MessageBus {
   std::vector<std::vector<int>> neighbours_;
   MessageBusOptions options_;
   evorof::Rng rng_;
-  std::vector<std::uint8_t> alive_;
+  std::vector<std::uint8_t> alive_;  ///< per module; State::SetModuleAlive / module_alive use it
   std::vector<Message> in_flight_;
   std::vector<Message> delivered_now_;
   std::vector<std::size_t> inbox_begin_;  ///< per module + 1, offsets into delivered_now_

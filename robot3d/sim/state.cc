@@ -254,7 +254,6 @@ void State::Build() {
     c.surface.bounce_vel = options_.contact.bounce_velocity;
   }
   touching_.assign(m.modules.size(), 0);
-  alive_.assign(m.modules.size(), 1);
   std::vector<std::vector<int>> neighbours;
   for (const ModelModule& module : m.modules) neighbours.push_back(module.neighbours);
   bus_ = std::make_unique<MessageBus>(std::move(neighbours), options_.messages, options_.seed);
@@ -291,11 +290,6 @@ void State::RejectTarget(int joint) {
 void State::SetJointPassive(int joint) {
   joints_.at(joint).mode = JointMode::kPassive;
   joints_[joint].target = 0.0;
-}
-
-void State::SetModuleAlive(int module, bool alive) {
-  alive_.at(module) = alive ? 1 : 0;
-  bus_->SetAlive(module, alive);
 }
 
 Eigen::Isometry3d State::BodyPose(int body) const {

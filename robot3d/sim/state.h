@@ -68,8 +68,10 @@ class State {
   double JointVelocity(int joint) const;  ///< rad/s or m/s
 
   // modules
-  /// A dead module sends no messages and its joints go limp.
-  void SetModuleAlive(int module, bool alive);
+  /// A dead module sends and receives no messages and its joints go limp. The module's
+  /// liveness has one owner, the message bus (MessageBus::SetAlive does the same); the
+  /// actuators ask it every step.
+  void SetModuleAlive(int module, bool alive) { bus_->SetAlive(module, alive); }
   bool module_alive(int module) const { return bus_->alive(module); }
   Eigen::Vector3d ModulePosition(int module) const;  ///< main link origin, world (m)
   ImuReading Imu(int module) const;
@@ -121,8 +123,7 @@ class State {
   std::vector<JointCommand> joints_;  ///< per Model::joints
   std::vector<unsigned char> touching_;
   std::vector<double> ir_distance_;
-  std::unique_ptr<MessageBus> bus_;
-  std::vector<unsigned char> alive_;
+  std::unique_ptr<MessageBus> bus_;  ///< also owns every module's liveness
   evorof::Rng ir_rng_;
   Eigen::Vector3d spawn_offset_ = Eigen::Vector3d::Zero();
   double time_ = 0.0;

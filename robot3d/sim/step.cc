@@ -22,13 +22,14 @@ int BodySlot(dBodyID body, int static_slot) {
 
 void State::ApplyActuators() {
   const std::vector<ModelJoint>& joints = model_->joints;
+  const MessageBus& liveness = *bus_;  // a dead module's joints go limp
   for (std::size_t j = 0; j < joints.size(); ++j) {
     const ModelJoint& mj = joints[j];
     const JointCommand& js = joints_[j];
     const Ode::Joint& oj = ode_->joints[j];
     double velocity = 0.0;
     double force;
-    if (js.mode != JointMode::kPassive && (mj.module < 0 || alive_[mj.module])) {
+    if (js.mode != JointMode::kPassive && (mj.module < 0 || liveness.alive(mj.module))) {
       if (js.mode == JointMode::kPosition) {
         // a servo never aims past its joint's range: fighting the stop only
         // costs solver accuracy

@@ -126,5 +126,33 @@ TEST(MessageBusTest, DeadModuleServoGoesLimp) {
   }
 }
 
+TEST(MessageBusTest, ModuleLivenessHasOneOwner) {
+  // State::SetModuleAlive and MessageBus::SetAlive set the same flag: the state's joints and
+  // the bus agree whichever is called
+  const std::string urdf =
+      "<robot name='arm'><link name='world'/><link name='arm'><inertial><origin xyz='0.1 0 0'/>"
+      "<mass value='0.2'/><inertia ixx='1e-4' iyy='7e-4' izz='7e-4'/></inertial></link>"
+      "<joint name='pivot' type='revolute'><parent link='world'/><child link='arm'/>"
+      "<origin xyz='0 0 1'/><axis xyz='0 0 1'/><limit lower='-1.5' upper='1.5' effort='5' "
+      "velocity='2'/>"
+      "</joint></robot>";
+  const Model model = Compile(LoadUrdfString(urdf, "arm.urdf"));
+  const int m = model.joints[0].module;
+  State state(model);
+  state.SetModuleAlive(m, false);
+  EXPECT_FALSE(state.bus().alive(m));
+  state.bus().SetAlive(m, true);
+  EXPECT_TRUE(state.module_alive(m));
+  state.bus().SetAlive(m, false);  // through the bus: the joint goes limp as well
+  EXPECT_FALSE(state.module_alive(m));
+  state.SetJointTarget(0, 1.0);
+  for (int k = 0; k < 300; ++k) Step(model, state, 0.005);
+  EXPECT_NEAR(state.JointPosition(0), 0.0, 1e-3);
+  // Reset brings every module back
+  state.Reset();
+  EXPECT_TRUE(state.module_alive(m));
+  EXPECT_TRUE(state.bus().alive(m));
+}
+
 }  // namespace
 }  // namespace robot3d
