@@ -26,7 +26,7 @@ set_tests_properties(robot3d_build_morphology PROPERTIES LABELS integration)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/render/CMakeLists.txt)
   add_subdirectory(render)
 endif()
-# ODE stays private to robot3d (a check of the sources)
+# ODE stays private to robot3d and is seeded in one place (a check of the sources)
 add_test(NAME robot3d_ode_boundary COMMAND ${PROJECT_SOURCE_DIR}/tests/robot3d/common/ode_boundary_test.sh
                                            ${PROJECT_SOURCE_DIR})
 set_tests_properties(robot3d_ode_boundary PROPERTIES LABELS unit)

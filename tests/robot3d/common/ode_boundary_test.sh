@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The physics boundary of robot3d, checked in the sources: ODE is private to
 # robot3d (no header includes <ode/...>, robot3d/sim/ode_world.h is included
-# by robot3d's .cc files only). Raw-ODE users outside robot3d are listed here
-# and link ODE themselves.
+# by robot3d's .cc files only) and ODE's global generator is seeded in one
+# place (robot3d/common/ode_library.cc, SeedOde). Raw-ODE users outside
+# robot3d are listed here and link ODE themselves.
 set -u
 root=$1
 cd "$root" || exit 1
@@ -29,6 +30,19 @@ while read -r f; do
     *) say "$f includes robot3d/sim/ode_world.h (private to robot3d's .cc files)" ;;
   esac
 done < <(sources | xargs grep -lE '^\s*#\s*include\s*"robot3d/sim/ode_world\.h"' 2>/dev/null)
+
+# dRandSetSeed: only SeedOde
+while read -r f; do
+  [ "$f" = robot3d/common/ode_library.cc ] || say "$f calls dRandSetSeed (seed ODE through SeedOde)"
+done < <(sources | xargs grep -lE '\bdRandSetSeed\s*\(' 2>/dev/null)
+
+# SeedOde: called by State (and its own test) only
+while read -r f; do
+  case $f in
+    robot3d/sim/state.cc | robot3d/common/ode_library.* | tests/robot3d/common/ode_library_test.cc) ;;
+    *) say "$f calls SeedOde (State seeds ODE from SimOptions::seed)" ;;
+  esac
+done < <(sources | xargs grep -lE '\bSeedOde\s*\(' 2>/dev/null)
 
 [ $fail = 0 ] && echo "ODE boundary: ok"
 exit $fail
