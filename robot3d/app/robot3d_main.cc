@@ -46,7 +46,7 @@ void AddRunOptions(CLI::App& command, robot3d::app::RunSettings& s, std::string&
     command.add_option("--camera-position", r.camera_position, "fixed camera eye X,Y,Z (m)");
     command.add_option("--look-at", r.look_at, "fixed camera target X,Y,Z (m)");
     command.add_option("--camera-distance", r.camera_distance, "follow/orbit/top distance (m)");
-    command.add_option("--colour", r.colour, "colour modules by type or id");
+    command.add_option("--colour", r.colour, "colour modules by type, id or robot");
     command.add_option("--frames", r.frames, "directory for a PNG sequence at --fps");
     command.add_option("--snapshot", r.snapshot, "times T1,T2,... (s) of single PNGs");
     command.add_option("--snapshot-dir", r.snapshot_dir, "directory for --snapshot PNGs");

@@ -130,13 +130,17 @@ Colour DrawableColour(const Drawable& drawable, ColourMode mode) {
       drawable.module_id >= 0) {
     return ModuleIdColour(drawable.module_id);
   }
+  if (mode == ColourMode::kByRobot && drawable.module_type != ModuleType::kArena) {
+    return ModuleIdColour(drawable.robot_id);
+  }
   return ModuleTypeColour(drawable.module_type);
 }
 
 ColourMode ParseColourMode(std::string_view text) {
   if (text == "type") return ColourMode::kByModuleType;
   if (text == "id") return ColourMode::kByModuleId;
-  throw Error("colour mode '" + std::string(text) + "': expected 'type' or 'id'");
+  if (text == "robot") return ColourMode::kByRobot;
+  throw Error("colour mode '" + std::string(text) + "': expected 'type', 'id' or 'robot'");
 }
 
 Extent OrganismExtent(const Scene& scene) {

@@ -26,7 +26,7 @@ struct Colour {
 enum class ModuleType { kBackbone, kScout, kActiveWheel, kOther, kArena };
 
 /// How module parts are coloured when a drawable has no explicit colour.
-enum class ColourMode { kByModuleType, kByModuleId };
+enum class ColourMode { kByModuleType, kByModuleId, kByRobot };
 
 /// A triangle mesh in its local frame (metres); build it with MakeTriangleMesh.
 struct TriangleMesh {
@@ -53,6 +53,7 @@ struct Drawable {
   std::optional<Colour> colour;  ///< overrides the module colouring when set
   int module_id = -1;            ///< module the part belongs to (-1: none)
   ModuleType module_type = ModuleType::kOther;
+  int robot_id = 0;  ///< robot of the world the part belongs to (SceneGeom::robot)
 
   static Drawable Box(const Eigen::Vector3d& half_extents, const Eigen::Vector3d& position);
   static Drawable Cylinder(double radius, double length, const Eigen::Vector3d& position);
@@ -107,13 +108,14 @@ struct Scene {
 /// arena light brown).
 Colour ModuleTypeColour(ModuleType type);
 
-/// A distinct colour per module id (a fixed palette that repeats after 12 ids).
+/// A distinct colour per module id (a fixed palette that repeats after 12 ids); kByRobot uses
+/// the same palette by robot index.
 Colour ModuleIdColour(int module_id);
 
 /// The colour a drawable is drawn with under `mode`.
 Colour DrawableColour(const Drawable& drawable, ColourMode mode);
 
-/// Parses "type" or "id" (the colouring option); throws robot3d::Error otherwise.
+/// Parses "type", "id" or "robot" (the colouring option); throws robot3d::Error otherwise.
 ColourMode ParseColourMode(std::string_view text);
 
 /// Centre and radius of the module parts (module_type other than kArena) of a scene; the

@@ -63,6 +63,7 @@ void StateSceneBuilder::Build(const State& state, Scene& scene) {
     d.position = g.pose.translation();
     d.rotation = g.pose.linear();
     d.module_id = g.module;
+    d.robot_id = g.robot;
     d.module_type =
         g.module_type != nullptr ? ModuleTypeFromName(*g.module_type) : ModuleType::kOther;
     scene.drawables.push_back(std::move(d));

@@ -32,8 +32,8 @@ class StateSceneBuilder {
  public:
   explicit StateSceneBuilder(GeomSet set = GeomSet::kVisual) : set_(set) {}
 
-  /// Fills `scene` (its drawables and zones replaced) with the organism's geoms at the state's
-  /// pose, the arena's walls, boxes and maze cells, and its target zones (discs); the ground
+  /// Fills `scene` (its drawables and zones replaced) with every robot's geoms at the state's
+  /// pose (each drawable with its robot_id), the arena's walls, boxes and maze cells, and its target zones (discs); the ground
   /// is hidden when the arena has none.
   void Build(const State& state, Scene& scene);
 
@@ -52,7 +52,7 @@ struct RecordingFlags {
   std::string camera_position;       ///< --camera-position X,Y,Z (fixed camera), m
   std::string look_at;               ///< --look-at X,Y,Z (fixed camera), m
   double camera_distance = 0;        ///< --camera-distance (follow, orbit, top), m; 0: automatic
-  std::string colour = "type";       ///< --colour type|id
+  std::string colour = "type";       ///< --colour type|id|robot
   double supersample = 1.5;          ///< --supersample: anti-aliasing of video frames, 1..4
   std::string preset = "ultrafast";  ///< --preset: x264 preset (veryfast: smaller, slower)
   std::string frames;                ///< --frames DIR

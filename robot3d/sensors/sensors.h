@@ -23,4 +23,7 @@ struct ModuleSensors {
 /// the last UpdateIrSensors / BeginControlTick). Reuses `out`'s storage.
 void ReadModuleSensors(const State& state, int module, ModuleSensors& out);
 
+/// The same for module `module` of robot `robot` (robot 0 above).
+void ReadModuleSensors(const State& state, int robot, int module, ModuleSensors& out);
+
 }  // namespace robot3d

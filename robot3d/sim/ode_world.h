@@ -1,6 +1,6 @@
 #pragma once
 // The ODE objects of one State: world, spaces, contact group, ground, meshes,
-// and the handles of the organism's bodies, geoms, joints and rays; destroyed
+// and per robot the handles of its bodies, geoms, joints and rays; destroyed
 // together.
 //
 // Private to robot3d: included only by robot3d's own .cc files (sim/,
@@ -24,33 +24,49 @@ struct State::Ode {
     dJointID motor = nullptr;  ///< AMotor / LMotor on the same axis: servo, wheel, brake
     bool hinge = true;
   };
+  /// the ODE objects of one robot
+  struct Robot {
+    dSpaceID space = nullptr;     ///< its collision geoms (a simple space)
+    std::vector<dBodyID> bodies;  ///< per Model::bodies; body data: the body index
+    std::vector<dGeomID> geoms;   ///< per Model::collisions; geom data: index into geom_owner
+    std::vector<dGeomID> rays;    ///< per Model::ir_sensors
+    std::vector<Joint> joints;    ///< per Model::joints
+    std::vector<unsigned char> excluded;  ///< (bodies+1)^2 pair matrix; last index: static
+    int slots = 0;
+
+    bool Excluded(int a, int b) const { return excluded[a * slots + b] != 0; }
+    void Exclude(int a, int b) {
+      excluded[a * slots + b] = 1;
+      excluded[b * slots + a] = 1;
+    }
+  };
+  /// whose an organism geom is (dGeomGetData of a robot's collision geom indexes these)
+  struct GeomOwner {
+    int robot = 0;
+    int module = -1;
+  };
 
   dWorldID world = nullptr;
-  dSpaceID organism = nullptr;
   dSpaceID obstacles = nullptr;
   dJointGroupID contacts = nullptr;
   dGeomID ground = nullptr;
-  std::vector<dBodyID> bodies;  ///< per Model::bodies
-  std::vector<dGeomID> geoms;   ///< per Model::collisions
-  std::vector<dGeomID> rays;    ///< per Model::ir_sensors
-  std::vector<Joint> joints;    ///< per Model::joints
+  std::vector<Robot> robots;
+  std::vector<GeomOwner> geom_owner;  ///< every robot's collision geoms, robot by robot
   std::vector<dContact> contact_buffer;
   std::vector<dGeomID> free_geoms;  ///< geoms in no space (rays)
   std::vector<dTriMeshDataID> meshes;
   std::unordered_map<const TriangleMesh*, dTriMeshDataID> mesh_data;
-  std::vector<unsigned char> excluded;  ///< (bodies+1)^2 pair matrix; last index: static
-  int slots = 0;
 
   Ode() {
     world = dWorldCreate();
-    organism = dSimpleSpaceCreate(nullptr);
     obstacles = dHashSpaceCreate(nullptr);
     contacts = dJointGroupCreate(0);
   }
   ~Ode() {
     for (dGeomID g : free_geoms) dGeomDestroy(g);
     if (ground) dGeomDestroy(ground);
-    dSpaceDestroy(organism);
+    for (Robot& r : robots)
+      if (r.space) dSpaceDestroy(r.space);
     dSpaceDestroy(obstacles);
     for (dTriMeshDataID d : meshes) dGeomTriMeshDataDestroy(d);
     dJointGroupDestroy(contacts);
@@ -58,12 +74,6 @@ struct State::Ode {
   }
   Ode(const Ode&) = delete;
   Ode& operator=(const Ode&) = delete;
-
-  bool Excluded(int a, int b) const { return excluded[a * slots + b] != 0; }
-  void Exclude(int a, int b) {
-    excluded[a * slots + b] = 1;
-    excluded[b * slots + a] = 1;
-  }
 
   // the collision callbacks of a step (sim/step.cc)
   static void NearCallback(void* data, dGeomID a, dGeomID b);

@@ -1,9 +1,10 @@
 #pragma once
-// State: everything that changes while an organism is simulated -- the
+// State: everything that changes while organisms are simulated -- the
 // physics world with its bodies, joints, geoms and contacts, the time,
-// actuator targets, sensor readings, the message bus and the divergence flag.
-// It is built from an immutable Model (which must outlive it) and stepped by
-// Step().
+// actuator targets, sensor readings, the message buses and the divergence
+// flag. It is built from one immutable Model per robot (each must outlive it)
+// and stepped by Step(). A world holds one robot (the organism) or several,
+// each at its own placement; robot 0 is what the single-robot API addresses.
 //
 // The physics engine (ODE) is private to robot3d: its handles live in
 // State::Ode (robot3d/sim/ode_world.h, included by robot3d's .cc files only),
@@ -32,76 +33,128 @@ struct ImuReading {
   Eigen::Vector3d linear_velocity = Eigen::Vector3d::Zero();        ///< m/s, world frame
 };
 
+/// Where one robot of a world starts: its Model's zero configuration (root link at the
+/// origin) turned by `heading_rad` about +z and moved so that the root link's origin is at
+/// `position`.
+struct RobotPlacement {
+  const Model* model = nullptr;                        ///< must outlive the State
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< root link origin, world (m)
+  double heading_rad = 0.0;                            ///< rotation about +z (rad)
+
+  /// `model` at (x, y) with its lowest collision point `clearance` above the ground z = 0.
+  static RobotPlacement OnGround(const Model& model, double x, double y, double heading_rad = 0.0,
+                                 double clearance = 0.001);
+};
+
 class State {
  public:
   /// Builds the world: organism at its spawn pose, ground, arena. Seeds ODE's
-  /// global generator from options.seed (SeedOde).
+  /// global generator from options.seed (SeedOde). The organism is robot 0 of the world,
+  /// placed at options.spawn (or resting on the ground, docs/robot3d.md) with heading 0.
   explicit State(const Model& model, SimOptions options = {});
+  /// A world of several robots, indexed 0..n-1 in the order given, each at its placement
+  /// (options.spawn must be unset). Geoms of different robots collide, IR rays see every
+  /// robot, each robot has its own message bus. Throws robot3d::Error for an empty list, a
+  /// null model or a non-finite placement.
+  State(std::vector<RobotPlacement> robots, SimOptions options = {});
   ~State();
   State(const State&) = delete;
   State& operator=(const State&) = delete;
 
-  /// Back to the spawn pose at t = 0: world rebuilt, targets passive, bus
-  /// emptied, generators reseeded; the next steps repeat the first run bit for bit.
+  /// Back to the spawn pose at t = 0: world rebuilt, targets passive, buses
+  /// emptied (every module alive), generators reseeded; the next steps repeat the first
+  /// run bit for bit.
   void Reset();
 
-  const Model& model() const { return *model_; }
+  int robots() const { return static_cast<int>(robots_.size()); }
+  const Model& model() const { return *robots_[0].model; }  ///< robot 0's
+  const Model& model(int robot) const { return *robots_.at(robot).model; }
+  const RobotPlacement& placement(int robot) const { return robots_.at(robot).placement; }
   const SimOptions& options() const { return options_; }
   double time() const { return time_; }          ///< s since spawn
   std::int64_t steps() const { return steps_; }  ///< physics steps since spawn
   bool diverged() const { return diverged_; }
   const std::string& divergence() const { return divergence_; }  ///< why, when diverged
 
+  // Every per-robot accessor below takes the robot index first; the overload without it is
+  // robot 0 (the organism of a single-robot world). Joint, module, link, body, geom and
+  // sensor indices are into that robot's Model.
+
   // actuators (joint indices into Model::joints)
   /// Servo joint `joint` to `position` (rad or m) with its kp and URDF limits.
   /// A non-finite target marks the state diverged (a broken controller).
-  void SetJointTarget(int joint, double position);
+  void SetJointTarget(int joint, double position) { SetJointTarget(0, joint, position); }
+  void SetJointTarget(int robot, int joint, double position);
   /// Drive joint `joint` at `velocity` (rad/s or m/s), capped by its URDF limits (wheels).
-  void SetJointVelocity(int joint, double velocity);
+  void SetJointVelocity(int joint, double velocity) { SetJointVelocity(0, joint, velocity); }
+  void SetJointVelocity(int robot, int joint, double velocity);
   /// No motor torque on `joint` (its URDF friction and damping still act).
-  void SetJointPassive(int joint);
-  JointMode joint_mode(int joint) const { return joints_[joint].mode; }
-  double joint_target(int joint) const { return joints_[joint].target; }
+  void SetJointPassive(int joint) { SetJointPassive(0, joint); }
+  void SetJointPassive(int robot, int joint);
+  JointMode joint_mode(int joint) const { return joint_mode(0, joint); }
+  JointMode joint_mode(int robot, int joint) const { return robots_[robot].joints[joint].mode; }
+  double joint_target(int joint) const { return joint_target(0, joint); }
+  double joint_target(int robot, int joint) const { return robots_[robot].joints[joint].target; }
 
   // proprioception
-  double JointPosition(int joint) const;  ///< rad (hinge, in [-pi, pi]) or m (slider)
-  double JointVelocity(int joint) const;  ///< rad/s or m/s
+  double JointPosition(int joint) const { return JointPosition(0, joint); }
+  double JointPosition(int robot, int joint) const;  ///< rad (hinge, in [-pi, pi]) or m (slider)
+  double JointVelocity(int joint) const { return JointVelocity(0, joint); }
+  double JointVelocity(int robot, int joint) const;  ///< rad/s or m/s
 
   // modules
   /// A dead module sends and receives no messages and its joints go limp. The module's
-  /// liveness has one owner, the message bus (MessageBus::SetAlive does the same); the
-  /// actuators ask it every step.
-  void SetModuleAlive(int module, bool alive) { bus_->SetAlive(module, alive); }
-  bool module_alive(int module) const { return bus_->alive(module); }
-  Eigen::Vector3d ModulePosition(int module) const;  ///< main link origin, world (m)
-  ImuReading Imu(int module) const;
+  /// liveness has one owner, its robot's message bus (MessageBus::SetAlive does the same);
+  /// the actuators ask it every step.
+  void SetModuleAlive(int module, bool alive) { SetModuleAlive(0, module, alive); }
+  void SetModuleAlive(int robot, int module, bool alive) { bus(robot).SetAlive(module, alive); }
+  bool module_alive(int module) const { return module_alive(0, module); }
+  bool module_alive(int robot, int module) const { return bus(robot).alive(module); }
+  /// main link origin, world (m)
+  Eigen::Vector3d ModulePosition(int module) const { return ModulePosition(0, module); }
+  Eigen::Vector3d ModulePosition(int robot, int module) const;
+  ImuReading Imu(int module) const { return Imu(0, module); }
+  ImuReading Imu(int robot, int module) const;
   /// True when a geom of `module` touched something outside its body in the last step.
-  bool Touching(int module) const { return touching_[module] != 0; }
-  Eigen::Vector3d CenterOfMass() const;        ///< organism centre of mass, world (m)
-  Eigen::Isometry3d BodyPose(int body) const;  ///< COM frame, world
-  Eigen::Isometry3d LinkPose(int link) const;  ///< link frame, world
+  bool Touching(int module) const { return Touching(0, module); }
+  bool Touching(int robot, int module) const { return robots_[robot].touching[module] != 0; }
+  /// the robot's centre of mass, world (m)
+  Eigen::Vector3d CenterOfMass() const { return CenterOfMass(0); }
+  Eigen::Vector3d CenterOfMass(int robot) const;
+  /// COM frame of a body, world
+  Eigen::Isometry3d BodyPose(int body) const { return BodyPose(0, body); }
+  Eigen::Isometry3d BodyPose(int robot, int body) const;
+  /// link frame, world
+  Eigen::Isometry3d LinkPose(int link) const { return LinkPose(0, link); }
+  Eigen::Isometry3d LinkPose(int robot, int link) const;
 
   // IR distance sensors (indices into Model::ir_sensors)
-  /// Casts every IR ray once; noise comes from the seeded generator.
+  /// Casts every IR ray of every robot once; noise comes from each robot's seeded generator.
   void UpdateIrSensors();
   /// Distance (m) in [0, range] from the last UpdateIrSensors(); range when nothing is hit.
-  double ir_distance(int sensor) const { return ir_distance_[sensor]; }
+  double ir_distance(int sensor) const { return ir_distance(0, sensor); }
+  double ir_distance(int robot, int sensor) const { return robots_[robot].ir_distance[sensor]; }
 
-  /// Starts a control tick: delivers the messages due and casts the IR rays.
+  /// Starts a control tick: every bus delivers the messages due, the IR rays are cast.
   void BeginControlTick();
 
-  MessageBus& bus() { return *bus_; }
-  const MessageBus& bus() const { return *bus_; }
+  /// The robot's message bus along its docking connections (messages never cross robots).
+  MessageBus& bus() { return bus(0); }
+  const MessageBus& bus() const { return bus(0); }
+  MessageBus& bus(int robot) { return *robots_.at(robot).bus; }
+  const MessageBus& bus(int robot) const { return *robots_.at(robot).bus; }
 
   /// One physics step of dt seconds (see Step()).
   void StepOnce(double dt);
 
   /// World pose of collision geom `g` (Model::collisions) or visual geom (Model::visuals).
-  Eigen::Isometry3d CollisionGeomPose(int g) const;
-  Eigen::Isometry3d VisualGeomPose(int g) const;
-  /// Translation applied to the organism at spawn (m).
-  const Eigen::Vector3d& spawn_offset() const { return spawn_offset_; }
-  /// Contacts created in the last step.
+  Eigen::Isometry3d CollisionGeomPose(int g) const { return CollisionGeomPose(0, g); }
+  Eigen::Isometry3d CollisionGeomPose(int robot, int g) const;
+  Eigen::Isometry3d VisualGeomPose(int g) const { return VisualGeomPose(0, g); }
+  Eigen::Isometry3d VisualGeomPose(int robot, int g) const;
+  /// Translation applied to robot 0 at spawn (m): its placement's position.
+  const Eigen::Vector3d& spawn_offset() const { return robots_[0].placement.position; }
+  /// Contacts created in the last step (all robots).
   int contact_count() const { return contact_count_; }
 
  private:
@@ -111,21 +164,34 @@ class State {
     JointMode mode = JointMode::kPassive;
     double target = 0.0;
   };
+  /// what changes of one robot, besides its ODE objects
+  struct RobotState {
+    const Model* model = nullptr;
+    RobotPlacement placement;
+    std::vector<JointCommand> joints;  ///< per Model::joints
+    std::vector<unsigned char> touching;
+    std::vector<double> ir_distance;
+    evorof::Rng ir_rng{0};
+    std::unique_ptr<MessageBus> bus;  ///< also owns every module's liveness
+
+    // the placement applied to a point, direction, rotation, pose of the zero configuration
+    Eigen::Vector3d Point(const Eigen::Vector3d& p) const;
+    Eigen::Vector3d Direction(const Eigen::Vector3d& d) const;
+    Eigen::Matrix3d Rotation(const Eigen::Matrix3d& r) const;
+    Eigen::Isometry3d Pose(const Eigen::Isometry3d& pose) const;
+  };
+  void CheckOptions() const;
   void Build();
-  void RejectTarget(int joint);
+  void BuildRobot(int robot);
+  void RejectTarget(int robot, int joint);
+  std::string RobotPrefix(int robot) const;
   void Collide();
   void ApplyActuators();
   void CheckDivergence();
 
-  const Model* model_;
   SimOptions options_;
+  std::vector<RobotState> robots_;
   std::unique_ptr<Ode> ode_;
-  std::vector<JointCommand> joints_;  ///< per Model::joints
-  std::vector<unsigned char> touching_;
-  std::vector<double> ir_distance_;
-  std::unique_ptr<MessageBus> bus_;  ///< also owns every module's liveness
-  evorof::Rng ir_rng_;
-  Eigen::Vector3d spawn_offset_ = Eigen::Vector3d::Zero();
   double time_ = 0.0;
   std::int64_t steps_ = 0;
   int contact_count_ = 0;
@@ -135,7 +201,10 @@ class State {
 
 /// Advances `state` by one physics step of `dt` seconds: actuators, contacts,
 /// QuickStep, divergence guard. After divergence it does nothing. `model`
-/// must be the model the state was built from.
+/// must be the model the state was built from (robot 0's).
 void Step(const Model& model, State& state, double dt);
+
+/// The same for a world of any number of robots.
+void Step(State& state, double dt);
 
 }  // namespace robot3d

@@ -2,6 +2,7 @@
 // QuickStep, divergence guard. This is the hot loop of every experiment, so
 // it allocates nothing and touches only flat arrays.
 
+#include <algorithm>
 #include <cmath>
 #include <exception>
 #include <stdexcept>
@@ -21,44 +22,51 @@ int BodySlot(dBodyID body, int static_slot) {
 }  // namespace
 
 void State::ApplyActuators() {
-  const std::vector<ModelJoint>& joints = model_->joints;
-  const MessageBus& liveness = *bus_;  // a dead module's joints go limp
-  for (std::size_t j = 0; j < joints.size(); ++j) {
-    const ModelJoint& mj = joints[j];
-    const JointCommand& js = joints_[j];
-    const Ode::Joint& oj = ode_->joints[j];
-    double velocity = 0.0;
-    double force;
-    if (js.mode != JointMode::kPassive && (mj.module < 0 || liveness.alive(mj.module))) {
-      if (js.mode == JointMode::kPosition) {
-        // a servo never aims past its joint's range: fighting the stop only
-        // costs solver accuracy
-        const double target = mj.limited ? std::clamp(js.target, mj.lower, mj.upper) : js.target;
-        velocity = ServoVelocity(mj.kp, target, JointPosition(static_cast<int>(j)), mj.velocity);
+  for (std::size_t r = 0; r < robots_.size(); ++r) {
+    const RobotState& rs = robots_[r];
+    const std::vector<ModelJoint>& joints = rs.model->joints;
+    const MessageBus& liveness = *rs.bus;  // a dead module's joints go limp
+    const std::vector<Ode::Joint>& ode_joints = ode_->robots[r].joints;
+    const int robot = static_cast<int>(r);
+    for (std::size_t j = 0; j < joints.size(); ++j) {
+      const ModelJoint& mj = joints[j];
+      const JointCommand& js = rs.joints[j];
+      const Ode::Joint& oj = ode_joints[j];
+      double velocity = 0.0;
+      double force;
+      if (js.mode != JointMode::kPassive && (mj.module < 0 || liveness.alive(mj.module))) {
+        if (js.mode == JointMode::kPosition) {
+          // a servo never aims past its joint's range: fighting the stop only
+          // costs solver accuracy
+          const double target = mj.limited ? std::clamp(js.target, mj.lower, mj.upper) : js.target;
+          velocity =
+              ServoVelocity(mj.kp, target, JointPosition(robot, static_cast<int>(j)), mj.velocity);
+        } else {
+          velocity = mj.velocity > 0 ? std::clamp(js.target, -mj.velocity, mj.velocity) : js.target;
+        }
+        force = mj.effort;
       } else {
-        velocity = mj.velocity > 0 ? std::clamp(js.target, -mj.velocity, mj.velocity) : js.target;
+        // passive: Coulomb friction plus viscous damping as a brake towards zero
+        // velocity; a brake never adds energy, so any damping stays stable
+        force = mj.friction;
+        if (mj.damping > 0)
+          force += mj.damping * std::abs(JointVelocity(robot, static_cast<int>(j)));
       }
-      force = mj.effort;
-    } else {
-      // passive: Coulomb friction plus viscous damping as a brake towards zero
-      // velocity; a brake never adds energy, so any damping stays stable
-      force = mj.friction;
-      if (mj.damping > 0) force += mj.damping * std::abs(JointVelocity(static_cast<int>(j)));
-    }
-    if (oj.hinge) {
-      dJointSetAMotorParam(oj.motor, dParamVel, velocity);
-      dJointSetAMotorParam(oj.motor, dParamFMax, force);
-    } else {
-      dJointSetLMotorParam(oj.motor, dParamVel, velocity);
-      dJointSetLMotorParam(oj.motor, dParamFMax, force);
+      if (oj.hinge) {
+        dJointSetAMotorParam(oj.motor, dParamVel, velocity);
+        dJointSetAMotorParam(oj.motor, dParamFMax, force);
+      } else {
+        dJointSetLMotorParam(oj.motor, dParamVel, velocity);
+        dJointSetLMotorParam(oj.motor, dParamFMax, force);
+      }
     }
   }
 }
 
 void State::Ode::AddContacts(State& s, dGeomID a, dGeomID b, double friction) {
   Ode& o = *s.ode_;
-  const int n = dCollide(a, b, static_cast<int>(o.contact_buffer.size()),
-                         &o.contact_buffer[0].geom, sizeof(dContact));
+  const int n = dCollide(a, b, static_cast<int>(o.contact_buffer.size()), &o.contact_buffer[0].geom,
+                         sizeof(dContact));
   if (n == 0) return;
   const dBodyID ba = dGeomGetBody(a), bb = dGeomGetBody(b);
   for (int i = 0; i < n; ++i) {
@@ -71,9 +79,8 @@ void State::Ode::AddContacts(State& s, dGeomID a, dGeomID b, double friction) {
   // touch: the organism geoms on either side
   for (dGeomID g : {a, b}) {
     if (dGeomGetCategoryBits(g) == 1) {
-      const int module =
-          s.model_->collisions[reinterpret_cast<std::intptr_t>(dGeomGetData(g))].module;
-      if (module >= 0) s.touching_[module] = 1;
+      const GeomOwner& owner = o.geom_owner[reinterpret_cast<std::intptr_t>(dGeomGetData(g))];
+      if (owner.module >= 0) s.robots_[owner.robot].touching[owner.module] = 1;
     }
   }
 }
@@ -89,8 +96,15 @@ void State::Ode::NearCallback(void* data, dGeomID a, dGeomID b) {
   } else if ((ca | cb) & kObstacleCategory) {
     friction = s.options_.arena.obstacle_friction;
   } else {
-    const int slot = s.ode_->slots - 1;
-    if (s.ode_->Excluded(BodySlot(ba, slot), BodySlot(bb, slot))) return;
+    // two organism geoms: the same robot's are filtered, different robots' always collide
+    const Ode& o = *s.ode_;
+    const int ra = o.geom_owner[reinterpret_cast<std::intptr_t>(dGeomGetData(a))].robot;
+    const int rb = o.geom_owner[reinterpret_cast<std::intptr_t>(dGeomGetData(b))].robot;
+    if (ra == rb) {
+      const Robot& r = o.robots[ra];
+      const int slot = r.slots - 1;
+      if (r.Excluded(BodySlot(ba, slot), BodySlot(bb, slot))) return;
+    }
   }
   AddContacts(s, a, b, friction);
 }
@@ -98,36 +112,55 @@ void State::Ode::NearCallback(void* data, dGeomID a, dGeomID b) {
 void State::Collide() {
   Ode& o = *ode_;
   contact_count_ = 0;
-  std::fill(touching_.begin(), touching_.end(), 0);
-  if (options_.self_collision) dSpaceCollide(o.organism, this, &Ode::NearCallback);
-  if (o.ground)
-    dSpaceCollide2(reinterpret_cast<dGeomID>(o.organism), o.ground, this, &Ode::NearCallback);
+  for (RobotState& rs : robots_) std::fill(rs.touching.begin(), rs.touching.end(), 0);
+  const std::size_t n = o.robots.size();
+  // within each robot, between robots, then against the ground and the obstacles (for one
+  // robot the order of a single organism)
+  if (options_.self_collision) {
+    for (const Ode::Robot& r : o.robots) dSpaceCollide(r.space, this, &Ode::NearCallback);
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t k = i + 1; k < n; ++k) {
+      dSpaceCollide2(reinterpret_cast<dGeomID>(o.robots[i].space),
+                     reinterpret_cast<dGeomID>(o.robots[k].space), this, &Ode::NearCallback);
+    }
+  }
+  if (o.ground) {
+    for (const Ode::Robot& r : o.robots)
+      dSpaceCollide2(reinterpret_cast<dGeomID>(r.space), o.ground, this, &Ode::NearCallback);
+  }
   if (!options_.arena.boxes.empty()) {
-    dSpaceCollide2(reinterpret_cast<dGeomID>(o.organism), reinterpret_cast<dGeomID>(o.obstacles),
-                   this, &Ode::NearCallback);
+    for (const Ode::Robot& r : o.robots) {
+      dSpaceCollide2(reinterpret_cast<dGeomID>(r.space), reinterpret_cast<dGeomID>(o.obstacles),
+                     this, &Ode::NearCallback);
+    }
   }
 }
 
 void State::CheckDivergence() {
   const double far = options_.max_distance, fast = options_.max_speed;
-  const std::vector<dBodyID>& bodies = ode_->bodies;
-  for (std::size_t b = 0; b < bodies.size(); ++b) {
-    const dReal* p = dBodyGetPosition(bodies[b]);
-    const dReal* v = dBodyGetLinearVel(bodies[b]);
-    const dReal* w = dBodyGetAngularVel(bodies[b]);
-    // NaN fails every comparison, so "not below the limit" catches it too
-    const bool ok = std::abs(p[0]) < far && std::abs(p[1]) < far && std::abs(p[2]) < far &&
-                    std::abs(v[0]) < fast && std::abs(v[1]) < fast && std::abs(v[2]) < fast &&
-                    std::abs(w[0]) < fast && std::abs(w[1]) < fast && std::abs(w[2]) < fast;
-    if (!ok) {
-      diverged_ = true;
-      const std::string link = model_->links[model_->bodies[b].links.front()].name;
-      const bool finite =
-          std::isfinite(p[0] + p[1] + p[2] + v[0] + v[1] + v[2] + w[0] + w[1] + w[2]);
-      divergence_ = finite ? "body of link '" + link + "' left the limits (position " +
-                                 std::to_string(far) + " m, speed " + std::to_string(fast) + ")"
-                           : "body of link '" + link + "' has a non-finite state";
-      return;
+  for (std::size_t r = 0; r < robots_.size(); ++r) {
+    const Model& model = *robots_[r].model;
+    const std::vector<dBodyID>& bodies = ode_->robots[r].bodies;
+    for (std::size_t b = 0; b < bodies.size(); ++b) {
+      const dReal* p = dBodyGetPosition(bodies[b]);
+      const dReal* v = dBodyGetLinearVel(bodies[b]);
+      const dReal* w = dBodyGetAngularVel(bodies[b]);
+      // NaN fails every comparison, so "not below the limit" catches it too
+      const bool ok = std::abs(p[0]) < far && std::abs(p[1]) < far && std::abs(p[2]) < far &&
+                      std::abs(v[0]) < fast && std::abs(v[1]) < fast && std::abs(v[2]) < fast &&
+                      std::abs(w[0]) < fast && std::abs(w[1]) < fast && std::abs(w[2]) < fast;
+      if (!ok) {
+        diverged_ = true;
+        const std::string link = RobotPrefix(static_cast<int>(r)) + "body of link '" +
+                                 model.links[model.bodies[b].links.front()].name + "'";
+        const bool finite =
+            std::isfinite(p[0] + p[1] + p[2] + v[0] + v[1] + v[2] + w[0] + w[1] + w[2]);
+        divergence_ = finite ? link + " left the limits (position " + std::to_string(far) +
+                                   " m, speed " + std::to_string(fast) + ")"
+                             : link + " has a non-finite state";
+        return;
+      }
     }
   }
 }
@@ -157,5 +190,7 @@ void Step(const Model& model, State& state, double dt) {
     throw std::invalid_argument("Step(): the state belongs to another model");
   state.StepOnce(dt);
 }
+
+void Step(State& state, double dt) { state.StepOnce(dt); }
 
 }  // namespace robot3d

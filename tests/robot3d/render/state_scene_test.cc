@@ -175,6 +175,35 @@ TEST(StateSceneTest, FollowCameraKeepsASimulatedSnakeInFrameFor10Seconds) {
   EXPECT_GT(still_off_centre, 20);
 }
 
+TEST(StateSceneTest, TwoRobotsAreDrawnWithTheirRobotIndexAndColouredApart) {
+  const Model model = LoadModel("morphologies/caterpillar.urdf");
+  State state({RobotPlacement::OnGround(model, 0, 0), RobotPlacement::OnGround(model, 0, 0.5, 1.0)},
+              SimOptions{});
+  StateSceneBuilder builder;
+  Scene scene;
+  builder.Build(state, scene);
+  const std::vector<SceneGeom> geoms = ListGeoms(state);
+  ASSERT_EQ(scene.drawables.size(), geoms.size());
+  ASSERT_EQ(geoms.size(), 2 * model.visuals.size());
+  std::set<int> robots;
+  for (std::size_t i = 0; i < geoms.size(); ++i) {
+    const Drawable& d = scene.drawables[i];
+    EXPECT_EQ(d.robot_id, geoms[i].robot);
+    EXPECT_TRUE(d.position.isApprox(geoms[i].pose.translation()));
+    robots.insert(d.robot_id);
+  }
+  EXPECT_EQ(robots, (std::set<int>{0, 1}));
+  // by robot: the two robots differ, the modules of one robot do not
+  const Drawable& first = scene.drawables.front();
+  const Drawable& last = scene.drawables[geoms.size() - 1];
+  const Colour a = DrawableColour(first, ColourMode::kByRobot);
+  const Colour b = DrawableColour(last, ColourMode::kByRobot);
+  EXPECT_FALSE(a.r == b.r && a.g == b.g && a.b == b.b);
+  const Colour a2 = DrawableColour(scene.drawables[1], ColourMode::kByRobot);
+  EXPECT_TRUE(a.r == a2.r && a.g == a2.g && a.b == a2.b);
+  EXPECT_EQ(ParseColourMode("robot"), ColourMode::kByRobot);
+}
+
 TEST(StateSceneTest, ModuleTypeNames) {
   EXPECT_EQ(ModuleTypeFromName("backbone"), ModuleType::kBackbone);
   EXPECT_EQ(ModuleTypeFromName("scout"), ModuleType::kScout);
