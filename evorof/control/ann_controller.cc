@@ -63,11 +63,13 @@ std::unique_ptr<AnnController> AnnController::Load(const std::string& text,
   if (parsed.type != "ann")
     throw Error(SourceLocation{source, 1, "header"},
                 "expected an 'ann' genome, not '" + parsed.type + "'");
-  parsed.RejectUnknown({"activation", "steepness", "output_activation", "output_steepness"});
+  // the mutation settings it was evolved with come back too (unknown keys are errors)
+  const CgeOptions options =
+      LoadCgeOptions(parsed, {"activation", "steepness", "output_activation", "output_steepness"});
   const Activation hidden = LoadActivation(parsed, "activation", "steepness");
   const Activation output = LoadActivation(parsed, "output_activation", "output_steepness");
   auto controller = std::make_unique<AnnController>(
-      CgeOptions{}, ControllerShape{parsed.genome.inputs, parsed.genome.outputs}, hidden, output);
+      options, ControllerShape{parsed.genome.inputs, parsed.genome.outputs}, hidden, output);
   controller->SetGenome(std::move(parsed.genome));
   return controller;
 }
@@ -81,12 +83,13 @@ std::unique_ptr<Brain> AnnController::MakeBrain() const {
 }
 
 std::string AnnController::Serialize() const {
-  return WriteGenomeText("ann",
-                         {{"activation", ActivationName(hidden_.kind)},
-                          {"steepness", FormatExact(hidden_.steepness)},
-                          {"output_activation", ActivationName(output_.kind)},
-                          {"output_steepness", FormatExact(output_.steepness)}},
-                         genome_);
+  std::vector<std::pair<std::string, std::string>> settings = {
+      {"activation", ActivationName(hidden_.kind)},
+      {"steepness", FormatExact(hidden_.steepness)},
+      {"output_activation", ActivationName(output_.kind)},
+      {"output_steepness", FormatExact(output_.steepness)}};
+  for (auto& setting : CgeSettings()) settings.push_back(std::move(setting));
+  return WriteGenomeText("ann", settings, genome_);
 }
 
 void AnnController::Rebuild(bool structure) {

@@ -3,50 +3,60 @@
 #include <stdexcept>
 
 #include "evorof/common/error.h"
+#include "evorof/common/options.h"
+#include "evorof/genome/text_format.h"
 #include "evorof/genome/crossover.h"
 #include "evorof/genome/initialization.h"
 
 namespace evorof {
 
+namespace {
+
+// the rules across keys; `fail(key, message)` throws
+template <class Fail>
+void CheckCgeOptions(CgeOptions& o, Fail fail) {
+  if (o.initialization == "hidden-layer" && !o.hidden)
+    fail("initialization", "'hidden-layer' needs hidden = true");
+  // operators the options forbid never run
+  if (!o.recurrent) o.structure.add_recurrent_probability = 0.0;
+  if (!o.hidden) o.structure.add_subgenome_probability = 0.0;
+}
+
+}  // namespace
+
 CgeOptions ReadCgeOptions(ConfigSection& config) {
   CgeOptions o;
-  o.hidden = config.Boolean("hidden", o.hidden);
-  o.recurrent = config.Boolean("recurrent", o.recurrent);
-  o.initialization =
-      config.String("initialization", o.initialization, {"minimal", "hidden-layer", "eant"});
-  o.hidden_layer_size =
-      static_cast<int>(config.Integer("hidden_layer_size", o.hidden_layer_size, 1, 10000));
-  o.hidden_layer_direct = config.Boolean("hidden_layer_direct", o.hidden_layer_direct);
-  o.eant_mutations = static_cast<int>(config.Integer("eant_mutations", o.eant_mutations, 0, 1000));
-  if (o.initialization == "hidden-layer" && !o.hidden)
-    throw Error(SourceLocation{config.file(), 0, config.path() + ".initialization"},
-                "'hidden-layer' needs hidden = true");
-
-  WeightMutationOptions& w = o.weights;
-  w.initial_range = config.Number("initial_weight_range", w.initial_range, 0.0, 1000.0);
-  w.limit = config.Number("weight_limit", w.limit, 0.001, 1e6);
-  w.probability = config.Number("weight_mutation_probability", w.probability, 0.0, 1.0);
-  w.sigma = config.Number("weight_sigma", w.sigma, 0.0, 1000.0);
-  w.replace_probability =
-      config.Number("weight_replace_probability", w.replace_probability, 0.0, 1.0);
-
-  StructuralMutationOptions& s = o.structure;
-  s.add_forward_probability =
-      config.Number("add_forward_jumper_probability", s.add_forward_probability, 0.0, 1.0);
-  s.add_recurrent_probability =
-      config.Number("add_recurrent_jumper_probability", s.add_recurrent_probability, 0.0, 1.0);
-  s.add_subgenome_probability =
-      config.Number("add_subgenome_probability", s.add_subgenome_probability, 0.0, 1.0);
-  s.remove_gene_probability =
-      config.Number("remove_gene_probability", s.remove_gene_probability, 0.0, 1.0);
-  s.subgenome_input_fraction =
-      config.Number("subgenome_input_fraction", s.subgenome_input_fraction, 0.0, 1.0);
-  s.recurrent_self = config.Boolean("recurrent_self", s.recurrent_self);
-  if (!o.recurrent) s.add_recurrent_probability = 0.0;
-  if (!o.hidden) s.add_subgenome_probability = 0.0;
-  o.crossover_other_disjoint =
-      config.Number("crossover_other_disjoint", o.crossover_other_disjoint, 0.0, 1.0);
+  ReadFields(o, config);
+  CheckCgeOptions(o, [&](const std::string& key, const std::string& message) {
+    throw Error(SourceLocation{config.file(), 0, config.path() + "." + key}, message);
+  });
   return o;
+}
+
+CgeOptions LoadCgeOptions(const GenomeText& parsed, const std::vector<std::string>& own) {
+  std::vector<TextSetting> settings;
+  for (const GenomeSetting& g : parsed.settings) {
+    bool is_own = false;
+    for (const std::string& k : own) is_own = is_own || g.key == k;
+    if (is_own) continue;
+    // written as cge.<key>: the words of gene lines (neuron, recurrent, ...) stay free
+    if (g.key.rfind("cge.", 0) != 0)
+      parsed.Fail(g, "unknown setting for a '" + parsed.type + "' genome");
+    if (g.values.size() != 1) parsed.Fail(g, "expected one value");
+    settings.push_back({g.key.substr(4), g.values[0], g.line});
+  }
+  CgeOptions o;
+  FieldsFromText(o, settings, parsed.source);
+  CheckCgeOptions(o, [&](const std::string& key, const std::string& message) {
+    throw Error(SourceLocation{parsed.source, 0, key}, message);
+  });
+  return o;
+}
+
+std::vector<std::pair<std::string, std::string>> CgeController::CgeSettings() const {
+  std::vector<std::pair<std::string, std::string>> settings = FieldsToText(options_);
+  for (auto& [key, value] : settings) key = "cge." + key;
+  return settings;
 }
 
 CgeController::CgeController(const CgeOptions& options, const ControllerShape& shape)

@@ -102,9 +102,9 @@ SnnController::SnnController(ConfigSection& config, const ControllerShape& shape
   o.membrane_max_mv = config.Number("membrane_max_mv", o.membrane_max_mv, -1000.0, 1000.0);
   if (o.membrane_max_mv <= o.membrane_min_mv)
     fail("membrane_max_mv")("must be above membrane_min_mv");
-  const double probability = config.Number("parameter_mutation_probability", 0.1, 0.0, 1.0);
-  const double scale = config.Number("parameter_sigma_scale", 1.0, 0.0, 1000.0);
-  parameters_ = ParameterRanges(o.model, probability, scale);
+  parameter_probability_ = config.Number("parameter_mutation_probability", 0.1, 0.0, 1.0);
+  parameter_sigma_scale_ = config.Number("parameter_sigma_scale", 1.0, 0.0, 1000.0);
+  parameters_ = ParameterRanges(o.model, parameter_probability_, parameter_sigma_scale_);
   for (Gene& g : genome_.genes)
     if (g.kind == GeneKind::kNeuron) g.params = neuron_;
   Rebuild(true);
@@ -127,9 +127,10 @@ std::unique_ptr<SnnController> SnnController::Load(const std::string& text,
     throw Error(SourceLocation{source, 1, "header"},
                 "expected an 'snn' genome, not '" + parsed.type + "'");
   SpikingOptions o;
-  std::vector<std::string> known;
+  std::vector<std::string> known = {"parameter_mutation_probability", "parameter_sigma_scale"};
   for (const auto& [key, value] : Settings(o)) known.push_back(key);
-  parsed.RejectUnknown(known);
+  // the mutation settings it was evolved with come back too (unknown keys are errors)
+  const CgeOptions options = LoadCgeOptions(parsed, known);
   auto word = [&](const std::string& key, std::initializer_list<const char*> allowed,
                   const char* default_value) {
     const std::string value = parsed.Word(key, default_value);
@@ -191,9 +192,13 @@ std::unique_ptr<SnnController> SnnController::Load(const std::string& text,
   std::array<double, kNeuronParameters> neuron{};
   IzhikevichPreset("RS", neuron);
   if (o.model == NeuronModel::kLif) neuron = {10.0, -50.0, -65.0, 2.0};
+  const double probability = ranged("parameter_mutation_probability", 0.1, 0.0, 1.0);
+  const double scale = ranged("parameter_sigma_scale", 1.0, 0.0, 1000.0);
   auto controller = std::make_unique<SnnController>(
-      CgeOptions{}, ControllerShape{parsed.genome.inputs, parsed.genome.outputs}, o, neuron,
-      ParameterRanges(o.model, 0.1, 1.0));
+      options, ControllerShape{parsed.genome.inputs, parsed.genome.outputs}, o, neuron,
+      ParameterRanges(o.model, probability, scale));
+  controller->parameter_probability_ = probability;
+  controller->parameter_sigma_scale_ = scale;
   controller->SetGenome(std::move(parsed.genome));
   return controller;
 }
@@ -239,7 +244,11 @@ std::unique_ptr<Brain> SnnController::MakeBrain() const {
 }
 
 std::string SnnController::Serialize() const {
-  return WriteGenomeText("snn", Settings(spiking_), genome_);
+  std::vector<std::pair<std::string, std::string>> settings = Settings(spiking_);
+  settings.emplace_back("parameter_mutation_probability", FormatExact(parameter_probability_));
+  settings.emplace_back("parameter_sigma_scale", FormatExact(parameter_sigma_scale_));
+  for (auto& setting : CgeSettings()) settings.push_back(std::move(setting));
+  return WriteGenomeText("snn", settings, genome_);
 }
 
 void SnnController::Rebuild(bool) { network_.Build(genome_, spiking_); }

@@ -48,6 +48,8 @@ class SnnController : public CgeController {
   SpikingOptions spiking_;
   std::array<double, kNeuronParameters> neuron_{};
   ParameterMutationOptions parameters_;
+  double parameter_probability_ = 0.1;  ///< [controller] parameter_mutation_probability
+  double parameter_sigma_scale_ = 1.0;  ///< [controller] parameter_sigma_scale
   SpikingNetwork network_;
 };
 

@@ -4,9 +4,13 @@
 
 #include <fstream>
 #include <functional>
+#include <sstream>
 
 #include "evorof/common/error.h"
 #include "evorof/control/evolvable.h"
+#include "evorof/common/options.h"
+#include "evorof/common/rng.h"
+#include "tests/common/docs_block.h"
 #include "tests/common/error_of.h"
 
 namespace evorof {
@@ -185,10 +189,10 @@ TEST(AnnControllerTest, PerceptronAndFeedForwardSwitches) {
     for (int i = 0; i < 30; ++i) c->Mutate(rng, true);
   }
   EXPECT_EQ(Count(*perceptron, "neuron "), 2);
-  EXPECT_EQ(Count(*perceptron, "recurrent "), 0);
+  EXPECT_EQ(Count(*perceptron, "  recurrent "), 0);  // gene lines (indented), not settings
   EXPECT_EQ(Count(*feed_forward, "neuron "), 32);
-  EXPECT_EQ(Count(*feed_forward, "recurrent "), 0);
-  EXPECT_GT(Count(*recurrent, "recurrent "), 10);
+  EXPECT_EQ(Count(*feed_forward, "  recurrent "), 0);
+  EXPECT_GT(Count(*recurrent, "  recurrent "), 10);
 }
 
 TEST(AnnControllerTest, NonStructuralMutationKeepsTheStructure) {
@@ -244,6 +248,65 @@ TEST(AnnControllerTest, DocumentedExampleGenomeSolvesXor) {
   EXPECT_GT(y[2], 0.5);
   EXPECT_LT(y[3], 0.5);
   EXPECT_EQ(c->Serialize(), text);  // the example is in the writer's own form
+}
+
+}  // namespace
+}  // namespace evorof
+
+namespace evorof {
+namespace {
+
+TEST(CgeOptionsTest, DeclaredOnceAndDocumented) {
+  const CgeOptions defaults;
+  const std::string table = FieldsMarkdown(defaults);
+  EXPECT_EQ(testing::DocsBlock("docs/controllers.md", "cge"), table)
+      << "paste this table into docs/controllers.md:\n"
+      << table;
+}
+
+TEST(CgeOptionsTest, SavedControllersEvolveOnAsConfigured) {
+  for (const char* type : {"ann", "snn"}) {
+    toml::table file = toml::parse(
+        "[controller]\nrecurrent = true\nweight_sigma = 0.25\nadd_forward_jumper_probability = "
+        "0.9\nadd_recurrent_jumper_probability = 0.7\nremove_gene_probability = 0.1\n"
+        "crossover_other_disjoint = 0.5\n");
+    if (std::string(type) == "snn")
+      file["controller"].as_table()->insert("parameter_mutation_probability", 0.6);
+    ConfigSection section(file["controller"].as_table(), "c.toml", "controller", nullptr);
+    auto configured = ControllerFactory::Instance().Make(type, section, {3, 2});
+    section.Finish();
+    Rng init(5);
+    configured->Initialize(init);
+    // a loaded copy mutates exactly like the configured controller, not with defaults
+    std::unique_ptr<Evolvable> loaded =
+        ControllerFactory::Instance().Load(configured->Serialize(), "saved.genome");
+    EXPECT_EQ(loaded->Serialize(), configured->Serialize()) << type;
+    Rng a(9), b(9);
+    for (int k = 0; k < 20; ++k) {
+      configured->Mutate(a, true);
+      loaded->Mutate(b, true);
+    }
+    EXPECT_EQ(loaded->Serialize(), configured->Serialize()) << type;
+    EXPECT_NE(configured->Serialize().find("cge.weight_sigma 0.25"), std::string::npos) << type;
+    // a genome without the settings (an earlier version) loads with the defaults
+    std::string text = configured->Serialize();
+    std::string without;
+    std::istringstream lines(text);
+    for (std::string line; std::getline(lines, line);)
+      if (line.rfind("cge.", 0) != 0) without += line + "\n";
+    EXPECT_NO_THROW(ControllerFactory::Instance().Load(without, "old.genome")) << type;
+    // an unknown or out-of-range setting names its line
+    std::string bad = text;
+    bad.replace(bad.find("cge.weight_sigma 0.25"), 21, "cge.weight_sigma -1");
+    EXPECT_NE(ErrorOf([&] { ControllerFactory::Instance().Load(bad, "bad.genome"); })
+                  .find("weight_sigma"),
+              std::string::npos);
+    bad = text;
+    bad.replace(bad.find("cge.weight_sigma 0.25"), 21, "cge.weight_sigmaa 0.5");
+    EXPECT_NE(ErrorOf([&] { ControllerFactory::Instance().Load(bad, "bad.genome"); })
+                  .find("weight_sigmaa"),
+              std::string::npos);
+  }
 }
 
 }  // namespace
