@@ -20,6 +20,7 @@
 #include "evorof/engine/experiment.h"
 #include "evorof/engine/run_directory.h"
 #include "experiments/locomotion/organism_environment.h"
+#include "tests/common/csv_rows.h"
 #include "tests/common/docs_block.h"
 #include "tests/experiments/organism_run.h"
 #include "experiments/locomotion/organism_world.h"
@@ -56,17 +57,7 @@ std::string Read(const std::string& path) {
 }
 
 std::vector<std::vector<std::string>> Csv(const std::string& path) {
-  std::vector<std::vector<std::string>> rows;
-  std::istringstream in(Read(path));
-  std::string line;
-  while (std::getline(in, line)) {
-    std::vector<std::string> cells;
-    std::stringstream cs(line);
-    std::string c;
-    while (std::getline(cs, c, ',')) cells.push_back(c);
-    rows.push_back(cells);
-  }
-  return rows;
+  return evorof::testing::CsvRows(path);
 }
 
 std::string TempDir(const std::string& name) {

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "evorof/common/error.h"
+#include "tests/common/csv_rows.h"
 #include "tests/evorof/engine/test_evolvable.h"
 
 namespace evorof {
@@ -339,19 +340,7 @@ TEST(EngineTest, AnErrorStopsTheRunAfterFlushingWhatWasDone) {
   std::filesystem::remove_all(dir);
 }
 
-std::vector<std::vector<std::string>> CsvRows(const std::string& path) {
-  std::vector<std::vector<std::string>> rows;
-  std::istringstream in(ReadFile(path));
-  std::string line;
-  while (std::getline(in, line)) {
-    std::vector<std::string> cells;
-    std::stringstream cs(line);
-    std::string c;
-    while (std::getline(cs, c, ',')) cells.push_back(c);
-    rows.push_back(cells);
-  }
-  return rows;
-}
+using testing::CsvRows;
 
 TEST(EngineTest, SeveralAgentsEvolveOneIslandEachFromSharedEpisodes) {
   auto owned = std::make_unique<PairEnvironment>();
