@@ -418,6 +418,20 @@ class FieldMarkdownWriter {
   std::string prefix_;
 };
 
+/// A table of fields that a struct declares among others (a struct with several
+/// tables, e.g. [stop] and [evolution]): `list(target, visitor)` lists them.
+template <class T, class List>
+struct FieldTable {
+  T& target;
+  List list;
+  template <class Visitor>
+  void Fields(Visitor& v) {
+    list(target, v);
+  }
+};
+template <class T, class List>
+FieldTable(T&, List) -> FieldTable<T, List>;
+
 /// The docs key table of `options` (a default-constructed struct: its defaults).
 template <class Options>
 std::string FieldsMarkdown(const Options& options, const std::string& prefix = "") {

@@ -26,7 +26,7 @@ namespace evorof {
 struct EngineSettings {
   std::uint64_t seed = 1;
   int islands = 1;
-  int population = 50;  ///< individuals per island
+  int population = 10;  ///< individuals per island (docs/configuration.md "Defaults")
   /// EANT phases: `exploitation_generations` of weight-only mutation
   /// alternating with `exploration_generations` of structural mutation;
   /// 0 exploitation generations: always structural.
@@ -47,6 +47,51 @@ struct EngineSettings {
   /// where the islands run, recorded in summary.json: "on-board" (each island on its
   /// own agent) or "off-board" (a central computer); the engine runs both alike
   std::string placement = "off-board";
+
+  /// The [stop] keys, each once (evorof/common/options.h; docs/configuration.md's table).
+  template <class Visitor>
+  void StopFields(Visitor& v) {
+    const double inf = std::numeric_limits<double>::infinity();
+    v.Number("fitness_threshold", fitness_threshold, -inf, inf,
+             "an evaluation with at least this fitness solves the task (`inf`: none) — where the "
+             "task has its own success criterion (xor, pole tasks) that must hold too, and for a "
+             "task with a champion test (pole_double_nonmarkov) the threshold only admits the "
+             "generation's champion to the test, which decides");
+    v.Integer("max_evaluations", max_evaluations, 1, 1000000000000,
+              "evaluations (one per agent and episode) in all islands together");
+    v.Integer("max_generations", max_generations, 1, 1000000000000,
+              "generations, the initial population being generation 0");
+  }
+  /// The [evolution] keys, each once; `islands` and `placement` default to one
+  /// island per agent and "on-board" for an environment of several agents.
+  template <class Visitor>
+  void EvolutionFields(Visitor& v) {
+    v.Integer("islands", islands, 1, 1048576,
+              "independent populations, each with its own selection and random streams (at most "
+              "1024 unless an environment has more agents); an environment of several agents (an "
+              "organism's modules) needs one island per agent, which is the default there");
+    v.Choice("placement", placement, {"on-board", "off-board"},
+             "where the islands run, recorded in summary.json (`evolution`): on the agents "
+             "themselves (the default with several agents) or on a central computer; the engine "
+             "runs both alike, and no information crosses islands but through the episodes and "
+             "migration");
+    v.Integer("population", population, 1, 1000000, "individuals per island");
+    v.Integer("exploitation_generations", exploitation_generations, 0, 1000000,
+              "EANT phases: this many generations of weight-only mutation (0: off) …");
+    v.Integer("exploration_generations", exploration_generations, 1, 1000000,
+              "… alternating with this many of structural mutation; with 0 exploitation "
+              "generations every mutation may change the structure");
+    v.Integer("champion_tests", champion_tests, 1, 1000000,
+              "tasks with a champion test: how many of each island's best evaluations of a "
+              "generation (at or above the threshold) take it at the end of the generation; "
+              "champion tests are not counted as evaluations");
+    v.Integer("migration_interval", migration_interval, 0, 1000000,
+              "ring migration after every this many generations (0: off): copies of each "
+              "island's best `migrants` members replace the worst of the next island (island i → "
+              "i+1, the last → 0); migrants keep their fitness and are not evaluated again");
+    v.Integer("migrants", migrants, 1, 1000000,
+              "members each island sends per migration (at most `population`)");
+  }
 };
 
 /// What the progress line shows, once per generation.

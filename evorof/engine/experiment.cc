@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "evorof/common/error.h"
+#include "evorof/common/options.h"
 #include "evorof/wrapper/external_wrapper.h"
 
 namespace evorof {
@@ -118,34 +119,27 @@ Experiment BuildExperiment(const toml::table& table, const std::string& file,
   }
 
   ConfigSection stop = root.Section("stop");
-  settings.fitness_threshold = stop.Number(
-      "fitness_threshold", std::numeric_limits<double>::infinity(),
-      -std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity());
-  settings.max_evaluations = stop.Integer("max_evaluations", 100000, 1, 1000000000000);
-  settings.max_generations = stop.Integer("max_generations", 10000, 1, 1000000000000);
+  FieldTable stop_fields{settings, [](EngineSettings& s, auto& v) { s.StopFields(v); }};
+  ReadFields(stop_fields, stop);
   stop.Finish();
 
   ConfigSection evolution = root.Section("evolution");
   // an environment of several agents evolves one island per agent
   const int agents = experiment.wrapper->agents();
-  settings.islands = static_cast<int>(evolution.Integer("islands", agents, 1, std::max(1024, agents)));
+  settings.islands = agents;
+  settings.placement = agents > 1 ? "on-board" : "off-board";
+  FieldTable evolution_fields{settings, [](EngineSettings& s, auto& v) { s.EvolutionFields(v); }};
+  ReadFields(evolution_fields, evolution);
   if (agents > 1 && settings.islands != agents)
     throw Error(SourceLocation{file, 0, "evolution.islands"},
                 "the environment has " + std::to_string(agents) +
                     " agents, each evolving its own island: leave islands out or set " +
                     std::to_string(agents));
-  settings.placement = evolution.String("placement", agents > 1 ? "on-board" : "off-board",
-                                        {"on-board", "off-board"});
-  settings.population = static_cast<int>(evolution.Integer("population", 10, 1, 1000000));
-  settings.exploitation_generations =
-      static_cast<int>(evolution.Integer("exploitation_generations", 0, 0, 1000000));
-  settings.exploration_generations =
-      static_cast<int>(evolution.Integer("exploration_generations", 1, 1, 1000000));
-  settings.champion_tests = static_cast<int>(evolution.Integer("champion_tests", 1, 1, 1000000));
-  settings.migration_interval =
-      static_cast<int>(evolution.Integer("migration_interval", 0, 0, 1000000));
-  settings.migrants =
-      static_cast<int>(evolution.Integer("migrants", 1, 1, std::max(1, settings.population)));
+  if (settings.islands > std::max(1024, agents))
+    throw Error(SourceLocation{file, 0, "evolution.islands"}, "at most 1024 islands");
+  if (settings.migrants > settings.population)
+    throw Error(SourceLocation{file, 0, "evolution.migrants"},
+                "at most the population (" + std::to_string(settings.population) + ")");
   evolution.Finish();
 
   ConfigSection selection = root.Section("selection");

@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include "evorof/common/error.h"
+#include "evorof/common/options.h"
+#include "tests/common/docs_block.h"
 #include "tests/evorof/engine/test_evolvable.h"
 
 namespace evorof {
@@ -131,6 +133,19 @@ TEST(ExperimentTest, EveryKeyIsDocumented) {
     }
   }
   EXPECT_GT(keys, 60);
+}
+
+TEST(ExperimentTest, StopAndEvolutionKeysAreDeclaredOnceAndDocumented) {
+  EngineSettings defaults;
+  FieldTable stop{defaults, [](EngineSettings& s, auto& v) { s.StopFields(v); }};
+  FieldTable evolution{defaults, [](EngineSettings& s, auto& v) { s.EvolutionFields(v); }};
+  const std::string stop_table = FieldsMarkdown(stop), evolution_table = FieldsMarkdown(evolution);
+  EXPECT_EQ(testing::DocsBlock("docs/configuration.md", "stop"), stop_table)
+      << "paste this table into docs/configuration.md:\n"
+      << stop_table;
+  EXPECT_EQ(testing::DocsBlock("docs/configuration.md", "evolution"), evolution_table)
+      << "paste this table into docs/configuration.md:\n"
+      << evolution_table;
 }
 
 TEST(ExperimentTest, LogLevelsPerModule) {
