@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "evorof/common/error.h"
+#include "evorof/common/options.h"
 #include "evorof/common/rng.h"
 
 namespace evorof {
@@ -39,11 +40,11 @@ std::vector<const Individual*> Ranked(const std::vector<Individual>& population)
 
 class GenerationalSelection : public Selection {
  public:
-  GenerationalSelection(ConfigSection& config, int population_size)
-      : parent_fraction_(config.Number("parent_fraction", 0.5, 0.0, 1.0)),
-        elites_(static_cast<int>(config.Integer("elites", 1, 0, population_size - 1))),
-        mating_(config.Boolean("mating", true)),
-        crossover_rate_(config.Number("crossover_rate", 0.5, 0.0, 1.0)) {}
+  explicit GenerationalSelection(const GenerationalOptions& o)
+      : parent_fraction_(o.parent_fraction),
+        elites_(o.elites),
+        mating_(o.mating),
+        crossover_rate_(o.crossover_rate) {}
 
   std::string name() const override { return "generational"; }
   bool generational() const override { return true; }
@@ -90,11 +91,8 @@ class GenerationalSelection : public Selection {
 
 class TournamentSelection : public Selection {
  public:
-  TournamentSelection(ConfigSection& config, int population_size)
-      : tournament_size_(
-            static_cast<int>(config.Integer("tournament_size", 2, 1, population_size))),
-        mating_(config.Boolean("mating", false)),
-        offspring_(static_cast<int>(config.Integer("offspring", 1, 1, population_size))) {}
+  explicit TournamentSelection(const TournamentOptions& o)
+      : tournament_size_(o.tournament_size), mating_(o.mating), offspring_(o.offspring) {}
 
   std::string name() const override { return "tournament"; }
   bool generational() const override { return false; }
@@ -147,9 +145,28 @@ std::vector<std::string> SelectionNames() { return {"generational", "tournament"
 
 std::unique_ptr<Selection> MakeSelection(const std::string& name, ConfigSection& config,
                                          int population_size) {
-  if (name == "generational")
-    return std::make_unique<GenerationalSelection>(config, population_size);
-  if (name == "tournament") return std::make_unique<TournamentSelection>(config, population_size);
+  // a key above what the population allows names the key
+  auto at_most = [&](const char* key, int value, int max) {
+    if (value > max)
+      throw Error(SourceLocation{config.file(), 0, config.path() + "." + key},
+                  "value " + std::to_string(value) + " is out of range [" +
+                      std::to_string(key == std::string("elites") ? 0 : 1) + ", " +
+                      std::to_string(max) + "] for a population of " +
+                      std::to_string(population_size));
+  };
+  if (name == "generational") {
+    GenerationalOptions o;
+    ReadFields(o, config);
+    at_most("elites", o.elites, population_size - 1);
+    return std::make_unique<GenerationalSelection>(o);
+  }
+  if (name == "tournament") {
+    TournamentOptions o;
+    ReadFields(o, config);
+    at_most("tournament_size", o.tournament_size, population_size);
+    at_most("offspring", o.offspring, population_size);
+    return std::make_unique<TournamentSelection>(o);
+  }
   throw Error(SourceLocation{config.file(), 0, config.path() + ".type"},
               "unknown selection scheme '" + name + "'; known: generational, tournament");
 }

@@ -19,6 +19,42 @@
 
 namespace evorof {
 
+/// The keys of `generational` selection ([selection]), each once (evorof/common/options.h).
+struct GenerationalOptions {
+  double parent_fraction = 0.5;
+  int elites = 1;
+  bool mating = true;
+  double crossover_rate = 0.5;
+  template <class Visitor>
+  void Fields(Visitor& v) {
+    v.Number("parent_fraction", parent_fraction, 0.0, 1.0,
+             "share of the ranked population allowed to parent (at least one)");
+    v.Integer("elites", elites, 0, 1000000,
+              "best individuals copied unchanged into the next generation (below `population`)");
+    v.Boolean("mating", mating, "children may have two parents");
+    v.Number("crossover_rate", crossover_rate, 0.0, 1.0,
+             "with mating: chance a child is a crossover of two different parents (the fitter "
+             "first), else a copy of one");
+  }
+};
+
+/// The keys of `tournament` (steady-state) selection ([selection]), each once.
+struct TournamentOptions {
+  int tournament_size = 2;
+  bool mating = false;
+  int offspring = 1;
+  template <class Visitor>
+  void Fields(Visitor& v) {
+    v.Integer("tournament_size", tournament_size, 1, 1000000,
+              "members drawn (with replacement) per tournament, at most `population`; the "
+              "fittest wins");
+    v.Boolean("mating", mating, "two parents per child, crossed over");
+    v.Integer("offspring", offspring, 1, 1000000,
+              "children per island per step, at most `population` (evaluated together: with "
+              "several workers, more in parallel)");
+  }
+};
+
 /// What a scheme needs to breed: where the random streams come from, and
 /// whether structural mutation is allowed (EANT exploration) or not.
 struct BreedContext {

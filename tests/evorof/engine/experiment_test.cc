@@ -146,6 +146,16 @@ TEST(ExperimentTest, StopAndEvolutionKeysAreDeclaredOnceAndDocumented) {
   EXPECT_EQ(testing::DocsBlock("docs/configuration.md", "evolution"), evolution_table)
       << "paste this table into docs/configuration.md:\n"
       << evolution_table;
+  const GenerationalOptions generational;
+  const TournamentOptions tournament;
+  const std::string generational_table = FieldsMarkdown(generational),
+                    tournament_table = FieldsMarkdown(tournament);
+  EXPECT_EQ(testing::DocsBlock("docs/configuration.md", "generational"), generational_table)
+      << "paste this table into docs/configuration.md:\n"
+      << generational_table;
+  EXPECT_EQ(testing::DocsBlock("docs/configuration.md", "tournament"), tournament_table)
+      << "paste this table into docs/configuration.md:\n"
+      << tournament_table;
 }
 
 TEST(ExperimentTest, LogLevelsPerModule) {
