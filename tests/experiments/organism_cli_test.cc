@@ -7,6 +7,8 @@
 #include <sstream>
 #include <string>
 
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -19,7 +21,9 @@ std::string Cli() {
 
 // runs `args`, returns the exit code; stdout into `out`
 int RunCli(const std::string& args, std::string& out) {
-  const std::string file = std::filesystem::temp_directory_path() / "organism_cli_test.out";
+  // per process: test programs of other checkouts may run at the same time
+  const std::string file = std::filesystem::temp_directory_path() /
+                           ("organism_cli_test_" + std::to_string(getpid()) + ".out");
   const int status = std::system((Cli() + " " + args + " > " + file + " 2>/dev/null").c_str());
   std::ifstream in(file);
   std::ostringstream s;
@@ -42,7 +46,8 @@ const std::string kSmall =
     "--set evolution.population=3 --set stop.max_generations=2 --set environment.ticks=60";
 
 TEST(OrganismCli, RunThenReplay) {
-  const std::string dir = std::filesystem::temp_directory_path() / "organism_cli_run";
+  const std::string dir = std::filesystem::temp_directory_path() /
+                          ("organism_cli_run_" + std::to_string(getpid()));
   std::string out;
   ASSERT_EQ(RunCli("run " + kSmall + " --seed 4 --out " + dir, out), 0) << out;
   const nlohmann::json summary = LastLine(out);
