@@ -79,9 +79,10 @@ Experiment BuildExperiment(const toml::table& table, const std::string& file,
   EngineSettings& settings = experiment.settings;
 
   ConfigSection run = root.Section("run");
-  settings.seed = static_cast<std::uint64_t>(
-      run.Integer("seed", 1, 0, std::numeric_limits<std::int64_t>::max()));
-  experiment.log_level = run.String("log_level", "info");
+  RunSettings run_settings;
+  ReadFields(run_settings, run);
+  settings.seed = run_settings.seed;
+  experiment.log_level = run_settings.log_level;
   CheckLogLevels(experiment.log_level, file);
   run.Finish();
 

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -27,6 +28,22 @@ using ControllerMakeFunction = std::function<std::unique_ptr<Evolvable>(
 ControllerMakeFunction FactoryControllers();
 /// Restores controllers of the registered types (ControllerFactory::Load).
 ControllerLoadFunction FactoryLoader();
+
+/// The [run] keys, each once (evorof/common/options.h; docs/configuration.md's table).
+struct RunSettings {
+  std::uint64_t seed = 1;
+  std::string log_level = "info";
+  template <class Visitor>
+  void Fields(Visitor& v) {
+    v.Integer("seed", seed, 0, std::numeric_limits<std::int64_t>::max(),
+              "the run's one seed; every random stream is derived from it (below)");
+    v.Text("log_level", log_level,
+           "levels of `log.txt`: `LEVEL[,MODULE=LEVEL]...` with levels `trace`, `debug`, "
+           "`info`, `warn`, `error`, `critical`, `off`, by default and per module "
+           "(`\"info,wrapper=debug\"`; modules `engine`, `wrapper`, ...); the terminal shows "
+           "warnings and errors only");
+  }
+};
 
 struct ExperimentOptions {
   std::optional<std::uint64_t> seed;   ///< replaces [run] seed

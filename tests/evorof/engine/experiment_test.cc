@@ -146,6 +146,11 @@ TEST(ExperimentTest, StopAndEvolutionKeysAreDeclaredOnceAndDocumented) {
   EXPECT_EQ(testing::DocsBlock("docs/configuration.md", "evolution"), evolution_table)
       << "paste this table into docs/configuration.md:\n"
       << evolution_table;
+  const RunSettings run;
+  const std::string run_table = FieldsMarkdown(run);
+  EXPECT_EQ(testing::DocsBlock("docs/configuration.md", "run"), run_table)
+      << "paste this table into docs/configuration.md:\n"
+      << run_table;
   const GenerationalOptions generational;
   const TournamentOptions tournament;
   const std::string generational_table = FieldsMarkdown(generational),
