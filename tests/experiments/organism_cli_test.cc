@@ -12,6 +12,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "tests/common/last_json_line.h"
+
 namespace {
 
 std::string Cli() {
@@ -32,13 +34,7 @@ int RunCli(const std::string& args, std::string& out) {
   return WEXITSTATUS(status);
 }
 
-nlohmann::json LastLine(const std::string& text) {
-  std::istringstream in(text);
-  std::string line, last;
-  while (std::getline(in, line))
-    if (!line.empty()) last = line;
-  return nlohmann::json::parse(last);
-}
+nlohmann::json LastLine(const std::string& text) { return evorof::testing::LastJsonLine(text); }
 
 const std::string kSmall =
     "experiments/caterpillar_cpg.toml --quiet "

@@ -16,6 +16,8 @@
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+
+#include "tests/common/last_json_line.h"
 #include <toml++/toml.h>
 
 #include "evorof/genome/mutation.h"
@@ -46,13 +48,7 @@ int RunEvorof(const std::string& file, const std::string& dir, const std::string
   return WEXITSTATUS(status);
 }
 
-nlohmann::json LastLine(const std::string& text) {
-  std::istringstream in(text);
-  std::string line, last;
-  while (std::getline(in, line))
-    if (!line.empty()) last = line;
-  return nlohmann::json::parse(last);
-}
+nlohmann::json LastLine(const std::string& text) { return evorof::testing::LastJsonLine(text); }
 
 // the default column of the key rows of docs/controllers.md's first table
 std::map<std::string, std::string> DocumentedDefaults() {
