@@ -2,14 +2,14 @@
 
 #include <charconv>
 
+#include "evorof/genome/text_format.h"
+
 namespace evorof {
 
 std::string OptionNumber(double value) {
   if (std::isnan(value)) return "nan";
   if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
-  char buffer[64];
-  auto [ptr, ec] = std::to_chars(buffer, buffer + sizeof buffer, value);
-  return std::string(buffer, ec == std::errc() ? ptr : buffer);
+  return FormatExact(value);
 }
 
 const TextSetting* FieldTextReader::Find(std::string_view key) {

@@ -6,34 +6,22 @@
 #include <sstream>
 
 #include "evorof/common/error.h"
+#include "evorof/common/options.h"
 #include "evorof/common/rng.h"
-#include "evorof/genome/text_format.h"
 
 namespace evorof {
 namespace {
 
 constexpr const char* kIslandHeader = "evorof-island 1";
 
-std::vector<const Individual*> Ranked(const std::vector<Individual>& population) {
-  std::vector<const Individual*> ranked;
-  for (const Individual& i : population) ranked.push_back(&i);
-  std::stable_sort(ranked.begin(), ranked.end(),
-                   [](const Individual* a, const Individual* b) { return RanksBefore(*a, *b); });
-  return ranked;
-}
 
-std::string Number(double v) {
-  if (std::isnan(v)) return "nan";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  return FormatExact(v);
-}
 
 void WriteMember(std::ostringstream& out, const Individual& ind) {
   const std::string genome = ind.controller->Serialize();
   out << "member " << ind.id << ' ' << ind.generation << ' ';
   if (ind.parents.empty()) out << '-';
   for (std::size_t p = 0; p < ind.parents.size(); ++p) out << (p ? ";" : "") << ind.parents[p];
-  out << ' ' << Number(ind.fitness) << ' ' << (ind.evaluated ? 1 : 0) << ' '
+  out << ' ' << OptionNumber(ind.fitness) << ' ' << (ind.evaluated ? 1 : 0) << ' '
       << (ind.success ? 1 : 0) << ' ' << genome.size() << '\n'
       << genome;
 }

@@ -28,8 +28,6 @@ Individual MakeChild(const Individual& first, const Individual* second, Rng& rng
   return child;
 }
 
-namespace {
-
 std::vector<const Individual*> Ranked(const std::vector<Individual>& population) {
   std::vector<const Individual*> ranked;
   for (const Individual& i : population) ranked.push_back(&i);
@@ -37,6 +35,8 @@ std::vector<const Individual*> Ranked(const std::vector<Individual>& population)
                    [](const Individual* a, const Individual* b) { return RanksBefore(*a, *b); });
   return ranked;
 }
+
+namespace {
 
 class GenerationalSelection : public Selection {
  public:

@@ -86,6 +86,9 @@ std::unique_ptr<Selection> MakeSelection(const std::string& name, ConfigSection&
 /// The names MakeSelection knows.
 std::vector<std::string> SelectionNames();
 
+/// The members of `population` best first (RanksBefore; stable among equals).
+std::vector<const Individual*> Ranked(const std::vector<Individual>& population);
+
 /// A child of `first` (and `second`, when not null, by crossover with the
 /// fitter one first), mutated; born in context.generation with the next id.
 Individual MakeChild(const Individual& first, const Individual* second, Rng& rng,

@@ -87,18 +87,14 @@ struct Brains {
   std::vector<Brain*> pointers;
 };
 
-std::vector<Brain*> Pointers(const std::vector<std::unique_ptr<Evolvable>>& list) {
-  static std::vector<std::unique_ptr<Brains>> kept;  // alive until the test program ends
-  kept.push_back(std::make_unique<Brains>(list));
-  return kept.back()->pointers;
-}
 
 TEST(OrganismWorld, PhaseMessagesAreBroadcastEveryTick) {
   Experiment e = Small(kCaterpillar);
   OrganismWorld world(Organism(e).settings().world, Organism(e).settings().fitness_options());
   ASSERT_EQ(world.modules(), 5);
   auto controllers = Controllers(e, 5);
-  world.RunWindow(Pointers(controllers), 0, 50);
+  Brains brains(controllers);
+  world.RunWindow(brains.pointers, 0, 50);
   // every module to each neighbour every tick: 2 * 4 links in the chain
   EXPECT_EQ(world.state().bus().sent(), 50 * 8);
   EXPECT_EQ(world.state().bus().dropped(), 0);
@@ -129,7 +125,8 @@ TEST(OrganismWorld, ModuleWithoutNeighboursStillWorks) {
   OrganismWorld world(Organism(e).settings().world, Organism(e).settings().fitness_options());
   ASSERT_EQ(world.modules(), 1);
   auto controllers = Controllers(e, 1);
-  const WindowResult r = world.RunWindow(Pointers(controllers), 0, 200);
+  Brains brains(controllers);
+  const WindowResult r = world.RunWindow(brains.pointers, 0, 200);
   EXPECT_FALSE(r.diverged);
   EXPECT_EQ(world.state().bus().sent(), 0);
   // the hinge follows the oscillator's target
@@ -142,7 +139,8 @@ TEST(OrganismWorld, FailedModuleSendsNothingAndGoesLimp) {
   OrganismWorld world(Organism(e).settings().world, Organism(e).settings().fitness_options());
   auto controllers = Controllers(e, 5);
   world.FailModule(2);
-  auto pointers = Pointers(controllers);
+  Brains brains(controllers);
+  auto pointers = brains.pointers;
   pointers[2] = nullptr;
   world.RunWindow(pointers, 0, 40);
   // m2's two links are silent: 8 - 2 messages per tick

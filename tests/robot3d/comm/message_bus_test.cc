@@ -103,16 +103,17 @@ TEST(MessageBusTest, StateBusFollowsTheDockingConnections) {
   EXPECT_EQ(state.bus().Inbox(b0)[0].from, a1);
 }
 
+// a horizontal arm on a vertical hinge: no gravity torque, so only the servo moves it
+constexpr const char* kArmUrdf =
+    "<robot name='arm'><link name='world'/><link name='arm'><inertial><origin xyz='0.1 0 0'/>"
+    "<mass value='0.2'/><inertia ixx='1e-4' iyy='7e-4' izz='7e-4'/></inertial></link>"
+    "<joint name='pivot' type='revolute'><parent link='world'/><child link='arm'/>"
+    "<origin xyz='0 0 1'/><axis xyz='0 0 1'/><limit lower='-1.5' upper='1.5' effort='5' "
+    "velocity='2'/>"
+    "</joint></robot>";
+
 TEST(MessageBusTest, DeadModuleServoGoesLimp) {
-  // a horizontal arm on a vertical hinge: no gravity torque, so only the servo moves it
-  const std::string urdf =
-      "<robot name='arm'><link name='world'/><link name='arm'><inertial><origin xyz='0.1 0 0'/>"
-      "<mass value='0.2'/><inertia ixx='1e-4' iyy='7e-4' izz='7e-4'/></inertial></link>"
-      "<joint name='pivot' type='revolute'><parent link='world'/><child link='arm'/>"
-      "<origin xyz='0 0 1'/><axis xyz='0 0 1'/><limit lower='-1.5' upper='1.5' effort='5' "
-      "velocity='2'/>"
-      "</joint></robot>";
-  const Model model = Compile(LoadUrdfString(urdf, "arm.urdf"));
+  const Model model = Compile(LoadUrdfString(kArmUrdf, "arm.urdf"));
   for (bool alive : {true, false}) {
     State state(model);
     state.SetModuleAlive(model.joints[0].module, alive);
@@ -129,14 +130,7 @@ TEST(MessageBusTest, DeadModuleServoGoesLimp) {
 TEST(MessageBusTest, ModuleLivenessHasOneOwner) {
   // State::SetModuleAlive and MessageBus::SetAlive set the same flag: the state's joints and
   // the bus agree whichever is called
-  const std::string urdf =
-      "<robot name='arm'><link name='world'/><link name='arm'><inertial><origin xyz='0.1 0 0'/>"
-      "<mass value='0.2'/><inertia ixx='1e-4' iyy='7e-4' izz='7e-4'/></inertial></link>"
-      "<joint name='pivot' type='revolute'><parent link='world'/><child link='arm'/>"
-      "<origin xyz='0 0 1'/><axis xyz='0 0 1'/><limit lower='-1.5' upper='1.5' effort='5' "
-      "velocity='2'/>"
-      "</joint></robot>";
-  const Model model = Compile(LoadUrdfString(urdf, "arm.urdf"));
+  const Model model = Compile(LoadUrdfString(kArmUrdf, "arm.urdf"));
   const int m = model.joints[0].module;
   State state(model);
   state.SetModuleAlive(m, false);
