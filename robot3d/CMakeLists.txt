@@ -11,6 +11,7 @@ add_library(robot3d STATIC
   sim/state.cc
   sim/step.cc
   sim/scene.cc
+  actuation/wheels.cc
   sensors/sensors.cc
   comm/message_bus.cc)
 add_library(robot3d::robot3d ALIAS robot3d)

@@ -17,11 +17,6 @@ namespace evorof::target_zone {
 
 namespace {
 
-// A joint counts as a wheel when its axis is within 45 degrees of the robot's y axis.
-constexpr double kLateralAxis = std::numbers::sqrt2 / 2;
-// A wheel this close to the centre line (m) drives with the mean of both sides.
-constexpr double kCentreLine = 1e-3;
-
 // ---------------------------------------------------------------------------
 // Everything this environment asks of robot3d::State is in this block.
 // ---------------------------------------------------------------------------
@@ -34,19 +29,16 @@ Eigen::Vector3d ReadPose(const robot3d::State& state, int module) {
 }
 
 // Back to the spawn pose; the other actuated joints (e.g. the Scout's head hinge) held straight.
-void ResetToSpawn(robot3d::State& state, const std::vector<int>& held_joints) {
+void ResetToSpawn(robot3d::State& state, const robot3d::WheelSet& wheels) {
   state.Reset();
-  for (int j : held_joints) state.SetJointTarget(j, 0.0);
+  for (int j : wheels.held_joints) state.SetJointTarget(j, 0.0);
 }
 
 // Wheel speeds from the outputs (left, right) in [-1, 1], then one control tick.
 void DriveAndStep(const robot3d::Model& model, robot3d::State& state,
-                  const std::vector<Wheel>& wheels, double left, double right,
+                  const robot3d::WheelSet& wheels, double left, double right, double max_speed,
                   const TargetZoneSettings& s) {
-  for (const Wheel& w : wheels) {
-    const double u = w.side > 0 ? left : w.side < 0 ? right : 0.5 * (left + right);
-    state.SetJointVelocity(w.joint, w.forward * u * w.max_speed);
-  }
+  robot3d::DriveWheels(state, 0, wheels, left * max_speed, right * max_speed);
   for (int k = 0; k < s.steps_per_tick && !state.diverged(); ++k)
     robot3d::Step(model, state, s.physics_dt_s);
 }
@@ -67,8 +59,8 @@ double Clamp(double o) { return std::isfinite(o) ? std::clamp(o, -1.0, 1.0) : 0.
 
 double Wrap(double a) { return std::remainder(a, 2 * std::numbers::pi); }
 
-const std::vector<std::string> kMetrics = {"progress_m", "final_distance_m", "in_zone",
-                                           "time_in_zone_s", "final_x_m", "final_y_m"};
+const std::vector<std::string> kMetrics = {"progress_m",     "final_distance_m", "in_zone",
+                                           "time_in_zone_s", "final_x_m",        "final_y_m"};
 
 }  // namespace
 
@@ -100,7 +92,8 @@ TargetZoneSettings ReadTargetZoneSettings(ConfigSection& c, const EnvironmentCon
     ReadFields(zone, c);
   } else {
     if (c.Has("target_radius_m"))
-      throw Error(where("target_radius_m"), "only with target: the arena's zone has its own radius");
+      throw Error(where("target_radius_m"),
+                  "only with target: the arena's zone has its own radius");
     const robot3d::TargetZone* zone = nullptr;
     std::string names;
     for (const robot3d::TargetZone& t : arena.targets) {
@@ -109,7 +102,8 @@ TargetZoneSettings ReadTargetZoneSettings(ConfigSection& c, const EnvironmentCon
     }
     if (!zone)
       throw Error(where("target_name"),
-                  "no target '" + name + "' in " + (s.arena.empty() ? "the default arena" : s.arena) +
+                  "no target '" + name + "' in " +
+                      (s.arena.empty() ? "the default arena" : s.arena) +
                       (names.empty() ? " (it has none)" : " (it has: " + names + ")"));
     s.target = zone->center;
     s.target_radius_m = zone->radius;
@@ -126,48 +120,22 @@ TargetZoneEnvironment::TargetZoneEnvironment(TargetZoneSettings settings, std::s
     throw Error(robot_key, e.what());
   }
   const robot3d::Model& m = *model_;
-  // the robot frame: the main link of the module that owns the root body, at spawn
-  module_ = m.root_body >= 0 ? std::max(0, m.bodies[static_cast<std::size_t>(m.root_body)].module) : 0;
-  const robot3d::ModelLink& frame_link =
-      m.links[static_cast<std::size_t>(m.modules[static_cast<std::size_t>(module_)].main_link)];
-  const Eigen::Isometry3d frame =
-      frame_link.body >= 0 ? m.bodies[static_cast<std::size_t>(frame_link.body)].spawn * frame_link.offset
-                           : frame_link.offset;
-  // wheels: continuous joints with a sideways axis; forward is +x of the robot frame
-  bool continuous = false;
-  for (std::size_t j = 0; j < m.joints.size(); ++j) {
-    const robot3d::ModelJoint& joint = m.joints[j];
-    if (joint.type != robot3d::JointType::kContinuous) {
-      if (joint.actuated()) held_joints_.push_back(static_cast<int>(j));
-      continue;
-    }
-    continuous = true;
-    const Eigen::Vector3d anchor = frame.inverse() * joint.anchor;
-    const Eigen::Vector3d axis = frame.linear().transpose() * joint.axis;
-    if (std::abs(axis.y()) < kLateralAxis) continue;  // not a drive wheel: left passive
-    Wheel w;
-    w.joint = static_cast<int>(j);
-    w.side = anchor.y() > kCentreLine ? 1 : anchor.y() < -kCentreLine ? -1 : 0;
-    // spinning by w about a sideways axis a rolls the robot along +x at w * r * a.y
-    w.forward = axis.y() > 0 ? 1.0 : -1.0;
-    w.max_speed = settings_.wheel_speed_rad_s > 0 ? settings_.wheel_speed_rad_s : joint.velocity;
+  wheels_ = robot3d::FindWheels(m);
+  const std::string problem = wheels_.Problem(settings_.robot);
+  if (!problem.empty()) throw Error(robot_key, problem);
+  // one speed scale for every wheel, so that equal outputs drive straight
+  max_wheel_speed_ = settings_.wheel_speed_rad_s;
+  for (const robot3d::Wheel& w : wheels_.wheels) {
+    if (settings_.wheel_speed_rad_s > 0) break;
     if (!(w.max_speed > 0))
       throw Error(SourceLocation{file, 0, "environment.wheel_speed_rad_s"},
-                  "joint '" + joint.name + "' of " + settings_.robot +
-                      " has no velocity limit: give the wheel speed");
-    wheels_.push_back(w);
+                  "joint '" + m.joints[static_cast<std::size_t>(w.joint)].name + "' of " +
+                      settings_.robot + " has no velocity limit: give the wheel speed");
+    max_wheel_speed_ = max_wheel_speed_ > 0 ? std::min(max_wheel_speed_, w.max_speed) : w.max_speed;
   }
-  if (wheels_.empty())
-    throw Error(robot_key, settings_.robot + (continuous ? ": no continuous joint turns about the robot's "
-                                                          "y axis (a wheel)"
-                                                        : ": no continuous joints (wheels) to drive"));
-  const bool left = std::any_of(wheels_.begin(), wheels_.end(), [](const Wheel& w) { return w.side > 0; });
-  const bool right = std::any_of(wheels_.begin(), wheels_.end(), [](const Wheel& w) { return w.side < 0; });
-  if (!left || !right)
-    throw Error(robot_key, settings_.robot + ": wheels on one side only (" + (left ? "left" : "right") +
-                               "); the robot cannot steer");
   if (settings_.ir_inputs)
-    for (std::size_t k = 0; k < m.ir_sensors.size(); ++k) ir_sensors_.push_back(static_cast<int>(k));
+    for (std::size_t k = 0; k < m.ir_sensors.size(); ++k)
+      ir_sensors_.push_back(static_cast<int>(k));
 
   robot3d::SimOptions options;
   options.iterations = settings_.iterations;
@@ -193,12 +161,12 @@ ControllerShape TargetZoneEnvironment::shape() const {
 std::vector<std::string> TargetZoneEnvironment::metric_names() const { return kMetrics; }
 
 void TargetZoneEnvironment::Reset() {
-  ResetToSpawn(*state_, held_joints_);
+  ResetToSpawn(*state_, wheels_);
   const Eigen::Vector3d pose = Pose();
   initial_distance_ = std::max(1e-6, (settings_.target - pose.head<2>()).norm());
 }
 
-Eigen::Vector3d TargetZoneEnvironment::Pose() const { return ReadPose(*state_, module_); }
+Eigen::Vector3d TargetZoneEnvironment::Pose() const { return ReadPose(*state_, wheels_.module); }
 
 void TargetZoneEnvironment::Observe(std::span<double> in) {
   const Eigen::Vector3d pose = Pose();
@@ -211,7 +179,8 @@ void TargetZoneEnvironment::Observe(std::span<double> in) {
 }
 
 void TargetZoneEnvironment::Act(std::span<const double> out) {
-  DriveAndStep(*model_, *state_, wheels_, Clamp(out[0]), Clamp(out[1]), settings_);
+  DriveAndStep(*model_, *state_, wheels_, Clamp(out[0]), Clamp(out[1]), max_wheel_speed_,
+               settings_);
 }
 
 EpisodeRecord TargetZoneEnvironment::RunEpisode(Evolvable& controller, std::uint64_t /*seed*/) {
@@ -220,7 +189,9 @@ EpisodeRecord TargetZoneEnvironment::RunEpisode(Evolvable& controller, std::uint
   const double tick = settings_.physics_dt_s * settings_.steps_per_tick;
   const long ticks = std::max(1L, std::lround(settings_.episode_s / tick));
   std::vector<double> in(static_cast<std::size_t>(shape().inputs)), out(2);
-  auto inside = [&] { return (settings_.target - Pose().head<2>()).norm() <= settings_.target_radius_m; };
+  auto inside = [&] {
+    return (settings_.target - Pose().head<2>()).norm() <= settings_.target_radius_m;
+  };
   double time_in_zone = 0.0;
   long t = 0;
   for (; t < ticks && !state_->diverged(); ++t) {

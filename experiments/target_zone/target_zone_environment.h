@@ -24,6 +24,7 @@
 #include <Eigen/Core>
 
 #include "evorof/wrapper/environment.h"
+#include "robot3d/actuation/wheels.h"
 
 namespace robot3d {
 struct Model;
@@ -94,14 +95,6 @@ struct TargetZoneSettings {
 /// Reads the keys (the caller reads `type` and `workers` and calls Finish()).
 TargetZoneSettings ReadTargetZoneSettings(ConfigSection& config, const EnvironmentContext& context);
 
-/// What the robot's controller drives: its wheels, found in the model.
-struct Wheel {
-  int joint = -1;       ///< index into robot3d::Model::joints
-  int side = 0;         ///< +1 left (y > 0 in the robot frame), -1 right, 0 on the centre line
-  double forward = 1;   ///< +1 or -1: the sign of a joint velocity that drives the robot forward
-  double max_speed = 0; ///< rad/s at output 1
-};
-
 class TargetZoneEnvironment : public SingleAgentEnvironment {
  public:
   /// Loads the robot and the arena; throws evorof::Error naming the key
@@ -120,7 +113,9 @@ class TargetZoneEnvironment : public SingleAgentEnvironment {
 
   // for tests and tools
   const TargetZoneSettings& settings() const { return settings_; }
-  const std::vector<Wheel>& wheels() const { return wheels_; }
+  const robot3d::WheelSet& wheels() const { return wheels_; }
+  /// Wheel speed at output 1 (rad/s): wheel_speed_rad_s, or the lowest URDF limit of the wheels.
+  double max_wheel_speed() const { return max_wheel_speed_; }
   /// Back to the spawn pose.
   void Reset();
   /// The controller's inputs in the current state.
@@ -134,9 +129,8 @@ class TargetZoneEnvironment : public SingleAgentEnvironment {
   TargetZoneSettings settings_;
   std::unique_ptr<robot3d::Model> model_;
   std::unique_ptr<robot3d::State> state_;
-  int module_ = 0;                  ///< the module whose main link is the robot frame
-  std::vector<Wheel> wheels_;
-  std::vector<int> held_joints_;    ///< other actuated joints, held at 0
+  robot3d::WheelSet wheels_;  ///< with the robot frame's module and the held joints
+  double max_wheel_speed_ = 0.0;
   std::vector<int> ir_sensors_;
   double initial_distance_ = 1.0;
 };

@@ -7,11 +7,15 @@
 #include <ctime>
 #include <map>
 #include <numbers>
+#include <optional>
+#include <tuple>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 
 #include "evorof/common/error.h"
 #include "robot3d/actuation/servo.h"
+#include "robot3d/actuation/wheels.h"
 #include "robot3d/common/error.h"
 #include "robot3d/model/descriptors.h"
 #include "robot3d/model/model.h"
@@ -73,6 +77,64 @@ void CheckFinite(double value, const char* flag, bool positive) {
   }
 }
 
+// "X,Y" (resting on the ground there) or "X,Y,Z" (the root link's origin), in metres
+struct Spawn {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  bool on_ground = true;
+};
+
+Spawn ParseSpawn(const std::string& text) {
+  Spawn spawn;
+  double x = 0, y = 0, z = 0;
+  char tail = 0;
+  const int n = std::sscanf(text.c_str(), "%lf,%lf,%lf%c", &x, &y, &z, &tail);
+  if ((n != 2 && n != 3) || !std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z) ||
+      (n == 2 && text.find(',') != text.rfind(','))) {
+    throw Error(SourceLocation{"command line", 0, "--spawn"},
+                "expected finite numbers X,Y or X,Y,Z (m), got '" + text + "'");
+  }
+  spawn.position = {x, y, n == 3 ? z : 0.0};
+  spawn.on_ground = n == 2;
+  return spawn;
+}
+
+// "L,R" in rad/s
+std::pair<double, double> ParseWheelSpeed(const std::string& text) {
+  double left = 0, right = 0;
+  char tail = 0;
+  if (std::sscanf(text.c_str(), "%lf,%lf%c", &left, &right, &tail) != 2 || !std::isfinite(left) ||
+      !std::isfinite(right)) {
+    throw Error(SourceLocation{"command line", 0, "--wheel-speed"},
+                "expected two finite numbers L,R (rad/s), got '" + text + "'");
+  }
+  return {left, right};
+}
+
+// the k-th of a per-robot list that has one entry per robot or one for all
+template <class T>
+const T& PerRobot(const std::vector<T>& values, std::size_t k) {
+  return values.size() == 1 ? values[0] : values[k];
+}
+
+void CheckPerRobot(std::size_t given, std::size_t robots, const char* flag, bool one_for_all) {
+  if (given == 0 || given == robots || (one_for_all && given == 1)) return;
+  throw Error(SourceLocation{"command line", 0, flag},
+              "given " + std::to_string(given) + " times for " + std::to_string(robots) +
+                  " robots: give it once per robot" + (one_for_all ? " or once for all" : ""));
+}
+
+// what one robot of the run is and what is measured of it
+struct RunRobot {
+  std::string file;
+  Model model;
+  WheelSet wheels;
+  double left = 0, right = 0;  // wheel speeds (rad/s)
+  std::vector<int> actuated;   // joints driven by the sine, depth-first
+  Eigen::Vector3d start = Eigen::Vector3d::Zero();
+  Eigen::Vector2d last = Eigen::Vector2d::Zero();
+  double path = 0;  // m, of the centre of mass on the ground
+};
+
 }  // namespace
 
 int Run(const RunSettings& s, bool bench) {
@@ -82,61 +144,153 @@ int Run(const RunSettings& s, bool bench) {
   CheckFinite(s.duration, "--duration", true);
   CheckFinite(s.dt, "--dt", true);
   if (s.dt > 0.1) throw Error(SourceLocation{"command line", 0, "--dt"}, "must be <= 0.1 s");
-  if (s.controller != "none" && s.controller != "sine") {
-    throw Error(SourceLocation{"command line", 0, "--controller"}, "expected none or sine");
+  if (s.controller != "none" && s.controller != "sine" && s.controller != "wheels") {
+    throw Error(SourceLocation{"command line", 0, "--controller"}, "expected none, sine or wheels");
   }
   if (s.iterations < 1 || s.iterations > 1000) {
     throw Error(SourceLocation{"command line", 0, "--iterations"}, "must be in [1, 1000]");
   }
+  if (s.morphologies.empty())
+    throw Error(SourceLocation{"command line", 0, "morphology"}, "give at least one URDF");
+  const std::size_t n = s.morphologies.size();
+  CheckPerRobot(s.spawns.size(), n, "--spawn", false);
+  CheckPerRobot(s.headings_deg.size(), n, "--heading", true);
+  CheckPerRobot(s.wheel_speeds.size(), n, "--wheel-speed", true);
+  for (double h : s.headings_deg) CheckFinite(h, "--heading", false);
+  if (!s.wheel_speeds.empty() && s.controller != "wheels") {
+    throw Error(SourceLocation{"command line", 0, "--wheel-speed"},
+                "only with --controller wheels");
+  }
+  std::vector<Spawn> spawns;
+  for (const std::string& text : s.spawns) spawns.push_back(ParseSpawn(text));
+  std::vector<std::pair<double, double>> speeds;
+  for (const std::string& text : s.wheel_speeds) speeds.push_back(ParseWheelSpeed(text));
   // rendering outputs are checked (ffmpeg, paths, sizes) before anything is loaded or simulated
   render::StateRecorder recorder(render::ResolveRecordingFlags(s.recording), s.dt, s.duration);
-  const Model model = LoadModel(s.morphology, PackageOptions(s.packages));
+  const LoadOptions load = PackageOptions(s.packages);
+  std::vector<RunRobot> robots;
+  robots.reserve(n);
+  for (const std::string& file : s.morphologies) {
+    RunRobot& r = robots.emplace_back();
+    r.file = file;
+    r.model = LoadModel(file, load);
+  }
+
+  // controllers: the travelling sine on the actuated joints in depth-first order, or the wheels
+  for (RunRobot& r : robots) {
+    for (std::size_t j = 0; j < r.model.joints.size(); ++j) {
+      if (r.model.joints[j].actuated()) r.actuated.push_back(static_cast<int>(j));
+    }
+    if (s.controller != "wheels") continue;
+    r.wheels = FindWheels(r.model);
+    const std::string problem = r.wheels.Problem(r.file);
+    if (!problem.empty()) throw Error(SourceLocation{"command line", 0, "--controller"}, problem);
+    const std::size_t k = static_cast<std::size_t>(&r - robots.data());
+    if (!speeds.empty()) {
+      std::tie(r.left, r.right) = PerRobot(speeds, k);
+    } else {
+      // default: straight ahead at half the lowest wheel speed limit
+      double limit = 0;
+      for (const Wheel& w : r.wheels.wheels)
+        if (w.max_speed > 0) limit = limit > 0 ? std::min(limit, w.max_speed) : w.max_speed;
+      if (!(limit > 0)) {
+        throw Error(SourceLocation{"command line", 0, "--wheel-speed"},
+                    r.file + ": its wheels have no velocity limit: give --wheel-speed L,R");
+      }
+      r.left = r.right = 0.5 * limit;
+    }
+  }
+
+  // placements: --spawn and --heading, else side by side along -y, each resting on the ground
   SimOptions options;
   options.seed = s.seed;
   options.iterations = s.iterations;
-  options.spawn = s.spawn;
   if (!s.arena.empty()) options.arena = LoadArenaFile(s.arena);
-  State state(model, options);
+  std::vector<RobotPlacement> placements;
+  double y = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const Model& model = robots[k].model;
+    const double heading =
+        s.headings_deg.empty() ? 0.0 : PerRobot(s.headings_deg, k) * std::numbers::pi / 180.0;
+    if (!spawns.empty() && !spawns[k].on_ground) {
+      placements.push_back({&model, spawns[k].position, heading});
+    } else if (model.fixed_to_world && spawns.empty()) {
+      placements.push_back({&model, Eigen::Vector3d(0, y, 0), heading});
+    } else {
+      const Eigen::Vector2d at =
+          spawns.empty() ? Eigen::Vector2d(0, y) : spawns[k].position.head<2>();
+      placements.push_back(RobotPlacement::OnGround(model, at.x(), at.y(), heading));
+    }
+    if (k + 1 < n) {
+      const MorphologyDescriptors d = Describe(model), next = Describe(robots[k + 1].model);
+      y -= 0.5 * (std::max(d.Get("bbox_x_m"), d.Get("bbox_y_m")) +
+                  std::max(next.Get("bbox_x_m"), next.Get("bbox_y_m"))) +
+           0.2;
+    }
+  }
+  State state(placements, options);
   recorder.Observe(state);
   std::optional<CsvWriter> csv;
   if (!s.csv.empty()) {
     csv.emplace(s.csv);
+    // one robot: joint and com columns as named; several: each prefixed with rK.
     std::string header = "t";
-    for (const ModelJoint& j : model.joints) header += "," + j.name + ".angle";
-    header += ",com.x,com.y,com.z\n";
-    csv->Text(header);
+    for (std::size_t k = 0; k < n; ++k) {
+      std::string prefix;
+      if (n > 1) prefix.append("r").append(std::to_string(k)).append(".");
+      for (const ModelJoint& j : robots[k].model.joints)
+        header.append(",").append(prefix).append(j.name).append(".angle");
+      for (const char* axis : {"x", "y", "z"})
+        header.append(",").append(prefix).append("com.").append(axis);
+    }
+    csv->Text(header + "\n");
+  }
+  for (std::size_t k = 0; k < n; ++k) {
+    robots[k].start = state.CenterOfMass(static_cast<int>(k));
+    robots[k].last = robots[k].start.head<2>();
   }
 
-  // the actuated joints in depth-first order get the travelling sine
-  std::vector<int> actuated;
-  for (std::size_t j = 0; j < model.joints.size(); ++j) {
-    if (model.joints[j].actuated()) actuated.push_back(static_cast<int>(j));
-  }
-  const bool sine = s.controller == "sine";
+  const bool sine = s.controller == "sine", wheels = s.controller == "wheels";
   const double lag = s.phase_lag_deg * std::numbers::pi / 180.0;
   const auto steps = static_cast<std::int64_t>(std::llround(s.duration / s.dt));
-  const Eigen::Vector3d start = state.CenterOfMass();
   const auto clock_start = std::chrono::steady_clock::now();
   const double cpu_start = ThreadSeconds();
-  for (std::int64_t k = 0; k < steps && !state.diverged(); ++k) {
-    if (sine) {
-      const double t = state.time();
-      for (std::size_t a = 0; a < actuated.size(); ++a) {
-        state.SetJointTarget(actuated[a],
-                             TravellingSine(static_cast<int>(a), t, s.amplitude, s.frequency, lag));
+  for (std::int64_t step = 0; step < steps && !state.diverged(); ++step) {
+    for (std::size_t k = 0; k < n; ++k) {
+      const RunRobot& r = robots[k];
+      const int robot = static_cast<int>(k);
+      if (sine) {
+        const double t = state.time();
+        for (std::size_t a = 0; a < r.actuated.size(); ++a) {
+          state.SetJointTarget(
+              robot, r.actuated[a],
+              TravellingSine(static_cast<int>(a), t, s.amplitude, s.frequency, lag));
+        }
+      } else if (wheels) {
+        DriveWheels(state, robot, r.wheels, r.left, r.right);
       }
     }
-    Step(model, state, s.dt);
+    Step(state, s.dt);
     recorder.Observe(state);
-    if (csv && !state.diverged()) {
+    if (state.diverged()) break;
+    for (std::size_t k = 0; k < n; ++k) {
+      RunRobot& r = robots[k];
+      const Eigen::Vector3d com = state.CenterOfMass(static_cast<int>(k));
+      r.path += (com.head<2>() - r.last).norm();
+      r.last = com.head<2>();
+    }
+    if (csv) {
       csv->Number(state.time(), true);
-      for (std::size_t j = 0; j < model.joints.size(); ++j) {
-        csv->Number(state.JointPosition(static_cast<int>(j)), false);
+      for (std::size_t k = 0; k < n; ++k) {
+        const int robot = static_cast<int>(k);
+        for (std::size_t j = 0; j < robots[k].model.joints.size(); ++j) {
+          csv->Number(state.JointPosition(robot, static_cast<int>(j)), false);
+        }
+        const Eigen::Vector3d com = state.CenterOfMass(robot);
+        csv->Number(com.x(), false);
+        csv->Number(com.y(), false);
+        csv->Number(com.z(), false);
       }
-      const Eigen::Vector3d com = state.CenterOfMass();
-      csv->Number(com.x(), false);
-      csv->Number(com.y(), false);
-      csv->Number(com.z(), false);
       csv->EndRow();
     }
   }
@@ -147,11 +301,18 @@ int Run(const RunSettings& s, bool bench) {
   const render::RecordingSummary recording = recorder.Finish(state);
   for (const std::string& note : recording.notes)
     std::fprintf(stderr, "robot3d: %s\n", note.c_str());
-  const Eigen::Vector3d end = state.CenterOfMass();
-  const Eigen::Vector3d d = end - start;
+  auto displacement = [&](std::size_t k) {
+    const Eigen::Vector3d d = state.CenterOfMass(static_cast<int>(k)) - robots[k].start;
+    return std::isfinite(d.x() + d.y() + d.z()) ? nlohmann::json{d.x(), d.y(), d.z()}
+                                                : nlohmann::json{nullptr, nullptr, nullptr};
+  };
+  const double minutes = state.time() / 60.0;
+  std::int64_t collisions = 0;
+  for (std::size_t k = 0; k < n; ++k) collisions += state.collisions(static_cast<int>(k));
+  const Model& model = robots[0].model;
   nlohmann::ordered_json summary;
   summary["command"] = bench ? "bench" : "run";
-  summary["morphology"] = s.morphology;
+  summary["morphology"] = s.morphologies[0];
   summary["robot"] = model.name;
   summary["modules"] = model.modules.size();
   summary["links"] = model.links.size();
@@ -171,16 +332,26 @@ int Run(const RunSettings& s, bool bench) {
   summary["steps_per_second"] = wall > 0 ? static_cast<double>(state.steps()) / wall : 0.0;
   summary["cpu_time"] = cpu;
   summary["cpu_steps_per_second"] = cpu > 0 ? static_cast<double>(state.steps()) / cpu : 0.0;
-  if (std::isfinite(d.x() + d.y() + d.z())) {
-    summary["displacement"] = {d.x(), d.y(), d.z()};
-  } else {
-    summary["displacement"] = {nullptr, nullptr, nullptr};
+  summary["displacement"] = displacement(0);
+  summary["collisions"] = collisions;
+  summary["collisions_per_min"] = minutes > 0 ? static_cast<double>(collisions) / minutes : 0.0;
+  summary["robots"] = nlohmann::json::array();
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::int64_t c = state.collisions(static_cast<int>(k));
+    nlohmann::ordered_json r;
+    r["morphology"] = s.morphologies[k];
+    r["robot"] = robots[k].model.name;
+    r["displacement"] = displacement(k);
+    r["distance_m"] = robots[k].path;
+    r["collisions"] = c;
+    r["collisions_per_min"] = minutes > 0 ? static_cast<double>(c) / minutes : 0.0;
+    summary["robots"].push_back(r);
   }
   summary["diverged"] = state.diverged();
   if (state.diverged()) {
     summary["divergence"] = state.divergence();
     std::fprintf(stderr, "robot3d: %s: simulation diverged at t = %.4f s: %s\n",
-                 s.morphology.c_str(), state.time(), state.divergence().c_str());
+                 s.morphologies[0].c_str(), state.time(), state.divergence().c_str());
   }
   std::printf("%s\n", summary.dump().c_str());
   std::fflush(stdout);

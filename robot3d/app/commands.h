@@ -2,19 +2,16 @@
 // The subcommands of build/bin/robot3d: run, bench, check.
 
 #include <cstdint>
-#include <optional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "robot3d/render/state_scene.h"
 
 namespace robot3d::app {
 
 struct RunSettings {
-  std::string morphology;
-  std::string controller = "sine";  ///< "none" or "sine"
+  std::vector<std::string> morphologies;  ///< one URDF per robot of the world
+  std::string controller = "sine";        ///< "none", "sine" or "wheels"
   double amplitude = 0.6;           ///< rad
   double frequency = 0.5;           ///< Hz
   double phase_lag_deg = 90.0;      ///< degrees
@@ -23,7 +20,9 @@ struct RunSettings {
   std::uint64_t seed = 1;
   int iterations = 10;  ///< QuickStep iterations
   std::string arena;
-  std::optional<Eigen::Vector3d> spawn;
+  std::vector<std::string> spawns;        ///< --spawn X,Y[,Z] per robot (all or none)
+  std::vector<double> headings_deg;       ///< --heading per robot, or one for all
+  std::vector<std::string> wheel_speeds;  ///< --wheel-speed L,R (rad/s) per robot, or one for all
   std::string csv;
   std::vector<std::string> packages;  ///< NAME=DIR
   render::RecordingFlags recording;   ///< --video, --frames, --snapshot, --filmstrip, ...

@@ -12,30 +12,31 @@
 
 namespace {
 
-// "--spawn X,Y,Z"
-Eigen::Vector3d ParseSpawn(const std::string& text) {
-  Eigen::Vector3d v;
-  char tail = 0;
-  if (std::sscanf(text.c_str(), "%lf,%lf,%lf%c", &v.x(), &v.y(), &v.z(), &tail) != 3 ||
-      !v.allFinite()) {
-    throw robot3d::Error(evorof::SourceLocation{"command line", 0, "--spawn"},
-                         "expected three finite numbers X,Y,Z, got '" + text + "'");
-  }
-  return v;
-}
-
-void AddRunOptions(CLI::App& command, robot3d::app::RunSettings& s, std::string& spawn,
-                   bool bench) {
-  command.add_option("morphology", s.morphology, "organism URDF file")->required();
+void AddRunOptions(CLI::App& command, robot3d::app::RunSettings& s, bool bench) {
+  command.add_option("morphology", s.morphologies, "URDF files: one robot each")->required();
   if (!bench) {
-    command.add_option("--controller", s.controller, "none (passive joints) or sine")
-        ->check(CLI::IsMember({"none", "sine"}));
+    command
+        .add_option("--controller", s.controller,
+                    "none (passive joints), sine, or wheels (velocity-driven wheels)")
+        ->check(CLI::IsMember({"none", "sine", "wheels"}));
+    command
+        .add_option("--wheel-speed", s.wheel_speeds,
+                    "L,R wheel speeds (rad/s) per robot or once for all (--controller wheels)")
+        ->take_all()
+        ->allow_extra_args(false);
     command.add_option("--amplitude", s.amplitude, "sine amplitude A (rad)");
     command.add_option("--frequency", s.frequency, "sine frequency f (Hz)");
     command.add_option("--phase-lag", s.phase_lag_deg, "phase lag between joints (degrees)");
     command.add_option("--seed", s.seed, "seed of ODE, IR noise and message drops");
     command.add_option("--arena", s.arena, "arena file (default: flat ground)");
-    command.add_option("--spawn", spawn, "root link position X,Y,Z (m)");
+    command
+        .add_option("--spawn", s.spawns,
+                    "X,Y (resting on the ground) or X,Y,Z (root link), per robot (m)")
+        ->take_all()
+        ->allow_extra_args(false);
+    command.add_option("--heading", s.headings_deg, "heading per robot or once for all (degrees)")
+        ->take_all()
+        ->allow_extra_args(false);
     command.add_option("--csv", s.csv, "per-step CSV: t, joint angles, centre of mass");
     command.add_option("--package", s.packages, "NAME=DIR for package://NAME/ mesh paths");
     robot3d::render::RecordingFlags& r = s.recording;
@@ -68,14 +69,14 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("robot3d ") + evorof::kVersion);
   app.require_subcommand(0, 1);
   robot3d::app::RunSettings run, bench;
-  std::string run_spawn, bench_spawn, check_file;
+  std::string check_file;
   std::vector<std::string> check_packages;
   CLI::App* run_command =
       app.add_subcommand("run", "simulate a morphology; last stdout line: JSON summary");
-  AddRunOptions(*run_command, run, run_spawn, false);
+  AddRunOptions(*run_command, run, false);
   CLI::App* bench_command =
       app.add_subcommand("bench", "steps per second of the sine gait (loop only)");
-  AddRunOptions(*bench_command, bench, bench_spawn, true);
+  AddRunOptions(*bench_command, bench, true);
   CLI::App* check_command = app.add_subcommand("check", "validate and describe a morphology");
   check_command->add_option("morphology", check_file, "organism URDF file")->required();
   check_command->add_option("--package", check_packages, "NAME=DIR for package://NAME/ mesh paths");
@@ -86,7 +87,9 @@ int main(int argc, char** argv) {
   }
   try {
     if (run_command->parsed()) {
-      if (!run_spawn.empty()) run.spawn = ParseSpawn(run_spawn);
+      // robots of a world are told apart by colour unless --colour says otherwise
+      if (run.morphologies.size() > 1 && run_command->count("--colour") == 0)
+        run.recording.colour = "robot";
       return robot3d::app::Run(run, false);
     }
     if (bench_command->parsed()) return robot3d::app::Run(bench, true);

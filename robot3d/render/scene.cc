@@ -106,6 +106,12 @@ Colour ModuleTypeColour(ModuleType type) {
   return {0.6f, 0.6f, 0.6f};
 }
 
+Colour RobotColour(int robot) {
+  // red and blue first, then the rest of the palette; repeats after 12 robots
+  static constexpr std::array<int, 12> kOrder = {3, 0, 2, 1, 4, 5, 6, 7, 8, 9, 10, 11};
+  return ModuleIdColour(kOrder[static_cast<std::size_t>(robot < 0 ? 0 : robot % 12)]);
+}
+
 Colour ModuleIdColour(int module_id) {
   // twelve well-separated hues (a qualitative palette), repeating
   static constexpr std::array<Colour, 12> kPalette = {{{0.12f, 0.47f, 0.71f},
@@ -131,7 +137,7 @@ Colour DrawableColour(const Drawable& drawable, ColourMode mode) {
     return ModuleIdColour(drawable.module_id);
   }
   if (mode == ColourMode::kByRobot && drawable.module_type != ModuleType::kArena) {
-    return ModuleIdColour(drawable.robot_id);
+    return RobotColour(drawable.robot_id);
   }
   return ModuleTypeColour(drawable.module_type);
 }

@@ -108,9 +108,12 @@ struct Scene {
 /// arena light brown).
 Colour ModuleTypeColour(ModuleType type);
 
-/// A distinct colour per module id (a fixed palette that repeats after 12 ids); kByRobot uses
-/// the same palette by robot index.
+/// A distinct colour per module id (a fixed palette that repeats after 12 ids).
 Colour ModuleIdColour(int module_id);
+
+/// The colour of robot `robot` of a world under kByRobot: red, blue (as in the paper's
+/// figures of two robots), then the rest of the module-id palette; repeats after 12.
+Colour RobotColour(int robot);
 
 /// The colour a drawable is drawn with under `mode`.
 Colour DrawableColour(const Drawable& drawable, ColourMode mode);

@@ -152,7 +152,10 @@ StateRecorder::StateRecorder(const RecordingOptions& options, double dt, double 
 void StateRecorder::Observe(const State& state) {
   if (!recorder_.WantsStep(state.steps())) return;
   builder_.Build(state, scene_);
-  recorder_.Record(state.steps(), scene_, state.CenterOfMass());
+  // the camera follows the robots' mean centre of mass (the organism's in a world of one)
+  Eigen::Vector3d target = Eigen::Vector3d::Zero();
+  for (int r = 0; r < state.robots(); ++r) target += state.CenterOfMass(r);
+  recorder_.Record(state.steps(), scene_, target / state.robots());
 }
 
 }  // namespace robot3d::render

@@ -78,7 +78,7 @@ class StateRecorder {
   /// True when at least one output is on.
   bool active() const { return recorder_.active(); }
   /// Records the state if one of the outputs wants its step (state.steps()); the camera
-  /// follows the organism's centre of mass.
+  /// follows the mean centre of mass of the world's robots (the organism's for one).
   void Observe(const State& state);
   /// Closes the video and writes the filmstrip; throws robot3d::Error. A run that stopped
   /// before its last step (state.steps() < total steps, e.g. diverged) keeps what was

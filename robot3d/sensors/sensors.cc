@@ -3,6 +3,8 @@
 // callback (sim/step.cc); positions are in sim/state.cc.
 
 #include <algorithm>
+#include <cmath>
+#include <numbers>
 
 #include "robot3d/sensors/sensors.h"
 #include "robot3d/sim/ode_world.h"
@@ -101,6 +103,20 @@ void ReadModuleSensors(const State& state, int robot, int module, ModuleSensors&
   out.imu = state.Imu(robot, module);
   out.touching = state.Touching(robot, module);
   out.position = state.ModulePosition(robot, module);
+}
+
+GroundPose ReadGroundPose(const State& state, int robot, int module) {
+  const Model& m = state.model(robot);
+  const Eigen::Isometry3d pose = state.LinkPose(robot, m.modules.at(module).main_link);
+  const Eigen::Vector3d forward = pose.linear() * Eigen::Vector3d::UnitX();
+  return {pose.translation().head<2>(), std::atan2(forward.y(), forward.x())};
+}
+
+RangeBearing Sight(const GroundPose& from, const Eigen::Vector2d& point) {
+  const Eigen::Vector2d d = point - from.position;
+  double bearing = std::remainder(std::atan2(d.y(), d.x()) - from.heading, 2 * std::numbers::pi);
+  if (bearing <= -std::numbers::pi) bearing += 2 * std::numbers::pi;
+  return {d.norm(), bearing};
 }
 
 }  // namespace robot3d

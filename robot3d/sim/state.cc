@@ -107,8 +107,12 @@ void State::CheckOptions() const {
       std::isfinite(options_.erp) && std::isfinite(options_.cfm) &&
       std::isfinite(options_.contact.friction) && std::isfinite(options_.contact.soft_erp) &&
       std::isfinite(options_.contact.soft_cfm) && std::isfinite(options_.contact.bounce) &&
-      std::isfinite(options_.spawn_clearance) && (!options_.spawn || options_.spawn->allFinite());
-  if (!finite) throw Error("simulation options must be finite (gravity, solver, contacts, spawn)");
+      std::isfinite(options_.spawn_clearance) && (!options_.spawn || options_.spawn->allFinite()) &&
+      std::isfinite(options_.collision_gap_s) && options_.collision_gap_s >= 0;
+  if (!finite) {
+    throw Error(
+        "simulation options must be finite (gravity, solver, contacts, spawn, collision gap >= 0)");
+  }
   if (!(options_.contact.max_contacts >= 1 && options_.contact.max_contacts <= 64)) {
     throw Error("contact points per pair must be in [1, 64]");
   }
@@ -117,6 +121,15 @@ void State::CheckOptions() const {
 State::~State() = default;
 
 void State::Reset() { Build(); }
+
+void State::Place(int robot, const Eigen::Vector3d& position, double heading_rad) {
+  RobotState& rs = robots_.at(static_cast<std::size_t>(robot));
+  if (!position.allFinite() || !std::isfinite(heading_rad))
+    throw Error(RobotPrefix(robot) + "the placement must be finite");
+  rs.placement.position = position;
+  rs.placement.heading_rad = heading_rad;
+  Build();
+}
 
 std::string State::RobotPrefix(int robot) const {
   return robots_.size() > 1 ? "robot " + std::to_string(robot) + ": " : std::string();
@@ -144,8 +157,11 @@ void State::Build() {
     dGeomSetCategoryBits(o.ground, kGround);
     dGeomSetCollideBits(o.ground, kOrganism | kRay);
   }
-  for (const ArenaBox& box : arena.boxes) {
+  for (std::size_t k = 0; k < arena.boxes.size(); ++k) {
+    const ArenaBox& box = arena.boxes[k];
     dGeomID geom = dCreateBox(o.obstacles, box.size.x(), box.size.y(), box.size.z());
+    // the geom's data: the box's index (what a collision event is with)
+    dGeomSetData(geom, reinterpret_cast<void*>(static_cast<std::intptr_t>(k)));
     dGeomSetPosition(geom, box.center.x(), box.center.y(), box.center.z());
     dMatrix3 r;
     ToOde(Eigen::AngleAxisd(box.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix(), r);
@@ -339,6 +355,12 @@ void State::BuildRobot(int robot) {
                                                       {static_cast<std::uint64_t>(robot)});
   rs.ir_rng = evorof::Rng(evorof::DeriveSeed(seed, "ir-noise"));
   rs.touching.assign(m.modules.size(), 0);
+  rs.contacts_now.clear();
+  rs.contacts_recent.clear();
+  rs.contacts_now.reserve(16);
+  rs.contacts_recent.reserve(16);
+  rs.collisions = 0;
+  rs.colliding = false;
   std::vector<std::vector<int>> neighbours;
   for (const ModelModule& module : m.modules) neighbours.push_back(module.neighbours);
   rs.bus = std::make_unique<MessageBus>(std::move(neighbours), options_.messages, seed);

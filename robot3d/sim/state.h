@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -65,6 +66,10 @@ class State {
   /// emptied (every module alive), generators reseeded; the next steps repeat the first
   /// run bit for bit.
   void Reset();
+  /// Moves robot `robot` to `position` and `heading_rad` (as in RobotPlacement) and resets the
+  /// world (Reset()): the next episode of a task that starts from random poses. Throws
+  /// robot3d::Error for a non-finite pose.
+  void Place(int robot, const Eigen::Vector3d& position, double heading_rad);
 
   int robots() const { return static_cast<int>(robots_.size()); }
   const Model& model() const { return *robots_[0].model; }  ///< robot 0's
@@ -118,6 +123,15 @@ class State {
   /// True when a geom of `module` touched something outside its body in the last step.
   bool Touching(int module) const { return Touching(0, module); }
   bool Touching(int robot, int module) const { return robots_[robot].touching[module] != 0; }
+  // collisions (docs/robot3d.md, "Collisions")
+  /// Collision events of the robot since spawn: a contact with an arena obstacle (wall, box,
+  /// maze cell) or with another robot starts an event unless the robot touched that same
+  /// obstacle or robot within the last SimOptions::collision_gap_s, so a continuing contact
+  /// (also one that chatters, as a robot pushing against a wall does) is one event. The
+  /// ground and the robot's own parts never count.
+  std::int64_t collisions(int robot = 0) const { return robots_.at(robot).collisions; }
+  /// True when the robot touched an obstacle or another robot in the last step.
+  bool colliding(int robot = 0) const { return robots_.at(robot).colliding; }
   /// the robot's centre of mass, world (m)
   Eigen::Vector3d CenterOfMass() const { return CenterOfMass(0); }
   Eigen::Vector3d CenterOfMass(int robot) const;
@@ -173,6 +187,12 @@ class State {
     std::vector<double> ir_distance;
     evorof::Rng ir_rng{0};
     std::unique_ptr<MessageBus> bus;  ///< also owns every module's liveness
+    // what the robot touches in a step: arena boxes 0..B-1, robots B..B+R-1
+    std::vector<int> contacts_now;
+    // what it touched within the collision gap, with the time of the last touch (s)
+    std::vector<std::pair<int, double>> contacts_recent;
+    std::int64_t collisions = 0;
+    bool colliding = false;
 
     // the placement applied to a point, direction, rotation, pose of the zero configuration
     Eigen::Vector3d Point(const Eigen::Vector3d& p) const;
@@ -186,6 +206,7 @@ class State {
   void RejectTarget(int robot, int joint);
   std::string RobotPrefix(int robot) const;
   void Collide();
+  void CountCollisions(double time);
   void ApplyActuators();
   void CheckDivergence();
 

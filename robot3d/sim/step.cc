@@ -77,11 +77,28 @@ void State::Ode::AddContacts(State& s, dGeomID a, dGeomID b, double friction) {
   }
   s.contact_count_ += n;
   // touch: the organism geoms on either side
+  const auto owner_of = [&o](dGeomID g) -> const GeomOwner& {
+    return o.geom_owner[reinterpret_cast<std::intptr_t>(dGeomGetData(g))];
+  };
   for (dGeomID g : {a, b}) {
     if (dGeomGetCategoryBits(g) == 1) {
-      const GeomOwner& owner = o.geom_owner[reinterpret_cast<std::intptr_t>(dGeomGetData(g))];
+      const GeomOwner& owner = owner_of(g);
       if (owner.module >= 0) s.robots_[owner.robot].touching[owner.module] = 1;
     }
+  }
+  // what a collision event is with: an arena box or another robot (never the ground)
+  const unsigned long ca = dGeomGetCategoryBits(a), cb = dGeomGetCategoryBits(b);
+  const int boxes = static_cast<int>(s.options_.arena.boxes.size());
+  if (ca == 1 && cb == 1) {
+    const int ra = owner_of(a).robot, rb = owner_of(b).robot;
+    if (ra != rb) {
+      s.robots_[ra].contacts_now.push_back(boxes + rb);
+      s.robots_[rb].contacts_now.push_back(boxes + ra);
+    }
+  } else if ((ca | cb) & kObstacleCategory) {
+    const dGeomID organism = ca == 1 ? a : b, box = ca == 1 ? b : a;
+    s.robots_[owner_of(organism).robot].contacts_now.push_back(
+        static_cast<int>(reinterpret_cast<std::intptr_t>(dGeomGetData(box))));
   }
 }
 
@@ -137,6 +154,32 @@ void State::Collide() {
   }
 }
 
+void State::CountCollisions(double time) {
+  const double gap = options_.collision_gap_s;
+  for (RobotState& rs : robots_) {
+    std::vector<int>& now = rs.contacts_now;
+    std::vector<std::pair<int, double>>& recent = rs.contacts_recent;
+    rs.colliding = !now.empty();
+    for (int other : now) {
+      auto seen =
+          std::find_if(recent.begin(), recent.end(),
+                       [other](const std::pair<int, double>& c) { return c.first == other; });
+      if (seen == recent.end()) {
+        ++rs.collisions;  // nothing of it within the gap: a new event
+        recent.emplace_back(other, time);
+      } else {
+        seen->second = time;
+      }
+    }
+    now.clear();
+    // forget what was last touched longer ago than the gap
+    recent.erase(
+        std::remove_if(recent.begin(), recent.end(),
+                       [&](const std::pair<int, double>& c) { return time - c.second > gap; }),
+        recent.end());
+  }
+}
+
 void State::CheckDivergence() {
   const double far = options_.max_distance, fast = options_.max_speed;
   for (std::size_t r = 0; r < robots_.size(); ++r) {
@@ -171,6 +214,7 @@ void State::StepOnce(double dt) {
   try {
     ApplyActuators();
     Collide();
+    CountCollisions(time_ + dt);
     dWorldQuickStep(ode_->world, dt);
     dJointGroupEmpty(ode_->contacts);
   } catch (const std::exception& e) {

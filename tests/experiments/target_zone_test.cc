@@ -57,7 +57,7 @@ Eigen::Vector3d Drive(TargetZoneEnvironment& env, double left, double right, dou
 
 TEST(TargetZone, ScoutWheelsAreFoundBySide) {
   Experiment e = Build("target = [5.0, 0.0]");
-  const auto& wheels = Env(e).wheels();
+  const auto& wheels = Env(e).wheels().wheels;
   ASSERT_EQ(wheels.size(), 2u);
   // wheel_left_joint (y = +0.052) first in the file, wheel_right_joint (y = -0.052)
   EXPECT_EQ(wheels[0].side, 1);
@@ -66,6 +66,7 @@ TEST(TargetZone, ScoutWheelsAreFoundBySide) {
   EXPECT_EQ(wheels[0].forward, 1.0);
   EXPECT_EQ(wheels[1].forward, 1.0);
   EXPECT_EQ(wheels[0].max_speed, 10.0);  // the URDF velocity limit
+  EXPECT_EQ(Env(e).max_wheel_speed(), 10.0);
   EXPECT_EQ(Env(e).shape().inputs, 3);
   EXPECT_EQ(Env(e).shape().outputs, 2);
 }
@@ -161,7 +162,7 @@ TEST(TargetZone, ActiveWheelHasTwoWheelsASideAndDrivesForward) {
   Experiment e = Build("robot = 'models/activewheel.urdf'\ntarget = [5.0, 0.0]");
   TargetZoneEnvironment& env = Env(e);
   int left = 0, right = 0;
-  for (const Wheel& w : env.wheels()) (w.side > 0 ? left : right) += 1;
+  for (const robot3d::Wheel& w : env.wheels().wheels) (w.side > 0 ? left : right) += 1;
   EXPECT_EQ(left, 2);
   EXPECT_EQ(right, 2);
   env.Reset();

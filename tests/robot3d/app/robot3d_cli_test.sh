@@ -105,10 +105,38 @@ expect_bad "missing link" "ghost.urdf:1: joint 'j'/child" check "$tmp/ghost.urdf
 expect_bad "broken xml" "broken.urdf" check "$tmp/broken.urdf"
 expect_bad "missing file" "no_such.urdf" run "$tmp/no_such.urdf"
 expect_bad "bad dt" "--dt" run morphologies/caterpillar.urdf --dt -1
-expect_bad "bad spawn" "--spawn" run morphologies/caterpillar.urdf --spawn 1,2
+expect_bad "bad spawn" "--spawn" run morphologies/caterpillar.urdf --spawn 1,2,x
+expect_bad "spawns per robot" "--spawn" run models/scout.urdf models/scout.urdf --spawn 0,0
+expect_bad "headings per robot" "--heading" run models/scout.urdf models/scout.urdf models/scout.urdf \
+  --heading 0 --heading 90
+expect_bad "wheel speed without wheels" "--wheel-speed" run models/scout.urdf --wheel-speed 1,1
+expect_bad "bad wheel speed" "--wheel-speed" run models/scout.urdf --controller wheels --wheel-speed 1
+expect_bad "no wheels" "no continuous joints" run morphologies/caterpillar.urdf --controller wheels
 expect_bad "bad package" "--package" run morphologies/caterpillar.urdf --package nodir
 write bad.arena "box 0 0 1 1 nan"
 expect_bad "bad arena" "bad.arena:1: box" run morphologies/caterpillar.urdf --arena "$tmp/bad.arena"
+
+# wheels and a world of two robots: a Scout and an Active Wheel driving head-on, 0.6 m apart;
+# they meet once (one collision event each, continuing contact included), never the ground
+"$bin" run models/scout.urdf models/activewheel.urdf --controller wheels --wheel-speed 6,6 \
+  --spawn 0,0 --spawn 0.6,0 --heading 0 --heading 180 --duration 4 --iterations 20 \
+  --csv "$tmp/pair.csv" >"$tmp/pair.out" 2>"$tmp/pair.err" || say "pair run exited $?"
+$py - "$tmp/pair.out" "$tmp/pair.csv" <<'PY' || say "two robots: summary / CSV"
+import json, sys
+d = json.loads(open(sys.argv[1]).read().strip().splitlines()[-1])
+r = d["robots"]
+assert d["controller"] == "wheels" and len(r) == 2, d
+assert [x["robot"] for x in r] == ["scout", "activewheel"], r
+assert r[0]["collisions"] == 1 and r[1]["collisions"] == 1 and d["collisions"] == 2, r
+assert abs(d["collisions_per_min"] - 2 / (4 / 60)) < 1e-6, d
+assert r[1]["displacement"][0] < -0.1, r  # the heavier Active Wheel pushes the Scout back
+assert all(x["distance_m"] > 0.1 for x in r), r
+header = open(sys.argv[2]).readline().strip().split(",")
+assert header[0] == "t" and "r0.wheel_left_joint.angle" in header and "r1.com.x" in header, header
+PY
+# alone on flat ground: no collision at all
+"$bin" run models/activewheel.urdf --controller wheels --duration 2 >"$tmp/alone.out" || say "alone"
+grep -q '"collisions":0' "$tmp/alone.out" || say "a robot alone on flat ground collided"
 
 # divergence: without ground the organism falls past the 1 km guard (exit 3)
 write void.arena "ground none"

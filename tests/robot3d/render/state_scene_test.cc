@@ -8,6 +8,7 @@
 #include <numbers>
 #include <optional>
 #include <set>
+#include <tuple>
 
 #include "robot3d/actuation/servo.h"
 #include "robot3d/common/error.h"
@@ -202,6 +203,12 @@ TEST(StateSceneTest, TwoRobotsAreDrawnWithTheirRobotIndexAndColouredApart) {
   const Colour a2 = DrawableColour(scene.drawables[1], ColourMode::kByRobot);
   EXPECT_TRUE(a.r == a2.r && a.g == a2.g && a.b == a2.b);
   EXPECT_EQ(ParseColourMode("robot"), ColourMode::kByRobot);
+  // the paper's two robots: red and blue; every robot of twelve its own colour
+  EXPECT_GT(a.r, 2 * a.b);
+  EXPECT_GT(b.b, 2 * b.r);
+  std::set<std::tuple<float, float, float>> colours;
+  for (int r = 0; r < 12; ++r) colours.insert({RobotColour(r).r, RobotColour(r).g, RobotColour(r).b});
+  EXPECT_EQ(colours.size(), 12u);
 }
 
 TEST(StateSceneTest, ModuleTypeNames) {

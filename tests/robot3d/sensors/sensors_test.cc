@@ -136,5 +136,36 @@ TEST(SensorsTest, ModuleSensorsGatherWhatTheModuleSees) {
   EXPECT_NEAR(sensors.imu.orientation.norm(), 1.0, 1e-12);
 }
 
+TEST(SensorsTest, SightGivesDistanceAndBearingOnTheGround) {
+  constexpr double kPi = std::numbers::pi;
+  const GroundPose origin{Eigen::Vector2d(0, 0), 0.0};
+  RangeBearing r = Sight(origin, Eigen::Vector2d(1, 1));
+  EXPECT_NEAR(r.distance, std::sqrt(2.0), 1e-12);
+  EXPECT_NEAR(r.bearing, kPi / 4, 1e-12);  // ahead and to the left
+  const GroundPose north{Eigen::Vector2d(1, 0), kPi / 2};
+  r = Sight(north, Eigen::Vector2d(2, 1));
+  EXPECT_NEAR(r.distance, std::sqrt(2.0), 1e-12);
+  EXPECT_NEAR(r.bearing, -kPi / 4, 1e-12);  // to the right of a robot facing +y
+  // straight behind: +pi, never -pi
+  r = Sight(origin, Eigen::Vector2d(-3, 0));
+  EXPECT_EQ(r.bearing, kPi);
+  EXPECT_NEAR(Sight({Eigen::Vector2d(0, 0), 3.0}, Eigen::Vector2d(-1, 0)).bearing, kPi - 3.0, 1e-12);
+  EXPECT_NEAR(Sight({Eigen::Vector2d(0, 0), -3.0}, Eigen::Vector2d(-1, 0)).bearing, -kPi + 3.0,
+              1e-12);
+  // the zone's rim is inside
+  const TargetZone zone{"a", Eigen::Vector2d(1, 0), 0.5};
+  EXPECT_TRUE(InZone({Eigen::Vector2d(1.5, 0), 0}, zone));
+  EXPECT_FALSE(InZone({Eigen::Vector2d(1.5001, 0), 0}, zone));
+}
+
+TEST(SensorsTest, GroundPoseFollowsThePlacement) {
+  const Model scout = LoadModel("models/scout.urdf");
+  State state({RobotPlacement::OnGround(scout, 0.3, -0.2, 2.0)}, SimOptions{});
+  const GroundPose pose = ReadGroundPose(state, 0, 0);
+  EXPECT_NEAR(pose.position.x(), 0.3, 1e-9);
+  EXPECT_NEAR(pose.position.y(), -0.2, 1e-9);
+  EXPECT_NEAR(pose.heading, 2.0, 1e-9);
+}
+
 }  // namespace
 }  // namespace robot3d

@@ -1,0 +1,77 @@
+#include "robot3d/actuation/wheels.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "robot3d/model/model.h"
+#include "robot3d/sim/state.h"
+
+namespace robot3d {
+namespace {
+
+// A joint counts as a wheel when its axis is within 45 degrees of the robot's y axis.
+constexpr double kLateralAxis = std::numbers::sqrt2 / 2;
+// A wheel this close to the centre line (m) drives with the mean of both sides.
+constexpr double kCentreLine = 1e-3;
+
+}  // namespace
+
+bool WheelSet::has_left() const {
+  return std::any_of(wheels.begin(), wheels.end(), [](const Wheel& w) { return w.side > 0; });
+}
+
+bool WheelSet::has_right() const {
+  return std::any_of(wheels.begin(), wheels.end(), [](const Wheel& w) { return w.side < 0; });
+}
+
+std::string WheelSet::Problem(const std::string& file) const {
+  if (steerable()) return "";
+  if (wheels.empty() && !any_continuous) return file + ": no continuous joints (wheels) to drive";
+  if (wheels.empty())
+    return file + ": no continuous joint turns about the robot's y axis (a wheel)";
+  return file + ": wheels on one side only (" + (has_left() ? "left" : "right") +
+         "); the robot cannot steer";
+}
+
+WheelSet FindWheels(const Model& m) {
+  WheelSet set;
+  set.module =
+      m.root_body >= 0 ? std::max(0, m.bodies[static_cast<std::size_t>(m.root_body)].module) : 0;
+  if (m.modules.empty()) return set;
+  const ModelLink& frame_link =
+      m.links[static_cast<std::size_t>(m.modules[static_cast<std::size_t>(set.module)].main_link)];
+  const Eigen::Isometry3d frame =
+      frame_link.body >= 0
+          ? m.bodies[static_cast<std::size_t>(frame_link.body)].spawn * frame_link.offset
+          : frame_link.offset;
+  for (std::size_t j = 0; j < m.joints.size(); ++j) {
+    const ModelJoint& joint = m.joints[j];
+    const Eigen::Vector3d axis = frame.linear().transpose() * joint.axis;
+    if (joint.type == JointType::kContinuous) set.any_continuous = true;
+    if (joint.type != JointType::kContinuous || std::abs(axis.y()) < kLateralAxis) {
+      if (joint.type != JointType::kContinuous && joint.actuated())
+        set.held_joints.push_back(static_cast<int>(j));
+      continue;  // a continuous joint that is not a drive wheel stays passive
+    }
+    const Eigen::Vector3d anchor = frame.inverse() * joint.anchor;
+    Wheel w;
+    w.joint = static_cast<int>(j);
+    w.side = anchor.y() > kCentreLine ? 1 : anchor.y() < -kCentreLine ? -1 : 0;
+    // spinning by w about a sideways axis a rolls the robot along +x at w * r * a.y
+    w.forward = axis.y() > 0 ? 1.0 : -1.0;
+    w.max_speed = joint.velocity;
+    set.wheels.push_back(w);
+  }
+  return set;
+}
+
+void DriveWheels(State& state, int robot, const WheelSet& set, double left, double right) {
+  for (const Wheel& w : set.wheels) {
+    const double u = w.side > 0 ? left : w.side < 0 ? right : 0.5 * (left + right);
+    state.SetJointVelocity(robot, w.joint, w.forward * u);
+  }
+  for (int j : set.held_joints) state.SetJointTarget(robot, j, 0.0);
+}
+
+}  // namespace robot3d

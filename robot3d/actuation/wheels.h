@@ -1,0 +1,51 @@
+#pragma once
+// Wheels: the continuous joints of a robot that roll it over the ground, found
+// from the geometry of the model (never from joint names), and driven at a
+// target angular speed per side (differential drive).
+//
+// The robot frame is the main link of the module that owns the root body, at
+// spawn: +x forward, +y left. A continuous joint whose axis is within 45
+// degrees of the robot's y axis is a drive wheel; it is on the left (y > 0) or
+// on the right by where its anchor sits. Any other continuous joint (a caster,
+// a spinning sensor) is not driven.
+
+#include <string>
+#include <vector>
+
+namespace robot3d {
+
+struct Model;
+class State;
+
+/// One drive wheel of a robot.
+struct Wheel {
+  int joint = -1;          ///< index into Model::joints
+  int side = 0;            ///< +1 left (y > 0 in the robot frame), -1 right, 0 on the centre line
+  double forward = 1.0;    ///< +1 or -1: the sign of a joint velocity that drives the robot forward
+  double max_speed = 0.0;  ///< the URDF velocity limit (rad/s); 0 when the URDF gives none
+};
+
+/// The drive wheels of a robot and the frame they were found in.
+struct WheelSet {
+  std::vector<Wheel> wheels;
+  int module = 0;                ///< the module whose main link is the robot frame
+  std::vector<int> held_joints;  ///< the other actuated joints (e.g. a Scout's head hinge)
+  bool any_continuous = false;   ///< the model has continuous joints (wheels or not)
+  bool has_left() const;
+  bool has_right() const;
+  /// Can steer: a wheel on each side.
+  bool steerable() const { return has_left() && has_right(); }
+  /// Why `model` cannot be driven ("" when it can): no continuous joint, none sideways, one
+  /// side only. `file` names the robot in the message.
+  std::string Problem(const std::string& file) const;
+};
+
+/// Finds the drive wheels of `model` (see the header comment).
+WheelSet FindWheels(const Model& model);
+
+/// Drives robot `robot` of `state`: every left wheel at `left`, every right wheel at `right`
+/// (rad/s, positive forward), a wheel on the centre line at their mean; ODE caps each at its
+/// URDF velocity limit and its effort. The held joints servo to 0.
+void DriveWheels(State& state, int robot, const WheelSet& wheels, double left, double right);
+
+}  // namespace robot3d

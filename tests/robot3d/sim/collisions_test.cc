@@ -1,0 +1,115 @@
+// Collision events (State::collisions): a contact with an obstacle or another
+// robot starts one, a continuing contact is one, the ground and a robot's own
+// parts never count; hand-made cases with a known number of hits.
+
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "robot3d/actuation/servo.h"
+#include "robot3d/actuation/wheels.h"
+#include "robot3d/common/error.h"
+#include "robot3d/model/model.h"
+#include "robot3d/sensors/sensors.h"
+#include "robot3d/sim/arena.h"
+#include "robot3d/sim/state.h"
+
+namespace robot3d {
+namespace {
+
+constexpr double kDt = 0.005;
+
+// a wall across the x axis at x = 0.4 (its near face at 0.375)
+SimOptions WallAhead() {
+  SimOptions options;
+  options.iterations = 20;
+  options.arena = ParseArena("wall 0.4 -1 0.4 1 0.2 0.05\n", "wall.arena");
+  return options;
+}
+
+void Drive(State& state, int robot, const WheelSet& wheels, double speed, double seconds) {
+  for (long k = 0; k < std::lround(seconds / kDt); ++k) {
+    DriveWheels(state, robot, wheels, speed, speed);
+    Step(state, kDt);
+  }
+}
+
+TEST(Collisions, PushingAgainstAWallIsOneEvent) {
+  const Model scout = LoadModel("models/scout.urdf");
+  const WheelSet wheels = FindWheels(scout);
+  State state({RobotPlacement::OnGround(scout, 0, 0)}, WallAhead());
+  Drive(state, 0, wheels, 8.0, 0.5);  // 0.14 m at 0.28 m/s: not there yet
+  EXPECT_EQ(state.collisions(), 0);
+  EXPECT_FALSE(state.colliding());
+  Drive(state, 0, wheels, 8.0, 4.0);  // hits the wall and keeps pushing for seconds
+  EXPECT_EQ(state.collisions(), 1);
+  EXPECT_TRUE(state.colliding());
+}
+
+TEST(Collisions, BackingOffAndHittingAgainIsASecondEvent) {
+  const Model scout = LoadModel("models/scout.urdf");
+  const WheelSet wheels = FindWheels(scout);
+  State state({RobotPlacement::OnGround(scout, 0, 0)}, WallAhead());
+  Drive(state, 0, wheels, 8.0, 2.0);
+  EXPECT_EQ(state.collisions(), 1);
+  Drive(state, 0, wheels, -8.0, 1.0);
+  EXPECT_FALSE(state.colliding());
+  EXPECT_EQ(state.collisions(), 1);
+  Drive(state, 0, wheels, 8.0, 2.0);
+  EXPECT_EQ(state.collisions(), 2);
+}
+
+TEST(Collisions, TwoRobotsMeetingHeadOnCountOneEach) {
+  const Model scout = LoadModel("models/scout.urdf");
+  const WheelSet wheels = FindWheels(scout);
+  SimOptions options;
+  options.iterations = 20;
+  State state({RobotPlacement::OnGround(scout, 0, 0, 0.0),
+               RobotPlacement::OnGround(scout, 0.5, 0, std::numbers::pi)},
+              options);
+  for (long k = 0; k < std::lround(3.0 / kDt); ++k) {
+    DriveWheels(state, 0, wheels, 8.0, 8.0);
+    DriveWheels(state, 1, wheels, 8.0, 8.0);
+    Step(state, kDt);
+  }
+  EXPECT_EQ(state.collisions(0), 1);
+  EXPECT_EQ(state.collisions(1), 1);
+}
+
+TEST(Collisions, TheGroundAndTheRobotsOwnPartsNeverCount) {
+  const Model caterpillar = LoadModel("morphologies/caterpillar.urdf");
+  State state(caterpillar);
+  for (long k = 0; k < std::lround(5.0 / kDt); ++k) {
+    for (std::size_t j = 0; j < caterpillar.joints.size(); ++j)
+      state.SetJointTarget(static_cast<int>(j),
+                           TravellingSine(static_cast<int>(j), state.time(), 1.2, 1.0, 1.5));
+    Step(state, kDt);
+  }
+  EXPECT_GT(state.contact_count(), 0);
+  EXPECT_EQ(state.collisions(), 0);
+}
+
+TEST(Collisions, PlaceMovesTheRobotAndStartsCountingAgain) {
+  const Model scout = LoadModel("models/scout.urdf");
+  const WheelSet wheels = FindWheels(scout);
+  State state({RobotPlacement::OnGround(scout, 0, 0)}, WallAhead());
+  Drive(state, 0, wheels, 8.0, 3.0);
+  ASSERT_EQ(state.collisions(), 1);
+  const RobotPlacement p = RobotPlacement::OnGround(scout, -1.0, 0.5, std::numbers::pi / 2);
+  state.Place(0, p.position, p.heading_rad);
+  EXPECT_EQ(state.collisions(), 0);
+  EXPECT_EQ(state.time(), 0.0);
+  const GroundPose pose = ReadGroundPose(state, 0, wheels.module);
+  EXPECT_NEAR(pose.position.x(), -1.0, 1e-9);
+  EXPECT_NEAR(pose.position.y(), 0.5, 1e-9);
+  EXPECT_NEAR(pose.heading, std::numbers::pi / 2, 1e-9);
+  // facing +y, away from the wall: no more collisions
+  Drive(state, 0, wheels, 8.0, 2.0);
+  EXPECT_EQ(state.collisions(), 0);
+  EXPECT_THROW(state.Place(0, Eigen::Vector3d(NAN, 0, 0), 0.0), Error);
+}
+
+}  // namespace
+}  // namespace robot3d
