@@ -1,7 +1,7 @@
 # evorof: the evolutionary framework. No ODE, no GL, no robot3d.
 
-# common: rng, error -- the only part of evorof that robot3d uses too
-add_library(evorof_common STATIC common/rng.cc common/error.cc)
+# common: rng, error, utf8 -- the only part of evorof that robot3d uses too
+add_library(evorof_common STATIC common/rng.cc common/error.cc common/utf8.cc)
 add_library(evorof::common ALIAS evorof_common)
 target_link_libraries(evorof_common PUBLIC project_includes PRIVATE project_warnings)
 

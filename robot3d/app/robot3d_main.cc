@@ -9,6 +9,7 @@
 #include "evorof/common/version.h"
 #include "robot3d/app/commands.h"
 #include "robot3d/common/error.h"
+#include "robot3d/model/urdf_loader.h"
 
 namespace {
 
@@ -23,6 +24,16 @@ Eigen::Vector3d ParseSpawn(const std::string& text) {
   }
   return v;
 }
+
+// --strict: the morphology is loaded once with unknown attributes as errors before the
+// command loads it (where they would be warnings)
+void CheckStrictly(const std::string& morphology, const std::vector<std::string>& packages) {
+  robot3d::LoadOptions options = robot3d::PackageLoadOptions(packages);
+  options.strict = true;
+  robot3d::LoadUrdfFile(morphology, options);
+}
+
+constexpr const char* kStrictHelp = "unknown URDF attributes are errors, not warnings";
 
 void AddRunOptions(CLI::App& command, robot3d::app::RunSettings& s, std::string& spawn,
                    bool bench) {
@@ -70,15 +81,18 @@ int main(int argc, char** argv) {
   robot3d::app::RunSettings run, bench;
   std::string run_spawn, bench_spawn, check_file;
   std::vector<std::string> check_packages;
+  bool run_strict = false, check_strict = false;
   CLI::App* run_command =
       app.add_subcommand("run", "simulate a morphology; last stdout line: JSON summary");
   AddRunOptions(*run_command, run, run_spawn, false);
+  run_command->add_flag("--strict", run_strict, kStrictHelp);
   CLI::App* bench_command =
       app.add_subcommand("bench", "steps per second of the sine gait (loop only)");
   AddRunOptions(*bench_command, bench, bench_spawn, true);
   CLI::App* check_command = app.add_subcommand("check", "validate and describe a morphology");
   check_command->add_option("morphology", check_file, "organism URDF file")->required();
   check_command->add_option("--package", check_packages, "NAME=DIR for package://NAME/ mesh paths");
+  check_command->add_flag("--strict", check_strict, kStrictHelp);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -87,10 +101,14 @@ int main(int argc, char** argv) {
   try {
     if (run_command->parsed()) {
       if (!run_spawn.empty()) run.spawn = ParseSpawn(run_spawn);
+      if (run_strict) CheckStrictly(run.morphology, run.packages);
       return robot3d::app::Run(run, false);
     }
     if (bench_command->parsed()) return robot3d::app::Run(bench, true);
-    if (check_command->parsed()) return robot3d::app::Check(check_file, check_packages);
+    if (check_command->parsed()) {
+      if (check_strict) CheckStrictly(check_file, check_packages);
+      return robot3d::app::Check(check_file, check_packages);
+    }
     std::fputs(app.help().c_str(), stdout);
   } catch (const evorof::Error& e) {  // robot3d::Error too
     std::fprintf(stderr, "robot3d: %s\n", e.what());

@@ -1,12 +1,16 @@
 #include "robot3d/model/urdf_loader.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
+#include <string_view>
 #include <unordered_map>
 
 #include <console_bridge/console.h>
@@ -14,6 +18,7 @@
 #include <urdf_parser/urdf_parser.h>
 #include <Eigen/Eigenvalues>
 
+#include "evorof/common/utf8.h"
 #include "robot3d/common/error.h"
 #include "robot3d/model/mesh_loader.h"
 
@@ -112,6 +117,162 @@ void CheckFiniteNumbers(const Context& ctx, const XMLElement* e) {
   }
   for (const XMLElement* c = e->FirstChildElement(); c != nullptr; c = c->NextSiblingElement()) {
     CheckFiniteNumbers(ctx, c);
+  }
+}
+
+// XML 1.0 well-formedness that tinyxml2 lets pass and urdfdom may read differently: the text
+// is UTF-8 without control characters, every '&' starts a character or predefined entity
+// reference, and no attribute value holds a '<'. Run on text tinyxml2 has parsed.
+void CheckWellFormed(const std::string& xml, const std::string& file) {
+  int line = 1;
+  auto fail = [&](const std::string& message) {
+    throw Error(SourceLocation{file, line, "xml"}, "not well-formed XML: " + message);
+  };
+  const std::size_t bad = evorof::FirstInvalidUtf8(xml);
+  const std::size_t n = bad == std::string_view::npos ? xml.size() : bad;
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto c = static_cast<unsigned char>(xml[i]);
+    if (c == '\n') ++line;
+    if (c < 0x20 && c != '\n' && c != '\r' && c != '\t') {
+      fail("control character " + std::to_string(c) + " in the text");
+    }
+  }
+  if (bad != std::string_view::npos) fail("invalid UTF-8 byte");
+  line = 1;
+  const std::string_view text(xml);
+  // the reference at i ("&amp;", "&#38;", "&#x26;"); returns its length
+  auto reference = [&](std::size_t i) -> std::size_t {
+    const std::size_t end = text.find(';', i);
+    const std::string_view name = end == std::string_view::npos || end - i > 12
+                                      ? std::string_view{}
+                                      : text.substr(i + 1, end - i - 1);
+    bool ok = name == "lt" || name == "gt" || name == "amp" || name == "apos" || name == "quot";
+    if (!ok && name.size() >= 2 && name[0] == '#') {
+      const bool hex = name[1] == 'x';
+      const std::string_view digits = name.substr(hex ? 2 : 1);
+      ok = !digits.empty() &&
+           digits.find_first_not_of(hex ? "0123456789abcdefABCDEF" : "0123456789") ==
+               std::string_view::npos;
+    }
+    if (!ok) fail("'&' that starts no entity reference (write '&amp;')");
+    return end - i + 1;
+  };
+  // text outside comments, CDATA, declarations and processing instructions
+  auto skip = [&](std::size_t& i, std::string_view open, std::string_view close) {
+    if (text.substr(i, open.size()) != open) return false;
+    const std::size_t end = text.find(close, i + open.size());
+    const std::size_t stop = end == std::string_view::npos ? text.size() : end + close.size();
+    for (; i < stop; ++i) line += text[i] == '\n';
+    return true;
+  };
+  std::size_t i = 0;
+  while (i < text.size()) {
+    if (skip(i, "<!--", "-->") || skip(i, "<![CDATA[", "]]>") || skip(i, "<?", "?>") ||
+        skip(i, "<!", ">")) {
+      continue;
+    }
+    const char c = text[i];
+    if (c == '<') {
+      // a tag: its quoted attribute values
+      for (++i; i < text.size() && text[i] != '>'; ++i) {
+        if (text[i] == '\n') ++line;
+        if (text[i] != '"' && text[i] != '\'') continue;
+        const char quote = text[i];
+        for (++i; i < text.size() && text[i] != quote; ++i) {
+          if (text[i] == '\n') ++line;
+          if (text[i] == '<') fail("'<' inside an attribute value (write '&lt;')");
+          if (text[i] == '&') i += reference(i) - 1;
+        }
+      }
+      ++i;
+      continue;
+    }
+    if (c == '&') {
+      i += reference(i);
+      continue;
+    }
+    if (c == '\n') ++line;
+    ++i;
+  }
+}
+
+// the attributes of each URDF element (and of the robot3d extensions), and the children
+// whose attributes are checked too; elements outside this tree (<gazebo>, <transmission>)
+// belong to other tools and are not looked at
+struct ElementRule {
+  std::vector<std::string_view> attributes;
+  std::vector<std::string_view> children;
+};
+
+const std::map<std::string_view, ElementRule>& ElementRules() {
+  static const std::map<std::string_view, ElementRule> rules = {
+      {"robot",
+       {{"name", "version"},
+        {"link", "joint", "material", "robot3d:module", "robot3d:dock", "robot3d:ir",
+         "robot3d:servo"}}},
+      {"link", {{"name"}, {"inertial", "visual", "collision"}}},
+      {"inertial", {{}, {"origin", "mass", "inertia"}}},
+      {"origin", {{"xyz", "rpy"}, {}}},
+      {"mass", {{"value"}, {}}},
+      {"inertia", {{"ixx", "ixy", "ixz", "iyy", "iyz", "izz"}, {}}},
+      {"visual", {{"name"}, {"origin", "geometry", "material"}}},
+      {"collision", {{"name"}, {"origin", "geometry"}}},
+      {"geometry", {{}, {"box", "cylinder", "sphere", "mesh"}}},
+      {"box", {{"size"}, {}}},
+      {"cylinder", {{"radius", "length"}, {}}},
+      {"sphere", {{"radius"}, {}}},
+      {"mesh", {{"filename", "scale"}, {}}},
+      {"material", {{"name"}, {"color", "texture"}}},
+      {"color", {{"rgba"}, {}}},
+      {"texture", {{"filename"}, {}}},
+      {"joint",
+       {{"name", "type"},
+        {"origin", "parent", "child", "axis", "limit", "dynamics", "calibration", "mimic",
+         "safety_controller"}}},
+      {"parent", {{"link"}, {}}},
+      {"child", {{"link"}, {}}},
+      {"axis", {{"xyz"}, {}}},
+      {"limit", {{"lower", "upper", "effort", "velocity"}, {}}},
+      {"dynamics", {{"damping", "friction"}, {}}},
+      {"calibration", {{"rising", "falling", "reference_position"}, {}}},
+      {"mimic", {{"joint", "multiplier", "offset"}, {}}},
+      {"safety_controller",
+       {{"soft_lower_limit", "soft_upper_limit", "k_position", "k_velocity"}, {}}},
+      {"robot3d:module", {{"name", "type", "links", "main_link"}, {"robot3d:port"}}},
+      {"robot3d:port", {{"name", "link", "xyz", "rpy"}, {}}},
+      {"robot3d:dock", {{"a", "port_a", "b", "port_b", "joint"}, {}}},
+      {"robot3d:ir", {{"name", "link", "xyz", "rpy", "range", "noise"}, {}}},
+      {"robot3d:servo", {{"joint", "kp"}, {}}},
+  };
+  return rules;
+}
+
+// an attribute its element does not have: a warning, or an error when strict; attributes
+// with a namespace prefix (xmlns:robot3d, xacro:...) belong to their namespace
+void CheckAttributes(const Context& ctx, const XMLElement* e, const ElementRule& rule) {
+  for (const tinyxml2::XMLAttribute* a = e->FirstAttribute(); a != nullptr; a = a->Next()) {
+    const std::string_view name = a->Name();
+    if (name.find(':') != std::string_view::npos || name == "xmlns") continue;
+    if (std::find(rule.attributes.begin(), rule.attributes.end(), name) != rule.attributes.end())
+      continue;
+    std::string known;
+    for (std::string_view k : rule.attributes)
+      known += (known.empty() ? "" : ", ") + std::string(k);
+    const std::string message = "unknown attribute '" + std::string(name) + "' of <" + e->Name() +
+                                "> (" + (known.empty() ? "it has none" : "known: " + known) + ")";
+    if (ctx.options->strict) Fail(ctx, e, message);
+    const std::string line = FormatError(At(ctx, e), message);
+    if (ctx.options->warn) {
+      ctx.options->warn(line);
+    } else {
+      std::fprintf(stderr, "robot3d: warning: %s\n", line.c_str());
+    }
+  }
+  for (const XMLElement* c = e->FirstChildElement(); c != nullptr; c = c->NextSiblingElement()) {
+    if (std::find(rule.children.begin(), rule.children.end(), std::string_view(c->Name())) ==
+        rule.children.end())
+      continue;
+    CheckAttributes(ctx, c, ElementRules().at(c->Name()));
   }
 }
 
@@ -519,6 +680,19 @@ class QuietConsole {
 
 }  // namespace
 
+LoadOptions PackageLoadOptions(const std::vector<std::string>& flags) {
+  LoadOptions options;
+  for (const std::string& p : flags) {
+    const std::size_t eq = p.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == p.size()) {
+      throw Error(SourceLocation{"command line", 0, "--package"},
+                  "expected NAME=DIR, got '" + p + "'");
+    }
+    options.packages[p.substr(0, eq)] = p.substr(eq + 1);
+  }
+  return options;
+}
+
 std::string ResolveMeshPath(const std::string& uri, const std::string& urdf_file,
                             const LoadOptions& options) {
   namespace fs = std::filesystem;
@@ -578,6 +752,8 @@ RobotSpec LoadUrdfString(const std::string& xml, const std::string& file,
     throw Error(SourceLocation{file, robot ? robot->GetLineNum() : 0, "robot"},
                 "the root element must be <robot>");
   }
+  CheckWellFormed(xml, file);
+  CheckAttributes(ctx, robot, ElementRules().at("robot"));
   CheckFiniteNumbers(ctx, robot);
   const Structure s = CheckStructure(ctx, robot);
 
@@ -622,49 +798,68 @@ RobotSpec LoadUrdfString(const std::string& xml, const std::string& file,
                   "urdfdom read another mass");
     }
   }
+  if (!model->getRoot() || !s.link_by_name.count(model->getRoot()->name)) {
+    throw Error(SourceLocation{file, robot->GetLineNum(), "robot"},
+                "urdfdom found another root link than robot3d");
+  }
   spec.root_link = model->getRoot()->name;
   spec.fixed_to_world = spec.root_link == "world";
 
-  // joints in depth-first order from the root, children in file order
+  // joints in depth-first order from the root, children in file order; a stack, not
+  // recursion, so that a chain of any length loads
   std::unordered_map<std::string, std::vector<const XMLElement*>> children;
   for (const XMLElement* j : s.joints) {
     children[j->FirstChildElement("parent")->Attribute("link")].push_back(j);
   }
-  auto visit = [&](auto&& self, const std::string& link) -> void {
-    auto it = children.find(link);
-    if (it == children.end()) return;
-    for (const XMLElement* e : it->second) {
-      const urdf::JointConstSharedPtr j = model->getJoint(e->Attribute("name"));
-      JointSpec joint;
-      joint.name = j->name;
-      joint.line = e->GetLineNum();
-      joint.type = ParseJointType(ctx, e);
-      joint.parent = j->parent_link_name;
-      joint.child = j->child_link_name;
-      joint.origin = FromUrdf(j->parent_to_joint_origin_transform);
-      joint.axis = Eigen::Vector3d(j->axis.x, j->axis.y, j->axis.z);
-      if (joint.type != JointType::kFixed) {
-        // stable: an axis like (-1e300 1 0) must not overflow to zero
-        joint.axis = joint.axis.stableNormalized();
-        if (!joint.axis.allFinite() || std::abs(joint.axis.norm() - 1.0) > 1e-9) {
-          Fail(ctx, e, "joint axis is not a usable direction");
-        }
-      }
-      if (j->limits) {
-        joint.lower = j->limits->lower;
-        joint.upper = j->limits->upper;
-        joint.effort = j->limits->effort;
-        joint.velocity = j->limits->velocity;
-      }
-      if (j->dynamics) {
-        joint.damping = j->dynamics->damping;
-        joint.friction = j->dynamics->friction;
-      }
-      spec.joints.push_back(joint);
-      self(self, joint.child);
-    }
+  auto urdfdom_differs = [&](const XMLElement* e) {
+    return Error(At(ctx, e), "urdfdom read this element differently from robot3d");
   };
-  visit(visit, spec.root_link);
+  using Siblings = std::vector<const XMLElement*>;
+  std::vector<std::pair<const Siblings*, std::size_t>> stack;  // joints of a link, next one
+  auto descend = [&](const std::string& link) {
+    if (auto it = children.find(link); it != children.end()) stack.emplace_back(&it->second, 0);
+  };
+  descend(spec.root_link);
+  while (!stack.empty()) {
+    auto& [siblings, next] = stack.back();
+    if (next == siblings->size()) {
+      stack.pop_back();
+      continue;
+    }
+    const XMLElement* e = (*siblings)[next++];
+    const urdf::JointConstSharedPtr j = model->getJoint(e->Attribute("name"));
+    if (!j || j->parent_link_name != e->FirstChildElement("parent")->Attribute("link") ||
+        j->child_link_name != e->FirstChildElement("child")->Attribute("link")) {
+      throw urdfdom_differs(e);
+    }
+    JointSpec joint;
+    joint.name = j->name;
+    joint.line = e->GetLineNum();
+    joint.type = ParseJointType(ctx, e);
+    joint.parent = j->parent_link_name;
+    joint.child = j->child_link_name;
+    joint.origin = FromUrdf(j->parent_to_joint_origin_transform);
+    joint.axis = Eigen::Vector3d(j->axis.x, j->axis.y, j->axis.z);
+    if (joint.type != JointType::kFixed) {
+      // stable: an axis like (-1e300 1 0) must not overflow to zero
+      joint.axis = joint.axis.stableNormalized();
+      if (!joint.axis.allFinite() || std::abs(joint.axis.norm() - 1.0) > 1e-9) {
+        Fail(ctx, e, "joint axis is not a usable direction");
+      }
+    }
+    if (j->limits) {
+      joint.lower = j->limits->lower;
+      joint.upper = j->limits->upper;
+      joint.effort = j->limits->effort;
+      joint.velocity = j->limits->velocity;
+    }
+    if (j->dynamics) {
+      joint.damping = j->dynamics->damping;
+      joint.friction = j->dynamics->friction;
+    }
+    spec.joints.push_back(joint);
+    descend(joint.child);  // after the last use of `siblings`: the push may move it
+  }
   ReadExtensions(ctx, robot, s, spec);
   return spec;
 }

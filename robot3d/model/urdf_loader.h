@@ -3,8 +3,10 @@
 // (tinyxml2), the kinematic tree through urdfdom, the robot3d extension
 // elements (modules, ports, docking connections, sensors, servos) and meshes.
 
+#include <functional>
 #include <map>
 #include <string>
+#include <vector>
 
 #include "robot3d/model/robot_spec.h"
 
@@ -16,10 +18,21 @@ struct LoadOptions {
   std::map<std::string, std::string> packages;
   /// read ROS_PACKAGE_PATH from the environment for package:// URIs
   bool use_ros_package_path = true;
+  /// An attribute that its URDF element does not have (`<origin xzy=...>`, `<limit lowr=...>`):
+  /// false: a warning through `warn`; true (`robot3d check/run --strict`): an error.
+  bool strict = false;
+  /// Receives each warning as one line `file:line: element: message`; unset: the line is
+  /// printed on stderr after `robot3d: warning: `.
+  std::function<void(const std::string&)> warn;
 };
 
+/// Options with the package directories of `--package NAME=DIR` flags. Throws robot3d::Error
+/// naming the flag when one is not NAME=DIR.
+LoadOptions PackageLoadOptions(const std::vector<std::string>& flags);
+
 /// Parses and validates a URDF file. Throws robot3d::Error naming the file,
-/// line and element for every kind of bad input (never crashes on it).
+/// line and element for every kind of bad input (never crashes on it): XML that is not
+/// well-formed (invalid UTF-8, a bare '&', '<' inside an attribute value) included.
 RobotSpec LoadUrdfFile(const std::string& path, const LoadOptions& options = {});
 
 /// Same, from a string; `file` names it in error messages and anchors relative mesh paths.

@@ -110,6 +110,20 @@ expect_bad "bad package" "--package" run morphologies/caterpillar.urdf --package
 write bad.arena "box 0 0 1 1 nan"
 expect_bad "bad arena" "bad.arena:1: box" run morphologies/caterpillar.urdf --arena "$tmp/bad.arena"
 
+# not well-formed XML is bad input, never a crash: a bare '&' in the name of a fixed joint
+write amp.urdf "<robot name='r'><link name='a'>$I</link><link name='b'>$I</link><joint name='f&x' type='fixed'><parent link='a'/><child link='b'/></joint></robot>"
+expect_bad "bare ampersand" "amp.urdf:1: xml: not well-formed XML" check "$tmp/amp.urdf"
+# a misspelled attribute: a warning naming attribute and line, an error under --strict
+printf '%s\n' "<robot name='r'>" "<link name='a'>$I</link><link name='b'>$I</link>" \
+  "<joint name='j' type='continuous'><parent link='a'/><child link='b'/>" "<origin xzy='0 0 1'/></joint></robot>" \
+  >"$tmp/typo.urdf"
+"$bin" check "$tmp/typo.urdf" >/dev/null 2>"$tmp/typo.err" || say "misspelled attribute: check exited $?"
+grep -qF "robot3d: warning: $tmp/typo.urdf:4: joint 'j'/origin: unknown attribute 'xzy'" "$tmp/typo.err" \
+  || say "misspelled attribute: no warning: $(cat "$tmp/typo.err")"
+expect_bad "strict check" "typo.urdf:4: joint 'j'/origin: unknown attribute 'xzy'" check --strict "$tmp/typo.urdf"
+expect_bad "strict run" "unknown attribute 'xzy'" run "$tmp/typo.urdf" --strict --duration 0.1
+"$bin" check --strict morphologies/caterpillar.urdf >/dev/null || say "strict check of the caterpillar"
+
 # divergence: without ground the organism falls past the 1 km guard (exit 3)
 write void.arena "ground none"
 "$bin" run morphologies/caterpillar.urdf --arena "$tmp/void.arena" --duration 20 --csv "$tmp/d.csv" \

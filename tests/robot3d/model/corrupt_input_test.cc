@@ -25,11 +25,12 @@ std::string ReadFile(const std::string& path) {
   return text;
 }
 
-// one random edit: cut a span, duplicate a line, swap a number for an odd value, truncate
+// one random edit: cut a span, duplicate a line, swap a number for an odd value, truncate,
+// replace a byte (by an XML special character or any byte)
 std::string Mutate(const std::string& text, evorof::Rng& rng) {
   std::string out = text;
   const auto at = static_cast<std::size_t>(rng.Below(out.size()));
-  switch (rng.Below(4)) {
+  switch (rng.Below(5)) {
     case 0:
       out.erase(at, static_cast<std::size_t>(rng.Below(200)));
       break;
@@ -45,6 +46,12 @@ std::string Mutate(const std::string& text, evorof::Rng& rng) {
       if (digit == std::string::npos) break;
       std::size_t end = out.find_first_not_of("0123456789.e-", digit);
       out.replace(digit, end - digit, kOdd[rng.Below(9)]);
+      break;
+    }
+    case 3: {
+      static const char kSpecial[] = "&<>\"'=/ ";
+      out[at] = rng.Below(2) ? kSpecial[rng.Below(sizeof(kSpecial) - 1)]
+                             : static_cast<char>(rng.Below(256));
       break;
     }
     default:

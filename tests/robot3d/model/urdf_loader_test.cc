@@ -246,6 +246,21 @@ INSTANTIATE_TEST_SUITE_P(
                 Robot("<link name='a'/><link name='b'/>" + Joint("j", "a", "b")), "link 'a'",
                 "no mass"},
         BadCase{"not xml", "<robot name='r'><link name='a'>", "xml", "not well-formed"},
+        BadCase{"bare ampersand in a fixed joint name",
+                Robot(Link("a") + Link("b") +
+                      "<joint name='f&x' type='fixed'><parent link='a'/><child link='b'/></joint>"),
+                "bad.urdf:2: xml", "'&' that starts no entity reference"},
+        BadCase{"unknown entity",
+                Robot("<link name='a&nbsp;'>" + std::string(kInertial) + "</link>"), "xml",
+                "'&' that starts no entity reference"},
+        BadCase{"less-than in an attribute",
+                Robot("<link name='a<b'>" + std::string(kInertial) + "</link>"), "xml",
+                "'<' inside an attribute value"},
+        BadCase{"invalid utf-8", Robot("<link name='a\xC3('>" + std::string(kInertial) + "</link>"),
+                "bad.urdf:2: xml", "invalid UTF-8"},
+        BadCase{"control character",
+                Robot("<link name='a\x01'>" + std::string(kInertial) + "</link>"), "xml",
+                "control character 1"},
         BadCase{"not a robot", "<world/>", "robot", "root element must be <robot>"},
         BadCase{"unknown extension",
                 "<robot name='r'>" + Link("a") + "<robot3d:modul name='m'/></robot>",
@@ -269,6 +284,99 @@ INSTANTIATE_TEST_SUITE_P(
       }
       return name;
     });
+
+TEST(UrdfLoaderTest, EntityReferencesAreReadAsCharacters) {
+  const RobotSpec spec =
+      LoadUrdfString(Robot(Link("a&amp;b") + Link("c") +
+                           "<joint name='f&#38;x&#x26;&lt;' type='fixed'><parent link='a&amp;b'/>"
+                           "<child link='c'/></joint><!-- a comment with & and < -->"),
+                     "entities.urdf");
+  ASSERT_EQ(spec.joints.size(), 1u);
+  EXPECT_EQ(spec.joints[0].name, "f&x&<");
+  EXPECT_EQ(spec.joints[0].parent, "a&b");
+}
+
+// the links are walked without recursion: a chain deeper than the stack allows loads
+TEST(UrdfLoaderTest, LoadsAChainOfTwentyThousandLinks) {
+  constexpr int kLinks = 20000;
+  std::vector<std::string> names(kLinks);
+  std::string body;
+  for (int i = 0; i < kLinks; ++i) {
+    names[i] = std::string("l") += std::to_string(i);
+    body += Link(names[i]);
+  }
+  for (int i = 1; i < kLinks; ++i)
+    body += Joint(std::string("j") += names[i], names[i - 1], names[i]);
+  const RobotSpec spec = LoadUrdfString(Robot(body), "chain.urdf");
+  ASSERT_EQ(spec.joints.size(), static_cast<std::size_t>(kLinks - 1));
+  EXPECT_EQ(spec.joints.back().child, names.back());
+}
+
+TEST(UrdfLoaderTest, UnknownAttributesAreWarningsNamingAttributeAndLineOrErrorsWhenStrict) {
+  const std::string xml = Robot(Link("a") + Link("b") +
+                                "\n<joint name='j' type='revolute'><parent link='a'/><child "
+                                "link='b'/>\n<origin xzy='0.2 0 0'/><axis xyz='0 1 0'/>\n"
+                                "<limit lowr='-1' upper='1' effort='1' velocity='1'/></joint>");
+  std::vector<std::string> warnings;
+  LoadOptions options;
+  options.warn = [&](const std::string& line) { warnings.push_back(line); };
+  const RobotSpec spec = LoadUrdfString(xml, "typo.urdf", options);
+  ASSERT_EQ(warnings.size(), 2u);
+  EXPECT_THAT(warnings[0], HasSubstr("typo.urdf:4: joint 'j'/origin: unknown attribute 'xzy'"));
+  EXPECT_THAT(warnings[0], HasSubstr("known: xyz, rpy"));
+  EXPECT_THAT(warnings[1], HasSubstr("typo.urdf:5: joint 'j'/limit: unknown attribute 'lowr'"));
+  EXPECT_EQ(spec.joints.size(), 1u);
+
+  options.strict = true;
+  warnings.clear();
+  try {
+    LoadUrdfString(xml, "typo.urdf", options);
+    FAIL() << "a misspelled attribute passed --strict";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("typo.urdf:4: joint 'j'/origin: unknown attribute 'xzy'"));
+  }
+  EXPECT_TRUE(warnings.empty());
+}
+
+TEST(UrdfLoaderTest, OtherToolsElementsAndNamespacedAttributesAreNotChecked) {
+  LoadOptions options;
+  options.strict = true;
+  const RobotSpec spec = LoadUrdfString(
+      "<robot name='r' xmlns:robot3d='urn:robot3d:extensions:1' xmlns:xacro='x'>" + Link("a") +
+          "<gazebo reference='a'><mu1 value='1'/></gazebo>"
+          "<material name='red' xacro:x='1'><color rgba='1 0 0 1'/></material></robot>",
+      "others.urdf", options);
+  EXPECT_EQ(spec.links.size(), 1u);
+}
+
+// the shipped robots use no attribute their elements do not have
+TEST(UrdfLoaderTest, ShippedRobotsLoadStrictly) {
+  LoadOptions options;
+  options.strict = true;
+  options.packages["arm_description"] = "tests/robot3d/data/arm_description";
+  int loaded = 0;
+  for (const char* dir : {"models", "morphologies", "tests/robot3d/data",
+                          "tests/robot3d/data/arm_description/urdf", "tests/experiments/data"}) {
+    for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+      if (entry.path().extension() != ".urdf") continue;
+      EXPECT_NO_THROW(LoadUrdfFile(entry.path().string(), options)) << entry.path();
+      ++loaded;
+    }
+  }
+  EXPECT_GT(loaded, 10);
+}
+
+TEST(UrdfLoaderTest, PackageFlagsAreNameEqualsDirectory) {
+  EXPECT_EQ(PackageLoadOptions({"arm=/opt/arm"}).packages.at("arm"), "/opt/arm");
+  for (const char* bad : {"arm", "=dir", "arm="}) {
+    try {
+      PackageLoadOptions({bad});
+      ADD_FAILURE() << bad << " was accepted";
+    } catch (const Error& e) {
+      EXPECT_THAT(e.what(), HasSubstr("--package"));
+    }
+  }
+}
 
 TEST(UrdfLoaderTest, MissingFileIsBadInput) {
   try {
