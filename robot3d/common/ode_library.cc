@@ -1,8 +1,8 @@
 #include "robot3d/common/ode_library.h"
 
 #include <cstdio>
+#include <cstdlib>
 #include <mutex>
-#include <stdexcept>
 #include <string>
 
 #include <ode/ode.h>
@@ -12,21 +12,37 @@
 namespace robot3d {
 namespace {
 
-// ODE reports errors through these handlers; a message there is an internal
-// failure of the simulator, never user input, so it becomes an exception the
-// executables report as an internal error instead of an abort.
-void OdeMessage(int num, const char* msg, va_list ap) {
-  char buffer[512];
-  std::vsnprintf(buffer, sizeof(buffer), msg, ap);
-  std::fprintf(stderr, "robot3d: ODE message %d: %s\n", num, buffer);
+// what ODE's message handler recorded since the last TakeOdeMessages (ODE's handlers are
+// process-wide, and worlds are stepped one at a time per process)
+std::string& Recorded() {
+  static std::string recorded;
+  return recorded;
 }
 
-// ODE's error and debug handlers abort by default; ours throw, and the step
-// that caught it marks the simulation as failed instead of ending the process
-[[noreturn]] void OdeFailure(int num, const char* msg, va_list ap) {
+std::string Format(int num, const char* msg, va_list ap) {
   char buffer[512];
   std::vsnprintf(buffer, sizeof(buffer), msg, ap);
-  throw std::runtime_error("ODE error " + std::to_string(num) + ": " + buffer);
+  return "ODE " + std::to_string(num) + ": " + buffer;
+}
+
+// a message (a solver or debug complaint) returns into ODE: it is recorded for the step
+// loop to report
+void OdeMessage(int num, const char* msg, va_list ap) {
+  std::string& recorded = Recorded();
+  if (recorded.size() < 2000) recorded += (recorded.empty() ? "" : "; ") + Format(num, msg, ap);
+}
+
+// ODE aborts (debug) or exits (error) when these return, and an exception thrown here would
+// unwind through ODE's frames and leave its objects half-changed (a locked space then fails
+// in its destructor). Compile keeps every value in ranges ODE accepts, so reaching one is a
+// bug: it is reported as an internal error, the process ends with exit code 1.
+[[noreturn]] void OdeFailure(int num, const char* msg, va_list ap) {
+  const std::string failure = Format(num, msg, ap);
+  const std::string& before = Recorded();
+  std::fprintf(stderr, "robot3d: internal error: %s%s%s\n", failure.c_str(),
+               before.empty() ? "" : " after ", before.c_str());
+  std::fflush(nullptr);
+  std::_Exit(evorof::kExitInternal);
 }
 
 }  // namespace
@@ -45,6 +61,12 @@ void EnsureOdeInitialised() {
 void SeedOde(std::uint64_t seed) {
   EnsureOdeInitialised();
   dRandSetSeed(static_cast<unsigned long>(seed));
+}
+
+std::string TakeOdeMessages() {
+  std::string messages;
+  messages.swap(Recorded());
+  return messages;
 }
 
 std::string OdeConfiguration() {

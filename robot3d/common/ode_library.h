@@ -20,6 +20,13 @@ void EnsureOdeInitialised();
 /// State when it builds its world; a run's determinism depends on nobody else calling it.
 void SeedOde(std::uint64_t seed);
 
+/// The messages ODE reported through its message handler since the last call ("ODE 3: LCP
+/// internal error, ..."; empty when none), and forgets them. ODE's error and debug
+/// handlers never return: they print `robot3d: internal error: ...` and end the process
+/// with exit code 1, since ODE would abort after them and an exception would unwind through
+/// its frames; Compile's sanity ranges keep user input from reaching them.
+std::string TakeOdeMessages();
+
 /// ODE's configuration string, e.g. "ODE double_precision ...".
 std::string OdeConfiguration();
 

@@ -2,7 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <unordered_map>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 
 #include "robot3d/common/error.h"
 
@@ -62,9 +66,119 @@ Eigen::Matrix3d Skew2(const Eigen::Vector3d& d) {
   return d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose();
 }
 
+std::string Number(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.6g", v);
+  return text;
+}
+
+// the SanityRanges of every number of a spec, each error naming the element
+class RangeCheck {
+ public:
+  explicit RangeCheck(const RobotSpec& spec) : spec_(spec) {}
+
+  void Within(double value, double low, double high, const std::string& element, int line,
+              const std::string& what, const char* unit) const {
+    if (value >= low && value <= high) return;
+    throw Error(SourceLocation{spec_.file, line, element},
+                what + " " + Number(value) + " is outside the sanity range [" + Number(low) + ", " +
+                    Number(high) + "]" + unit);
+  }
+  void Offset(const Eigen::Isometry3d& pose, const std::string& element, int line) const {
+    for (int k = 0; k < 3; ++k) {
+      const double v = pose.translation()[k];
+      Within(v, -SanityRanges::kMaxOffset, SanityRanges::kMaxOffset, element, line,
+             std::string("origin ") + "xyz"[k], " m");
+    }
+  }
+  void Geom(const GeomSpec& g, const std::string& element) const {
+    using R = SanityRanges;
+    Offset(g.origin, element, g.line);
+    const Eigen::Vector3d& s = g.shape.size;
+    switch (g.shape.type) {
+      case ShapeType::kBox:
+        for (int k = 0; k < 3; ++k)
+          Within(s[k], R::kMinSize, R::kMaxSize, element, g.line, "box side", " m");
+        break;
+      case ShapeType::kCylinder:
+        Within(s.z(), R::kMinSize, R::kMaxSize, element, g.line, "cylinder length", " m");
+        [[fallthrough]];
+      case ShapeType::kSphere:
+        Within(s.x(), R::kMinSize, R::kMaxSize, element, g.line, "radius", " m");
+        break;
+      case ShapeType::kMesh:
+        for (int k = 0; k < 3; ++k)
+          Within(std::abs(s[k]), R::kMinScale, R::kMaxScale, element, g.line, "|mesh scale|", "");
+        break;
+    }
+  }
+  void Spec() const {
+    using R = SanityRanges;
+    for (const LinkSpec& link : spec_.links) {
+      const std::string name = "link '" + link.name + "'";
+      if (link.mass > 0) {
+        Within(link.mass, R::kMinMass, R::kMaxMass, name + "/inertial/mass", link.line, "mass",
+               " kg");
+        const Eigen::Vector3d eigen =
+            Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(link.inertia).eigenvalues();
+        Within(eigen.minCoeff(), R::kMinInertia, R::kMaxInertia, name + "/inertial/inertia",
+               link.line, "principal moment", " kg m^2");
+        Within(eigen.maxCoeff(), R::kMinInertia, R::kMaxInertia, name + "/inertial/inertia",
+               link.line, "principal moment", " kg m^2");
+        Offset(link.inertial_origin, name + "/inertial/origin", link.line);
+      }
+      for (const GeomSpec& g : link.collisions) Geom(g, name + "/collision");
+      for (const GeomSpec& g : link.visuals) Geom(g, name + "/visual");
+    }
+    for (const JointSpec& j : spec_.joints) {
+      const std::string name = "joint '" + j.name + "'";
+      Offset(j.origin, name + "/origin", j.line);
+      Within(j.lower, -R::kMaxLimit, R::kMaxLimit, name + "/limit", j.line, "lower", "");
+      Within(j.upper, -R::kMaxLimit, R::kMaxLimit, name + "/limit", j.line, "upper", "");
+      Within(j.effort, 0, R::kMaxEffort, name + "/limit", j.line, "effort", "");
+      Within(j.velocity, 0, R::kMaxVelocity, name + "/limit", j.line, "velocity", "");
+      Within(j.damping, 0, R::kMaxEffort, name + "/dynamics", j.line, "damping", "");
+      Within(j.friction, 0, R::kMaxEffort, name + "/dynamics", j.line, "friction", "");
+    }
+    for (const ServoSpec& s : spec_.servos)
+      Within(s.kp, 0, R::kMaxGain, "robot3d:servo '" + s.joint + "'", s.line, "kp", " 1/s");
+    for (const IrSensorSpec& ir : spec_.ir_sensors) {
+      const std::string name = "robot3d:ir '" + ir.name + "'";
+      Offset(ir.origin, name, ir.line);
+      Within(ir.range, 0, R::kMaxRange, name, ir.line, "range", " m");
+      Within(ir.noise, 0, R::kMaxRange, name, ir.line, "noise", " m");
+    }
+    for (const ModuleSpec& m : spec_.modules) {
+      for (const PortSpec& p : m.ports)
+        Offset(p.origin, "robot3d:module '" + m.name + "'/robot3d:port '" + p.name + "'", m.line);
+    }
+  }
+
+  // what ODE's dMassCheck asks of a body: positive mass, an inertia that is positive
+  // definite (a Cholesky factor exists) and not too ill-conditioned for it
+  void Body(const ModelBody& body, const LinkSpec& first) const {
+    const std::string name = "link '" + first.name + "'";
+    const Eigen::Vector3d eigen =
+        Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(body.inertia).eigenvalues();
+    const bool factored = body.inertia.llt().info() == Eigen::Success;
+    if (!factored || !(eigen.minCoeff() >= SanityRanges::kMinInertiaRatio * eigen.maxCoeff())) {
+      throw Error(SourceLocation{spec_.file, first.line, name},
+                  "the inertia of the rigid body this link belongs to (its fixed joints fused) "
+                  "is too ill-conditioned to simulate: principal moments " +
+                      Number(eigen.minCoeff()) + " to " + Number(eigen.maxCoeff()) +
+                      " kg m^2, ratio below " + Number(SanityRanges::kMinInertiaRatio));
+    }
+  }
+
+ private:
+  const RobotSpec& spec_;
+};
+
 }  // namespace
 
 Model Compile(const RobotSpec& spec) {
+  const RangeCheck ranges(spec);
+  ranges.Spec();
   Model model;
   model.name = spec.name;
   model.file = spec.file;
@@ -127,12 +241,15 @@ Model Compile(const RobotSpec& spec) {
 
   // bodies: mass properties about the COM, frame at the COM with the group root's axes
   std::vector<int> body_of_group(group_root.size(), -1);
+  std::vector<std::vector<int>> links_of_group(group_root.size());  // in link order
+  for (int i = 0; i < n; ++i) {
+    if (group[i] >= 0) links_of_group[group[i]].push_back(i);
+  }
   for (std::size_t g = 0; g < group_root.size(); ++g) {
     if (g == 0 && static_root) continue;
     ModelBody body;
     Eigen::Vector3d weighted = Eigen::Vector3d::Zero();
-    for (int i = 0; i < n; ++i) {
-      if (group[i] != static_cast<int>(g)) continue;
+    for (int i : links_of_group[g]) {
       body.links.push_back(i);
       const LinkSpec& link = spec.links[i];
       if (link.mass <= 0) continue;
@@ -160,6 +277,7 @@ Model Compile(const RobotSpec& spec) {
     const Eigen::Matrix3d rb = body.spawn.linear();
     body.inertia = rb.transpose() * inertia_world * rb;
     body.inertia = 0.5 * (body.inertia + body.inertia.transpose()).eval();
+    ranges.Body(body, first);
     body.module = module_of[body.links.front()];
     body_of_group[g] = static_cast<int>(model.bodies.size());
     model.total_mass += body.mass;

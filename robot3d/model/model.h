@@ -108,8 +108,28 @@ struct Model {
   int FindLink(const std::string& name) const;    ///< -1 when absent
 };
 
-/// Compiles a spec: fuses fixed joints, moves bodies to their COM, checks
-/// that every moving body has mass. Throws robot3d::Error naming the element.
+/// The ranges Compile enforces so that whatever it accepts ODE can simulate (or the
+/// divergence guard stops): a value outside is bad input (docs/urdf-extensions.md,
+/// "Sanity ranges").
+struct SanityRanges {
+  static constexpr double kMinMass = 1e-6, kMaxMass = 1e6;         ///< kg, per link
+  static constexpr double kMinInertia = 1e-12, kMaxInertia = 1e9;  ///< kg m^2, eigenvalues
+  /// a body's smallest principal moment over its largest (after fusing): below it the
+  /// inertia is too ill-conditioned for ODE's Cholesky check
+  static constexpr double kMinInertiaRatio = 1e-9;
+  static constexpr double kMinSize = 1e-6, kMaxSize = 1e3;    ///< m, box sides, radii, lengths
+  static constexpr double kMinScale = 1e-6, kMaxScale = 1e3;  ///< |mesh scale| per axis
+  static constexpr double kMaxOffset = 1e3;                   ///< m, |x|, |y|, |z| of every origin
+  static constexpr double kMaxLimit = 1e3;                    ///< |lower|, |upper| (rad or m)
+  static constexpr double kMaxEffort = 1e9;                   ///< N m or N; also damping, friction
+  static constexpr double kMaxVelocity = 1e6;                 ///< rad/s or m/s
+  static constexpr double kMaxGain = 1e6;                     ///< servo kp, 1/s
+  static constexpr double kMaxRange = 1e3;                    ///< m, IR range and noise
+};
+
+/// Compiles a spec: fuses fixed joints, moves bodies to their COM, checks that every moving
+/// body has mass and that every number lies in its SanityRanges. Throws robot3d::Error
+/// naming the element.
 Model Compile(const RobotSpec& spec);
 
 /// LoadUrdfFile + Compile.

@@ -7,6 +7,7 @@
 #include <exception>
 #include <stdexcept>
 
+#include "robot3d/common/ode_library.h"
 #include "robot3d/sim/ode_world.h"
 #include "robot3d/sim/state.h"
 
@@ -168,16 +169,14 @@ void State::CheckDivergence() {
 void State::StepOnce(double dt) {
   if (diverged_) return;
   if (!(dt > 0) || !std::isfinite(dt)) throw std::invalid_argument("time step must be > 0");
-  try {
-    ApplyActuators();
-    Collide();
-    dWorldQuickStep(ode_->world, dt);
-    dJointGroupEmpty(ode_->contacts);
-  } catch (const std::exception& e) {
-    // ODE reported an internal failure (its handlers throw): the run stops here
-    dJointGroupEmpty(ode_->contacts);
+  ApplyActuators();
+  Collide();
+  dWorldQuickStep(ode_->world, dt);
+  dJointGroupEmpty(ode_->contacts);
+  // a message ODE reported (its handler records it) stops the run as diverged
+  if (std::string messages = TakeOdeMessages(); !messages.empty()) {
     diverged_ = true;
-    divergence_ = std::string("ODE failed: ") + e.what();
+    divergence_ = "ODE reported: " + messages;
     return;
   }
   time_ += dt;

@@ -124,6 +124,13 @@ expect_bad "strict check" "typo.urdf:4: joint 'j'/origin: unknown attribute 'xzy
 expect_bad "strict run" "unknown attribute 'xzy'" run "$tmp/typo.urdf" --strict --duration 0.1
 "$bin" check --strict morphologies/caterpillar.urdf >/dev/null || say "strict check of the caterpillar"
 
+# check and run agree: extreme finite numbers are bad input for both, never an ODE error
+write huge.urdf "<robot name='r'><link name='a'><inertial><mass value='1'/><inertia ixx='1e308' iyy='1e308' izz='1e308'/></inertial></link></robot>"
+write far.urdf "<robot name='r'><link name='a'>$I<collision><geometry><box size='0.1 0.1 0.1'/></geometry></collision></link><link name='b'>$I</link><joint name='j' type='fixed'><parent link='a'/><child link='b'/><origin xyz='1e30 0 0'/></joint></robot>"
+expect_bad "huge inertia, check" "huge.urdf:1: link 'a'/inertial/inertia: principal moment 1e+308 is outside the sanity range" check "$tmp/huge.urdf"
+expect_bad "huge inertia, run" "huge.urdf:1: link 'a'/inertial/inertia" run "$tmp/huge.urdf" --duration 0.1
+expect_bad "far fused link, run" "far.urdf:1: joint 'j'/origin: origin x 1e+30" run "$tmp/far.urdf" --duration 0.1
+
 # divergence: without ground the organism falls past the 1 km guard (exit 3)
 write void.arena "ground none"
 "$bin" run morphologies/caterpillar.urdf --arena "$tmp/void.arena" --duration 20 --csv "$tmp/d.csv" \

@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 #include <ode/ode.h>
 
+#include "robot3d/model/model.h"
+#include "robot3d/sim/state.h"
+
 namespace robot3d {
 namespace {
 
@@ -19,6 +22,44 @@ TEST(OdeLibraryTest, SeedMakesGlobalGeneratorReproducible) {
   SeedOde(1234);
   EXPECT_EQ(dRand(), a);
   EXPECT_EQ(dRandGetSeed(), (1234ul * 1664525ul + 1013904223ul) & 0xffffffffUL);
+}
+
+// ODE's messages return into ODE: they are recorded, taken once
+TEST(OdeLibraryTest, MessagesAreRecordedNotPrinted) {
+  EnsureOdeInitialised();
+  TakeOdeMessages();
+  dMessage(3, "LCP internal error, s <= 0 (s=%d)", -1);
+  dMessage(2, "second");
+  EXPECT_EQ(TakeOdeMessages(), "ODE 3: LCP internal error, s <= 0 (s=-1); ODE 2: second");
+  EXPECT_EQ(TakeOdeMessages(), "");
+}
+
+// a message during a step stops the simulation as diverged, with ODE's words
+TEST(OdeLibraryTest, AMessageDuringAStepIsADivergence) {
+  const Model model = Compile(LoadUrdfString(
+      "<robot name='r'><link name='a'><inertial><mass value='1'/><inertia ixx='0.01' "
+      "iyy='0.01' izz='0.01'/></inertial><collision><geometry><sphere radius='0.1'/>"
+      "</geometry></collision></link></robot>",
+      "ball.urdf"));
+  State state(model);
+  Step(model, state, 0.005);
+  ASSERT_FALSE(state.diverged()) << state.divergence();
+  dMessage(3, "LCP internal error");
+  Step(model, state, 0.005);
+  EXPECT_TRUE(state.diverged());
+  EXPECT_EQ(state.divergence(), "ODE reported: ODE 3: LCP internal error");
+  EXPECT_EQ(state.steps(), 1);
+}
+
+// ODE aborts after its error and debug handlers and must not be unwound: the process ends
+// with the internal-error exit code and one line
+TEST(OdeLibraryDeathTest, ErrorsEndTheProcessAsAnInternalError) {
+  EnsureOdeInitialised();
+  EXPECT_EXIT(dDebug(1, "assertion %s failed", "\"dMassCheck(mass)\""),
+              ::testing::ExitedWithCode(1),
+              "robot3d: internal error: ODE 1: assertion \"dMassCheck\\(mass\\)\" failed");
+  EXPECT_EXIT(dError(2, "bad"), ::testing::ExitedWithCode(1),
+              "robot3d: internal error: ODE 2: bad");
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 #include "robot3d/common/error.h"
 #include "robot3d/model/model.h"
 #include "robot3d/model/urdf_loader.h"
+#include "robot3d/sim/state.h"
 
 namespace robot3d {
 namespace {
@@ -246,6 +247,43 @@ INSTANTIATE_TEST_SUITE_P(
                 Robot("<link name='a'/><link name='b'/>" + Joint("j", "a", "b")), "link 'a'",
                 "no mass"},
         BadCase{"not xml", "<robot name='r'><link name='a'>", "xml", "not well-formed"},
+        BadCase{"huge mass",
+                Robot(LinkWithInertial("<mass value='1e30'/><inertia ixx='1' iyy='1' izz='1'/>")),
+                "link 'a'/inertial/mass", "mass 1e+30 is outside the sanity range [1e-06, 1e+06]"},
+        BadCase{"huge inertia",
+                Robot(LinkWithInertial("<mass value='1'/><inertia ixx='1e308' iyy='1' izz='1'/>")),
+                "link 'a'/inertial/inertia", "principal moment 1e+308 is outside the sanity range"},
+        BadCase{"tiny inertia",
+                Robot(LinkWithInertial("<mass value='1'/><inertia ixx='1e-30' iyy='1' izz='1'/>")),
+                "link 'a'/inertial/inertia", "principal moment 1e-30 is outside"},
+        BadCase{"far origin of a fused link",
+                Robot(Link("a") + Link("b") +
+                      "<joint name='j' type='fixed'><parent link='a'/><child link='b'/>"
+                      "<origin xyz='1e30 0 0'/></joint>"),
+                "joint 'j'/origin", "origin x 1e+30 is outside the sanity range [-1000, 1000] m"},
+        BadCase{
+            "far inertial origin",
+            Robot(LinkWithInertial(
+                "<origin xyz='0 0 -1e200'/><mass value='1'/><inertia ixx='1' iyy='1' izz='1'/>")),
+            "link 'a'/inertial/origin", "origin z -1e+200 is outside"},
+        BadCase{"huge box",
+                Robot("<link name='a'>" + std::string(kInertial) +
+                      "<collision><geometry><box size='1e30 1 1'/></geometry></collision></link>"),
+                "link 'a'/collision", "box side 1e+30 is outside the sanity range [1e-06, 1000] m"},
+        BadCase{"huge limit",
+                Robot(Link("a") + Link("b") +
+                      "<joint name='j' type='revolute'><parent link='a'/><child link='b'/>"
+                      "<limit lower='-1e308' upper='1' effort='1' velocity='1'/></joint>"),
+                "joint 'j'/limit", "lower -1e+308 is outside"},
+        BadCase{"huge effort",
+                Robot(Link("a") + Link("b") +
+                      "<joint name='j' type='revolute'><parent link='a'/><child link='b'/>"
+                      "<limit lower='-1' upper='1' effort='1e300' velocity='1'/></joint>"),
+                "joint 'j'/limit", "effort 1e+300 is outside"},
+        BadCase{"ill-conditioned fused body",
+                Robot("<link name='a'><inertial><mass value='1'/><inertia ixx='1e-12' iyy='1e6' "
+                      "izz='1e6'/></inertial></link>"),
+                "link 'a'", "too ill-conditioned to simulate"},
         BadCase{"bare ampersand in a fixed joint name",
                 Robot(Link("a") + Link("b") +
                       "<joint name='f&x' type='fixed'><parent link='a'/><child link='b'/></joint>"),
@@ -376,6 +414,53 @@ TEST(UrdfLoaderTest, PackageFlagsAreNameEqualsDirectory) {
       EXPECT_THAT(e.what(), HasSubstr("--package"));
     }
   }
+}
+
+// the edges of the sanity ranges: whatever Compile accepts (not every combination: a fused
+// body can be too ill-conditioned), ODE builds and steps, possibly diverging; an ODE error
+// would end this process (its handlers never return)
+TEST(UrdfLoaderTest, WhateverCompilesSimulatesOrDiverges) {
+  int simulated = 0, rejected = 0;
+  for (const char* mass : {"1e-6", "1e6"}) {
+    for (const char* inertia : {"1e-9", "1e9"}) {
+      for (const char* size : {"1e-6", "1e3"}) {
+        for (const char* offset : {"0", "1e3", "-1e3"}) {
+          const std::string inertial = std::string("<inertial><origin xyz='") + offset +
+                                       " 0 0'/><mass value='" + mass + "'/><inertia ixx='" +
+                                       inertia + "' iyy='" + inertia + "' izz='" + inertia +
+                                       "'/></inertial>";
+          const std::string geom = std::string("<collision><origin xyz='0 ") + offset +
+                                   " 0'/><geometry><box size='" + size + " " + size + " " + size +
+                                   "'/></geometry></collision>";
+          const std::string xml = Robot(
+              "<link name='a'>" + inertial + geom + "</link><link name='b'>" + inertial + geom +
+              "</link><link name='c'>" + inertial + geom +
+              "</link><joint name='f' type='fixed'><parent link='a'/><child link='b'/><origin "
+              "xyz='" +
+              offset + " " + offset + " 0' rpy='0.3 0.2 0.1'/></joint>" +
+              "<joint name='h' type='revolute'><parent link='b'/><child link='c'/><origin xyz='0 "
+              "0 " +
+              offset +
+              "'/><axis xyz='0 1 0'/><limit lower='-1e3' upper='1e3' effort='1e9' "
+              "velocity='1e6'/><dynamics damping='1e9' friction='1e9'/></joint>");
+          Model model;
+          try {
+            model = Compile(LoadUrdfString(xml, "edges.urdf"));
+          } catch (const Error& e) {
+            EXPECT_THAT(e.what(), HasSubstr("ill-conditioned")) << xml;
+            ++rejected;
+            continue;
+          }
+          State state(model);
+          state.SetJointTarget(0, 1.0);
+          for (int k = 0; k < 10; ++k) Step(model, state, 0.005);
+          ++simulated;
+        }
+      }
+    }
+  }
+  EXPECT_GT(simulated, 12);
+  EXPECT_GT(rejected, 0);
 }
 
 TEST(UrdfLoaderTest, MissingFileIsBadInput) {
