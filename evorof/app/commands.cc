@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "evorof/common/error.h"
+#include "evorof/common/files.h"
 #include "evorof/common/log.h"
 #include "evorof/control/evolvable.h"
 #include "evorof/engine/engine.h"
@@ -34,10 +35,10 @@ std::string ReadText(const std::string& path) {
 int RunCommand(const RunOptions& options) {
   const bool resume = !options.resume.empty();
   if (resume && (!options.experiment.empty() || options.seed || !options.out.empty() ||
-                 !options.overrides.empty()))
+                 !options.overrides.empty() || options.force))
     throw Error(SourceLocation{"--resume", 0, ""},
                 "a resumed run takes everything from its directory: give no experiment file, "
-                "--seed, --out or --set");
+                "--seed, --out, --set or --force");
   if (!resume && options.experiment.empty())
     throw Error(SourceLocation{"run", 0, ""}, "give an experiment file or --resume DIR");
   const std::string file = resume ? options.resume + "/config.toml" : options.experiment;
@@ -50,12 +51,10 @@ int RunCommand(const RunOptions& options) {
     // a finished run is left alone
     const std::string summary_path = options.resume + "/summary.json";
     if (std::filesystem::is_regular_file(summary_path)) {
-      const nlohmann::json summary =
-          nlohmann::json::parse(ReadText(summary_path), nullptr, false);
+      const nlohmann::json summary = nlohmann::json::parse(ReadText(summary_path), nullptr, false);
       if (!summary.is_discarded() && summary.is_object() && !summary.contains("error")) {
         Logger("engine")->info("{} has finished: nothing to resume", options.resume);
-        std::printf("%s\n", summary.dump().c_str());
-        std::fflush(stdout);
+        WriteStdout(summary.dump() + "\n");
         return kExitOk;
       }
     }
@@ -76,51 +75,59 @@ int RunCommand(const RunOptions& options) {
     out = "runs/" + std::filesystem::path(options.experiment).stem().string() + "-seed" +
           std::to_string(seed);
   }
-  RunDirectory directory = resume ? RunDirectory::Existing(out) : RunDirectory(out);
-  if (!resume) directory.WriteConfig(experiment.resolved);
-  SetLogLevels(experiment.log_level);
-  SetConsoleLogLevel(spdlog::level::warn);  // log.txt gets the configured level
-  SetLogFile(directory.log_path());
-  Logger("engine")->info("experiment {} -> {}{}", file, out, resume ? " (resumed)" : "");
-
-  Engine engine(experiment.settings, std::move(experiment.selections), *experiment.wrapper,
-                *experiment.prototype, &directory);
-  if (resume) engine.Resume(std::move(checkpoint), FactoryLoader());
-  auto last_line = std::chrono::steady_clock::now() - std::chrono::hours(1);
-  auto print = [](const GenerationStats& stats) {
-    double mean = 0.0;
-    for (double m : stats.island_mean) mean += m;
-    if (!stats.island_mean.empty()) mean /= static_cast<double>(stats.island_mean.size());
-    std::fprintf(stderr, "generation %lld  evaluations %lld  best %.6g  mean %.6g  %.0f eval/s\n",
-                 static_cast<long long>(stats.generation),
-                 static_cast<long long>(stats.evaluations), stats.best, mean,
-                 stats.evaluations_per_second);
-  };
-  GenerationStats last_stats;
-  bool last_printed = true;
-  if (!options.quiet) {
-    // at most two lines a second, and the last generation's line at the end
-    engine.set_progress([&](const GenerationStats& stats) {
-      const auto now = std::chrono::steady_clock::now();
-      last_stats = stats;
-      last_printed = now - last_line >= std::chrono::milliseconds(500);
-      if (last_printed) {
-        last_line = now;
-        print(stats);
-      }
-    });
-  }
-  RunSummary summary;
+  RunDirectory directory =
+      resume ? RunDirectory::Existing(out)
+             : RunDirectory(out, options.force ? ExistingRun::kReplace : ExistingRun::kRefuse);
   try {
-    summary = engine.Run();
-  } catch (...) {
+    if (!resume) directory.WriteConfig(experiment.resolved);
+    SetLogLevels(experiment.log_level);
+    SetConsoleLogLevel(spdlog::level::warn);  // log.txt gets the configured level
+    SetLogFile(directory.log_path());
+    Logger("engine")->info("experiment {} -> {}{}", file, out, resume ? " (resumed)" : "");
+
+    Engine engine(experiment.settings, std::move(experiment.selections), *experiment.wrapper,
+                  *experiment.prototype, &directory);
+    if (resume) engine.Resume(std::move(checkpoint), FactoryLoader());
+    auto last_line = std::chrono::steady_clock::now() - std::chrono::hours(1);
+    auto print = [](const GenerationStats& stats) {
+      double mean = 0.0;
+      for (double m : stats.island_mean) mean += m;
+      if (!stats.island_mean.empty()) mean /= static_cast<double>(stats.island_mean.size());
+      std::fprintf(stderr, "generation %lld  evaluations %lld  best %.6g  mean %.6g  %.0f eval/s\n",
+                   static_cast<long long>(stats.generation),
+                   static_cast<long long>(stats.evaluations), stats.best, mean,
+                   stats.evaluations_per_second);
+    };
+    GenerationStats last_stats;
+    bool last_printed = true;
+    if (!options.quiet) {
+      // at most two lines a second, and the last generation's line at the end
+      engine.set_progress([&](const GenerationStats& stats) {
+        const auto now = std::chrono::steady_clock::now();
+        last_stats = stats;
+        last_printed = now - last_line >= std::chrono::milliseconds(500);
+        if (last_printed) {
+          last_line = now;
+          print(stats);
+        }
+      });
+    }
+    const RunSummary summary = engine.Run();
+    if (!options.quiet && !last_printed) print(last_stats);
     SetLogFile("");
+    WriteStdout(summary.ToJson(seed).dump() + "\n");
+  } catch (const std::exception& e) {
+    SetLogFile("");
+    // the engine writes the summary of a run it stopped; before or beyond it, this one
+    if (!directory.summary_written()) {
+      try {
+        directory.WriteSummary({{"stop_reason", "error"}, {"error", e.what()}, {"seed", seed}});
+      } catch (const std::exception&) {
+        // the directory cannot take it (a full disk): the first error is the one to report
+      }
+    }
     throw;
   }
-  if (!options.quiet && !last_printed) print(last_stats);
-  SetLogFile("");
-  std::printf("%s\n", summary.ToJson(seed).dump().c_str());
-  std::fflush(stdout);
   return kExitOk;
 }
 
@@ -139,20 +146,18 @@ std::vector<std::vector<double>> ReadNumberCsv(const std::string& path, int colu
     std::string cell;
     while (std::getline(cells_in, cell, ',')) cells.push_back(cell);
     if (!line.empty() && line.back() == ',') cells.emplace_back();
-    bool numeric = true;
+    bool numeric = true, words = true;  // every cell a finite number; no cell a number
     for (const std::string& c : cells) {
       const char* begin = c.c_str();
       char* end = nullptr;
       const double v = std::strtod(begin, &end);
+      if (end != begin) words = false;  // "nan" and "inf" too: they are no column names
       while (end && (*end == ' ' || *end == '\t')) ++end;
-      if (end == begin || *end != '\0' || !std::isfinite(v)) {
-        numeric = false;
-        break;
-      }
-      row.push_back(v);
+      if (end == begin || *end != '\0' || !std::isfinite(v)) numeric = false;
+      if (numeric) row.push_back(v);
     }
-    // the first line may be a header
-    if (!numeric && rows.empty() && number == 1) continue;
+    // the first line may be a header: names, none of them a number
+    if (words && rows.empty() && number == 1) continue;
     if (!numeric)
       throw Error(SourceLocation{path, number, ""},
                   "expected " + std::to_string(columns) + " finite numbers separated by commas");
@@ -186,10 +191,20 @@ int ReplayCommand(const ReplayOptions& options) {
   std::vector<double> outputs(static_cast<std::size_t>(shape.outputs));
   std::vector<double> probed(probes.size());
   char number[40];
+  std::string diverged;  // the first non-finite output: its step and output
   for (std::size_t step = 0; step < rows.size(); ++step) {
     std::fill(outputs.begin(), outputs.end(), 0.0);
     brain->Step(options.dt_s, rows[step], outputs);
     brain->Probe(probed);
+    for (std::size_t k = 0; k < outputs.size() && diverged.empty(); ++k) {
+      if (!std::isfinite(outputs[k])) {
+        std::snprintf(number, sizeof number, "%g", outputs[k]);
+        diverged = FormatError(SourceLocation{options.inputs, 0, ""},
+                               "step " + std::to_string(step) + ": non-finite output y" +
+                                   std::to_string(k) + " (" + number + ")");
+      }
+    }
+    if (!diverged.empty()) break;
     csv << step;
     for (double y : outputs) {
       std::snprintf(number, sizeof number, "%.17g", y);
@@ -202,11 +217,13 @@ int ReplayCommand(const ReplayOptions& options) {
     csv << '\n';
   }
   if (options.out.empty()) {
-    std::fputs(csv.str().c_str(), stdout);
+    WriteStdout(csv.str());
   } else {
-    std::ofstream out(options.out, std::ios::trunc);
-    out << csv.str();
-    if (!out) throw Error(SourceLocation{options.out, 0, ""}, "cannot write");
+    WriteFile(options.out, csv.str());
+  }
+  if (!diverged.empty()) {
+    std::fprintf(stderr, "evorof: replay: %s\n", diverged.c_str());
+    return kExitDiverged;
   }
   return kExitOk;
 }

@@ -14,6 +14,8 @@ struct RunOptions {
   std::string out;                     ///< run directory; empty: runs/<stem>-seed<N>
   std::vector<std::string> overrides;  ///< --set section.key=value
   bool quiet = false;
+  /// --force: an `out` that holds a run is cleared first instead of refused
+  bool force = false;
   /// --resume DIR: continue the run in DIR (its config.toml and checkpoint.json)
   /// instead of starting one; `experiment`, `seed`, `out` and `overrides` stay empty.
   std::string resume;
@@ -21,8 +23,10 @@ struct RunOptions {
 
 /// Evolves (or continues a run, `resume`); writes the run directory; prints the
 /// summary JSON as the last stdout line. Returns the exit code; throws
-/// evorof::Error for bad input. A finished run given to `resume` is left as it
-/// is and its summary printed.
+/// evorof::Error for bad input, also when `out` holds a run and `force` is not set. Once
+/// the run directory exists, a run stopped by an exception leaves summary.json with
+/// `stop_reason` "error". A finished run given to `resume` is left as it is and its
+/// summary printed.
 int RunCommand(const RunOptions& options);
 
 struct ReplayOptions {
@@ -32,11 +36,13 @@ struct ReplayOptions {
   double dt_s = 0.0;   ///< control tick handed to the brain, s (0: untimed; needed by cpg)
 };
 
-/// Runs a saved controller on recorded inputs and writes its outputs per step.
+/// Runs a saved controller on recorded inputs and writes its outputs per step. A
+/// non-finite output ends the replay: the rows before it are written, one line on stderr
+/// names the step and output, and the exit code is 3 (kExitDiverged).
 int ReplayCommand(const ReplayOptions& options);
 
-/// Reads a CSV of numbers: an optional header line, then rows of `columns`
-/// values. Errors name the file and line.
+/// Reads a CSV of numbers: an optional header line (none of its cells a number, nan and
+/// inf included), then rows of `columns` finite values. Errors name the file and line.
 std::vector<std::vector<double>> ReadNumberCsv(const std::string& path, int columns);
 
 }  // namespace evorof

@@ -1,22 +1,56 @@
 #include "evorof/common/files.h"
 
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <filesystem>
-#include <fstream>
-
-#include "evorof/common/error.h"
 
 namespace evorof {
+namespace {
+
+// the whole of `text` into `out`, flushed; the errno of the first failure, or 0
+int WriteAll(std::FILE* out, const std::string& text) {
+  errno = 0;
+  if (std::fwrite(text.data(), 1, text.size(), out) != text.size() || std::fflush(out) != 0)
+    return errno != 0 ? errno : EIO;
+  return 0;
+}
+
+}  // namespace
+
+Error WriteError(const std::string& file, int error_number) {
+  return Error("cannot write " + file + ": " + std::strerror(error_number));
+}
 
 void WriteFileAtomically(const std::string& path, const std::string& text) {
   const std::string temporary = path + ".tmp";
-  {
-    std::ofstream out(temporary, std::ios::trunc);
-    out << text;
-    if (!out) throw Error(SourceLocation{temporary, 0, ""}, "cannot write");
-  }
+  std::FILE* out = std::fopen(temporary.c_str(), "wb");
+  if (out == nullptr) throw WriteError(path, errno);
+  int failure = WriteAll(out, text);
+  if (std::fclose(out) != 0 && failure == 0) failure = errno != 0 ? errno : EIO;
   std::error_code ec;
+  if (failure != 0) {
+    std::filesystem::remove(temporary, ec);
+    throw WriteError(path, failure);
+  }
   std::filesystem::rename(temporary, path, ec);
-  if (ec) throw Error(SourceLocation{path, 0, ""}, "cannot write: " + ec.message());
+  if (ec) {
+    const std::string reason = ec.message();
+    std::filesystem::remove(temporary, ec);
+    throw Error("cannot write " + path + ": " + reason);
+  }
+}
+
+void WriteFile(const std::string& path, const std::string& text) {
+  std::FILE* out = std::fopen(path.c_str(), "wb");
+  if (out == nullptr) throw WriteError(path, errno);
+  int failure = WriteAll(out, text);
+  if (std::fclose(out) != 0 && failure == 0) failure = errno != 0 ? errno : EIO;
+  if (failure != 0) throw WriteError(path, failure);
+}
+
+void WriteStdout(const std::string& text) {
+  if (const int failure = WriteAll(stdout, text); failure != 0) throw WriteError("stdout", failure);
 }
 
 }  // namespace evorof

@@ -1,12 +1,25 @@
 #pragma once
-// Whole-file writing for run directories.
+// Checked file output: every write of a result either completes or throws
+// evorof::Error "cannot write FILE: reason" (a full disk, a read-only place, /dev/full).
 
 #include <string>
 
+#include "evorof/common/error.h"
+
 namespace evorof {
 
+/// The error of a failed write: "cannot write FILE: reason" (strerror of `error_number`).
+Error WriteError(const std::string& file, int error_number);
+
 /// Writes `text` to `path` through a temporary file renamed over it, so a reader
-/// never sees half a file. Throws evorof::Error naming the file when it cannot.
+/// never sees half a file; the temporary is removed when a write fails. Throws WriteError.
 void WriteFileAtomically(const std::string& path, const std::string& text);
+
+/// Writes `text` to `path` in place (a path the user named, which may be a device or a
+/// pipe), replacing what it held. Throws WriteError.
+void WriteFile(const std::string& path, const std::string& text);
+
+/// Writes `text` to stdout and flushes it. Throws WriteError naming "stdout".
+void WriteStdout(const std::string& text);
 
 }  // namespace evorof

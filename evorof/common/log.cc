@@ -61,6 +61,7 @@ std::shared_ptr<spdlog::logger> Logger(const std::string& module) {
   if (it != registry.loggers.end()) return it->second;
   auto logger = std::make_shared<spdlog::logger>(module, registry.sinks);
   logger->set_pattern("[%H:%M:%S.%e] [%n] [%l] %v");
+  logger->flush_on(spdlog::level::trace);  // log.txt holds every line as soon as it is logged
   logger->set_level(registry.LevelOf(module));
   registry.loggers.emplace(module, logger);
   return logger;

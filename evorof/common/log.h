@@ -13,7 +13,8 @@
 namespace evorof {
 
 /// The logger of `module`, created on first use with the current default level.
-/// Loggers write to stderr, and also to the file given to SetLogFile.
+/// Loggers write to stderr, and also to the file given to SetLogFile (flushed after every
+/// message, so a killed process leaves its log so far).
 std::shared_ptr<spdlog::logger> Logger(const std::string& module);
 
 /// Parses "LEVEL[,MODULE=LEVEL]..." (levels: trace, debug, info, warn, error,

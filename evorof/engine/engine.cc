@@ -149,9 +149,9 @@ std::vector<bool> Engine::EvaluatePending(RunSummary& summary, bool& stop) {
       const int island_index = slot.island;
       const std::size_t k = static_cast<std::size_t>(slot.index);
       Island& island = islands_[static_cast<std::size_t>(island_index)];
-      double fitness = settings_.fitness(record) -
-                       settings_.size_penalty *
-                           static_cast<double>(island.pending()[k].controller->size());
+      double fitness =
+          settings_.fitness(record) -
+          settings_.size_penalty * static_cast<double>(island.pending()[k].controller->size());
       island.Accept(k, fitness, record.success);
       const Individual& ind = island.pending()[k];
       fitness = ind.fitness;
@@ -200,6 +200,7 @@ std::vector<bool> Engine::EvaluatePending(RunSummary& summary, bool& stop) {
     }
   }
   if (directory_) directory_->Flush();
+  WriteBest();  // an improvement is on disk at once, not only at the end of its generation
   if (failure) throw *failure;
   std::vector<bool> merged(islands_.size(), false);
   if (stop) return merged;
@@ -344,8 +345,8 @@ void Engine::Restore(RunSummary& summary) {
            ", the configuration says " + std::to_string(settings_.seed));
     const nlohmann::json& islands = j.at("islands");
     if (!islands.is_array() || islands.size() != islands_.size())
-      fail("the checkpoint has " + std::to_string(islands.size()) +
-           " islands, the configuration " + std::to_string(islands_.size()));
+      fail("the checkpoint has " + std::to_string(islands.size()) + " islands, the configuration " +
+           std::to_string(islands_.size()));
     for (std::size_t i = 0; i < islands_.size(); ++i)
       islands_[i].Restore(islands[i].get<std::string>(), source, load_);
     generation_ = j.at("generation").get<std::int64_t>();
@@ -359,9 +360,8 @@ void Engine::Restore(RunSummary& summary) {
     summary.champion_test = j.at("champion_test");
     if (generation_ < 0 || summary.evaluations < 0) fail("negative counts");
     if (directory_)
-      directory_->ResumeEvaluations(environment ? environment->metric_names()
-                                                : std::vector<std::string>{},
-                                    j.at("files"));
+      directory_->ResumeEvaluations(
+          environment ? environment->metric_names() : std::vector<std::string>{}, j.at("files"));
     if (environment)
       environment->ResumeRun(directory_ ? directory_->path() : "", j.at("environment"));
   } catch (const nlohmann::json::exception& e) {
@@ -393,8 +393,7 @@ RunSummary Engine::Run() {
       // generation 0: the initial population of every island
       for (Island& island : islands_) island.Initialize(prototype_, settings_.seed);
       log->info("run: seed {}, {} island(s) of {}, selection {}, environment {}", settings_.seed,
-                settings_.islands, settings_.population, summary.selection,
-                wrapper_.description());
+                settings_.islands, settings_.population, summary.selection, wrapper_.description());
       generation_ = 0;
       WriteCheckpoint(summary);
     }
@@ -457,7 +456,11 @@ RunSummary Engine::Run() {
     summary.stop_reason = "error";
     // the executable prints the error; the log file keeps it too
     log->info("stopped by an error: {}", e.what());
-    Finish(summary, seconds());
+    try {
+      Finish(summary, seconds());
+    } catch (const Error&) {
+      // a full disk: the error that stopped the run is the one to report
+    }
     wrapper_.Close();
     throw;
   }

@@ -1,5 +1,6 @@
 #include "evorof/engine/run_directory.h"
 
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -12,12 +13,43 @@
 
 namespace evorof {
 
-RunDirectory::RunDirectory(std::string path) : path_(std::move(path)) {
+namespace {
+
+namespace fs = std::filesystem;
+
+// fitness.csv, config.toml, ...: what marks a directory as holding a run
+bool HoldsRun(const std::string& path) {
   std::error_code ec;
-  std::filesystem::create_directories(path_ + "/best", ec);
+  for (const char* name : {"config.toml", "fitness.csv", "checkpoint.json", "summary.json"})
+    if (fs::exists(path + "/" + name, ec)) return true;
+  return false;
+}
+
+// the stream's state after a write: a failure is "cannot write FILE: reason"
+void CheckStream(const std::ofstream& out, const std::string& file) {
+  if (!out) throw WriteError(file, errno != 0 ? errno : EIO);
+}
+
+}  // namespace
+
+RunDirectory::RunDirectory(std::string path, ExistingRun existing) : path_(std::move(path)) {
+  std::error_code ec;
+  if (HoldsRun(path_)) {
+    if (existing == ExistingRun::kRefuse)
+      throw Error(SourceLocation{path_, 0, "--out"},
+                  "already holds a run: give --force to replace it or --resume " + path_ +
+                      " to continue it");
+    // the previous run's files, so that nothing of it stays beside the new one
+    for (const char* name : kRunFiles) fs::remove(path_ + "/" + name, ec);
+    for (const auto& entry : fs::directory_iterator(path_, ec)) {
+      const fs::path& p = entry.path();
+      if (p.extension() == ".csv" || p.extension() == ".tmp") fs::remove(p, ec);
+    }
+    fs::remove_all(path_ + "/best", ec);
+    if (HoldsRun(path_)) throw Error(SourceLocation{path_, 0, "--force"}, "cannot clear the run");
+  }
+  fs::create_directories(path_ + "/best", ec);
   if (ec) throw Error(SourceLocation{path_, 0, ""}, "cannot create run directory: " + ec.message());
-  fitness_.open(path_ + "/fitness.csv", std::ios::trunc);
-  if (!fitness_) throw Error(SourceLocation{path_ + "/fitness.csv", 0, ""}, "cannot write");
   BeginEvaluations({});
 }
 
@@ -50,9 +82,9 @@ void RunDirectory::ResumeEvaluations(const std::vector<std::string>& metric_name
     const auto size = std::filesystem::file_size(file, ec);
     if (length == 0) continue;  // not started yet: begun anew on first use
     if (ec || static_cast<std::int64_t>(size) < length)
-      throw Error(SourceLocation{file, 0, ""},
-                  "shorter than the checkpoint says (" + std::to_string(length) +
-                      " bytes): the run directory was changed");
+      throw Error(SourceLocation{file, 0, ""}, "shorter than the checkpoint says (" +
+                                                   std::to_string(length) +
+                                                   " bytes): the run directory was changed");
     // rows written after the checkpoint are written again
     std::filesystem::resize_file(file, static_cast<std::uintmax_t>(length), ec);
     if (ec) throw Error(SourceLocation{file, 0, ""}, "cannot shorten: " + ec.message());
@@ -62,12 +94,11 @@ void RunDirectory::ResumeEvaluations(const std::vector<std::string>& metric_name
     BeginEvaluations(metric_names);
   } else {
     fitness_.open(path_ + "/fitness.csv", std::ios::app);
-    if (!fitness_) throw Error(SourceLocation{path_ + "/fitness.csv", 0, ""}, "cannot write");
+    if (!fitness_) throw WriteError(path_ + "/fitness.csv", errno);
   }
   if (lengths.value("generations.csv", std::int64_t{0}) > 0) {
     generations_.open(path_ + "/generations.csv", std::ios::app);
-    if (!generations_)
-      throw Error(SourceLocation{path_ + "/generations.csv", 0, ""}, "cannot write");
+    if (!generations_) throw WriteError(path_ + "/generations.csv", errno);
   }
 }
 
@@ -91,10 +122,11 @@ void RunDirectory::BeginEvaluations(const std::vector<std::string>& metric_names
   metric_names_ = metric_names;
   fitness_.close();
   fitness_.open(path_ + "/fitness.csv", std::ios::trunc);
-  if (!fitness_) throw Error(SourceLocation{path_ + "/fitness.csv", 0, ""}, "cannot write");
+  if (!fitness_) throw WriteError(path_ + "/fitness.csv", errno);
   fitness_ << "evaluation,generation,island,individual,parents,fitness,genome_size";
   for (const std::string& name : metric_names_) fitness_ << ',' << name;
   fitness_ << '\n';
+  CheckStream(fitness_, path_ + "/fitness.csv");
 }
 
 namespace {
@@ -114,17 +146,17 @@ void RunDirectory::AppendGeneration(std::int64_t generation, std::int64_t evalua
                                     const std::vector<double>& island_best, double best_ever) {
   if (!generations_.is_open()) {
     generations_.open(path_ + "/generations.csv", std::ios::trunc);
-    if (!generations_)
-      throw Error(SourceLocation{path_ + "/generations.csv", 0, ""}, "cannot write");
+    if (!generations_) throw WriteError(path_ + "/generations.csv", errno);
     generations_ << "generation,evaluations,island,mean,best,best_ever\n";
   }
   for (std::size_t i = 0; i < island_mean.size(); ++i)
     generations_ << generation << ',' << evaluations << ',' << i << ',' << Number(island_mean[i])
                  << ',' << Number(island_best[i]) << ',' << Number(best_ever) << '\n';
   generations_.flush();
+  CheckStream(generations_, path_ + "/generations.csv");
 }
 
-RunDirectory::~RunDirectory() { fitness_.flush(); }
+RunDirectory::~RunDirectory() { fitness_.flush(); }  // errors were reported by Flush
 
 void RunDirectory::WriteFile(const std::string& name, const std::string& text) {
   WriteFileAtomically(path_ + "/" + name, text);
@@ -152,9 +184,14 @@ void RunDirectory::AppendEvaluation(const EvaluationRow& row) {
       }
   }
   fitness_ << '\n';
+  CheckStream(fitness_, path_ + "/fitness.csv");
 }
 
-void RunDirectory::Flush() { fitness_.flush(); }
+void RunDirectory::Flush() {
+  if (!fitness_.is_open()) return;
+  fitness_.flush();
+  CheckStream(fitness_, path_ + "/fitness.csv");
+}
 
 void RunDirectory::WriteBest(int island, const std::string& genome_text) {
   WriteFile("best/island-" + std::to_string(island) + ".genome", genome_text);
@@ -165,6 +202,7 @@ void RunDirectory::WriteChampion(const std::string& genome_text) {
 }
 
 void RunDirectory::WriteSummary(const nlohmann::json& summary) {
+  summary_written_ = true;  // tried: a second attempt after a failed write would fail too
   WriteFile("summary.json", summary.dump(2) + "\n");
 }
 

@@ -27,11 +27,18 @@ struct EvaluationRow {
   const std::vector<Metric>* metrics = nullptr;
 };
 
+/// What a new RunDirectory does with a directory that already holds a run (a config.toml,
+/// fitness.csv, checkpoint.json or summary.json).
+enum class ExistingRun {
+  kRefuse,   ///< throws evorof::Error naming --force and --resume
+  kReplace,  ///< removes the run files first (RunDirectory::kRunFiles, every .csv, best/)
+};
+
 class RunDirectory {
  public:
-  /// Creates `path` and path/best (existing files are replaced) and opens
-  /// fitness.csv. Throws evorof::Error when it cannot.
-  explicit RunDirectory(std::string path);
+  /// Creates `path` and path/best and opens fitness.csv. Throws evorof::Error when it
+  /// cannot, or when `path` holds a run and `existing` is kRefuse.
+  explicit RunDirectory(std::string path, ExistingRun existing = ExistingRun::kRefuse);
   /// Opens the existing run directory `path` to continue it: nothing is
   /// replaced until ResumeEvaluations. Throws evorof::Error when it is not one.
   static RunDirectory Existing(std::string path);
@@ -51,7 +58,7 @@ class RunDirectory {
                         const std::vector<double>& island_mean,
                         const std::vector<double>& island_best, double best_ever);
   /// Pushes the rows written so far to the file.
-  void Flush();
+  void Flush();  // throws evorof::Error "cannot write FILE: reason"
   /// The byte lengths of fitness.csv and generations.csv now (after Flush), for a checkpoint.
   nlohmann::json FileLengths();
   /// Continues fitness.csv and generations.csv from the lengths FileLengths gave
@@ -68,6 +75,12 @@ class RunDirectory {
   /// best/champion.genome: the individual that solved the task
   void WriteChampion(const std::string& genome_text);
   void WriteSummary(const nlohmann::json& summary);
+  /// WriteSummary has written summary.json.
+  bool summary_written() const { return summary_written_; }
+
+  /// The files of a run besides the CSV files and best/.
+  static constexpr const char* kRunFiles[] = {"config.toml", "checkpoint.json", "summary.json",
+                                              "log.txt"};
 
  private:
   void WriteFile(const std::string& name, const std::string& text);
@@ -79,6 +92,7 @@ class RunDirectory {
   std::ofstream fitness_;
   std::ofstream generations_;
   std::vector<std::string> metric_names_;
+  bool summary_written_ = false;
 };
 
 }  // namespace evorof

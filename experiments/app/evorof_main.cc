@@ -1,6 +1,6 @@
 // build/bin/evorof: the evolutionary framework's command line.
 //
-//   evorof run EXPERIMENT.toml [--seed N] [--out DIR] [--set key=value]... [--quiet]
+//   evorof run EXPERIMENT.toml [--seed N] [--out DIR [--force]] [--set key=value]... [--quiet]
 //   evorof run --resume DIR [--quiet]
 //   evorof sweep SWEEP.toml --out DIR [--jobs N] [--quiet]
 //   evorof replay GENOME --inputs CSV [--out FILE] [--dt S]
@@ -37,11 +37,14 @@ int main(int argc, char** argv) {
   evorof::RunOptions run;
   CLI::App* run_command = app.add_subcommand("run", "evolve with an experiment file (TOML)");
   run_command->add_option("experiment", run.experiment, "experiment file (TOML)");
-  run_command->add_option("--seed", run.seed, "run seed (replaces [run] seed)");
+  run_command->add_option("--seed", run.seed, "run seed (replaces [run] seed)")
+      ->check(CLI::NonNegativeNumber);
   run_command->add_option("--out", run.out, "run directory (default runs/<name>-seed<N>)");
   run_command->add_option("--set", run.overrides, "override a key: section.key=value")
       ->allow_extra_args(false);
   run_command->add_flag("--quiet", run.quiet, "no progress line on stderr");
+  run_command->add_flag("--force", run.force,
+                        "clear the run files of an --out that holds a run, then run");
   run_command->add_option("--resume", run.resume,
                           "continue the run in this directory from its last checkpoint "
                           "(instead of an experiment file)");

@@ -471,8 +471,9 @@ int SweepCommand(const SweepOptions& options) {
       if (fs::is_regular_file(run.directory + "/checkpoint.json")) {
         arguments.insert(arguments.end(), {"--resume", run.directory, "--quiet"});
       } else {
+        // anew: what an earlier attempt left there (no checkpoint yet) is replaced
         arguments.insert(arguments.end(), {plan.experiment, "--seed", std::to_string(run.seed),
-                                           "--out", run.directory, "--quiet"});
+                                           "--out", run.directory, "--force", "--quiet"});
         for (const std::string& o : run.overrides) arguments.insert(arguments.end(), {"--set", o});
       }
       running[Spawn(arguments, run.directory + ".stderr")] = queue[next - 1];

@@ -44,7 +44,8 @@ void AddRunOptions(CLI::App& command, robot3d::app::RunSettings& s, std::string&
     command.add_option("--amplitude", s.amplitude, "sine amplitude A (rad)");
     command.add_option("--frequency", s.frequency, "sine frequency f (Hz)");
     command.add_option("--phase-lag", s.phase_lag_deg, "phase lag between joints (degrees)");
-    command.add_option("--seed", s.seed, "seed of ODE, IR noise and message drops");
+    command.add_option("--seed", s.seed, "seed of ODE, IR noise and message drops")
+        ->check(CLI::NonNegativeNumber);
     command.add_option("--arena", s.arena, "arena file (default: flat ground)");
     command.add_option("--spawn", spawn, "root link position X,Y,Z (m)");
     command.add_option("--csv", s.csv, "per-step CSV: t, joint angles, centre of mass");

@@ -93,4 +93,44 @@ expect_error "evolution.popsize: unknown key" \
 expect_error "no such file" "$evorof" replay no/such.genome --inputs tests/evorof/app/xor_inputs.csv
 expect_error "bad_inputs.csv:3: expected 2 values, got 3" \
   "$evorof" replay "$tmp/a/best/island-0.genome" --inputs tests/evorof/app/bad_inputs.csv
+
+# a second run into a run directory refuses and changes nothing; --force replaces the run
+expect_error "already holds a run: give --force to replace it or --resume $tmp/a to continue it" \
+  "$evorof" run experiments/xor.toml --seed 8 --out "$tmp/a" --quiet
+check "grep -q '\"seed\": 7' '$tmp/a/summary.json'" "the refused run changed summary.json"
+"$evorof" run experiments/xor.toml --seed 8 --out "$tmp/a" --quiet --force \
+  --set stop.max_evaluations=300 >/dev/null 2>"$tmp/force.err"
+check "[ \$? -eq 0 ]" "--force run failed: $(cat "$tmp/force.err")"
+check "grep -q '\"seed\": 8' '$tmp/a/summary.json'" "--force: summary.json is not the new run's"
+check "[ ! -e '$tmp/a/best/champion.genome' ]" "--force left the first run's champion in best/"
+check "! grep -q 'seed 7' '$tmp/a/log.txt'" "--force: log.txt still holds the first run"
+expect_error "give no experiment file, --seed, --out, --set or --force" \
+  "$evorof" run --resume "$tmp/a" --force
+"$evorof" run experiments/xor.toml --seed -1 --out "$tmp/neg" >/dev/null 2>"$tmp/neg.err"
+check "[ \$? -eq 2 ] && grep -q -- '--seed: Value -1 not in range' '$tmp/neg.err'" "--seed -1 was not refused"
+check "[ ! -e '$tmp/neg' ]" "--seed -1 created a run directory"
+
+# the log and the best so far are on disk while the run goes: kill -9 keeps them
+"$evorof" run experiments/pole_double_nonmarkov.toml --seed 1 --out "$tmp/k" --quiet \
+  --set stop.max_evaluations=100000000 >/dev/null 2>&1 &
+pid=$!
+for _ in $(seq 40); do [ -s "$tmp/k/best/island-0.genome" ] && grep -q generation "$tmp/k/log.txt" 2>/dev/null && break; sleep 0.1; done
+kill -9 $pid; wait $pid 2>/dev/null
+check "[ -s '$tmp/k/best/island-0.genome' ]" "kill -9: best/ holds no genome"
+check "grep -q 'generation' '$tmp/k/log.txt'" "kill -9: log.txt holds no generation line"
+
+# replay: every write checked, non-finite outputs reported, an invalid only row is no header
+expect_error "cannot write /dev/full: No space left on device" \
+  "$evorof" replay "$tmp/w3/best/island-0.genome" --inputs tests/evorof/app/xor_inputs.csv --out /dev/full
+expect_error "cannot write stdout: No space left on device" sh -c \
+  "'$evorof' replay '$tmp/w3/best/island-0.genome' --inputs tests/evorof/app/xor_inputs.csv >/dev/full"
+printf '0,0\n1e308,1e308\n' >"$tmp/huge.csv"
+"$evorof" replay "$tmp/w3/best/island-0.genome" --inputs "$tmp/huge.csv" >"$tmp/huge.out" 2>"$tmp/huge.err"
+check "[ \$? -eq 3 ]" "replay of non-finite outputs did not exit 3"
+check "grep -qF 'huge.csv: step 1: non-finite output y0' '$tmp/huge.err'" \
+  "replay: no line naming the non-finite output: $(cat "$tmp/huge.err")"
+check "[ \$(wc -l < '$tmp/huge.out') -eq 2 ]" "replay: the rows before the non-finite output are lost"
+printf '0,nan\n' >"$tmp/only.csv"
+expect_error "only.csv:1: expected 2 finite numbers" \
+  "$evorof" replay "$tmp/w3/best/island-0.genome" --inputs "$tmp/only.csv"
 exit $fail

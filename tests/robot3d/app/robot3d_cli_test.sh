@@ -131,6 +131,10 @@ expect_bad "huge inertia, check" "huge.urdf:1: link 'a'/inertial/inertia: princi
 expect_bad "huge inertia, run" "huge.urdf:1: link 'a'/inertial/inertia" run "$tmp/huge.urdf" --duration 0.1
 expect_bad "far fused link, run" "far.urdf:1: joint 'j'/origin: origin x 1e+30" run "$tmp/far.urdf" --duration 0.1
 
+# a negative seed is refused (CLI11 would wrap it to 2^64 - 1)
+"$bin" run morphologies/caterpillar.urdf --seed -1 --duration 0.1 >/dev/null 2>"$tmp/seed.err"; rc=$?
+[ $rc -eq 2 ] && grep -q -- "--seed: Value -1 not in range" "$tmp/seed.err" || say "--seed -1: exit $rc"
+
 # divergence: without ground the organism falls past the 1 km guard (exit 3)
 write void.arena "ground none"
 "$bin" run morphologies/caterpillar.urdf --arena "$tmp/void.arena" --duration 20 --csv "$tmp/d.csv" \

@@ -1,0 +1,44 @@
+#include "evorof/common/files.h"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "tests/common/error_of.h"
+
+namespace evorof {
+namespace {
+
+using test_support::ErrorOf;
+using ::testing::HasSubstr;
+
+std::string Read(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+TEST(FilesTest, WritesAtomicallyAndLeavesNoTemporary) {
+  const auto dir = std::filesystem::temp_directory_path() / "evorof_files_test";
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "a.json").string();
+  WriteFileAtomically(path, "{}\n");
+  EXPECT_EQ(Read(path), "{}\n");
+  EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
+  std::filesystem::remove_all(dir);
+}
+
+// a full device, a missing directory: "cannot write FILE: reason"
+TEST(FilesTest, FailedWritesNameTheFileAndTheReason) {
+  EXPECT_EQ(ErrorOf<Error>([] { WriteFile("/dev/full", "text"); }),
+            "cannot write /dev/full: No space left on device");
+  EXPECT_EQ(ErrorOf<Error>([] { WriteFileAtomically("/no/such/dir/summary.json", "{}"); }),
+            "cannot write /no/such/dir/summary.json: No such file or directory");
+}
+
+}  // namespace
+}  // namespace evorof
