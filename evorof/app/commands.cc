@@ -115,7 +115,8 @@ int RunCommand(const RunOptions& options) {
     const RunSummary summary = engine.Run();
     if (!options.quiet && !last_printed) print(last_stats);
     SetLogFile("");
-    WriteStdout(summary.ToJson(seed).dump() + "\n");
+    WriteStdout(
+        summary.ToJson(seed).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
   } catch (const std::exception& e) {
     SetLogFile("");
     // the engine writes the summary of a run it stopped; before or beyond it, this one

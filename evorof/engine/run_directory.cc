@@ -203,7 +203,9 @@ void RunDirectory::WriteChampion(const std::string& genome_text) {
 
 void RunDirectory::WriteSummary(const nlohmann::json& summary) {
   summary_written_ = true;  // tried: a second attempt after a failed write would fail too
-  WriteFile("summary.json", summary.dump(2) + "\n");
+  // text from outside (an error quoting a protocol line) never stops the summary
+  WriteFile("summary.json",
+            summary.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
 }
 
 }  // namespace evorof

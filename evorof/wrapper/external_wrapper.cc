@@ -17,6 +17,7 @@
 
 #include "evorof/common/error.h"
 #include "evorof/common/log.h"
+#include "evorof/common/utf8.h"
 
 namespace evorof {
 namespace {
@@ -40,17 +41,32 @@ bool ParseNumber(const std::string& token, double& value) {
   return end != begin && *end == '\0' && errno != ERANGE && std::isfinite(value);
 }
 
+constexpr long kMaxCount = 1000000;  // inputs or outputs an environment may declare
+
 bool ParseCount(const std::string& token, int& value) {
   const char* begin = token.c_str();
   char* end = nullptr;
   const long v = std::strtol(begin, &end, 10);
-  if (end == begin || *end != '\0' || v < 0 || v > 1000000) return false;
+  if (end == begin || *end != '\0' || v < 0 || v > kMaxCount) return false;
   value = static_cast<int>(v);
   return true;
 }
 
+// at most 200 bytes of a line for a message, as printable ASCII: other bytes (invalid
+// UTF-8, a sequence the cut split) as \xHH, so the message is valid UTF-8 wherever it goes
 std::string Shorten(const std::string& line) {
-  return line.size() > 200 ? line.substr(0, 200) + "..." : line;
+  std::string out;
+  for (std::size_t i = 0; i < line.size() && i < 200; ++i) {
+    const auto c = static_cast<unsigned char>(line[i]);
+    if (c >= 0x20 && c < 0x7F) {
+      out += static_cast<char>(c);
+    } else {
+      char hex[5];
+      std::snprintf(hex, sizeof hex, "\\x%02X", c);
+      out += hex;
+    }
+  }
+  return line.size() > 200 ? out + "..." : out;
 }
 
 }  // namespace
@@ -79,9 +95,14 @@ ExternalWrapper::ExternalWrapper(ExternalSettings settings) : settings_(std::mov
       }
       const std::vector<std::string> tokens = Tokens(line);
       ControllerShape shape;
-      if (tokens.size() != 3 || tokens[0] != "env" || !ParseCount(tokens[1], shape.inputs) ||
-          !ParseCount(tokens[2], shape.outputs) || shape.outputs < 1)
-        Fail(worker, line, "expected 'env <n_inputs> <n_outputs>' (n_outputs >= 1)");
+      if (tokens.size() != 3 || tokens[0] != "env")
+        Fail(worker, line, "expected 'env <n_inputs> <n_outputs>'");
+      const std::string counts = " (0 <= n_inputs <= " + std::to_string(kMaxCount) +
+                                 ", 1 <= n_outputs <= " + std::to_string(kMaxCount) + ")";
+      if (!ParseCount(tokens[1], shape.inputs))
+        Fail(worker, line, "n_inputs '" + tokens[1] + "' is not a count" + counts);
+      if (!ParseCount(tokens[2], shape.outputs) || shape.outputs < 1)
+        Fail(worker, line, "n_outputs '" + tokens[2] + "' is not a count" + counts);
       if (i == 0) {
         shape_ = shape;
         shape_.tick_s = settings_.tick_s;
@@ -148,7 +169,7 @@ bool ExternalWrapper::Receive(Worker& worker) {
     if (n <= 0) return false;
     worker.buffer.append(chunk, static_cast<std::size_t>(n));
     if (worker.buffer.size() > kMaxLine && worker.buffer.find('\n') == std::string::npos)
-      Fail(worker, Shorten(worker.buffer), "line longer than 1 MiB");
+      Fail(worker, worker.buffer, "line longer than 1 MiB");
     return true;
   }
 }
@@ -160,6 +181,9 @@ bool ExternalWrapper::NextLine(Worker& worker, std::string& line) {
   worker.buffer.erase(0, end + 1);
   if (!line.empty() && line.back() == '\r') line.pop_back();
   ++worker.line;
+  // the protocol is UTF-8 text (docs/external-protocol.md)
+  if (const std::size_t bad = FirstInvalidUtf8(line); bad != std::string::npos)
+    Fail(worker, line, "invalid UTF-8 at byte " + std::to_string(bad + 1) + " of the line");
   return true;
 }
 
@@ -167,7 +191,7 @@ void ExternalWrapper::Fail(const Worker& worker, const std::string& line,
                            const std::string& message) {
   const int index = static_cast<int>(&worker - workers_.data());
   std::string element = "worker " + std::to_string(index);
-  if (!line.empty() || worker.line > 0) element += ": line '" + Shorten(line) + "'";
+  if (!line.empty() || worker.line > 0) element += ": line '" + Shorten(line) + "'";  // escaped
   throw Error(SourceLocation{"external command '" + settings_.command + "'", worker.line, element},
               message);
 }
@@ -175,7 +199,7 @@ void ExternalWrapper::Fail(const Worker& worker, const std::string& line,
 void ExternalWrapper::FailExited(Worker& worker) {
   const std::string status = WaitStatus(worker, 1.0);
   std::string last = worker.buffer;
-  Fail(worker, Shorten(last), "the process ended early (" + status + ")");
+  Fail(worker, last, "the process ended early (" + status + ")");
 }
 
 std::string ExternalWrapper::WaitStatus(Worker& worker, double seconds) {

@@ -35,4 +35,19 @@ check "grep -q '\"stop_reason\": \"error\"' '$tmp/bad/summary.json'" "summary.js
 rc=$?
 check "[ $rc -eq 2 ]" "dying worker exited $rc, expected 2"
 check "grep -q 'ended early (exit status 3)' '$tmp/die.err'" "no early-exit error: $(cat "$tmp/die.err")"
+
+# invalid UTF-8 on a protocol line: bad input naming the line (escaped), and a summary.json
+printf 'obs 1 \377\n' >"$tmp/utf8.txt"
+expect_error "invalid UTF-8 at byte 7 of the line" \
+  "$evorof" run $exp --seed 4 --out "$tmp/utf8" --quiet \
+  --set "environment.command=echo env 2 1; read request; cat $tmp/utf8.txt; sleep 5"
+check "grep -qF 'obs 1 \\xFF' '$tmp/e.err'" "invalid UTF-8: the line is not shown escaped: $(cat "$tmp/e.err")"
+check "grep -q '\"stop_reason\": \"error\"' '$tmp/utf8/summary.json'" "invalid UTF-8: no summary.json"
+# a count out of range is named as the one it is
+expect_error "is not a count (0 <= n_inputs <= 1000000, 1 <= n_outputs <= 1000000)" \
+  "$evorof" run $exp --seed 4 --out "$tmp/big" --quiet --set "environment.command=echo env 100000000 1; sleep 5"
+check "grep -qF \"n_inputs '100000000'\" '$tmp/e.err'" "env 100000000 1 does not blame n_inputs: $(cat "$tmp/e.err")"
+expect_error "is not a count" \
+  "$evorof" run $exp --seed 4 --out "$tmp/zero" --quiet --set "environment.command=echo env 2 0; sleep 5"
+check "grep -qF \"n_outputs '0'\" '$tmp/e.err'" "env 2 0 does not blame n_outputs: $(cat "$tmp/e.err")"
 exit $fail
