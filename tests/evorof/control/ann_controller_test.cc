@@ -8,9 +8,9 @@
 #include <tuple>
 
 #include "evorof/common/error.h"
-#include "evorof/control/evolvable.h"
 #include "evorof/common/options.h"
 #include "evorof/common/rng.h"
+#include "evorof/control/evolvable.h"
 #include "tests/common/docs_block.h"
 #include "tests/common/error_of.h"
 
@@ -129,6 +129,14 @@ TEST(AnnControllerTest, LoadErrorsNameTheLine) {
                   "x.txt");
             }),
             "x.txt:4: colour: unknown setting");
+  // a setting's declared range holds in a genome as in a configuration
+  EXPECT_EQ(ErrorOf([] {
+              ControllerFactory::Instance().Load(
+                  "evorof-genome 1 ann\ninputs 1\noutputs 1\nsteepness 0\nneuron 0 0 1\n"
+                  " bias 1\n",
+                  "x.txt");
+            }),
+            "x.txt:4: steepness: value 0 is out of range [1e-06, 1e+06]");
 }
 
 TEST(AnnControllerTest, SameSeedSameOperationsBitIdentical) {
@@ -326,13 +334,15 @@ TEST(CgeOptionsTest, SavedControllersEvolveOnAsConfigured) {
     // an unknown or out-of-range setting names its line
     std::string bad = text;
     bad.replace(bad.find("cge.weight_sigma 0.25"), 21, "cge.weight_sigma -1");
-    EXPECT_NE(ErrorOf([&] { ControllerFactory::Instance().Load(bad, "bad.genome"); })
-                  .find("weight_sigma"),
+    EXPECT_NE(ErrorOf([&] {
+                ControllerFactory::Instance().Load(bad, "bad.genome");
+              }).find("weight_sigma"),
               std::string::npos);
     bad = text;
     bad.replace(bad.find("cge.weight_sigma 0.25"), 21, "cge.weight_sigmaa 0.5");
-    EXPECT_NE(ErrorOf([&] { ControllerFactory::Instance().Load(bad, "bad.genome"); })
-                  .find("weight_sigmaa"),
+    EXPECT_NE(ErrorOf([&] {
+                ControllerFactory::Instance().Load(bad, "bad.genome");
+              }).find("weight_sigmaa"),
               std::string::npos);
   }
 }

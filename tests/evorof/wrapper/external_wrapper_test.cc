@@ -121,7 +121,9 @@ TEST(ExternalWrapperTest, ProtocolViolationsNameTheCommandAndTheLine) {
       {"echo env 2 1; read a; echo done inf", "expected 'done <fitness>' with one finite number"},
       {"echo env 2 1; read a; exit 3", "the process ended early (exit status 3)"},
       {"echo hello", "line 'hello': expected 'env <n_inputs> <n_outputs>'"},
-      {"echo env 2 0", "expected 'env <n_inputs> <n_outputs>' (n_outputs >= 1)"},
+      {"echo env 2 0", "n_outputs '0' is not a count (0 <= n_inputs <= 1000000, 1 <= n_outputs"},
+      {"echo env 100000000 1", "n_inputs '100000000' is not a count"},
+      {"printf 'obs \\377\\n'", "invalid UTF-8 at byte 5 of the line"},
       {"exit 0", "the process ended early (exit status 0)"},
   };
   for (const Case& c : cases) {
