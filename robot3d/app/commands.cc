@@ -24,16 +24,9 @@
 namespace robot3d::app {
 namespace {
 
-LoadOptions PackageOptions(const std::vector<std::string>& packages) {
-  LoadOptions options;
-  for (const std::string& p : packages) {
-    const std::size_t eq = p.find('=');
-    if (eq == std::string::npos || eq == 0 || eq + 1 == p.size()) {
-      throw Error(SourceLocation{"command line", 0, "--package"},
-                  "expected NAME=DIR, got '" + p + "'");
-    }
-    options.packages[p.substr(0, eq)] = p.substr(eq + 1);
-  }
+LoadOptions PackageOptions(const std::vector<std::string>& packages, bool strict) {
+  LoadOptions options = PackageLoadOptions(packages);
+  options.strict = strict;
   return options;
 }
 
@@ -167,7 +160,7 @@ int Run(const RunSettings& s, bool bench) {
   for (const std::string& text : s.wheel_speeds) speeds.push_back(ParseWheelSpeed(text));
   // rendering outputs are checked (ffmpeg, paths, sizes) before anything is loaded or simulated
   render::StateRecorder recorder(render::ResolveRecordingFlags(s.recording), s.dt, s.duration);
-  const LoadOptions load = PackageOptions(s.packages);
+  const LoadOptions load = PackageOptions(s.packages, s.strict);
   std::vector<RunRobot> robots;
   robots.reserve(n);
   for (const std::string& file : s.morphologies) {
@@ -358,8 +351,8 @@ int Run(const RunSettings& s, bool bench) {
   return state.diverged() ? evorof::kExitDiverged : evorof::kExitOk;
 }
 
-int Check(const std::string& morphology, const std::vector<std::string>& packages) {
-  const RobotSpec spec = LoadUrdfFile(morphology, PackageOptions(packages));
+int Check(const std::string& morphology, const std::vector<std::string>& packages, bool strict) {
+  const RobotSpec spec = LoadUrdfFile(morphology, PackageOptions(packages, strict));
   const Model model = Compile(spec);
   std::map<std::string, int> types, joint_types;
   for (const ModelModule& m : model.modules) ++types[m.type];

@@ -25,6 +25,7 @@ struct RunSettings {
   std::vector<std::string> wheel_speeds;  ///< --wheel-speed L,R (rad/s) per robot, or one for all
   std::string csv;
   std::vector<std::string> packages;  ///< NAME=DIR
+  bool strict = false;                ///< unknown URDF attributes are errors (--strict)
   render::RecordingFlags recording;   ///< --video, --frames, --snapshot, --filmstrip, ...
 };
 
@@ -32,6 +33,7 @@ struct RunSettings {
 int Run(const RunSettings& settings, bool bench);
 
 /// Validates and describes a morphology; returns the exit code.
-int Check(const std::string& morphology, const std::vector<std::string>& packages);
+int Check(const std::string& morphology, const std::vector<std::string>& packages,
+          bool strict = false);
 
 }  // namespace robot3d::app

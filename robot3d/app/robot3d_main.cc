@@ -9,8 +9,11 @@
 #include "evorof/common/version.h"
 #include "robot3d/app/commands.h"
 #include "robot3d/common/error.h"
+#include "robot3d/model/urdf_loader.h"
 
 namespace {
+
+constexpr const char* kStrictHelp = "unknown URDF attributes are errors, not warnings";
 
 void AddRunOptions(CLI::App& command, robot3d::app::RunSettings& s, bool bench) {
   command.add_option("morphology", s.morphologies, "URDF files: one robot each")->required();
@@ -27,7 +30,8 @@ void AddRunOptions(CLI::App& command, robot3d::app::RunSettings& s, bool bench) 
     command.add_option("--amplitude", s.amplitude, "sine amplitude A (rad)");
     command.add_option("--frequency", s.frequency, "sine frequency f (Hz)");
     command.add_option("--phase-lag", s.phase_lag_deg, "phase lag between joints (degrees)");
-    command.add_option("--seed", s.seed, "seed of ODE, IR noise and message drops");
+    command.add_option("--seed", s.seed, "seed of ODE, IR noise and message drops")
+        ->check(CLI::NonNegativeNumber);
     command.add_option("--arena", s.arena, "arena file (default: flat ground)");
     command
         .add_option("--spawn", s.spawns,
@@ -71,15 +75,18 @@ int main(int argc, char** argv) {
   robot3d::app::RunSettings run, bench;
   std::string check_file;
   std::vector<std::string> check_packages;
+  bool check_strict = false;
   CLI::App* run_command =
       app.add_subcommand("run", "simulate a morphology; last stdout line: JSON summary");
   AddRunOptions(*run_command, run, false);
+  run_command->add_flag("--strict", run.strict, kStrictHelp);
   CLI::App* bench_command =
       app.add_subcommand("bench", "steps per second of the sine gait (loop only)");
   AddRunOptions(*bench_command, bench, true);
   CLI::App* check_command = app.add_subcommand("check", "validate and describe a morphology");
   check_command->add_option("morphology", check_file, "organism URDF file")->required();
   check_command->add_option("--package", check_packages, "NAME=DIR for package://NAME/ mesh paths");
+  check_command->add_flag("--strict", check_strict, kStrictHelp);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -93,7 +100,9 @@ int main(int argc, char** argv) {
       return robot3d::app::Run(run, false);
     }
     if (bench_command->parsed()) return robot3d::app::Run(bench, true);
-    if (check_command->parsed()) return robot3d::app::Check(check_file, check_packages);
+    if (check_command->parsed()) {
+      return robot3d::app::Check(check_file, check_packages, check_strict);
+    }
     std::fputs(app.help().c_str(), stdout);
   } catch (const evorof::Error& e) {  // robot3d::Error too
     std::fprintf(stderr, "robot3d: %s\n", e.what());

@@ -137,6 +137,30 @@ PY
 # alone on flat ground: no collision at all
 "$bin" run models/activewheel.urdf --controller wheels --duration 2 >"$tmp/alone.out" || say "alone"
 grep -q '"collisions":0' "$tmp/alone.out" || say "a robot alone on flat ground collided"
+# not well-formed XML is bad input, never a crash: a bare '&' in the name of a fixed joint
+write amp.urdf "<robot name='r'><link name='a'>$I</link><link name='b'>$I</link><joint name='f&x' type='fixed'><parent link='a'/><child link='b'/></joint></robot>"
+expect_bad "bare ampersand" "amp.urdf:1: xml: not well-formed XML" check "$tmp/amp.urdf"
+# a misspelled attribute: a warning naming attribute and line, an error under --strict
+printf '%s\n' "<robot name='r'>" "<link name='a'>$I</link><link name='b'>$I</link>" \
+  "<joint name='j' type='continuous'><parent link='a'/><child link='b'/>" "<origin xzy='0 0 1'/></joint></robot>" \
+  >"$tmp/typo.urdf"
+"$bin" check "$tmp/typo.urdf" >/dev/null 2>"$tmp/typo.err" || say "misspelled attribute: check exited $?"
+grep -qF "robot3d: warning: $tmp/typo.urdf:4: joint 'j'/origin: unknown attribute 'xzy'" "$tmp/typo.err" \
+  || say "misspelled attribute: no warning: $(cat "$tmp/typo.err")"
+expect_bad "strict check" "typo.urdf:4: joint 'j'/origin: unknown attribute 'xzy'" check --strict "$tmp/typo.urdf"
+expect_bad "strict run" "unknown attribute 'xzy'" run "$tmp/typo.urdf" --strict --duration 0.1
+"$bin" check --strict morphologies/caterpillar.urdf >/dev/null || say "strict check of the caterpillar"
+
+# check and run agree: extreme finite numbers are bad input for both, never an ODE error
+write huge.urdf "<robot name='r'><link name='a'><inertial><mass value='1'/><inertia ixx='1e308' iyy='1e308' izz='1e308'/></inertial></link></robot>"
+write far.urdf "<robot name='r'><link name='a'>$I<collision><geometry><box size='0.1 0.1 0.1'/></geometry></collision></link><link name='b'>$I</link><joint name='j' type='fixed'><parent link='a'/><child link='b'/><origin xyz='1e30 0 0'/></joint></robot>"
+expect_bad "huge inertia, check" "huge.urdf:1: link 'a'/inertial/inertia: principal moment 1e+308 is outside the sanity range" check "$tmp/huge.urdf"
+expect_bad "huge inertia, run" "huge.urdf:1: link 'a'/inertial/inertia" run "$tmp/huge.urdf" --duration 0.1
+expect_bad "far fused link, run" "far.urdf:1: joint 'j'/origin: origin x 1e+30" run "$tmp/far.urdf" --duration 0.1
+
+# a negative seed is refused (CLI11 would wrap it to 2^64 - 1)
+"$bin" run morphologies/caterpillar.urdf --seed -1 --duration 0.1 >/dev/null 2>"$tmp/seed.err"; rc=$?
+[ $rc -eq 2 ] && grep -q -- "--seed: Value -1 not in range" "$tmp/seed.err" || say "--seed -1: exit $rc"
 
 # divergence: without ground the organism falls past the 1 km guard (exit 3)
 write void.arena "ground none"
