@@ -4,12 +4,14 @@
 add_library(experiments STATIC
   locomotion/organism_world.cc
   locomotion/organism_environment.cc
-  target_zone/target_zone_environment.cc)
+  target_zone/target_zone_environment.cc
+  wheeled/wheeled_world.cc
+  collision_avoidance/collision_avoidance_environment.cc)
 add_library(experiments::experiments ALIAS experiments)
 target_link_libraries(experiments PUBLIC evorof::evorof robot3d::robot3d PRIVATE project_warnings)
 
 # build/bin/evorof: the framework's commands with the experiments' environments registered
-add_executable(evorof_cli app/evorof_main.cc app/organism_commands.cc app/sweep.cc)
+add_executable(evorof_cli app/evorof_main.cc app/organism_commands.cc app/replay_run.cc app/sweep.cc)
 # evorof sweep runs tools/plot_sweep of this source tree for its plots
 target_compile_definitions(evorof_cli PRIVATE EVOROF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(evorof_cli PROPERTIES OUTPUT_NAME evorof)

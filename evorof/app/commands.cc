@@ -20,15 +20,6 @@
 namespace evorof {
 namespace {
 
-std::string ReadText(const std::string& path) {
-  if (!std::filesystem::is_regular_file(path))
-    throw Error(SourceLocation{path, 0, ""}, "no such file");
-  std::ifstream in(path);
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (!in && !in.eof()) throw Error(SourceLocation{path, 0, ""}, "cannot read");
-  return text.str();
-}
 
 }  // namespace
 
@@ -51,7 +42,7 @@ int RunCommand(const RunOptions& options) {
     // a finished run is left alone
     const std::string summary_path = options.resume + "/summary.json";
     if (std::filesystem::is_regular_file(summary_path)) {
-      const nlohmann::json summary = nlohmann::json::parse(ReadText(summary_path), nullptr, false);
+      const nlohmann::json summary = nlohmann::json::parse(ReadFile(summary_path), nullptr, false);
       if (!summary.is_discarded() && summary.is_object() && !summary.contains("error")) {
         Logger("engine")->info("{} has finished: nothing to resume", options.resume);
         WriteStdout(summary.dump() + "\n");
@@ -133,7 +124,7 @@ int RunCommand(const RunOptions& options) {
 }
 
 std::vector<std::vector<double>> ReadNumberCsv(const std::string& path, int columns) {
-  std::istringstream in(ReadText(path));
+  std::istringstream in(ReadFile(path));
   std::vector<std::vector<double>> rows;
   std::string line;
   int number = 0;
@@ -172,7 +163,7 @@ std::vector<std::vector<double>> ReadNumberCsv(const std::string& path, int colu
 }
 
 int ReplayCommand(const ReplayOptions& options) {
-  const std::string text = ReadText(options.genome);
+  const std::string text = ReadFile(options.genome);
   std::unique_ptr<Evolvable> controller = ControllerFactory::Instance().Load(text, options.genome);
   const ControllerShape shape = controller->shape();
   const auto rows = ReadNumberCsv(options.inputs, shape.inputs);

@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
 namespace evorof {
 namespace {
@@ -39,6 +41,16 @@ void WriteFileAtomically(const std::string& path, const std::string& text) {
     std::filesystem::remove(temporary, ec);
     throw Error("cannot write " + path + ": " + reason);
   }
+}
+
+std::string ReadFile(const std::string& path) {
+  if (!std::filesystem::is_regular_file(path))
+    throw Error(SourceLocation{path, 0, ""}, "no such file");
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (!in && !in.eof()) throw Error(SourceLocation{path, 0, ""}, "cannot read");
+  return text.str();
 }
 
 void WriteFile(const std::string& path, const std::string& text) {

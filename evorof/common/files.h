@@ -1,6 +1,7 @@
 #pragma once
-// Checked file output: every write of a result either completes or throws
-// evorof::Error "cannot write FILE: reason" (a full disk, a read-only place, /dev/full).
+// Checked file input and output: every write of a result either completes or throws
+// evorof::Error "cannot write FILE: reason" (a full disk, a read-only place, /dev/full);
+// a file read is whole or an error naming the file.
 
 #include <string>
 
@@ -18,6 +19,10 @@ void WriteFileAtomically(const std::string& path, const std::string& text);
 /// Writes `text` to `path` in place (a path the user named, which may be a device or a
 /// pipe), replacing what it held. Throws WriteError.
 void WriteFile(const std::string& path, const std::string& text);
+
+/// The whole text of the regular file `path`; throws evorof::Error naming it ("no such
+/// file", "cannot read").
+std::string ReadFile(const std::string& path);
 
 /// Writes `text` to stdout and flushes it. Throws WriteError naming "stdout".
 void WriteStdout(const std::string& text);

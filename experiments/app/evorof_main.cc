@@ -6,10 +6,12 @@
 //   evorof replay GENOME --inputs CSV [--out FILE] [--dt S]
 //   evorof replay-organism RUN_DIR [--duration S] [--csv FILE] [--video OUT.mp4 [--fps N] [--size
 //   WxH]] [--filmstrip OUT.png [--every S]]
+//   evorof replay-run RUN_DIR [--arena FILE] [--duration S] [--starts N] [--seed N] [--csv FILE]
+//   [--video OUT.mp4 [--fps N] [--size WxH]]
 //
 // It sits above both libraries: it registers the experiments' environments
-// (organism locomotion, docs/locomotion.md; the target_zone example,
-// docs/extending.md) with the framework, whose engine
+// (organism locomotion, docs/locomotion.md; collision avoidance,
+// docs/applications.md; the target_zone example, docs/extending.md) with the framework, whose engine
 // runs every experiment file.
 
 #include <cstdio>
@@ -22,13 +24,17 @@
 #include "evorof/common/version.h"
 #include "evorof/wrapper/environment.h"
 #include "experiments/app/organism_commands.h"
+#include "experiments/app/replay_run.h"
 #include "experiments/app/sweep.h"
 #include "experiments/locomotion/organism_environment.h"
+#include "experiments/collision_avoidance/collision_avoidance_environment.h"
 #include "experiments/target_zone/target_zone_environment.h"
 
 int main(int argc, char** argv) {
   evorof::locomotion::RegisterOrganismEnvironment(evorof::EnvironmentRegistry::Instance());
   evorof::target_zone::RegisterTargetZoneEnvironment(evorof::EnvironmentRegistry::Instance());
+  evorof::collision_avoidance::RegisterCollisionAvoidanceEnvironment(
+      evorof::EnvironmentRegistry::Instance());
 
   CLI::App app{"evorof: evolve controllers (CGE genomes as rate or spiking networks)"};
   app.set_version_flag("--version", std::string("evorof ") + evorof::kVersion);
@@ -86,6 +92,22 @@ int main(int argc, char** argv) {
   replay_organism_command->add_option("--every", replay_organism.every,
                                       "seconds between filmstrip frames");
 
+  evorof::ReplayRunOptions replay_run;
+  CLI::App* replay_run_command = app.add_subcommand(
+      "replay-run", "replay the best controller of a robot run (wheeled tasks, organisms)");
+  replay_run_command->add_option("run_dir", replay_run.run_dir, "run directory")->required();
+  replay_run_command->add_option("--arena", replay_run.arena, "another arena file");
+  replay_run_command->add_option("--duration", replay_run.duration_s,
+                                 "simulated time per start (s); default: the run's replay_s");
+  replay_run_command->add_option("--starts", replay_run.starts,
+                                 "random start poses; default: the run's replay_starts");
+  replay_run_command->add_option("--seed", replay_run.seed,
+                                 "seed of the start poses; default: the run's replay seed");
+  replay_run_command->add_option("--csv", replay_run.csv, "trajectory of the first start");
+  replay_run_command->add_option("--video", replay_run.video, "H.264 MP4 of the first start");
+  replay_run_command->add_option("--fps", replay_run.fps, "video frames per second");
+  replay_run_command->add_option("--size", replay_run.size, "video size WIDTHxHEIGHT");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -95,6 +117,7 @@ int main(int argc, char** argv) {
     if (run_command->parsed()) return evorof::RunCommand(run);
     if (sweep_command->parsed()) return evorof::SweepCommand(sweep);
     if (replay_organism_command->parsed()) return evorof::ReplayOrganismCommand(replay_organism);
+    if (replay_run_command->parsed()) return evorof::ReplayRunCommand(replay_run);
     if (replay_command->parsed()) return evorof::ReplayCommand(replay);
     std::fputs(app.help().c_str(), stdout);
   } catch (const evorof::Error& e) {

@@ -73,11 +73,9 @@ bool Safe(const std::string& name) {
          name.find_first_of("/\\\n\r\t") == std::string::npos;
 }
 
+// the file's text, or "" when there is none (yet)
 std::string ReadText(const std::string& path) {
-  std::ifstream in(path);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
+  return std::filesystem::is_regular_file(path) ? ReadFile(path) : std::string();
 }
 
 // full precision for the CSV files, 3 significant digits for the report

@@ -1,5 +1,6 @@
 #include "robot3d/sim/arena.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <numbers>
@@ -123,6 +124,43 @@ Arena ParseArena(const std::string& text, const std::string& file) {
     }
   }
   return arena;
+}
+
+Eigen::Vector4d ArenaExtent(const Arena& arena, double half_size) {
+  Eigen::Vector4d e(-half_size, -half_size, half_size, half_size);
+  auto cover = [&e](double x, double y) {
+    e[0] = std::min(e[0], x);
+    e[1] = std::min(e[1], y);
+    e[2] = std::max(e[2], x);
+    e[3] = std::max(e[3], y);
+  };
+  for (const ArenaBox& box : arena.boxes) {
+    const Eigen::Rotation2Dd turn(box.yaw);
+    for (double sx : {-0.5, 0.5}) {
+      for (double sy : {-0.5, 0.5}) {
+        const Eigen::Vector2d corner =
+            box.center.head<2>() + turn * Eigen::Vector2d(sx * box.size.x(), sy * box.size.y());
+        cover(corner.x(), corner.y());
+      }
+    }
+  }
+  for (const TargetZone& t : arena.targets) {
+    cover(t.center.x() - t.radius, t.center.y() - t.radius);
+    cover(t.center.x() + t.radius, t.center.y() + t.radius);
+  }
+  return e;
+}
+
+double ObstacleClearance(const Arena& arena, const Eigen::Vector2d& point) {
+  double nearest = std::numeric_limits<double>::infinity();
+  for (const ArenaBox& box : arena.boxes) {
+    // the point in the box's frame, then its distance to the rectangle
+    const Eigen::Vector2d local = Eigen::Rotation2Dd(-box.yaw) * (point - box.center.head<2>());
+    const Eigen::Vector2d outside =
+        (local.cwiseAbs() - 0.5 * box.size.head<2>()).cwiseMax(Eigen::Vector2d::Zero());
+    nearest = std::min(nearest, outside.norm());
+  }
+  return nearest;
 }
 
 Arena LoadArenaFile(const std::string& path) {

@@ -3,6 +3,7 @@
 // boxes, maze cells) plus target zones, read from a small line-based file
 // (format in docs/robot3d.md). The default arena is flat ground.
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,14 @@ struct Arena {
   std::vector<ArenaBox> boxes;
   std::vector<TargetZone> targets;
 };
+
+/// The rectangle on the ground that holds the arena's obstacles and target zones and the
+/// square of +-`half_size` around the origin, as {x0, y0, x1, y1} (m).
+Eigen::Vector4d ArenaExtent(const Arena& arena, double half_size = 1.0);
+
+/// Distance (m) on the ground from `point` to the nearest obstacle footprint (every wall,
+/// box and maze cell as its turned rectangle); 0 inside one; +infinity without obstacles.
+double ObstacleClearance(const Arena& arena, const Eigen::Vector2d& point);
 
 /// Reads an arena file; throws robot3d::Error with file:line for bad lines.
 Arena LoadArenaFile(const std::string& path);

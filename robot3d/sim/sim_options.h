@@ -37,7 +37,7 @@ struct SimOptions {
   double max_speed = 1000.0;       ///< m/s or rad/s: faster is divergence
   /// s: a robot's contact with an obstacle or robot it touched less than this long ago
   /// continues the collision event instead of starting one (State::collisions)
-  double collision_gap_s = 0.1;
+  double collision_gap_s = 0.5;
   std::uint64_t seed = 1;          ///< ODE's generator, IR noise, message drops
   Arena arena;
   MessageBusOptions messages;

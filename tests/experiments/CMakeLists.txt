@@ -11,6 +11,13 @@ project_test(locomotion_slow_test SOURCES locomotion_slow_test.cc LIBS experimen
 # the target_zone example of docs/extending.md: wheel physics, inputs, evolution, bad input
 project_test(target_zone_test SOURCES target_zone_test.cc LIBS experiments::experiments)
 
+# the collision_avoidance task (docs/applications.md): fitness, start poses, drives, bad input
+project_test(collision_avoidance_test SOURCES collision_avoidance_test.cc LIBS experiments::experiments)
+add_test(NAME evorof_cli_collision_avoidance
+         COMMAND ${PROJECT_SOURCE_DIR}/tests/experiments/cli_collision_avoidance_test.sh ${PROJECT_BINARY_DIR}/bin
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(evorof_cli_collision_avoidance PROPERTIES LABELS integration)
+
 # evorof sweep: runs, results, statistics files, report and plots, resuming, bad input
 add_test(NAME evorof_cli_sweep COMMAND ${PROJECT_SOURCE_DIR}/tests/experiments/cli_sweep_test.sh
                                        ${PROJECT_BINARY_DIR}/bin

@@ -3,7 +3,7 @@
 
 #include <gtest/gtest.h>
 
-#include "tests/common/forwarding_brain.h"
+#include "tests/common/function_controller.h"
 
 #include "evorof/common/error.h"
 #include "evorof/common/rng.h"
@@ -15,42 +15,7 @@
 namespace evorof {
 namespace {
 
-// a controller given by a function of its inputs; it records what it saw
-class FunctionController : public Evolvable {
- public:
-  using Function = std::function<void(std::span<const double>, std::span<double>)>;
-  FunctionController(ControllerShape shape, Function f) : shape_(shape), f_(std::move(f)) {}
-  std::string type() const override { return "function"; }
-  void Initialize(Rng&) override {}
-  void Mutate(Rng&, bool) override {}
-  std::unique_ptr<Evolvable> Crossover(const Evolvable&, Rng&) const override { return Clone(); }
-  std::unique_ptr<Evolvable> Clone() const override {
-    return std::make_unique<FunctionController>(shape_, f_);
-  }
-  std::unique_ptr<Brain> MakeBrain() const override {
-    ++made;
-    return std::make_unique<testing::ForwardingBrain<FunctionController>>(*this);
-  }
-  void OnReset() const { ++resets; }
-  void OnStep(double dt_s, std::span<const double> in, std::span<double> out) const {
-    if (seen.size() < 3) seen.emplace_back(in.begin(), in.end());
-    ++steps;
-    last_dt_s = dt_s;
-    f_(in, out);
-  }
-  std::string Serialize() const override { return ""; }
-  std::size_t size() const override { return 1; }
-  ControllerShape shape() const override { return shape_; }
-  mutable std::vector<std::vector<double>> seen;
-  mutable int resets = 0;
-  mutable int made = 0;  ///< brains made: one fresh start each
-  mutable long steps = 0;
-  mutable double last_dt_s = -1.0;
-
- private:
-  ControllerShape shape_;
-  Function f_;
-};
+using testing::FunctionController;
 
 FunctionController Constant(ControllerShape shape, double value) {
   return FunctionController(shape, [value](auto, std::span<double> out) { out[0] = value; });

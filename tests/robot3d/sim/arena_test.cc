@@ -3,9 +3,11 @@
 
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <numbers>
 
 #include <gmock/gmock.h>
+
 #include <gtest/gtest.h>
 
 #include "robot3d/common/error.h"
@@ -73,6 +75,24 @@ TEST(ArenaTest, BadLinesNameFileAndLine) {
     }
   }
   EXPECT_THROW(LoadArenaFile("no/such.arena"), Error);
+}
+
+TEST(ArenaTest, ExtentAndClearanceOfObstacles) {
+  const Arena empty = ParseArena("", "empty.arena");
+  EXPECT_EQ(ArenaExtent(empty, 2.0), Eigen::Vector4d(-2, -2, 2, 2));
+  EXPECT_EQ(ObstacleClearance(empty, Eigen::Vector2d(0, 0)), std::numeric_limits<double>::infinity());
+  // a 1 x 0.5 m box at (2, 0) turned by 90 degrees: it covers x in [1.75, 2.25], y in [-0.5, 0.5]
+  const Arena a = ParseArena("box 2 0 1 0.5 0.3 90\ntarget t -1 0 0.25\n", "a.arena");
+  const Eigen::Vector4d e = ArenaExtent(a, 0.4);
+  EXPECT_NEAR(e[0], -1.25, 1e-12);
+  EXPECT_NEAR(e[1], -0.5, 1e-12);
+  EXPECT_NEAR(e[2], 2.25, 1e-12);
+  EXPECT_NEAR(e[3], 0.5, 1e-12);
+  EXPECT_EQ(ArenaExtent(a, 3.0), Eigen::Vector4d(-3, -3, 3, 3));  // at least the square
+  EXPECT_NEAR(ObstacleClearance(a, Eigen::Vector2d(1.0, 0.0)), 0.75, 1e-12);
+  EXPECT_NEAR(ObstacleClearance(a, Eigen::Vector2d(2.0, 1.5)), 1.0, 1e-12);
+  EXPECT_NEAR(ObstacleClearance(a, Eigen::Vector2d(3.25, 1.5)), std::sqrt(2.0), 1e-12);
+  EXPECT_EQ(ObstacleClearance(a, Eigen::Vector2d(2.1, 0.4)), 0.0);  // inside
 }
 
 TEST(ArenaTest, WallStopsASlidingBox) {

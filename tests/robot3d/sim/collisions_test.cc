@@ -113,3 +113,22 @@ TEST(Collisions, PlaceMovesTheRobotAndStartsCountingAgain) {
 
 }  // namespace
 }  // namespace robot3d
+
+namespace robot3d {
+namespace {
+
+TEST(Collisions, TheActiveWheelsIrSensorsSeeAMazeWallAhead) {
+  const Model wheel = LoadModel("models/activewheel.urdf");
+  SimOptions options = WallAhead();  // near face at x = 0.375
+  State state({RobotPlacement::OnGround(wheel, 0.15, 0)}, options);
+  state.UpdateIrSensors();
+  // the front face is 0.0605 m ahead of the robot's origin: 0.16 m from the wall
+  for (int s = 0; s < 6; ++s) {
+    std::printf("ir %d: %.3f m\n", s, state.ir_distance(s));
+    EXPECT_LT(state.ir_distance(s), 0.3);
+  }
+  for (int s = 6; s < 12; ++s) EXPECT_GT(state.ir_distance(s), 0.29);  // nothing behind
+}
+
+}  // namespace
+}  // namespace robot3d

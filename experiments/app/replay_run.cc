@@ -1,0 +1,122 @@
+#include "experiments/app/replay_run.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+
+#include <toml++/toml.h>
+#include <nlohmann/json.hpp>
+
+#include "evorof/common/error.h"
+#include "evorof/common/files.h"
+#include "evorof/engine/experiment.h"
+#include "experiments/app/organism_commands.h"
+#include "experiments/collision_avoidance/collision_avoidance_environment.h"
+#include "robot3d/common/error.h"
+#include "robot3d/render/state_scene.h"
+#include "robot3d/sim/arena.h"
+
+namespace evorof {
+namespace {
+
+SourceLocation Flag(const char* flag) { return SourceLocation{"command line", 0, flag}; }
+
+int ReplayOrganism(const ReplayRunOptions& o) {
+  if (!o.arena.empty() || o.starts || o.seed)
+    throw Error(Flag(!o.arena.empty() ? "--arena"
+                     : o.starts       ? "--starts"
+                                      : "--seed"),
+                "an organism run replays from its spawn pose: only --duration, --csv, --video, "
+                "--fps and --size apply");
+  ReplayOrganismOptions r;
+  r.run_dir = o.run_dir;
+  r.duration_s = o.duration_s.value_or(0.0);
+  r.csv = o.csv;
+  r.video = o.video;
+  r.fps = o.fps;
+  r.size = o.size;
+  return ReplayOrganismCommand(r);
+}
+
+}  // namespace
+
+int ReplayRunCommand(const ReplayRunOptions& o) {
+  namespace fs = std::filesystem;
+  if (!fs::is_directory(o.run_dir))
+    throw Error(SourceLocation{o.run_dir, 0, ""}, "not a run directory");
+  if (fs::is_regular_file(fs::path(o.run_dir) / "best" / "organism.json")) return ReplayOrganism(o);
+  const std::string config_path = (fs::path(o.run_dir) / "config.toml").string();
+  toml::table config;
+  try {
+    config = toml::parse(ReadFile(config_path), config_path);
+  } catch (const toml::parse_error& e) {
+    throw Error(SourceLocation{config_path, static_cast<int>(e.source().begin.line), ""},
+                std::string(e.description()));
+  }
+  Experiment experiment =
+      BuildExperiment(config, config_path, FactoryControllers(), FactoryLoader());
+  auto* env = dynamic_cast<collision_avoidance::CollisionAvoidanceEnvironment*>(
+      experiment.wrapper->environment());
+  if (env == nullptr)
+    throw Error(SourceLocation{config_path, 0, "environment.type"},
+                "replay-run replays robot runs (collision_avoidance, organism)");
+  const std::string genome_path = (fs::path(o.run_dir) / "best" / "island-0.genome").string();
+  std::unique_ptr<Evolvable> best =
+      ControllerFactory::Instance().Load(ReadFile(genome_path), genome_path);
+
+  collision_avoidance::CollisionAvoidanceEnvironment::ReplayRequest request = env->DefaultReplay();
+  request.arena = o.arena;
+  if (o.duration_s) {
+    if (!(*o.duration_s > 0) || !std::isfinite(*o.duration_s))
+      throw Error(Flag("--duration"), "must be a finite time > 0");
+    request.seconds = *o.duration_s;
+  }
+  if (o.starts) {
+    if (*o.starts < 1) throw Error(Flag("--starts"), "must be >= 1");
+    request.starts = *o.starts;
+  }
+  if (o.seed) request.seed = *o.seed;
+  if (!o.arena.empty() && !fs::is_regular_file(o.arena))
+    throw Error(SourceLocation{o.arena, 0, ""}, "no such arena file");
+  std::vector<std::array<double, 3>> trace;
+  request.first_trace = &trace;
+  std::unique_ptr<robot3d::render::StateRecorder> recorder;
+  robot3d::render::RecordingFlags flags;  // outlives the recorder's set-up below
+  if (!o.video.empty()) {
+    flags.video = o.video;
+    flags.fps = o.fps;
+    flags.size = o.size;
+    // the whole arena seen from above, as the trajectory plots show it
+    const Eigen::Vector4d e = robot3d::ArenaExtent(env->world().arena());
+    const double cx = 0.5 * (e[0] + e[2]), cy = 0.5 * (e[1] + e[3]);
+    const double height = 1.1 * std::max(e[2] - e[0], e[3] - e[1]);
+    flags.camera = "fixed";
+    flags.camera_position = std::to_string(cx) + "," + std::to_string(cy - 0.15 * height) + "," +
+                            std::to_string(height);
+    flags.look_at = std::to_string(cx) + "," + std::to_string(cy) + ",0";
+    request.before_first = [&](wheeled::WheeledWorld& world) {
+      const double dt = world.tick_s() / env->settings().world.steps_per_tick;
+      try {
+        recorder = std::make_unique<robot3d::render::StateRecorder>(
+            robot3d::render::ResolveRecordingFlags(flags), dt, request.seconds);
+      } catch (const robot3d::Error& e) {
+        throw Error(Flag("--video"), e.what());
+      }
+      recorder->Observe(world.state());
+      world.set_observer([&](const robot3d::State& state) { recorder->Observe(state); });
+    };
+  }
+  nlohmann::json result = env->Replay(*best, request);
+  if (recorder) result["video_frames"] = recorder->recorder().Finish(true).video_frames;
+  if (!o.csv.empty()) WriteFile(o.csv, collision_avoidance::TrajectoryCsv(trace));
+  nlohmann::ordered_json line;
+  line["command"] = "replay-run";
+  line["run_dir"] = o.run_dir;
+  for (const auto& [key, value] : result.items()) line[key] = value;
+  WriteStdout(line.dump() + "\n");
+  return result.value("diverged", false) ? kExitDiverged : kExitOk;
+}
+
+}  // namespace evorof

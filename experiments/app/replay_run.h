@@ -1,0 +1,33 @@
+#pragma once
+// The replay command of build/bin/evorof for robot runs:
+//
+//   evorof replay-run RUN_DIR [--arena FILE] [--duration S] [--starts N] [--seed N]
+//                     [--csv FILE] [--video OUT.mp4 [--fps N] [--size WxH]]
+//
+// replays the best controller of any robot3d run directory: a collision_avoidance run from
+// random start poses (docs/applications.md), an organism run as replay-organism does
+// (docs/locomotion.md). Prints one JSON line.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace evorof {
+
+struct ReplayRunOptions {
+  std::string run_dir;
+  std::string arena;                  ///< another arena file (wheeled tasks)
+  std::optional<double> duration_s;   ///< per start; default: the run's replay_s
+  std::optional<int> starts;          ///< default: the run's replay_starts
+  std::optional<std::uint64_t> seed;  ///< of the start poses; default: the run's replay seed
+  std::string csv;                    ///< the first start's trajectory
+  std::string video;                  ///< MP4 of the first start
+  double fps = 30;
+  std::string size = "1280x720";
+};
+
+/// Runs the replay and prints its JSON line; returns the exit code (3 when it diverged).
+/// Throws evorof::Error for bad input.
+int ReplayRunCommand(const ReplayRunOptions& options);
+
+}  // namespace evorof

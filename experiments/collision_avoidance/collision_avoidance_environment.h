@@ -1,0 +1,161 @@
+#pragma once
+// Collision avoidance (the paper's application VI.A, Fig. 5): a wheeled robot
+// (an Active Wheel by default) in a maze learns to drive without touching the
+// walls and to wander, its controller seeing only its IR sensors.
+//
+// On-line and on-board (the default, mode = "on-line"): one island on the robot;
+// the robot is never reset between evaluations: each new controller takes over
+// where the previous one left the robot, first for `recovery_s` unscored (it may
+// start against a wall), then for `evaluation_s` scored. Off-line: each
+// evaluation starts from a fresh start pose drawn from the evaluation's seed in
+// the arena's free space. docs/applications.md documents the task, its fitness
+// and the outputs (collisions.csv, best/trajectory.csv, best/replay.json).
+
+#include <array>
+#include <cstdint>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "evorof/wrapper/environment.h"
+#include "experiments/wheeled/wheeled_world.h"
+
+namespace evorof::collision_avoidance {
+
+/// The [environment] keys of type = "collision_avoidance", declared once.
+struct CollisionAvoidanceSettings {
+  std::string robot = "models/activewheel.urdf";
+  std::string arena = "models/arenas/maze.arena";
+  std::string mode = "on-line";
+  double evaluation_s = 8.0;
+  double recovery_s = 2.0;
+  int starts = 1;
+  double cell_m = 0.25;
+  double replay_s = 60.0;
+  int replay_starts = 10;
+  wheeled::WheeledWorldSettings world;
+  std::int64_t seed = 1;
+
+  bool online() const { return mode == "on-line"; }
+
+  template <class Visitor>
+  void Fields(Visitor& v) {
+    v.Text("robot", robot, "a URDF path with drive wheels (continuous joints) and IR sensors");
+    v.Text("arena", arena, "the arena file (docs/robot3d.md); `\"\"`: flat ground");
+    v.Choice("mode", mode, {"on-line", "off-line"},
+             "on-line: never reset, each controller carries on from the last; off-line: each "
+             "evaluation from a random start pose");
+    v.Number("evaluation_s", evaluation_s, 0.02, 3600.0, "scored simulated time per evaluation, s");
+    v.Number("recovery_s", recovery_s, 0.0, 3600.0,
+             "on-line: unscored time of each new controller before its evaluation, s");
+    v.Integer("starts", starts, 1, 1000,
+              "off-line: drives of `evaluation_s` from as many random start poses per evaluation "
+              "(its fitness and metrics: their means; collisions: their sum)");
+    v.Number("cell_m", cell_m, 1e-3, 100.0,
+             "edge of the ground cells counted by `cells_visited`, m");
+    v.Number("replay_s", replay_s, 0.0, 36000.0,
+             "at the run's end the best controller drives this long from each replay start, s "
+             "(0: no replay)");
+    v.Integer("replay_starts", replay_starts, 1, 10000, "random start poses of the final replay");
+    world.Fields(v);
+    v.Integer("seed", seed, 0, std::numeric_limits<std::int64_t>::max(),
+              "simulator seed (ODE, IR noise, start poses); default derived from `run.seed`");
+  }
+};
+
+/// Reads the keys (the caller reads `type` and `workers` and calls Finish()).
+CollisionAvoidanceSettings ReadCollisionAvoidanceSettings(ConfigSection& config,
+                                                          const EnvironmentContext& context);
+
+/// What a controller did over one drive (an evaluation or a replay from one start).
+struct DriveReport {
+  double fitness = 0.0;  ///< mean per-tick fitness over the scored ticks
+  double speed = 0.0;    ///< means of the fitness's three factors over the scored ticks
+  double straightness = 0.0;
+  double clearance = 0.0;
+  std::int64_t collisions = 0;  ///< collision events over the whole drive
+  double minutes = 0.0;         ///< simulated time of the whole drive, min
+  double distance_m = 0.0;      ///< path length of the robot on the ground
+  int cells_visited = 0;        ///< distinct cell_m x cell_m ground cells its position visited
+  double exploration = 0.0;     ///< min(1, cells_visited * cell_m / distance_m)
+  bool diverged = false;
+  double collisions_per_min() const {
+    return minutes > 0 ? static_cast<double>(collisions) / minutes : 0.0;
+  }
+};
+
+class CollisionAvoidanceEnvironment : public SingleAgentEnvironment {
+ public:
+  /// Loads the robot and the arena; throws evorof::Error naming the key when they do not fit.
+  CollisionAvoidanceEnvironment(CollisionAvoidanceSettings settings, std::string file = "");
+  ~CollisionAvoidanceEnvironment() override;
+
+  std::string type() const override { return "collision_avoidance"; }
+  /// inputs: the robot's IR activations (1 - distance / range) in model order; outputs: left
+  /// and right wheel speed in [-1, 1]
+  ControllerShape shape() const override;
+  EpisodeRecord RunEpisode(Evolvable& controller, std::uint64_t seed) override;
+  std::vector<std::string> metric_names() const override;
+  std::string default_fitness() const override { return "reported"; }
+  bool carries_state() const override { return settings_.online(); }
+  /// collisions.csv is not continued from a checkpoint yet: runs start anew
+  bool resumable() const override { return false; }
+  void BeginRun(const std::string& run_directory) override;
+  void EpisodeFinished(std::int64_t generation, const EpisodeRecords& records) override;
+  nlohmann::json FinishRun(std::span<Evolvable* const> best,
+                           const std::string& run_directory) override;
+
+  /// The fitness of one tick (docs/applications.md): V (1 - sqrt(dV)) (1 - i) with V the
+  /// robot's forward ground speed as a fraction of its top speed (clamped to [0, 1]), dV half
+  /// the difference of the measured left and right wheel speeds (fractions of the wheel speed)
+  /// and i the largest IR activation.
+  static double TickFitness(double forward, double difference, double max_ir,
+                            double* speed = nullptr, double* straightness = nullptr,
+                            double* clearance = nullptr);
+
+  /// `controller` drives for `seconds` in the world as it is; scored after `unscored_s`.
+  /// `trace` (when given) gets t, x, y of every tick.
+  DriveReport Drive(Evolvable& controller, double unscored_s, double seconds,
+                    std::vector<std::array<double, 3>>* trace = nullptr);
+  /// What the replay test drives (docs/applications.md).
+  struct ReplayRequest {
+    std::string arena;  ///< an arena file; `""`: this environment's
+    double seconds = 60.0;
+    int starts = 10;
+    std::uint64_t seed = 1;  ///< of the start poses and the simulator
+    std::vector<std::array<double, 3>>* first_trace = nullptr;  ///< t, x, y of the first start
+    /// called with the world, placed at the first start, before it drives (e.g. a recorder)
+    std::function<void(wheeled::WheeledWorld&)> before_first;
+  };
+  /// The replay test of `controller`: `starts` drives of `seconds` from random free start
+  /// poses drawn from the seed, in a world of its own. Returns the JSON of replay-run.
+  nlohmann::json Replay(Evolvable& controller, const ReplayRequest& request) const;
+  /// The request FinishRun makes (best/replay.json): replay_s, replay_starts, and a seed
+  /// derived from the environment's.
+  ReplayRequest DefaultReplay() const;
+
+  const CollisionAvoidanceSettings& settings() const { return settings_; }
+  wheeled::WheeledWorld& world() { return *world_; }
+
+ private:
+  CollisionAvoidanceSettings settings_;
+  std::string file_;
+  std::unique_ptr<wheeled::WheeledWorld> world_;
+  double life_s_ = 0.0;  ///< on-line: simulated time since the run began
+  std::ofstream collisions_csv_;
+  std::string collisions_path_;
+  std::int64_t evaluations_ = 0;
+};
+
+/// A trace of t, x, y as the CSV of best/trajectory.csv (columns t, com.x, com.y: what
+/// tools/plot_trajectory reads).
+std::string TrajectoryCsv(const std::vector<std::array<double, 3>>& trace);
+
+/// Registers "collision_avoidance".
+void RegisterCollisionAvoidanceEnvironment(EnvironmentRegistry& registry);
+
+}  // namespace evorof::collision_avoidance

@@ -1,0 +1,175 @@
+#include "experiments/wheeled/wheeled_world.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "evorof/common/error.h"
+#include "robot3d/common/error.h"
+#include "robot3d/model/descriptors.h"
+#include "robot3d/model/model.h"
+#include "robot3d/sim/arena.h"
+#include "robot3d/sim/state.h"
+
+namespace evorof::wheeled {
+namespace {
+
+double Clamp(double u) { return std::isfinite(u) ? std::clamp(u, -1.0, 1.0) : 0.0; }
+
+constexpr double kMargin = 0.02;  // m between a start pose's footprint and anything else
+
+}  // namespace
+
+WheeledWorld::WheeledWorld(const std::vector<std::string>& robot_files,
+                           const std::string& arena_file, const WheeledWorldSettings& settings,
+                           std::uint64_t seed, const std::string& file)
+    : settings_(settings) {
+  const SourceLocation robot_key{file, 0, "environment.robot"};
+  std::vector<robot3d::RobotPlacement> placements;
+  robots_.resize(robot_files.size());
+  for (std::size_t k = 0; k < robot_files.size(); ++k) {
+    Robot& r = robots_[k];
+    try {
+      r.model = std::make_unique<robot3d::Model>(robot3d::LoadModel(robot_files[k]));
+    } catch (const robot3d::Error& e) {
+      throw Error(robot_key, e.what());
+    }
+    r.wheels = robot3d::FindWheels(*r.model);
+    const std::string problem = r.wheels.Problem(robot_files[k]);
+    if (!problem.empty()) throw Error(robot_key, problem);
+    // one speed scale for every wheel, so that equal outputs drive straight
+    r.max_speed = settings.wheel_speed_rad_s;
+    for (const robot3d::Wheel& w : r.wheels.wheels) {
+      if (settings.wheel_speed_rad_s > 0) break;
+      if (!(w.max_speed > 0))
+        throw Error(SourceLocation{file, 0, "environment.wheel_speed_rad_s"},
+                    "joint '" + r.model->joints[static_cast<std::size_t>(w.joint)].name + "' of " +
+                        robot_files[k] + " has no velocity limit: give the wheel speed");
+      r.max_speed = r.max_speed > 0 ? std::min(r.max_speed, w.max_speed) : w.max_speed;
+    }
+    const robot3d::MorphologyDescriptors d = robot3d::Describe(*r.model);
+    r.radius = 0.5 * std::hypot(d.Get("bbox_x_m"), d.Get("bbox_y_m"));
+    // side by side until placed
+    placements.push_back(
+        robot3d::RobotPlacement::OnGround(*r.model, 0.0, -0.5 * static_cast<double>(k)));
+  }
+  robot3d::SimOptions options;
+  options.iterations = settings.iterations;
+  options.seed = seed;
+  if (!arena_file.empty()) {
+    try {
+      options.arena = robot3d::LoadArenaFile(arena_file);
+    } catch (const robot3d::Error& e) {
+      throw Error(SourceLocation{file, 0, "environment.arena"}, e.what());
+    }
+  }
+  state_ = std::make_unique<robot3d::State>(placements, options);
+  // each robot's top speed, alone on open flat ground
+  for (std::size_t k = 0; k < robots_.size(); ++k) {
+    Robot& r = robots_[k];
+    robot3d::SimOptions open;
+    open.iterations = settings.iterations;
+    open.seed = seed;
+    robot3d::State alone({robot3d::RobotPlacement::OnGround(*r.model, 0, 0)}, open);
+    const auto ticks = static_cast<long>(std::lround(1.0 / tick_s()));
+    Eigen::Vector2d start = Eigen::Vector2d::Zero();
+    for (long t = 0; t < 2 * ticks && !alone.diverged(); ++t) {
+      if (t == ticks) start = robot3d::ReadGroundPose(alone, 0, r.wheels.module).position;
+      robot3d::DriveWheels(alone, 0, r.wheels, r.max_speed, r.max_speed);
+      for (int s = 0; s < settings.steps_per_tick; ++s) robot3d::Step(alone, settings.physics_dt_s);
+    }
+    const Eigen::Vector2d end = robot3d::ReadGroundPose(alone, 0, r.wheels.module).position;
+    r.top_speed = (end - start).norm() / (static_cast<double>(ticks) * tick_s());
+    if (!(r.top_speed > 1e-4))
+      throw Error(robot_key, robot_files[k] + ": its wheels do not move it on flat ground");
+  }
+}
+
+WheeledWorld::~WheeledWorld() = default;
+
+const robot3d::Arena& WheeledWorld::arena() const { return state_->options().arena; }
+
+int WheeledWorld::ir_sensors(int robot) const {
+  return static_cast<int>(robots_[static_cast<std::size_t>(robot)].model->ir_sensors.size());
+}
+
+void WheeledWorld::Sense() { state_->BeginControlTick(); }
+
+void WheeledWorld::ReadIr(int robot, std::span<double> out) const {
+  const robot3d::Model& m = *robots_[static_cast<std::size_t>(robot)].model;
+  for (std::size_t s = 0; s < m.ir_sensors.size(); ++s) {
+    out[s] = 1.0 - state_->ir_distance(robot, static_cast<int>(s)) / m.ir_sensors[s].range;
+  }
+}
+
+void WheeledWorld::Drive(int robot, double left, double right) {
+  const Robot& r = robots_[static_cast<std::size_t>(robot)];
+  robot3d::DriveWheels(*state_, robot, r.wheels, Clamp(left) * r.max_speed,
+                       Clamp(right) * r.max_speed);
+}
+
+std::pair<double, double> WheeledWorld::WheelSpeeds(int robot) const {
+  const Robot& r = robots_[static_cast<std::size_t>(robot)];
+  double left = 0, right = 0;
+  int n_left = 0, n_right = 0;
+  for (const robot3d::Wheel& w : r.wheels.wheels) {
+    const double v = w.forward * state_->JointVelocity(robot, w.joint);
+    if (w.side >= 0) left += v, ++n_left;
+    if (w.side <= 0) right += v, ++n_right;
+  }
+  return {left / std::max(1, n_left) / r.max_speed, right / std::max(1, n_right) / r.max_speed};
+}
+
+void WheeledWorld::Tick() {
+  for (int k = 0; k < settings_.steps_per_tick && !state_->diverged(); ++k) {
+    robot3d::Step(*state_, settings_.physics_dt_s);
+    if (observer_) observer_(*state_);
+  }
+}
+
+robot3d::GroundPose WheeledWorld::Pose(int robot) const {
+  return robot3d::ReadGroundPose(*state_, robot,
+                                 robots_[static_cast<std::size_t>(robot)].wheels.module);
+}
+
+double WheeledWorld::ForwardSpeed(int robot) const {
+  const robot3d::GroundPose pose = Pose(robot);
+  const robot3d::ImuReading imu =
+      state_->Imu(robot, robots_[static_cast<std::size_t>(robot)].wheels.module);
+  return imu.linear_velocity.head<2>().dot(
+      Eigen::Vector2d(std::cos(pose.heading), std::sin(pose.heading)));
+}
+
+bool WheeledWorld::Upright(int robot) const {
+  const robot3d::ImuReading imu =
+      state_->Imu(robot, robots_[static_cast<std::size_t>(robot)].wheels.module);
+  return (imu.orientation * Eigen::Vector3d::UnitZ()).z() > 0.5;
+}
+
+robot3d::GroundPose WheeledWorld::RandomFreePose(
+    int robot, Rng& rng, std::span<const robot3d::GroundPose> others) const {
+  const robot3d::Arena& a = arena();
+  const Eigen::Vector4d extent = robot3d::ArenaExtent(a);
+  const double r = radius(robot);
+  for (int attempt = 0; attempt < 10000; ++attempt) {
+    const Eigen::Vector2d p(rng.Uniform(extent[0], extent[2]), rng.Uniform(extent[1], extent[3]));
+    const double heading = rng.Uniform(-std::numbers::pi, std::numbers::pi);
+    if (robot3d::ObstacleClearance(a, p) < r + kMargin) continue;
+    bool apart = true;
+    for (std::size_t k = 0; k < others.size(); ++k)
+      apart = apart && (others[k].position - p).norm() >= r + radius(static_cast<int>(k)) + kMargin;
+    if (apart) return {p, heading};
+  }
+  throw Error(SourceLocation{a.file.empty() ? std::string("the arena") : a.file, 0, ""},
+              "no free space for a robot of radius " + std::to_string(r) + " m");
+}
+
+void WheeledWorld::Place(std::span<const robot3d::GroundPose> poses) {
+  for (std::size_t k = 0; k < poses.size() && k < robots_.size(); ++k) {
+    const robot3d::RobotPlacement p = robot3d::RobotPlacement::OnGround(
+        *robots_[k].model, poses[k].position.x(), poses[k].position.y(), poses[k].heading);
+    state_->Place(static_cast<int>(k), p.position, p.heading_rad);
+  }
+}
+
+}  // namespace evorof::wheeled

@@ -1,0 +1,173 @@
+// The collision_avoidance environment (docs/applications.md): the fitness of a
+// tick against hand-computed values, start poses in free space, a drive with
+// hand-written controllers (collisions, distance, cells), on-line continuity,
+// the run's files, and bad input.
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <toml++/toml.h>
+
+#include "evorof/common/error.h"
+#include "evorof/common/options.h"
+#include "evorof/engine/experiment.h"
+#include "experiments/collision_avoidance/collision_avoidance_environment.h"
+#include "robot3d/sim/arena.h"
+#include "robot3d/sim/state.h"
+#include "tests/common/docs_block.h"
+#include "tests/common/error_of.h"
+#include "tests/common/function_controller.h"
+
+namespace evorof::collision_avoidance {
+namespace {
+
+using test_support::ErrorOf;
+using testing::FunctionController;
+
+void Register() {
+  static const bool registered = [] {
+    RegisterCollisionAvoidanceEnvironment(EnvironmentRegistry::Instance());
+    return true;
+  }();
+  (void)registered;
+}
+
+Experiment Build(const std::string& environment_keys) {
+  Register();
+  const toml::table table = toml::parse("[environment]\ntype = 'collision_avoidance'\n" +
+                                        environment_keys + "\n[stop]\nmax_evaluations = 10\n");
+  return BuildExperiment(table, "ca.toml", FactoryControllers(), FactoryLoader());
+}
+
+CollisionAvoidanceEnvironment& Env(Experiment& e) {
+  return dynamic_cast<CollisionAvoidanceEnvironment&>(*e.wrapper->environment());
+}
+
+FunctionController Wheels(const ControllerShape& shape, double left, double right) {
+  return FunctionController(shape, [=](auto, std::span<double> out) {
+    out[0] = left;
+    out[1] = right;
+  });
+}
+
+TEST(CollisionAvoidance, TickFitnessByHand) {
+  double v = 0, s = 0, c = 0;
+  EXPECT_DOUBLE_EQ(CollisionAvoidanceEnvironment::TickFitness(1.0, 0.0, 0.0), 1.0);
+  // V 0.5, dV = 0.5 / 2 = 0.25 (sqrt 0.5), i 0.2: 0.5 * 0.5 * 0.8
+  EXPECT_DOUBLE_EQ(CollisionAvoidanceEnvironment::TickFitness(0.5, 0.5, 0.2, &v, &s, &c), 0.2);
+  EXPECT_DOUBLE_EQ(v, 0.5);
+  EXPECT_DOUBLE_EQ(s, 0.5);
+  EXPECT_DOUBLE_EQ(c, 0.8);
+  EXPECT_EQ(CollisionAvoidanceEnvironment::TickFitness(-0.7, 0.0, 0.0), 0.0);         // backwards
+  EXPECT_EQ(CollisionAvoidanceEnvironment::TickFitness(1.0, 2.0, 0.0), 0.0);          // spinning
+  EXPECT_EQ(CollisionAvoidanceEnvironment::TickFitness(1.0, 0.0, 1.0), 0.0);          // touching
+  EXPECT_DOUBLE_EQ(CollisionAvoidanceEnvironment::TickFitness(1.3, 0.0, -1.0), 1.0);  // clamped
+}
+
+TEST(CollisionAvoidance, ShapeIsTheIrSensorsAndTwoWheels) {
+  Experiment e = Build("");
+  EXPECT_EQ(Env(e).shape().inputs, 12);  // the Active Wheel's front and back IR sensors
+  EXPECT_EQ(Env(e).shape().outputs, 2);
+  EXPECT_NEAR(Env(e).shape().tick_s, 0.02, 1e-12);
+  EXPECT_TRUE(Env(e).carries_state());  // on-line by default
+  Experiment off = Build("mode = 'off-line'");
+  EXPECT_FALSE(Env(off).carries_state());
+}
+
+TEST(CollisionAvoidance, StartPosesAreInFreeSpace) {
+  Experiment e = Build("");
+  wheeled::WheeledWorld& world = Env(e).world();
+  const robot3d::Arena& arena = world.arena();
+  const Eigen::Vector4d extent = robot3d::ArenaExtent(arena);
+  Rng rng(7), again(7);
+  for (int k = 0; k < 200; ++k) {
+    const robot3d::GroundPose p = world.RandomFreePose(0, rng);
+    EXPECT_GE(robot3d::ObstacleClearance(arena, p.position), world.radius(0) + 0.02);
+    EXPECT_GE(p.position.x(), extent[0]);
+    EXPECT_LE(p.position.y(), extent[3]);
+    const robot3d::GroundPose q = world.RandomFreePose(0, again);
+    EXPECT_EQ(p.position, q.position);  // the same seed, the same poses
+  }
+  // the top speed is measured: the URDF's 12 rad/s on 0.03 m wheels at 20 iterations
+  EXPECT_NEAR(world.top_speed(0), 0.03 * 12.0, 0.05 * 0.36);
+}
+
+TEST(CollisionAvoidance, DrivingIntoAWallCollidesOnceAndScoresLittle) {
+  // open ground with one smooth wall 0.5 m ahead of a robot placed at the origin facing +x
+  // (on a wall of friction 1 the Active Wheel's front wheels climb it and bounce)
+  const std::string arena = std::filesystem::temp_directory_path() / "ca_wall.arena";
+  std::ofstream(arena) << "obstacle_friction 0.1\nwall 0.5 -2 0.5 2 0.2 0.05\n";
+  Experiment e = Build("arena = '" + arena + "'\nwheel_speed_rad_s = 8.0");
+  CollisionAvoidanceEnvironment& env = Env(e);
+  const robot3d::GroundPose origin{Eigen::Vector2d(0, 0), 0.0};
+  env.world().Place({&origin, 1});
+  FunctionController straight = Wheels(env.shape(), 1.0, 1.0);
+  const DriveReport d = env.Drive(straight, 0.0, 6.0);
+  EXPECT_EQ(d.collisions, 1);  // it hits the wall and keeps pushing: one event
+  EXPECT_NEAR(d.collisions_per_min(), 10.0, 1e-9);
+  EXPECT_GT(d.distance_m, 0.3);
+  EXPECT_LT(d.distance_m, 0.5);
+  EXPECT_LT(d.fitness, 0.2);
+  // on-line, the next controller starts where this one left the robot: against the wall
+  const robot3d::GroundPose at_wall = env.world().Pose(0);
+  FunctionController reverse = Wheels(env.shape(), -1.0, -1.0);
+  const DriveReport back = env.Drive(reverse, 0.0, 1.0);
+  EXPECT_EQ(back.collisions, 0);
+  EXPECT_LT(env.world().Pose(0).position.x(), at_wall.position.x() - 0.1);
+  EXPECT_LT(back.fitness, 0.05);  // backwards earns nothing (but the rebound)
+  std::filesystem::remove(arena);
+}
+
+TEST(CollisionAvoidance, DrivingStraightOnOpenGroundVisitsACellPerQuarterMetre) {
+  Experiment e = Build("arena = ''\nwheel_speed_rad_s = 8.0\ncell_m = 0.25");
+  CollisionAvoidanceEnvironment& env = Env(e);
+  const robot3d::GroundPose origin{Eigen::Vector2d(0.01, 0.01), 0.0};
+  env.world().Place({&origin, 1});
+  FunctionController straight = Wheels(env.shape(), 1.0, 1.0);
+  const DriveReport d = env.Drive(straight, 0.0, 5.0);
+  // 5 s at 0.24 m/s: about 1.2 m along x, five cells
+  EXPECT_NEAR(d.distance_m, 1.2, 0.1);
+  EXPECT_NEAR(d.cells_visited, 1 + std::floor((0.01 + d.distance_m) / 0.25), 1);
+  EXPECT_EQ(d.collisions, 0);
+  EXPECT_GT(d.fitness, 0.9);  // full speed, straight, nothing in range: about 1
+  // turning on the spot: no speed, no fitness, one cell
+  FunctionController spin = Wheels(env.shape(), 1.0, -1.0);
+  const DriveReport s = env.Drive(spin, 0.0, 3.0);
+  EXPECT_LT(s.fitness, 0.05);
+  EXPECT_LE(s.cells_visited, 2);
+}
+
+// the keys table of docs/applications.md is made from the one declaration, and every key
+// the environment reads is in it
+TEST(CollisionAvoidance, KeysTableIsTheDeclaration) {
+  CollisionAvoidanceSettings defaults;
+  const std::string table = FieldsMarkdown(defaults);
+  EXPECT_EQ(testing::DocsBlock("docs/applications.md", "collision_avoidance"), table)
+      << "paste this table into docs/applications.md:\n"
+      << table;
+  Experiment e = Build("");
+  for (auto&& [key, value] : *e.resolved["environment"].as_table()) {
+    if (key.str() == "type" || key.str() == "workers") continue;
+    EXPECT_NE(table.find("| `" + std::string(key.str()) + "` |"), std::string::npos) << key.str();
+  }
+}
+
+TEST(CollisionAvoidance, BadInputNamesTheKey) {
+  EXPECT_NE(ErrorOf<Error>([] {
+              Build("robot = 'morphologies/caterpillar.urdf'");
+            }).find("ca.toml: environment.robot"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf<Error>([] { Build("mode = 'sometimes'"); }).find("environment.mode"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf<Error>([] { Build("arena = 'no/such.arena'"); }).find("environment.arena"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf<Error>([] { Build("evaluation_s = 0"); }).find("environment.evaluation_s"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace evorof::collision_avoidance
