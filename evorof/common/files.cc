@@ -53,4 +53,14 @@ void WriteStdout(const std::string& text) {
   if (const int failure = WriteAll(stdout, text); failure != 0) throw WriteError("stdout", failure);
 }
 
+void WriteStderr(const std::string& text) {
+  if (const int failure = WriteAll(stderr, text); failure != 0) throw WriteError("stderr", failure);
+}
+
+void CheckStdout() {
+  errno = 0;
+  if (std::fflush(stdout) != 0 || std::ferror(stdout) != 0)
+    throw WriteError("stdout", errno != 0 ? errno : EIO);
+}
+
 }  // namespace evorof

@@ -22,4 +22,11 @@ void WriteFile(const std::string& path, const std::string& text);
 /// Writes `text` to stdout and flushes it. Throws WriteError naming "stdout".
 void WriteStdout(const std::string& text);
 
+/// Writes `text` to stderr (unbuffered). Throws WriteError naming "stderr".
+void WriteStderr(const std::string& text);
+
+/// Flushes stdout and throws WriteError naming "stdout" if that or any earlier write to it
+/// (printf and the like) failed: the check after output printed piece by piece.
+void CheckStdout();
+
 }  // namespace evorof

@@ -1,5 +1,6 @@
 #include "robot3d/app/commands.h"
 
+#include <cerrno>
 #include <charconv>
 #include <chrono>
 #include <cmath>
@@ -14,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "evorof/common/error.h"
+#include "evorof/common/files.h"
 #include "robot3d/actuation/servo.h"
 #include "robot3d/actuation/wheels.h"
 #include "robot3d/common/error.h"
@@ -30,29 +32,45 @@ LoadOptions PackageOptions(const std::vector<std::string>& packages, bool strict
   return options;
 }
 
-// a CSV of shortest round-trip numbers, written through a large buffer
+// a CSV of shortest round-trip numbers, written through a large buffer; every write, the flush
+// and the close are checked (evorof::WriteError "cannot write FILE: reason")
 class CsvWriter {
  public:
-  explicit CsvWriter(const std::string& path) : file_(std::fopen(path.c_str(), "w")) {
-    if (file_ == nullptr)
-      throw Error(SourceLocation{path, 0, "--csv"}, "cannot write the CSV file");
+  explicit CsvWriter(const std::string& path) : path_(path), file_(std::fopen(path.c_str(), "w")) {
+    if (file_ == nullptr) throw evorof::WriteError(path_, errno);
     std::setvbuf(file_, nullptr, _IOFBF, 1 << 16);
   }
+  CsvWriter(const CsvWriter&) = delete;
+  CsvWriter& operator=(const CsvWriter&) = delete;
   ~CsvWriter() {
     if (file_) std::fclose(file_);
   }
-  void Text(const std::string& text) { std::fputs(text.c_str(), file_); }
+  void Text(const std::string& text) { Put(text.data(), text.size()); }
   void Number(double value, bool first) {
     char buffer[40];
     char* p = buffer;
     if (!first) *p++ = ',';
     p = std::to_chars(p, buffer + sizeof(buffer), value).ptr;
-    std::fwrite(buffer, 1, static_cast<std::size_t>(p - buffer), file_);
+    Put(buffer, static_cast<std::size_t>(p - buffer));
   }
-  void EndRow() { std::fputc('\n', file_); }
-  void Flush() { std::fflush(file_); }
+  void EndRow() { Put("\n", 1); }
+  // flushes and closes the file; a failure of either is a write error
+  void Close() {
+    errno = 0;
+    int failure = std::fflush(file_) != 0 ? (errno != 0 ? errno : EIO) : 0;
+    if (std::fclose(file_) != 0 && failure == 0) failure = errno != 0 ? errno : EIO;
+    file_ = nullptr;
+    if (failure != 0) throw evorof::WriteError(path_, failure);
+  }
 
  private:
+  void Put(const char* data, std::size_t size) {
+    errno = 0;
+    if (std::fwrite(data, 1, size, file_) != size)
+      throw evorof::WriteError(path_, errno != 0 ? errno : EIO);
+  }
+
+  std::string path_;
   std::FILE* file_;
 };
 
@@ -290,10 +308,9 @@ int Run(const RunSettings& s, bool bench) {
   const double cpu = ThreadSeconds() - cpu_start;
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
-  if (csv) csv->Flush();
+  if (csv) csv->Close();
   const render::RecordingSummary recording = recorder.Finish(state);
-  for (const std::string& note : recording.notes)
-    std::fprintf(stderr, "robot3d: %s\n", note.c_str());
+  for (const std::string& note : recording.notes) evorof::WriteStderr("robot3d: " + note + "\n");
   auto displacement = [&](std::size_t k) {
     const Eigen::Vector3d d = state.CenterOfMass(static_cast<int>(k)) - robots[k].start;
     return std::isfinite(d.x() + d.y() + d.z()) ? nlohmann::json{d.x(), d.y(), d.z()}
@@ -343,11 +360,12 @@ int Run(const RunSettings& s, bool bench) {
   summary["diverged"] = state.diverged();
   if (state.diverged()) {
     summary["divergence"] = state.divergence();
-    std::fprintf(stderr, "robot3d: %s: simulation diverged at t = %.4f s: %s\n",
-                 s.morphologies[0].c_str(), state.time(), state.divergence().c_str());
+    char time[32];
+    std::snprintf(time, sizeof(time), "%.4f", state.time());
+    evorof::WriteStderr("robot3d: " + s.morphologies[0] + ": simulation diverged at t = " + time +
+                        " s: " + state.divergence() + "\n");
   }
-  std::printf("%s\n", summary.dump().c_str());
-  std::fflush(stdout);
+  evorof::WriteStdout(summary.dump() + "\n");
   return state.diverged() ? evorof::kExitDiverged : evorof::kExitOk;
 }
 
@@ -402,6 +420,7 @@ int Check(const std::string& morphology, const std::vector<std::string>& package
   for (const auto& [name, value] : descriptors.values) summary["descriptors"][name] = value;
   summary["valid"] = true;
   std::printf("%s\n", summary.dump().c_str());
+  evorof::CheckStdout();
   return evorof::kExitOk;
 }
 

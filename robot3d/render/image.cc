@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "evorof/common/files.h"
 #include "robot3d/common/error.h"
 
 namespace robot3d::render {
@@ -193,12 +194,23 @@ void WritePng(const std::string& path, const Image& image) {
   png.width = static_cast<png_uint_32>(image.width());
   png.height = static_cast<png_uint_32>(image.height());
   png.format = PNG_FORMAT_RGB;
-  if (png_image_write_to_file(&png, path.c_str(), 0, image.data(), image.width() * 3, nullptr) ==
-      0) {
-    const std::string reason = png.message[0] != '\0' ? png.message : "write failed";
-    png_image_free(&png);
-    throw Error("cannot write PNG '" + path + "': " + reason);
+  // encoded in memory, then written by the checked writer ("cannot write FILE: reason")
+  png_alloc_size_t size = 0;
+  std::string encoded;
+  bool ok =
+      png_image_write_get_memory_size(png, size, 0, image.data(), image.width() * 3, nullptr) != 0;
+  if (ok) {
+    encoded.resize(size);
+    ok = png_image_write_to_memory(&png, encoded.data(), &size, 0, image.data(), image.width() * 3,
+                                   nullptr) != 0;
   }
+  if (!ok) {
+    const std::string reason = png.message[0] != '\0' ? png.message : "encoding failed";
+    png_image_free(&png);
+    throw Error("PNG '" + path + "': " + reason);
+  }
+  encoded.resize(size);
+  evorof::WriteFile(path, encoded);
 }
 
 Image ReadPng(const std::string& path) {

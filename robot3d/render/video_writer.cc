@@ -223,7 +223,8 @@ void VideoWriter::Write(const Image& frame) {
                 [&] { return failed_ || static_cast<int>(queue_.size()) < options_.queue_frames; });
   if (failed_) {
     lock.unlock();
-    throw Error("video '" + path_ + "': ffmpeg stopped (" + failure_ + "): " + FfmpegMessage());
+    throw Error("cannot write " + path_ + ": ffmpeg stopped (" + failure_ +
+                "): " + FfmpegMessage());
   }
   std::vector<std::uint8_t> buffer;
   if (!spare_.empty()) {
@@ -315,7 +316,7 @@ void VideoWriter::Finish(bool throw_errors) {
                 " frame(s) written; a video needs at least 2 (lengthen the run or raise the fps)");
   }
   if (failed_ || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    throw Error("video '" + path_ + "': ffmpeg failed" +
+    throw Error("cannot write " + path_ + ": ffmpeg failed" +
                 (WIFEXITED(status) ? " (exit " + std::to_string(WEXITSTATUS(status)) + ")"
                                    : std::string(" (killed by a signal)")) +
                 ": " + message);

@@ -1,5 +1,9 @@
 #include "evorof/common/files.h"
 
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -38,6 +42,29 @@ TEST(FilesTest, FailedWritesNameTheFileAndTheReason) {
             "cannot write /dev/full: No space left on device");
   EXPECT_EQ(ErrorOf<Error>([] { WriteFileAtomically("/no/such/dir/summary.json", "{}"); }),
             "cannot write /no/such/dir/summary.json: No such file or directory");
+}
+
+// output printed piece by piece to a full stdout: CheckStdout reports it (in a child process,
+// whose stdout is /dev/full)
+TEST(FilesTest, CheckStdoutReportsAFailedPrintf) {
+  std::fflush(stdout);
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    if (std::freopen("/dev/full", "w", stdout) == nullptr) _exit(10);
+    std::printf("a line\n");
+    try {
+      CheckStdout();
+    } catch (const Error& e) {
+      _exit(std::string(e.what()) == "cannot write stdout: No space left on device" ? 0 : 11);
+    }
+    _exit(12);
+  }
+  int status = 0;
+  ASSERT_EQ(waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+  EXPECT_NO_THROW(CheckStdout());
 }
 
 }  // namespace

@@ -162,6 +162,27 @@ expect_bad "far fused link, run" "far.urdf:1: joint 'j'/origin: origin x 1e+30" 
 "$bin" run morphologies/caterpillar.urdf --seed -1 --duration 0.1 >/dev/null 2>"$tmp/seed.err"; rc=$?
 [ $rc -eq 2 ] && grep -q -- "--seed: Value -1 not in range" "$tmp/seed.err" || say "--seed -1: exit $rc"
 
+# every output write checked: the CSV (each write, the flush, the close), the summary on
+# stdout, check's printing, PNG and video outputs: exit 2, one line "cannot write FILE: reason"
+expect_bad "csv to a full device" "cannot write /dev/full: No space left on device" \
+  run morphologies/caterpillar.urdf --duration 1 --csv /dev/full
+expect_bad "csv to a missing directory" "cannot write $tmp/no/dir.csv: No such file or directory" \
+  run morphologies/caterpillar.urdf --duration 0.1 --csv "$tmp/no/dir.csv"
+for command in "run morphologies/caterpillar.urdf --duration 0.1" "check morphologies/caterpillar.urdf"; do
+  "$bin" $command >/dev/full 2>"$tmp/full.err"; rc=$?
+  [ $rc -eq 2 ] && [ "$(cat "$tmp/full.err")" = "robot3d: cannot write stdout: No space left on device" ] \
+    || say "$command >/dev/full: exit $rc: $(cat "$tmp/full.err")"
+done
+expect_bad "filmstrip to a full device" "cannot write /dev/full: No space left on device" \
+  run morphologies/caterpillar.urdf --duration 0.2 --filmstrip /dev/full --every 0.1 --size 64x48
+if command -v ffmpeg >/dev/null; then
+  # (stderr also holds the render progress lines)
+  "$bin" run morphologies/caterpillar.urdf --duration 0.5 --video /dev/full --size 64x48 \
+    >/dev/null 2>"$tmp/video.err"; rc=$?
+  [ $rc -eq 2 ] && tail -n 1 "$tmp/video.err" | grep -q "^robot3d: cannot write /dev/full: ffmpeg failed" \
+    || say "video to a full device: exit $rc: $(tail -n 1 "$tmp/video.err")"
+fi
+
 # divergence: without ground the organism falls past the 1 km guard (exit 3)
 write void.arena "ground none"
 "$bin" run morphologies/caterpillar.urdf --arena "$tmp/void.arena" --duration 20 --csv "$tmp/d.csv" \

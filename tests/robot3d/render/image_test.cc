@@ -143,8 +143,12 @@ TEST(PngTest, RoundTripsExactly) {
 
 TEST(PngTest, UnwritableAndUnreadablePathsAreErrors) {
   const Image image(16, 16);
-  const std::string message = ErrorOf([&] { WritePng("/nonexistent-dir/x/a.png", image); });
-  EXPECT_THAT(message, HasSubstr("cannot write PNG '/nonexistent-dir/x/a.png'"));
+  // a failed write is the project's write error, "cannot write FILE: reason"
+  const auto WriteErrorOf = &test_support::ErrorOf<evorof::Error>;
+  const std::string message = WriteErrorOf([&] { WritePng("/nonexistent-dir/x/a.png", image); });
+  EXPECT_EQ(message, "cannot write /nonexistent-dir/x/a.png: No such file or directory");
+  EXPECT_EQ(WriteErrorOf([&] { WritePng("/dev/full", image); }),
+            "cannot write /dev/full: No space left on device");
   EXPECT_EQ(message.find('\n'), std::string::npos);
   EXPECT_THAT(ErrorOf([&] { ReadPng("/nonexistent-dir/a.png"); }), HasSubstr("cannot read PNG"));
   EXPECT_THAT(ErrorOf([&] { WritePng("/tmp/empty.png", Image()); }), HasSubstr("empty"));

@@ -234,6 +234,7 @@ TEST(VideoWriterTest, FfmpegFailingIsReportedNotACrash) {
     for (int k = 0; k < 200; ++k) video.Write(Frame({320, 240}, k));
     video.Close();
   });
+  EXPECT_THAT(message, HasSubstr("cannot write " + (dir / "v.mp4").string() + ": ffmpeg"));
   EXPECT_THAT(message, HasSubstr("Unknown encoder libx264"));
   std::filesystem::remove_all(dir);
 }
