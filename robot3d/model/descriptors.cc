@@ -1,6 +1,7 @@
 #include "robot3d/model/descriptors.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -126,38 +127,83 @@ double CoveredHeight(const std::vector<Box>& boxes, double x, double y) {
   return height;
 }
 
-// exact volume of the union of boxes (ground-plane cells between box faces, z spans merged)
+// exact volume of the union of boxes (ground-plane cells between box faces, z spans merged).
+// A sweep along x keeps the boxes over the current x cell and visits only the y cells they
+// span: the cells and the sum in the same order as visiting every cell (the skipped ones add
+// nothing), in about O(n log n) for organisms that are not one dense block.
 double UnionVolume(std::vector<Box> boxes) {
   std::erase_if(boxes, [](const Box& b) { return b.isEmpty(); });
   const std::vector<double> xs = Faces(boxes, 0), ys = Faces(boxes, 1);
+  std::vector<double> y_middle;
+  for (std::size_t j = 0; j + 1 < ys.size(); ++j) y_middle.push_back(0.5 * (ys[j] + ys[j + 1]));
+  std::sort(boxes.begin(), boxes.end(),
+            [](const Box& a, const Box& b) { return a.min().x() < b.min().x(); });
+  std::vector<Box> over;  // the boxes whose x range holds the current cell's middle
+  std::vector<std::pair<std::size_t, std::size_t>> spans;  // their y cell ranges [first, end)
+  std::size_t next = 0;
   double volume = 0.0;
   for (std::size_t i = 0; i + 1 < xs.size(); ++i) {
-    for (std::size_t j = 0; j + 1 < ys.size(); ++j) {
-      const double height =
-          CoveredHeight(boxes, 0.5 * (xs[i] + xs[i + 1]), 0.5 * (ys[j] + ys[j + 1]));
-      volume += (xs[i + 1] - xs[i]) * (ys[j + 1] - ys[j]) * height;
+    const double x = 0.5 * (xs[i] + xs[i + 1]);
+    while (next < boxes.size() && boxes[next].min().x() <= x) over.push_back(boxes[next++]);
+    std::erase_if(over, [x](const Box& b) { return !(x <= b.max().x()); });
+    spans.clear();
+    for (const Box& b : over) {
+      const auto first = std::lower_bound(y_middle.begin(), y_middle.end(), b.min().y());
+      const auto end = std::upper_bound(y_middle.begin(), y_middle.end(), b.max().y());
+      if (first < end) spans.emplace_back(first - y_middle.begin(), end - y_middle.begin());
+    }
+    std::sort(spans.begin(), spans.end());
+    std::size_t j = 0;
+    for (const auto& [first, end] : spans) {
+      for (j = std::max(j, first); j < end; ++j) {
+        const double height = CoveredHeight(over, x, y_middle[j]);
+        volume += (xs[i + 1] - xs[i]) * (ys[j + 1] - ys[j]) * height;
+      }
     }
   }
   return volume;
 }
 
 // fraction of the modules off the vertical plane {p[axis] = centre} whose mirror image is a
-// module of the same type (0 when every module lies on the plane)
+// module of the same type (0 when every module lies on the plane). The modules are sorted
+// into cubic cells of twice the tolerance, so a mirror image is looked for in the 27 cells
+// around it only: about O(n log n).
 double PlaneSymmetry(const Model& model, const std::vector<Eigen::Vector3d>& at, int axis,
                      double centre, double tolerance) {
+  using Cell = std::array<std::int64_t, 3>;
+  const double cell_size = 2.0 * tolerance;
+  const auto CellOf = [&](const Eigen::Vector3d& p) {
+    Cell c;
+    for (int k = 0; k < 3; ++k)
+      c[k] = static_cast<std::int64_t>(std::clamp(std::floor(p[k] / cell_size), -1e18, 1e18));
+    return c;
+  };
+  std::vector<std::pair<Cell, std::size_t>> cells;
+  for (std::size_t i = 0; i < at.size(); ++i) cells.emplace_back(CellOf(at[i]), i);
+  std::sort(cells.begin(), cells.end());
   int off = 0, mirrored = 0;
   for (std::size_t i = 0; i < at.size(); ++i) {
     if (std::abs(at[i][axis] - centre) <= tolerance) continue;
     ++off;
     Eigen::Vector3d image = at[i];
     image[axis] = 2.0 * centre - at[i][axis];
-    for (std::size_t j = 0; j < at.size(); ++j) {
-      if (j != i && model.modules[j].type == model.modules[i].type &&
-          (at[j] - image).norm() <= tolerance) {
-        ++mirrored;
-        break;
+    const Cell home = CellOf(image);
+    bool found = false;
+    for (std::int64_t dx = -1; dx <= 1 && !found; ++dx) {
+      for (std::int64_t dy = -1; dy <= 1 && !found; ++dy) {
+        for (std::int64_t dz = -1; dz <= 1 && !found; ++dz) {
+          const Cell c{home[0] + dx, home[1] + dy, home[2] + dz};
+          auto it =
+              std::lower_bound(cells.begin(), cells.end(), std::pair<Cell, std::size_t>{c, 0});
+          for (; it != cells.end() && it->first == c && !found; ++it) {
+            const std::size_t j = it->second;
+            found = j != i && model.modules[j].type == model.modules[i].type &&
+                    (at[j] - image).norm() <= tolerance;
+          }
+        }
       }
     }
+    if (found) ++mirrored;
   }
   return Ratio(mirrored, off);
 }

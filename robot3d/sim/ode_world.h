@@ -6,6 +6,8 @@
 // Private to robot3d: included only by robot3d's own .cc files (sim/,
 // sensors/), never by a header. Nothing outside robot3d sees an ODE type.
 
+#include <algorithm>
+#include <cstdint>
 #include <unordered_map>
 #include <vector>
 
@@ -26,18 +28,29 @@ struct State::Ode {
   };
   /// the ODE objects of one robot
   struct Robot {
-    dSpaceID space = nullptr;     ///< its collision geoms (a simple space)
+    dSpaceID space = nullptr;     ///< its collision geoms: a simple space, a hash space when many
     std::vector<dBodyID> bodies;  ///< per Model::bodies; body data: the body index
     std::vector<dGeomID> geoms;   ///< per Model::collisions; geom data: index into geom_owner
     std::vector<dGeomID> rays;    ///< per Model::ir_sensors
     std::vector<Joint> joints;    ///< per Model::joints
-    std::vector<unsigned char> excluded;  ///< (bodies+1)^2 pair matrix; last index: static
+    /// body slot pairs whose contacts are filtered (joined, fused, overlapping at spawn), each
+    /// as the key low * slots + high, sorted and distinct once SortExclusions() ran; the last
+    /// slot (bodies) is the static world. Memory and look-up scale with the pairs, not bodies^2.
+    std::vector<std::uint64_t> excluded;
     int slots = 0;
 
-    bool Excluded(int a, int b) const { return excluded[a * slots + b] != 0; }
-    void Exclude(int a, int b) {
-      excluded[a * slots + b] = 1;
-      excluded[b * slots + a] = 1;
+    std::uint64_t PairKey(int a, int b) const {
+      const auto low = static_cast<std::uint64_t>(std::min(a, b));
+      const auto high = static_cast<std::uint64_t>(std::max(a, b));
+      return low * static_cast<std::uint64_t>(slots) + high;
+    }
+    bool Excluded(int a, int b) const {
+      return std::binary_search(excluded.begin(), excluded.end(), PairKey(a, b));
+    }
+    void Exclude(int a, int b) { excluded.push_back(PairKey(a, b)); }
+    void SortExclusions() {
+      std::sort(excluded.begin(), excluded.end());
+      excluded.erase(std::unique(excluded.begin(), excluded.end()), excluded.end());
     }
   };
   /// whose an organism geom is (dGeomGetData of a robot's collision geom indexes these)

@@ -192,7 +192,11 @@ void State::BuildRobot(int robot) {
   const Model& m = *rs.model;
   Ode& o = *ode_;
   Ode::Robot& orb = o.robots[static_cast<std::size_t>(robot)];
-  orb.space = dSimpleSpaceCreate(nullptr);
+  // a simple space tests every pair of geoms (O(n^2) per step); above kHashSpaceGeoms a hash
+  // space finds the candidate pairs in about O(n). Robots up to that size keep the simple
+  // space, whose pair order their recorded trajectories depend on.
+  orb.space = m.collisions.size() > kHashSpaceGeoms ? dHashSpaceCreate(nullptr)
+                                                    : dSimpleSpaceCreate(nullptr);
 
   // bodies at their COM frames
   orb.bodies.assign(m.bodies.size(), nullptr);
@@ -313,7 +317,7 @@ void State::BuildRobot(int robot) {
 
   // contact filtering within the robot: joined bodies, and pairs already overlapping at spawn
   orb.slots = static_cast<int>(m.bodies.size()) + 1;
-  orb.excluded.assign(static_cast<std::size_t>(orb.slots * orb.slots), 0);
+  orb.excluded.clear();
   const int kStatic = orb.slots - 1;
   orb.Exclude(kStatic, kStatic);
   for (const ModelJoint& mj : m.joints) {
@@ -335,6 +339,7 @@ void State::BuildRobot(int robot) {
       ctx->ode->Exclude(ia, ib);
     }
   });
+  orb.SortExclusions();
 
   // IR rays, outside every space
   orb.rays.assign(m.ir_sensors.size(), nullptr);

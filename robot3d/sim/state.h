@@ -27,6 +27,11 @@
 
 namespace robot3d {
 
+/// Collision geoms of one robot above which its geoms sit in a hash space (candidate pairs in
+/// about O(n) per step) instead of a simple space (every pair tested, O(n^2)); robots of at
+/// most this many geoms keep the simple space's pair order and so their trajectories.
+constexpr std::size_t kHashSpaceGeoms = 256;
+
 /// Inertial measurement of a module (its main link).
 struct ImuReading {
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  ///< link frame in world

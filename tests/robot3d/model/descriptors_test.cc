@@ -15,6 +15,7 @@
 #include "robot3d/common/error.h"
 #include "robot3d/model/descriptors.h"
 #include "robot3d/model/model.h"
+#include "robot3d/model/urdf_loader.h"
 
 namespace robot3d {
 namespace {
@@ -230,6 +231,33 @@ TEST(DescriptorsTest, RatiosStayInTheUnitIntervalForEveryShippedModel) {
 
 TEST(DescriptorsTest, UnknownNameIsAnError) {
   EXPECT_THROW(Describe(Plain(Link("only"))).Get("wingspan"), Error);
+}
+
+// the descriptors are near-linear in the modules: a diagonal chain of 10,000 boxes (as many
+// distinct x and y faces as boxes, so visiting every ground cell would take 10^8 cells)
+TEST(DescriptorsTest, ADiagonalChainOfTenThousandLinksIsDescribedExactly) {
+  constexpr int kLinks = 10000;
+  std::string xml = "<robot name='diagonal'>";
+  for (int i = 0; i < kLinks; ++i) {
+    xml += "<link name='l" + std::to_string(i) +
+           "'><inertial><mass value='0.1'/><inertia ixx='1e-4' iyy='1e-4' izz='1e-4'/>"
+           "</inertial><collision><geometry><box size='0.09 0.05 0.05'/></geometry>"
+           "</collision></link>";
+  }
+  for (int i = 1; i < kLinks; ++i) {
+    xml += "<joint name='j" + std::to_string(i) + "' type='fixed'><parent link='l" +
+           std::to_string(i - 1) + "'/><child link='l" + std::to_string(i) +
+           "'/><origin xyz='0.1 0.1 0'/></joint>";
+  }
+  const MorphologyDescriptors d = Describe(Compile(LoadUrdfString(xml + "</robot>", "d.urdf")));
+  const double x = 0.1 * (kLinks - 1) + 0.09, y = 0.1 * (kLinks - 1) + 0.05;
+  EXPECT_NEAR(d.Get("bbox_x_m"), x, 1e-9);
+  EXPECT_NEAR(d.Get("bbox_y_m"), y, 1e-9);
+  // the boxes do not overlap: their union is their total volume
+  EXPECT_NEAR(d.Get("coverage"), kLinks * 0.09 * 0.05 * 0.05 / (x * y * 0.05), 1e-12);
+  // mirrored across x = centre a diagonal box lands on no box; the chain is symmetric about
+  // neither vertical plane
+  EXPECT_EQ(d.Get("symmetry"), 0.0);
 }
 
 }  // namespace

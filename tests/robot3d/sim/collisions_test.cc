@@ -12,6 +12,7 @@
 #include "robot3d/actuation/wheels.h"
 #include "robot3d/common/error.h"
 #include "robot3d/model/model.h"
+#include "robot3d/model/urdf_loader.h"
 #include "robot3d/sensors/sensors.h"
 #include "robot3d/sim/arena.h"
 #include "robot3d/sim/state.h"
@@ -89,6 +90,44 @@ TEST(Collisions, TheGroundAndTheRobotsOwnPartsNeverCount) {
   }
   EXPECT_GT(state.contact_count(), 0);
   EXPECT_EQ(state.collisions(), 0);
+}
+
+// a chain of `links` boxes 0.13 m long, 0.05 m apart along x: each overlaps the next two at
+// spawn, so a working pair filter (joined bodies, overlaps at spawn) leaves ground contacts only
+std::string OverlappingChain(int links) {
+  const std::string inertial =
+      "<inertial><mass value='0.1'/><inertia ixx='1e-4' iyy='1e-4' izz='1e-4'/></inertial>"
+      "<collision><geometry><box size='0.13 0.05 0.05'/></geometry></collision></link>";
+  std::string xml = "<robot name='chain'>";
+  for (int i = 0; i < links; ++i) xml += "<link name='l" + std::to_string(i) + "'>" + inertial;
+  for (int i = 1; i < links; ++i) {
+    xml += "<joint name='j" + std::to_string(i) + "' type='revolute'><parent link='l" +
+           std::to_string(i - 1) + "'/><child link='l" + std::to_string(i) +
+           "'/><origin xyz='0.05 0 0'/><axis xyz='0 0 1'/>"
+           "<limit lower='-0.5' upper='0.5' effort='1' velocity='2'/></joint>";
+  }
+  return xml + "</robot>";
+}
+
+// the collision space and the pair filter scale: a 10,000-link chain (a hash space, pairs
+// excluded in a sorted list) builds and steps on the ground without divergence or self-contacts
+TEST(Collisions, ATenThousandLinkChainSimulates) {
+  constexpr int kLinks = 10000;
+  static_assert(kLinks > kHashSpaceGeoms);
+  const Model chain = Compile(LoadUrdfString(OverlappingChain(kLinks), "chain.urdf"));
+  ASSERT_EQ(chain.bodies.size(), static_cast<std::size_t>(kLinks));
+  State state({RobotPlacement::OnGround(chain, 0, 0)});
+  for (int k = 0; k < 8; ++k) {
+    for (std::size_t j = 0; j < chain.joints.size(); j += 2)
+      state.SetJointTarget(static_cast<int>(j), 0.3);
+    Step(state, kDt);
+  }
+  EXPECT_FALSE(state.diverged()) << state.divergence();
+  // the boxes rest on the ground (at most 4 contacts each) and touch nothing else
+  EXPECT_GT(state.contact_count(), 3 * kLinks);
+  EXPECT_LE(state.contact_count(), 4 * kLinks);
+  EXPECT_EQ(state.collisions(), 0);
+  EXPECT_LT(state.CenterOfMass().z(), 0.026);
 }
 
 TEST(Collisions, PlaceMovesTheRobotAndStartsCountingAgain) {
