@@ -1,0 +1,13 @@
+# libFuzzer targets of the parsers that read user files (docs/reliability.md): built only with
+# -DEVOROF_FUZZ=ON and clang; each reads one input and accepts success or evorof::Error (bad
+# input), so any other exception, a crash or a sanitizer report is a finding.
+function(fuzz_target name source)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE ${ARGN} project_warnings)
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/fuzz)
+endfunction()
+
+fuzz_target(fuzz_urdf fuzz_urdf.cc robot3d::robot3d)
+fuzz_target(fuzz_arena fuzz_arena.cc robot3d::robot3d)
+fuzz_target(fuzz_genome fuzz_genome.cc evorof::evorof)
