@@ -74,6 +74,13 @@ class CsvWriter {
   std::FILE* file_;
 };
 
+// %g of a number
+std::string FormatNumber(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof(buffer), "%g", v);
+  return buffer;
+}
+
 // CPU time of this thread (s): one core's work, whatever else runs
 double ThreadSeconds() {
   timespec t{};
@@ -394,8 +401,13 @@ int Check(const std::string& morphology, const std::vector<std::string>& package
   for (const auto& [type, count] : joint_types) std::printf(" %s %d", type.c_str(), count);
   std::printf("\n");
   for (const ModelJoint& j : model.joints) {
-    std::printf("  %s (%s) limits [%g, %g] effort %g velocity %g kp %g\n", j.name.c_str(),
-                JointTypeName(j.type), j.lower, j.upper, j.effort, j.velocity, j.kp);
+    // a continuous joint (a wheel) has no position limits to show
+    const std::string limits =
+        j.type != JointType::kContinuous
+            ? "limits [" + FormatNumber(j.lower) + ", " + FormatNumber(j.upper) + "]"
+            : std::string("no position limits");
+    std::printf("  %s (%s) %s effort %g velocity %g kp %g\n", j.name.c_str(), JointTypeName(j.type),
+                limits.c_str(), j.effort, j.velocity, j.kp);
   }
   std::printf("sensors: %zu IR, %zu hinge angle/velocity, %zu IMU, %zu touch, %zu position\n",
               model.ir_sensors.size(), model.joints.size(), model.modules.size(),

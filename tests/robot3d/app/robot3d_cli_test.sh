@@ -134,6 +134,9 @@ assert all(x["distance_m"] > 0.1 for x in r), r
 header = open(sys.argv[2]).readline().strip().split(",")
 assert header[0] == "t" and "r0.wheel_left_joint.angle" in header and "r1.com.x" in header, header
 PY
+# check shows a continuous joint (a wheel) without position limits
+"$bin" check models/scout.urdf >"$tmp/scout.check" || say "check of the Scout"
+grep -q "wheel_left_joint (continuous) no position limits" "$tmp/scout.check" || say "continuous joint limits"
 # alone on flat ground: no collision at all
 "$bin" run models/activewheel.urdf --controller wheels --duration 2 >"$tmp/alone.out" || say "alone"
 grep -q '"collisions":0' "$tmp/alone.out" || say "a robot alone on flat ground collided"
