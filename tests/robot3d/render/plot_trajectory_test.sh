@@ -37,6 +37,14 @@ assert size(sys.argv[1]) == (630, 630), size(sys.argv[1])   # 4.2 in at 150 dpi
 assert size(sys.argv[2]) == (1260, 420), size(sys.argv[2])  # 3 panels at 100 dpi
 PY
 
+# a world of two robots (robot3d run A B --csv): one trajectory per rK.com.x column pair
+awk 'BEGIN { print "t,r0.j.angle,r0.com.x,r0.com.y,r0.com.z,r1.com.x,r1.com.y,r1.com.z";
+            for (i = 0; i <= 10; i++) printf "%g,0,%g,0,0.05,%g,3,0.05\n", i * 0.1, i * 0.1, -i * 0.1 }' \
+  > "$dir/pair.csv"
+out=$("$tool" "$dir/pair.csv" --out "$dir/pair.png")
+# x -1..1, y 0..3: span 3 -> margin 0.15
+[[ "$out" == *"2 trajectories, 1 panels, x -1.150..1.150 m, y -0.150..3.150 m"* ]] || fail "pair: $out"
+
 # bad input: one line on stderr, exit code 2
 expect_error() {
   local expected=$1; shift
@@ -56,5 +64,6 @@ expect_error "bad.csv:3: not a number" "$dir/bad.csv" --out "$dir/x.png"
 expect_error "cannot open" "$dir/missing.csv" --out "$dir/x.png"
 expect_error "bad_arena.txt:1: wall: expected 6 numbers" "$dir/run.csv" --arena "$dir/bad_arena.txt" --out "$dir/x.png"
 expect_error "cannot write into" "$dir/run.csv" --out /nonexistent-dir/x.png
+expect_error "--label given 1 times for 2 trajectories" "$dir/pair.csv" --label a --out "$dir/x.png"
 expect_error "--panels 0" "$dir/run.csv" --panels 0 --out "$dir/x.png"
 echo "plot_trajectory: ok"
