@@ -214,11 +214,9 @@ EpisodeRecord CollisionAvoidanceEnvironment::RunEpisode(Evolvable& controller, s
 void CollisionAvoidanceEnvironment::BeginRun(const std::string& run_directory) {
   evaluations_ = 0;
   if (run_directory.empty()) return;
-  collisions_path_ = run_directory + "/collisions.csv";
-  collisions_csv_.open(collisions_path_, std::ios::trunc);
-  if (!collisions_csv_) throw Error(SourceLocation{collisions_path_, 0, ""}, "cannot write");
-  collisions_csv_ << "evaluation,generation,life_s,collisions,collisions_per_min,distance_m,"
-                     "cells_visited,fitness\n";
+  collisions_csv_.Begin(run_directory + "/collisions.csv",
+                        "evaluation,generation,life_s,collisions,collisions_per_min,distance_m,"
+                        "cells_visited,fitness");
 }
 
 void CollisionAvoidanceEnvironment::EpisodeFinished(std::int64_t generation,
@@ -226,14 +224,30 @@ void CollisionAvoidanceEnvironment::EpisodeFinished(std::int64_t generation,
   const std::int64_t evaluation = evaluations_++;
   if (!collisions_csv_.is_open() || records.empty()) return;
   const EpisodeRecord& r = records[0];
-  collisions_csv_ << evaluation << ',' << generation << ',' << FormatExact(r.metric("life_s"))
-                  << ',' << FormatExact(r.metric("collisions")) << ','
-                  << FormatExact(r.metric("collisions_per_min")) << ','
-                  << FormatExact(r.metric("distance_m")) << ','
-                  << FormatExact(r.metric("cells_visited")) << ',' << FormatExact(r.reported)
-                  << '\n';
-  collisions_csv_.flush();
-  if (!collisions_csv_) throw Error(SourceLocation{collisions_path_, 0, ""}, "cannot write");
+  collisions_csv_.Append(
+      std::to_string(evaluation) + ',' + std::to_string(generation) + ',' +
+      FormatExact(r.metric("life_s")) + ',' + FormatExact(r.metric("collisions")) + ',' +
+      FormatExact(r.metric("collisions_per_min")) + ',' + FormatExact(r.metric("distance_m")) +
+      ',' + FormatExact(r.metric("cells_visited")) + ',' + FormatExact(r.reported));
+}
+
+nlohmann::json CollisionAvoidanceEnvironment::RunState() {
+  return {{"evaluations", evaluations_}, {"collisions_csv_bytes", collisions_csv_.bytes()}};
+}
+
+void CollisionAvoidanceEnvironment::ResumeRun(const std::string& run_directory,
+                                              const nlohmann::json& state) {
+  const std::int64_t evaluations = state.value("evaluations", std::int64_t{-1});
+  const std::int64_t bytes = state.value("collisions_csv_bytes", std::int64_t{-1});
+  if (evaluations < 0 || bytes < 0)
+    throw Error(SourceLocation{run_directory + "/checkpoint.json", 0, "environment"},
+                "no collision avoidance state (evaluations, collisions_csv_bytes)");
+  if (run_directory.empty() || bytes == 0) {
+    BeginRun(run_directory);
+  } else {
+    collisions_csv_.Resume(run_directory + "/collisions.csv", bytes);
+  }
+  evaluations_ = evaluations;
 }
 
 CollisionAvoidanceEnvironment::ReplayRequest CollisionAvoidanceEnvironment::DefaultReplay() const {
@@ -294,7 +308,7 @@ nlohmann::json CollisionAvoidanceEnvironment::Replay(Evolvable& controller,
 
 nlohmann::json CollisionAvoidanceEnvironment::FinishRun(std::span<Evolvable* const> best,
                                                         const std::string& run_directory) {
-  if (collisions_csv_.is_open()) collisions_csv_.close();
+  collisions_csv_.Close();
   nlohmann::json out;
   if (best.empty() || best[0] == nullptr || !(settings_.replay_s > 0)) return out;
   std::vector<std::array<double, 3>> trace;

@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "evorof/engine/row_file.h"
 #include "evorof/wrapper/environment.h"
 #include "experiments/wheeled/wheeled_world.h"
 
@@ -102,8 +103,8 @@ class CollisionAvoidanceEnvironment : public SingleAgentEnvironment {
   std::vector<std::string> metric_names() const override;
   std::string default_fitness() const override { return "reported"; }
   bool carries_state() const override { return settings_.online(); }
-  /// collisions.csv is not continued from a checkpoint yet: runs start anew
-  bool resumable() const override { return false; }
+  nlohmann::json RunState() override;
+  void ResumeRun(const std::string& run_directory, const nlohmann::json& state) override;
   void BeginRun(const std::string& run_directory) override;
   void EpisodeFinished(std::int64_t generation, const EpisodeRecords& records) override;
   nlohmann::json FinishRun(std::span<Evolvable* const> best,
@@ -146,8 +147,7 @@ class CollisionAvoidanceEnvironment : public SingleAgentEnvironment {
   std::string file_;
   std::unique_ptr<wheeled::WheeledWorld> world_;
   double life_s_ = 0.0;  ///< on-line: simulated time since the run began
-  std::ofstream collisions_csv_;
-  std::string collisions_path_;
+  RowFile collisions_csv_;
   std::int64_t evaluations_ = 0;
 };
 

@@ -41,10 +41,9 @@ void WriteTraces(const std::string& directory, const OrganismWorld& world, const
   }
 }
 
-
 // the metrics of every record, in metric_names() order after displacement_m
-const std::vector<std::string> kWindowMetrics = {"com_displacement_m", "duration_s", "sim_time_s",
-                                                 "com_x", "com_y", "alive_modules"};
+const std::vector<std::string> kWindowMetrics = {
+    "com_displacement_m", "duration_s", "sim_time_s", "com_x", "com_y", "alive_modules"};
 
 }  // namespace
 
@@ -91,8 +90,8 @@ std::vector<std::string> OrganismEnvironment::metric_names() const {
 void OrganismEnvironment::CheckController(const Evolvable& prototype,
                                           const SourceLocation& where) const {
   if (prototype.type() != "cpg")
-    throw Error(where, "organism modules are driven by the cpg controller, not '" +
-                           prototype.type() + "'");
+    throw Error(
+        where, "organism modules are driven by the cpg controller, not '" + prototype.type() + "'");
 }
 
 EpisodeRecords OrganismEnvironment::RunEpisode(std::span<Evolvable* const> controllers,
@@ -123,13 +122,13 @@ EpisodeRecords OrganismEnvironment::RunEpisode(std::span<Evolvable* const> contr
       handover_[static_cast<std::size_t>(m)] = brain->HandoverState();
   if (r.diverged)
     Logger("locomotion")
-        ->warn("window {}: simulation diverged ({}); the organism is reset", window_,
-               r.divergence);
+        ->warn("window {}: simulation diverged ({}); the organism is reset", window_, r.divergence);
   ++window_;
   int alive = 0;
   for (int m = 0; m < n; ++m) alive += world_.alive(m) ? 1 : 0;
-  const std::vector<double> window = {r.com_displacement, r.duration_s, world_.state().time(),
-                                      r.com_end.x(),      r.com_end.y(), static_cast<double>(alive)};
+  const std::vector<double> window = {r.com_displacement,    r.duration_s,
+                                      world_.state().time(), r.com_end.x(),
+                                      r.com_end.y(),         static_cast<double>(alive)};
   EpisodeRecords records(static_cast<std::size_t>(n));
   for (int m = 0; m < n; ++m) {
     EpisodeRecord& record = records[static_cast<std::size_t>(m)];
@@ -147,11 +146,9 @@ EpisodeRecords OrganismEnvironment::RunEpisode(std::span<Evolvable* const> contr
 void OrganismEnvironment::BeginRun(const std::string& run_directory) {
   windows_observed_ = 0;
   if (run_directory.empty()) return;
-  windows_path_ = run_directory + "/windows.csv";
-  windows_csv_.open(windows_path_, std::ios::trunc);
-  if (!windows_csv_) throw Error(SourceLocation{windows_path_, 0, ""}, "cannot write");
-  windows_csv_ << "window,generation,sim_time_s,com_x,com_y,com_displacement_m,speed_m_per_s,"
-                  "alive_modules\n";
+  windows_csv_.Begin(run_directory + "/windows.csv",
+                     "window,generation,sim_time_s,com_x,com_y,com_displacement_m,speed_m_per_s,"
+                     "alive_modules");
 }
 
 void OrganismEnvironment::EpisodeFinished(std::int64_t generation, const EpisodeRecords& records) {
@@ -160,13 +157,11 @@ void OrganismEnvironment::EpisodeFinished(std::int64_t generation, const Episode
   const EpisodeRecord& r = records[0];
   const double duration = r.metric("duration_s");
   const double displacement = r.metric("com_displacement_m");
-  windows_csv_ << window << ',' << generation << ',' << Number(r.metric("sim_time_s")) << ','
-               << Number(r.metric("com_x")) << ',' << Number(r.metric("com_y")) << ','
-               << Number(displacement) << ','
-               << Number(duration > 0 ? displacement / duration : 0.0) << ','
-               << static_cast<int>(r.metric("alive_modules")) << '\n';
-  windows_csv_.flush();
-  if (!windows_csv_) throw Error(SourceLocation{windows_path_, 0, ""}, "cannot write");
+  windows_csv_.Append(std::to_string(window) + ',' + std::to_string(generation) + ',' +
+                      Number(r.metric("sim_time_s")) + ',' + Number(r.metric("com_x")) + ',' +
+                      Number(r.metric("com_y")) + ',' + Number(displacement) + ',' +
+                      Number(duration > 0 ? displacement / duration : 0.0) + ',' +
+                      std::to_string(static_cast<int>(r.metric("alive_modules"))));
 }
 
 nlohmann::json OrganismEnvironment::FinishRun(std::span<Evolvable* const> best,
@@ -229,13 +224,10 @@ void OrganismEnvironment::BestChanged(std::span<Evolvable* const> best,
 }
 
 nlohmann::json OrganismEnvironment::RunState() {
-  const std::int64_t length =
-      windows_csv_.is_open() ? static_cast<std::int64_t>(windows_csv_.tellp()) : 0;
-  return {{"windows", windows_observed_}, {"windows_csv_bytes", length}};
+  return {{"windows", windows_observed_}, {"windows_csv_bytes", windows_csv_.bytes()}};
 }
 
-void OrganismEnvironment::ResumeRun(const std::string& run_directory,
-                                    const nlohmann::json& state) {
+void OrganismEnvironment::ResumeRun(const std::string& run_directory, const nlohmann::json& state) {
   const std::int64_t windows = state.value("windows", std::int64_t{-1});
   const std::int64_t length = state.value("windows_csv_bytes", std::int64_t{-1});
   if (windows < 0 || length < 0)
@@ -247,16 +239,7 @@ void OrganismEnvironment::ResumeRun(const std::string& run_directory,
     return;
   }
   windows_observed_ = windows;
-  windows_path_ = run_directory + "/windows.csv";
-  std::error_code ec;
-  const auto size = std::filesystem::file_size(windows_path_, ec);
-  if (ec || static_cast<std::int64_t>(size) < length)
-    throw Error(SourceLocation{windows_path_, 0, ""},
-                "shorter than the checkpoint says: the run directory was changed");
-  std::filesystem::resize_file(windows_path_, static_cast<std::uintmax_t>(length), ec);
-  if (ec) throw Error(SourceLocation{windows_path_, 0, ""}, "cannot shorten: " + ec.message());
-  windows_csv_.open(windows_path_, std::ios::app);
-  if (!windows_csv_) throw Error(SourceLocation{windows_path_, 0, ""}, "cannot write");
+  windows_csv_.Resume(run_directory + "/windows.csv", length);
 }
 
 void RegisterOrganismEnvironment(EnvironmentRegistry& registry) {
@@ -324,9 +307,9 @@ OrganismSettings ReadOrganismFile(const nlohmann::json& organism, const std::str
       int index = 0;
       for (const auto& m : organism.at("modules")) {
         const std::string where = source + " (module " + std::to_string(index++) + ")";
-        controllers->push_back(m.is_null() ? nullptr
-                                           : ControllerFactory::Instance().Load(
-                                                 m.get<std::string>(), where));
+        controllers->push_back(
+            m.is_null() ? nullptr
+                        : ControllerFactory::Instance().Load(m.get<std::string>(), where));
       }
     }
   } catch (const nlohmann::json::exception& e) {

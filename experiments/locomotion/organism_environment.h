@@ -20,6 +20,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "evorof/engine/row_file.h"
 #include "evorof/wrapper/environment.h"
 #include "experiments/locomotion/organism_world.h"
 
@@ -98,10 +99,9 @@ class OrganismEnvironment : public Environment {
   OrganismWorld world_;
   /// each module's brain state at the end of the last window (its phase), for on-line successors
   std::vector<std::vector<double>> handover_;
-  std::int64_t window_ = 0;     ///< windows run by this process
+  std::int64_t window_ = 0;            ///< windows run by this process
   std::int64_t windows_observed_ = 0;  ///< windows the engine reported (all processes)
-  std::ofstream windows_csv_;
-  std::string windows_path_;
+  RowFile windows_csv_;
 
   void WriteOrganismFile(std::span<Evolvable* const> best, const std::string& run_directory);
 };
@@ -110,8 +110,7 @@ class OrganismEnvironment : public Environment {
 void RegisterOrganismEnvironment(EnvironmentRegistry& registry);
 
 /// What best/organism.json holds: everything needed to re-simulate the best organism.
-nlohmann::json OrganismFile(const OrganismSettings& settings,
-                            std::span<Evolvable* const> best);
+nlohmann::json OrganismFile(const OrganismSettings& settings, std::span<Evolvable* const> best);
 
 /// The settings and the controllers (null: none) of an organism file (format
 /// 2, or 1 of earlier versions); throws evorof::Error naming `source` and the key.

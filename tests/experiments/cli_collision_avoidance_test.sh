@@ -53,10 +53,17 @@ expect_error "not a run directory" "$evorof" replay-run "$tmp/nothing"
 expect_error "--starts" "$evorof" replay-run "$tmp/a" --starts 0
 expect_error "no/such.arena" "$evorof" replay-run "$tmp/a" --arena no/such.arena
 
-# off-line: every evaluation from its own start pose; neither mode resumes yet
+# off-line: every evaluation from its own start pose; a run stopped early and resumed writes
+# what a run through writes
 "$evorof" run experiments/collision_avoidance.toml --seed 3 --out "$tmp/c" "${short[@]}" \
-  --set 'environment.mode="off-line"' --set environment.starts=2 >/dev/null
+  --set 'environment.mode="off-line"' --set environment.starts=2 --set run.checkpoint_interval_s=0 >/dev/null
 check "[ $? -eq 0 ]" "the off-line run exited non-zero"
+# resume: the run without its summary, a stray row after the checkpoint, continued
+cp -r "$tmp/c" "$tmp/e" && rm "$tmp/e/summary.json" && echo "999,9,9,9,9,9,9,9" >>"$tmp/e/collisions.csv"
+"$evorof" run --resume "$tmp/e" --quiet >/dev/null
+check "[ $? -eq 0 ]" "the resumed run exited non-zero"
+check "cmp -s '$tmp/c/collisions.csv' '$tmp/e/collisions.csv'" "resumed collisions.csv differs"
+check "cmp -s '$tmp/c/fitness.csv' '$tmp/e/fitness.csv'" "resumed fitness.csv differs"
 expect_error "environment.mode" "$evorof" run experiments/collision_avoidance.toml --out "$tmp/d" \
   --set 'environment.mode="sometimes"'
 exit $fail
