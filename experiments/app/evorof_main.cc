@@ -11,8 +11,8 @@
 //
 // It sits above both libraries: it registers the experiments' environments
 // (organism locomotion, docs/locomotion.md; collision avoidance,
-// docs/applications.md; the target_zone example, docs/extending.md) with the framework, whose engine
-// runs every experiment file.
+// docs/applications.md; the target_zone example, docs/extending.md) with the framework, whose
+// engine runs every experiment file.
 
 #include <cstdio>
 #include <exception>
@@ -26,8 +26,8 @@
 #include "experiments/app/organism_commands.h"
 #include "experiments/app/replay_run.h"
 #include "experiments/app/sweep.h"
-#include "experiments/locomotion/organism_environment.h"
 #include "experiments/collision_avoidance/collision_avoidance_environment.h"
+#include "experiments/locomotion/organism_environment.h"
 #include "experiments/target_zone/target_zone_environment.h"
 
 int main(int argc, char** argv) {
@@ -44,7 +44,11 @@ int main(int argc, char** argv) {
   CLI::App* run_command = app.add_subcommand("run", "evolve with an experiment file (TOML)");
   run_command->add_option("experiment", run.experiment, "experiment file (TOML)");
   run_command->add_option("--seed", run.seed, "run seed (replaces [run] seed)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Validator(
+          [](const std::string& text) {
+            return text.find('-') == std::string::npos ? std::string() : "must be an integer >= 0";
+          },
+          "UINT"));
   run_command->add_option("--out", run.out, "run directory (default runs/<name>-seed<N>)");
   run_command->add_option("--set", run.overrides, "override a key: section.key=value")
       ->allow_extra_args(false);
@@ -111,7 +115,10 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? evorof::kExitOk : evorof::kExitBadInput;
+    if (e.get_exit_code() == 0) return app.exit(e) == 0 ? evorof::kExitOk : evorof::kExitBadInput;
+    // a mistake on the command line: one line naming it (CLI11 would add a second)
+    std::fprintf(stderr, "%s: command line: %s\n", "evorof", e.what());
+    return evorof::kExitBadInput;
   }
   try {
     if (run_command->parsed()) return evorof::RunCommand(run);

@@ -31,7 +31,12 @@ void AddRunOptions(CLI::App& command, robot3d::app::RunSettings& s, bool bench) 
     command.add_option("--frequency", s.frequency, "sine frequency f (Hz)");
     command.add_option("--phase-lag", s.phase_lag_deg, "phase lag between joints (degrees)");
     command.add_option("--seed", s.seed, "seed of ODE, IR noise and message drops")
-        ->check(CLI::NonNegativeNumber);
+        ->check(CLI::Validator(
+            [](const std::string& text) {
+              return text.find('-') == std::string::npos ? std::string()
+                                                         : "must be an integer >= 0";
+            },
+            "UINT"));
     command.add_option("--arena", s.arena, "arena file (default: flat ground)");
     command
         .add_option("--spawn", s.spawns,
@@ -90,7 +95,10 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? evorof::kExitOk : evorof::kExitBadInput;
+    if (e.get_exit_code() == 0) return app.exit(e) == 0 ? evorof::kExitOk : evorof::kExitBadInput;
+    // a mistake on the command line: one line naming it (CLI11 would add a second)
+    std::fprintf(stderr, "%s: command line: %s\n", "robot3d", e.what());
+    return evorof::kExitBadInput;
   }
   try {
     if (run_command->parsed()) {

@@ -163,7 +163,10 @@ expect_bad "far fused link, run" "far.urdf:1: joint 'j'/origin: origin x 1e+30" 
 
 # a negative seed is refused (CLI11 would wrap it to 2^64 - 1)
 "$bin" run morphologies/caterpillar.urdf --seed -1 --duration 0.1 >/dev/null 2>"$tmp/seed.err"; rc=$?
-[ $rc -eq 2 ] && grep -q -- "--seed: Value -1 not in range" "$tmp/seed.err" || say "--seed -1: exit $rc"
+[ $rc -eq 2 ] && grep -q -- "--seed: must be an integer >= 0" "$tmp/seed.err" || say "--seed -1: exit $rc"
+[ "$(wc -l <"$tmp/seed.err")" -eq 1 ] || say "--seed -1: not one line: $(cat "$tmp/seed.err")"
+"$bin" run morphologies/caterpillar.urdf --no-such-flag >/dev/null 2>"$tmp/flag.err"; rc=$?
+[ $rc -eq 2 ] && [ "$(wc -l <"$tmp/flag.err")" -eq 1 ] || say "unknown flag: exit $rc, $(cat "$tmp/flag.err")"
 
 # every output write checked: the CSV (each write, the flush, the close), the summary on
 # stdout, check's printing, PNG and video outputs: exit 2, one line "cannot write FILE: reason"
