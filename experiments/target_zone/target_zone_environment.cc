@@ -125,13 +125,12 @@ TargetZoneEnvironment::TargetZoneEnvironment(TargetZoneSettings settings, std::s
   if (!problem.empty()) throw Error(robot_key, problem);
   // one speed scale for every wheel, so that equal outputs drive straight
   max_wheel_speed_ = settings_.wheel_speed_rad_s;
-  for (const robot3d::Wheel& w : wheels_.wheels) {
-    if (settings_.wheel_speed_rad_s > 0) break;
-    if (!(w.max_speed > 0))
+  if (!(max_wheel_speed_ > 0)) {
+    if (const int j = wheels_.UnlimitedWheel(); j >= 0)
       throw Error(SourceLocation{file, 0, "environment.wheel_speed_rad_s"},
-                  "joint '" + m.joints[static_cast<std::size_t>(w.joint)].name + "' of " +
+                  "joint '" + m.joints[static_cast<std::size_t>(j)].name + "' of " +
                       settings_.robot + " has no velocity limit: give the wheel speed");
-    max_wheel_speed_ = max_wheel_speed_ > 0 ? std::min(max_wheel_speed_, w.max_speed) : w.max_speed;
+    max_wheel_speed_ = wheels_.SpeedLimit();
   }
   if (settings_.ir_inputs)
     for (std::size_t k = 0; k < m.ir_sensors.size(); ++k)

@@ -39,13 +39,12 @@ WheeledWorld::WheeledWorld(const std::vector<std::string>& robot_files,
     if (!problem.empty()) throw Error(robot_key, problem);
     // one speed scale for every wheel, so that equal outputs drive straight
     r.max_speed = settings.wheel_speed_rad_s;
-    for (const robot3d::Wheel& w : r.wheels.wheels) {
-      if (settings.wheel_speed_rad_s > 0) break;
-      if (!(w.max_speed > 0))
+    if (!(r.max_speed > 0)) {
+      if (const int j = r.wheels.UnlimitedWheel(); j >= 0)
         throw Error(SourceLocation{file, 0, "environment.wheel_speed_rad_s"},
-                    "joint '" + r.model->joints[static_cast<std::size_t>(w.joint)].name + "' of " +
+                    "joint '" + r.model->joints[static_cast<std::size_t>(j)].name + "' of " +
                         robot_files[k] + " has no velocity limit: give the wheel speed");
-      r.max_speed = r.max_speed > 0 ? std::min(r.max_speed, w.max_speed) : w.max_speed;
+      r.max_speed = r.wheels.SpeedLimit();
     }
     const robot3d::MorphologyDescriptors d = robot3d::Describe(*r.model);
     r.radius = 0.5 * std::hypot(d.Get("bbox_x_m"), d.Get("bbox_y_m"));

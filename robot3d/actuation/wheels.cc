@@ -25,6 +25,19 @@ bool WheelSet::has_right() const {
   return std::any_of(wheels.begin(), wheels.end(), [](const Wheel& w) { return w.side < 0; });
 }
 
+double WheelSet::SpeedLimit() const {
+  double limit = 0;
+  for (const Wheel& w : wheels)
+    if (w.max_speed > 0) limit = limit > 0 ? std::min(limit, w.max_speed) : w.max_speed;
+  return limit;
+}
+
+int WheelSet::UnlimitedWheel() const {
+  for (const Wheel& w : wheels)
+    if (!(w.max_speed > 0)) return w.joint;
+  return -1;
+}
+
 std::string WheelSet::Problem(const std::string& file) const {
   if (steerable()) return "";
   if (wheels.empty() && !any_continuous) return file + ": no continuous joints (wheels) to drive";

@@ -33,6 +33,11 @@ struct WheelSet {
   bool any_continuous = false;   ///< the model has continuous joints (wheels or not)
   bool has_left() const;
   bool has_right() const;
+  /// The lowest URDF velocity limit of the wheels that have one (rad/s); 0 when none has.
+  /// One speed scale for every wheel, so that equal speeds on both sides drive straight.
+  double SpeedLimit() const;
+  /// The joint (Model::joints index) of the first wheel without a velocity limit; -1: none.
+  int UnlimitedWheel() const;
   /// Can steer: a wheel on each side.
   bool steerable() const { return has_left() && has_right(); }
   /// Why `model` cannot be driven ("" when it can): no continuous joint, none sideways, one

@@ -208,9 +208,7 @@ int Run(const RunSettings& s, bool bench) {
       std::tie(r.left, r.right) = PerRobot(speeds, k);
     } else {
       // default: straight ahead at half the lowest wheel speed limit
-      double limit = 0;
-      for (const Wheel& w : r.wheels.wheels)
-        if (w.max_speed > 0) limit = limit > 0 ? std::min(limit, w.max_speed) : w.max_speed;
+      const double limit = r.wheels.SpeedLimit();
       if (!(limit > 0)) {
         throw Error(SourceLocation{"command line", 0, "--wheel-speed"},
                     r.file + ": its wheels have no velocity limit: give --wheel-speed L,R");

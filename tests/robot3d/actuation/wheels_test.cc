@@ -108,6 +108,8 @@ TEST(Wheels, PlainUrdfWithAxesAlongMinusYDrivesForward) {
   EXPECT_EQ(wheels.wheels[1].side, -1);
   EXPECT_EQ(wheels.wheels[0].forward, -1.0);  // the axis is -y
   EXPECT_EQ(wheels.wheels[0].max_speed, 8.0);
+  EXPECT_EQ(wheels.SpeedLimit(), 8.0);
+  EXPECT_EQ(wheels.UnlimitedWheel(), -1);
   State state({RobotPlacement::OnGround(model, 0, 0, 0)}, Accurate());
   const GroundPose settled = Drive(state, wheels, 4.0, 4.0, 0.5);
   const GroundPose end = Drive(state, wheels, 4.0, 4.0, 2.0);
@@ -134,6 +136,11 @@ TEST(Wheels, RobotsWithoutWheelsSayWhy) {
   const WheelSet one = FindWheels(Compile(LoadUrdfString(cart, "one.urdf")));
   EXPECT_EQ(one.wheels.size(), 1u);
   EXPECT_NE(one.Problem("one.urdf").find("one side only (left)"), std::string::npos);
+  // a wheel without a velocity limit: named, and left out of the speed limit
+  WheelSet mixed = FindWheels(Compile(LoadUrdfString(PlainCart(), "cart.urdf")));
+  mixed.wheels[1].max_speed = 0.0;
+  EXPECT_EQ(mixed.UnlimitedWheel(), mixed.wheels[1].joint);
+  EXPECT_EQ(mixed.SpeedLimit(), 8.0);
 }
 
 }  // namespace
