@@ -18,7 +18,9 @@ Individual Individual::Copy() const {
   copy.generation = generation;
   copy.parents = parents;
   copy.fitness = fitness;
+  copy.evaluations = evaluations;
   copy.evaluated = evaluated;
+  copy.reevaluation = reevaluation;
   copy.success = success;
   return copy;
 }

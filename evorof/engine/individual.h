@@ -16,6 +16,7 @@ enum class SeedPurpose : std::uint64_t {
   kBreed = 2,       ///< choosing parents and varying one offspring
   kEpisode = 3,     ///< the seed handed to the environment for an episode
   kChampion = 4,    ///< the seed of a champion test
+  kReevaluate = 5,  ///< whether a step re-evaluates a member, and which
 };
 
 /// The seed of one stream of the run.
@@ -28,7 +29,11 @@ struct Individual {
   std::int64_t generation = 0;         ///< the generation it was born in
   std::vector<std::uint64_t> parents;  ///< ids of its parents (none for the initial population)
   double fitness = -std::numeric_limits<double>::infinity();
-  bool evaluated = false;
+  int evaluations = 0;  ///< evaluations its fitness is the mean of (0: none yet)
+  bool evaluated = false;  ///< the evaluation it waits for (as an offspring) is done
+  /// An offspring that is a copy of a member (same id) evaluated once more: its fitness
+  /// becomes the mean of all its evaluations (tournament `reevaluation`).
+  bool reevaluation = false;
   bool success = false;  ///< the task's own success criterion was met
 
   Individual() = default;

@@ -12,7 +12,7 @@
 namespace evorof {
 namespace {
 
-constexpr const char* kIslandHeader = "evorof-island 1";
+constexpr const char* kIslandHeader = "evorof-island 2";
 
 void WriteMember(std::ostringstream& out, const Individual& ind) {
   const std::string genome = ind.controller->Serialize();
@@ -20,7 +20,8 @@ void WriteMember(std::ostringstream& out, const Individual& ind) {
   if (ind.parents.empty()) out << '-';
   for (std::size_t p = 0; p < ind.parents.size(); ++p) out << (p ? ";" : "") << ind.parents[p];
   out << ' ' << OptionNumber(ind.fitness) << ' ' << (ind.evaluated ? 1 : 0) << ' '
-      << (ind.success ? 1 : 0) << ' ' << genome.size() << '\n'
+      << (ind.success ? 1 : 0) << ' ' << ind.evaluations << ' ' << (ind.reevaluation ? 1 : 0)
+      << ' ' << genome.size() << '\n'
       << genome;
 }
 
@@ -55,12 +56,15 @@ class IslandReader {
     std::istringstream in(Line());
     std::string word, parents, fitness;
     Individual ind;
-    int evaluated = 0, success = 0;
+    int evaluated = 0, success = 0, reevaluation = 0;
     long long bytes = -1;
     if (!(in >> word >> ind.id >> ind.generation >> parents >> fitness >> evaluated >> success >>
-          bytes) ||
-        word != "member" || bytes < 0 || static_cast<std::size_t>(bytes) > text_.size() - at_)
-      Fail("expected 'member <id> <generation> <parents> <fitness> <evaluated> <success> <bytes>'");
+          ind.evaluations >> reevaluation >> bytes) ||
+        word != "member" || ind.evaluations < 0 || bytes < 0 ||
+        static_cast<std::size_t>(bytes) > text_.size() - at_)
+      Fail(
+          "expected 'member <id> <generation> <parents> <fitness> <evaluated> <success> "
+          "<evaluations> <reevaluation> <bytes>'");
     if (parents != "-") {
       std::istringstream list(parents);
       std::string id;
@@ -76,6 +80,7 @@ class IslandReader {
     if (fitness.empty() || *end != '\0') Fail("bad fitness '" + fitness + "'");
     ind.evaluated = evaluated != 0;
     ind.success = success != 0;
+    ind.reevaluation = reevaluation != 0;
     const std::string genome = text_.substr(at_, static_cast<std::size_t>(bytes));
     const std::string where = source_ + " (line " + std::to_string(line_) + ")";
     ind.controller = load(genome, where);
@@ -127,11 +132,25 @@ std::vector<std::size_t> Island::Unevaluated() const {
 bool Island::Accept(std::size_t k, double fitness, bool success) {
   Individual& ind = pending_.at(k);
   if (std::isnan(fitness)) fitness = -std::numeric_limits<double>::infinity();
-  ind.fitness = fitness;
+  // a re-evaluated member: the mean of all its evaluations (-inf stays -inf)
+  const double n = ind.reevaluation ? ind.evaluations : 0;
+  ind.fitness = n > 0 && std::isfinite(ind.fitness) && std::isfinite(fitness)
+                    ? (ind.fitness * n + fitness) / (n + 1)
+                    : (n > 0 ? std::min(ind.fitness, fitness) : fitness);
+  ind.evaluations = static_cast<int>(n) + 1;
   ind.evaluated = true;
   ind.success = success;
-  if (best_.controller && !(fitness > best_.fitness)) return false;
+  if (ind.reevaluation && best_.controller && best_.id == ind.id) {
+    // the best's estimate changed; Merge() looks for a better member if it fell
+    best_ = ind.Copy();
+    best_.reevaluation = false;
+    best_changed_ = true;
+    best_revised_ = true;
+    return true;
+  }
+  if (best_.controller && !(ind.fitness > best_.fitness)) return false;
   best_ = ind.Copy();
+  best_.reevaluation = false;
   best_changed_ = true;
   return true;
 }
@@ -147,6 +166,13 @@ void Island::Merge() {
   else
     selection_->Merge(population_, std::move(pending_));
   pending_.clear();
+  if (best_revised_ && !population_.empty()) {
+    // the best's mean fell: a member may now rank above it
+    const Individual& top = *Ranked(population_).front();
+    if (top.fitness > best_.fitness) best_ = top.Copy();
+    best_changed_ = true;
+  }
+  best_revised_ = false;
 }
 
 bool Island::GenerationFull() const {
@@ -158,7 +184,7 @@ void Island::NextGeneration() {
 }
 
 void Island::Breed(std::uint64_t run_seed, std::int64_t generation, bool structural) {
-  BreedContext context{run_seed, index_, generation, structural, &next_id_};
+  BreedContext context{run_seed, index_, generation, structural, &next_id_, births_in_generation_};
   pending_ = selection_->Breed(population_, context);
   births_in_generation_ += static_cast<std::int64_t>(pending_.size());
 }

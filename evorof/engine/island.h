@@ -41,8 +41,9 @@ class Island {
   void Initialize(const Evolvable& prototype, std::uint64_t run_seed);
   /// Indices into pending() of the members still to evaluate, in order.
   std::vector<std::size_t> Unevaluated() const;
-  /// The evaluation of pending()[k]: its fitness (NaN counts as -inf) and success.
-  /// Returns true when it is the island's best ever.
+  /// The evaluation of pending()[k]: its fitness (NaN counts as -inf) and success; a
+  /// re-evaluated member's fitness becomes the mean of its evaluations. Returns true when it
+  /// is the island's best ever (or is the best, re-evaluated).
   bool Accept(std::size_t k, double fitness, bool success);
   /// True when every pending member has been evaluated.
   bool ready() const;
@@ -61,7 +62,8 @@ class Island {
   /// arrives); they keep their fitness and get this island's next birth numbers.
   void Immigrate(std::vector<Individual> migrants);
 
-  /// The best member ever evaluated (null before the first evaluation).
+  /// The best member ever evaluated (null before the first evaluation); with re-evaluation,
+  /// the best by the mean of its evaluations so far.
   const Individual* best() const { return best_.controller ? &best_ : nullptr; }
   /// True once after the best changed (to write it out).
   bool TakeBestChanged();
@@ -90,6 +92,7 @@ class Island {
   std::int64_t births_in_generation_ = 0;
   Individual best_;
   bool best_changed_ = false;
+  bool best_revised_ = false;  ///< a re-evaluation changed the best's fitness (until Merge)
   std::vector<Individual> candidates_;
 };
 

@@ -92,7 +92,10 @@ class GenerationalSelection : public Selection {
 class TournamentSelection : public Selection {
  public:
   explicit TournamentSelection(const TournamentOptions& o)
-      : tournament_size_(o.tournament_size), mating_(o.mating), offspring_(o.offspring) {}
+      : tournament_size_(o.tournament_size),
+        mating_(o.mating),
+        offspring_(o.offspring),
+        reevaluation_(o.reevaluation) {}
 
   std::string name() const override { return "tournament"; }
   bool generational() const override { return false; }
@@ -101,6 +104,19 @@ class TournamentSelection : public Selection {
                                 BreedContext& context) override {
     std::vector<Individual> offspring;
     for (int k = 0; k < offspring_; ++k) {
+      if (reevaluation_ > 0 && !population.empty()) {
+        // the slot's own stream: (generation, birth in it) is unique to the slot
+        Rng again(StreamSeed(context.run_seed, context.island, context.generation,
+                             static_cast<std::uint64_t>(context.births + k),
+                             SeedPurpose::kReevaluate));
+        if (again.Uniform() < reevaluation_) {
+          Individual copy = Tournament(population, again, nullptr).Copy();
+          copy.reevaluation = true;
+          copy.evaluated = false;
+          offspring.push_back(std::move(copy));
+          continue;
+        }
+      }
       Rng rng(StreamSeed(context.run_seed, context.island, context.generation, *context.next_id,
                          SeedPurpose::kBreed));
       const Individual& a = Tournament(population, rng, nullptr);
@@ -112,7 +128,18 @@ class TournamentSelection : public Selection {
   }
 
   void Merge(std::vector<Individual>& population, std::vector<Individual> offspring) override {
+    // re-evaluations first: the member takes the mean of its evaluations
+    for (Individual& again : offspring) {
+      if (!again.reevaluation) continue;
+      for (Individual& member : population) {
+        if (member.id != again.id) continue;
+        member.fitness = again.fitness;
+        member.evaluations = again.evaluations;
+        member.success = again.success;
+      }
+    }
     for (Individual& child : offspring) {
+      if (child.reevaluation) continue;
       // the worst member: lowest fitness, the latest birth among equals
       auto worst = std::min_element(
           population.begin(), population.end(),
@@ -137,6 +164,7 @@ class TournamentSelection : public Selection {
   int tournament_size_;
   bool mating_;
   int offspring_;
+  double reevaluation_;
 };
 
 }  // namespace

@@ -7,7 +7,9 @@
 //   through crossover when `mating` is on), then mutated.
 // tournament: steady state: `offspring` children at a time, each from one
 //   tournament-selected parent (two with mating), mutated and evaluated; a
-//   child replaces the worst member when it is fitter.
+//   child replaces the worst member when it is fitter. With `reevaluation` > 0,
+//   a step may instead evaluate a tournament-selected member once more, whose
+//   fitness becomes the mean of its evaluations (noisy, on-line evaluations).
 
 #include <cstdint>
 #include <memory>
@@ -43,6 +45,7 @@ struct TournamentOptions {
   int tournament_size = 2;
   bool mating = false;
   int offspring = 1;
+  double reevaluation = 0.0;
   template <class Visitor>
   void Fields(Visitor& v) {
     v.Integer("tournament_size", tournament_size, 1, 1000000,
@@ -52,6 +55,9 @@ struct TournamentOptions {
     v.Integer("offspring", offspring, 1, 1000000,
               "children per island per step, at most `population` (evaluated together: with "
               "several workers, more in parallel)");
+    v.Number("reevaluation", reevaluation, 0.0, 1.0,
+             "chance that an offspring slot re-evaluates a tournament-selected member instead "
+             "of a new child; the member's fitness becomes the mean of its evaluations");
   }
 };
 
@@ -63,6 +69,7 @@ struct BreedContext {
   std::int64_t generation = 0;  ///< the generation the offspring are born in
   bool structural = true;
   std::uint64_t* next_id = nullptr;  ///< the island's birth counter
+  std::int64_t births = 0;  ///< births (offspring slots) so far in this generation
 };
 
 class Selection {

@@ -97,10 +97,10 @@ TEST(CollisionAvoidance, StartPosesAreInFreeSpace) {
 }
 
 TEST(CollisionAvoidance, DrivingIntoAWallCollidesOnceAndScoresLittle) {
-  // open ground with one smooth wall 0.5 m ahead of a robot placed at the origin facing +x
-  // (on a wall of friction 1 the Active Wheel's front wheels climb it and bounce)
+  // open ground with one wall (friction 1) 0.5 m ahead of a robot placed at the origin facing
+  // +x; the body meets the wall first, so the wheels cannot climb it and tip the robot over
   const std::string arena = std::filesystem::temp_directory_path() / "ca_wall.arena";
-  std::ofstream(arena) << "obstacle_friction 0.1\nwall 0.5 -2 0.5 2 0.2 0.05\n";
+  std::ofstream(arena) << "wall 0.5 -2 0.5 2 0.2 0.05\n";
   Experiment e = Build("arena = '" + arena + "'\nwheel_speed_rad_s = 8.0");
   CollisionAvoidanceEnvironment& env = Env(e);
   const robot3d::GroundPose origin{Eigen::Vector2d(0, 0), 0.0};
@@ -112,6 +112,7 @@ TEST(CollisionAvoidance, DrivingIntoAWallCollidesOnceAndScoresLittle) {
   EXPECT_GT(d.distance_m, 0.3);
   EXPECT_LT(d.distance_m, 0.5);
   EXPECT_LT(d.fitness, 0.2);
+  EXPECT_TRUE(env.world().Upright(0));
   // on-line, the next controller starts where this one left the robot: against the wall
   const robot3d::GroundPose at_wall = env.world().Pose(0);
   FunctionController reverse = Wheels(env.shape(), -1.0, -1.0);

@@ -14,8 +14,9 @@ namespace {
 using testing::LoadVector;
 using testing::VectorEvolvable;
 
-std::unique_ptr<Selection> Scheme(const std::string& name, int size) {
-  toml::table config;
+std::unique_ptr<Selection> Scheme(const std::string& name, int size,
+                                  const std::string& keys = "") {
+  toml::table config = toml::parse(keys);
   ConfigSection section(&config, "t.toml", "selection", nullptr);
   return MakeSelection(name, section, size);
 }
@@ -115,6 +116,76 @@ TEST(IslandTest, TextRoundTripContinuesExactly) {
     }
     EXPECT_EQ(copy.Serialize(), island.Serialize()) << scheme;
   }
+}
+
+TEST(IslandTest, ReevaluationAveragesAMembersEvaluationsAndRevisesTheBest) {
+  // every slot a re-evaluation: no child is born, the member keeps its id
+  Island island(0, 4, Scheme("tournament", 4, "reevaluation = 1.0"));
+  island.Initialize(VectorEvolvable(3), 7);
+  for (std::size_t k = 0; k < 4; ++k) island.Accept(k, static_cast<double>(k), false);
+  island.Merge();
+  ASSERT_EQ(island.best()->id, 3u);
+  std::int64_t generation = 1;
+  // breeds until member `id` comes up for re-evaluation; the others are evaluated again at
+  // their current fitness (their mean stays)
+  auto until = [&](std::uint64_t id) {
+    for (int s = 0; s < 100; ++s) {
+      island.Breed(9, generation++, true);
+      EXPECT_EQ(island.pending().size(), 1u);
+      EXPECT_TRUE(island.pending()[0].reevaluation);
+      if (island.pending()[0].id == id) return;
+      island.Accept(0, island.pending()[0].fitness, false);
+      island.Merge();
+    }
+    FAIL() << "member " << id << " never re-evaluated";
+  };
+  until(3);
+  EXPECT_EQ(island.next_id(), 4u);
+  EXPECT_EQ(island.pending()[0].evaluations, 1);
+  // evaluated at 0: the mean (3 + 0) / 2 falls below member 2's 2, which becomes the best
+  island.Accept(0, 0.0, false);
+  const double mean = 1.5;
+  EXPECT_DOUBLE_EQ(island.pending()[0].fitness, mean);
+  EXPECT_EQ(island.pending()[0].evaluations, 2);
+  island.Merge();
+  ASSERT_EQ(island.population().size(), 4u);
+  for (const Individual& m : island.population()) {
+    if (m.id == 3) {
+      EXPECT_DOUBLE_EQ(m.fitness, mean);
+    }
+  }
+  EXPECT_EQ(island.best()->id, 2u);
+  EXPECT_DOUBLE_EQ(island.best()->fitness, 2.0);
+  EXPECT_TRUE(island.TakeBestChanged());
+  Island copy = Island::Deserialize(island.Serialize(), "island.txt",
+                                    Scheme("tournament", 4, "reevaluation = 1.0"), LoadVector);
+  EXPECT_EQ(copy.Serialize(), island.Serialize());
+  // a high evaluation lifts it back above member 2
+  until(3);
+  const int n = island.pending()[0].evaluations;
+  const double high = 10.0;
+  island.Accept(0, high, false);
+  EXPECT_DOUBLE_EQ(island.pending()[0].fitness, (mean * n + high) / (n + 1));
+  island.Merge();
+  EXPECT_EQ(island.best()->id, 3u);
+}
+
+TEST(IslandTest, ReevaluationChanceIsTheShareOfSlots) {
+  Island island(0, 10, Scheme("tournament", 10, "reevaluation = 0.25"));
+  island.Initialize(VectorEvolvable(3), 7);
+  for (std::size_t k = 0; k < 10; ++k) island.Accept(k, static_cast<double>(k), false);
+  island.Merge();
+  int again = 0;
+  const int steps = 2000;
+  for (int s = 0; s < steps; ++s) {
+    island.Breed(9, 1 + s / 10, true);
+    again += island.pending()[0].reevaluation ? 1 : 0;
+    island.Accept(0, -1.0, false);
+    island.Merge();
+    if (island.GenerationFull()) island.NextGeneration();
+  }
+  EXPECT_NEAR(static_cast<double>(again) / steps, 0.25, 0.03);
+  EXPECT_EQ(island.next_id(), 10u + static_cast<std::uint64_t>(steps - again));
 }
 
 TEST(IslandTest, BadTextIsAnErrorNamingTheLine) {
