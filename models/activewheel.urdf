@@ -2,7 +2,7 @@
 <!-- Active Wheel module (after the Replicator Active Wheel, paper Fig. 1 bottom and
      Fig. 5). Figures chosen here, approximate: two 0.06 x 0.12 x 0.05 m halves of
      0.35 kg joined by a hinge about y (+-90 degrees, 3 N m, 2 rad/s); each half on
-     two 0.03 m wheels (continuous, 0.4 N m, 12 rad/s) under it, 6 mm inside its faces
+     two 0.03 m wheels (continuous, 0.03 N m, 12 rad/s) under it, 6 mm inside its faces
      (the body meets a wall first, as on the real robot); the real robot's omni-wheels
      are modelled as plain wheels; six IR sensors on the front face and six on the
      back face, fanned at -50..50 degrees (0.3 m range) for collision avoidance.
@@ -110,28 +110,28 @@
     <child link="wheel_front_left"/>
     <origin xyz="0.026 0.068 -0.012"/>
     <axis xyz="0 1 0"/>
-    <limit effort="0.4" velocity="12"/>
+    <limit effort="0.03" velocity="12"/>
   </joint>
   <joint name="wheel_front_right_joint" type="continuous">
     <parent link="front"/>
     <child link="wheel_front_right"/>
     <origin xyz="0.026 -0.068 -0.012"/>
     <axis xyz="0 1 0"/>
-    <limit effort="0.4" velocity="12"/>
+    <limit effort="0.03" velocity="12"/>
   </joint>
   <joint name="wheel_rear_left_joint" type="continuous">
     <parent link="rear"/>
     <child link="wheel_rear_left"/>
     <origin xyz="-0.026 0.068 -0.012"/>
     <axis xyz="0 1 0"/>
-    <limit effort="0.4" velocity="12"/>
+    <limit effort="0.03" velocity="12"/>
   </joint>
   <joint name="wheel_rear_right_joint" type="continuous">
     <parent link="rear"/>
     <child link="wheel_rear_right"/>
     <origin xyz="-0.026 -0.068 -0.012"/>
     <axis xyz="0 1 0"/>
-    <limit effort="0.4" velocity="12"/>
+    <limit effort="0.03" velocity="12"/>
   </joint>
   <robot3d:module name="activewheel" type="activewheel" links="front rear wheel_front_left wheel_front_right wheel_rear_left wheel_rear_right" main_link="front">
     <robot3d:port name="front" link="front" xyz="0.062 0 0" rpy="0 0 0"/>

@@ -123,6 +123,49 @@ TEST(CollisionAvoidance, DrivingIntoAWallCollidesOnceAndScoresLittle) {
   std::filesystem::remove(arena);
 }
 
+TEST(CollisionAvoidance, DrivingIntoAWallAtAnyAngleKeepsItOnItsWheels) {
+  // a wall of friction 1 0.3 m ahead; the robot drives into it at full speed forwards and
+  // backwards, head-on and at glancing angles, and must stay on its wheels (tilted less than
+  // 20 degrees): a robot that rears up against a wall ends every later on-line evaluation
+  const std::string arena = std::filesystem::temp_directory_path() / "ca_wall_angles.arena";
+  std::ofstream(arena) << "wall 0.3 -2 0.3 2 0.25 0.05\n";
+  Experiment e = Build("arena = '" + arena + "'");
+  CollisionAvoidanceEnvironment& env = Env(e);
+  for (double degrees : {0.0, 20.0, 45.0, 70.0, 180.0, 160.0, 135.0}) {
+    const double heading = degrees * 3.14159265358979 / 180.0;
+    const robot3d::GroundPose start{Eigen::Vector2d(0, 0), heading};
+    env.world().Place({&start, 1});
+    const double way = degrees > 90 ? -1.0 : 1.0;  // backwards into the wall past 90 degrees
+    FunctionController drive = Wheels(env.shape(), way, way);
+    const DriveReport d = env.Drive(drive, 0.0, 5.0);
+    EXPECT_GE(d.collisions, 1) << degrees;
+    const robot3d::State& state = env.world().state();
+    for (int body = 0; body < 2; ++body)
+      EXPECT_GT(state.BodyPose(0, body).linear()(2, 2), std::cos(20.0 * 3.14159265358979 / 180.0))
+          << "heading " << degrees << " body " << body;
+  }
+  std::filesystem::remove(arena);
+}
+
+TEST(CollisionAvoidance, AHandWrittenPerceptronMeetsTheClaimInTheMaze) {
+  // the task can be solved with the robot's sensors: a perceptron on the two outer front
+  // sensors of each side (r, l) and the two middle ones (c) drives the maze for 60 s from
+  // random starts without a collision and covers at least 10 cells (docs/applications.md), at
+  // the experiment file's wheel speed
+  Experiment e = Build("wheel_speed_rad_s = 5.0");
+  CollisionAvoidanceEnvironment& env = Env(e);
+  FunctionController perceptron(env.shape(), [](std::span<const double> in, std::span<double> out) {
+    const double r = in[0] + in[1], c = in[2] + in[3], l = in[4] + in[5];
+    out[0] = std::tanh(2.0 - 2.0 * r - 2.0 * c);
+    out[1] = std::tanh(2.0 - 2.0 * l + 2.0 * c - r);
+  });
+  CollisionAvoidanceEnvironment::ReplayRequest request = env.DefaultReplay();
+  request.starts = 4;
+  const nlohmann::json replay = env.Replay(perceptron, request);
+  EXPECT_EQ(replay["collisions"].get<int>(), 0) << replay.dump();
+  EXPECT_GE(replay["cells_visited"].get<double>(), 10.0) << replay.dump();
+}
+
 TEST(CollisionAvoidance, DrivingStraightOnOpenGroundVisitsACellPerQuarterMetre) {
   Experiment e = Build("arena = ''\nwheel_speed_rad_s = 8.0\ncell_m = 0.25");
   CollisionAvoidanceEnvironment& env = Env(e);
