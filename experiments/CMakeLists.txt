@@ -6,7 +6,9 @@ add_library(experiments STATIC
   locomotion/organism_environment.cc
   target_zone/target_zone_environment.cc
   wheeled/wheeled_world.cc
-  collision_avoidance/collision_avoidance_environment.cc)
+  wheeled/wheeled_task.cc
+  collision_avoidance/collision_avoidance_environment.cc
+  coordinated_pair/coordinated_pair_environment.cc)
 add_library(experiments::experiments ALIAS experiments)
 target_link_libraries(experiments PUBLIC evorof::evorof robot3d::robot3d PRIVATE project_warnings)
 

@@ -13,7 +13,8 @@
 #include "evorof/common/files.h"
 #include "evorof/engine/experiment.h"
 #include "experiments/app/organism_commands.h"
-#include "experiments/collision_avoidance/collision_avoidance_environment.h"
+#include "experiments/wheeled/wheeled_task.h"
+#include "experiments/wheeled/wheeled_world.h"
 #include "robot3d/common/error.h"
 #include "robot3d/render/state_scene.h"
 #include "robot3d/sim/arena.h"
@@ -57,16 +58,21 @@ int ReplayRunCommand(const ReplayRunOptions& o) {
   }
   Experiment experiment =
       BuildExperiment(config, config_path, FactoryControllers(), FactoryLoader());
-  auto* env = dynamic_cast<collision_avoidance::CollisionAvoidanceEnvironment*>(
-      experiment.wrapper->environment());
+  auto* env = dynamic_cast<wheeled::WheeledTask*>(experiment.wrapper->environment());
   if (env == nullptr)
     throw Error(SourceLocation{config_path, 0, "environment.type"},
-                "replay-run replays robot runs (collision_avoidance, organism)");
-  const std::string genome_path = (fs::path(o.run_dir) / "best" / "island-0.genome").string();
-  std::unique_ptr<Evolvable> best =
-      ControllerFactory::Instance().Load(ReadFile(genome_path), genome_path);
+                "replay-run replays robot runs (collision_avoidance, coordinated_pair, organism)");
+  // the best controller of every island: one per robot
+  std::vector<std::unique_ptr<Evolvable>> best;
+  std::vector<Evolvable*> controllers;
+  for (int k = 0; k < experiment.wrapper->agents(); ++k) {
+    const std::string genome_path =
+        (fs::path(o.run_dir) / "best" / ("island-" + std::to_string(k) + ".genome")).string();
+    best.push_back(ControllerFactory::Instance().Load(ReadFile(genome_path), genome_path));
+    controllers.push_back(best.back().get());
+  }
 
-  collision_avoidance::CollisionAvoidanceEnvironment::ReplayRequest request = env->DefaultReplay();
+  wheeled::ReplayRequest request = env->DefaultReplay();
   request.arena = o.arena;
   if (o.duration_s) {
     if (!(*o.duration_s > 0) || !std::isfinite(*o.duration_s))
@@ -80,7 +86,7 @@ int ReplayRunCommand(const ReplayRunOptions& o) {
   if (o.seed) request.seed = *o.seed;
   if (!o.arena.empty() && !fs::is_regular_file(o.arena))
     throw Error(SourceLocation{o.arena, 0, ""}, "no such arena file");
-  std::vector<std::array<double, 3>> trace;
+  wheeled::Trace trace;
   request.first_trace = &trace;
   std::unique_ptr<robot3d::render::StateRecorder> recorder;
   robot3d::render::RecordingFlags flags;  // outlives the recorder's set-up below
@@ -89,7 +95,7 @@ int ReplayRunCommand(const ReplayRunOptions& o) {
     flags.fps = o.fps;
     flags.size = o.size;
     // the whole arena seen from above, as the trajectory plots show it
-    const Eigen::Vector4d e = robot3d::ArenaExtent(env->world().arena());
+    const Eigen::Vector4d e = robot3d::ArenaExtent(env->task_world().arena());
     const double cx = 0.5 * (e[0] + e[2]), cy = 0.5 * (e[1] + e[3]);
     const double height = 1.1 * std::max(e[2] - e[0], e[3] - e[1]);
     flags.camera = "fixed";
@@ -97,7 +103,7 @@ int ReplayRunCommand(const ReplayRunOptions& o) {
                             std::to_string(height);
     flags.look_at = std::to_string(cx) + "," + std::to_string(cy) + ",0";
     request.before_first = [&](wheeled::WheeledWorld& world) {
-      const double dt = world.tick_s() / env->settings().world.steps_per_tick;
+      const double dt = world.tick_s() / env->steps_per_tick();
       try {
         recorder = std::make_unique<robot3d::render::StateRecorder>(
             robot3d::render::ResolveRecordingFlags(flags), dt, request.seconds);
@@ -108,9 +114,9 @@ int ReplayRunCommand(const ReplayRunOptions& o) {
       world.set_observer([&](const robot3d::State& state) { recorder->Observe(state); });
     };
   }
-  nlohmann::json result = env->Replay(*best, request);
+  nlohmann::json result = env->Replay(controllers, request);
   if (recorder) result["video_frames"] = recorder->recorder().Finish(true).video_frames;
-  if (!o.csv.empty()) WriteFile(o.csv, collision_avoidance::TrajectoryCsv(trace));
+  if (!o.csv.empty()) WriteFile(o.csv, wheeled::TrajectoryCsv(trace, env->task_world().robots()));
   nlohmann::ordered_json line;
   line["command"] = "replay-run";
   line["run_dir"] = o.run_dir;

@@ -4,8 +4,9 @@
 //   evorof replay-run RUN_DIR [--arena FILE] [--duration S] [--starts N] [--seed N]
 //                     [--csv FILE] [--video OUT.mp4 [--fps N] [--size WxH]]
 //
-// replays the best controller of any robot3d run directory: a collision_avoidance run from
-// random start poses (docs/applications.md), an organism run as replay-organism does
+// replays the best controllers of any robot3d run directory: a wheeled task's
+// (collision_avoidance, coordinated_pair: every island's best, one per robot) from random
+// start poses (docs/applications.md), an organism run as replay-organism does
 // (docs/locomotion.md). Prints one JSON line.
 
 #include <cstdint>

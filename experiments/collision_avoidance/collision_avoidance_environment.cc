@@ -2,11 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <set>
 #include <utility>
 
 #include "evorof/common/error.h"
-#include "evorof/common/files.h"
 #include "evorof/common/log.h"
 #include "evorof/common/options.h"
 #include "evorof/common/rng.h"
@@ -20,18 +18,10 @@ const std::vector<std::string> kMetrics = {
     "collisions",   "collisions_per_min", "distance_m",  "cells_visited", "speed",
     "straightness", "clearance",          "exploration", "righted",       "life_s"};
 
-double Median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 // `controller` drives the robot of `world` for `seconds` from where it is, scored after
 // `unscored_s`; a fresh brain (the controller's state is its own, the robot's is the world's)
 DriveReport DriveController(wheeled::WheeledWorld& world, Evolvable& controller, double cell_m,
-                            double unscored_s, double seconds,
-                            std::vector<std::array<double, 3>>* trace) {
+                            double unscored_s, double seconds, wheeled::Trace* trace) {
   const std::unique_ptr<Brain> brain = controller.MakeBrain();
   const double tick = world.tick_s();
   const long ticks = std::max(1L, std::lround(seconds / tick));
@@ -41,14 +31,12 @@ DriveReport DriveController(wheeled::WheeledWorld& world, Evolvable& controller,
   robot3d::State& state = world.state();
   const std::int64_t collisions_before = state.collisions(0);
   DriveReport r;
-  std::set<std::pair<long, long>> cells;
-  robot3d::GroundPose pose = world.Pose(0);
-  auto visit = [&](const robot3d::GroundPose& p) {
-    cells.insert({static_cast<long>(std::floor(p.position.x() / cell_m)),
-                  static_cast<long>(std::floor(p.position.y() / cell_m))});
-    if (trace) trace->push_back({state.time(), p.position.x(), p.position.y()});
+  wheeled::PathMeter path(cell_m);
+  auto visit = [&] {
+    path.Visit(world.Pose(0).position);
+    if (trace) trace->push_back(wheeled::TraceRow(world));
   };
-  visit(pose);
+  visit();
   double fitness = 0, speed = 0, straight = 0, clear = 0;
   long t = 0;
   for (; t < ticks && !state.diverged(); ++t) {
@@ -58,10 +46,7 @@ DriveReport DriveController(wheeled::WheeledWorld& world, Evolvable& controller,
     world.Drive(0, out[0], out[1]);
     world.Tick();
     if (state.diverged()) break;
-    const robot3d::GroundPose next = world.Pose(0);
-    r.distance_m += (next.position - pose.position).norm();
-    pose = next;
-    visit(pose);
+    visit();
     if (t < unscored) continue;
     world.Sense();  // what the robot sees after the tick: the clearance it kept
     world.ReadIr(0, in);
@@ -78,9 +63,10 @@ DriveReport DriveController(wheeled::WheeledWorld& world, Evolvable& controller,
     clear += c;
   }
   const double scored = static_cast<double>(std::max(1L, t - unscored));
-  r.cells_visited = static_cast<int>(cells.size());
+  r.distance_m = path.distance_m();
+  r.cells_visited = path.cells_visited();
   // new ground per metre driven: 1 on a straight path, small when shuttling or circling
-  r.exploration = std::min(1.0, r.cells_visited * cell_m / std::max(cell_m, r.distance_m));
+  r.exploration = path.exploration();
   r.fitness = fitness / scored * r.exploration;
   r.speed = speed / scored;
   r.straightness = straight / scored;
@@ -140,8 +126,7 @@ ControllerShape CollisionAvoidanceEnvironment::shape() const {
 std::vector<std::string> CollisionAvoidanceEnvironment::metric_names() const { return kMetrics; }
 
 DriveReport CollisionAvoidanceEnvironment::Drive(Evolvable& controller, double unscored_s,
-                                                 double seconds,
-                                                 std::vector<std::array<double, 3>>* trace) {
+                                                 double seconds, wheeled::Trace* trace) {
   return DriveController(*world_, controller, settings_.cell_m, unscored_s, seconds, trace);
 }
 
@@ -250,16 +235,17 @@ void CollisionAvoidanceEnvironment::ResumeRun(const std::string& run_directory,
   evaluations_ = evaluations;
 }
 
-CollisionAvoidanceEnvironment::ReplayRequest CollisionAvoidanceEnvironment::DefaultReplay() const {
-  ReplayRequest request;
+wheeled::ReplayRequest CollisionAvoidanceEnvironment::DefaultReplay() const {
+  wheeled::ReplayRequest request;
   request.seconds = settings_.replay_s;
   request.starts = settings_.replay_starts;
   request.seed = DeriveSeed(static_cast<std::uint64_t>(settings_.seed), "replay");
   return request;
 }
 
-nlohmann::json CollisionAvoidanceEnvironment::Replay(Evolvable& controller,
-                                                     const ReplayRequest& request) const {
+nlohmann::json CollisionAvoidanceEnvironment::Replay(std::span<Evolvable* const> controllers,
+                                                     const wheeled::ReplayRequest& request) const {
+  Evolvable& controller = *controllers[0];
   const std::string arena_file = request.arena.empty() ? settings_.arena : request.arena;
   const double seconds = request.seconds;
   const int starts = request.starts;
@@ -298,9 +284,9 @@ nlohmann::json CollisionAvoidanceEnvironment::Replay(Evolvable& controller,
   j["seed"] = seed;
   j["collisions"] = collisions;
   j["collisions_per_min"] = minutes > 0 ? static_cast<double>(collisions) / minutes : 0.0;
-  j["median_collisions_per_min"] = Median(per_minute);
-  j["distance_m"] = Median(distance);
-  j["cells_visited"] = Median(cells);
+  j["median_collisions_per_min"] = wheeled::Median(per_minute);
+  j["distance_m"] = wheeled::Median(distance);
+  j["cells_visited"] = wheeled::Median(cells);
   j["diverged"] = diverged;
   j["runs"] = runs;
   return j;
@@ -311,26 +297,9 @@ nlohmann::json CollisionAvoidanceEnvironment::FinishRun(std::span<Evolvable* con
   collisions_csv_.Close();
   nlohmann::json out;
   if (best.empty() || best[0] == nullptr || !(settings_.replay_s > 0)) return out;
-  std::vector<std::array<double, 3>> trace;
-  ReplayRequest request = DefaultReplay();
-  request.first_trace = &trace;
-  const nlohmann::json replay = Replay(*best[0], request);
-  out["collisions_per_min"] = replay["collisions_per_min"];
-  out["distance_m"] = replay["distance_m"];
-  out["cells_visited"] = replay["cells_visited"];
-  out["replay"] = replay;
-  if (!run_directory.empty()) {
-    WriteFileAtomically(run_directory + "/best/trajectory.csv", TrajectoryCsv(trace));
-    WriteFileAtomically(run_directory + "/best/replay.json", replay.dump(2) + "\n");
-  }
+  static constexpr const char* kKeys[] = {"collisions_per_min", "distance_m", "cells_visited"};
+  wheeled::ReplayBest(*this, best.first(1), run_directory, kKeys, out);
   return out;
-}
-
-std::string TrajectoryCsv(const std::vector<std::array<double, 3>>& trace) {
-  std::string csv = "t,com.x,com.y\n";
-  for (const auto& [t, x, y] : trace)
-    csv += FormatExact(t) + "," + FormatExact(x) + "," + FormatExact(y) + "\n";
-  return csv;
 }
 
 void RegisterCollisionAvoidanceEnvironment(EnvironmentRegistry& registry) {

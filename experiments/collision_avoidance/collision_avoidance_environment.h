@@ -11,7 +11,6 @@
 // the arena's free space. docs/applications.md documents the task, its fitness
 // and the outputs (collisions.csv, best/trajectory.csv, best/replay.json).
 
-#include <array>
 #include <cstdint>
 #include <fstream>
 #include <functional>
@@ -23,6 +22,7 @@
 
 #include "evorof/engine/row_file.h"
 #include "evorof/wrapper/environment.h"
+#include "experiments/wheeled/wheeled_task.h"
 #include "experiments/wheeled/wheeled_world.h"
 
 namespace evorof::collision_avoidance {
@@ -89,7 +89,7 @@ struct DriveReport {
   }
 };
 
-class CollisionAvoidanceEnvironment : public SingleAgentEnvironment {
+class CollisionAvoidanceEnvironment : public SingleAgentEnvironment, public wheeled::WheeledTask {
  public:
   /// Loads the robot and the arena; throws evorof::Error naming the key when they do not fit.
   CollisionAvoidanceEnvironment(CollisionAvoidanceSettings settings, std::string file = "");
@@ -121,23 +121,16 @@ class CollisionAvoidanceEnvironment : public SingleAgentEnvironment {
   /// `controller` drives for `seconds` in the world as it is; scored after `unscored_s`.
   /// `trace` (when given) gets t, x, y of every tick.
   DriveReport Drive(Evolvable& controller, double unscored_s, double seconds,
-                    std::vector<std::array<double, 3>>* trace = nullptr);
-  /// What the replay test drives (docs/applications.md).
-  struct ReplayRequest {
-    std::string arena;  ///< an arena file; `""`: this environment's
-    double seconds = 60.0;
-    int starts = 10;
-    std::uint64_t seed = 1;  ///< of the start poses and the simulator
-    std::vector<std::array<double, 3>>* first_trace = nullptr;  ///< t, x, y of the first start
-    /// called with the world, placed at the first start, before it drives (e.g. a recorder)
-    std::function<void(wheeled::WheeledWorld&)> before_first;
-  };
-  /// The replay test of `controller`: `starts` drives of `seconds` from random free start
-  /// poses drawn from the seed, in a world of its own. Returns the JSON of replay-run.
-  nlohmann::json Replay(Evolvable& controller, const ReplayRequest& request) const;
+                    wheeled::Trace* trace = nullptr);
+  /// The replay test of controllers[0] (docs/applications.md): `starts` drives of `seconds`
+  /// from random free start poses drawn from the seed, in a world of its own.
+  nlohmann::json Replay(std::span<Evolvable* const> controllers,
+                        const wheeled::ReplayRequest& request) const override;
   /// The request FinishRun makes (best/replay.json): replay_s, replay_starts, and a seed
   /// derived from the environment's.
-  ReplayRequest DefaultReplay() const;
+  wheeled::ReplayRequest DefaultReplay() const override;
+  const wheeled::WheeledWorld& task_world() const override { return *world_; }
+  int steps_per_tick() const override { return settings_.world.steps_per_tick; }
 
   const CollisionAvoidanceSettings& settings() const { return settings_; }
   wheeled::WheeledWorld& world() { return *world_; }
@@ -150,10 +143,6 @@ class CollisionAvoidanceEnvironment : public SingleAgentEnvironment {
   RowFile collisions_csv_;
   std::int64_t evaluations_ = 0;
 };
-
-/// A trace of t, x, y as the CSV of best/trajectory.csv (columns t, com.x, com.y: what
-/// tools/plot_trajectory reads).
-std::string TrajectoryCsv(const std::vector<std::array<double, 3>>& trace);
 
 /// Registers "collision_avoidance".
 void RegisterCollisionAvoidanceEnvironment(EnvironmentRegistry& registry);

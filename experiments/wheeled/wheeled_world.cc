@@ -24,19 +24,24 @@ WheeledWorld::WheeledWorld(const std::vector<std::string>& robot_files,
                            const std::string& arena_file, const WheeledWorldSettings& settings,
                            std::uint64_t seed, const std::string& file)
     : settings_(settings) {
-  const SourceLocation robot_key{file, 0, "environment.robot"};
   std::vector<robot3d::RobotPlacement> placements;
   robots_.resize(robot_files.size());
+  // one robot: `environment.robot`; several: `environment.robot0`, `environment.robot1`, ...
+  auto robot_key = [&](std::size_t k) {
+    std::string key = "environment.robot";
+    if (robot_files.size() > 1) key += std::to_string(k);
+    return SourceLocation{file, 0, key};
+  };
   for (std::size_t k = 0; k < robot_files.size(); ++k) {
     Robot& r = robots_[k];
     try {
       r.model = std::make_unique<robot3d::Model>(robot3d::LoadModel(robot_files[k]));
     } catch (const robot3d::Error& e) {
-      throw Error(robot_key, e.what());
+      throw Error(robot_key(k), e.what());
     }
     r.wheels = robot3d::FindWheels(*r.model);
     const std::string problem = r.wheels.Problem(robot_files[k]);
-    if (!problem.empty()) throw Error(robot_key, problem);
+    if (!problem.empty()) throw Error(robot_key(k), problem);
     // one speed scale for every wheel, so that equal outputs drive straight
     r.max_speed = settings.wheel_speed_rad_s;
     if (!(r.max_speed > 0)) {
@@ -80,7 +85,7 @@ WheeledWorld::WheeledWorld(const std::vector<std::string>& robot_files,
     const Eigen::Vector2d end = robot3d::ReadGroundPose(alone, 0, r.wheels.module).position;
     r.top_speed = (end - start).norm() / (static_cast<double>(ticks) * tick_s());
     if (!(r.top_speed > 1e-4))
-      throw Error(robot_key, robot_files[k] + ": its wheels do not move it on flat ground");
+      throw Error(robot_key(k), robot_files[k] + ": its wheels do not move it on flat ground");
   }
 }
 

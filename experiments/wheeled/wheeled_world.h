@@ -47,8 +47,9 @@ struct WheeledWorldSettings {
 class WheeledWorld {
  public:
   /// Loads one robot per URDF (robot k = robot_files[k]) into the arena file (`""`: flat
-  /// ground); throws evorof::Error naming `file` and the key (`environment.robot`,
-  /// `environment.arena`, `environment.wheel_speed_rad_s`) when they do not fit.
+  /// ground); throws evorof::Error naming `file` and the key (`environment.robot` -- with
+  /// several robots `environment.robot0`, `environment.robot1`, ... --, `environment.arena`,
+  /// `environment.wheel_speed_rad_s`) when they do not fit.
   WheeledWorld(const std::vector<std::string>& robot_files, const std::string& arena_file,
                const WheeledWorldSettings& settings, std::uint64_t seed, const std::string& file);
   ~WheeledWorld();

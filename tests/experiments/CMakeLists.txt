@@ -18,6 +18,13 @@ add_test(NAME evorof_cli_collision_avoidance
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(evorof_cli_collision_avoidance PROPERTIES LABELS integration)
 
+# the coordinated_pair task (docs/applications.md): zone logic, fitness, virtual sensors, bad input
+project_test(coordinated_pair_test SOURCES coordinated_pair_test.cc LIBS experiments::experiments)
+add_test(NAME evorof_cli_coordinated_pair
+         COMMAND ${PROJECT_SOURCE_DIR}/tests/experiments/cli_coordinated_pair_test.sh ${PROJECT_BINARY_DIR}/bin
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(evorof_cli_coordinated_pair PROPERTIES LABELS integration)
+
 # evorof sweep: runs, results, statistics files, report and plots, resuming, bad input
 add_test(NAME evorof_cli_sweep COMMAND ${PROJECT_SOURCE_DIR}/tests/experiments/cli_sweep_test.sh
                                        ${PROJECT_BINARY_DIR}/bin

@@ -24,8 +24,12 @@ out=$("$tool" "$dir/run.csv" --out "$dir/one.png")
 [[ "$out" == *"x -0.050..1.050 m, y -0.050..0.550 m"* ]] || fail "extent: $out"
 out=$("$tool" "$dir/run.csv" "$dir/run.csv" --arena "$dir/arena.txt" --panels 3 --dpi 100 \
       --label a --label b --out "$dir/three.png")
-# the goal reaches x = 2.25, the box's circumscribed square x = -1.1414: span 3.39 -> margin 0.17
-[[ "$out" == *"2 trajectories, 3 panels, x -1.311..2.420 m"* ]] || fail "extent with arena: $out"
+# the goal reaches x = 2.25, the box's corners x = -1.1: span 3.35 -> margin 0.1675
+[[ "$out" == *"2 trajectories, 3 panels, x -1.268..2.417 m"* ]] || fail "extent with arena: $out"
+# the box turned by 45 degrees reaches x = -1 - 0.1 sqrt(2): span 3.39 -> margin 0.17
+sed 's/^box -1 0 0.2 0.2 0.1$/box -1 0 0.2 0.2 0.1 45/' "$dir/arena.txt" > "$dir/turned.txt"
+out=$("$tool" "$dir/run.csv" --arena "$dir/turned.txt" --out "$dir/turned.png")
+[[ "$out" == *"1 trajectories, 1 panels, x -1.311..2.420 m"* ]] || fail "extent, turned box: $out"
 /usr/bin/python3 - "$dir/one.png" "$dir/three.png" <<'PY'
 import struct, sys
 def size(path):
