@@ -24,6 +24,11 @@ add_test(NAME evorof_cli_coordinated_pair
          COMMAND ${PROJECT_SOURCE_DIR}/tests/experiments/cli_coordinated_pair_test.sh ${PROJECT_BINARY_DIR}/bin
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(evorof_cli_coordinated_pair PROPERTIES LABELS integration)
+# tools/pair_table: the coordinated pair's measured table from run summaries
+add_test(NAME pair_table COMMAND ${PROJECT_SOURCE_DIR}/tests/experiments/pair_table_test.sh
+                                 ${PROJECT_BINARY_DIR}/bin
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(pair_table PROPERTIES LABELS integration)
 
 # evorof sweep: runs, results, statistics files, report and plots, resuming, bad input
 add_test(NAME evorof_cli_sweep COMMAND ${PROJECT_SOURCE_DIR}/tests/experiments/cli_sweep_test.sh
