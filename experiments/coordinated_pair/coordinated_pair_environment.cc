@@ -34,7 +34,7 @@ Start DrawStart(const wheeled::WheeledWorld& world, Rng& rng) {
   return s;
 }
 
-// The pair drives for `seconds` from where it is, zone A active first; a fresh brain each.
+// The pair drives for `seconds` from where it is, zone `first` active first; a fresh brain each.
 PairReport DrivePair(wheeled::WheeledWorld& world, const std::vector<robot3d::TargetZone>& zones,
                      double diagonal, const CoordinatedPairSettings& s,
                      std::span<Evolvable* const> controllers, double seconds, int first,

@@ -137,7 +137,7 @@ TEST(ArenaTest, ShippedArenasLoadAndHoldTheCaterpillar) {
     for (int k = 0; k < 400; ++k) Step(model, state, 0.005);
     EXPECT_FALSE(state.diverged()) << entry.path();
   }
-  EXPECT_EQ(files, 5);
+  EXPECT_EQ(files, 6);  // boxes, flat, maze, pair, targets, walls
 }
 
 }  // namespace
