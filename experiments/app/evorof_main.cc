@@ -10,7 +10,7 @@
 //   [--video OUT.mp4 [--fps N] [--size WxH]]
 //
 // It sits above both libraries: it registers the experiments' environments
-// (organism locomotion, docs/locomotion.md; collision avoidance,
+// (organism locomotion, docs/locomotion.md; collision avoidance and the coordinated pair,
 // docs/applications.md; the target_zone example, docs/extending.md) with the framework, whose
 // engine runs every experiment file.
 
@@ -101,7 +101,7 @@ int main(int argc, char** argv) {
 
   evorof::ReplayRunOptions replay_run;
   CLI::App* replay_run_command = app.add_subcommand(
-      "replay-run", "replay the best controller of a robot run (wheeled tasks, organisms)");
+      "replay-run", "replay the best controllers of a robot run (wheeled tasks, organisms)");
   replay_run_command->add_option("run_dir", replay_run.run_dir, "run directory")->required();
   replay_run_command->add_option("--arena", replay_run.arena, "another arena file");
   replay_run_command->add_option("--duration", replay_run.duration_s,
