@@ -127,7 +127,7 @@ std::vector<std::string> CollisionAvoidanceEnvironment::metric_names() const { r
 
 DriveReport CollisionAvoidanceEnvironment::Drive(Evolvable& controller, double unscored_s,
                                                  double seconds, wheeled::Trace* trace) {
-  return DriveController(*world_, controller, settings_.cell_m, unscored_s, seconds, trace);
+  return DriveController(*world_, controller, settings_.replay.cell_m, unscored_s, seconds, trace);
 }
 
 EpisodeRecord CollisionAvoidanceEnvironment::RunEpisode(Evolvable& controller, std::uint64_t seed) {
@@ -236,11 +236,7 @@ void CollisionAvoidanceEnvironment::ResumeRun(const std::string& run_directory,
 }
 
 wheeled::ReplayRequest CollisionAvoidanceEnvironment::DefaultReplay() const {
-  wheeled::ReplayRequest request;
-  request.seconds = settings_.replay_s;
-  request.starts = settings_.replay_starts;
-  request.seed = DeriveSeed(static_cast<std::uint64_t>(settings_.seed), "replay");
-  return request;
+  return settings_.replay.Request(settings_.seed);
 }
 
 nlohmann::json CollisionAvoidanceEnvironment::Replay(std::span<Evolvable* const> controllers,
@@ -261,7 +257,7 @@ nlohmann::json CollisionAvoidanceEnvironment::Replay(std::span<Evolvable* const>
     const robot3d::GroundPose start = world.RandomFreePose(0, rng);
     world.Place({&start, 1});
     if (k == 0 && request.before_first) request.before_first(world);
-    const DriveReport d = DriveController(world, controller, settings_.cell_m, 0.0, seconds,
+    const DriveReport d = DriveController(world, controller, settings_.replay.cell_m, 0.0, seconds,
                                           k == 0 ? request.first_trace : nullptr);
     if (k == 0) world.set_observer(nullptr);
     collisions += d.collisions;
@@ -296,7 +292,7 @@ nlohmann::json CollisionAvoidanceEnvironment::FinishRun(std::span<Evolvable* con
                                                         const std::string& run_directory) {
   collisions_csv_.Close();
   nlohmann::json out;
-  if (best.empty() || best[0] == nullptr || !(settings_.replay_s > 0)) return out;
+  if (best.empty() || best[0] == nullptr || !(settings_.replay.replay_s > 0)) return out;
   static constexpr const char* kKeys[] = {"collisions_per_min", "distance_m", "cells_visited"};
   wheeled::ReplayBest(*this, best.first(1), run_directory, kKeys, out);
   return out;

@@ -35,9 +35,7 @@ struct CollisionAvoidanceSettings {
   double evaluation_s = 8.0;
   double recovery_s = 2.0;
   int starts = 1;
-  double cell_m = 0.25;
-  double replay_s = 60.0;
-  int replay_starts = 10;
+  wheeled::ReplaySettings replay;
   wheeled::WheeledWorldSettings world;
   std::int64_t seed = 1;
 
@@ -56,12 +54,7 @@ struct CollisionAvoidanceSettings {
     v.Integer("starts", starts, 1, 1000,
               "off-line: drives of `evaluation_s` from as many random start poses per evaluation "
               "(its fitness and metrics: their means; collisions: their sum)");
-    v.Number("cell_m", cell_m, 1e-3, 100.0,
-             "edge of the ground cells counted by `cells_visited`, m");
-    v.Number("replay_s", replay_s, 0.0, 36000.0,
-             "at the run's end the best controller drives this long from each replay start, s "
-             "(0: no replay)");
-    v.Integer("replay_starts", replay_starts, 1, 10000, "random start poses of the final replay");
+    replay.Fields(v);
     world.Fields(v);
     v.Integer("seed", seed, 0, std::numeric_limits<std::int64_t>::max(),
               "simulator seed (ODE, IR noise, start poses); default derived from `run.seed`");

@@ -49,7 +49,7 @@ PairReport DrivePair(wheeled::WheeledWorld& world, const std::vector<robot3d::Ta
   for (int r = 0; r < kRobots; ++r) {
     Evolvable* c = r < static_cast<int>(controllers.size()) ? controllers[r] : nullptr;
     brains.push_back(c ? c->MakeBrain() : nullptr);
-    paths.emplace_back(s.cell_m);
+    paths.emplace_back(s.replay.cell_m);
     paths.back().Visit(world.Pose(r).position);
     collisions_before.push_back(state.collisions(r));
   }
@@ -302,11 +302,7 @@ void CoordinatedPairEnvironment::ResumeRun(const std::string& run_directory,
 }
 
 wheeled::ReplayRequest CoordinatedPairEnvironment::DefaultReplay() const {
-  wheeled::ReplayRequest request;
-  request.seconds = settings_.replay_s;
-  request.starts = settings_.replay_starts;
-  request.seed = DeriveSeed(static_cast<std::uint64_t>(settings_.seed), "replay");
-  return request;
+  return settings_.replay.Request(settings_.seed);
 }
 
 nlohmann::json CoordinatedPairEnvironment::Replay(std::span<Evolvable* const> controllers,
@@ -388,7 +384,8 @@ nlohmann::json CoordinatedPairEnvironment::FinishRun(std::span<Evolvable* const>
   nlohmann::json out;
   out["first_round_trip_evaluations"] =
       first_round_trip_ < 0 ? nlohmann::json(nullptr) : nlohmann::json(first_round_trip_);
-  if (best.size() < 2 || best[0] == nullptr || best[1] == nullptr || !(settings_.replay_s > 0))
+  if (best.size() < 2 || best[0] == nullptr || best[1] == nullptr ||
+      !(settings_.replay.replay_s > 0))
     return out;
   static constexpr const char* kKeys[] = {"harvests", "round_trips", "collisions_per_min",
                                           "distance_m", "cells_visited"};

@@ -37,9 +37,7 @@ struct CoordinatedPairSettings {
   double dwell_s = 1.0;
   double shaping = 0.5;
   int starts = 1;
-  double cell_m = 0.25;
-  double replay_s = 30.0;
-  int replay_starts = 10;
+  wheeled::ReplaySettings replay{.replay_s = 30.0};
   wheeled::WheeledWorldSettings world;
   std::int64_t seed = 1;
 
@@ -60,12 +58,7 @@ struct CoordinatedPairSettings {
     v.Integer("starts", starts, 1, 1000,
               "episodes of `episode_s` from as many random start poses per evaluation "
               "(fitness and metrics: their means)");
-    v.Number("cell_m", cell_m, 1e-3, 100.0,
-             "edge of the ground cells counted by `cells_visited`, m");
-    v.Number("replay_s", replay_s, 0.0, 36000.0,
-             "at the run's end the best pair drives this long from each replay start, s (0: no "
-             "replay)");
-    v.Integer("replay_starts", replay_starts, 1, 10000, "random start poses of the final replay");
+    replay.Fields(v);
     world.Fields(v);
     v.Integer("seed", seed, 0, std::numeric_limits<std::int64_t>::max(),
               "simulator seed (ODE, IR noise, start poses); default derived from `run.seed`");

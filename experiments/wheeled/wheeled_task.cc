@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "evorof/common/files.h"
+#include "evorof/common/rng.h"
 #include "evorof/genome/text_format.h"
 #include "experiments/wheeled/wheeled_world.h"
 #include "robot3d/sim/state.h"
@@ -55,6 +56,14 @@ std::vector<double> TraceRow(const WheeledWorld& world) {
     row.push_back(p.position.y());
   }
   return row;
+}
+
+ReplayRequest ReplaySettings::Request(std::int64_t seed) const {
+  ReplayRequest request;
+  request.seconds = replay_s;
+  request.starts = replay_starts;
+  request.seed = DeriveSeed(static_cast<std::uint64_t>(seed), "replay");
+  return request;
 }
 
 nlohmann::json ReplayBest(const WheeledTask& task, std::span<Evolvable* const> best,

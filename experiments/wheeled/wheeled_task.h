@@ -63,6 +63,27 @@ struct ReplayRequest {
   std::function<void(WheeledWorld&)> before_first;
 };
 
+/// The keys of the replay test every wheeled task shares, declared once
+/// (evorof/common/options.h): a task sets its own defaults.
+struct ReplaySettings {
+  double cell_m = 0.25;
+  double replay_s = 60.0;
+  int replay_starts = 10;
+
+  template <class Visitor>
+  void Fields(Visitor& v) {
+    v.Number("cell_m", cell_m, 1e-3, 100.0,
+             "edge of the ground cells counted by `cells_visited`, m");
+    v.Number("replay_s", replay_s, 0.0, 36000.0,
+             "at the run's end the best controllers (one per robot) drive this long from each "
+             "replay start, s (0: no replay)");
+    v.Integer("replay_starts", replay_starts, 1, 10000, "random start poses of the final replay");
+  }
+  /// The request a task's FinishRun makes (best/replay.json): replay_s, replay_starts, and a
+  /// seed derived from the task's simulator seed.
+  ReplayRequest Request(std::int64_t seed) const;
+};
+
 /// A wheeled task whose best controllers `evorof replay-run` replays.
 class WheeledTask {
  public:
