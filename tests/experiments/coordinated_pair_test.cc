@@ -1,7 +1,7 @@
 // The coordinated_pair environment (docs/applications.md): the zone logic and the fitness
 // against hand-computed cases, the virtual sensors' scaling with the robots placed by hand,
-// a harvest in the simulated world, the episode records, the replay, the keys table and bad
-// input.
+// a harvest in the simulated world, robot-robot collisions, the episode records, the replay,
+// the keys table and bad input.
 
 #include <cmath>
 #include <numbers>
@@ -208,6 +208,28 @@ TEST(CoordinatedPair, StandingTogetherInZoneAHarvestsItOnce) {
   EXPECT_GT(d.robots[0].approach, 0.6);
   EXPECT_LT(d.robots[1].approach, -0.5);         // away from A
   EXPECT_NEAR(d.robots[1].fitness, 0.0, 1e-12);  // clamped at 0
+}
+
+TEST(CoordinatedPair, RobotsMeetingHeadOnCollideOnceEach) {
+  Experiment e = Build("");
+  CoordinatedPairEnvironment& env = Env(e);
+  // 0.3 m apart facing each other in the middle of the pen: they meet after about 0.1 m each
+  // and keep pushing: one collision event each (docs/robot3d.md, "Collisions")
+  const robot3d::GroundPose poses[] = {{Eigen::Vector2d(-0.15, 0), 0.0},
+                                       {Eigen::Vector2d(0.15, 0), std::numbers::pi}};
+  env.world().Place(poses);
+  FunctionController go = Wheels(env.shape(), 1.0, 1.0);
+  Evolvable* pair[] = {&go, &go};
+  const PairReport r = env.Drive(pair, 2.0);
+  EXPECT_EQ(r.robots[0].collisions, 1);
+  EXPECT_EQ(r.robots[1].collisions, 1);
+  // apart and driving away from each other: none
+  const robot3d::GroundPose apart[] = {{Eigen::Vector2d(-0.15, 0), std::numbers::pi},
+                                       {Eigen::Vector2d(0.15, 0), 0.0}};
+  env.world().Place(apart);
+  const PairReport s = env.Drive(pair, 2.0);
+  EXPECT_EQ(s.robots[0].collisions, 0);
+  EXPECT_EQ(s.robots[1].collisions, 0);
 }
 
 TEST(CoordinatedPair, EpisodeGivesOneRecordPerRobot) {
