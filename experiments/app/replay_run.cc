@@ -99,6 +99,8 @@ int ReplayRunCommand(const ReplayRunOptions& o) {
     const double cx = 0.5 * (e[0] + e[2]), cy = 0.5 * (e[1] + e[3]);
     const double height = 1.1 * std::max(e[2] - e[0], e[3] - e[1]);
     flags.camera = "fixed";
+    // several robots: each in its own colour (docs/rendering.md, --colour robot)
+    if (env->task_world().robots() > 1) flags.colour = "robot";
     flags.camera_position = std::to_string(cx) + "," + std::to_string(cy - 0.15 * height) + "," +
                             std::to_string(height);
     flags.look_at = std::to_string(cx) + "," + std::to_string(cy) + ",0";
