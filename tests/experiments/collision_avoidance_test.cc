@@ -159,9 +159,10 @@ TEST(CollisionAvoidance, AHandWrittenPerceptronMeetsTheClaimInTheMaze) {
     out[0] = std::tanh(2.0 - 2.0 * r - 2.0 * c);
     out[1] = std::tanh(2.0 - 2.0 * l + 2.0 * c - r);
   });
-  CollisionAvoidanceEnvironment::ReplayRequest request = env.DefaultReplay();
+  wheeled::ReplayRequest request = env.DefaultReplay();
   request.starts = 4;
-  const nlohmann::json replay = env.Replay(perceptron, request);
+  Evolvable* controllers[] = {&perceptron};
+  const nlohmann::json replay = env.Replay(controllers, request);
   EXPECT_EQ(replay["collisions"].get<int>(), 0) << replay.dump();
   EXPECT_GE(replay["cells_visited"].get<double>(), 10.0) << replay.dump();
 }
