@@ -30,3 +30,7 @@ set_target_properties(evorof_alone PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT
 add_test(NAME evorof_alone COMMAND ${PROJECT_SOURCE_DIR}/tests/tools/evorof_alone_test.sh
                                    $<TARGET_FILE:evorof_alone> $<TARGET_FILE:robot3d_cli>)
 set_tests_properties(evorof_alone PROPERTIES LABELS unit)
+
+# tools/*: bad input is one line on stderr and exit code 2, never a traceback
+add_test(NAME tools_bad_input COMMAND ${PROJECT_SOURCE_DIR}/tests/tools/tools_bad_input_test.sh)
+set_tests_properties(tools_bad_input PROPERTIES LABELS integration)

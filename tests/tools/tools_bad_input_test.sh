@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# every tool in tools/ answers bad input (a missing folder or file, a file that is not its
+# format, a missing executable) with one line on stderr and exit code 2, never a traceback
+set -u
+root=$(cd "$(dirname "$0")/../.." && pwd)
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+printf '\x00\xd0\xff binary\n' > "$tmp/binary"
+fail=0
+expect2() {
+  local err rc
+  err=$("$@" 2>&1 >/dev/null); rc=$?
+  if [ $rc -ne 2 ] || [ "$(printf '%s\n' "$err" | wc -l)" -ne 1 ] || [[ $err == *Traceback* ]]; then
+    echo "FAIL: $* exited $rc with: $err"; fail=1
+  fi
+}
+cd "$root"
+expect2 tools/plot_fitness "$tmp/none"
+expect2 tools/plot_hinges "$tmp/none"
+mkdir "$tmp/run" && cp "$tmp/binary" "$tmp/run/fitness.csv" && cp "$tmp/binary" "$tmp/run/hinges.csv"
+expect2 tools/plot_fitness "$tmp/run"
+expect2 tools/plot_hinges "$tmp/run"
+expect2 tools/plot_trajectory "$tmp/none.csv" --out "$tmp/x.png"
+expect2 tools/plot_trajectory "$tmp/binary" --out "$tmp/x.png"
+expect2 tools/plot_sweep "$tmp/none"
+expect2 tools/build_morphology "$tmp/none.txt"
+expect2 tools/benchmark_neuroevolution --evorof "$tmp/none/evorof" --seeds 1
+expect2 tools/benchmark_neuroevolution --tasks nope
+expect2 tools/benchmark_locomotion --experiments nope
+expect2 tools/benchmark_locomotion --runner "$tmp/none/evorof" --seeds 1 --no-reference
+exit $fail
