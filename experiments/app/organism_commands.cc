@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "evorof/common/error.h"
+#include "evorof/common/files.h"
 #include "evorof/genome/text_format.h"
 #include "experiments/locomotion/organism_environment.h"
 #include "robot3d/common/error.h"
@@ -66,20 +67,7 @@ int ReplayOrganismCommand(const ReplayOrganismOptions& options) {
         recorder->recorder().Finish(!result.value("diverged", false));
     result["video_frames"] = video.video_frames;
   }
-  if (!options.csv.empty()) {
-    std::ofstream csv(options.csv);
-    if (!csv) throw Error(SourceLocation{options.csv, 0, ""}, "cannot write");
-    csv << "t";
-    const std::size_t n = trace.hinges.empty() ? 0 : trace.hinges[0].size();
-    for (std::size_t m = 0; m < n; ++m) csv << ",module" << m << ".hinge";
-    csv << ",com.x,com.y,com.z\n";
-    for (std::size_t t = 0; t < trace.time.size(); ++t) {
-      csv << FormatExact(trace.time[t]);
-      for (double a : trace.hinges[t]) csv << ',' << (std::isfinite(a) ? FormatExact(a) : "nan");
-      csv << ',' << FormatExact(trace.com[t].x()) << ',' << FormatExact(trace.com[t].y()) << ','
-          << FormatExact(trace.com[t].z()) << '\n';
-    }
-  }
+  if (!options.csv.empty()) WriteFile(options.csv, locomotion::TraceCsv(trace, true, true));
   result["command"] = "replay-organism";
   std::printf("%s\n", result.dump().c_str());
   std::fflush(stdout);

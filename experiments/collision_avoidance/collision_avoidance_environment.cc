@@ -11,6 +11,7 @@
 #include "evorof/common/options.h"
 #include "evorof/common/rng.h"
 #include "evorof/genome/text_format.h"
+#include "robot3d/sim/csv_columns.h"
 #include "robot3d/sim/state.h"
 
 namespace evorof::collision_avoidance {
@@ -327,7 +328,8 @@ nlohmann::json CollisionAvoidanceEnvironment::FinishRun(std::span<Evolvable* con
 }
 
 std::string TrajectoryCsv(const std::vector<std::array<double, 3>>& trace) {
-  std::string csv = "t,com.x,com.y\n";
+  std::string csv = "t,";
+  csv.append(robot3d::ComColumn('x')).append(",").append(robot3d::ComColumn('y')).append("\n");
   for (const auto& [t, x, y] : trace)
     csv += FormatExact(t) + "," + FormatExact(x) + "," + FormatExact(y) + "\n";
   return csv;

@@ -20,25 +20,9 @@ std::string Number(double v) {
   return std::isfinite(v) ? FormatExact(v) : (v > 0 ? "inf" : "-inf");
 }
 
-void WriteTraces(const std::string& directory, const OrganismWorld& world, const Trace& trace) {
-  std::ofstream hinges(directory + "/hinges.csv"), com(directory + "/com.csv");
-  if (!hinges || !com) throw Error(SourceLocation{directory, 0, ""}, "cannot write traces");
-  hinges << "t";
-  for (int m = 0; m < world.modules(); ++m) {
-    const int j = world.hinge(m);
-    hinges << ','
-           << (j >= 0 ? world.model().joints[static_cast<std::size_t>(j)].name
-                      : world.model().modules[static_cast<std::size_t>(m)].name + ".none");
-  }
-  hinges << '\n';
-  com << "t,x,y,z\n";
-  for (std::size_t t = 0; t < trace.time.size(); ++t) {
-    hinges << FormatExact(trace.time[t]);
-    for (double a : trace.hinges[t]) hinges << ',' << (std::isfinite(a) ? FormatExact(a) : "nan");
-    hinges << '\n';
-    com << FormatExact(trace.time[t]) << ',' << FormatExact(trace.com[t].x()) << ','
-        << FormatExact(trace.com[t].y()) << ',' << FormatExact(trace.com[t].z()) << '\n';
-  }
+void WriteTraces(const std::string& directory, const Trace& trace) {
+  WriteFile(directory + "/hinges.csv", TraceCsv(trace, true, false));
+  WriteFile(directory + "/com.csv", TraceCsv(trace, false, true));
 }
 
 // the metrics of every record, in metric_names() order after displacement_m
@@ -201,7 +185,7 @@ nlohmann::json OrganismEnvironment::FinishRun(std::span<Evolvable* const> best,
       ->info("best organism: displacement {:.6g} m, speed {:.6g} m/s", final_run.com_displacement,
              speed);
   if (!run_directory.empty()) {
-    WriteTraces(run_directory, world_, trace);
+    WriteTraces(run_directory, trace);
     WriteOrganismFile(kept, run_directory);
   }
   return j;

@@ -6,7 +6,9 @@
 
 #include "evorof/common/error.h"
 #include "evorof/control/cpg_controller.h"
+#include "evorof/genome/text_format.h"
 #include "robot3d/common/error.h"
+#include "robot3d/sim/csv_columns.h"
 
 namespace evorof::locomotion {
 
@@ -210,6 +212,14 @@ WindowResult OrganismWorld::RunWindow(const std::vector<Brain*>& brains, int set
   for (int m = 0; m < n; ++m) start[static_cast<std::size_t>(m)] = Position(m);
   result.com_start = state_->CenterOfMass();
   const double t_start = state_->time();
+  if (trace && trace->hinge_columns.empty()) {
+    for (int m = 0; m < n; ++m) {
+      const int j = hinges_[static_cast<std::size_t>(m)];
+      trace->hinge_columns.push_back(
+          j >= 0 ? robot3d::JointAngleColumn(model_->joints[static_cast<std::size_t>(j)].name)
+                 : model_->modules[static_cast<std::size_t>(m)].name + ".none");
+    }
+  }
   auto record = [&] {
     trace->time.push_back(state_->time() - t_start);
     std::vector<double> angles(static_cast<std::size_t>(n));
@@ -239,6 +249,36 @@ WindowResult OrganismWorld::RunWindow(const std::vector<Brain*>& brains, int set
   }
   result.com_displacement = result.diverged ? 0.0 : Project(result.com_end - result.com_start);
   return result;
+}
+
+std::string TraceCsv(const Trace& trace, bool hinges, bool com) {
+  auto cell = [](std::string& csv, double v) {
+    csv.push_back(',');
+    if (std::isfinite(v)) {
+      csv.append(FormatExact(v));
+    } else {
+      csv.append(std::isnan(v) ? "nan" : (v > 0 ? "inf" : "-inf"));
+    }
+  };
+  std::string csv = "t";
+  if (hinges) {
+    for (const std::string& column : trace.hinge_columns) csv.append(",").append(column);
+  }
+  if (com) {
+    for (char axis : {'x', 'y', 'z'}) csv.append(",").append(robot3d::ComColumn(axis));
+  }
+  csv.push_back('\n');
+  for (std::size_t t = 0; t < trace.time.size(); ++t) {
+    csv.append(FormatExact(trace.time[t]));
+    if (hinges) {
+      for (double a : trace.hinges[t]) cell(csv, a);
+    }
+    if (com) {
+      for (int axis = 0; axis < 3; ++axis) cell(csv, trace.com[t][axis]);
+    }
+    csv.push_back('\n');
+  }
+  return csv;
 }
 
 }  // namespace evorof::locomotion

@@ -93,11 +93,18 @@ struct TickTimes {
 
 /// Per-tick record of one window (for hinges.csv and com.csv).
 struct Trace {
+  /// per module: its hinge's column (robot3d::JointAngleColumn), "<module>.none" without one
+  std::vector<std::string> hinge_columns;
   std::vector<double> time;  ///< s since the window's start
   std::vector<std::vector<double>>
       hinges;                        ///< per tick: angle of every module's hinge (rad; NaN: none)
   std::vector<Eigen::Vector3d> com;  ///< organism centre of mass, m
 };
+
+/// The trace as CSV text (columns named as robot3d names them, robot3d/sim/csv_columns.h):
+/// `t`, with `hinges` every module's hinge angle (rad; nan: no hinge), with `com` the centre
+/// of mass `com.x,com.y,com.z` (m).
+std::string TraceCsv(const Trace& trace, bool hinges, bool com);
 
 /// What one evaluation window measured.
 struct WindowResult {

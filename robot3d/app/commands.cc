@@ -21,6 +21,7 @@
 #include "robot3d/common/error.h"
 #include "robot3d/model/descriptors.h"
 #include "robot3d/model/model.h"
+#include "robot3d/sim/csv_columns.h"
 #include "robot3d/sim/state.h"
 
 namespace robot3d::app {
@@ -245,6 +246,9 @@ int Run(const RunSettings& s, bool bench) {
     }
   }
   State state(placements, options);
+  // wall_time: the loop, and with rendering everything rendered and written (first frame,
+  // video, filmstrip), so that render_time is a part of it
+  const auto clock_start = std::chrono::steady_clock::now();
   recorder.Observe(state);
   std::optional<CsvWriter> csv;
   if (!s.csv.empty()) {
@@ -252,12 +256,10 @@ int Run(const RunSettings& s, bool bench) {
     // one robot: joint and com columns as named; several: each prefixed with rK.
     std::string header = "t";
     for (std::size_t k = 0; k < n; ++k) {
-      std::string prefix;
-      if (n > 1) prefix.append("r").append(std::to_string(k)).append(".");
+      const std::string prefix = RobotColumnPrefix(k, n);
       for (const ModelJoint& j : robots[k].model.joints)
-        header.append(",").append(prefix).append(j.name).append(".angle");
-      for (const char* axis : {"x", "y", "z"})
-        header.append(",").append(prefix).append("com.").append(axis);
+        header.append(",").append(JointAngleColumn(j.name, prefix));
+      for (char axis : {'x', 'y', 'z'}) header.append(",").append(ComColumn(axis, prefix));
     }
     csv->Text(header + "\n");
   }
@@ -269,7 +271,6 @@ int Run(const RunSettings& s, bool bench) {
   const bool sine = s.controller == "sine", wheels = s.controller == "wheels";
   const double lag = s.phase_lag_deg * std::numbers::pi / 180.0;
   const auto steps = static_cast<std::int64_t>(std::llround(s.duration / s.dt));
-  const auto clock_start = std::chrono::steady_clock::now();
   const double cpu_start = ThreadSeconds();
   for (std::int64_t step = 0; step < steps && !state.diverged(); ++step) {
     for (std::size_t k = 0; k < n; ++k) {
@@ -311,10 +312,10 @@ int Run(const RunSettings& s, bool bench) {
     }
   }
   const double cpu = ThreadSeconds() - cpu_start;
-  const double wall =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
   if (csv) csv->Close();
   const render::RecordingSummary recording = recorder.Finish(state);
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
   for (const std::string& note : recording.notes) evorof::WriteStderr("robot3d: " + note + "\n");
   auto displacement = [&](std::size_t k) {
     const Eigen::Vector3d d = state.CenterOfMass(static_cast<int>(k)) - robots[k].start;

@@ -1,7 +1,10 @@
 #include "robot3d/render/state_scene.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <utility>
 
 #include "robot3d/common/error.h"
@@ -110,6 +113,15 @@ RecordingOptions ResolveRecordingFlags(const RecordingFlags& flags) {
     }
   };
   RecordingOptions options;
+  // the video is always H.264 in MP4: another extension (.avi, .mkv) would be a lie
+  std::string extension = std::filesystem::path(flags.video).extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (!extension.empty() && extension != ".mp4") {
+    std::string message("--video: '");
+    message.append(flags.video).append("': the video is an H.264 MP4; name it *.mp4");
+    throw Error(message);
+  }
   options.video = flags.video;
   options.frames_dir = flags.frames;
   options.filmstrip = flags.filmstrip;

@@ -58,6 +58,7 @@ TEST(OrganismCli, RunThenReplay) {
   std::string la, lb;
   std::getline(a, la);
   std::getline(b, lb);
+  EXPECT_EQ(lb, la + ",com.x,com.y,com.z");  // one naming: hinges.csv, com.csv, robot3d run
   int rows = 0;
   while (std::getline(a, la) && std::getline(b, lb)) {
     EXPECT_EQ(la.substr(0, la.find(',', la.find(',') + 1)),

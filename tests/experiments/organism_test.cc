@@ -264,7 +264,8 @@ TEST(OrganismRun, OutputsAndReplay) {
   // hinges.csv: a header and one row per tick plus the start
   const auto hinges = Csv(dir + "/hinges.csv");
   EXPECT_EQ(hinges.size(), 1u + 101);
-  EXPECT_EQ(hinges[0][1], "m0_hinge");
+  EXPECT_EQ(hinges[0][1], "m0_hinge.angle");  // named as robot3d run --csv names joints
+  EXPECT_EQ(Csv(dir + "/com.csv")[0], (std::vector<std::string>{"t", "com.x", "com.y", "com.z"}));
   // the organism file replays the best organism exactly
   const auto organism = nlohmann::json::parse(Read(dir + "/best/organism.json"));
   Trace trace;

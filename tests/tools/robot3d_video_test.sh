@@ -12,6 +12,15 @@ probe=$(ffprobe -v error -select_streams v:0 -count_frames \
 [ "$probe" = "h264,320,240,yuv420p,30/1,60" ] || { echo "unexpected video: $probe"; fail=1; }
 tail -n 1 "$tmp/out.json" | grep -q '"video_frames":60' || { echo "summary lacks video_frames 60"; fail=1; }
 [ -s "$tmp/strip.png" ] || { echo "no filmstrip"; fail=1; }
+# wall_time includes all rendering: render_time is a part of it
+/usr/bin/python3 -c "
+import json, sys
+s = json.loads(open('$tmp/out.json').read().strip().splitlines()[-1])
+sys.exit(0 if 0 < s['render_time'] <= s['wall_time'] else 1)" \
+  || { echo "render_time is not a part of wall_time: $(tail -n 1 "$tmp/out.json")"; fail=1; }
+# another extension than .mp4: exit 2 before simulating
+"$bin/robot3d" run morphologies/caterpillar.urdf --video "$tmp/x.avi" >/dev/null 2>"$tmp/err"; rc=$?
+[ $rc -eq 2 ] && grep -q "name it \*.mp4" "$tmp/err" || { echo "--video x.avi: exit $rc"; fail=1; }
 # no ffmpeg on PATH: exit 2, one line, nothing simulated (no summary on stdout)
 out=$(PATH=/nonexistent "$bin/robot3d" run morphologies/caterpillar.urdf --video "$tmp/x.mp4" 2>"$tmp/err"); rc=$?
 [ $rc -eq 2 ] || { echo "without ffmpeg: exit $rc, expected 2"; fail=1; }

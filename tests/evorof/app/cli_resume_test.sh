@@ -60,6 +60,11 @@ check "[ -s '$tmp/cat-b/best/organism.json' ]" "a killed organism run has no bes
 rc=$?
 check "[ $rc -eq 0 ]" "organism: resume exited $rc: $(cat "$tmp/cat-b.err")"
 same_run "$tmp/cat-a" "$tmp/cat-b" "organism"
+# the run's traces plot: com.csv seen from above, hinges.csv over time (one column naming)
+/usr/bin/python3 tools/plot_trajectory "$tmp/cat-a/com.csv" --out "$tmp/cat-com.png" >/dev/null
+check "[ \$? -eq 0 ]" "plot_trajectory cannot plot a run's com.csv"
+/usr/bin/python3 tools/plot_hinges "$tmp/cat-a" --out "$tmp/cat-hinges.png" >/dev/null
+check "[ \$? -eq 0 ]" "plot_hinges cannot plot a run's hinges.csv"
 
 # a finished run is left alone: its summary line, nothing rewritten
 before=$(md5sum "$tmp/xor-a/fitness.csv" "$tmp/xor-a/summary.json")

@@ -277,6 +277,9 @@ TEST(StateRecorderTest, FlagErrorsNameTheFlag) {
     return std::string("no error");
   };
   EXPECT_THAT(error_of([](auto& f) { f.size = "12x"; }), HasSubstr("--size: image size '12x'"));
+  EXPECT_THAT(error_of([](auto& f) { f.video = "/tmp/x.avi"; }),
+              HasSubstr("--video: '/tmp/x.avi': the video is an H.264 MP4; name it *.mp4"));
+  EXPECT_EQ(error_of([](auto& f) { f.video = "/tmp/x.MP4"; }), "no error");
   EXPECT_THAT(error_of([](auto& f) { f.camera = "side"; }), HasSubstr("--camera: camera 'side'"));
   EXPECT_THAT(error_of([](auto& f) { f.colour = "red"; }), HasSubstr("--colour"));
   EXPECT_THAT(error_of([](auto& f) { f.snapshot = "1,x"; }), HasSubstr("--snapshot: time list"));
