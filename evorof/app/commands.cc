@@ -18,10 +18,7 @@
 #include "evorof/engine/run_directory.h"
 
 namespace evorof {
-namespace {
-
-
-}  // namespace
+namespace {}  // namespace
 
 int RunCommand(const RunOptions& options) {
   const bool resume = !options.resume.empty();
@@ -63,8 +60,14 @@ int RunCommand(const RunOptions& options) {
   const std::uint64_t seed = experiment.settings.seed;
   std::string out = resume ? options.resume : options.out;
   if (out.empty()) {
-    out = "runs/" + std::filesystem::path(options.experiment).stem().string() + "-seed" +
-          std::to_string(seed);
+    // runs/<experiment>[-<morphology>]-seed<N>[-2, -3, ...]: never a directory holding a run
+    std::string base("runs/");
+    base.append(std::filesystem::path(options.experiment).stem().string());
+    if (auto morphology = experiment.resolved["environment"]["morphology"].value<std::string>())
+      base.append("-").append(std::filesystem::path(*morphology).stem().string());
+    base.append("-seed").append(std::to_string(seed));
+    out = RunDirectory::UnusedPath(base);
+    if (!options.quiet) WriteStderr(std::string("evorof: run directory ").append(out).append("\n"));
   }
   RunDirectory directory =
       resume ? RunDirectory::Existing(out)

@@ -22,13 +22,16 @@ const toml::node* ConfigSection::Find(std::string_view key) {
   return table_ ? table_->get(key) : nullptr;
 }
 
+SourceLocation ConfigSection::Where(const toml::node* node, std::string_view key) const {
+  if (node == nullptr) return SourceLocation{file_, 0, KeyPath(key)};
+  const toml::source_region& source = node->source();
+  if (source.path && *source.path == kOverrideSource)
+    return SourceLocation{std::string(kOverrideSource), 0, KeyPath(key)};
+  return SourceLocation{file_, static_cast<int>(source.begin.line), KeyPath(key)};
+}
+
 void ConfigSection::Fail(std::string_view key, const std::string& message) const {
-  int line = 0;
-  if (table_) {
-    if (const toml::node* node = table_->get(key))
-      line = static_cast<int>(node->source().begin.line);
-  }
-  throw Error(SourceLocation{file_, line, KeyPath(key)}, message);
+  throw Error(Where(table_ ? table_->get(key) : nullptr, key), message);
 }
 
 toml::table* ConfigSection::Resolved() {
@@ -159,11 +162,23 @@ void ConfigSection::Finish() const {
   if (!table_) return;
   for (auto&& [key, node] : *table_) {
     if (std::find(read_.begin(), read_.end(), key.str()) == read_.end()) {
-      throw Error(
-          SourceLocation{file_, static_cast<int>(node.source().begin.line), KeyPath(key.str())},
-          "unknown key");
+      std::string message("unknown key");
+      message.append(DidYouMean(key.str(), read_));
+      throw Error(Where(&node, key.str()), message);
     }
   }
+}
+
+std::vector<std::string> ConfigSection::Ignore(const std::vector<std::string>& keys) {
+  std::vector<std::string> ignored;
+  for (const std::string& key : keys) {
+    if (!Has(key) || std::find(read_.begin(), read_.end(), key) != read_.end() ||
+        std::find(ignored.begin(), ignored.end(), key) != ignored.end())
+      continue;
+    ignored.push_back(key);
+  }
+  read_.insert(read_.end(), ignored.begin(), ignored.end());
+  return ignored;
 }
 
 toml::table ParseTomlFile(const std::string& path) {

@@ -14,6 +14,8 @@
 
 #include <toml++/toml.h>
 
+#include "evorof/common/error.h"
+
 namespace evorof {
 
 class ConfigSection {
@@ -44,8 +46,15 @@ class ConfigSection {
   /// The nested table `key` (absent: an empty section whose keys take defaults).
   ConfigSection Section(std::string_view key);
 
-  /// Throws evorof::Error naming the first key that was never read.
+  /// Throws evorof::Error naming the first key that was never read, with the nearest key
+  /// that was read as a suggestion ("did you mean `max_generations`?").
   void Finish() const;
+
+  /// The keys read so far (valid or not present), in reading order.
+  const std::vector<std::string>& read_keys() const { return read_; }
+  /// Of `keys`, those present and not read yet; they count as read from now on (Finish
+  /// accepts them). For keys of a type other than the one chosen, e.g. after --set switched it.
+  std::vector<std::string> Ignore(const std::vector<std::string>& keys);
 
   const std::string& file() const { return file_; }
   const std::string& path() const { return path_; }
@@ -53,6 +62,8 @@ class ConfigSection {
  private:
   const toml::node* Find(std::string_view key);
   [[noreturn]] void Fail(std::string_view key, const std::string& message) const;
+  /// The file and line of a key's node, or "--set" for a value given on the command line.
+  SourceLocation Where(const toml::node* node, std::string_view key) const;
   toml::table* Resolved();
   std::string KeyPath(std::string_view key) const;
 
@@ -62,6 +73,10 @@ class ConfigSection {
   toml::table* resolved_root_;
   std::vector<std::string> read_;
 };
+
+/// The source path of TOML nodes made from `--set key=value` (ApplyOverride): errors about
+/// them name "--set", not the experiment file.
+inline constexpr std::string_view kOverrideSource = "--set";
 
 /// Parses a TOML file; a syntax error or a missing file becomes evorof::Error
 /// with the file and line.

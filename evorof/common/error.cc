@@ -1,5 +1,7 @@
 #include "evorof/common/error.h"
 
+#include <algorithm>
+
 namespace evorof {
 
 std::string FormatError(const SourceLocation& where, const std::string& message) {
@@ -13,6 +15,44 @@ std::string FormatError(const SourceLocation& where, const std::string& message)
   }
   if (!where.element.empty()) out.append(where.element).append(": ");
   out.append(message);
+  return out;
+}
+
+namespace {
+
+// Levenshtein distance
+std::size_t EditDistance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+}  // namespace
+
+std::string DidYouMean(std::string_view name, const std::vector<std::string>& candidates) {
+  const std::size_t limit = std::max<std::size_t>(2, name.size() / 3);
+  const std::string* best = nullptr;
+  std::size_t best_distance = limit + 1;
+  for (const std::string& candidate : candidates) {
+    if (candidate == name) continue;
+    const std::size_t d = EditDistance(name, candidate);
+    if (d < best_distance) {
+      best_distance = d;
+      best = &candidate;
+    }
+  }
+  if (best == nullptr) return {};
+  std::string out(" (did you mean `");
+  out.append(*best).append("`?)");
   return out;
 }
 

@@ -6,7 +6,9 @@
 
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <utility>
+#include <vector>
 
 namespace evorof {
 
@@ -19,6 +21,11 @@ struct SourceLocation {
 
 /// Formats "file:line: element: message", leaving out what is unknown.
 std::string FormatError(const SourceLocation& where, const std::string& message);
+
+/// " (did you mean `max_generations`?)" naming the candidate nearest to `name` (fewest
+/// single-character edits, at most a third of the name's length and at least 2), or "" when
+/// none is that near. For unknown keys and flags.
+std::string DidYouMean(std::string_view name, const std::vector<std::string>& candidates);
 
 /// Bad input to evorof: a configuration key, a genome line, a protocol line.
 class Error : public std::runtime_error {

@@ -70,9 +70,14 @@ class ControllerFactory {
   std::vector<std::string> Types() const;
 
   /// A prototype controller of `type` configured from `config`; throws
-  /// evorof::Error for an unknown type or bad keys.
+  /// evorof::Error for an unknown type or bad keys. Keys that only another type reads (left
+  /// in the table when `--set controller.type=...` switched the type) are ignored, with a note
+  /// on stderr.
   std::unique_ptr<Evolvable> Make(const std::string& type, ConfigSection& config,
                                   const ControllerShape& shape) const;
+  /// The keys the makers of every other type read (each run on an empty section).
+  std::vector<std::string> KeysOfOtherTypes(const std::string& type,
+                                            const ControllerShape& shape) const;
   /// A controller restored from a genome file's text; the type is read from
   /// the text's header line.
   std::unique_ptr<Evolvable> Load(const std::string& text, const std::string& source) const;

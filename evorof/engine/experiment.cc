@@ -1,6 +1,7 @@
 #include "evorof/engine/experiment.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <limits>
 
 #include "evorof/common/error.h"
@@ -28,21 +29,46 @@ void ApplyOverride(toml::table& table, const std::string& assignment) {
     if (part.empty() || part.find_first_of(" \t\"'[]") != std::string::npos)
       fail("expected section.key=value");
   }
+  // nodes parsed with the source kOverrideSource, moved in (a copy would lose the source), so
+  // that errors about them name --set and not the file
+  auto parse = [](const std::string& text) {
+    return toml::parse(text, std::string_view(kOverrideSource));
+  };
   toml::table* target = &table;
   for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
-    auto [it, inserted] = target->insert(parts[i], toml::table{});
-    target = it->second.as_table();
+    if (!target->contains(parts[i])) {
+      toml::table made = parse("[t]");
+      target->insert(parts[i], std::move(*made.get("t")));
+    }
+    target = target->get(parts[i])->as_table();
     if (!target) fail("'" + parts[i] + "' is not a table");
   }
   // a TOML value when it parses as one, else the text as a string
   toml::table snippet;
   try {
-    snippet = toml::parse("v = " + value);
+    snippet = parse("v = " + value);
   } catch (const toml::parse_error&) {
-    snippet = toml::table{};
-    snippet.insert("v", value);
+    std::string quoted = "v = \"";
+    for (const char c : value) {
+      if (c == '"' || c == '\\') {
+        quoted.push_back('\\');
+        quoted.push_back(c);
+      } else if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
+        char escape[8];
+        std::snprintf(escape, sizeof(escape), "\\u%04x", static_cast<unsigned>(c));
+        quoted.append(escape);
+      } else {
+        quoted.push_back(c);
+      }
+    }
+    quoted.push_back('"');
+    try {
+      snippet = parse(quoted);
+    } catch (const toml::parse_error&) {
+      fail("not a TOML value or text");
+    }
   }
-  target->insert_or_assign(parts.back(), *snippet.get("v"));
+  target->insert_or_assign(parts.back(), std::move(*snippet.get("v")));
 }
 
 namespace {
@@ -103,7 +129,8 @@ Experiment BuildExperiment(const toml::table& table, const std::string& file,
     if (environment.Has("command"))
       throw Error(SourceLocation{file, 0, "environment.command"},
                   "only used with type = \"external\"");
-    std::unique_ptr<Environment> task = EnvironmentRegistry::Instance().Make(type, environment, {settings.seed});
+    std::unique_ptr<Environment> task =
+        EnvironmentRegistry::Instance().Make(type, environment, {settings.seed});
     environment.Finish();
     if (workers > 1 && task->carries_state())
       throw Error(SourceLocation{file, 0, "environment.workers"},
@@ -145,8 +172,7 @@ Experiment BuildExperiment(const toml::table& table, const std::string& file,
   evolution.Finish();
 
   ConfigSection selection = root.Section("selection");
-  const std::string scheme =
-      selection.String("type", "tournament", {"generational", "tournament"});
+  const std::string scheme = selection.String("type", "tournament", {"generational", "tournament"});
   for (int i = 0; i < settings.islands; ++i)
     experiment.selections.push_back(MakeSelection(scheme, selection, settings.population));
   selection.Finish();

@@ -32,6 +32,12 @@ void CheckStream(const std::ofstream& out, const std::string& file) {
 
 }  // namespace
 
+std::string RunDirectory::UnusedPath(const std::string& base) {
+  std::string path = base;
+  for (int n = 2; HoldsRun(path); ++n) path = base + "-" + std::to_string(n);
+  return path;
+}
+
 RunDirectory::RunDirectory(std::string path, ExistingRun existing) : path_(std::move(path)) {
   std::error_code ec;
   if (HoldsRun(path_)) {

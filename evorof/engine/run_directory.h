@@ -42,6 +42,9 @@ class RunDirectory {
   /// Opens the existing run directory `path` to continue it: nothing is
   /// replaced until ResumeEvaluations. Throws evorof::Error when it is not one.
   static RunDirectory Existing(std::string path);
+  /// `base` when it holds no run, else the first of base-2, base-3, ... that holds none:
+  /// default run directories that never collide.
+  static std::string UnusedPath(const std::string& base);
   RunDirectory(RunDirectory&&) = default;
   ~RunDirectory();
 

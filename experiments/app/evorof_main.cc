@@ -20,6 +20,7 @@
 #include <CLI/CLI.hpp>
 
 #include "evorof/app/commands.h"
+#include "evorof/common/command_line.h"
 #include "evorof/common/error.h"
 #include "evorof/common/version.h"
 #include "evorof/wrapper/environment.h"
@@ -117,7 +118,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e) == 0 ? evorof::kExitOk : evorof::kExitBadInput;
     // a mistake on the command line: one line naming it (CLI11 would add a second)
-    std::fprintf(stderr, "%s: command line: %s\n", "evorof", e.what());
+    std::fprintf(stderr, "%s: command line: %s\n", "evorof",
+                 evorof::CommandLineMessage(app, e).c_str());
     return evorof::kExitBadInput;
   }
   try {

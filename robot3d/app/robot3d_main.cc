@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "evorof/common/command_line.h"
 #include "evorof/common/error.h"
 #include "evorof/common/version.h"
 #include "robot3d/app/commands.h"
@@ -97,7 +98,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e) == 0 ? evorof::kExitOk : evorof::kExitBadInput;
     // a mistake on the command line: one line naming it (CLI11 would add a second)
-    std::fprintf(stderr, "%s: command line: %s\n", "robot3d", e.what());
+    std::fprintf(stderr, "%s: command line: %s\n", "robot3d",
+                 evorof::CommandLineMessage(app, e).c_str());
     return evorof::kExitBadInput;
   }
   try {

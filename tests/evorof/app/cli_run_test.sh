@@ -88,8 +88,31 @@ expect_error "unknown_key.toml:6: stop.max_generatoins: unknown key" \
 expect_error "expected section.key=value" "$evorof" run experiments/xor.toml --set nonsense --out "$tmp/x"
 expect_error "evolution.population: value 0 is out of range" \
   "$evorof" run experiments/xor.toml --set evolution.population=0 --out "$tmp/x"
-expect_error "evolution.popsize: unknown key" \
-  "$evorof" run experiments/xor.toml --set evolution.popsize=10 --out "$tmp/x"
+expect_error "--set: evolution.populaton: unknown key (did you mean \`population\`?)" \
+  "$evorof" run experiments/xor.toml --set evolution.populaton=10 --out "$tmp/x"
+expect_error "--set: evolution.population: value 0 is out of range" \
+  "$evorof" run experiments/xor.toml --set evolution.population=0 --out "$tmp/x"
+expect_error "(did you mean \`--seed\`?)" "$evorof" run experiments/xor.toml --seeds 3
+
+# --set switches a controller's network type: the other type's keys are ignored, with a note
+"$evorof" run experiments/caterpillar_cpg.toml --set controller.network_type=ann \
+  --set stop.max_generations=1 --out "$tmp/switched" --quiet >/dev/null 2>"$tmp/switched.err"
+check "[ \$? -eq 0 ]" "switching the network type failed: $(cat "$tmp/switched.err")"
+check "grep -q 'note: .*controller.network: ignored keys of another controller type than .ann.: dt_ms' '$tmp/switched.err'" \
+  "no note on the ignored keys: $(cat "$tmp/switched.err")"
+check "! grep -q dt_ms '$tmp/switched/config.toml'" "an ignored key is in the resolved config.toml"
+
+# without --out: runs/<experiment>[-<morphology>]-seed<N>, then -2, -3: never a run replaced
+repo=$PWD
+mkdir -p "$tmp/cwd" && ln -s "$PWD/morphologies" "$PWD/models" "$tmp/cwd/"
+for _ in 1 2; do
+  (cd "$tmp/cwd" && "$evorof" run "$repo/experiments/xor.toml" --set stop.max_evaluations=50 \
+    --quiet >/dev/null 2>&1)
+done
+(cd "$tmp/cwd" && "$evorof" run "$repo/experiments/caterpillar_cpg.toml" --set stop.max_generations=1 \
+  --set environment.morphology='"morphologies/snake.urdf"' --quiet >/dev/null 2>&1)
+check "[ \"\$(cd '$tmp/cwd/runs' && ls | tr '\\n' ' ')\" = 'caterpillar_cpg-snake-seed1 xor-seed1 xor-seed1-2 ' ]" \
+  "default run directories: $(ls "$tmp/cwd/runs" | tr '\n' ' ')"
 expect_error "no such file" "$evorof" replay no/such.genome --inputs tests/evorof/app/xor_inputs.csv
 expect_error "bad_inputs.csv:3: expected 2 values, got 3" \
   "$evorof" replay "$tmp/a/best/island-0.genome" --inputs tests/evorof/app/bad_inputs.csv

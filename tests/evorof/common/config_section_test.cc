@@ -28,7 +28,31 @@ TEST(ConfigSectionTest, UnknownKeyNamesFileLineAndKey) {
   toml::table file = toml::parse("[stop]\nmax_evaluations = 5\nmax_evalutions = 6\n"sv);
   ConfigSection stop(file["stop"].as_table(), "x.toml", "stop", nullptr);
   stop.Integer("max_evaluations", 1, 1, 10);
-  EXPECT_EQ(ErrorOf([&] { stop.Finish(); }), "x.toml:3: stop.max_evalutions: unknown key");
+  EXPECT_EQ(ErrorOf([&] { stop.Finish(); }),
+            "x.toml:3: stop.max_evalutions: unknown key (did you mean `max_evaluations`?)");
+}
+
+TEST(ConfigSectionTest, UnknownKeySuggestsOnlyANearKey) {
+  toml::table file = toml::parse("[stop]\nmax_generatons = 5\nwall = 6\n"sv);
+  ConfigSection stop(file["stop"].as_table(), "x.toml", "stop", nullptr);
+  stop.Integer("max_generations", 1, 1, 10);
+  stop.Integer("max_evaluations", 1, 1, 10);
+  EXPECT_EQ(ErrorOf([&] { stop.Finish(); }),
+            "x.toml:2: stop.max_generatons: unknown key (did you mean `max_generations`?)");
+  toml::table far = toml::parse("[stop]\nwall = 6\n"sv);
+  ConfigSection other(far["stop"].as_table(), "x.toml", "stop", nullptr);
+  other.Integer("max_generations", 1, 1, 10);
+  EXPECT_EQ(ErrorOf([&] { other.Finish(); }), "x.toml:2: stop.wall: unknown key");
+  EXPECT_EQ(DidYouMean("--seeds", {"--seed", "--out"}), " (did you mean `--seed`?)");
+  EXPECT_EQ(DidYouMean("--x", {"--seed", "--out"}), "");
+}
+
+TEST(ConfigSectionTest, IgnoredKeysPassFinish) {
+  toml::table file = toml::parse("[c]\ndt_ms = 1\nsigma = 2\nbad = 3\n"sv);
+  ConfigSection c(file["c"].as_table(), "x.toml", "c", nullptr);
+  c.Number("sigma", 1, 0, 10);
+  EXPECT_EQ(c.Ignore({"dt_ms", "sigma", "absent"}), std::vector<std::string>{"dt_ms"});
+  EXPECT_EQ(ErrorOf([&] { c.Finish(); }), "x.toml:4: c.bad: unknown key");
 }
 
 TEST(ConfigSectionTest, OutOfRangeAndWrongType) {

@@ -81,7 +81,7 @@ TEST(AnnControllerTest, UnknownAndOutOfRangeKeysAreErrors) {
   EXPECT_EQ(ErrorOf([] {
               Make("[controller]\nweight_sigmaa = 1\n", {2, 1});
             }),
-            "c.toml:2: controller.weight_sigmaa: unknown key");
+            "c.toml:2: controller.weight_sigmaa: unknown key (did you mean `weight_sigma`?)");
   EXPECT_EQ(ErrorOf([] {
               Make("[controller]\nactivation = \"relu\"\n", {2, 1});
             }).rfind("c.toml:2: controller.activation:", 0),

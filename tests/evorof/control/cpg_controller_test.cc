@@ -246,6 +246,23 @@ void CloneAfterSteps(const std::string& config, int inputs) {
   EXPECT_EQ(copy->Serialize(), c->Serialize());
 }
 
+TEST(CpgController, SwitchingTheTypeIgnoresTheOtherTypesKeys) {
+  // --set controller.network_type=ann on a file written for snn: the snn keys are ignored
+  EXPECT_NO_THROW(
+      Make("network_type = \"ann\"\n[network]\ndt_ms = 1.0\nstep_ms = 5.0\n"
+           "weight_sigma = 1.0\n",
+           3));
+  // --set controller.type=ann on a cpg file: the cpg keys and its network table are ignored
+  const toml::table table = toml::parse(
+      "frequency_hz = 1.0\nnetwork_type = \"snn\"\n"
+      "[network]\ndt_ms = 1.0\n");
+  ConfigSection section(&table, "test.toml", "controller", nullptr);
+  EXPECT_NO_THROW(ControllerFactory::Instance().Make("ann", section, {3, 4}));
+  EXPECT_NO_THROW(section.Finish());
+  // a key of no type is still an error
+  EXPECT_THROW(Make("network_type = \"ann\"\n[network]\ndt_mss = 1.0\n", 3), Error);
+}
+
 TEST(CpgController, ClonesAfterStepping) {
   CloneAfterSteps("network_type = 'ann'\n", 25);
   CloneAfterSteps("[network]\noutput_decoding = 'membrane'\ndt_ms = 1.0\nstep_ms = 5.0\n", 25);

@@ -69,7 +69,7 @@ TEST(SnnControllerTest, BadKeysAreErrors) {
   EXPECT_EQ(ErrorOf([] {
               Make("[controller]\nsynapse_kick = 3\n", {1, 1});
             }),
-            "s.toml:2: controller.synapse_kick: unknown key");
+            "s.toml:2: controller.synapse_kick: unknown key (did you mean `synapse_kick_mv`?)");
 }
 
 TEST(SnnControllerTest, SerializeLoadRoundTripIsExact) {
@@ -131,7 +131,8 @@ TEST(SnnControllerTest, SavedGenomesGrowNeuronsAsConfigured) {
   for (const auto& [config, expected] :
        {std::pair{"[controller]\npreset = \"FS\"\n" + common, fs},
         std::pair{"[controller]\nmodel = \"lif\"\nlif_tau_ms = 25\nlif_threshold_mv = -52\n"
-                  "lif_reset_mv = -70\nlif_refractory_ms = 3\n" + common,
+                  "lif_reset_mv = -70\nlif_refractory_ms = 3\n" +
+                      common,
                   lif}}) {
     auto c = Make(config, {2, 1});
     Rng rng(3);

@@ -70,8 +70,9 @@ TEST(ExperimentTest, ControllerDefaultsToAnn) {
 
 TEST(ExperimentTest, UnknownKeysAndSectionsAreNamed) {
   EXPECT_EQ(ErrorOf(std::string(kMinimal) + "[evolution]\npopulaton = 3\n"),
-            "e.toml:8: evolution.populaton: unknown key");
-  EXPECT_EQ(ErrorOf(std::string(kMinimal) + "[evolutoin]\n"), "e.toml:7: evolutoin: unknown key");
+            "e.toml:8: evolution.populaton: unknown key (did you mean `population`?)");
+  EXPECT_EQ(ErrorOf(std::string(kMinimal) + "[evolutoin]\n"),
+            "e.toml:7: evolutoin: unknown key (did you mean `evolution`?)");
   EXPECT_EQ(ErrorOf(std::string(kMinimal) + "[selection]\ntype = \"tournament\"\nelites = 1\n"),
             "e.toml:9: selection.elites: unknown key");
   EXPECT_EQ(
@@ -193,6 +194,28 @@ TEST(ExperimentTest, OverridesSetValuesAndRejectMalformedOnes) {
     }
   }
   EXPECT_THROW(ApplyOverride(table, "stop.max_evaluations.x=1"), Error);
+}
+
+TEST(ExperimentTest, MistakesInOverridesNameSetNotTheFile) {
+  auto error_of = [](const std::string& assignment) {
+    toml::table table = toml::parse(kMinimal);
+    ApplyOverride(table, assignment);
+    try {
+      BuildExperiment(table, "e.toml", VectorControllers());
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(error_of("evolution.populaton=3"),
+            "--set: evolution.populaton: unknown key (did you mean `population`?)");
+  EXPECT_EQ(error_of("evolution.population=0"),
+            "--set: evolution.population: value 0 is out of range [1, 1000000]");
+  EXPECT_EQ(error_of("evolutoin.population=3"),
+            "--set: evolutoin: unknown key (did you mean `evolution`?)");
+  EXPECT_EQ(error_of("controller.sigma=text with \"quotes\""),
+            "--set: controller.sigma: expected a number");
+  EXPECT_EQ(error_of("controller.sigma=0.5"), "");
 }
 
 TEST(ExperimentTest, LoadReportsMissingFilesAndAppliesTheSeed) {
