@@ -19,7 +19,7 @@ add_library(robot3d::robot3d ALIAS robot3d)
 # robot3d's .cc files include), so code above robot3d neither compiles nor links against it
 target_link_libraries(robot3d PUBLIC evorof::common Eigen3::Eigen urdfdom::urdfdom_model
                                      tinyxml2::tinyxml2
-                              PRIVATE PkgConfig::ODE assimp::assimp project_warnings)
+                              PRIVATE PkgConfig::ODE assimp::assimp $<BUILD_INTERFACE:project_warnings>)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/render/CMakeLists.txt)
   add_subdirectory(render)

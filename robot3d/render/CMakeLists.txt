@@ -8,4 +8,4 @@ add_library(robot3d_render STATIC image.cc font.cc scene.cc camera.cc renderer.c
 add_library(robot3d::render ALIAS robot3d_render)
 # robot3d for the adapter from simulation states (state_scene.h); robot3d itself never links GL
 target_link_libraries(robot3d_render PUBLIC robot3d evorof::common Eigen3::Eigen Threads::Threads
-                                     PRIVATE PkgConfig::OSMESA PNG::PNG project_warnings)
+                                     PRIVATE PkgConfig::OSMESA PNG::PNG $<BUILD_INTERFACE:project_warnings>)
