@@ -48,19 +48,19 @@ check "[ \"\$(sha256sum < '$tmp/a/fitness.csv')\" = \"\$(sha256sum < '$tmp/w3/fi
   "xor: fitness.csv differs between 1 and 3 worker processes"
 
 # replay the best genome on the four XOR inputs: it answers XOR
-"$evorof" replay "$tmp/a/best/champion.genome" --inputs tests/evorof/app/xor_inputs.csv >"$tmp/r.csv"
+"$evorof" replay "$tmp/a/best/champion.genome" --inputs experiments/xor_inputs.csv >"$tmp/r.csv"
 check "[ \$? -eq 0 ]" "replay failed"
 check "[ \"\$(head -1 '$tmp/r.csv')\" = 'step,y0' ]" "replay header: $(head -1 "$tmp/r.csv")"
 answers=$(/usr/bin/python3 -c "
 import csv; rows=list(csv.DictReader(open('$tmp/r.csv'))); print(''.join('1' if float(r['y0'])>0.5 else '0' for r in rows))")
 check "[ '$answers' = '0110' ]" "replayed XOR answers $answers"
-"$evorof" replay "$tmp/a/best/champion.genome" --inputs tests/evorof/app/xor_inputs.csv --out "$tmp/r2.csv"
+"$evorof" replay "$tmp/a/best/champion.genome" --inputs experiments/xor_inputs.csv --out "$tmp/r2.csv"
 check "cmp -s '$tmp/r.csv' '$tmp/r2.csv'" "replay --out differs from stdout"
 
 # replaying a spiking controller also writes each neuron's spikes per step
 "$evorof" run experiments/xor.toml --seed 3 --out "$tmp/snn" --quiet --set 'controller.type="snn"' \
   --set stop.max_evaluations=300 >/dev/null 2>&1
-"$evorof" replay "$tmp/snn/best/island-0.genome" --inputs tests/evorof/app/xor_inputs.csv >"$tmp/s.csv"
+"$evorof" replay "$tmp/snn/best/island-0.genome" --inputs experiments/xor_inputs.csv >"$tmp/s.csv"
 check "[ \$? -eq 0 ]" "snn replay failed"
 spike_check=$(/usr/bin/python3 -c "
 import csv
@@ -113,7 +113,7 @@ done
   --set environment.morphology='"morphologies/snake.urdf"' --quiet >/dev/null 2>&1)
 check "[ \"\$(cd '$tmp/cwd/runs' && ls | tr '\\n' ' ')\" = 'caterpillar_cpg-snake-seed1 xor-seed1 xor-seed1-2 ' ]" \
   "default run directories: $(ls "$tmp/cwd/runs" | tr '\n' ' ')"
-expect_error "no such file" "$evorof" replay no/such.genome --inputs tests/evorof/app/xor_inputs.csv
+expect_error "no such file" "$evorof" replay no/such.genome --inputs experiments/xor_inputs.csv
 expect_error "bad_inputs.csv:3: expected 2 values, got 3" \
   "$evorof" replay "$tmp/a/best/island-0.genome" --inputs tests/evorof/app/bad_inputs.csv
 
@@ -145,9 +145,9 @@ check "grep -q 'generation' '$tmp/k/log.txt'" "kill -9: log.txt holds no generat
 
 # replay: every write checked, non-finite outputs reported, an invalid only row is no header
 expect_error "cannot write /dev/full: No space left on device" \
-  "$evorof" replay "$tmp/w3/best/island-0.genome" --inputs tests/evorof/app/xor_inputs.csv --out /dev/full
+  "$evorof" replay "$tmp/w3/best/island-0.genome" --inputs experiments/xor_inputs.csv --out /dev/full
 expect_error "cannot write stdout: No space left on device" sh -c \
-  "'$evorof' replay '$tmp/w3/best/island-0.genome' --inputs tests/evorof/app/xor_inputs.csv >/dev/full"
+  "'$evorof' replay '$tmp/w3/best/island-0.genome' --inputs experiments/xor_inputs.csv >/dev/full"
 printf '0,0\n1e308,1e308\n' >"$tmp/huge.csv"
 "$evorof" replay "$tmp/w3/best/island-0.genome" --inputs "$tmp/huge.csv" >"$tmp/huge.out" 2>"$tmp/huge.err"
 check "[ \$? -eq 3 ]" "replay of non-finite outputs did not exit 3"
