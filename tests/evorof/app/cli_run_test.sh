@@ -77,6 +77,9 @@ check "[ '$spike_check' = ok ]" "snn replay spikes: $spike_check"
 check "[ \$? -eq 0 ]" "plot_fitness failed"
 check "[ \"\$(head -c 8 '$tmp/fitness.png' | od -An -tx1 | tr -d ' ')\" = 89504e470d0a1a0a ]" \
   "plot_fitness did not write a PNG"
+# several runs (seeds): median and interquartile band
+/usr/bin/python3 tools/plot_fitness "$tmp/a" "$tmp/snn" --out "$tmp/seeds.png" >/dev/null
+check "[ \$? -eq 0 ] && [ -s '$tmp/seeds.png' ]" "plot_fitness of two runs failed"
 /usr/bin/python3 tools/plot_fitness "$tmp/none" >/dev/null 2>&1
 check "[ \$? -ne 0 ]" "plot_fitness accepted a missing run directory"
 
