@@ -4,10 +4,11 @@
 //   evorof run --resume DIR [--quiet]
 //   evorof sweep SWEEP.toml --out DIR [--jobs N] [--quiet]
 //   evorof replay GENOME --inputs CSV [--out FILE] [--dt S]
-//   evorof replay-organism RUN_DIR [--duration S] [--csv FILE] [--video OUT.mp4 [--fps N] [--size
-//   WxH]] [--filmstrip OUT.png [--every S]]
+//   evorof replay-organism RUN_DIR [--duration S] [--csv FILE] [rendering flags]
 //   evorof replay-run RUN_DIR [--arena FILE] [--duration S] [--starts N] [--seed N] [--csv FILE]
-//   [--video OUT.mp4 [--fps N] [--size WxH]]
+//                     [rendering flags]
+// (the rendering flags of robot3d run: --video, --camera, --colour, --snapshot, --filmstrip, ...,
+// robot3d/app/recording_flags.h)
 //
 // It sits above both libraries: it registers the experiments' environments
 // (organism locomotion, docs/locomotion.md; collision avoidance,
@@ -30,6 +31,7 @@
 #include "experiments/collision_avoidance/collision_avoidance_environment.h"
 #include "experiments/locomotion/organism_environment.h"
 #include "experiments/target_zone/target_zone_environment.h"
+#include "robot3d/app/recording_flags.h"
 
 int main(int argc, char** argv) {
   evorof::locomotion::RegisterOrganismEnvironment(evorof::EnvironmentRegistry::Instance());
@@ -89,13 +91,7 @@ int main(int argc, char** argv) {
                                       "simulated time (s); default: one evaluation window");
   replay_organism_command->add_option("--csv", replay_organism.csv,
                                       "hinge angles and centre of mass per tick");
-  replay_organism_command->add_option("--video", replay_organism.video, "H.264 MP4 of the replay");
-  replay_organism_command->add_option("--fps", replay_organism.fps, "video frames per second");
-  replay_organism_command->add_option("--size", replay_organism.size, "video size WIDTHxHEIGHT");
-  replay_organism_command->add_option("--filmstrip", replay_organism.filmstrip,
-                                      "PNG of frames side by side");
-  replay_organism_command->add_option("--every", replay_organism.every,
-                                      "seconds between filmstrip frames");
+  robot3d::app::AddRecordingFlags(*replay_organism_command, replay_organism.recording);
 
   evorof::ReplayRunOptions replay_run;
   CLI::App* replay_run_command = app.add_subcommand(
@@ -109,9 +105,7 @@ int main(int argc, char** argv) {
   replay_run_command->add_option("--seed", replay_run.seed,
                                  "seed of the start poses; default: the run's replay seed");
   replay_run_command->add_option("--csv", replay_run.csv, "trajectory of the first start");
-  replay_run_command->add_option("--video", replay_run.video, "H.264 MP4 of the first start");
-  replay_run_command->add_option("--fps", replay_run.fps, "video frames per second");
-  replay_run_command->add_option("--size", replay_run.size, "video size WIDTHxHEIGHT");
+  robot3d::app::AddRecordingFlags(*replay_run_command, replay_run.recording);
 
   try {
     app.parse(argc, argv);

@@ -12,14 +12,39 @@
 #include "evorof/common/files.h"
 #include "evorof/genome/text_format.h"
 #include "experiments/locomotion/organism_environment.h"
+#include "robot3d/app/recording_flags.h"
 #include "robot3d/common/error.h"
 #include "robot3d/render/state_scene.h"
 
 namespace evorof {
 
+robot3d::render::RecordingOptions ReplayRecordingOptions(
+    const robot3d::render::RecordingFlags& flags, const std::string& run_dir) {
+  robot3d::render::RecordingOptions options;
+  try {
+    options = robot3d::render::ResolveRecordingFlags(flags);
+  } catch (const robot3d::Error& e) {
+    throw Error(SourceLocation{"command line", 0, ""}, e.what());
+  }
+  // the overlay's second line: the generations run and the best fitness, from summary.json
+  std::ifstream in(run_dir + "/summary.json");
+  const nlohmann::json summary = nlohmann::json::parse(in, nullptr, false);
+  if (summary.is_object() && summary.value("generations", nlohmann::json()).is_number_integer() &&
+      summary.value("best_fitness", nlohmann::json()).is_number()) {
+    options.generation = summary["generations"].get<int>();
+    options.fitness = summary["best_fitness"].get<double>();
+  }
+  return options;
+}
+
 int ReplayOrganismCommand(const ReplayOrganismOptions& options) {
   std::string path = options.run_dir;
-  if (std::filesystem::is_directory(path)) path += "/best/organism.json";
+  std::string run_dir = options.run_dir;  // the run's folder, also for an organism.json given
+  if (std::filesystem::is_directory(path)) {
+    path += "/best/organism.json";
+  } else {
+    run_dir = std::filesystem::path(path).parent_path().parent_path().string();
+  }
   std::ifstream in(path);
   if (!in) throw Error(SourceLocation{path, 0, ""}, "no organism file (best/organism.json)");
   nlohmann::json organism;
@@ -39,23 +64,18 @@ int ReplayOrganismCommand(const ReplayOrganismOptions& options) {
   locomotion::Trace trace;
   std::unique_ptr<robot3d::render::StateRecorder> recorder;
   auto prepare = [&](locomotion::OrganismWorld& world) {
-    if (options.video.empty() && options.filmstrip.empty()) return;
-    robot3d::render::RecordingFlags flags;
-    flags.video = options.video;
-    flags.fps = options.fps;
-    flags.size = options.size;
-    flags.filmstrip = options.filmstrip;
-    flags.every = options.every;
-    flags.progress = !options.video.empty();
+    if (!robot3d::app::AnyRecording(options.recording)) return;
+    robot3d::render::RecordingFlags flags = options.recording;
+    if (flags.camera.empty()) flags.camera = "follow";
+    flags.progress = !flags.video.empty() || !flags.frames.empty();
     const long n = ticks > 0 ? ticks : settings.ticks;
     const double dt = world.options().physics_dt_s;
+    const robot3d::render::RecordingOptions recording = ReplayRecordingOptions(flags, run_dir);
     try {
       recorder = std::make_unique<robot3d::render::StateRecorder>(
-          robot3d::render::ResolveRecordingFlags(flags), dt,
-          dt * world.options().steps_per_tick * static_cast<double>(n));
+          recording, dt, dt * world.options().steps_per_tick * static_cast<double>(n));
     } catch (const robot3d::Error& e) {
-      throw Error(SourceLocation{options.video.empty() ? "--filmstrip" : "--video", 0, ""},
-                  e.what());
+      throw Error(SourceLocation{flags.video.empty() ? "--filmstrip" : "--video", 0, ""}, e.what());
     }
     recorder->Observe(world.state());
     world.set_observer([&](const robot3d::State& state) { recorder->Observe(state); });

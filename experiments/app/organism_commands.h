@@ -2,12 +2,13 @@
 // The organism command of build/bin/evorof (organism runs are `evorof run`
 // with [environment] type = "organism"):
 //
-//   evorof replay-organism RUN_DIR [--duration S] [--csv FILE] [--video OUT.mp4 [--fps N] [--size
-//   WxH]]
+//   evorof replay-organism RUN_DIR [--duration S] [--csv FILE] [robot3d run's rendering flags]
 //
 // docs/locomotion.md describes the files and outputs.
 
 #include <string>
+
+#include "robot3d/render/state_scene.h"
 
 namespace evorof {
 
@@ -15,12 +16,15 @@ struct ReplayOrganismOptions {
   std::string run_dir;      ///< a run directory (its best/organism.json) or an organism.json file
   double duration_s = 0.0;  ///< simulated time; 0: one evaluation window
   std::string csv;          ///< hinge angles and centre of mass per tick (optional)
-  std::string video;        ///< MP4 of the replay (optional; robot3d's renderer, docs/rendering.md)
-  double fps = 30;          ///< video frames per second
-  std::string size = "1280x720";  ///< video size WxH
-  std::string filmstrip;          ///< PNG of frames side by side (optional)
-  double every = 1.0;             ///< seconds between filmstrip frames
+  /// video, snapshots, filmstrip, camera, colours: robot3d run's flags (docs/rendering.md)
+  robot3d::render::RecordingFlags recording;
 };
+
+/// The recording options of a replay of the run in `run_dir`: the flags resolved, and the
+/// overlay's generation and fitness from its summary.json (the generations run and the best
+/// fitness; none without a summary). Throws evorof::Error naming the flag.
+robot3d::render::RecordingOptions ReplayRecordingOptions(
+    const robot3d::render::RecordingFlags& flags, const std::string& run_dir);
 
 /// Re-simulates the best organism from a reset and prints a JSON line with its
 /// displacement and speed. Throws evorof::Error for bad input.

@@ -14,6 +14,7 @@
 #include "evorof/engine/experiment.h"
 #include "experiments/app/organism_commands.h"
 #include "experiments/collision_avoidance/collision_avoidance_environment.h"
+#include "robot3d/app/recording_flags.h"
 #include "robot3d/common/error.h"
 #include "robot3d/render/state_scene.h"
 #include "robot3d/sim/arena.h"
@@ -28,15 +29,13 @@ int ReplayOrganism(const ReplayRunOptions& o) {
     throw Error(Flag(!o.arena.empty() ? "--arena"
                      : o.starts       ? "--starts"
                                       : "--seed"),
-                "an organism run replays from its spawn pose: only --duration, --csv, --video, "
-                "--fps and --size apply");
+                "an organism run replays from its spawn pose: only --duration, --csv and the "
+                "rendering flags apply");
   ReplayOrganismOptions r;
   r.run_dir = o.run_dir;
   r.duration_s = o.duration_s.value_or(0.0);
   r.csv = o.csv;
-  r.video = o.video;
-  r.fps = o.fps;
-  r.size = o.size;
+  r.recording = o.recording;
   return ReplayOrganismCommand(r);
 }
 
@@ -83,24 +82,24 @@ int ReplayRunCommand(const ReplayRunOptions& o) {
   std::vector<std::array<double, 3>> trace;
   request.first_trace = &trace;
   std::unique_ptr<robot3d::render::StateRecorder> recorder;
-  robot3d::render::RecordingFlags flags;  // outlives the recorder's set-up below
-  if (!o.video.empty()) {
-    flags.video = o.video;
-    flags.fps = o.fps;
-    flags.size = o.size;
-    // the whole arena seen from above, as the trajectory plots show it
-    const Eigen::Vector4d e = robot3d::ArenaExtent(env->world().arena());
-    const double cx = 0.5 * (e[0] + e[2]), cy = 0.5 * (e[1] + e[3]);
-    const double height = 1.1 * std::max(e[2] - e[0], e[3] - e[1]);
-    flags.camera = "fixed";
-    flags.camera_position = std::to_string(cx) + "," + std::to_string(cy - 0.15 * height) + "," +
-                            std::to_string(height);
-    flags.look_at = std::to_string(cx) + "," + std::to_string(cy) + ",0";
-    request.before_first = [&](wheeled::WheeledWorld& world) {
+  robot3d::render::RecordingFlags flags = o.recording;  // outlives the recorder's set-up below
+  if (robot3d::app::AnyRecording(flags)) {
+    flags.progress = !flags.video.empty() || !flags.frames.empty();
+    if (flags.camera.empty()) {
+      // without --camera: the whole arena seen from above, as the trajectory plots show it
+      const Eigen::Vector4d e = robot3d::ArenaExtent(env->world().arena());
+      const double cx = 0.5 * (e[0] + e[2]), cy = 0.5 * (e[1] + e[3]);
+      const double height = 1.1 * std::max(e[2] - e[0], e[3] - e[1]);
+      flags.camera = "fixed";
+      flags.camera_position = std::to_string(cx) + "," + std::to_string(cy - 0.15 * height) + "," +
+                              std::to_string(height);
+      flags.look_at = std::to_string(cx) + "," + std::to_string(cy) + ",0";
+    }
+    const robot3d::render::RecordingOptions recording = ReplayRecordingOptions(flags, o.run_dir);
+    request.before_first = [&, recording](wheeled::WheeledWorld& world) {
       const double dt = world.tick_s() / env->settings().world.steps_per_tick;
       try {
-        recorder = std::make_unique<robot3d::render::StateRecorder>(
-            robot3d::render::ResolveRecordingFlags(flags), dt, request.seconds);
+        recorder = std::make_unique<robot3d::render::StateRecorder>(recording, dt, request.seconds);
       } catch (const robot3d::Error& e) {
         throw Error(Flag("--video"), e.what());
       }
@@ -109,7 +108,10 @@ int ReplayRunCommand(const ReplayRunOptions& o) {
     };
   }
   nlohmann::json result = env->Replay(*best, request);
-  if (recorder) result["video_frames"] = recorder->recorder().Finish(true).video_frames;
+  if (recorder) {
+    const robot3d::render::RecordingSummary video = recorder->recorder().Finish(true);
+    result["video_frames"] = video.video_frames;
+  }
   if (!o.csv.empty()) WriteFile(o.csv, collision_avoidance::TrajectoryCsv(trace));
   nlohmann::ordered_json line;
   line["command"] = "replay-run";

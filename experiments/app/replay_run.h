@@ -2,7 +2,7 @@
 // The replay command of build/bin/evorof for robot runs:
 //
 //   evorof replay-run RUN_DIR [--arena FILE] [--duration S] [--starts N] [--seed N]
-//                     [--csv FILE] [--video OUT.mp4 [--fps N] [--size WxH]]
+//                     [--csv FILE] [robot3d run's rendering flags: --video, --camera, ...]
 //
 // replays the best controller of any robot3d run directory: a collision_avoidance run from
 // random start poses (docs/applications.md), an organism run as replay-organism does
@@ -11,6 +11,8 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+
+#include "robot3d/render/state_scene.h"
 
 namespace evorof {
 
@@ -21,9 +23,12 @@ struct ReplayRunOptions {
   std::optional<int> starts;          ///< default: the run's replay_starts
   std::optional<std::uint64_t> seed;  ///< of the start poses; default: the run's replay seed
   std::string csv;                    ///< the first start's trajectory
-  std::string video;                  ///< MP4 of the first start
-  double fps = 30;
-  std::string size = "1280x720";
+  /// the first start filmed (robot3d run's flags); without --camera: the arena from above
+  robot3d::render::RecordingFlags recording = [] {
+    robot3d::render::RecordingFlags flags;
+    flags.camera.clear();  // not given
+    return flags;
+  }();
 };
 
 /// Runs the replay and prints its JSON line; returns the exit code (3 when it diverged).

@@ -9,6 +9,7 @@
 #include "evorof/common/error.h"
 #include "evorof/common/version.h"
 #include "robot3d/app/commands.h"
+#include "robot3d/app/recording_flags.h"
 #include "robot3d/common/error.h"
 #include "robot3d/model/urdf_loader.h"
 
@@ -49,23 +50,7 @@ void AddRunOptions(CLI::App& command, robot3d::app::RunSettings& s, bool bench) 
         ->allow_extra_args(false);
     command.add_option("--csv", s.csv, "per-step CSV: t, joint angles, centre of mass");
     command.add_option("--package", s.packages, "NAME=DIR for package://NAME/ mesh paths");
-    robot3d::render::RecordingFlags& r = s.recording;
-    command.add_option("--video", r.video, "H.264 MP4 of the run (needs ffmpeg)");
-    command.add_option("--fps", r.fps, "frames per second of --video and --frames");
-    command.add_option("--size", r.size, "frame size WIDTHxHEIGHT (pixels)");
-    command.add_option("--camera", r.camera, "follow, fixed, top or orbit");
-    command.add_option("--camera-position", r.camera_position, "fixed camera eye X,Y,Z (m)");
-    command.add_option("--look-at", r.look_at, "fixed camera target X,Y,Z (m)");
-    command.add_option("--camera-distance", r.camera_distance, "follow/orbit/top distance (m)");
-    command.add_option("--colour", r.colour, "colour modules by type, id or robot");
-    command.add_option("--frames", r.frames, "directory for a PNG sequence at --fps");
-    command.add_option("--snapshot", r.snapshot, "times T1,T2,... (s) of single PNGs");
-    command.add_option("--snapshot-dir", r.snapshot_dir, "directory for --snapshot PNGs");
-    command.add_option("--filmstrip", r.filmstrip, "PNG of frames side by side");
-    command.add_option("--every", r.every, "seconds between filmstrip frames");
-    command.add_option("--supersample", r.supersample, "anti-aliasing of video frames (1..4)");
-    command.add_option("--preset", r.preset, "x264 preset (ultrafast ... veryslow)");
-    command.add_flag("!--no-overlay", r.overlay, "no time overlay on frames");
+    robot3d::app::AddRecordingFlags(command, s.recording);
   }
   command.add_option("--duration", s.duration, "simulated time (s)");
   command.add_option("--dt", s.dt, "physics and control step (s)");

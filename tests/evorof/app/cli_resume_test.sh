@@ -65,6 +65,10 @@ same_run "$tmp/cat-a" "$tmp/cat-b" "organism"
 check "[ \$? -eq 0 ]" "plot_trajectory cannot plot a run's com.csv"
 /usr/bin/python3 tools/plot_hinges "$tmp/cat-a" --out "$tmp/cat-hinges.png" >/dev/null
 check "[ \$? -eq 0 ]" "plot_hinges cannot plot a run's hinges.csv"
+# replay-organism takes robot3d run's rendering flags
+"$evorof" replay-organism "$tmp/cat-a" --duration 1 --snapshot 0.5 --snapshot-dir "$tmp" \
+  --camera top --colour id --size 160x120 >/dev/null
+check "[ \$? -eq 0 ] && [ -s '$tmp/snapshot_0.500s.png' ]" "replay-organism --snapshot --camera top"
 
 # a finished run is left alone: its summary line, nothing rewritten
 before=$(md5sum "$tmp/xor-a/fitness.csv" "$tmp/xor-a/summary.json")

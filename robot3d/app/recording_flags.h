@@ -1,0 +1,39 @@
+#pragma once
+// The rendering flags of every command that films a simulation, declared once: robot3d run,
+// evorof replay-organism and evorof replay-run (docs/rendering.md, "Command line").
+// Header-only: each executable links CLI11 itself.
+
+#include <CLI/CLI.hpp>
+
+#include "robot3d/render/state_scene.h"
+
+namespace robot3d::app {
+
+/// Adds --video, --fps, --size, --camera, --camera-position, --look-at, --camera-distance,
+/// --colour, --frames, --snapshot, --snapshot-dir, --filmstrip, --every, --supersample, --preset
+/// and --no-overlay to `command`, each filling its member of `r`.
+inline void AddRecordingFlags(CLI::App& command, render::RecordingFlags& r) {
+  command.add_option("--video", r.video, "H.264 MP4 (needs ffmpeg)");
+  command.add_option("--fps", r.fps, "frames per second of --video and --frames");
+  command.add_option("--size", r.size, "frame size WIDTHxHEIGHT (pixels)");
+  command.add_option("--camera", r.camera, "follow, fixed, top or orbit");
+  command.add_option("--camera-position", r.camera_position, "fixed camera eye X,Y,Z (m)");
+  command.add_option("--look-at", r.look_at, "fixed camera target X,Y,Z (m)");
+  command.add_option("--camera-distance", r.camera_distance, "follow/orbit/top distance (m)");
+  command.add_option("--colour", r.colour, "colour modules by type, id or robot");
+  command.add_option("--frames", r.frames, "directory for a PNG sequence at --fps");
+  command.add_option("--snapshot", r.snapshot, "times T1,T2,... (s) of single PNGs");
+  command.add_option("--snapshot-dir", r.snapshot_dir, "directory for --snapshot PNGs");
+  command.add_option("--filmstrip", r.filmstrip, "PNG of frames side by side");
+  command.add_option("--every", r.every, "seconds between filmstrip frames");
+  command.add_option("--supersample", r.supersample, "anti-aliasing of video frames (1..4)");
+  command.add_option("--preset", r.preset, "x264 preset (ultrafast ... veryslow)");
+  command.add_flag("!--no-overlay", r.overlay, "no overlay (time; generation, fitness) on frames");
+}
+
+/// True when any output is asked for (video, frame sequence, snapshots, filmstrip).
+inline bool AnyRecording(const render::RecordingFlags& r) {
+  return !r.video.empty() || !r.frames.empty() || !r.snapshot.empty() || !r.filmstrip.empty();
+}
+
+}  // namespace robot3d::app
