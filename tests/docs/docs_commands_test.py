@@ -1,0 +1,268 @@
+#!/usr/bin/python3
+"""Every fenced shell command of README.md and docs/*.md runs, or is marked here as not run.
+
+A shell command is a line of a ```sh (```bash, ```shell) block, lines ending in a backslash
+joined, comments dropped, or a `$ ` line of a ```console block. A block without a language
+holding a line that starts like a command (build/bin/, tools/, cmake ...) is an error: label
+it sh, or text for a synopsis. Each command must have its entry in COMMANDS below, and each
+entry its command in the docs, so neither rots:
+
+  RUN               run as written; exit code 0
+  RUN, "ARGS"       run with ARGS appended (documented shortening: later flags win, e.g.
+                    --set stop.max_generations=2 after the docs' own --set); exit code 0
+  EXIT, N           run as written; exit code N (the docs show the error)
+  AS, "COMMAND"     run COMMAND instead (the same check without touching the checkout)
+  SKIP, "REASON"    not run (hours of benchmarks, another build, placeholders)
+
+The commands of each file run in order, as a reader would type them, in a scratch copy of the
+repository (experiments/, models/, morphologies/, tools/, the engine-defaults files of
+tests/evorof/engine/defaults/; build/ a link to the build tree),
+runs/ emptied between files.
+
+  docs_commands_test.py SOURCE_DIR BUILD_DIR [--list]
+"""
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+
+RUN, EXIT, AS, SKIP = "run", "exit", "as", "skip"
+SHORT_ORGANISM = "--set stop.max_generations=2 --quiet"
+SHORT_CA = ("--set stop.max_evaluations=20 --set environment.evaluation_s=1.0 "
+            "--set environment.recovery_s=0.2 --set environment.replay_s=2.0 "
+            "--set environment.replay_starts=2 --quiet")
+SHORT_TZ = "--set stop.max_evaluations=20 --quiet"
+SHORT_VIDEO = "--size 320x240"
+BENCHMARK = "hours of benchmark runs (docs/benchmarks.md): by hand"
+COMMANDS = {
+    "README.md": [
+        ("tools/run", SKIP, "installs packages and builds: CI runs tools/test on a fresh machine"),
+        ("tools/test", SKIP, "this is CI itself"),
+        ("build/bin/evorof run experiments/xor.toml --out runs/xor", RUN),
+        ("build/bin/evorof run experiments/pole_double_nonmarkov.toml --seed 7 --set stop.max_evaluations=50000",
+         RUN, "--set stop.max_evaluations=500 --quiet"),
+        ("build/bin/evorof run experiments/target_zone.toml --out runs/target_zone", RUN, SHORT_TZ),
+        ("build/bin/evorof run experiments/collision_avoidance.toml --out runs/ca", RUN, SHORT_CA),
+        ("build/bin/evorof replay-run runs/ca --video runs/ca/best.mp4", RUN, SHORT_VIDEO),
+        ("build/bin/evorof run --resume runs/xor", RUN),
+        ("build/bin/evorof run experiments/xor.toml --out runs/xor --force", RUN, "--quiet"),
+        ("build/bin/evorof replay runs/xor/best/champion.genome --inputs experiments/xor_inputs.csv", RUN),
+        ("tools/plot_fitness runs/xor --out runs/xor/fitness.png", RUN),
+        ("tools/benchmark_neuroevolution --seeds 20", RUN, "--seeds 1 --tasks xor"),
+        ("build/bin/evorof run experiments/caterpillar_cpg.toml --seed 3 --out runs/cat3", RUN, SHORT_ORGANISM),
+        ("build/bin/evorof run experiments/hexapod_cpg.toml --set environment.mode='\"on-line\"'", RUN,
+         SHORT_ORGANISM),
+        ("build/bin/evorof run experiments/caterpillar_cpg.toml --set environment.morphology='\"morphologies/snake.urdf\"'",
+         RUN, SHORT_ORGANISM),
+        ("build/bin/evorof replay-organism runs/cat3 --video runs/cat3/best.mp4", RUN, SHORT_VIDEO),
+        ("tools/plot_fitness runs/cat3 && tools/plot_hinges runs/cat3", RUN),
+        ("build/bin/evorof sweep SWEEP.toml --out runs/sweep --jobs 2", SKIP,
+         "SWEEP.toml stands for a sweep file (docs/comparisons.md; test evorof_cli_sweep)"),
+        ("build/bin/robot3d check morphologies/hexapod.urdf", RUN),
+        ("build/bin/robot3d run morphologies/caterpillar.urdf --controller sine --phase-lag 120 --csv runs/cat.csv", RUN),
+        ("build/bin/robot3d bench morphologies/caterpillar.urdf", RUN, "--duration 1"),
+        ("tools/plot_trajectory runs/cat.csv --out runs/cat.png", RUN),
+        ("build/bin/robot3d run morphologies/caterpillar.urdf --duration 20 --video runs/cat.mp4", AS,
+         "build/bin/robot3d run morphologies/caterpillar.urdf --duration 2 --video runs/cat.mp4 "
+         + SHORT_VIDEO),
+        ("build/bin/robot3d run morphologies/hexapod.urdf --filmstrip runs/hex.png --every 1", RUN),
+        ("tools/build_morphology", AS, "tools/build_morphology --check"),
+        ("tools/build_morphology --random 20 --modules 6 --seed 1", RUN),
+    ],
+    "docs/applications.md": [
+        ("build/bin/evorof run experiments/collision_avoidance.toml --seed 1 --out runs/ca1", RUN, SHORT_CA),
+        ("build/bin/evorof replay-run runs/ca1 --video runs/ca1/best.mp4", RUN, SHORT_VIDEO),
+        ("build/bin/evorof replay-run runs/ca1 --arena models/arenas/boxes.arena", RUN),
+        ("tools/plot_trajectory runs/ca1/best/trajectory.csv --arena models/arenas/maze.arena --out runs/ca1/trajectory.png",
+         RUN),
+    ],
+    "docs/benchmarks.md": [
+        ("tools/benchmark_neuroevolution --seeds 20 --markdown", RUN, "--seeds 1 --tasks pole_single"),
+        ("tools/benchmark_neuroevolution --seeds 20 --first-seed 21 --markdown", RUN,
+         "--seeds 1 --tasks xor"),
+        ("EVOROF_BUILD=build tools/benchmark_locomotion --seeds 5 --failure", SKIP, BENCHMARK),
+        ("build/bin/evorof run experiments/caterpillar_cpg.toml --set environment.mode=on-line "
+         "--set environment.settle_ticks=100 --set environment.failure_module=2 "
+         "--set environment.failure_window=150", RUN, "--set environment.failure_window=1 "
+         "--set stop.max_generations=2 --quiet"),
+    ],
+    "docs/configuration.md": [
+        ("tools/benchmark_neuroevolution --defaults --seeds 10 --jobs 1 --markdown", RUN,
+         "--seeds 1 --tasks xor"),
+    ],
+    "docs/controllers.md": [
+        ("tools/benchmark_neuroevolution --tasks xor,pole_double_markov,pole_double_nonmarkov --seeds 20",
+         SKIP, BENCHMARK),
+        ("tools/benchmark_neuroevolution --tasks xor,pole_single,pole_double_markov --seeds 20 "
+         "--set 'controller.type=\"snn\"'", RUN, "--tasks xor --seeds 1"),
+    ],
+    "docs/extending.md": [
+        ("build/bin/evorof run experiments/target_zone.toml --set environment.robot=models/backbone.urdf",
+         EXIT, 2),
+        ("build/bin/evorof run experiments/target_zone.toml --out runs/target_zone", RUN, SHORT_TZ),
+        ("build/bin/evorof run experiments/target_zone.toml --set fitness.function=metric:time_in_zone_s "
+         "--set stop.fitness_threshold=2.0 --out runs/target_zone_time", RUN, SHORT_TZ),
+        ("build/bin/evorof run experiments/target_zone.toml --set environment.target_name=behind "
+         "--out runs/target_zone_behind", RUN, SHORT_TZ),
+        ("build/bin/evorof run experiments/target_zone.toml --set environment.robot=models/activewheel.urdf "
+         "--out runs/target_zone_aw", RUN, SHORT_TZ),
+        ("build/bin/evorof run experiments/target_zone.toml --set environment.ir_inputs=true "
+         "--out runs/target_zone_ir", RUN, SHORT_TZ),
+        ("build/bin/evorof run experiments/target_zone.toml --set environment.workers=2 "
+         "--out runs/target_zone_w2", RUN, SHORT_TZ),
+    ],
+    "docs/models.md": [
+        ("tools/build_morphology --random 20 --modules 6 --seed 1 --out runs/random", RUN),
+        ("tools/build_morphology --random 5 --modules 8 --seed 2 --types backbone", RUN),
+    ],
+    "docs/performance.md": [
+        ("cmake --build build --target network_benchmark", SKIP, "a build: CI builds everything"),
+        ("build/bin/network_benchmark --benchmark_repetitions=5 --benchmark_report_aggregates_only=true",
+         SKIP, BENCHMARK),
+        ("cmake --build build --target robot3d_mujoco_benchmark", SKIP, "a build: CI builds everything"),
+        ("build/bin/robot3d_mujoco_benchmark --repeat 5 --duration 10 --iterations N", SKIP,
+         "N stands for a number; a benchmark"),
+        ("ctest --test-dir build -L slow -R robot3d_faster_than_mujoco", SKIP, "a slow test, by hand"),
+        ("for jobs in 2 1 2 1; do", SKIP, BENCHMARK),
+        ("rm -rf /tmp/q$jobs && /usr/bin/time -f \"jobs $jobs: %e s wall, %U+%S s CPU\" build/bin/evorof "
+         "sweep experiments/comparisons/morphologies_quick.toml --out /tmp/q$jobs --jobs $jobs --quiet",
+         SKIP, BENCHMARK),
+        ("done", SKIP, BENCHMARK),
+        ("cmake --build build --target render_benchmark", SKIP, "a build: CI builds everything"),
+        ("build/bin/render_benchmark --benchmark_filter='BM_RenderMorphology|BM_RenderFrame'", SKIP, BENCHMARK),
+        ("build/bin/render_benchmark --benchmark_filter='BM_RunWithVideo20s|BM_Video20s/0'", SKIP, BENCHMARK),
+    ],
+    "docs/reliability.md": [
+        ("CC=clang CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=Debug -DEVOROF_FUZZ=ON "
+         "-DEVOROF_BENCHMARKS=OFF", SKIP, "another build (clang, libFuzzer)"),
+        ("cmake --build build-fuzz --target fuzz_urdf fuzz_arena fuzz_genome", SKIP, "another build"),
+        ("mkdir -p /tmp/corpus-urdf && cp tests/fuzz/urdf/* /tmp/corpus-urdf/", SKIP,
+         "the fuzzing set-up, with the fuzz build"),
+        ("build-fuzz/fuzz/fuzz_urdf -max_total_time=T -max_len=16384 -timeout=10 /tmp/corpus-urdf", SKIP,
+         "T stands for a time; the fuzz build"),
+    ],
+    "docs/robot3d.md": [
+        ("cmake --install build --prefix /tmp/evorof", AS, "cmake --install build --prefix runs/evorof"),
+    ],
+}
+
+FENCE = re.compile(r"^```(\S*)")
+LOOKS_LIKE_A_COMMAND = re.compile(
+    r"^\s*(\$ )?(build/bin/|build-fuzz/|tools/|cmake |ctest |EVOROF_BUILD=|CC=)")
+
+
+def shell_commands(path):
+    """[(line, command)] of the file's shell blocks; [(line, problem)] of unlabelled ones."""
+    commands, problems = [], []
+    lang, body, start = None, [], 0
+    for number, line in enumerate(open(path).read().split("\n"), start=1):
+        match = FENCE.match(line)
+        if match and lang is None:
+            lang, body, start = match.group(1), [], number
+            continue
+        if line.startswith("```") and lang is not None:
+            if lang in ("sh", "bash", "shell", "console"):
+                commands += block_commands(body, lang, start)
+            elif lang == "" and any(LOOKS_LIKE_A_COMMAND.match(l) for _, l in body):
+                problems.append((start, "a block of commands without a language: label it sh "
+                                        "(or text for a synopsis)"))
+            lang = None
+            continue
+        if lang is not None:
+            body.append((number, line))
+    return commands, problems
+
+
+def block_commands(body, lang, start):
+    out, current, first = [], "", None
+    for number, line in body:
+        if lang == "console":
+            if line.startswith("$ "):
+                out.append((number, line[2:].strip()))
+            continue
+        text = line.rstrip()
+        if not current and (not text.strip() or text.strip().startswith("#")):
+            continue
+        first = first or number
+        if text.endswith("\\"):
+            current += text[:-1].strip() + " "
+            continue
+        current = re.sub(r"\s+#\s.*$", "", current + text.strip()).strip()
+        out.append((first, re.sub(r"\s+", " ", current)))
+        current, first = "", None
+    return out
+
+
+def scratch(source, build):
+    """A scratch copy of the repository's inputs, build/ linked."""
+    work = tempfile.mkdtemp(prefix="docs-commands-")
+    for folder in ("experiments", "models", "morphologies", "tools", "tests/evorof/engine/defaults"):
+        shutil.copytree(os.path.join(source, folder), os.path.join(work, folder), symlinks=True)
+    os.symlink(os.path.abspath(build), os.path.join(work, "build"))
+    return work
+
+
+def main():
+    if len(sys.argv) < 3:
+        sys.exit(__doc__.strip().splitlines()[-1].strip())
+    source, build = sys.argv[1], sys.argv[2]
+    listing = "--list" in sys.argv[3:]
+    failures = []
+    files = ["README.md"] + sorted("docs/" + f for f in os.listdir(os.path.join(source, "docs"))
+                                   if f.endswith(".md"))
+    for name in files:
+        found, problems = shell_commands(os.path.join(source, name))
+        for line, problem in problems:
+            failures.append("%s:%d: %s" % (name, line, problem))
+        entries = {entry[0]: entry for entry in COMMANDS.get(name, [])}
+        for command in set(entries) - {c for _, c in found}:
+            failures.append("%s: COMMANDS lists '%s', which the file no longer has" % (name, command))
+        for line, command in found:
+            if command not in entries:
+                failures.append("%s:%d: '%s' is neither run nor marked as not run (COMMANDS in %s)"
+                                % (name, line, command, os.path.relpath(__file__, source)))
+        if listing or failures:
+            continue
+    if failures or listing:
+        for f in failures:
+            print("FAILED: " + f)
+        return 1 if failures else 0
+    work = scratch(source, build)
+    try:
+        for name in files:
+            found, _ = shell_commands(os.path.join(source, name))
+            shutil.rmtree(os.path.join(work, "runs"), ignore_errors=True)
+            os.makedirs(os.path.join(work, "runs"))
+            entries = {entry[0]: entry for entry in COMMANDS.get(name, [])}
+            for line, command in found:
+                entry = entries[command]
+                kind = entry[1]
+                if kind == SKIP:
+                    continue
+                run, expected = command, 0
+                if kind == RUN and len(entry) > 2:
+                    run = command + " " + entry[2]
+                elif kind == EXIT:
+                    expected = entry[2]
+                elif kind == AS:
+                    run = entry[2]
+                begin = time.monotonic()
+                proc = subprocess.run(["bash", "-c", run], cwd=work, capture_output=True, text=True,
+                                      timeout=300)
+                seconds = time.monotonic() - begin
+                print("%5.1f s  %s:%d: %s" % (seconds, name, line, run), flush=True)
+                if proc.returncode != expected:
+                    failures.append("%s:%d: '%s' exited %d, expected %d: %s" % (
+                        name, line, run, proc.returncode, expected, proc.stderr.strip()[-400:]))
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
+    for f in failures:
+        print("FAILED: " + f)
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
