@@ -106,6 +106,20 @@ Colour ModuleTypeColour(ModuleType type) {
   return {0.6f, 0.6f, 0.6f};
 }
 
+Colour ModuleRoleColour(ModuleType type, ModuleRole role, bool past_hinge) {
+  Colour c = ModuleTypeColour(type);
+  auto scale = [&](float f) { c = {c.r * f, c.g * f, c.b * f}; };
+  if (role == ModuleRole::kSpine) scale(0.72f);
+  if (role == ModuleRole::kLimb) {
+    // half way to a light cyan: limbs read apart from a dark spine
+    constexpr Colour kLight{0.40f, 0.86f, 0.90f};
+    c = {0.45f * c.r + 0.55f * kLight.r, 0.45f * c.g + 0.55f * kLight.g,
+         0.45f * c.b + 0.55f * kLight.b};
+  }
+  if (past_hinge) scale(0.78f);
+  return c;
+}
+
 Colour RobotColour(int robot) {
   // red and blue first, then the rest of the palette; repeats after 12 robots
   static constexpr std::array<int, 12> kOrder = {3, 0, 2, 1, 4, 5, 6, 7, 8, 9, 10, 11};
@@ -139,7 +153,8 @@ Colour DrawableColour(const Drawable& drawable, ColourMode mode) {
   if (mode == ColourMode::kByRobot && drawable.module_type != ModuleType::kArena) {
     return RobotColour(drawable.robot_id);
   }
-  return ModuleTypeColour(drawable.module_type);
+  if (drawable.module_type == ModuleType::kArena) return ModuleTypeColour(drawable.module_type);
+  return ModuleRoleColour(drawable.module_type, drawable.module_role, drawable.past_hinge);
 }
 
 ColourMode ParseColourMode(std::string_view text) {

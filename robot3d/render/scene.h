@@ -25,6 +25,11 @@ struct Colour {
 /// The kind of module a drawable belongs to; decides its default colour.
 enum class ModuleType { kBackbone, kScout, kActiveWheel, kOther, kArena };
 
+/// A module's part in its organism, for the colouring by type: the spine (modules with three or
+/// more neighbours, and those joining two of them), a limb (the other modules of an organism
+/// that has a spine: a hexapod's legs), or the body (every module of an unbranched chain).
+enum class ModuleRole { kBody, kSpine, kLimb };
+
 /// How module parts are coloured when a drawable has no explicit colour.
 enum class ColourMode { kByModuleType, kByModuleId, kByRobot };
 
@@ -53,6 +58,10 @@ struct Drawable {
   std::optional<Colour> colour;  ///< overrides the module colouring when set
   int module_id = -1;            ///< module the part belongs to (-1: none)
   ModuleType module_type = ModuleType::kOther;
+  ModuleRole module_role = ModuleRole::kBody;
+  /// past its module's hinge (links after the module's first): drawn darker by type, so that
+  /// every joint shows as the line between a module's two tones
+  bool past_hinge = false;
   int robot_id = 0;  ///< robot of the world the part belongs to (SceneGeom::robot)
 
   static Drawable Box(const Eigen::Vector3d& half_extents, const Eigen::Vector3d& position);
@@ -107,6 +116,10 @@ struct Scene {
 /// The colour of a module type (Backbone blue, Scout green, ActiveWheel orange, other grey,
 /// arena light brown).
 Colour ModuleTypeColour(ModuleType type);
+
+/// The colour by type of a module part: its type's colour, darker on the spine, lighter on a
+/// limb, and darker again past the module's hinge.
+Colour ModuleRoleColour(ModuleType type, ModuleRole role, bool past_hinge);
 
 /// A distinct colour per module id (a fixed palette that repeats after 12 ids).
 Colour ModuleIdColour(int module_id);

@@ -18,10 +18,30 @@ ModuleType ModuleTypeFromName(std::string_view name) {
   return ModuleType::kOther;
 }
 
+std::vector<ModuleRole> ModuleRoles(const Model& model) {
+  const std::size_t n = model.modules.size();
+  std::vector<bool> branching(n);
+  for (std::size_t m = 0; m < n; ++m) branching[m] = model.modules[m].neighbours.size() >= 3;
+  if (std::find(branching.begin(), branching.end(), true) == branching.end())
+    return std::vector<ModuleRole>(n, ModuleRole::kBody);
+  std::vector<ModuleRole> roles(n, ModuleRole::kLimb);
+  for (std::size_t m = 0; m < n; ++m) {
+    const std::vector<int>& next = model.modules[m].neighbours;
+    const bool joins_two = next.size() == 2 && branching[static_cast<std::size_t>(next[0])] &&
+                           branching[static_cast<std::size_t>(next[1])];
+    if (branching[m] || joins_two) roles[m] = ModuleRole::kSpine;
+  }
+  return roles;
+}
+
 void StateSceneBuilder::Build(const State& state, Scene& scene) {
   scene.drawables.clear();
   scene.zones.clear();
   ListGeoms(state, set_, geoms_);
+  if (roles_.size() != static_cast<std::size_t>(state.robots())) {
+    roles_.clear();
+    for (int r = 0; r < state.robots(); ++r) roles_.push_back(ModuleRoles(state.model(r)));
+  }
   for (const SceneGeom& g : geoms_) {
     Drawable d;
     switch (g.type) {
@@ -67,6 +87,12 @@ void StateSceneBuilder::Build(const State& state, Scene& scene) {
     d.rotation = g.pose.linear();
     d.module_id = g.module;
     d.robot_id = g.robot;
+    if (g.module >= 0) {
+      const auto m = static_cast<std::size_t>(g.module);
+      const ModelModule& module = state.model(g.robot).modules[m];
+      d.module_role = roles_[static_cast<std::size_t>(g.robot)][m];
+      d.past_hinge = !module.links.empty() && g.link != module.links.front();
+    }
     d.module_type =
         g.module_type != nullptr ? ModuleTypeFromName(*g.module_type) : ModuleType::kOther;
     scene.drawables.push_back(std::move(d));
@@ -164,9 +190,17 @@ StateRecorder::StateRecorder(const RecordingOptions& options, double dt, double 
 void StateRecorder::Observe(const State& state) {
   if (!recorder_.WantsStep(state.steps())) return;
   builder_.Build(state, scene_);
-  // the camera follows the robots' mean centre of mass (the organism's in a world of one)
+  // the camera follows the robots' mean centre of mass (the organism's in a world of one); a
+  // robot fixed to the world counts where it was first seen, so its base stays put on screen
+  if (first_com_.size() != static_cast<std::size_t>(state.robots())) {
+    first_com_.clear();
+    for (int r = 0; r < state.robots(); ++r) first_com_.push_back(state.CenterOfMass(r));
+  }
   Eigen::Vector3d target = Eigen::Vector3d::Zero();
-  for (int r = 0; r < state.robots(); ++r) target += state.CenterOfMass(r);
+  for (int r = 0; r < state.robots(); ++r) {
+    target += state.model(r).fixed_to_world ? first_com_[static_cast<std::size_t>(r)]
+                                            : state.CenterOfMass(r);
+  }
   recorder_.Record(state.steps(), scene_, target / state.robots());
 }
 

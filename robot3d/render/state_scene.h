@@ -26,6 +26,9 @@ namespace robot3d::render {
 /// else (e.g. "link" of plain URDF) is kOther.
 ModuleType ModuleTypeFromName(std::string_view name);
 
+/// Each module's role in the organism (spine, limb, body), for the colouring by type.
+std::vector<ModuleRole> ModuleRoles(const Model& model);
+
 /// Builds scenes from states; keeps the converted meshes of one Model between frames (the
 /// Model must outlive the builder).
 class StateSceneBuilder {
@@ -33,13 +36,14 @@ class StateSceneBuilder {
   explicit StateSceneBuilder(GeomSet set = GeomSet::kVisual) : set_(set) {}
 
   /// Fills `scene` (its drawables and zones replaced) with every robot's geoms at the state's
-  /// pose (each drawable with its robot_id), the arena's walls, boxes and maze cells, and its target zones (discs); the ground
-  /// is hidden when the arena has none.
+  /// pose (each drawable with its robot_id), the arena's walls, boxes and maze cells, and its
+  /// target zones (discs); the ground is hidden when the arena has none.
   void Build(const State& state, Scene& scene);
 
  private:
   GeomSet set_;
   std::vector<SceneGeom> geoms_;
+  std::vector<std::vector<ModuleRole>> roles_;  ///< per robot, per module (ModuleRoles)
   std::unordered_map<const robot3d::TriangleMesh*, std::shared_ptr<const TriangleMesh>> meshes_;
 };
 
@@ -78,7 +82,8 @@ class StateRecorder {
   /// True when at least one output is on.
   bool active() const { return recorder_.active(); }
   /// Records the state if one of the outputs wants its step (state.steps()); the camera
-  /// follows the mean centre of mass of the world's robots (the organism's for one).
+  /// follows the mean centre of mass of the world's robots (the organism's for one), a robot
+  /// fixed to the world counted at its first recorded centre of mass (its base stays put).
   void Observe(const State& state);
   /// Closes the video and writes the filmstrip; throws robot3d::Error. A run that stopped
   /// before its last step (state.steps() < total steps, e.g. diverged) keeps what was
@@ -93,6 +98,7 @@ class StateRecorder {
   Recorder recorder_;
   StateSceneBuilder builder_;
   Scene scene_;
+  std::vector<Eigen::Vector3d> first_com_;  ///< per robot, at the first recorded frame
 };
 
 }  // namespace robot3d::render

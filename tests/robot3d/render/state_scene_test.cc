@@ -1,5 +1,6 @@
 #include "robot3d/render/state_scene.h"
 
+#include <algorithm>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -20,6 +21,30 @@ namespace robot3d::render {
 namespace {
 
 using ::testing::HasSubstr;
+
+TEST(StateSceneTest, ColoursByTypeTellSpineLimbsAndHingesApart) {
+  // a chain is all body; a hexapod's three branching modules are its spine, its six legs limbs
+  const Model caterpillar = LoadModel("morphologies/caterpillar.urdf");
+  EXPECT_EQ(ModuleRoles(caterpillar), std::vector<ModuleRole>(5, ModuleRole::kBody));
+  const Model hexapod = LoadModel("morphologies/hexapod.urdf");
+  const std::vector<ModuleRole> roles = ModuleRoles(hexapod);
+  EXPECT_EQ(std::count(roles.begin(), roles.end(), ModuleRole::kSpine), 3);
+  EXPECT_EQ(std::count(roles.begin(), roles.end(), ModuleRole::kLimb), 6);
+  // every module's two halves differ (its hinge shows), and spine and legs differ
+  State state(hexapod);
+  StateSceneBuilder builder;
+  Scene scene;
+  builder.Build(state, scene);
+  std::set<std::tuple<float, float, float>> colours;
+  int past_hinge = 0;
+  for (const Drawable& d : scene.drawables) {
+    const Colour c = DrawableColour(d, ColourMode::kByModuleType);
+    colours.insert({c.r, c.g, c.b});
+    past_hinge += d.past_hinge ? 1 : 0;
+  }
+  EXPECT_EQ(colours.size(), 4u);  // spine, limb, each on both sides of the hinge
+  EXPECT_GT(past_hinge, 0);
+}
 
 TEST(StateSceneTest, CaterpillarGeomsBecomeBackboneDrawablesAtTheirPoses) {
   const Model model = LoadModel("morphologies/caterpillar.urdf");
