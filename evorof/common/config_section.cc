@@ -30,8 +30,12 @@ SourceLocation ConfigSection::Where(const toml::node* node, std::string_view key
   return SourceLocation{file_, static_cast<int>(source.begin.line), KeyPath(key)};
 }
 
+SourceLocation ConfigSection::Location(std::string_view key) const {
+  return Where(table_ ? table_->get(key) : nullptr, key);
+}
+
 void ConfigSection::Fail(std::string_view key, const std::string& message) const {
-  throw Error(Where(table_ ? table_->get(key) : nullptr, key), message);
+  throw Error(Location(key), message);
 }
 
 toml::table* ConfigSection::Resolved() {

@@ -56,6 +56,10 @@ class ConfigSection {
   /// accepts them). For keys of a type other than the one chosen, e.g. after --set switched it.
   std::vector<std::string> Ignore(const std::vector<std::string>& keys);
 
+  /// Where the key is: its file and line, "--set" for a value given there, or the file alone
+  /// for a key that is not present. For errors found after reading (a minimum above a maximum).
+  SourceLocation Location(std::string_view key) const;
+
   const std::string& file() const { return file_; }
   const std::string& path() const { return path_; }
 

@@ -28,7 +28,7 @@ CgeOptions ReadCgeOptions(ConfigSection& config) {
   CgeOptions o;
   ReadFields(o, config);
   CheckCgeOptions(o, [&](const std::string& key, const std::string& message) {
-    throw Error(SourceLocation{config.file(), 0, config.path() + "." + key}, message);
+    throw Error(config.Location(key), message);
   });
   return o;
 }

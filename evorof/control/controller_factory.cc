@@ -112,9 +112,7 @@ std::unique_ptr<Evolvable> ControllerFactory::Make(const std::string& type, Conf
     }
     return made;
   }
-  throw Error(
-      SourceLocation{config.file(), 0, config.path().empty() ? "type" : config.path() + ".type"},
-      "unknown controller type '" + type + "' (known: " + KnownTypes(*this) + ")");
+  throw Error(config.Location("type"), "unknown controller type '" + type + "' (known: " + KnownTypes(*this) + ")");
 }
 
 std::unique_ptr<Evolvable> ControllerFactory::Load(const std::string& text,

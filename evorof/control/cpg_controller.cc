@@ -33,7 +33,7 @@ CpgOptions ReadCpgOptions(ConfigSection& config) {
   CpgOptions o;
   ReadFields(o, config);
   CheckCpgOptions(o, [&](const std::string& key, const std::string& message) {
-    throw Error(SourceLocation{config.file(), 0, config.path() + "." + key}, message);
+    throw Error(config.Location(key), message);
   });
   return o;
 }

@@ -60,7 +60,7 @@ SnnOptions ReadSnnOptions(ConfigSection& config) {
   SnnOptions o;
   ReadFields(o, config);
   o.Resolve([&](const std::string& key, const std::string& message) {
-    throw Error(SourceLocation{config.file(), 0, config.path() + "." + key}, message);
+    throw Error(config.Location(key), message);
   });
   return o;
 }

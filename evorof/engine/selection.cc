@@ -148,7 +148,7 @@ std::unique_ptr<Selection> MakeSelection(const std::string& name, ConfigSection&
   // a key above what the population allows names the key
   auto at_most = [&](const char* key, int value, int max) {
     if (value > max)
-      throw Error(SourceLocation{config.file(), 0, config.path() + "." + key},
+      throw Error(config.Location(key),
                   "value " + std::to_string(value) + " is out of range [" +
                       std::to_string(key == std::string("elites") ? 0 : 1) + ", " +
                       std::to_string(max) + "] for a population of " +
@@ -167,7 +167,7 @@ std::unique_ptr<Selection> MakeSelection(const std::string& name, ConfigSection&
     at_most("offspring", o.offspring, population_size);
     return std::make_unique<TournamentSelection>(o);
   }
-  throw Error(SourceLocation{config.file(), 0, config.path() + ".type"},
+  throw Error(config.Location("type"),
               "unknown selection scheme '" + name + "'; known: generational, tournament");
 }
 

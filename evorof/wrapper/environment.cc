@@ -88,7 +88,7 @@ std::unique_ptr<Environment> EnvironmentRegistry::Make(const std::string& type,
   }
   std::string list = "external";
   for (const std::string& t : Types()) list += ", " + t;
-  throw Error(SourceLocation{config.file(), 0, config.path() + ".type"},
+  throw Error(config.Location("type"),
               "unknown environment '" + type + "'; known: " + list);
 }
 

@@ -19,7 +19,9 @@
 namespace evorof {
 
 robot3d::render::RecordingOptions ReplayRecordingOptions(
-    const robot3d::render::RecordingFlags& flags, const std::string& run_dir) {
+    const robot3d::render::RecordingFlags& given, const std::string& run_dir) {
+  robot3d::render::RecordingFlags flags = given;
+  if (flags.camera.empty()) flags.camera = "follow";  // not given
   robot3d::render::RecordingOptions options;
   try {
     options = robot3d::render::ResolveRecordingFlags(flags);
@@ -63,10 +65,11 @@ int ReplayOrganismCommand(const ReplayOrganismOptions& options) {
   }
   locomotion::Trace trace;
   std::unique_ptr<robot3d::render::StateRecorder> recorder;
+  // the rendering flags are checked also when nothing is recorded (a mistyped --camera)
+  ReplayRecordingOptions(options.recording, run_dir);
   auto prepare = [&](locomotion::OrganismWorld& world) {
     if (!robot3d::app::AnyRecording(options.recording)) return;
     robot3d::render::RecordingFlags flags = options.recording;
-    if (flags.camera.empty()) flags.camera = "follow";
     flags.progress = !flags.video.empty() || !flags.frames.empty();
     const long n = ticks > 0 ? ticks : settings.ticks;
     const double dt = world.options().physics_dt_s;

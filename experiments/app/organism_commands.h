@@ -20,7 +20,8 @@ struct ReplayOrganismOptions {
   robot3d::render::RecordingFlags recording;
 };
 
-/// The recording options of a replay of the run in `run_dir`: the flags resolved, and the
+/// The recording options of a replay of the run in `run_dir`: the flags resolved (no --camera:
+/// follow), and the
 /// overlay's generation and fitness from its summary.json (the generations run and the best
 /// fitness; none without a summary). Throws evorof::Error naming the flag.
 robot3d::render::RecordingOptions ReplayRecordingOptions(

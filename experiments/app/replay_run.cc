@@ -83,6 +83,7 @@ int ReplayRunCommand(const ReplayRunOptions& o) {
   request.first_trace = &trace;
   std::unique_ptr<robot3d::render::StateRecorder> recorder;
   robot3d::render::RecordingFlags flags = o.recording;  // outlives the recorder's set-up below
+  ReplayRecordingOptions(flags, o.run_dir);             // checked also when nothing is recorded
   if (robot3d::app::AnyRecording(flags)) {
     flags.progress = !flags.video.empty() || !flags.frames.empty();
     if (flags.camera.empty()) {

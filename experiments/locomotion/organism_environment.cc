@@ -48,7 +48,7 @@ OrganismSettings ReadOrganismSettings(ConfigSection& config, const EnvironmentCo
   // the simulator's seed defaults to a stream of the run seed
   e.world.seed = DeriveSeed(context.run_seed, "organism-simulation") >> 1;
   ReadFields(e, config);
-  CheckDirection(e, SourceLocation{config.file(), 0, config.path() + ".direction"});
+  CheckDirection(e, config.Location("direction"));
   return e;
 }
 

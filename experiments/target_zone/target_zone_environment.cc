@@ -73,7 +73,7 @@ TargetZoneSettings ReadTargetZoneSettings(ConfigSection& c, const EnvironmentCon
   const bool named = !name.empty();
 
   auto where = [&](const std::string& key) {
-    return SourceLocation{c.file(), 0, c.path() + "." + key};
+    return c.Location(key);
   };
   // the target: explicit, or a `target` line of the arena (by name, or its first)
   robot3d::Arena arena;

@@ -54,7 +54,7 @@ check "grep -q '\"starts\":2' '$tmp/walls.out'" "replay-run --starts"
   --every 0.5 --camera top --colour id --size 160x120 >/dev/null
 check "[ $? -eq 0 ] && [ -s '$tmp/snapshot_0.500s.png' ] && [ -s '$tmp/strip.png' ]" \
   "replay-run --snapshot/--filmstrip/--camera"
-expect_error "--camera" "$evorof" replay-run "$tmp/a" --snapshot 0.5 --snapshot-dir "$tmp" --camera side
+expect_error "--camera" "$evorof" replay-run "$tmp/a" --camera side
 expect_error "not a run directory" "$evorof" replay-run "$tmp/nothing"
 expect_error "--starts" "$evorof" replay-run "$tmp/a" --starts 0
 expect_error "no/such.arena" "$evorof" replay-run "$tmp/a" --arena no/such.arena

@@ -93,7 +93,7 @@ TEST(AnnControllerTest, UnknownAndOutOfRangeKeysAreErrors) {
   EXPECT_EQ(ErrorOf([] {
               Make("[controller]\nhidden = false\ninitialization = \"hidden-layer\"\n", {2, 1});
             }),
-            "c.toml: controller.initialization: 'hidden-layer' needs hidden = true");
+            "c.toml:3: controller.initialization: 'hidden-layer' needs hidden = true");
 }
 
 TEST(AnnControllerTest, SerializeLoadRoundTripGivesIdenticalOutputs) {

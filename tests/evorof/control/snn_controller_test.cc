@@ -61,11 +61,11 @@ TEST(SnnControllerTest, BadKeysAreErrors) {
   EXPECT_EQ(ErrorOf([] {
               Make("[controller]\ndt_ms = 0.3\nstep_ms = 1.0\n", {1, 1});
             }),
-            "s.toml: controller.step_ms: step_ms must be a whole multiple of dt_ms");
+            "s.toml:3: controller.step_ms: step_ms must be a whole multiple of dt_ms");
   EXPECT_EQ(ErrorOf([] {
               Make("[controller]\nmodel = \"lif\"\nlif_threshold_mv = -70\n", {1, 1});
             }),
-            "s.toml: controller.lif_threshold_mv: must be above lif_reset_mv");
+            "s.toml:3: controller.lif_threshold_mv: must be above lif_reset_mv");
   EXPECT_EQ(ErrorOf([] {
               Make("[controller]\nsynapse_kick = 3\n", {1, 1});
             }),
