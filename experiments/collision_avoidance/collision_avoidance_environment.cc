@@ -9,6 +9,7 @@
 #include "evorof/common/options.h"
 #include "evorof/common/rng.h"
 #include "evorof/genome/text_format.h"
+#include "robot3d/sim/csv_columns.h"
 #include "robot3d/sim/state.h"
 
 namespace evorof::collision_avoidance {

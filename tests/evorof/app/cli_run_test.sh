@@ -48,19 +48,19 @@ check "[ \"\$(sha256sum < '$tmp/a/fitness.csv')\" = \"\$(sha256sum < '$tmp/w3/fi
   "xor: fitness.csv differs between 1 and 3 worker processes"
 
 # replay the best genome on the four XOR inputs: it answers XOR
-"$evorof" replay "$tmp/a/best/champion.genome" --inputs tests/evorof/app/xor_inputs.csv >"$tmp/r.csv"
+"$evorof" replay "$tmp/a/best/champion.genome" --inputs experiments/xor_inputs.csv >"$tmp/r.csv"
 check "[ \$? -eq 0 ]" "replay failed"
 check "[ \"\$(head -1 '$tmp/r.csv')\" = 'step,y0' ]" "replay header: $(head -1 "$tmp/r.csv")"
 answers=$(/usr/bin/python3 -c "
 import csv; rows=list(csv.DictReader(open('$tmp/r.csv'))); print(''.join('1' if float(r['y0'])>0.5 else '0' for r in rows))")
 check "[ '$answers' = '0110' ]" "replayed XOR answers $answers"
-"$evorof" replay "$tmp/a/best/champion.genome" --inputs tests/evorof/app/xor_inputs.csv --out "$tmp/r2.csv"
+"$evorof" replay "$tmp/a/best/champion.genome" --inputs experiments/xor_inputs.csv --out "$tmp/r2.csv"
 check "cmp -s '$tmp/r.csv' '$tmp/r2.csv'" "replay --out differs from stdout"
 
 # replaying a spiking controller also writes each neuron's spikes per step
 "$evorof" run experiments/xor.toml --seed 3 --out "$tmp/snn" --quiet --set 'controller.type="snn"' \
   --set stop.max_evaluations=300 >/dev/null 2>&1
-"$evorof" replay "$tmp/snn/best/island-0.genome" --inputs tests/evorof/app/xor_inputs.csv >"$tmp/s.csv"
+"$evorof" replay "$tmp/snn/best/island-0.genome" --inputs experiments/xor_inputs.csv >"$tmp/s.csv"
 check "[ \$? -eq 0 ]" "snn replay failed"
 spike_check=$(/usr/bin/python3 -c "
 import csv
@@ -77,6 +77,9 @@ check "[ '$spike_check' = ok ]" "snn replay spikes: $spike_check"
 check "[ \$? -eq 0 ]" "plot_fitness failed"
 check "[ \"\$(head -c 8 '$tmp/fitness.png' | od -An -tx1 | tr -d ' ')\" = 89504e470d0a1a0a ]" \
   "plot_fitness did not write a PNG"
+# several runs (seeds): median and interquartile band
+/usr/bin/python3 tools/plot_fitness "$tmp/a" "$tmp/snn" --out "$tmp/seeds.png" >/dev/null
+check "[ \$? -eq 0 ] && [ -s '$tmp/seeds.png' ]" "plot_fitness of two runs failed"
 /usr/bin/python3 tools/plot_fitness "$tmp/none" >/dev/null 2>&1
 check "[ \$? -ne 0 ]" "plot_fitness accepted a missing run directory"
 
@@ -88,9 +91,32 @@ expect_error "unknown_key.toml:6: stop.max_generatoins: unknown key" \
 expect_error "expected section.key=value" "$evorof" run experiments/xor.toml --set nonsense --out "$tmp/x"
 expect_error "evolution.population: value 0 is out of range" \
   "$evorof" run experiments/xor.toml --set evolution.population=0 --out "$tmp/x"
-expect_error "evolution.popsize: unknown key" \
-  "$evorof" run experiments/xor.toml --set evolution.popsize=10 --out "$tmp/x"
-expect_error "no such file" "$evorof" replay no/such.genome --inputs tests/evorof/app/xor_inputs.csv
+expect_error "--set: evolution.populaton: unknown key (did you mean \`population\`?)" \
+  "$evorof" run experiments/xor.toml --set evolution.populaton=10 --out "$tmp/x"
+expect_error "--set: evolution.population: value 0 is out of range" \
+  "$evorof" run experiments/xor.toml --set evolution.population=0 --out "$tmp/x"
+expect_error "(did you mean \`--seed\`?)" "$evorof" run experiments/xor.toml --seeds 3
+
+# --set switches a controller's network type: the other type's keys are ignored, with a note
+"$evorof" run experiments/caterpillar_cpg.toml --set controller.network_type=ann \
+  --set stop.max_generations=1 --out "$tmp/switched" --quiet >/dev/null 2>"$tmp/switched.err"
+check "[ \$? -eq 0 ]" "switching the network type failed: $(cat "$tmp/switched.err")"
+check "grep -q 'note: .*controller.network: ignored keys of another controller type than .ann.: dt_ms' '$tmp/switched.err'" \
+  "no note on the ignored keys: $(cat "$tmp/switched.err")"
+check "! grep -q dt_ms '$tmp/switched/config.toml'" "an ignored key is in the resolved config.toml"
+
+# without --out: runs/<experiment>[-<morphology>]-seed<N>, then -2, -3: never a run replaced
+repo=$PWD
+mkdir -p "$tmp/cwd" && ln -s "$PWD/morphologies" "$PWD/models" "$tmp/cwd/"
+for _ in 1 2; do
+  (cd "$tmp/cwd" && "$evorof" run "$repo/experiments/xor.toml" --set stop.max_evaluations=50 \
+    --quiet >/dev/null 2>&1)
+done
+(cd "$tmp/cwd" && "$evorof" run "$repo/experiments/caterpillar_cpg.toml" --set stop.max_generations=1 \
+  --set environment.morphology='"morphologies/snake.urdf"' --quiet >/dev/null 2>&1)
+check "[ \"\$(cd '$tmp/cwd/runs' && ls | tr '\\n' ' ')\" = 'caterpillar_cpg-snake-seed1 xor-seed1 xor-seed1-2 ' ]" \
+  "default run directories: $(ls "$tmp/cwd/runs" | tr '\n' ' ')"
+expect_error "no such file" "$evorof" replay no/such.genome --inputs experiments/xor_inputs.csv
 expect_error "bad_inputs.csv:3: expected 2 values, got 3" \
   "$evorof" replay "$tmp/a/best/island-0.genome" --inputs tests/evorof/app/bad_inputs.csv
 
@@ -122,9 +148,9 @@ check "grep -q 'generation' '$tmp/k/log.txt'" "kill -9: log.txt holds no generat
 
 # replay: every write checked, non-finite outputs reported, an invalid only row is no header
 expect_error "cannot write /dev/full: No space left on device" \
-  "$evorof" replay "$tmp/w3/best/island-0.genome" --inputs tests/evorof/app/xor_inputs.csv --out /dev/full
+  "$evorof" replay "$tmp/w3/best/island-0.genome" --inputs experiments/xor_inputs.csv --out /dev/full
 expect_error "cannot write stdout: No space left on device" sh -c \
-  "'$evorof' replay '$tmp/w3/best/island-0.genome' --inputs tests/evorof/app/xor_inputs.csv >/dev/full"
+  "'$evorof' replay '$tmp/w3/best/island-0.genome' --inputs experiments/xor_inputs.csv >/dev/full"
 printf '0,0\n1e308,1e308\n' >"$tmp/huge.csv"
 "$evorof" replay "$tmp/w3/best/island-0.genome" --inputs "$tmp/huge.csv" >"$tmp/huge.out" 2>"$tmp/huge.err"
 check "[ \$? -eq 3 ]" "replay of non-finite outputs did not exit 3"

@@ -61,15 +61,15 @@ TEST(SnnControllerTest, BadKeysAreErrors) {
   EXPECT_EQ(ErrorOf([] {
               Make("[controller]\ndt_ms = 0.3\nstep_ms = 1.0\n", {1, 1});
             }),
-            "s.toml: controller.step_ms: step_ms must be a whole multiple of dt_ms");
+            "s.toml:3: controller.step_ms: step_ms must be a whole multiple of dt_ms");
   EXPECT_EQ(ErrorOf([] {
               Make("[controller]\nmodel = \"lif\"\nlif_threshold_mv = -70\n", {1, 1});
             }),
-            "s.toml: controller.lif_threshold_mv: must be above lif_reset_mv");
+            "s.toml:3: controller.lif_threshold_mv: must be above lif_reset_mv");
   EXPECT_EQ(ErrorOf([] {
               Make("[controller]\nsynapse_kick = 3\n", {1, 1});
             }),
-            "s.toml:2: controller.synapse_kick: unknown key");
+            "s.toml:2: controller.synapse_kick: unknown key (did you mean `synapse_kick_mv`?)");
 }
 
 TEST(SnnControllerTest, SerializeLoadRoundTripIsExact) {
@@ -131,7 +131,8 @@ TEST(SnnControllerTest, SavedGenomesGrowNeuronsAsConfigured) {
   for (const auto& [config, expected] :
        {std::pair{"[controller]\npreset = \"FS\"\n" + common, fs},
         std::pair{"[controller]\nmodel = \"lif\"\nlif_tau_ms = 25\nlif_threshold_mv = -52\n"
-                  "lif_reset_mv = -70\nlif_refractory_ms = 3\n" + common,
+                  "lif_reset_mv = -70\nlif_refractory_ms = 3\n" +
+                      common,
                   lif}}) {
     auto c = Make(config, {2, 1});
     Rng rng(3);
