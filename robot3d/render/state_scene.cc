@@ -190,18 +190,20 @@ StateRecorder::StateRecorder(const RecordingOptions& options, double dt, double 
 void StateRecorder::Observe(const State& state) {
   if (!recorder_.WantsStep(state.steps())) return;
   builder_.Build(state, scene_);
-  // the camera follows the robots' mean centre of mass (the organism's in a world of one); a
-  // robot fixed to the world counts where it was first seen, so its base stays put on screen
-  if (first_com_.size() != static_cast<std::size_t>(state.robots())) {
-    first_com_.clear();
-    for (int r = 0; r < state.robots(); ++r) first_com_.push_back(state.CenterOfMass(r));
+  recorder_.Record(state.steps(), scene_, CameraTarget(state, first_com_));
+}
+
+Eigen::Vector3d CameraTarget(const State& state, std::vector<Eigen::Vector3d>& first_com) {
+  if (first_com.size() != static_cast<std::size_t>(state.robots())) {
+    first_com.clear();
+    for (int r = 0; r < state.robots(); ++r) first_com.push_back(state.CenterOfMass(r));
   }
   Eigen::Vector3d target = Eigen::Vector3d::Zero();
   for (int r = 0; r < state.robots(); ++r) {
-    target += state.model(r).fixed_to_world ? first_com_[static_cast<std::size_t>(r)]
+    target += state.model(r).fixed_to_world ? first_com[static_cast<std::size_t>(r)]
                                             : state.CenterOfMass(r);
   }
-  recorder_.Record(state.steps(), scene_, target / state.robots());
+  return target / state.robots();
 }
 
 }  // namespace robot3d::render

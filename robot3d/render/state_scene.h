@@ -72,6 +72,11 @@ struct RecordingFlags {
 /// throws robot3d::Error naming the flag (e.g. "--size: image size '12x': ...").
 RecordingOptions ResolveRecordingFlags(const RecordingFlags& flags);
 
+/// What the camera follows: the robots' mean centre of mass (the organism's in a world of one),
+/// a robot fixed to the world counted at its centre of mass in `first_com` (filled at the
+/// first call), so that its base stays put on screen while it moves.
+Eigen::Vector3d CameraTarget(const State& state, std::vector<Eigen::Vector3d>& first_com);
+
 /// A Recorder fed with simulation states.
 class StateRecorder {
  public:

@@ -1,10 +1,10 @@
 #include "robot3d/render/state_scene.h"
 
-#include <algorithm>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <numbers>
 #include <optional>
@@ -44,6 +44,33 @@ TEST(StateSceneTest, ColoursByTypeTellSpineLimbsAndHingesApart) {
   }
   EXPECT_EQ(colours.size(), 4u);  // spine, limb, each on both sides of the hinge
   EXPECT_GT(past_hinge, 0);
+}
+
+TEST(StateSceneTest, TheCameraHoldsAFixedBaseRobotWhereItWasFirstSeen) {
+  LoadOptions options;
+  options.packages["arm_description"] = "tests/robot3d/data/arm_description";
+  const Model arm = LoadModel("tests/robot3d/data/arm_description/urdf/arm.urdf", options);
+  ASSERT_TRUE(arm.fixed_to_world);
+  State state(arm);
+  std::vector<Eigen::Vector3d> first;
+  const Eigen::Vector3d start = CameraTarget(state, first);
+  for (int k = 0; k < 200; ++k) {
+    for (int j = 0; j < static_cast<int>(arm.joints.size()); ++j) state.SetJointTarget(j, 0.8);
+    Step(arm, state, 0.005);
+  }
+  ASSERT_GT((state.CenterOfMass() - start).norm(), 1e-3);   // the arm moved its centre of mass
+  EXPECT_TRUE(CameraTarget(state, first).isApprox(start));  // the camera did not follow it
+  // a free robot is followed
+  const Model caterpillar = LoadModel("morphologies/caterpillar.urdf");
+  State free(caterpillar);
+  std::vector<Eigen::Vector3d> free_first;
+  CameraTarget(free, free_first);
+  for (int k = 0; k < 200; ++k) {
+    for (int j = 0; j < static_cast<int>(caterpillar.joints.size()); ++j)
+      free.SetJointTarget(j, 0.8);
+    Step(caterpillar, free, 0.005);
+  }
+  EXPECT_TRUE(CameraTarget(free, free_first).isApprox(free.CenterOfMass()));
 }
 
 TEST(StateSceneTest, CaterpillarGeomsBecomeBackboneDrawablesAtTheirPoses) {
@@ -232,7 +259,8 @@ TEST(StateSceneTest, TwoRobotsAreDrawnWithTheirRobotIndexAndColouredApart) {
   EXPECT_GT(a.r, 2 * a.b);
   EXPECT_GT(b.b, 2 * b.r);
   std::set<std::tuple<float, float, float>> colours;
-  for (int r = 0; r < 12; ++r) colours.insert({RobotColour(r).r, RobotColour(r).g, RobotColour(r).b});
+  for (int r = 0; r < 12; ++r)
+    colours.insert({RobotColour(r).r, RobotColour(r).g, RobotColour(r).b});
   EXPECT_EQ(colours.size(), 12u);
 }
 
