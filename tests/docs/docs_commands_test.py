@@ -35,6 +35,9 @@ SHORT_CA = ("--set stop.max_evaluations=20 --set environment.evaluation_s=1.0 "
             "--set environment.recovery_s=0.2 --set environment.replay_s=2.0 "
             "--set environment.replay_starts=2 --quiet")
 SHORT_TZ = "--set stop.max_evaluations=20 --quiet"
+SHORT_PAIR = ("--set stop.max_evaluations=40 --set environment.episode_s=1.0 "
+              "--set environment.replay_s=2.0 --set environment.replay_starts=2 --quiet")
+PAIR_SWEEP = "the four treatments x 10 seeds take an hour (docs/applications.md): by hand"
 SHORT_VIDEO = "--size 320x240"
 BENCHMARK = "hours of benchmark runs (docs/benchmarks.md): by hand"
 COMMANDS = {
@@ -47,6 +50,9 @@ COMMANDS = {
         ("build/bin/evorof run experiments/target_zone.toml --out runs/target_zone", RUN, SHORT_TZ),
         ("build/bin/evorof run experiments/collision_avoidance.toml --out runs/ca", RUN, SHORT_CA),
         ("build/bin/evorof replay-run runs/ca --video runs/ca/best.mp4", RUN, SHORT_VIDEO),
+        ("build/bin/evorof run experiments/coordinated_pair.toml --out runs/pair", RUN, SHORT_PAIR),
+        ("build/bin/evorof replay-run runs/pair --video runs/pair/best.mp4", RUN, SHORT_VIDEO),
+        ("tools/pair_table runs/pair-sweep --seeds", SKIP, "needs the sweep's runs: " + PAIR_SWEEP),
         ("build/bin/evorof run --resume runs/xor", RUN),
         ("build/bin/evorof run experiments/xor.toml --out runs/xor --force", RUN, "--quiet"),
         ("build/bin/evorof replay runs/xor/best/champion.genome --inputs experiments/xor_inputs.csv", RUN),
@@ -78,6 +84,14 @@ COMMANDS = {
         ("build/bin/evorof replay-run runs/ca1 --arena models/arenas/boxes.arena", RUN),
         ("tools/plot_trajectory runs/ca1/best/trajectory.csv --arena models/arenas/maze.arena --out runs/ca1/trajectory.png",
          RUN),
+        ("build/bin/evorof run experiments/coordinated_pair.toml --seed 1 --out runs/pair1", RUN, SHORT_PAIR),
+        ("build/bin/evorof replay-run runs/pair1 --video runs/pair1/best.mp4", RUN, SHORT_VIDEO),
+        ("tools/plot_trajectory runs/pair1/best/trajectory.csv --arena models/arenas/pair.arena --panels 4 "
+         "--label Backbone --label Scout --out runs/pair1/trajectory.png", RUN),
+        ("tools/plot_fitness runs/pair1 --generation-best --out runs/pair1/fitness.png", RUN),
+        ("nice build/bin/evorof sweep experiments/comparisons/coordinated_pair.toml --out runs/pair-sweep --jobs 2",
+         SKIP, PAIR_SWEEP),
+        ("tools/pair_table runs/pair-sweep --seeds", SKIP, "needs the sweep's runs: " + PAIR_SWEEP),
     ],
     "docs/benchmarks.md": [
         ("tools/benchmark_neuroevolution --seeds 20 --markdown", RUN, "--seeds 1 --tasks pole_single"),
