@@ -84,6 +84,7 @@ COMMANDS = {
         ("build/bin/evorof replay-run runs/ca1 --arena models/arenas/boxes.arena", RUN),
         ("tools/plot_trajectory runs/ca1/best/trajectory.csv --arena models/arenas/maze.arena --out runs/ca1/trajectory.png",
          RUN),
+        ("tools/plot_fitness runs/ca1 --metric collisions_per_min --out runs/ca1/collisions.png", RUN),
         ("build/bin/evorof run experiments/coordinated_pair.toml --seed 1 --out runs/pair1", RUN, SHORT_PAIR),
         ("build/bin/evorof replay-run runs/pair1 --video runs/pair1/best.mp4", RUN, SHORT_VIDEO),
         ("tools/plot_trajectory runs/pair1/best/trajectory.csv --arena models/arenas/pair.arena --panels 4 "
