@@ -124,7 +124,12 @@ int RunCommand(const RunOptions& options) {
 }
 
 std::vector<std::vector<double>> ReadNumberCsv(const std::string& path, int columns) {
-  std::istringstream in(ReadFile(path));
+  return ParseNumberCsv(ReadFile(path), path, columns);
+}
+
+std::vector<std::vector<double>> ParseNumberCsv(const std::string& text, const std::string& path,
+                                                int columns) {
+  std::istringstream in(text);
   std::vector<std::vector<double>> rows;
   std::string line;
   int number = 0;

@@ -44,5 +44,8 @@ int ReplayCommand(const ReplayOptions& options);
 /// Reads a CSV of numbers: an optional header line (none of its cells a number, nan and
 /// inf included), then rows of `columns` finite values. Errors name the file and line.
 std::vector<std::vector<double>> ReadNumberCsv(const std::string& path, int columns);
+/// ReadNumberCsv on the text of a file; `path` names it in errors.
+std::vector<std::vector<double>> ParseNumberCsv(const std::string& text, const std::string& path,
+                                                int columns);
 
 }  // namespace evorof

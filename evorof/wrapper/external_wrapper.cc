@@ -71,6 +71,43 @@ std::string Shorten(const std::string& line) {
 
 }  // namespace
 
+std::string ParseEnvLine(const std::string& line, ControllerShape& shape) {
+  const std::vector<std::string> tokens = Tokens(line);
+  if (tokens.size() != 3 || tokens[0] != "env") return "expected 'env <n_inputs> <n_outputs>'";
+  const std::string counts = " (0 <= n_inputs <= " + std::to_string(kMaxCount) +
+                             ", 1 <= n_outputs <= " + std::to_string(kMaxCount) + ")";
+  if (!ParseCount(tokens[1], shape.inputs))
+    return "n_inputs '" + tokens[1] + "' is not a count" + counts;
+  if (!ParseCount(tokens[2], shape.outputs) || shape.outputs < 1)
+    return "n_outputs '" + tokens[2] + "' is not a count" + counts;
+  return "";
+}
+
+std::string ParseEpisodeLine(const std::string& line, std::vector<double>& inputs, bool& done,
+                             double& fitness) {
+  const std::vector<std::string> tokens = Tokens(line);
+  if (tokens.empty()) return "empty line; expected 'obs ...' or 'done <fitness>'";
+  if (tokens[0] == "obs") {
+    done = false;
+    if (tokens.size() != inputs.size() + 1)
+      return "expected " + std::to_string(inputs.size()) + " values after 'obs', got " +
+             std::to_string(tokens.size() - 1);
+    for (std::size_t k = 0; k < inputs.size(); ++k) {
+      if (!ParseNumber(tokens[k + 1], inputs[k]))
+        return "value " + std::to_string(k + 1) + " '" + tokens[k + 1] +
+               "' is not a finite number";
+    }
+    return "";
+  }
+  if (tokens[0] == "done") {
+    done = true;
+    if (tokens.size() != 2 || !ParseNumber(tokens[1], fitness))
+      return "expected 'done <fitness>' with one finite number";
+    return "";
+  }
+  return "expected 'obs ...' or 'done <fitness>'";
+}
+
 ExternalWrapper::ExternalWrapper(ExternalSettings settings) : settings_(std::move(settings)) {
   // a worker that exits makes writes fail with EPIPE instead of killing us
   std::signal(SIGPIPE, SIG_IGN);
@@ -93,16 +130,9 @@ ExternalWrapper::ExternalWrapper(ExternalSettings settings) : settings_(std::mov
                    std::to_string(settings_.timeout_s) + " s");
         if (!Receive(worker)) FailExited(worker);
       }
-      const std::vector<std::string> tokens = Tokens(line);
       ControllerShape shape;
-      if (tokens.size() != 3 || tokens[0] != "env")
-        Fail(worker, line, "expected 'env <n_inputs> <n_outputs>'");
-      const std::string counts = " (0 <= n_inputs <= " + std::to_string(kMaxCount) +
-                                 ", 1 <= n_outputs <= " + std::to_string(kMaxCount) + ")";
-      if (!ParseCount(tokens[1], shape.inputs))
-        Fail(worker, line, "n_inputs '" + tokens[1] + "' is not a count" + counts);
-      if (!ParseCount(tokens[2], shape.outputs) || shape.outputs < 1)
-        Fail(worker, line, "n_outputs '" + tokens[2] + "' is not a count" + counts);
+      if (const std::string error = ParseEnvLine(line, shape); !error.empty())
+        Fail(worker, line, error);
       if (i == 0) {
         shape_ = shape;
         shape_.tick_s = settings_.tick_s;
@@ -250,19 +280,12 @@ std::vector<EpisodeRecords> ExternalWrapper::Evaluate(const std::vector<Evaluati
   // one protocol line from a busy worker
   auto handle = [&](Worker& worker, const std::string& line) {
     if (worker.job < 0) Fail(worker, line, "unexpected line between episodes");
-    const std::vector<std::string> tokens = Tokens(line);
-    if (tokens.empty()) Fail(worker, line, "empty line; expected 'obs ...' or 'done <fitness>'");
-    if (tokens[0] == "obs") {
-      if (tokens.size() != inputs.size() + 1)
-        Fail(worker, line,
-             "expected " + std::to_string(inputs.size()) + " values after 'obs', got " +
-                 std::to_string(tokens.size() - 1));
-      for (std::size_t k = 0; k < inputs.size(); ++k) {
-        if (!ParseNumber(tokens[k + 1], inputs[k]))
-          Fail(
-              worker, line,
-              "value " + std::to_string(k + 1) + " '" + tokens[k + 1] + "' is not a finite number");
-      }
+    bool episode_done = false;
+    double fitness = 0.0;
+    if (const std::string error = ParseEpisodeLine(line, inputs, episode_done, fitness);
+        !error.empty())
+      Fail(worker, line, error);
+    if (!episode_done) {
       std::fill(outputs.begin(), outputs.end(), 0.0);
       worker.brain->Step(settings_.tick_s, inputs, outputs);
       std::string act = "act";
@@ -275,10 +298,7 @@ std::vector<EpisodeRecords> ExternalWrapper::Evaluate(const std::vector<Evaluati
       ++worker.steps;
       Send(worker, act);
       worker.deadline = Clock::now() + timeout;
-    } else if (tokens[0] == "done") {
-      double fitness = 0.0;
-      if (tokens.size() != 2 || !ParseNumber(tokens[1], fitness))
-        Fail(worker, line, "expected 'done <fitness>' with one finite number");
+    } else {
       EpisodeRecord& record = records[static_cast<std::size_t>(worker.job)];
       record.reported = fitness;
       record.steps = worker.steps;
@@ -286,8 +306,6 @@ std::vector<EpisodeRecords> ExternalWrapper::Evaluate(const std::vector<Evaluati
       worker.job = -1;
       ++done;
       start_job(worker);
-    } else {
-      Fail(worker, line, "expected 'obs ...' or 'done <fitness>'");
     }
   };
 

@@ -31,6 +31,16 @@ struct ExternalSettings {
   double tick_s = 0.0;      ///< the environment's control tick handed to the brains [s] (0: untimed)
 };
 
+/// Reads the `env <n_inputs> <n_outputs>` line into `shape` (inputs and outputs). Returns
+/// what is wrong with the line, or "" when it is valid.
+std::string ParseEnvLine(const std::string& line, ControllerShape& shape);
+
+/// Reads a line of an episode: `obs <x1> ... <xn>` with n = inputs.size() finite numbers
+/// (into `inputs`, done = false) or `done <fitness>` (done = true). Returns what is wrong
+/// with the line, or "" when it is valid.
+std::string ParseEpisodeLine(const std::string& line, std::vector<double>& inputs, bool& done,
+                             double& fitness);
+
 class ExternalWrapper : public Wrapper {
  public:
   /// Starts the workers and reads their `env` lines. Throws evorof::Error

@@ -18,3 +18,6 @@ add_test(NAME evorof_cli_resume COMMAND ${PROJECT_SOURCE_DIR}/tests/evorof/app/c
                                         ${PROJECT_BINARY_DIR}/bin
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(evorof_cli_resume PROPERTIES LABELS integration TIMEOUT 300)
+
+# the input CSV of evorof replay
+project_test(evorof_number_csv_test SOURCES number_csv_test.cc LIBS evorof::commands)

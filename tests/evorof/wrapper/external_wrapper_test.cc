@@ -216,5 +216,51 @@ TEST(ExternalWrapperTest, WorkersMustAgreeOnTheShape) {
   EXPECT_NE(error.find("workers disagree on the shape"), std::string::npos) << error;
 }
 
+// the line parsers on their own, without a process
+TEST(ExternalProtocolLines, EnvLine) {
+  ControllerShape shape;
+  EXPECT_EQ(ParseEnvLine("env 3\t2 ", shape), "");
+  EXPECT_EQ(shape.inputs, 3);
+  EXPECT_EQ(shape.outputs, 2);
+  EXPECT_EQ(ParseEnvLine("env 0 1", shape), "");
+  EXPECT_EQ(ParseEnvLine("env 1", shape), "expected 'env <n_inputs> <n_outputs>'");
+  EXPECT_EQ(ParseEnvLine("obs 1 2", shape), "expected 'env <n_inputs> <n_outputs>'");
+  EXPECT_NE(ParseEnvLine("env -1 2", shape).find("n_inputs '-1' is not a count"),
+            std::string::npos);
+  EXPECT_NE(ParseEnvLine("env 1 0", shape).find("n_outputs '0' is not a count"),
+            std::string::npos);
+  EXPECT_NE(ParseEnvLine("env 1 1000001", shape).find("n_outputs"), std::string::npos);
+  EXPECT_NE(ParseEnvLine("env 99999999999999999999 1", shape).find("n_inputs"),
+            std::string::npos);
+}
+
+TEST(ExternalProtocolLines, EpisodeLine) {
+  std::vector<double> inputs(2);
+  bool done = true;
+  double fitness = 0.0;
+  EXPECT_EQ(ParseEpisodeLine("obs 0.5 -1e3", inputs, done, fitness), "");
+  EXPECT_FALSE(done);
+  EXPECT_EQ(inputs, (std::vector<double>{0.5, -1e3}));
+  EXPECT_EQ(ParseEpisodeLine("done 7.25", inputs, done, fitness), "");
+  EXPECT_TRUE(done);
+  EXPECT_EQ(fitness, 7.25);
+  EXPECT_EQ(ParseEpisodeLine("   ", inputs, done, fitness),
+            "empty line; expected 'obs ...' or 'done <fitness>'");
+  EXPECT_EQ(ParseEpisodeLine("obs 1", inputs, done, fitness),
+            "expected 2 values after 'obs', got 1");
+  EXPECT_EQ(ParseEpisodeLine("obs 1 nan", inputs, done, fitness),
+            "value 2 'nan' is not a finite number");
+  EXPECT_EQ(ParseEpisodeLine("obs 1 1e999", inputs, done, fitness),
+            "value 2 '1e999' is not a finite number");
+  EXPECT_EQ(ParseEpisodeLine("done", inputs, done, fitness),
+            "expected 'done <fitness>' with one finite number");
+  EXPECT_EQ(ParseEpisodeLine("done 1 2", inputs, done, fitness),
+            "expected 'done <fitness>' with one finite number");
+  EXPECT_EQ(ParseEpisodeLine("act 1", inputs, done, fitness),
+            "expected 'obs ...' or 'done <fitness>'");
+  std::vector<double> none;
+  EXPECT_EQ(ParseEpisodeLine("obs", none, done, fitness), "");
+}
+
 }  // namespace
 }  // namespace evorof
