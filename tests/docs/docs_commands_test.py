@@ -153,7 +153,7 @@ COMMANDS = {
     "docs/reliability.md": [
         ("CC=clang CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=Debug -DEVOROF_FUZZ=ON "
          "-DEVOROF_BENCHMARKS=OFF", SKIP, "another build (clang, libFuzzer)"),
-        ("cmake --build build-fuzz --target fuzz_urdf fuzz_arena fuzz_genome", SKIP, "another build"),
+        ("cmake --build build-fuzz --target fuzz_urdf fuzz_arena fuzz_genome fuzz_experiment fuzz_replay_csv fuzz_protocol_line fuzz_organism", SKIP, "another build"),
         ("mkdir -p /tmp/corpus-urdf && cp tests/fuzz/urdf/* /tmp/corpus-urdf/", SKIP,
          "the fuzzing set-up, with the fuzz build"),
         ("build-fuzz/fuzz/fuzz_urdf -max_total_time=T -max_len=16384 -timeout=10 /tmp/corpus-urdf", SKIP,
