@@ -65,6 +65,7 @@ TEST(LocomotionSlow, OnLineOrganismKeepsMovingAfterAFailure) {
                        "environment.failure_module=2", "environment.failure_window=150"};
   Experiment e = testing::Load("experiments/caterpillar_cpg.toml", options);
   const std::string dir = std::filesystem::temp_directory_path() / "locomotion_slow_failure";
+  std::filesystem::remove_all(dir);  // a run left by an earlier test run would be refused
   {
     RunDirectory d(dir);
     testing::RunOrganism(std::move(e), &d);
