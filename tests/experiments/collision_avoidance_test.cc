@@ -21,12 +21,14 @@
 #include "tests/common/docs_block.h"
 #include "tests/common/error_of.h"
 #include "tests/common/function_controller.h"
+#include "tests/experiments/wheeled_task_test.h"
 
 namespace evorof::collision_avoidance {
 namespace {
 
 using test_support::ErrorOf;
 using testing::FunctionController;
+using testing::Wheels;
 
 void Register() {
   static const bool registered = [] {
@@ -38,20 +40,11 @@ void Register() {
 
 Experiment Build(const std::string& environment_keys) {
   Register();
-  const toml::table table = toml::parse("[environment]\ntype = 'collision_avoidance'\n" +
-                                        environment_keys + "\n[stop]\nmax_evaluations = 10\n");
-  return BuildExperiment(table, "ca.toml", FactoryControllers(), FactoryLoader());
+  return testing::BuildTask("collision_avoidance", environment_keys, "ca.toml");
 }
 
 CollisionAvoidanceEnvironment& Env(Experiment& e) {
   return dynamic_cast<CollisionAvoidanceEnvironment&>(*e.wrapper->environment());
-}
-
-FunctionController Wheels(const ControllerShape& shape, double left, double right) {
-  return FunctionController(shape, [=](auto, std::span<double> out) {
-    out[0] = left;
-    out[1] = right;
-  });
 }
 
 TEST(CollisionAvoidance, TickFitnessByHand) {
@@ -189,16 +182,8 @@ TEST(CollisionAvoidance, DrivingStraightOnOpenGroundVisitsACellPerQuarterMetre) 
 // the keys table of docs/applications.md is made from the one declaration, and every key
 // the environment reads is in it
 TEST(CollisionAvoidance, KeysTableIsTheDeclaration) {
-  CollisionAvoidanceSettings defaults;
-  const std::string table = FieldsMarkdown(defaults);
-  EXPECT_EQ(testing::DocsBlock("docs/applications.md", "collision_avoidance"), table)
-      << "paste this table into docs/applications.md:\n"
-      << table;
   Experiment e = Build("");
-  for (auto&& [key, value] : *e.resolved["environment"].as_table()) {
-    if (key.str() == "type" || key.str() == "workers") continue;
-    EXPECT_NE(table.find("| `" + std::string(key.str()) + "` |"), std::string::npos) << key.str();
-  }
+  testing::ExpectKeysTableIsTheDeclaration(CollisionAvoidanceSettings{}, "collision_avoidance", e);
 }
 
 TEST(CollisionAvoidance, BadInputNamesTheKey) {

@@ -19,12 +19,14 @@
 #include "tests/common/docs_block.h"
 #include "tests/common/error_of.h"
 #include "tests/common/function_controller.h"
+#include "tests/experiments/wheeled_task_test.h"
 
 namespace evorof::coordinated_pair {
 namespace {
 
 using test_support::ErrorOf;
 using testing::FunctionController;
+using testing::Wheels;
 
 void Register() {
   static const bool registered = [] {
@@ -36,20 +38,11 @@ void Register() {
 
 Experiment Build(const std::string& environment_keys) {
   Register();
-  const toml::table table = toml::parse("[environment]\ntype = 'coordinated_pair'\n" +
-                                        environment_keys + "\n[stop]\nmax_evaluations = 10\n");
-  return BuildExperiment(table, "pair.toml", FactoryControllers(), FactoryLoader());
+  return testing::BuildTask("coordinated_pair", environment_keys, "pair.toml");
 }
 
 CoordinatedPairEnvironment& Env(Experiment& e) {
   return dynamic_cast<CoordinatedPairEnvironment&>(*e.wrapper->environment());
-}
-
-FunctionController Wheels(const ControllerShape& shape, double left, double right) {
-  return FunctionController(shape, [=](auto, std::span<double> out) {
-    out[0] = left;
-    out[1] = right;
-  });
 }
 
 robot3d::TargetZone Zone(const char* name, double x, double y, double r) {
@@ -278,16 +271,8 @@ TEST(CoordinatedPair, ReplayIsRepeatable) {
 // the keys table of docs/applications.md is made from the one declaration, and every key
 // the environment reads is in it
 TEST(CoordinatedPair, KeysTableIsTheDeclaration) {
-  CoordinatedPairSettings defaults;
-  const std::string table = FieldsMarkdown(defaults);
-  EXPECT_EQ(testing::DocsBlock("docs/applications.md", "coordinated_pair"), table)
-      << "paste this table into docs/applications.md:\n"
-      << table;
   Experiment e = Build("");
-  for (auto&& [key, value] : *e.resolved["environment"].as_table()) {
-    if (key.str() == "type" || key.str() == "workers") continue;
-    EXPECT_NE(table.find("| `" + std::string(key.str()) + "` |"), std::string::npos) << key.str();
-  }
+  testing::ExpectKeysTableIsTheDeclaration(CoordinatedPairSettings{}, "coordinated_pair", e);
 }
 
 TEST(CoordinatedPair, BadInputNamesTheKey) {
