@@ -8,7 +8,8 @@ add_library(experiments STATIC
   wheeled/wheeled_world.cc
   wheeled/wheeled_task.cc
   collision_avoidance/collision_avoidance_environment.cc
-  coordinated_pair/coordinated_pair_environment.cc)
+  coordinated_pair/coordinated_pair_environment.cc
+  environments.cc)
 add_library(experiments::experiments ALIAS experiments)
 target_link_libraries(experiments PUBLIC evorof::evorof robot3d::robot3d PRIVATE project_warnings)
 

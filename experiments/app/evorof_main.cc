@@ -28,19 +28,11 @@
 #include "experiments/app/organism_commands.h"
 #include "experiments/app/replay_run.h"
 #include "experiments/app/sweep.h"
-#include "experiments/collision_avoidance/collision_avoidance_environment.h"
-#include "experiments/coordinated_pair/coordinated_pair_environment.h"
-#include "experiments/locomotion/organism_environment.h"
-#include "experiments/target_zone/target_zone_environment.h"
+#include "experiments/environments.h"
 #include "robot3d/app/recording_flags.h"
 
 int main(int argc, char** argv) {
-  evorof::locomotion::RegisterOrganismEnvironment(evorof::EnvironmentRegistry::Instance());
-  evorof::target_zone::RegisterTargetZoneEnvironment(evorof::EnvironmentRegistry::Instance());
-  evorof::collision_avoidance::RegisterCollisionAvoidanceEnvironment(
-      evorof::EnvironmentRegistry::Instance());
-  evorof::coordinated_pair::RegisterCoordinatedPairEnvironment(
-      evorof::EnvironmentRegistry::Instance());
+  evorof::RegisterExperimentEnvironments(evorof::EnvironmentRegistry::Instance());
 
   CLI::App app{"evorof: evolve controllers (CGE genomes as rate or spiking networks)"};
   app.set_version_flag("--version", std::string("evorof ") + evorof::kVersion);

@@ -41,24 +41,26 @@ void MessageBus::Broadcast(int from, const MessagePayload& data) {
 
 void MessageBus::AdvanceTick() {
   ++tick_;
-  delivered_now_.clear();
+  due_.clear();
   std::size_t keep = 0;
   for (std::size_t i = 0; i < in_flight_.size(); ++i) {
     const Message& m = in_flight_[i];
     if (m.sent_tick + options_.latency_ticks <= tick_) {
-      if (alive_[m.to]) delivered_now_.push_back(m);
+      if (alive_[m.to]) due_.push_back(m);
     } else {
       in_flight_[keep++] = m;
     }
   }
   in_flight_.resize(keep);
-  // group by receiver, stable: sender order and send order are kept
-  std::stable_sort(delivered_now_.begin(), delivered_now_.end(),
-                   [](const Message& a, const Message& b) { return a.to < b.to; });
-  delivered_ += static_cast<std::int64_t>(delivered_now_.size());
+  // grouped by receiver with a counting sort (stable: sender order and send order are kept;
+  // the buffers keep their capacity, so a tick allocates nothing)
+  delivered_ += static_cast<std::int64_t>(due_.size());
   std::fill(inbox_begin_.begin(), inbox_begin_.end(), 0);
-  for (const Message& m : delivered_now_) ++inbox_begin_[m.to + 1];
+  for (const Message& m : due_) ++inbox_begin_[static_cast<std::size_t>(m.to) + 1];
   for (std::size_t k = 1; k < inbox_begin_.size(); ++k) inbox_begin_[k] += inbox_begin_[k - 1];
+  inbox_fill_.assign(inbox_begin_.begin(), inbox_begin_.end() - 1);
+  delivered_now_.resize(due_.size());
+  for (const Message& m : due_) delivered_now_[inbox_fill_[static_cast<std::size_t>(m.to)]++] = m;
 }
 
 std::span<const Message> MessageBus::Inbox(int module) const {

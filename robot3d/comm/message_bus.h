@@ -66,6 +66,8 @@ class MessageBus {
   std::vector<Message> in_flight_;
   std::vector<Message> delivered_now_;
   std::vector<std::size_t> inbox_begin_;  ///< per module + 1, offsets into delivered_now_
+  std::vector<Message> due_;              ///< AdvanceTick's scratch: the messages due now
+  std::vector<std::size_t> inbox_fill_;   ///< AdvanceTick's scratch: next free place per module
   std::int64_t tick_ = 0;
   std::int64_t sent_ = 0, dropped_ = 0, delivered_ = 0;
 };

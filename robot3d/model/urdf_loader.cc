@@ -12,6 +12,7 @@
 #include <sstream>
 #include <string_view>
 #include <unordered_map>
+#include <unordered_set>
 
 #include <console_bridge/console.h>
 #include <tinyxml2.h>
@@ -498,6 +499,27 @@ Structure CheckStructure(const Context& ctx, const XMLElement* robot) {
     const XMLElement* second = s.link_by_name.at(roots[1]);
     Fail(ctx, second,
          "more than one root link: '" + roots[0] + "' and '" + roots[1] + "' have no parent joint");
+  }
+  // one root and one parent per link still allow a loop of joints beside the tree
+  // (A child of B, B child of A): every link must be reachable from the root
+  std::unordered_map<std::string, std::vector<std::string>> children;
+  for (const auto& [child, joint] : parent_joint)
+    children[joint->FirstChildElement("parent")->Attribute("link")].push_back(child);
+  std::unordered_set<std::string> reached{roots[0]};
+  std::vector<std::string> open{roots[0]};
+  while (!open.empty()) {
+    const std::string link = std::move(open.back());
+    open.pop_back();
+    for (const std::string& child : children[link])
+      if (reached.insert(child).second) open.push_back(child);
+  }
+  for (const XMLElement* joint : s.joints) {
+    const std::string child = joint->FirstChildElement("child")->Attribute("link");
+    if (!reached.count(child)) {
+      Fail(ctx, joint,
+           "the joints form a cycle through link '" + child + "', not connected to the root link '" +
+               roots[0] + "'");
+    }
   }
   return s;
 }

@@ -35,3 +35,9 @@ add_test(NAME evorof_cli_sweep COMMAND ${PROJECT_SOURCE_DIR}/tests/experiments/c
                                        ${PROJECT_BINARY_DIR}/bin
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(evorof_cli_sweep PROPERTIES LABELS integration TIMEOUT 600)
+
+# an organism's control tick allocates nothing (a counting operator new replaces the global
+# one: not in the sanitizer builds, whose runtimes replace it themselves)
+if(NOT EVOROF_SANITIZE AND NOT EVOROF_FUZZ)
+  project_test(tick_allocation_test SOURCES tick_allocation_test.cc LIBS experiments::experiments)
+endif()

@@ -225,6 +225,10 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"cycle",
                 Robot(Link("a") + Link("b") + Joint("j1", "a", "b") + Joint("j2", "b", "a")),
                 "robot", "cycle"},
+        BadCase{"cycle beside the tree",
+                Robot(Link("r") + Link("a") + Link("b") + Link("c") + Joint("j0", "r", "c") +
+                      Joint("j1", "a", "b") + Joint("j2", "b", "a")),
+                "joint 'j1'", "cycle through link 'b', not connected to the root link 'r'"},
         BadCase{"two parents",
                 Robot(Link("a") + Link("b") + Link("c") + Joint("j1", "a", "c") +
                       Joint("j2", "b", "c")),

@@ -1,0 +1,17 @@
+#include "experiments/environments.h"
+
+#include "experiments/collision_avoidance/collision_avoidance_environment.h"
+#include "experiments/coordinated_pair/coordinated_pair_environment.h"
+#include "experiments/locomotion/organism_environment.h"
+#include "experiments/target_zone/target_zone_environment.h"
+
+namespace evorof {
+
+void RegisterExperimentEnvironments(EnvironmentRegistry& registry) {
+  locomotion::RegisterOrganismEnvironment(registry);
+  target_zone::RegisterTargetZoneEnvironment(registry);
+  collision_avoidance::RegisterCollisionAvoidanceEnvironment(registry);
+  coordinated_pair::RegisterCoordinatedPairEnvironment(registry);
+}
+
+}  // namespace evorof

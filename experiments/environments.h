@@ -1,0 +1,13 @@
+#pragma once
+// The experiments' in-process environments (docs/configuration.md, [environment] type):
+// `organism`, `target_zone`, `collision_avoidance` and `coordinated_pair`, registered
+// together by build/bin/evorof and by whatever else reads experiment files as it does.
+
+#include "evorof/wrapper/environment.h"
+
+namespace evorof {
+
+/// Registers every environment of experiments/ in `registry`.
+void RegisterExperimentEnvironments(EnvironmentRegistry& registry);
+
+}  // namespace evorof
