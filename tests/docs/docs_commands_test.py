@@ -147,6 +147,11 @@ COMMANDS = {
          SKIP, BENCHMARK),
         ("done", SKIP, BENCHMARK),
         ("cmake --build build --target render_benchmark", SKIP, "a build: CI builds everything"),
+        ("cmake --build build --target robot3d_bare_ode_benchmark", SKIP, "a build: CI builds everything"),
+        ("build/bin/robot3d_bare_ode_benchmark --repeat 3 --duration 5 morphologies/caterpillar.urdf "
+         "tests/robot3d/data/chain7.urdf morphologies/hexapod.urdf models/scout.urdf", AS,
+         "build/bin/robot3d_bare_ode_benchmark --repeat 1 --duration 0.2 morphologies/caterpillar.urdf "
+         "morphologies/hexapod.urdf models/scout.urdf"),
         ("build/bin/render_benchmark --benchmark_filter='BM_RenderMorphology|BM_RenderFrame'", SKIP, BENCHMARK),
         ("build/bin/render_benchmark --benchmark_filter='BM_RunWithVideo20s|BM_Video20s/0'", SKIP, BENCHMARK),
     ],

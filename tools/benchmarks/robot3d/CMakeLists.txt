@@ -9,3 +9,7 @@ add_test(NAME robot3d_faster_than_mujoco
                  morphologies/caterpillar.urdf tests/robot3d/data/chain7.urdf
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(robot3d_faster_than_mujoco PROPERTIES LABELS slow)
+
+# robot3d's framework overhead: its stepping loop against a bare ODE loop built from the same URDF
+add_executable(robot3d_bare_ode_benchmark bare_ode_benchmark.cc)
+target_link_libraries(robot3d_bare_ode_benchmark PRIVATE robot3d::robot3d project_warnings)

@@ -28,55 +28,16 @@
 #include <tinyxml2.h>
 
 #include "robot3d/actuation/servo.h"
+#include "tools/benchmarks/robot3d/peer_loop.h"
 #include "robot3d/model/model.h"
 #include "robot3d/sim/state.h"
 
 namespace {
 
-struct Settings {
-  double duration = 20.0;
-  double dt = 0.005;
-  int repeat = 5;
-  int iterations = 10;
-  double min_ratio = 0.0;
-  double amplitude = 0.6, frequency = 0.5, phase_lag = std::numbers::pi / 2;
-};
-
-struct Result {
-  double steps_per_second = 0;
-  double displacement_x = 0;
-};
-
-// CPU time of this thread (s): what one core spends, whatever else runs on the machine
-double ThreadSeconds() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
-
-Result RunRobot3d(const robot3d::Model& model, const Settings& s) {
-  robot3d::SimOptions options;
-  options.iterations = s.iterations;
-  robot3d::State state(model, options);
-  std::vector<int> actuated;
-  for (std::size_t j = 0; j < model.joints.size(); ++j) {
-    if (model.joints[j].actuated()) actuated.push_back(static_cast<int>(j));
-  }
-  const auto steps = static_cast<long>(std::llround(s.duration / s.dt));
-  const double x0 = state.CenterOfMass().x();
-  const double start = ThreadSeconds();
-  for (long k = 0; k < steps; ++k) {
-    const double t = state.time();
-    for (std::size_t a = 0; a < actuated.size(); ++a) {
-      state.SetJointTarget(actuated[a], robot3d::TravellingSine(static_cast<int>(a), t, s.amplitude,
-                                                                s.frequency, s.phase_lag));
-    }
-    robot3d::Step(model, state, s.dt);
-  }
-  const double wall = ThreadSeconds() - start;
-  if (state.diverged()) std::fprintf(stderr, "robot3d diverged: %s\n", state.divergence().c_str());
-  return {static_cast<double>(steps) / wall, state.CenterOfMass().x() - x0};
-}
+using robot3d::bench::Result;
+using robot3d::bench::Settings;
+using robot3d::bench::ThreadSeconds;
+using robot3d::bench::RunRobot3d;
 
 // the URDF without robot3d:* elements, with MuJoCo's compiler options
 std::string MujocoUrdf(const std::string& path, const std::string& out) {
@@ -178,30 +139,8 @@ Result RunMujoco(const mjModel* model, const Settings& s) {
 
 int main(int argc, char** argv) {
   Settings s;
-  std::vector<std::string> files;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> double {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "%s needs a value\n", a.c_str());
-        std::exit(2);
-      }
-      return std::atof(argv[++i]);
-    };
-    if (a == "--duration")
-      s.duration = value();
-    else if (a == "--dt")
-      s.dt = value();
-    else if (a == "--repeat")
-      s.repeat = static_cast<int>(value());
-    else if (a == "--iterations")
-      s.iterations = static_cast<int>(value());
-    else if (a == "--min-ratio")
-      s.min_ratio = value();
-    else
-      files.push_back(a);
-  }
-  if (files.empty()) files = {"morphologies/caterpillar.urdf", "tests/robot3d/data/chain7.urdf"};
+  const std::vector<std::string> files = robot3d::bench::ParseArguments(
+      argc, argv, s, {"morphologies/caterpillar.urdf", "tests/robot3d/data/chain7.urdf"});
   std::printf("# %g s at dt %g s, best of %d alternating runs, robot3d QuickStep %d iterations\n",
               s.duration, s.dt, s.repeat, s.iterations);
   std::printf("%-36s %14s %14s %7s %10s %10s\n", "model", "robot3d st/s", "MuJoCo st/s", "ratio",
