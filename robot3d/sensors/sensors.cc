@@ -40,19 +40,30 @@ ImuReading State::Imu(int robot, int module) const {
   return imu;
 }
 
+namespace {
+
+struct RayHit {
+  dBodyID own;
+  double best;
+};
+
+// the nearest hit of a ray on a geom, or on the geoms of a space (the robots' spaces when
+// they sit in one hash space: the nearest hit does not depend on the order of the pairs)
+void RayCallback(void* data, dGeomID a, dGeomID b) {
+  if (dGeomIsSpace(a) || dGeomIsSpace(b)) {
+    dSpaceCollide2(a, b, data, &RayCallback);
+    return;
+  }
+  auto* h = static_cast<RayHit*>(data);
+  const dGeomID other = dGeomGetClass(a) == dRayClass ? b : a;
+  if (h->own != nullptr && dGeomGetBody(other) == h->own) return;
+  dContactGeom contact;
+  if (dCollide(a, b, 1, &contact, sizeof(contact)) > 0) h->best = std::min(h->best, contact.depth);
+}
+
+}  // namespace
+
 void State::UpdateIrSensors() {
-  struct RayHit {
-    dBodyID own;
-    double best;
-  };
-  auto callback = [](void* data, dGeomID a, dGeomID b) {
-    auto* h = static_cast<RayHit*>(data);
-    const dGeomID other = dGeomGetClass(a) == dRayClass ? b : a;
-    if (h->own != nullptr && dGeomGetBody(other) == h->own) return;
-    dContactGeom contact;
-    if (dCollide(a, b, 1, &contact, sizeof(contact)) > 0)
-      h->best = std::min(h->best, contact.depth);
-  };
   for (std::size_t r = 0; r < robots_.size(); ++r) {
     RobotState& rs = robots_[r];
     const Model& m = *rs.model;
@@ -67,10 +78,14 @@ void State::UpdateIrSensors() {
       dGeomRaySetLength(ray, ir.range);
       // the nearest hit on the ground, the obstacles and every robot but its own body
       RayHit hit{ir.body >= 0 ? orb.bodies[ir.body] : nullptr, ir.range + 1.0};
-      if (ode_->ground) callback(&hit, ray, ode_->ground);
-      dSpaceCollide2(ray, reinterpret_cast<dGeomID>(ode_->obstacles), &hit, callback);
-      for (const Ode::Robot& target : ode_->robots)
-        dSpaceCollide2(ray, reinterpret_cast<dGeomID>(target.space), &hit, callback);
+      if (ode_->ground) RayCallback(&hit, ray, ode_->ground);
+      dSpaceCollide2(ray, reinterpret_cast<dGeomID>(ode_->obstacles), &hit, &RayCallback);
+      if (ode_->robot_spaces) {
+        dSpaceCollide2(ray, reinterpret_cast<dGeomID>(ode_->robot_spaces), &hit, &RayCallback);
+      } else {
+        for (const Ode::Robot& target : ode_->robots)
+          dSpaceCollide2(ray, reinterpret_cast<dGeomID>(target.space), &hit, &RayCallback);
+      }
       double distance = ir.range;
       if (hit.best <= ir.range) {
         distance = hit.best + (ir.noise > 0 ? ir.noise * rs.ir_rng.Normal() : 0.0);

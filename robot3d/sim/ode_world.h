@@ -61,6 +61,9 @@ struct State::Ode {
 
   dWorldID world = nullptr;
   dSpaceID obstacles = nullptr;
+  /// above kHashSpaceRobots robots: a hash space holding every robot's space (not cleaned up
+  /// with it: the robots' spaces are destroyed first)
+  dSpaceID robot_spaces = nullptr;
   dJointGroupID contacts = nullptr;
   dGeomID ground = nullptr;
   std::vector<Robot> robots;
@@ -80,6 +83,7 @@ struct State::Ode {
     if (ground) dGeomDestroy(ground);
     for (Robot& r : robots)
       if (r.space) dSpaceDestroy(r.space);
+    if (robot_spaces) dSpaceDestroy(robot_spaces);
     dSpaceDestroy(obstacles);
     for (dTriMeshDataID d : meshes) dGeomTriMeshDataDestroy(d);
     dJointGroupDestroy(contacts);
@@ -90,6 +94,8 @@ struct State::Ode {
 
   // the collision callbacks of a step (sim/step.cc)
   static void NearCallback(void* data, dGeomID a, dGeomID b);
+  /// two robots' spaces whose boxes overlap (from robot_spaces): their geoms' pairs
+  static void RobotPairCallback(void* data, dGeomID a, dGeomID b);
   static void AddContacts(State& state, dGeomID a, dGeomID b, double friction);
 };
 

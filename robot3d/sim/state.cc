@@ -149,6 +149,11 @@ void State::Build() {
   o.robots.resize(robots_.size());
   o.geom_owner.clear();
   for (std::size_t r = 0; r < robots_.size(); ++r) BuildRobot(static_cast<int>(r));
+  if (robots_.size() > kHashSpaceRobots) {
+    o.robot_spaces = dHashSpaceCreate(nullptr);
+    dSpaceSetCleanup(o.robot_spaces, 0);
+    for (Ode::Robot& r : o.robots) dSpaceAdd(o.robot_spaces, reinterpret_cast<dGeomID>(r.space));
+  }
 
   // ground and arena
   const Arena& arena = options_.arena;

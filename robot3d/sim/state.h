@@ -28,9 +28,15 @@
 namespace robot3d {
 
 /// Collision geoms of one robot above which its geoms sit in a hash space (candidate pairs in
-/// about O(n) per step) instead of a simple space (every pair tested, O(n^2)); robots of at
-/// most this many geoms keep the simple space's pair order and so their trajectories.
+/// about O(n) per step, whatever the robot's shape: ODE's sweep-and-prune space sorts along one
+/// axis first and degrades to O(n^2) on a chain across it) instead of a simple space (every
+/// pair tested, O(n^2)); robots of at most this many geoms keep the simple space's pair order
+/// and so their trajectories.
 constexpr std::size_t kHashSpaceGeoms = 256;
+/// Robots in one world above which their spaces sit in one hash space, so that the pairs of
+/// robots whose geoms may touch are found in about O(n) instead of testing all n(n-1)/2 pairs;
+/// worlds up to that size keep the pairwise order their recorded trajectories depend on.
+constexpr std::size_t kHashSpaceRobots = 16;
 
 /// Inertial measurement of a module (its main link).
 struct ImuReading {

@@ -127,6 +127,10 @@ void State::Ode::NearCallback(void* data, dGeomID a, dGeomID b) {
   AddContacts(s, a, b, friction);
 }
 
+void State::Ode::RobotPairCallback(void* data, dGeomID a, dGeomID b) {
+  dSpaceCollide2(a, b, data, &NearCallback);
+}
+
 void State::Collide() {
   Ode& o = *ode_;
   contact_count_ = 0;
@@ -137,10 +141,14 @@ void State::Collide() {
   if (options_.self_collision) {
     for (const Ode::Robot& r : o.robots) dSpaceCollide(r.space, this, &Ode::NearCallback);
   }
-  for (std::size_t i = 0; i < n; ++i) {
-    for (std::size_t k = i + 1; k < n; ++k) {
-      dSpaceCollide2(reinterpret_cast<dGeomID>(o.robots[i].space),
-                     reinterpret_cast<dGeomID>(o.robots[k].space), this, &Ode::NearCallback);
+  if (o.robot_spaces) {
+    dSpaceCollide(o.robot_spaces, this, &Ode::RobotPairCallback);
+  } else {
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t k = i + 1; k < n; ++k) {
+        dSpaceCollide2(reinterpret_cast<dGeomID>(o.robots[i].space),
+                       reinterpret_cast<dGeomID>(o.robots[k].space), this, &Ode::NearCallback);
+      }
     }
   }
   if (o.ground) {

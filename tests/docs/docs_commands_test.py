@@ -147,6 +147,7 @@ COMMANDS = {
          SKIP, BENCHMARK),
         ("done", SKIP, BENCHMARK),
         ("cmake --build build --target render_benchmark", SKIP, "a build: CI builds everything"),
+        ("tools/benchmark_scale --out runs/scale", RUN, "--sizes 3,20 --duration 0.25"),
         ("cmake --build build --target robot3d_bare_ode_benchmark", SKIP, "a build: CI builds everything"),
         ("build/bin/robot3d_bare_ode_benchmark --repeat 3 --duration 5 morphologies/caterpillar.urdf "
          "tests/robot3d/data/chain7.urdf morphologies/hexapod.urdf models/scout.urdf", AS,
@@ -156,13 +157,11 @@ COMMANDS = {
         ("build/bin/render_benchmark --benchmark_filter='BM_RunWithVideo20s|BM_Video20s/0'", SKIP, BENCHMARK),
     ],
     "docs/reliability.md": [
-        ("CC=clang CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=Debug -DEVOROF_FUZZ=ON "
-         "-DEVOROF_BENCHMARKS=OFF", SKIP, "another build (clang, libFuzzer)"),
-        ("cmake --build build-fuzz --target fuzz_urdf fuzz_arena fuzz_genome fuzz_experiment fuzz_replay_csv fuzz_protocol_line fuzz_organism", SKIP, "another build"),
-        ("mkdir -p /tmp/corpus-urdf && cp tests/fuzz/urdf/* /tmp/corpus-urdf/", SKIP,
-         "the fuzzing set-up, with the fuzz build"),
-        ("build-fuzz/fuzz/fuzz_urdf -max_total_time=T -max_len=16384 -timeout=10 /tmp/corpus-urdf", SKIP,
-         "T stands for a time; the fuzz build"),
+        ("tools/build sanitize", SKIP, "another build (clang, ASan + UBSan, libFuzzer): CI makes it"),
+        ("tools/fuzz 600", SKIP, "70 minutes of fuzzing; CI runs tools/fuzz 30"),
+        ("ctest --test-dir build -L soak --output-on-failure", SKIP, "an hour: the soak test"),
+        ("tests/soak/soak_test.py . build --seconds 3600 --interval 60 --out runs/soak", SKIP,
+         "an hour: what the soak test runs"),
     ],
     "docs/robot3d.md": [
         ("cmake --install build --prefix /tmp/evorof", AS, "cmake --install build --prefix runs/evorof"),

@@ -24,6 +24,8 @@ expect2 tools/plot_trajectory "$tmp/none.csv" --out "$tmp/x.png"
 expect2 tools/plot_trajectory "$tmp/binary" --out "$tmp/x.png"
 expect2 tools/plot_sweep "$tmp/none"
 expect2 tools/build_morphology "$tmp/none.txt"
+expect2 tools/benchmark_scale --sizes x
+expect2 tools/benchmark_scale --robot3d "$tmp/none/robot3d"
 expect2 tools/benchmark_neuroevolution --evorof "$tmp/none/evorof" --seeds 1
 expect2 tools/benchmark_neuroevolution --tasks nope
 expect2 tools/benchmark_locomotion --experiments nope

@@ -137,10 +137,11 @@ TEST(SinglePoleTest, EulerStepOfBartoSuttonAnderson) {
   const double th_acc = (9.8 * s - c * temp) / (0.5 * (1.3333333333333 - 0.1 * c * c / total));
   const double x_acc = temp - pml * th_acc * c / total;
   pole.Step(true);
-  EXPECT_DOUBLE_EQ(pole.state[0], 0.1 + 0.02 * -0.2);
-  EXPECT_DOUBLE_EQ(pole.state[1], -0.2 + 0.02 * x_acc);
-  EXPECT_DOUBLE_EQ(pole.state[2], 0.05 + 0.02 * 0.3);
-  EXPECT_DOUBLE_EQ(pole.state[3], 0.3 + 0.02 * th_acc);
+  // to rounding: a compiler may fold cos and sin of the constant state at compile time
+  EXPECT_NEAR(pole.state[0], 0.1 + 0.02 * -0.2, 1e-15);
+  EXPECT_NEAR(pole.state[1], -0.2 + 0.02 * x_acc, 1e-15);
+  EXPECT_NEAR(pole.state[2], 0.05 + 0.02 * 0.3, 1e-15);
+  EXPECT_NEAR(pole.state[3], 0.3 + 0.02 * th_acc, 1e-15);
   pole.state = {0, 0, 0.2094384, 0};
   EXPECT_FALSE(pole.Failed());
   pole.state[2] = 0.2095;

@@ -13,7 +13,7 @@ sources() {
   { git ls-files -- evorof robot3d experiments tools tests 2>/dev/null ||
     find evorof robot3d experiments tools tests -type f; } | grep -E '\.(h|hpp|cc|cpp)$'
 }
-raw_ode_users='^tests/robot3d/common/ode_library_test\.cc$'
+raw_ode_users='^(tests/robot3d/common/ode_library_test\.cc|tools/benchmarks/robot3d/bare_ode_benchmark\.cc)$'
 
 # <ode/...>: only robot3d's .cc files and robot3d/sim/ode_world.h, plus the listed raw-ODE users
 while read -r f; do
@@ -40,6 +40,7 @@ done < <(sources | xargs grep -lE '\bdRandSetSeed\s*\(' 2>/dev/null)
 while read -r f; do
   case $f in
     robot3d/sim/state.cc | robot3d/common/ode_library.* | tests/robot3d/common/ode_library_test.cc) ;;
+    tools/benchmarks/robot3d/bare_ode_benchmark.cc) ;;  # seeds its bare world as State seeds its own
     *) say "$f calls SeedOde (State seeds ODE from SimOptions::seed)" ;;
   esac
 done < <(sources | xargs grep -lE '\bSeedOde\s*\(' 2>/dev/null)

@@ -361,5 +361,36 @@ TEST(MultiRobotTest, SameSeedGivesTheSameTwoRobotTrajectory) {
   EXPECT_NE(WorldHash(c, 800), first);
 }
 
+// more robots than kHashSpaceRobots: their spaces sit in one hash space, and the
+// contacts between robots and the rays across them are still all found
+TEST(MultiRobotTest, ASwarmFindsItsContactsAndRaysThroughOneSpace) {
+  const Model box = Box(0.1, 0.1, 0.1);
+  const Model eye = Box(0.1, 0.1, 0.1, /*ir=*/true);
+  constexpr int kPairs = 20;
+  static_assert(2 * kPairs + 2 > static_cast<int>(kHashSpaceRobots));
+  std::vector<RobotPlacement> swarm;
+  for (int k = 0; k < kPairs; ++k) {  // a box on the ground, another dropped onto it, 1 m apart
+    const double x = k % 5, y = k / 5;
+    swarm.push_back(RobotPlacement::OnGround(box, x, y, 0.0));
+    swarm.push_back(RobotPlacement{&box, Eigen::Vector3d(x, y, 0.4), 0.3 * k});
+  }
+  // an eye at (0, -1) looking along +y at the first pair, 1 m ahead
+  swarm.push_back(RobotPlacement::OnGround(eye, 0, -1, kPi / 2));
+  State state(swarm, SimOptions{});
+  for (int k = 0; k < 600; ++k) Step(state, 0.005);
+  ASSERT_FALSE(state.diverged()) << state.divergence();
+  for (int k = 0; k < kPairs; ++k) {
+    SCOPED_TRACE("pair " + std::to_string(k));
+    EXPECT_NEAR(state.ModulePosition(2 * k + 1, 0).z() - state.ModulePosition(2 * k, 0).z(), 0.1,
+                2e-3);
+    EXPECT_TRUE(state.Touching(2 * k + 1, 0));
+  }
+  state.UpdateIrSensors();
+  const int e = 2 * kPairs;
+  const double expected = state.ModulePosition(0, 0).y() - 0.05 - (state.ModulePosition(e, 0).y() + 0.05);
+  EXPECT_NEAR(state.ir_distance(e, 0), expected, 1e-3);
+  EXPECT_LT(state.ir_distance(e, 0), 0.95);
+}
+
 }  // namespace
 }  // namespace robot3d

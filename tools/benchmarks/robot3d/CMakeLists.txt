@@ -12,4 +12,4 @@ set_tests_properties(robot3d_faster_than_mujoco PROPERTIES LABELS slow)
 
 # robot3d's framework overhead: its stepping loop against a bare ODE loop built from the same URDF
 add_executable(robot3d_bare_ode_benchmark bare_ode_benchmark.cc)
-target_link_libraries(robot3d_bare_ode_benchmark PRIVATE robot3d::robot3d project_warnings)
+target_link_libraries(robot3d_bare_ode_benchmark PRIVATE robot3d::robot3d PkgConfig::ODE project_warnings)
