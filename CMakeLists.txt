@@ -18,7 +18,9 @@ if(EVOROF_FUZZ)
     message(FATAL_ERROR "EVOROF_FUZZ needs clang: configure with CC=clang CXX=clang++ "
                         "(Debian package clang)")
   endif()
-  add_compile_options(-O1 -g -fsanitize=fuzzer-no-link,address,undefined
+  # line tables, not full debug information: the sanitizers' reports still name file and line,
+  # and the tree compiles in about a third of the time
+  add_compile_options(-O1 -gline-tables-only -fsanitize=fuzzer-no-link,address,undefined
                       -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
