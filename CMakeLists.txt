@@ -12,6 +12,15 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
 option(EVOROF_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 option(EVOROF_BENCHMARKS "Build the benchmarks (tools/benchmarks)" ON)
+# islands, evaluations and sweeps over the ranks of an MPI job (docs/distributed.md): on when
+# MPI is found; OFF builds one process as before
+find_package(MPI COMPONENTS CXX QUIET)
+option(EVOROF_MPI "Run over MPI ranks under mpirun/srun (Debian: openmpi-bin libopenmpi-dev)"
+       ${MPI_CXX_FOUND})
+if(EVOROF_MPI AND NOT MPI_CXX_FOUND)
+  message(FATAL_ERROR "MPI not found: install the Debian packages 'openmpi-bin libopenmpi-dev' "
+                      "(or run tools/setup), or configure with -DEVOROF_MPI=OFF")
+endif()
 option(EVOROF_FUZZ "Build the libFuzzer targets (tests/fuzz; clang only), ASan + UBSan" OFF)
 if(EVOROF_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")

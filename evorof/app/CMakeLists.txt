@@ -2,4 +2,4 @@
 # the executable itself sits above both libraries (experiments/app/)
 add_library(evorof_commands STATIC commands.cc)
 add_library(evorof::commands ALIAS evorof_commands)
-target_link_libraries(evorof_commands PUBLIC evorof PRIVATE project_warnings)
+target_link_libraries(evorof_commands PUBLIC evorof evorof::distributed PRIVATE project_warnings)

@@ -1,10 +1,17 @@
 #include "evorof/app/commands.h"
 
+#include <signal.h>
+#include <unistd.h>
+
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <memory>
+#include <optional>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -13,12 +20,44 @@
 #include "evorof/common/files.h"
 #include "evorof/common/log.h"
 #include "evorof/control/evolvable.h"
+#include "evorof/engine/distributed.h"
+#include "evorof/engine/distributed_wrapper.h"
 #include "evorof/engine/engine.h"
 #include "evorof/engine/experiment.h"
 #include "evorof/engine/run_directory.h"
 
 namespace evorof {
-namespace {}  // namespace
+namespace {
+
+// rank 0's last words when the launcher ends the job (a rank died or the job was cancelled)
+char stopped_message[4096];
+std::size_t stopped_length = 0;
+
+extern "C" void StoppedByLauncher(int signal) {
+  if (stopped_length > 0) (void)!write(2, stopped_message, stopped_length);
+  _exit(128 + signal);
+}
+
+void SayHowToResume(const std::string& directory, int ranks) {
+  std::string text = "evorof: the MPI job ended before the run in ";
+  text.append(directory)
+      .append(
+          " finished (a rank failed or the job was stopped: the launcher's message names "
+          "it); continue it from its last checkpoint with: mpirun -np ")
+      .append(std::to_string(ranks))
+      .append(" evorof run --resume ")
+      .append(directory)
+      .append("\n");
+  stopped_length = std::min(text.size(), sizeof stopped_message);
+  std::memcpy(stopped_message, text.data(), stopped_length);
+  struct sigaction action = {};
+  action.sa_handler = StoppedByLauncher;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGTERM, &action, nullptr);
+  sigaction(SIGINT, &action, nullptr);
+}
+
+}  // namespace
 
 int RunCommand(const RunOptions& options) {
   const bool resume = !options.resume.empty();
@@ -29,6 +68,9 @@ int RunCommand(const RunOptions& options) {
                 "--seed, --out, --set or --force");
   if (!resume && options.experiment.empty())
     throw Error(SourceLocation{"run", 0, ""}, "give an experiment file or --resume DIR");
+  // under mpirun every rank runs the same engine; rank 0 alone writes the run directory
+  // (docs/distributed.md)
+  const int rank = distributed::Rank(), ranks = distributed::Size();
   const std::string file = resume ? options.resume + "/config.toml" : options.experiment;
   nlohmann::json checkpoint;
   if (resume) {
@@ -42,11 +84,24 @@ int RunCommand(const RunOptions& options) {
       const nlohmann::json summary = nlohmann::json::parse(ReadFile(summary_path), nullptr, false);
       if (!summary.is_discarded() && summary.is_object() && !summary.contains("error")) {
         Logger("engine")->info("{} has finished: nothing to resume", options.resume);
-        WriteStdout(summary.dump() + "\n");
+        if (rank == 0) WriteStdout(summary.dump() + "\n");
         return kExitOk;
       }
     }
-    checkpoint = RunDirectory::ReadCheckpoint(options.resume);
+    // read by rank 0 and handed to the others: rank 0 may rewrite it soon
+    std::string text, error;
+    if (rank == 0) {
+      try {
+        checkpoint = RunDirectory::ReadCheckpoint(options.resume);
+        text = checkpoint.dump();
+      } catch (const Error& e) {
+        error = e.what();
+      }
+    }
+    error = distributed::Broadcast(error);
+    if (!error.empty()) throw Error(error);
+    text = distributed::Broadcast(text);
+    if (rank != 0) checkpoint = nlohmann::json::parse(text);
     if (checkpoint.is_null())
       throw Error(SourceLocation{options.resume, 0, ""},
                   "no checkpoint.json: the run stopped before its first generation was bred, or "
@@ -58,8 +113,23 @@ int RunCommand(const RunOptions& options) {
   Experiment experiment =
       LoadExperiment(file, experiment_options, FactoryControllers(), FactoryLoader());
   const std::uint64_t seed = experiment.settings.seed;
+  if (ranks > 1) {
+    Environment* environment = experiment.wrapper->environment();
+    if (environment && environment->carries_state())
+      throw Error(SourceLocation{file, 0, "environment"},
+                  "this environment's episodes carry on from one another: they run in one "
+                  "process, not over " +
+                      std::to_string(ranks) + " MPI ranks");
+    DistributedWrapper::Mode mode = DistributedWrapper::Mode::kEvaluations;
+    if (experiment.distribution == "islands" ||
+        (experiment.distribution == "auto" && experiment.wrapper->agents() == 1 &&
+         experiment.settings.islands >= ranks))
+      mode = DistributedWrapper::Mode::kIslands;
+    experiment.wrapper = std::make_unique<DistributedWrapper>(std::move(experiment.wrapper), mode,
+                                                              experiment.settings.islands);
+  }
   std::string out = resume ? options.resume : options.out;
-  if (out.empty()) {
+  if (out.empty() && rank == 0) {
     // runs/<experiment>[-<morphology>]-seed<N>[-2, -3, ...]: never a directory holding a run
     std::string base("runs/");
     base.append(std::filesystem::path(options.experiment).stem().string());
@@ -69,18 +139,36 @@ int RunCommand(const RunOptions& options) {
     out = RunDirectory::UnusedPath(base);
     if (!options.quiet) WriteStderr(std::string("evorof: run directory ").append(out).append("\n"));
   }
-  RunDirectory directory =
-      resume ? RunDirectory::Existing(out)
-             : RunDirectory(out, options.force ? ExistingRun::kReplace : ExistingRun::kRefuse);
+  out = distributed::Broadcast(out);
+  // rank 0 makes the directory; an error there is every rank's
+  std::optional<RunDirectory> directory;
+  {
+    std::string error;
+    if (rank == 0) {
+      try {
+        directory.emplace(resume ? RunDirectory::Existing(out)
+                                 : RunDirectory(out, options.force ? ExistingRun::kReplace
+                                                                   : ExistingRun::kRefuse));
+        if (!resume) directory->WriteConfig(experiment.resolved);
+      } catch (const Error& e) {
+        error = e.what();
+      }
+    }
+    error = distributed::Broadcast(error);
+    if (!error.empty()) throw Error(error);
+  }
   try {
-    if (!resume) directory.WriteConfig(experiment.resolved);
     SetLogLevels(experiment.log_level);
     SetConsoleLogLevel(spdlog::level::warn);  // log.txt gets the configured level
-    SetLogFile(directory.log_path());
+    // log.txt from rank 0, log-rank-R.txt from each other rank
+    SetLogFile(rank == 0 ? directory->log_path()
+                         : out + "/log-rank-" + std::to_string(rank) + ".txt");
     Logger("engine")->info("experiment {} -> {}{}", file, out, resume ? " (resumed)" : "");
+    if (ranks > 1) Logger("engine")->info("MPI: {}", distributed::Describe());
+    if (ranks > 1 && rank == 0) SayHowToResume(out, ranks);
 
     Engine engine(experiment.settings, std::move(experiment.selections), *experiment.wrapper,
-                  *experiment.prototype, &directory);
+                  *experiment.prototype, directory ? &*directory : nullptr);
     if (resume) engine.Resume(std::move(checkpoint), FactoryLoader());
     auto last_line = std::chrono::steady_clock::now() - std::chrono::hours(1);
     auto print = [](const GenerationStats& stats) {
@@ -94,7 +182,8 @@ int RunCommand(const RunOptions& options) {
     };
     GenerationStats last_stats;
     bool last_printed = true;
-    if (!options.quiet) {
+    const bool progress = !options.quiet && rank == 0;  // from rank 0 only
+    if (progress) {
       // at most two lines a second, and the last generation's line at the end
       engine.set_progress([&](const GenerationStats& stats) {
         const auto now = std::chrono::steady_clock::now();
@@ -106,17 +195,22 @@ int RunCommand(const RunOptions& options) {
         }
       });
     }
+    // from here an error may be this rank's alone (its disk): it ends the job
+    distributed::SetErrorsCollective(false);
     const RunSummary summary = engine.Run();
-    if (!options.quiet && !last_printed) print(last_stats);
+    distributed::SetErrorsCollective(true);
+    if (progress && !last_printed) print(last_stats);
     SetLogFile("");
-    WriteStdout(
-        summary.ToJson(seed).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+    if (rank == 0)
+      WriteStdout(
+          summary.ToJson(seed).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) +
+          "\n");
   } catch (const std::exception& e) {
     SetLogFile("");
     // the engine writes the summary of a run it stopped; before or beyond it, this one
-    if (!directory.summary_written()) {
+    if (directory && !directory->summary_written()) {
       try {
-        directory.WriteSummary({{"stop_reason", "error"}, {"error", e.what()}, {"seed", seed}});
+        directory->WriteSummary({{"stop_reason", "error"}, {"error", e.what()}, {"seed", seed}});
       } catch (const std::exception&) {
         // the directory cannot take it (a full disk): the first error is the one to report
       }

@@ -1,2 +1,11 @@
 target_sources(evorof PRIVATE engine.cc experiment.cc factory_controllers.cc individual.cc island.cc
                               row_file.cc run_directory.cc selection.cc)
+
+# the ranks of an MPI job (docs/distributed.md); the only sources that see mpi.h
+add_library(evorof_distributed STATIC distributed.cc distributed_wrapper.cc)
+add_library(evorof::distributed ALIAS evorof_distributed)
+target_link_libraries(evorof_distributed PUBLIC evorof PRIVATE project_warnings)
+if(EVOROF_MPI)
+  target_compile_definitions(evorof_distributed PRIVATE EVOROF_WITH_MPI)
+  target_link_libraries(evorof_distributed PRIVATE MPI::MPI_CXX)
+endif()

@@ -78,7 +78,8 @@ std::vector<EvaluationJob> Engine::Jobs(std::int64_t evaluations,
         const Individual& ind = island.pending()[k];
         jobs.push_back({{ind.controller.get()},
                         StreamSeed(settings_.seed, island.index(), ind.generation, ind.id,
-                                   SeedPurpose::kEpisode)});
+                                   SeedPurpose::kEpisode),
+                        island.index()});
         slots.push_back({Slot{island.index(), static_cast<std::ptrdiff_t>(k)}});
       }
     }
@@ -427,9 +428,11 @@ RunSummary Engine::Run() {
         if (stop) break;
         if (settings_.migration_interval > 0 && settings_.islands > 1 &&
             (generation_ + 1) % settings_.migration_interval == 0) {
-          MigrateRing(islands_, settings_.migrants);
-          log->info("generation {}: {} migrant(s) from every island to the next", generation_,
-                    settings_.migrants);
+          Migrate(islands_, settings_.migrants,
+                  MigrationSources(settings_.islands, settings_.migration_topology, settings_.seed,
+                                   generation_));
+          log->info("generation {}: {} migrant(s) from every island ({})", generation_,
+                    settings_.migrants, settings_.migration_topology);
         }
         ++generation_;
         // steady state: births beyond a generation count towards the next one

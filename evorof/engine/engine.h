@@ -41,9 +41,11 @@ struct EngineSettings {
   /// the fitness threshold) face the environment's champion test, if it has
   /// one, at the end of that generation
   int champion_tests = 1;
-  /// ring migration every this many generations (0: never), `migrants` per island
+  /// migration every this many generations (0: never), `migrants` per island, along
+  /// `migration_topology` (MigrationSources)
   int migration_interval = 0;
   int migrants = 1;
+  std::string migration_topology = "ring";
   /// where the islands run, recorded in summary.json: "on-board" (each island on its
   /// own agent) or "off-board" (a central computer); the engine runs both alike
   std::string placement = "off-board";
@@ -88,11 +90,16 @@ struct EngineSettings {
               "generation (at or above the threshold) take it at the end of the generation; "
               "champion tests are not counted as evaluations");
     v.Integer("migration_interval", migration_interval, 0, 1000000,
-              "ring migration after every this many generations (0: off): copies of each "
-              "island's best `migrants` members replace the worst of the next island (island i → "
-              "i+1, the last → 0); migrants keep their fitness and are not evaluated again");
+              "migration after every this many generations (0: off): copies of each island's "
+              "best `migrants` members replace the worst of the islands `migration_topology` "
+              "sends them to; migrants keep their fitness and are not evaluated again");
     v.Integer("migrants", migrants, 1, 1000000,
               "members each island sends per migration (at most `population`)");
+    v.Choice("migration_topology", migration_topology, {"ring", "random", "full"},
+             "where migrants go: `ring` island i → i+1 (the last → 0); `random` each island to "
+             "one other island drawn anew at every migration (from the run seed, purpose 6); "
+             "`full` every island to every other; an island receiving from several takes "
+             "them in island order in one go, at most `population`");
   }
 };
 

@@ -110,6 +110,7 @@ Experiment BuildExperiment(const toml::table& table, const std::string& file,
   settings.seed = run_settings.seed;
   settings.checkpoint_interval_s = run_settings.checkpoint_interval_s;
   experiment.log_level = run_settings.log_level;
+  experiment.distribution = run_settings.distribution;
   CheckLogLevels(experiment.log_level, file);
   run.Finish();
 

@@ -34,6 +34,7 @@ struct RunSettings {
   std::uint64_t seed = 1;
   std::string log_level = "info";
   double checkpoint_interval_s = 1.0;
+  std::string distribution = "auto";
   template <class Visitor>
   void Fields(Visitor& v) {
     v.Integer("seed", seed, 0, std::numeric_limits<std::int64_t>::max(),
@@ -48,6 +49,11 @@ struct RunSettings {
              "have passed since the last one (0: every generation), and after the initial "
              "population is made; a resumed run writes the same files whichever checkpoint it "
              "starts from (docs/run-directory.md)");
+    v.Choice("distribution", distribution, {"auto", "islands", "evaluations"},
+             "under `mpirun` (docs/distributed.md): `islands` each rank evaluates the episodes of "
+             "its own block of islands; `evaluations` rank 0 hands out episodes to the ranks "
+             "that are free; `auto` islands when there are at least as many islands as ranks "
+             "and one agent per episode, else evaluations; the results are the same");
   }
 };
 
@@ -61,6 +67,7 @@ struct Experiment {
   toml::table resolved;  ///< every key with the value used
   EngineSettings settings;
   std::string log_level;
+  std::string distribution;  ///< RunSettings::distribution
   std::unique_ptr<Wrapper> wrapper;
   std::unique_ptr<Evolvable> prototype;
   std::vector<std::unique_ptr<Selection>> selections;  ///< one per island

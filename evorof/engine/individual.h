@@ -17,6 +17,7 @@ enum class SeedPurpose : std::uint64_t {
   kEpisode = 3,     ///< the seed handed to the environment for an episode
   kChampion = 4,    ///< the seed of a champion test
   kReevaluate = 5,  ///< whether a step re-evaluates a member, and which
+  kMigrate = 6,     ///< where each island sends its migrants (topology "random")
 };
 
 /// The seed of one stream of the run.

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <stdexcept>
 
 #include "evorof/common/error.h"
 #include "evorof/common/options.h"
@@ -20,8 +21,8 @@ void WriteMember(std::ostringstream& out, const Individual& ind) {
   if (ind.parents.empty()) out << '-';
   for (std::size_t p = 0; p < ind.parents.size(); ++p) out << (p ? ";" : "") << ind.parents[p];
   out << ' ' << OptionNumber(ind.fitness) << ' ' << (ind.evaluated ? 1 : 0) << ' '
-      << (ind.success ? 1 : 0) << ' ' << ind.evaluations << ' ' << (ind.reevaluation ? 1 : 0)
-      << ' ' << genome.size() << '\n'
+      << (ind.success ? 1 : 0) << ' ' << ind.evaluations << ' ' << (ind.reevaluation ? 1 : 0) << ' '
+      << genome.size() << '\n'
       << genome;
 }
 
@@ -296,12 +297,47 @@ void Island::Restore(const std::string& text, const std::string& source,
 }
 
 void MigrateRing(std::vector<Island>& islands, int migrants) {
+  Migrate(islands, migrants, MigrationSources(static_cast<int>(islands.size()), "ring", 0, 0));
+}
+
+std::vector<std::vector<int>> MigrationSources(int islands, const std::string& topology,
+                                               std::uint64_t run_seed, std::int64_t generation) {
+  const std::size_t n = static_cast<std::size_t>(std::max(0, islands));
+  std::vector<std::vector<int>> sources(n);
+  if (n < 2) return sources;
+  if (topology == "ring") {
+    for (std::size_t d = 0; d < n; ++d) sources[d] = {static_cast<int>((d + n - 1) % n)};
+  } else if (topology == "full") {
+    for (std::size_t d = 0; d < n; ++d)
+      for (std::size_t i = 0; i < n; ++i)
+        if (i != d) sources[d].push_back(static_cast<int>(i));
+  } else if (topology == "random") {
+    Rng rng(StreamSeed(run_seed, 0, generation, 0, SeedPurpose::kMigrate));
+    for (std::size_t i = 0; i < n; ++i) {
+      std::size_t d = static_cast<std::size_t>(rng.Below(n - 1));
+      if (d >= i) ++d;  // any island but itself
+      sources[d].push_back(static_cast<int>(i));
+    }
+  } else {
+    throw std::logic_error("MigrationSources: unknown topology '" + topology + "'");
+  }
+  return sources;
+}
+
+void Migrate(std::vector<Island>& islands, int migrants,
+             const std::vector<std::vector<int>>& sources) {
   const std::size_t n = islands.size();
   if (n < 2 || migrants <= 0) return;
   // the emigrants of every island, chosen before anything moves
   std::vector<std::vector<Individual>> emigrants(n);
   for (std::size_t i = 0; i < n; ++i) emigrants[i] = islands[i].Emigrants(migrants);
-  for (std::size_t i = 0; i < n; ++i) islands[(i + 1) % n].Immigrate(std::move(emigrants[i]));
+  for (std::size_t d = 0; d < n && d < sources.size(); ++d) {
+    std::vector<Individual> arriving;
+    for (int i : sources[d])
+      for (const Individual& ind : emigrants.at(static_cast<std::size_t>(i)))
+        arriving.push_back(ind.Copy());
+    islands[d].Immigrate(std::move(arriving));
+  }
 }
 
 }  // namespace evorof

@@ -100,4 +100,17 @@ class Island {
 /// the worst members of island (i + 1) mod n, all chosen before any island changes.
 void MigrateRing(std::vector<Island>& islands, int migrants);
 
+/// Where the migrants of a migration after `generation` go: for every island, the islands
+/// it receives from, in island order. `topology` "ring": from i - 1 (island 0 from the
+/// last); "full": from every other island; "random": every island sends to one other island
+/// drawn from the run's stream StreamSeed(run_seed, 0, generation, 0, kMigrate), the same
+/// whatever runs the islands.
+std::vector<std::vector<int>> MigrationSources(int islands, const std::string& topology,
+                                               std::uint64_t run_seed, std::int64_t generation);
+/// Migration: every island's best `migrants` members are chosen before any island changes;
+/// then each island takes copies of the emigrants of its `sources` (MigrationSources), in
+/// that order, in one Immigrate (at most its population).
+void Migrate(std::vector<Island>& islands, int migrants,
+             const std::vector<std::vector<int>>& sources);
+
 }  // namespace evorof

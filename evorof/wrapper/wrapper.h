@@ -25,6 +25,9 @@ namespace evorof {
 struct EvaluationJob {
   std::vector<Evolvable*> controllers;
   std::uint64_t seed = 0;
+  /// the island the controller comes from (one agent), -1 for an episode of several islands
+  /// (which ranks of an MPI job evaluate which episodes, docs/distributed.md)
+  int island = -1;
 };
 
 /// Thrown by Wrapper::Evaluate when an evaluation failed: the error, and the

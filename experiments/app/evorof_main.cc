@@ -2,6 +2,7 @@
 //
 //   evorof run EXPERIMENT.toml [--seed N] [--out DIR [--force]] [--set key=value]... [--quiet]
 //   evorof run --resume DIR [--quiet]
+//   mpirun -np N evorof run|sweep ...: the same over N ranks (docs/distributed.md)
 //   evorof sweep SWEEP.toml --out DIR [--jobs N] [--quiet]
 //   evorof replay GENOME --inputs CSV [--out FILE] [--dt S]
 //   evorof replay-organism RUN_DIR [--duration S] [--csv FILE] [rendering flags]
@@ -17,6 +18,7 @@
 
 #include <cstdio>
 #include <exception>
+#include <string>
 
 #include <CLI/CLI.hpp>
 
@@ -24,6 +26,7 @@
 #include "evorof/common/command_line.h"
 #include "evorof/common/error.h"
 #include "evorof/common/version.h"
+#include "evorof/engine/distributed.h"
 #include "evorof/wrapper/environment.h"
 #include "experiments/app/organism_commands.h"
 #include "experiments/app/replay_run.h"
@@ -34,7 +37,22 @@
 #include "experiments/target_zone/target_zone_environment.h"
 #include "robot3d/app/recording_flags.h"
 
-int main(int argc, char** argv) {
+namespace {
+
+// an error's one line: from rank 0 when every rank has it, else from the rank that has it,
+// which then ends the job (docs/distributed.md)
+int Failed(const char* prefix, const std::string& message, int code) {
+  namespace distributed = evorof::distributed;
+  if (distributed::Size() > 1 && !distributed::ErrorsCollective()) {
+    std::fprintf(stderr, "evorof: rank %d: %s%s\n", distributed::Rank(), prefix, message.c_str());
+    std::fflush(stderr);
+    distributed::Abort(code);
+  }
+  if (distributed::Rank() == 0) std::fprintf(stderr, "evorof: %s%s\n", prefix, message.c_str());
+  return code;
+}
+
+int Main(int argc, char** argv) {
   evorof::locomotion::RegisterOrganismEnvironment(evorof::EnvironmentRegistry::Instance());
   evorof::target_zone::RegisterTargetZoneEnvironment(evorof::EnvironmentRegistry::Instance());
   evorof::collision_avoidance::RegisterCollisionAvoidanceEnvironment(
@@ -115,9 +133,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e) == 0 ? evorof::kExitOk : evorof::kExitBadInput;
     // a mistake on the command line: one line naming it (CLI11 would add a second)
-    std::fprintf(stderr, "%s: command line: %s\n", "evorof",
-                 evorof::CommandLineMessage(app, e).c_str());
-    return evorof::kExitBadInput;
+    return Failed("command line: ", evorof::CommandLineMessage(app, e), evorof::kExitBadInput);
   }
   try {
     if (run_command->parsed()) return evorof::RunCommand(run);
@@ -127,11 +143,19 @@ int main(int argc, char** argv) {
     if (replay_command->parsed()) return evorof::ReplayCommand(replay);
     std::fputs(app.help().c_str(), stdout);
   } catch (const evorof::Error& e) {
-    std::fprintf(stderr, "evorof: %s\n", e.what());
-    return evorof::kExitBadInput;
+    return Failed("", e.what(), evorof::kExitBadInput);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "evorof: internal error: %s\n", e.what());
-    return evorof::kExitInternal;
+    return Failed("internal error: ", e.what(), evorof::kExitInternal);
   }
   return evorof::kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // joins the MPI job when started by mpirun or srun (docs/distributed.md)
+  evorof::distributed::Initialize(&argc, &argv);
+  const int code = Main(argc, argv);
+  evorof::distributed::Finalize();
+  return code;
 }

@@ -21,3 +21,11 @@ set_tests_properties(evorof_cli_resume PROPERTIES LABELS integration TIMEOUT 300
 
 # the input CSV of evorof replay
 project_test(evorof_number_csv_test SOURCES number_csv_test.cc LIBS evorof::commands)
+
+# evorof run under mpirun: 1, 2 and 3 ranks against one process, migrations, a killed rank
+# resumed, bad input (skipped with a message without MPI or mpirun; docs/distributed.md)
+add_test(NAME evorof_cli_mpi COMMAND ${PROJECT_SOURCE_DIR}/tests/evorof/app/cli_mpi_test.sh
+                                     ${PROJECT_BINARY_DIR}/bin ${EVOROF_MPI}
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(evorof_cli_mpi PROPERTIES LABELS "integration;mpi" TIMEOUT 180
+                                               SKIP_RETURN_CODE 77)

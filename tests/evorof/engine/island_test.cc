@@ -1,6 +1,7 @@
 #include "evorof/engine/island.h"
 
 #include <set>
+#include <stdexcept>
 
 #include <gtest/gtest.h>
 #include <toml++/toml.h>
@@ -14,8 +15,7 @@ namespace {
 using testing::LoadVector;
 using testing::VectorEvolvable;
 
-std::unique_ptr<Selection> Scheme(const std::string& name, int size,
-                                  const std::string& keys = "") {
+std::unique_ptr<Selection> Scheme(const std::string& name, int size, const std::string& keys = "") {
   toml::table config = toml::parse(keys);
   ConfigSection section(&config, "t.toml", "selection", nullptr);
   return MakeSelection(name, section, size);
@@ -89,6 +89,52 @@ TEST(IslandTest, RingMigrationReplacesTheWorstOfTheNextIsland) {
   alone.push_back(Evaluated(0, 3, 0));
   MigrateRing(alone, 1);
   EXPECT_EQ(alone[0].next_id(), 3u);
+}
+
+TEST(IslandTest, MigrationTopologies) {
+  // ring: from the island before; full: from every other, in island order
+  EXPECT_EQ(MigrationSources(3, "ring", 1, 0), (std::vector<std::vector<int>>{{2}, {0}, {1}}));
+  EXPECT_EQ(MigrationSources(3, "full", 1, 0),
+            (std::vector<std::vector<int>>{{1, 2}, {0, 2}, {0, 1}}));
+  EXPECT_EQ(MigrationSources(1, "full", 1, 0), (std::vector<std::vector<int>>{{}}));
+  // random: every island sends once, never to itself; the same for the same seed and
+  // generation, other destinations for other generations
+  std::set<std::vector<std::vector<int>>> seen;
+  for (std::int64_t g = 0; g < 20; ++g) {
+    const auto sources = MigrationSources(5, "random", 3, g);
+    EXPECT_EQ(sources, MigrationSources(5, "random", 3, g));
+    std::vector<int> sends(5, 0);
+    for (std::size_t d = 0; d < sources.size(); ++d) {
+      for (std::size_t k = 0; k < sources[d].size(); ++k) {
+        EXPECT_NE(sources[d][k], static_cast<int>(d));
+        if (k > 0) {
+          EXPECT_LT(sources[d][k - 1], sources[d][k]);
+        }
+        ++sends[static_cast<std::size_t>(sources[d][k])];
+      }
+    }
+    EXPECT_EQ(sends, std::vector<int>(5, 1));
+    seen.insert(sources);
+  }
+  EXPECT_GT(seen.size(), 10u);
+  EXPECT_THROW(MigrationSources(3, "star", 1, 0), std::logic_error);
+
+  // full: island a (0..4) takes the best of b and c (14, 24) in place of its worst two
+  std::vector<Island> islands;
+  islands.push_back(Evaluated(0, 5, 0));
+  islands.push_back(Evaluated(1, 5, 10));
+  islands.push_back(Evaluated(2, 5, 20));
+  Migrate(islands, 1, MigrationSources(3, "full", 1, 0));
+  EXPECT_EQ(Fitnesses(islands[0]), (std::multiset<double>{2, 3, 4, 14, 24}));
+  EXPECT_EQ(Fitnesses(islands[1]), (std::multiset<double>{4, 12, 13, 14, 24}));
+  EXPECT_EQ(Fitnesses(islands[2]), (std::multiset<double>{4, 14, 22, 23, 24}));
+  // more migrants than members: the island is all migrants, the first ones in island order
+  std::vector<Island> small;
+  small.push_back(Evaluated(0, 2, 0));
+  small.push_back(Evaluated(1, 2, 10));
+  small.push_back(Evaluated(2, 2, 20));
+  Migrate(small, 2, MigrationSources(3, "full", 1, 0));
+  EXPECT_EQ(Fitnesses(small[0]), (std::multiset<double>{10, 11}));
 }
 
 TEST(IslandTest, TextRoundTripContinuesExactly) {

@@ -1,0 +1,235 @@
+#include "evorof/engine/distributed_wrapper.h"
+
+#include <cstdlib>
+#include <optional>
+#include <stdexcept>
+
+#include "evorof/common/log.h"
+#include "evorof/engine/distributed.h"
+#include "evorof/wrapper/parallel_plain_wrapper.h"
+
+namespace evorof {
+namespace {
+
+constexpr int kTagJob = 101;
+constexpr int kTagResult = 102;
+
+// "ok N\n" and N record lines
+std::string EncodeRecords(const EpisodeRecords& records) {
+  std::string text = "ok " + std::to_string(records.size()) + "\n";
+  for (const EpisodeRecord& r : records) text.append(ParallelPlainWrapper::EncodeRecord(r));
+  return text;
+}
+
+std::string EncodeError(const std::string& what) {
+  std::string text = "err ";
+  for (char c : what) text.push_back(c == '\n' ? ' ' : c);
+  text.push_back('\n');
+  return text;
+}
+
+const std::string kSkipped = "skip\n";
+
+std::string NextLine(const std::string& text, std::size_t& at) {
+  const std::size_t end = text.find('\n', at);
+  if (end == std::string::npos) throw std::runtime_error("distributed: a truncated message");
+  std::string line = text.substr(at, end - at);
+  at = end + 1;
+  return line;
+}
+
+// "<job> <bytes>\n<outcome>" per job, concatenated
+std::string Frame(std::size_t job, const std::string& outcome) {
+  std::string text = std::to_string(job);
+  text.append(" ").append(std::to_string(outcome.size())).append("\n").append(outcome);
+  return text;
+}
+
+void Unframe(const std::string& text, std::vector<std::string>& outcomes) {
+  std::size_t at = 0;
+  while (at < text.size()) {
+    const std::string head = NextLine(text, at);
+    char* end = nullptr;
+    const unsigned long long job = std::strtoull(head.c_str(), &end, 10);
+    const unsigned long long bytes = std::strtoull(end, nullptr, 10);
+    if (job >= outcomes.size() || at + bytes > text.size())
+      throw std::runtime_error("distributed: a malformed message");
+    outcomes[job] = text.substr(at, bytes);
+    at += bytes;
+  }
+}
+
+// the outcomes of every job into records; the first error (in job order) is thrown as an
+// EvaluationError with the records of every job that finished
+std::vector<EpisodeRecords> Decode(const std::vector<std::string>& outcomes) {
+  std::vector<std::optional<EpisodeRecords>> finished(outcomes.size());
+  std::optional<std::string> error;
+  for (std::size_t j = 0; j < outcomes.size(); ++j) {
+    const std::string& text = outcomes[j];
+    std::size_t at = 0;
+    const std::string head = NextLine(text, at);
+    if (head.rfind("ok ", 0) == 0) {
+      const std::size_t n = std::strtoull(head.c_str() + 3, nullptr, 10);
+      EpisodeRecords records;
+      for (std::size_t a = 0; a < n; ++a)
+        records.push_back(ParallelPlainWrapper::DecodeRecord(NextLine(text, at) + "\n"));
+      finished[j] = std::move(records);
+    } else if (head.rfind("err ", 0) == 0) {
+      if (!error) error = head.substr(4);
+    } else if (head != "skip") {
+      throw std::runtime_error("distributed: a malformed outcome '" + head + "'");
+    }
+  }
+  if (!error) {
+    for (const auto& f : finished)
+      if (!f) throw std::runtime_error("distributed: an episode nobody evaluated");
+    std::vector<EpisodeRecords> records;
+    for (auto& f : finished) records.push_back(std::move(*f));
+    return records;
+  }
+  // every rank throws this alike: the error is the run's, not one process's
+  distributed::SetErrorsCollective(true);
+  throw EvaluationError(Error(*error), std::move(finished));
+}
+
+}  // namespace
+
+DistributedWrapper::DistributedWrapper(std::unique_ptr<Wrapper> local, Mode mode, int islands)
+    : local_(std::move(local)), mode_(mode), islands_(islands) {}
+
+std::string DistributedWrapper::description() const {
+  return local_->description() + " over " + std::to_string(distributed::Size()) + " ranks (" +
+         (mode_ == Mode::kIslands ? "islands" : "evaluations") + ")";
+}
+
+int DistributedWrapper::Owner(int island, int islands, int ranks) {
+  if (islands <= 0 || ranks <= 0 || island < 0 || island >= islands)
+    throw std::logic_error("DistributedWrapper::Owner: bad arguments");
+  return static_cast<int>(static_cast<long long>(island) * ranks / islands);
+}
+
+std::string DistributedWrapper::EvaluateOne(const std::vector<EvaluationJob>& jobs, std::size_t j) {
+  try {
+    const std::vector<EpisodeRecords> records = local_->Evaluate({jobs[j]});
+    return EncodeRecords(records.at(0));
+  } catch (const EvaluationError& e) {
+    return EncodeError(e.what());
+  }
+}
+
+std::vector<std::string> DistributedWrapper::Farm(const std::vector<EvaluationJob>& jobs) {
+  const int ranks = distributed::Size();
+  std::vector<std::string> outcomes(jobs.size(), kSkipped);
+  if (distributed::Rank() != 0) {
+    // a worker: episodes from rank 0 until it says the batch is done
+    while (true) {
+      int from = 0;
+      const long long j = std::atoll(distributed::Receive(kTagJob, from).c_str());
+      if (j < 0) break;
+      const std::string reply =
+          Frame(static_cast<std::size_t>(j), EvaluateOne(jobs, static_cast<std::size_t>(j)));
+      distributed::Send(0, kTagResult, reply);
+      bytes_sent_ += static_cast<long long>(reply.size());
+      ++messages_sent_;
+    }
+  } else {
+    std::size_t next = 0, sent = 0, received = 0;
+    bool failed = false;
+    auto hand_out = [&](int to) {
+      distributed::Send(to, kTagJob, std::to_string(next++));
+      ++sent;
+      ++messages_sent_;
+    };
+    auto take = [&] {
+      int from = 0;
+      const std::string reply = distributed::Receive(kTagResult, from);
+      std::vector<std::string> one(jobs.size());
+      Unframe(reply, one);
+      for (std::size_t j = 0; j < one.size(); ++j) {
+        if (one[j].empty()) continue;
+        outcomes[j] = one[j];
+        failed = failed || one[j].rfind("err ", 0) == 0;
+      }
+      ++received;
+      if (next < jobs.size() && !failed) hand_out(from);
+    };
+    // two episodes in hand per worker: it never waits for rank 0's own episode to end
+    for (int w = 1; w < ranks; ++w)
+      for (int k = 0; k < 2 && next < jobs.size(); ++k) hand_out(w);
+    while (received < sent || (next < jobs.size() && !failed)) {
+      while (received < sent && distributed::Waiting(kTagResult)) take();
+      if (next < jobs.size() && !failed) {
+        const std::size_t j = next++;
+        outcomes[j] = EvaluateOne(jobs, j);
+        failed = failed || outcomes[j].rfind("err ", 0) == 0;
+      } else if (received < sent) {
+        take();
+      }
+    }
+    for (int w = 1; w < ranks; ++w) {
+      distributed::Send(w, kTagJob, "-1");
+      ++messages_sent_;
+    }
+  }
+  // every rank gets every record
+  std::string all;
+  if (distributed::Rank() == 0)
+    for (std::size_t j = 0; j < outcomes.size(); ++j) all.append(Frame(j, outcomes[j]));
+  all = distributed::Broadcast(all);
+  if (distributed::Rank() == 0) {
+    bytes_sent_ += static_cast<long long>(all.size());
+    ++messages_sent_;
+  }
+  Unframe(all, outcomes);
+  return outcomes;
+}
+
+void DistributedWrapper::Close() {
+  Logger("wrapper")->info("{}: {} messages, {} bytes sent by this rank ({} batches)",
+                          distributed::Describe(), messages_sent_, bytes_sent_, batches_);
+  local_->Close();
+}
+
+std::vector<EpisodeRecords> DistributedWrapper::Evaluate(const std::vector<EvaluationJob>& jobs) {
+  const int ranks = distributed::Size(), rank = distributed::Rank();
+  ++batches_;
+  if (mode_ == Mode::kEvaluations) return Decode(Farm(jobs));
+  // islands: this rank's episodes, in job order, in one batch (its own workers share them)
+  std::vector<std::size_t> mine;
+  std::vector<EvaluationJob> own;
+  for (std::size_t j = 0; j < jobs.size(); ++j) {
+    const int owner = jobs[j].island >= 0 ? Owner(jobs[j].island, islands_, ranks)
+                                          : static_cast<int>(j % static_cast<std::size_t>(ranks));
+    if (owner != rank) continue;
+    mine.push_back(j);
+    own.push_back(jobs[j]);
+  }
+  std::string text;
+  if (!own.empty()) {
+    try {
+      const std::vector<EpisodeRecords> records = local_->Evaluate(own);
+      for (std::size_t k = 0; k < mine.size(); ++k)
+        text.append(Frame(mine[k], EncodeRecords(records.at(k))));
+    } catch (const EvaluationError& e) {
+      // the first episode without a record failed; the later ones may not have run
+      bool reported = false;
+      for (std::size_t k = 0; k < mine.size(); ++k) {
+        const auto& f = e.finished().size() > k ? e.finished()[k] : std::nullopt;
+        if (f) {
+          text.append(Frame(mine[k], EncodeRecords(*f)));
+        } else {
+          text.append(Frame(mine[k], reported ? kSkipped : EncodeError(e.what())));
+          reported = true;
+        }
+      }
+    }
+  }
+  const std::vector<std::string> parts = distributed::AllGather(text);
+  bytes_sent_ += static_cast<long long>(text.size());
+  ++messages_sent_;
+  std::vector<std::string> outcomes(jobs.size(), kSkipped);
+  for (const std::string& part : parts) Unframe(part, outcomes);
+  return Decode(outcomes);
+}
+
+}  // namespace evorof

@@ -1,0 +1,57 @@
+#pragma once
+// The wrapper of a run over the ranks of an MPI job (docs/distributed.md).
+//
+// Every rank runs the same engine on the same seed, so every rank holds every
+// island and the same episodes to evaluate; this wrapper decides which rank
+// evaluates which episode and gives every rank the records of all of them,
+// in job order. The engines stay identical (their budgets, stop criteria,
+// migrations and champion tests with them) and the records are those of one
+// process: the results do not depend on the number of ranks.
+//
+// "islands": the episodes of island i are evaluated by rank i * ranks / islands
+// (each rank owns a block of islands; its own wrapper may fork workers), then
+// every rank gathers the records of all (one MPI_Allgatherv per batch).
+// "evaluations": rank 0 hands out episodes one at a time to the ranks that are
+// free (evaluating some itself between their answers), then broadcasts the records.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "evorof/wrapper/wrapper.h"
+
+namespace evorof {
+
+class DistributedWrapper : public Wrapper {
+ public:
+  enum class Mode { kIslands, kEvaluations };
+  /// Evaluates on this rank through `local`; `islands` of the engine (kIslands).
+  DistributedWrapper(std::unique_ptr<Wrapper> local, Mode mode, int islands);
+
+  std::string description() const override;
+  ControllerShape shape() const override { return local_->shape(); }
+  int agents() const override { return local_->agents(); }
+  std::vector<EpisodeRecords> Evaluate(const std::vector<EvaluationJob>& jobs) override;
+  Environment* environment() override { return local_->environment(); }
+  void Close() override;
+
+  /// The rank that owns island `island` of `islands` among `ranks`.
+  static int Owner(int island, int islands, int ranks);
+  /// Bytes sent between ranks by this wrapper so far (this rank's share), and messages.
+  long long bytes_sent() const { return bytes_sent_; }
+  long long messages_sent() const { return messages_sent_; }
+
+ private:
+  /// The outcome of job `j` as text: its records, or the error that stopped it.
+  std::string EvaluateOne(const std::vector<EvaluationJob>& jobs, std::size_t j);
+  std::vector<std::string> Farm(const std::vector<EvaluationJob>& jobs);
+
+  std::unique_ptr<Wrapper> local_;
+  Mode mode_;
+  int islands_;
+  long long bytes_sent_ = 0;
+  long long messages_sent_ = 0;
+  long long batches_ = 0;
+};
+
+}  // namespace evorof
