@@ -24,6 +24,7 @@
 #include "evorof/common/files.h"
 #include "evorof/common/log.h"
 #include "evorof/common/options.h"
+#include "evorof/engine/distributed.h"
 #include "evorof/statistics/statistics.h"
 #include "robot3d/model/descriptors.h"
 #include "robot3d/model/model.h"
@@ -381,66 +382,91 @@ int SweepCommand(const SweepOptions& options) {
   }
   const SweepPlan plan = ReadSweep(table, options.sweep, options.out);
 
-  // the same directory holds the same sweep only
+  // under mpirun (docs/distributed.md) rank 0 checks the directory and decides what is to run;
+  // each rank runs its share (every ranks-th run of the queue); rank 0 writes the results
+  const int rank = distributed::Rank(), ranks = distributed::Size();
   std::error_code ec;
-  fs::create_directories(fs::path(options.out) / "runs", ec);
-  if (ec) throw Error(SourceLocation{options.out, 0, ""}, "cannot create: " + ec.message());
-  nlohmann::json identity;
-  identity["format"] = "evorof-sweep 1";
-  identity["experiment"] = plan.experiment;
-  for (const SweepRun& run : plan.runs)
-    identity["runs"].push_back(
-        {{"directory", run.directory}, {"seed", run.seed}, {"overrides", run.overrides}});
-  // runs already in the directory must be the same runs (seeds, morphologies or treatments
-  // may be added)
-  const std::string identity_path = options.out + "/sweep.json";
-  if (fs::is_regular_file(identity_path)) {
-    const nlohmann::json before = nlohmann::json::parse(ReadText(identity_path), nullptr, false);
-    std::map<std::string, nlohmann::json> earlier;
-    bool same = before.is_object() && before.value("experiment", "") == plan.experiment;
-    if (same && before.contains("runs") && before["runs"].is_array())
-      for (const nlohmann::json& r : before["runs"])
-        if (r.is_object() && r.contains("directory") && r["directory"].is_string())
-          earlier[r["directory"].get<std::string>()] = r;
-    for (const nlohmann::json& r : identity["runs"]) {
-      const auto it = earlier.find(r["directory"].get<std::string>());
-      same = same && (it == earlier.end() || it->second == r);
-    }
-    if (!same)
-      throw Error(SourceLocation{options.out, 0, ""},
-                  "holds another sweep (sweep.json: another experiment, or other overrides or "
-                  "seeds for the same run folders): give another --out");
-  }
-  WriteFileAtomically(identity_path, identity.dump(1) + "\n");
-
-  // what is done already, what continues from a checkpoint, what starts
   std::vector<std::size_t> queue;
   std::size_t skipped = 0;
-  for (std::size_t k = 0; k < plan.runs.size(); ++k) {
-    if (ReadResult(plan.runs[k].directory).finished)
-      ++skipped;
-    else
-      queue.push_back(k);
-  }
-  // each morphology's descriptors (results.csv's columns)
   std::map<std::string, std::vector<std::pair<std::string, double>>> descriptors;
   std::vector<std::string> descriptor_names;
-  for (const SweepRun& run : plan.runs) {
-    if (run.morphology_path.empty() || descriptors.count(run.morphology)) continue;
-    descriptors[run.morphology] = DescribeMorphology(run.morphology_path);
-    if (descriptor_names.empty())
-      for (const auto& [name, value] : descriptors[run.morphology])
-        descriptor_names.push_back(name);
+  std::string setup_error;
+  if (rank == 0) {
+    try {
+      // the same directory holds the same sweep only
+      fs::create_directories(fs::path(options.out) / "runs", ec);
+      if (ec) throw Error(SourceLocation{options.out, 0, ""}, "cannot create: " + ec.message());
+      nlohmann::json identity;
+      identity["format"] = "evorof-sweep 1";
+      identity["experiment"] = plan.experiment;
+      for (const SweepRun& run : plan.runs)
+        identity["runs"].push_back(
+            {{"directory", run.directory}, {"seed", run.seed}, {"overrides", run.overrides}});
+      // runs already in the directory must be the same runs (seeds, morphologies or treatments
+      // may be added)
+      const std::string identity_path = options.out + "/sweep.json";
+      if (fs::is_regular_file(identity_path)) {
+        const nlohmann::json before =
+            nlohmann::json::parse(ReadText(identity_path), nullptr, false);
+        std::map<std::string, nlohmann::json> earlier;
+        bool same = before.is_object() && before.value("experiment", "") == plan.experiment;
+        if (same && before.contains("runs") && before["runs"].is_array())
+          for (const nlohmann::json& r : before["runs"])
+            if (r.is_object() && r.contains("directory") && r["directory"].is_string())
+              earlier[r["directory"].get<std::string>()] = r;
+        for (const nlohmann::json& r : identity["runs"]) {
+          const auto it = earlier.find(r["directory"].get<std::string>());
+          same = same && (it == earlier.end() || it->second == r);
+        }
+        if (!same)
+          throw Error(SourceLocation{options.out, 0, ""},
+                      "holds another sweep (sweep.json: another experiment, or other overrides or "
+                      "seeds for the same run folders): give another --out");
+      }
+      WriteFileAtomically(identity_path, identity.dump(1) + "\n");
+
+      // what is done already, what continues from a checkpoint, what starts
+      for (std::size_t k = 0; k < plan.runs.size(); ++k) {
+        if (ReadResult(plan.runs[k].directory).finished)
+          ++skipped;
+        else
+          queue.push_back(k);
+      }
+      // each morphology's descriptors (results.csv's columns)
+      for (const SweepRun& run : plan.runs) {
+        if (run.morphology_path.empty() || descriptors.count(run.morphology)) continue;
+        descriptors[run.morphology] = DescribeMorphology(run.morphology_path);
+        if (descriptor_names.empty())
+          for (const auto& [name, value] : descriptors[run.morphology])
+            descriptor_names.push_back(name);
+      }
+      // the runs of the organisms with the most modules (the longest) first, so that the
+      // last runs do not leave workers idle; the order of the results does not change
+      std::map<std::string, double> size_of;
+      for (const auto& [morphology, values] : descriptors)
+        for (const auto& [name, value] : values)
+          if (name == "modules") size_of[morphology] = value;
+      std::stable_sort(queue.begin(), queue.end(), [&](std::size_t a, std::size_t b) {
+        return size_of[plan.runs[a].morphology] > size_of[plan.runs[b].morphology];
+      });
+    } catch (const Error& e) {
+      setup_error = e.what();
+    }
   }
-  // the runs of the organisms with the most modules (the longest) first, so that the
-  // last runs do not leave workers idle; the order of the results does not change
-  std::map<std::string, double> size_of;
-  for (const auto& [morphology, values] : descriptors)
-    for (const auto& [name, value] : values)
-      if (name == "modules") size_of[morphology] = value;
-  std::stable_sort(queue.begin(), queue.end(), [&](std::size_t a, std::size_t b) {
-    return size_of[plan.runs[a].morphology] > size_of[plan.runs[b].morphology];
-  });
+  if (ranks > 1) {
+    setup_error = distributed::Broadcast(setup_error);
+    if (!setup_error.empty()) throw Error(setup_error);
+    std::string list;
+    for (std::size_t k : queue) list.append(std::to_string(k)).append(" ");
+    std::istringstream in(distributed::Broadcast(list));
+    queue.clear();
+    std::size_t k = 0;
+    for (std::size_t position = 0; in >> k; ++position)
+      if (position % static_cast<std::size_t>(ranks) == static_cast<std::size_t>(rank))
+        queue.push_back(k);
+  } else if (!setup_error.empty()) {
+    throw Error(setup_error);
+  }
   const auto start = std::chrono::steady_clock::now();
   auto elapsed = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -448,9 +474,10 @@ int SweepCommand(const SweepOptions& options) {
   std::map<pid_t, std::size_t> running;
   std::size_t done = 0, failed = 0, next = 0;
   std::string bad_input;  // the first run that stopped on bad input: its message
-  const std::size_t total = plan.runs.size();
+  // over ranks, rank 0 shows its own share of the runs
+  const std::size_t total = ranks > 1 ? queue.size() + skipped : plan.runs.size();
   auto progress = [&] {
-    if (options.quiet) return;
+    if (options.quiet || rank != 0) return;
     const std::size_t finished = skipped + done + failed;
     std::string eta;
     if (done > 0 && finished < total)
@@ -508,7 +535,25 @@ int SweepCommand(const SweepOptions& options) {
     report_progress = true;
   }
   if (report_progress) progress();
+  if (ranks > 1) {
+    // every rank's runs are done: rank 0 counts them and reports the first bad input
+    const std::vector<std::string> shares = distributed::AllGather(
+        std::to_string(done) + " " + std::to_string(failed) + " " + bad_input);
+    done = failed = 0;
+    bad_input.clear();
+    for (const std::string& share : shares) {
+      std::istringstream in(share);
+      std::size_t d = 0, f = 0;
+      in >> d >> f >> std::ws;
+      std::string message;
+      std::getline(in, message);
+      done += d;
+      failed += f;
+      if (bad_input.empty()) bad_input = message;
+    }
+  }
   if (!bad_input.empty()) throw Error(SourceLocation{options.sweep, 0, ""}, bad_input);
+  if (rank != 0) return failed > 0 ? kExitInternal : kExitOk;
 
   // results.csv: one row per run
   std::ostringstream results;
@@ -682,8 +727,9 @@ int SweepCommand(const SweepOptions& options) {
   }
   WriteFileAtomically(options.out + "/report.md", report.str());
 
-  nlohmann::json summary = {{"runs", total},    {"finished", finished},     {"skipped", skipped},
-                            {"failed", failed}, {"wall_time_s", elapsed()}, {"out", options.out}};
+  nlohmann::json summary = {{"runs", plan.runs.size()}, {"finished", finished},
+                            {"skipped", skipped},       {"failed", failed},
+                            {"wall_time_s", elapsed()}, {"out", options.out}};
   std::printf("%s\n", summary.dump().c_str());
   std::fflush(stdout);
   return failed > 0 ? kExitInternal : kExitOk;

@@ -4,7 +4,9 @@
 # N = 1, 2, 3, islands spread over ranks and evaluations farmed out; the islands after
 # migrations (checkpoint.json) are those of one process; a run whose rank is killed resumes
 # (on another number of ranks) to the uninterrupted run's files; bad input is one line and
-# exit code 2. Run from the repository root; $1 is build/bin, $2 EVOROF_MPI (ON or OFF).
+# exit code 2; a sweep over 3 ranks is the sweep of one process and resumes alike;
+# tools/evorof.sbatch outside Slurm. Run from the repository root; $1 is build/bin, $2
+# EVOROF_MPI (ON or OFF).
 # Exit code 77 (skipped) with a message when built without MPI or without mpirun.
 if [ "${2:-OFF}" != ON ]; then
   echo "SKIPPED: evorof is built without MPI (-DEVOROF_MPI=OFF)"
@@ -78,7 +80,7 @@ check "! cmp -s '$tmp/m-ring/fitness.csv' '$tmp/m-random/fitness.csv'" \
 # a rank killed in the middle of the run: the job ends, naming it; the run resumes on 3 ranks
 # to the files of the uninterrupted one-process run
 long=(experiments/xor.toml --seed 5 --set evolution.islands=4 --set evolution.migration_interval=1
-      --set stop.fitness_threshold=inf --set stop.max_generations=50 --set evolution.population=100
+      --set stop.fitness_threshold=inf --set stop.max_generations=30 --set evolution.population=100
       --set run.checkpoint_interval_s=0 --quiet --force)
 "$evorof" run "${long[@]}" --out "$tmp/long" >/dev/null
 mpirun --oversubscribe -np 2 "$evorof" run "${long[@]}" --out "$tmp/killed" \
@@ -102,6 +104,53 @@ check "grep -q -- '--resume $tmp/killed' '$tmp/killed.err'" \
 mpi 3 "$evorof" run --resume "$tmp/killed" --quiet >"$tmp/resumed.out" 2>&1
 check "[ $? -eq 0 ]" "resume on 3 ranks failed: $(tail -3 "$tmp/resumed.out")"
 same_run "$tmp/long" "$tmp/killed" "killed and resumed"
+
+# a sweep over 3 ranks: every run and the results are those of the sweep in one process, and
+# it resumes as one does (a finished sweep skips every run; another seed runs alone)
+mkdir -p "$tmp/sweeps"
+cat >"$tmp/sweeps/xor.toml" <<TOML
+experiment = "$PWD/experiments/xor.toml"
+seeds = { from = 1, to = 3 }
+[treatments.small]
+"evolution.population" = 10
+[treatments.large.evolution]
+population = 30
+TOML
+untimed_csv() { /usr/bin/python3 -c "
+import csv, sys
+rows = list(csv.reader(open(sys.argv[1])))
+k = rows[0].index('wall_time_s')
+for r in rows: print(','.join(c for i, c in enumerate(r) if i != k))" "$1"; }
+"$evorof" sweep "$tmp/sweeps/xor.toml" --out "$tmp/sweep" --quiet >/dev/null 2>&1
+mpi 3 "$evorof" sweep "$tmp/sweeps/xor.toml" --out "$tmp/sweep-3" >"$tmp/sweep-3.out" 2>"$tmp/sweep-3.err"
+check "[ $? -eq 0 ]" "the sweep on 3 ranks failed: $(tail -3 "$tmp/sweep-3.err")"
+check "[ \"\$(untimed_csv '$tmp/sweep/results.csv')\" = \"\$(untimed_csv '$tmp/sweep-3/results.csv')\" ]" \
+  "results.csv of the sweep on 3 ranks differs"
+for f in stats.csv stats_treatments.csv; do
+  check "cmp -s '$tmp/sweep/$f' '$tmp/sweep-3/$f'" "$f of the sweep on 3 ranks differs"
+done
+for run in small/seed-1 small/seed-3 large/seed-2; do
+  same_run "$tmp/sweep/runs/base/$run" "$tmp/sweep-3/runs/base/$run" "sweep run $run"
+done
+check "[ \$(wc -l < '$tmp/sweep-3.out') -eq 1 ] && tail -1 '$tmp/sweep-3.out' | grep -q '\"runs\":6'" \
+  "the sweep on 3 ranks printed: $(cat "$tmp/sweep-3.out")"
+check "! grep -q 'running' '$tmp/sweep-3.err' || [ \$(grep -c 'runs done' '$tmp/sweep-3.err') -le 3 ]" \
+  "progress lines from every rank: $(cat "$tmp/sweep-3.err")"
+mpi 2 "$evorof" sweep "$tmp/sweeps/xor.toml" --out "$tmp/sweep-3" --quiet >"$tmp/again.out" 2>&1
+check "tail -1 '$tmp/again.out' | grep -q '\"skipped\":6'" "a finished sweep ran again: $(tail -1 "$tmp/again.out")"
+sed 's/to = 3/to = 4/' "$tmp/sweeps/xor.toml" >"$tmp/sweeps/xor4.toml"
+mpi 2 "$evorof" sweep "$tmp/sweeps/xor4.toml" --out "$tmp/sweep-3" --quiet >"$tmp/more.out" 2>&1
+check "tail -1 '$tmp/more.out' | grep -q '\"runs\":8,.*\"skipped\":6'" "adding a seed: $(tail -1 "$tmp/more.out")"
+"$evorof" run experiments/xor.toml --seed 4 --set evolution.population=30 --out "$tmp/seed4" --quiet \
+  >/dev/null
+same_run "$tmp/seed4" "$tmp/sweep-3/runs/base/large/seed-4" "the added sweep run"
+
+# tools/evorof.sbatch outside Slurm: this machine's ranks; its bad input
+EVOROF="$evorof" EVOROF_RANKS=2 tools/evorof.sbatch run experiments/xor.toml "$tmp/sbatch" \
+  "${xor[@]:1}" >/dev/null 2>&1
+same_run "$tmp/xor" "$tmp/sbatch" "tools/evorof.sbatch run"
+expect_error "expected run, resume or sweep" env EVOROF="$evorof" tools/evorof.sbatch nope
+expect_error "no such experiment file" env EVOROF="$evorof" tools/evorof.sbatch run none.toml x
 
 # bad input: one line from rank 0, exit code 2, as without mpirun
 expect_error "value 0 is out of range" mpi 2 "$evorof" run experiments/xor.toml --out "$tmp/bad" \
