@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <stdexcept>
 
@@ -12,7 +13,7 @@
 namespace evorof::distributed {
 namespace {
 
-bool joined = false;
+[[maybe_unused]] bool joined = false;  // MPI_Init was called (MPI builds only)
 int size = 1;
 int rank = 0;
 bool errors_collective = true;
@@ -58,6 +59,16 @@ void Initialize(int* argc, char*** argv) {
 #else
   (void)argc;
   (void)argv;
+  // several copies of a build without MPI would write one run directory at once
+  const char* ranks = std::getenv("OMPI_COMM_WORLD_SIZE");
+  if (!ranks) ranks = std::getenv("PMI_SIZE");
+  if (ranks && std::atoi(ranks) > 1 && !std::getenv("EVOROF_NO_MPI")) {
+    std::fprintf(stderr,
+                 "evorof: built without MPI (-DEVOROF_MPI=OFF): it cannot run as %s ranks of an "
+                 "MPI job (docs/distributed.md)\n",
+                 ranks);
+    std::_Exit(2);
+  }
 #endif
 }
 

@@ -18,7 +18,8 @@ bool Built();
 /// environment says so: OMPI_COMM_WORLD_SIZE, PMIX_RANK or PMI_SIZE) and
 /// EVOROF_NO_MPI is not set; then sets EVOROF_NO_MPI=1 so that the child
 /// processes this one starts (sweep runs, external environments) stay out of
-/// it. Call once, first thing in main.
+/// it. Call once, first thing in main. Built without MPI, a process started as one of
+/// several ranks prints one line and exits with code 2.
 void Initialize(int* argc, char*** argv);
 /// Leaves the MPI job (when joined); call at the end of main.
 void Finalize();
