@@ -113,13 +113,15 @@ int RunCommand(const RunOptions& options) {
   Experiment experiment =
       LoadExperiment(file, experiment_options, FactoryControllers(), FactoryLoader());
   const std::uint64_t seed = experiment.settings.seed;
-  if (ranks > 1) {
-    Environment* environment = experiment.wrapper->environment();
-    if (environment && environment->carries_state())
-      throw Error(SourceLocation{file, 0, "environment"},
-                  "this environment's episodes carry on from one another: they run in one "
-                  "process, not over " +
-                      std::to_string(ranks) + " MPI ranks");
+  Environment* environment = experiment.wrapper->environment();
+  const bool carries_state = environment && environment->carries_state();
+  if (ranks > 1 && carries_state)
+    throw Error(SourceLocation{file, 0, "environment"},
+                "this environment's episodes carry on from one another: they run in one "
+                "process, not over " +
+                    std::to_string(ranks) + " MPI ranks");
+  // (under mpirun -np 1 too: its log then has the wrapper's times)
+  if (distributed::Joined() && !carries_state) {
     DistributedWrapper::Mode mode = DistributedWrapper::Mode::kEvaluations;
     if (experiment.distribution == "islands" ||
         (experiment.distribution == "auto" && experiment.wrapper->agents() == 1 &&

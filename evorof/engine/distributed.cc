@@ -72,6 +72,8 @@ void Initialize(int* argc, char*** argv) {
 #endif
 }
 
+bool Joined() { return joined; }
+
 void Finalize() {
 #ifdef EVOROF_WITH_MPI
   if (joined) MPI_Finalize();

@@ -21,6 +21,8 @@ bool Built();
 /// it. Call once, first thing in main. Built without MPI, a process started as one of
 /// several ranks prints one line and exits with code 2.
 void Initialize(int* argc, char*** argv);
+/// True when this process joined an MPI job (of one rank, perhaps).
+bool Joined();
 /// Leaves the MPI job (when joined); call at the end of main.
 void Finalize();
 /// Ends every process of the job with `code` (after an error only this process had).

@@ -1,5 +1,6 @@
 #include "evorof/engine/distributed_wrapper.h"
 
+#include <chrono>
 #include <cstdlib>
 #include <optional>
 #include <stdexcept>
@@ -10,6 +11,10 @@
 
 namespace evorof {
 namespace {
+
+double Now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
 
 constexpr int kTagJob = 101;
 constexpr int kTagResult = 102;
@@ -109,10 +114,14 @@ int DistributedWrapper::Owner(int island, int islands, int ranks) {
 }
 
 std::string DistributedWrapper::EvaluateOne(const std::vector<EvaluationJob>& jobs, std::size_t j) {
+  const double start = Now();
+  ++episodes_;
   try {
     const std::vector<EpisodeRecords> records = local_->Evaluate({jobs[j]});
+    evaluating_s_ += Now() - start;
     return EncodeRecords(records.at(0));
   } catch (const EvaluationError& e) {
+    evaluating_s_ += Now() - start;
     return EncodeError(e.what());
   }
 }
@@ -185,12 +194,21 @@ std::vector<std::string> DistributedWrapper::Farm(const std::vector<EvaluationJo
 }
 
 void DistributedWrapper::Close() {
-  Logger("wrapper")->info("{}: {} messages, {} bytes sent by this rank ({} batches)",
-                          distributed::Describe(), messages_sent_, bytes_sent_, batches_);
+  Logger("wrapper")->info(
+      "{}: {} batches, {} episodes evaluated here in {:.6f} s, {:.6f} s in the wrapper in all; "
+      "{} messages, {} bytes sent by this rank",
+      distributed::Describe(), batches_, episodes_, evaluating_s_, wrapper_s_, messages_sent_,
+      bytes_sent_);
   local_->Close();
 }
 
 std::vector<EpisodeRecords> DistributedWrapper::Evaluate(const std::vector<EvaluationJob>& jobs) {
+  const double start = Now();
+  struct Account {  // the time in this call, also when it throws
+    double start;
+    double& total;
+    ~Account() { total += Now() - start; }
+  } account{start, wrapper_s_};
   const int ranks = distributed::Size(), rank = distributed::Rank();
   ++batches_;
   if (mode_ == Mode::kEvaluations) return Decode(Farm(jobs));
@@ -206,6 +224,13 @@ std::vector<EpisodeRecords> DistributedWrapper::Evaluate(const std::vector<Evalu
   }
   std::string text;
   if (!own.empty()) {
+    const double evaluation_start = Now();
+    episodes_ += static_cast<long long>(own.size());
+    struct Evaluating {
+      double start;
+      double& total;
+      ~Evaluating() { total += Now() - start; }
+    } evaluating{evaluation_start, evaluating_s_};
     try {
       const std::vector<EpisodeRecords> records = local_->Evaluate(own);
       for (std::size_t k = 0; k < mine.size(); ++k)

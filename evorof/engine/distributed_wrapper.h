@@ -52,6 +52,9 @@ class DistributedWrapper : public Wrapper {
   long long bytes_sent_ = 0;
   long long messages_sent_ = 0;
   long long batches_ = 0;
+  long long episodes_ = 0;     ///< evaluated on this rank
+  double evaluating_s_ = 0.0;  ///< in the local wrapper
+  double wrapper_s_ = 0.0;     ///< in Evaluate, communication and waiting included
 };
 
 }  // namespace evorof

@@ -28,6 +28,8 @@ expect2 tools/benchmark_neuroevolution --evorof "$tmp/none/evorof" --seeds 1
 expect2 tools/benchmark_neuroevolution --tasks nope
 expect2 tools/benchmark_locomotion --experiments nope
 expect2 tools/benchmark_locomotion --runner "$tmp/none/evorof" --seeds 1 --no-reference
+expect2 tools/mpi_scaling "$tmp/none.toml"
+expect2 tools/mpi_scaling experiments/xor.toml --ranks x
 expect2 tools/evorof.sbatch nope
 expect2 tools/evorof.sbatch run "$tmp/none.toml" "$tmp/run"
 exit $fail
