@@ -18,6 +18,8 @@ double Now() {
 
 constexpr int kTagJob = 101;
 constexpr int kTagResult = 102;
+// `evaluations`: rank 0 evaluates episodes itself between answers up to this many ranks
+constexpr int kMasterEvaluatesUpTo = 4;
 
 // "ok N\n" and N record lines
 std::string EncodeRecords(const EpisodeRecords& records) {
@@ -162,12 +164,15 @@ std::vector<std::string> DistributedWrapper::Farm(const std::vector<EvaluationJo
       ++received;
       if (next < jobs.size() && !failed) hand_out(from);
     };
-    // two episodes in hand per worker: it never waits for rank 0's own episode to end
+    // two episodes in hand per worker: it need not wait while rank 0 evaluates one of its
+    // own, which rank 0 does only up to kMasterEvaluatesUpTo ranks (beyond, answering the
+    // others is its work)
+    const bool master_evaluates = ranks <= kMasterEvaluatesUpTo;
     for (int w = 1; w < ranks; ++w)
       for (int k = 0; k < 2 && next < jobs.size(); ++k) hand_out(w);
-    while (received < sent || (next < jobs.size() && !failed)) {
+    while (received < sent || (master_evaluates && next < jobs.size() && !failed)) {
       while (received < sent && distributed::Waiting(kTagResult)) take();
-      if (next < jobs.size() && !failed) {
+      if (master_evaluates && next < jobs.size() && !failed) {
         const std::size_t j = next++;
         outcomes[j] = EvaluateOne(jobs, j);
         failed = failed || outcomes[j].rfind("err ", 0) == 0;

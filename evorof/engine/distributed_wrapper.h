@@ -12,7 +12,8 @@
 // (each rank owns a block of islands; its own wrapper may fork workers), then
 // every rank gathers the records of all (one MPI_Allgatherv per batch).
 // "evaluations": rank 0 hands out episodes one at a time to the ranks that are
-// free (evaluating some itself between their answers), then broadcasts the records.
+// free (evaluating some itself between their answers when there are at most 4
+// ranks), then broadcasts the records.
 
 #include <memory>
 #include <string>

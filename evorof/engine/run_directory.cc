@@ -49,7 +49,11 @@ RunDirectory::RunDirectory(std::string path, ExistingRun existing) : path_(std::
     for (const char* name : kRunFiles) fs::remove(path_ + "/" + name, ec);
     for (const auto& entry : fs::directory_iterator(path_, ec)) {
       const fs::path& p = entry.path();
-      if (p.extension() == ".csv" || p.extension() == ".tmp") fs::remove(p, ec);
+      const std::string name = p.filename().string();
+      // the logs of the other ranks of an MPI job too (docs/distributed.md)
+      if (p.extension() == ".csv" || p.extension() == ".tmp" ||
+          (name.rfind("log-rank-", 0) == 0 && p.extension() == ".txt"))
+        fs::remove(p, ec);
     }
     fs::remove_all(path_ + "/best", ec);
     if (HoldsRun(path_)) throw Error(SourceLocation{path_, 0, "--force"}, "cannot clear the run");

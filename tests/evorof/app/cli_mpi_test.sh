@@ -59,6 +59,11 @@ pole=(experiments/pole_single.toml --seed 2 --quiet --force)
 "$evorof" run "${pole[@]}" --out "$tmp/pole" >/dev/null
 mpi 2 "$evorof" run "${pole[@]}" --out "$tmp/pole-2" >/dev/null 2>&1
 same_run "$tmp/pole" "$tmp/pole-2" "pole_single on 2 ranks"
+# beyond 4 ranks, rank 0 only hands out episodes
+mpi 5 "$evorof" run "${pole[@]}" --out "$tmp/pole-5" >/dev/null 2>&1
+same_run "$tmp/pole" "$tmp/pole-5" "pole_single on 5 ranks"
+check "grep -q ': [0-9]* batches, 0 episodes evaluated here' '$tmp/pole-5/log.txt'" \
+  "5 ranks: rank 0 evaluated episodes"
 
 # migrations: the islands after every generation's migration, in checkpoint.json, are those of
 # one process, for each topology; the last checkpoint follows 4 migrations
