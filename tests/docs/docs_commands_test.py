@@ -40,6 +40,8 @@ SHORT_PAIR = ("--set stop.max_evaluations=40 --set environment.episode_s=1.0 "
 PAIR_SWEEP = "the four treatments x 10 seeds take an hour (docs/applications.md): by hand"
 SHORT_VIDEO = "--size 320x240"
 BENCHMARK = "hours of benchmark runs (docs/benchmarks.md): by hand"
+MPI = ("needs an MPI build, mpirun and the ranks it names: test evorof_cli_mpi runs the same "
+       "commands on 1, 2 and 3 ranks (or skips them without MPI)")
 COMMANDS = {
     "README.md": [
         ("tools/run", SKIP, "installs packages and builds: CI runs tools/test on a fresh machine"),
@@ -58,6 +60,8 @@ COMMANDS = {
         ("build/bin/evorof replay runs/xor/best/champion.genome --inputs experiments/xor_inputs.csv", RUN),
         ("tools/plot_fitness runs/xor --out runs/xor/fitness.png", RUN),
         ("tools/benchmark_neuroevolution --seeds 20", RUN, "--seeds 1 --tasks xor"),
+        ("mpirun -np 4 build/bin/evorof run experiments/xor.toml --set evolution.islands=8 --out runs/xor-mpi",
+         SKIP, MPI),
         ("build/bin/evorof run experiments/caterpillar_cpg.toml --seed 3 --out runs/cat3", RUN, SHORT_ORGANISM),
         ("build/bin/evorof run experiments/hexapod_cpg.toml --set environment.mode='\"on-line\"'", RUN,
          SHORT_ORGANISM),
@@ -103,6 +107,22 @@ COMMANDS = {
          "--set environment.settle_ticks=100 --set environment.failure_module=2 "
          "--set environment.failure_window=150", RUN, "--set environment.failure_window=1 "
          "--set stop.max_generations=2 --quiet"),
+    ],
+    "docs/distributed.md": [
+        ("mpirun -np 4 build/bin/evorof run experiments/xor.toml --set evolution.islands=8 --out runs/xor-mpi",
+         SKIP, MPI),
+        ("tools/mpi_scaling experiments/caterpillar_cpg.toml --ranks 1,2 --repeats 3 --set stop.max_generations=15 "
+         "--set evolution.population=20 --set selection.offspring=20", RUN,
+         "--repeats 1 --set stop.max_generations=2"),
+        ("mpirun --hostfile hosts.txt -np 32 build/bin/evorof run experiments/caterpillar_cpg.toml --out /shared/runs/cat",
+         SKIP, "needs a cluster: 32 ranks on the hosts of a hostfile"),
+        ("sbatch --ntasks 64 tools/evorof.sbatch run experiments/caterpillar_cpg.toml runs/cat-64", SKIP,
+         "needs Slurm (test evorof_cli_mpi runs tools/evorof.sbatch outside Slurm)"),
+        ("sbatch --ntasks 64 tools/evorof.sbatch resume runs/cat-64", SKIP, "needs Slurm"),
+        ("sbatch --ntasks 16 tools/evorof.sbatch sweep experiments/comparisons/coordinated_pair.toml runs/pair-sweep",
+         SKIP, "needs Slurm"),
+        ("mpirun -np 8 build/bin/evorof sweep experiments/comparisons/coordinated_pair.toml --out runs/pair-sweep --jobs 2",
+         SKIP, MPI + "; " + PAIR_SWEEP),
     ],
     "docs/configuration.md": [
         ("tools/benchmark_neuroevolution --defaults --seeds 10 --jobs 1 --markdown", RUN,

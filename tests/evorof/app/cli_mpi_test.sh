@@ -47,6 +47,10 @@ done
 check "[ -s '$tmp/xor-3/log-rank-1.txt' ] && [ -s '$tmp/xor-3/log-rank-2.txt' ]" \
   "no log-rank-1.txt and log-rank-2.txt"
 check "grep -q 'over 3 ranks (islands)' '$tmp/xor-3/log-rank-2.txt'" "3 ranks: not by islands"
+# --force on 2 ranks clears the logs of the earlier run's ranks
+mpi 2 "$evorof" run "${xor[@]}" --out "$tmp/xor-3" >/dev/null 2>&1
+check "[ ! -e '$tmp/xor-3/log-rank-2.txt' ] && [ -s '$tmp/xor-3/log-rank-1.txt' ]" \
+  "--force left log-rank-2.txt of the run on 3 ranks"
 check "[ \$(wc -l < '$tmp/xor-3.out') -eq 1 ]" "3 ranks printed more than the summary line"
 mpi 3 "$evorof" run "${xor[@]}" --out "$tmp/xor-farm" --set run.distribution='"evaluations"' \
   >/dev/null 2>&1
