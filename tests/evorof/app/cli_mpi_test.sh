@@ -63,6 +63,11 @@ pole=(experiments/pole_single.toml --seed 2 --quiet --force)
 "$evorof" run "${pole[@]}" --out "$tmp/pole" >/dev/null
 mpi 2 "$evorof" run "${pole[@]}" --out "$tmp/pole-2" >/dev/null 2>&1
 same_run "$tmp/pole" "$tmp/pole-2" "pole_single on 2 ranks"
+# an external environment: each rank starts its own processes for its islands
+ext=(tests/evorof/wrapper/external.toml --quiet --force)
+"$evorof" run "${ext[@]}" --out "$tmp/ext" >/dev/null
+mpi 2 "$evorof" run "${ext[@]}" --out "$tmp/ext-2" >/dev/null 2>&1
+same_run "$tmp/ext" "$tmp/ext-2" "an external environment on 2 ranks"
 # beyond 4 ranks, rank 0 only hands out episodes
 mpi 5 "$evorof" run "${pole[@]}" --out "$tmp/pole-5" >/dev/null 2>&1
 same_run "$tmp/pole" "$tmp/pole-5" "pole_single on 5 ranks"
