@@ -467,6 +467,8 @@ int SweepCommand(const SweepOptions& options) {
   } else if (!setup_error.empty()) {
     throw Error(setup_error);
   }
+  // each rank runs its share alone: an error now is this rank's, and ends the job
+  distributed::SetErrorsCollective(false);
   const auto start = std::chrono::steady_clock::now();
   auto elapsed = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -539,6 +541,7 @@ int SweepCommand(const SweepOptions& options) {
     // every rank's runs are done: rank 0 counts them and reports the first bad input
     const std::vector<std::string> shares = distributed::AllGather(
         std::to_string(done) + " " + std::to_string(failed) + " " + bad_input);
+    distributed::SetErrorsCollective(true);
     done = failed = 0;
     bad_input.clear();
     for (const std::string& share : shares) {
@@ -552,6 +555,7 @@ int SweepCommand(const SweepOptions& options) {
       if (bad_input.empty()) bad_input = message;
     }
   }
+  distributed::SetErrorsCollective(true);
   if (!bad_input.empty()) throw Error(SourceLocation{options.sweep, 0, ""}, bad_input);
   if (rank != 0) return failed > 0 ? kExitInternal : kExitOk;
 
