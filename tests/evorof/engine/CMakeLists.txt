@@ -1,6 +1,6 @@
 project_test(evorof_engine_test SOURCES engine_test.cc island_test.cc selection_test.cc experiment_test.cc
-             xor_ann_test.cc
-             LIBS evorof::evorof)
+             xor_ann_test.cc distributed_wrapper_test.cc
+             LIBS evorof::evorof evorof::distributed)
 
 # the engine's defaults: one value per mutation default (struct, reader, docs/controllers.md) and
 # one seed of the external double pole solved by a file with only [environment] and [stop]
