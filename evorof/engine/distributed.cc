@@ -1,5 +1,6 @@
 #include "evorof/engine/distributed.h"
 
+#include <time.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -30,6 +31,24 @@ void Check(int code, const char* what) {
 int Count(std::size_t n) {
   if (n > 2147483647u) throw std::runtime_error("MPI: a message of more than 2 GiB");
   return static_cast<int>(n);
+}
+
+// Waits for `request` without holding a core: after 0.2 ms of polling it sleeps 0.1 ms
+// between polls, so that a rank waiting for the others (for the batch's last episode, for
+// rank 0's files) leaves the core to them when ranks share cores
+void Pause(int& polls) {
+  if (++polls < 200) return;
+  const timespec pause{0, 100000};
+  nanosleep(&pause, nullptr);
+}
+
+void Wait(MPI_Request& request, const char* what) {
+  int done = 0, polls = 0;
+  while (true) {
+    Check(MPI_Test(&request, &done, MPI_STATUS_IGNORE), what);
+    if (done) return;
+    Pause(polls);
+  }
 }
 #endif
 
@@ -102,10 +121,15 @@ std::string Broadcast(const std::string& text, int root) {
 #ifdef EVOROF_WITH_MPI
   if (!joined || size == 1) return text;
   long long n = static_cast<long long>(text.size());
-  Check(MPI_Bcast(&n, 1, MPI_LONG_LONG, root, MPI_COMM_WORLD), "broadcast");
+  MPI_Request request;
+  Check(MPI_Ibcast(&n, 1, MPI_LONG_LONG, root, MPI_COMM_WORLD, &request), "broadcast");
+  Wait(request, "broadcast");
   std::string out = rank == root ? text : std::string(static_cast<std::size_t>(n), '\0');
-  if (n > 0)
-    Check(MPI_Bcast(out.data(), Count(out.size()), MPI_CHAR, root, MPI_COMM_WORLD), "broadcast");
+  if (n > 0) {
+    Check(MPI_Ibcast(out.data(), Count(out.size()), MPI_CHAR, root, MPI_COMM_WORLD, &request),
+          "broadcast");
+    Wait(request, "broadcast");
+  }
   return out;
 #else
   (void)root;
@@ -120,10 +144,14 @@ namespace {
 std::vector<std::string> Collect(const std::string& text, bool all) {
   const int n = Count(text.size());
   std::vector<int> counts(static_cast<std::size_t>(size)), offsets(counts.size());
+  MPI_Request request;
   if (all)
-    Check(MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD), "gather");
+    Check(MPI_Iallgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD, &request),
+          "gather");
   else
-    Check(MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD), "gather");
+    Check(MPI_Igather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD, &request),
+          "gather");
+  Wait(request, "gather");
   std::size_t total = 0;
   for (std::size_t r = 0; r < counts.size(); ++r) {
     offsets[r] = Count(total);
@@ -131,13 +159,14 @@ std::vector<std::string> Collect(const std::string& text, bool all) {
   }
   std::string buffer(all || rank == 0 ? total : 0, '\0');
   if (all)
-    Check(MPI_Allgatherv(text.data(), n, MPI_CHAR, buffer.data(), counts.data(), offsets.data(),
-                         MPI_CHAR, MPI_COMM_WORLD),
+    Check(MPI_Iallgatherv(text.data(), n, MPI_CHAR, buffer.data(), counts.data(), offsets.data(),
+                          MPI_CHAR, MPI_COMM_WORLD, &request),
           "gather");
   else
-    Check(MPI_Gatherv(text.data(), n, MPI_CHAR, buffer.data(), counts.data(), offsets.data(),
-                      MPI_CHAR, 0, MPI_COMM_WORLD),
+    Check(MPI_Igatherv(text.data(), n, MPI_CHAR, buffer.data(), counts.data(), offsets.data(),
+                       MPI_CHAR, 0, MPI_COMM_WORLD, &request),
           "gather");
+  Wait(request, "gather");
   std::vector<std::string> list;
   if (!all && rank != 0) return list;
   for (std::size_t r = 0; r < counts.size(); ++r)
@@ -165,7 +194,10 @@ std::vector<std::string> Gather(const std::string& text) {
 
 void Barrier() {
 #ifdef EVOROF_WITH_MPI
-  if (joined && size > 1) Check(MPI_Barrier(MPI_COMM_WORLD), "barrier");
+  if (!joined || size == 1) return;
+  MPI_Request request;
+  Check(MPI_Ibarrier(MPI_COMM_WORLD, &request), "barrier");
+  Wait(request, "barrier");
 #endif
 }
 
@@ -185,7 +217,12 @@ std::string Receive(int tag, int& from) {
 #ifdef EVOROF_WITH_MPI
   if (!joined) throw std::logic_error("distributed::Receive without MPI");
   MPI_Status status;
-  Check(MPI_Probe(MPI_ANY_SOURCE, tag, MPI_COMM_WORLD, &status), "probe");
+  int waiting = 0, polls = 0;
+  while (true) {
+    Check(MPI_Iprobe(MPI_ANY_SOURCE, tag, MPI_COMM_WORLD, &waiting, &status), "probe");
+    if (waiting) break;
+    Pause(polls);
+  }
   int n = 0;
   MPI_Get_count(&status, MPI_CHAR, &n);
   std::string text(static_cast<std::size_t>(n), '\0');
