@@ -170,4 +170,6 @@ expect_error "no such experiment file" env EVOROF="$evorof" tools/evorof.sbatch 
 expect_error "value 0 is out of range" mpi 2 "$evorof" run experiments/xor.toml --out "$tmp/bad" \
   --set stop.max_evaluations=0
 expect_error "already holds a run" mpi 2 "$evorof" run experiments/xor.toml --out "$tmp/xor"
+expect_error "carry on from one another" mpi 2 "$evorof" run experiments/collision_avoidance.toml \
+  --out "$tmp/online"
 exit $fail
