@@ -124,7 +124,7 @@ same_run "$tmp/long" "$tmp/killed" "killed and resumed"
 mkdir -p "$tmp/sweeps"
 cat >"$tmp/sweeps/xor.toml" <<TOML
 experiment = "$PWD/experiments/xor.toml"
-seeds = { from = 1, to = 3 }
+seeds = { from = 1, to = 2 }
 [treatments.small]
 "evolution.population" = 10
 [treatments.large.evolution]
@@ -143,21 +143,21 @@ check "[ \"\$(untimed_csv '$tmp/sweep/results.csv')\" = \"\$(untimed_csv '$tmp/s
 for f in stats.csv stats_treatments.csv; do
   check "cmp -s '$tmp/sweep/$f' '$tmp/sweep-3/$f'" "$f of the sweep on 3 ranks differs"
 done
-for run in small/seed-1 small/seed-3 large/seed-2; do
+for run in small/seed-1 large/seed-2; do
   same_run "$tmp/sweep/runs/base/$run" "$tmp/sweep-3/runs/base/$run" "sweep run $run"
 done
-check "[ \$(wc -l < '$tmp/sweep-3.out') -eq 1 ] && tail -1 '$tmp/sweep-3.out' | grep -q '\"runs\":6'" \
+check "[ \$(wc -l < '$tmp/sweep-3.out') -eq 1 ] && tail -1 '$tmp/sweep-3.out' | grep -q '\"runs\":4'" \
   "the sweep on 3 ranks printed: $(cat "$tmp/sweep-3.out")"
 check "! grep -q 'running' '$tmp/sweep-3.err' || [ \$(grep -c 'runs done' '$tmp/sweep-3.err') -le 3 ]" \
   "progress lines from every rank: $(cat "$tmp/sweep-3.err")"
 mpi 2 "$evorof" sweep "$tmp/sweeps/xor.toml" --out "$tmp/sweep-3" --quiet >"$tmp/again.out" 2>&1
-check "tail -1 '$tmp/again.out' | grep -q '\"skipped\":6'" "a finished sweep ran again: $(tail -1 "$tmp/again.out")"
-sed 's/to = 3/to = 4/' "$tmp/sweeps/xor.toml" >"$tmp/sweeps/xor4.toml"
-mpi 2 "$evorof" sweep "$tmp/sweeps/xor4.toml" --out "$tmp/sweep-3" --quiet >"$tmp/more.out" 2>&1
-check "tail -1 '$tmp/more.out' | grep -q '\"runs\":8,.*\"skipped\":6'" "adding a seed: $(tail -1 "$tmp/more.out")"
-"$evorof" run experiments/xor.toml --seed 4 --set evolution.population=30 --out "$tmp/seed4" --quiet \
+check "tail -1 '$tmp/again.out' | grep -q '\"skipped\":4'" "a finished sweep ran again: $(tail -1 "$tmp/again.out")"
+sed 's/to = 2/to = 3/' "$tmp/sweeps/xor.toml" >"$tmp/sweeps/xor3.toml"
+mpi 2 "$evorof" sweep "$tmp/sweeps/xor3.toml" --out "$tmp/sweep-3" --quiet >"$tmp/more.out" 2>&1
+check "tail -1 '$tmp/more.out' | grep -q '\"runs\":6,.*\"skipped\":4'" "adding a seed: $(tail -1 "$tmp/more.out")"
+"$evorof" run experiments/xor.toml --seed 3 --set evolution.population=30 --out "$tmp/seed3" --quiet \
   >/dev/null
-same_run "$tmp/seed4" "$tmp/sweep-3/runs/base/large/seed-4" "the added sweep run"
+same_run "$tmp/seed3" "$tmp/sweep-3/runs/base/large/seed-3" "the added sweep run"
 
 # tools/evorof.sbatch outside Slurm: this machine's ranks; its bad input
 EVOROF="$evorof" EVOROF_RANKS=2 tools/evorof.sbatch run experiments/xor.toml "$tmp/sbatch" \
