@@ -111,8 +111,8 @@ COMMANDS = {
     "docs/distributed.md": [
         ("mpirun -np 4 build/bin/evorof run experiments/xor.toml --set evolution.islands=8 --out runs/xor-mpi",
          SKIP, MPI),
-        ("tools/mpi_scaling experiments/caterpillar_cpg.toml --ranks 1,2 --repeats 3 --set stop.max_generations=15 "
-         "--set evolution.population=20 --set selection.offspring=20", RUN,
+        ("tools/mpi_scaling experiments/caterpillar_cpg.toml --ranks 1,2 --repeats 3 --set stop.max_generations=8 "
+         "--set evolution.population=40 --set selection.offspring=40", RUN,
          "--repeats 1 --set stop.max_generations=2"),
         ("mpirun --hostfile hosts.txt -np 32 build/bin/evorof run experiments/caterpillar_cpg.toml --out /shared/runs/cat",
          SKIP, "needs a cluster: 32 ranks on the hosts of a hostfile"),
