@@ -321,13 +321,8 @@ int main(int argc, char** argv) {
   for (const std::string& file : files) {
     try {
       const robot3d::Model model = robot3d::LoadModel(file);
-      Result best_r3d, best_bare;
-      for (int r = 0; r < s.repeat; ++r) {
-        const Result a = robot3d::bench::RunRobot3d(model, s);
-        const Result b = RunBare(model, s);
-        if (a.steps_per_second > best_r3d.steps_per_second) best_r3d = a;
-        if (b.steps_per_second > best_bare.steps_per_second) best_bare = b;
-      }
+      const auto [best_r3d, best_bare] =
+          robot3d::bench::BestOfAlternating(model, s, [&] { return RunBare(model, s); });
       const double ratio = best_r3d.steps_per_second / best_bare.steps_per_second;
       std::printf("%-36s %14.0f %14.0f %7.3f %12.6f %12.6f %5s\n", file.c_str(),
                   best_r3d.steps_per_second, best_bare.steps_per_second, ratio,

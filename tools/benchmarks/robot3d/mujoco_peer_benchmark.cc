@@ -37,7 +37,6 @@ namespace {
 using robot3d::bench::Result;
 using robot3d::bench::Settings;
 using robot3d::bench::ThreadSeconds;
-using robot3d::bench::RunRobot3d;
 
 // the URDF without robot3d:* elements, with MuJoCo's compiler options
 std::string MujocoUrdf(const std::string& path, const std::string& out) {
@@ -151,13 +150,8 @@ int main(int argc, char** argv) {
       const robot3d::Model model = robot3d::LoadModel(file);
       MujocoModel mj;
       LoadMujoco(model, file, mj);
-      Result best_r3d, best_mj;
-      for (int r = 0; r < s.repeat; ++r) {
-        const Result a = RunRobot3d(model, s);
-        const Result b = RunMujoco(mj.model, s);
-        if (a.steps_per_second > best_r3d.steps_per_second) best_r3d = a;
-        if (b.steps_per_second > best_mj.steps_per_second) best_mj = b;
-      }
+      const auto [best_r3d, best_mj] = robot3d::bench::BestOfAlternating(
+          model, s, [&] { return RunMujoco(mj.model, s); });
       const double ratio = best_r3d.steps_per_second / best_mj.steps_per_second;
       std::printf("%-36s %14.0f %14.0f %7.2f %10.3f %10.3f\n", file.c_str(),
                   best_r3d.steps_per_second, best_mj.steps_per_second, ratio,

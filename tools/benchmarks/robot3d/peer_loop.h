@@ -9,6 +9,7 @@
 #include <ctime>
 #include <numbers>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "robot3d/actuation/servo.h"
@@ -97,6 +98,19 @@ inline Result RunRobot3d(const Model& model, const Settings& s) {
   const double seconds = ThreadSeconds() - start;
   if (state.diverged()) std::fprintf(stderr, "robot3d diverged: %s\n", state.divergence().c_str());
   return {static_cast<double>(steps) / seconds, state.CenterOfMass().x() - x0};
+}
+
+/// The fastest of `s.repeat` alternating runs of robot3d's loop and a peer's on `model`.
+template <class Peer>
+std::pair<Result, Result> BestOfAlternating(const Model& model, const Settings& s, Peer&& peer) {
+  Result best_r3d, best_peer;
+  for (int r = 0; r < s.repeat; ++r) {
+    const Result a = RunRobot3d(model, s);
+    const Result b = peer();
+    if (a.steps_per_second > best_r3d.steps_per_second) best_r3d = a;
+    if (b.steps_per_second > best_peer.steps_per_second) best_peer = b;
+  }
+  return {best_r3d, best_peer};
 }
 
 }  // namespace robot3d::bench
