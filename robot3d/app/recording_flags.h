@@ -10,8 +10,8 @@
 namespace robot3d::app {
 
 /// Adds --video, --fps, --size, --camera, --camera-position, --look-at, --camera-distance,
-/// --colour, --frames, --snapshot, --snapshot-dir, --filmstrip, --every, --supersample, --preset
-/// and --no-overlay to `command`, each filling its member of `r`.
+/// --colour, --frames, --snapshot, --snapshot-dir, --filmstrip, --every, --supersample, --preset,
+/// --crf and --no-overlay to `command`, each filling its member of `r`.
 inline void AddRecordingFlags(CLI::App& command, render::RecordingFlags& r) {
   command.add_option("--video", r.video, "H.264 MP4 (needs ffmpeg)");
   command.add_option("--fps", r.fps, "frames per second of --video and --frames");
@@ -28,6 +28,7 @@ inline void AddRecordingFlags(CLI::App& command, render::RecordingFlags& r) {
   command.add_option("--every", r.every, "seconds between filmstrip frames");
   command.add_option("--supersample", r.supersample, "anti-aliasing of video frames (1..4)");
   command.add_option("--preset", r.preset, "x264 preset (ultrafast ... veryslow)");
+  command.add_option("--crf", r.crf, "x264 constant rate factor, 0 (lossless) .. 51");
   command.add_flag("!--no-overlay", r.overlay, "no overlay (time; generation, fitness) on frames");
 }
 

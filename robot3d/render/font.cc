@@ -140,8 +140,21 @@ void DrawText(Image& image, std::string_view text, int x, int y, int scale, Rgb8
 }
 
 void DrawOverlay(Image& image, const std::vector<std::string>& lines) {
+  DrawOverlay(image, lines, image.height());
+}
+
+int OverlayBottom(int frame_height, const std::vector<std::string>& lines) {
+  if (lines.empty()) return 0;
+  const int scale = std::max(1, (frame_height + 120) / 240);
+  const int pad = 3 * scale;
+  const int line_height = (kGlyphHeight + 3) * scale;
+  // as DrawOverlay: the box from pad, box_height high
+  return pad + static_cast<int>(lines.size()) * line_height - 3 * scale + 2 * pad;
+}
+
+void DrawOverlay(Image& image, const std::vector<std::string>& lines, int frame_height) {
   if (lines.empty() || image.empty()) return;
-  const int scale = std::max(1, (image.height() + 120) / 240);
+  const int scale = std::max(1, (frame_height + 120) / 240);
   const int pad = 3 * scale;
   const int line_height = (kGlyphHeight + 3) * scale;
   int box_width = 0;

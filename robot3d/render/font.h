@@ -32,6 +32,14 @@ void DrawText(Image& image, std::string_view text, int x, int y, int scale, Rgb8
 /// height (scale 2 at 480 pixels).
 void DrawOverlay(Image& image, const std::vector<std::string>& lines);
 
+/// Like DrawOverlay on the top rows of a frame `frame_height` pixels high: `image` holds those
+/// rows (at least OverlayBottom of them), and the text is sized for the whole frame.
+void DrawOverlay(Image& image, const std::vector<std::string>& lines, int frame_height);
+
+/// The first row below the overlay DrawOverlay draws on a frame `frame_height` pixels high
+/// (0 without lines).
+int OverlayBottom(int frame_height, const std::vector<std::string>& lines);
+
 /// The overlay lines of a frame: "t = 12.50 s", and for evolution replays (generation >= 0)
 /// "generation 12  fitness 0.532".
 std::vector<std::string> OverlayLines(double time, int generation = -1, double fitness = 0.0);

@@ -54,6 +54,14 @@ Taps AreaTaps(int source, int target) {
 
 }  // namespace
 
+bool IsExactAreaFactor(ImageSize source, ImageSize target) {
+  auto exact = [](int from, int to) { return from == to || from == 2 * to || 2 * from == 3 * to; };
+  return target.width > 0 && target.height > 0 && exact(source.width, target.width) &&
+         exact(source.height, target.height) &&
+         (source.width == target.width) == (source.height == target.height) &&
+         (source.width == 2 * target.width) == (source.height == 2 * target.height);
+}
+
 void AreaDownsampleRgba(const std::uint8_t* source, int width, int height, Image& image,
                         std::vector<std::uint16_t>& rows) {
   const int out_width = image.width();

@@ -72,6 +72,20 @@ class Image {
   std::vector<std::uint8_t> pixels_;
 };
 
+/// A frame as the renderer draws it, before it is averaged down: RGBA8 rows top to bottom at
+/// the drawing (supersampled) size, and the size it is averaged down to.
+struct RgbaFrame {
+  std::vector<std::uint8_t> rgba;  ///< width * height * 4 bytes
+  int width = 0;                   ///< of the drawing
+  int height = 0;
+  ImageSize size;  ///< the frame's size once averaged down, at most width x height
+};
+
+/// True when a drawing of `source` averages down to `target` by 1x, 1.5x or 2x on both axes,
+/// the factors with exact integer kernels (and fast paths in AreaDownsampleRgba and
+/// DownsampleToYuv420); rows 0..k of the result then come from source rows 0..k*factor only.
+bool IsExactAreaFactor(ImageSize source, ImageSize target);
+
 /// Area-averages an RGBA8 buffer of width x height pixels (rows top to bottom, alpha ignored)
 /// into `image`, whose size must be at most width x height: each output pixel is the mean of
 /// the source area it covers (weights in 1/4096, exact for 1x, 1.5x and 2x). `scratch` is

@@ -177,12 +177,46 @@ void Recorder::Record(std::int64_t step, const Scene& scene, const Eigen::Vector
                        : std::vector<std::string>{};
 
   // full-size frame for video, sequence and snapshots
-  const std::int64_t video_frames = schedule_ ? schedule_->FramesAtStep(step) : 0;
+  std::int64_t video_frames = schedule_ ? schedule_->FramesAtStep(step) : 0;
   const bool snapshot =
       std::find(snapshot_steps_.begin(), snapshot_steps_.end(), step) != snapshot_steps_.end();
   if (video_frames > 0 || snapshot) {
     renderer_->mutable_options().supersample =
         video_frames > 0 ? options_.video_supersample : options_.render.supersample;
+  }
+  // a frame for the video only: drawn here, averaged down and converted in the video writer's
+  // thread while the next one is drawn; only the overlay's rows are averaged down here
+  const ImageSize drawing_size = renderer_->DrawingSize(options_.size);
+  if (video_frames > 0 && video_ && !snapshot && options_.frames_dir.empty() &&
+      IsExactAreaFactor(drawing_size, options_.size)) {
+    RgbaFrame drawing = video_->SpareDrawing();
+    renderer_->RenderRgba(scene, view, options_.size, drawing);
+    const int rows =
+        std::min(options_.size.height, (OverlayBottom(options_.size.height, lines) + 1) / 2 * 2);
+    if (rows == 0) {
+      top_rows_ = Image();
+    } else {
+      // the exact factors map output rows 0..rows (even) to drawing rows 0..rows * factor
+      const int drawing_rows = static_cast<int>(
+          static_cast<std::int64_t>(rows) * drawing.height / options_.size.height);
+      if (top_rows_.size() != ImageSize{options_.size.width, rows}) {
+        top_rows_ = Image(options_.size.width, rows);
+      }
+      AreaDownsampleRgba(drawing.rgba.data(), drawing.width, drawing_rows, top_rows_, scratch_);
+      DrawOverlay(top_rows_, lines, options_.size.height);
+    }
+    for (std::int64_t k = 0; k < video_frames; ++k) {
+      if (k + 1 < video_frames) {
+        RgbaFrame copy = drawing;
+        video_->Write(std::move(copy), top_rows_);
+      } else {
+        video_->Write(std::move(drawing), top_rows_);
+      }
+      ++summary_.video_frames;
+    }
+    frames_done_ += video_frames;
+    video_frames = 0;
+  } else if (video_frames > 0 || snapshot) {
     renderer_->RenderInto(scene, view, options_.size, frame_);
     DrawOverlay(frame_, lines);
   }

@@ -116,6 +116,8 @@ class Recorder {
   int progress_decile_ = -1;
   bool finished_ = false;
   Image frame_;
+  Image top_rows_;                     // a drawing's top rows with the overlay (video only)
+  std::vector<std::uint16_t> scratch_;  // of averaging those rows down
 };
 
 }  // namespace robot3d::render

@@ -136,7 +136,8 @@ bool Drawn(const Drawable& d) {
 
 struct Renderer::Context {
   OSMesaContext osmesa = nullptr;
-  std::vector<std::uint8_t> buffer;  // RGBA drawing buffer, rows top to bottom
+  std::vector<std::uint8_t> buffer;  // RGBA drawing buffer of RenderInto, rows top to bottom
+  const std::uint8_t* bound = nullptr;  // the buffer OSMesa draws into
   std::vector<std::uint16_t> rows;   // scratch of the fractional downsampling
   int buffer_width = 0;
   int buffer_height = 0;
@@ -146,21 +147,20 @@ struct Renderer::Context {
   VertexData cylinder = MakeUnitCylinder(32);
   VertexData sphere = MakeUnitSphere(24, 14);
 
-  // makes the context current on a width x height buffer
-  void Bind(int width, int height) {
+  // makes the context current on `rgba`, a width x height RGBA8 buffer (resized when needed)
+  void Bind(std::vector<std::uint8_t>& rgba, int width, int height) {
     const std::size_t bytes = static_cast<std::size_t>(width) * height * 4;
-    const bool resized = width != buffer_width || height != buffer_height;
-    if (resized) {
-      buffer.assign(bytes, 0);
-      buffer_width = width;
-      buffer_height = height;
-    }
-    if (resized || OSMesaGetCurrentContext() != osmesa) {
-      if (!OSMesaMakeCurrent(osmesa, buffer.data(), GL_UNSIGNED_BYTE, width, height)) {
+    if (rgba.size() != bytes) rgba.assign(bytes, 0);
+    const bool changed = rgba.data() != bound || width != buffer_width || height != buffer_height;
+    if (changed || OSMesaGetCurrentContext() != osmesa) {
+      if (!OSMesaMakeCurrent(osmesa, rgba.data(), GL_UNSIGNED_BYTE, width, height)) {
         throw Error("OSMesa: cannot bind a " + std::to_string(width) + "x" +
                     std::to_string(height) + " drawing buffer");
       }
       OSMesaPixelStore(OSMESA_Y_UP, 0);
+      bound = rgba.data();
+      buffer_width = width;
+      buffer_height = height;
     }
   }
 
@@ -195,7 +195,7 @@ Renderer::Renderer(const RenderOptions& options)
   if (context_->osmesa == nullptr) {
     throw Error("OSMesa: cannot create an off-screen GL context (is libosmesa6 installed?)");
   }
-  context_->Bind(kMinImageSide, kMinImageSide);
+  context_->Bind(context_->buffer, kMinImageSide, kMinImageSide);
   GLint max_width = 0, max_height = 0;
   OSMesaGetIntegerv(OSMESA_MAX_WIDTH, &max_width);
   OSMesaGetIntegerv(OSMESA_MAX_HEIGHT, &max_height);
@@ -220,12 +220,8 @@ Image Renderer::Render(const Scene& scene, const CameraView& view, ImageSize siz
   return image;
 }
 
-void Renderer::RenderInto(const Scene& scene, const CameraView& view, ImageSize size,
-                          Image& image) {
+ImageSize Renderer::DrawingSize(ImageSize size) const {
   ValidateImageSize(size, "render size");
-  if (!view.eye.allFinite() || !view.centre.allFinite() || (view.eye - view.centre).norm() < 1e-9) {
-    throw Error("renderer: the camera's eye and centre must be finite and distinct");
-  }
   if (!(options_.supersample >= 1 && options_.supersample <= 4)) {
     throw Error("renderer: supersampling factor " + std::to_string(options_.supersample) +
                 " is out of range (1..4)");
@@ -233,10 +229,37 @@ void Renderer::RenderInto(const Scene& scene, const CameraView& view, ImageSize 
   const double factor = std::max(
       1.0, std::min({options_.supersample, static_cast<double>(context_->max_side) / size.width,
                      static_cast<double>(context_->max_side) / size.height}));
-  const int width = std::max(size.width, static_cast<int>(std::lround(size.width * factor)));
-  const int height = std::max(size.height, static_cast<int>(std::lround(size.height * factor)));
+  return {std::max(size.width, static_cast<int>(std::lround(size.width * factor))),
+          std::max(size.height, static_cast<int>(std::lround(size.height * factor)))};
+}
+
+void Renderer::RenderInto(const Scene& scene, const CameraView& view, ImageSize size,
+                          Image& image) {
+  const ImageSize drawing = DrawingSize(size);
+  Draw(scene, view, size, drawing, context_->buffer);
+  if (image.size() != size) image = Image(size.width, size.height);
+  AreaDownsampleRgba(context_->buffer.data(), drawing.width, drawing.height, image,
+                     context_->rows);
+}
+
+void Renderer::RenderRgba(const Scene& scene, const CameraView& view, ImageSize size,
+                          RgbaFrame& frame) {
+  const ImageSize drawing = DrawingSize(size);
+  Draw(scene, view, size, drawing, frame.rgba);
+  frame.width = drawing.width;
+  frame.height = drawing.height;
+  frame.size = size;
+}
+
+void Renderer::Draw(const Scene& scene, const CameraView& view, ImageSize size, ImageSize drawing,
+                    std::vector<std::uint8_t>& rgba) {
+  if (!view.eye.allFinite() || !view.centre.allFinite() || (view.eye - view.centre).norm() < 1e-9) {
+    throw Error("renderer: the camera's eye and centre must be finite and distinct");
+  }
+  const int width = drawing.width, height = drawing.height;
+  const double factor = static_cast<double>(width) / size.width;
   Context& gl = *context_;
-  gl.Bind(width, height);
+  gl.Bind(rgba, width, height);
 
   glViewport(0, 0, width, height);
   glClearColor(scene.sky.r, scene.sky.g, scene.sky.b, 1);
@@ -288,7 +311,45 @@ void Renderer::RenderInto(const Scene& scene, const CameraView& view, ImageSize 
   const double cx = view.centre.x(), cy = view.centre.y();
   // what the lighting makes of the ground's colour (glColor clamps the products to 1)
   const float ground_lit = options_.ambient + options_.diffuse * static_cast<float>(light.z());
-  if (scene.ground.visible) {
+  // Seen from above, the ground is not filled (filling most of the frame was half of
+  // llvmpipe's time): the frame is cleared to the lit ground colour with stencil 1, the sky
+  // drawn over it where the view looks level or up (the upper half of a box around the eye,
+  // stencil 0), and the solids clipped at z = 0 as the ground would hide what is below it.
+  const bool ground_cleared = scene.ground.visible && view.eye.z() > 0;
+  if (ground_cleared) {
+    glClearColor(std::min(1.0f, scene.ground.colour.r * ground_lit),
+                 std::min(1.0f, scene.ground.colour.g * ground_lit),
+                 std::min(1.0f, scene.ground.colour.b * ground_lit), 1);
+    glClearStencil(1);
+    glClear(GL_COLOR_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+    glClearStencil(0);
+    glDisable(GL_LIGHTING);
+    glDisable(GL_DEPTH_TEST);
+    glDepthMask(GL_FALSE);
+    glEnable(GL_STENCIL_TEST);
+    glStencilFunc(GL_ALWAYS, 0, 0xff);
+    glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
+    glColor3f(scene.sky.r, scene.sky.g, scene.sky.b);
+    const double r = 0.5 * options_.far_m;
+    const double ex = view.eye.x(), ey = view.eye.y(), ez = view.eye.z();
+    const double corner[4][2] = {{-r, -r}, {r, -r}, {r, r}, {-r, r}};
+    glBegin(GL_QUADS);
+    for (int i = 0; i < 4; ++i) {  // the four sides, from eye height up
+      const double* a = corner[i];
+      const double* b = corner[(i + 1) % 4];
+      glVertex3d(ex + a[0], ey + a[1], ez);
+      glVertex3d(ex + b[0], ey + b[1], ez);
+      glVertex3d(ex + b[0], ey + b[1], ez + r);
+      glVertex3d(ex + a[0], ey + a[1], ez + r);
+    }
+    for (const auto& c : corner) glVertex3d(ex + c[0], ey + c[1], ez + r);  // the top
+    glEnd();
+    glDisable(GL_STENCIL_TEST);
+    glDepthMask(GL_TRUE);
+    glEnable(GL_DEPTH_TEST);
+    glEnable(GL_LIGHTING);
+  } else if (scene.ground.visible) {
+    // seen from below or level: a large quad around the view centre; stencil 1 where it shows
     glEnable(GL_STENCIL_TEST);
     glStencilFunc(GL_ALWAYS, 1, 0xff);
     glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
@@ -305,6 +366,8 @@ void Renderer::RenderInto(const Scene& scene, const CameraView& view, ImageSize 
     glEnd();
     glDisable(GL_POLYGON_OFFSET_FILL);
     glDisable(GL_STENCIL_TEST);
+  }
+  if (scene.ground.visible) {
     glMaterialfv(GL_FRONT_AND_BACK, GL_SPECULAR, specular);
 
     // target zones: flat translucent patches, lit like the ground
@@ -347,14 +410,35 @@ void Renderer::RenderInto(const Scene& scene, const CameraView& view, ImageSize 
       glLineWidth(static_cast<float>(std::max(1.0, std::round(factor))));
       glColor4f(scene.ground.line_colour.r * ground_lit, scene.ground.line_colour.g * ground_lit,
                 scene.ground.line_colour.b * ground_lit, 1.0f);
+      const double distance = (view.eye - view.centre).norm();
+      const bool fade = scene.ground.grid_fade_end > 0 &&
+                        scene.ground.grid_fade_end > scene.ground.grid_fade_start;
+      if (fade) {
+        const GLfloat ground_colour[4] = {scene.ground.colour.r * ground_lit,
+                                          scene.ground.colour.g * ground_lit,
+                                          scene.ground.colour.b * ground_lit, 1.0f};
+        glEnable(GL_FOG);
+        glFogi(GL_FOG_MODE, GL_LINEAR);
+        glFogfv(GL_FOG_COLOR, ground_colour);
+        glFogf(GL_FOG_START, static_cast<GLfloat>(std::max(0.0, scene.ground.grid_fade_start) * distance));
+        glFogf(GL_FOG_END, static_cast<GLfloat>(scene.ground.grid_fade_end * distance));
+      }
+      // faded lines are drawn in pieces: the fog depth is interpolated between a piece's ends,
+      // and a whole line's ends lie far away even where it passes under the camera
+      const int pieces = fade ? std::clamp(static_cast<int>(extent / 0.5), 1, 64) : 1;
+      const double piece = 2 * extent / pieces;
       glBegin(GL_LINES);
       for (int i = -count; i <= count; ++i) {
-        glVertex3d(x0 + i * spacing, y0 - extent, 0);
-        glVertex3d(x0 + i * spacing, y0 + extent, 0);
-        glVertex3d(x0 - extent, y0 + i * spacing, 0);
-        glVertex3d(x0 + extent, y0 + i * spacing, 0);
+        for (int k = 0; k < pieces; ++k) {
+          const double a = -extent + k * piece, b = a + piece;
+          glVertex3d(x0 + i * spacing, y0 + a, 0);
+          glVertex3d(x0 + i * spacing, y0 + b, 0);
+          glVertex3d(x0 + a, y0 + i * spacing, 0);
+          glVertex3d(x0 + b, y0 + i * spacing, 0);
+        }
       }
       glEnd();
+      if (fade) glDisable(GL_FOG);
       glLineWidth(1.0f);
     }
 
@@ -386,6 +470,11 @@ void Renderer::RenderInto(const Scene& scene, const CameraView& view, ImageSize 
   }
 
   // the solids, lit; closed unit shapes cull back faces, meshes are lit on both sides
+  if (ground_cleared) {
+    const GLdouble above_ground[4] = {0, 0, 1, 0};  // in world coordinates: view matrix loaded
+    glClipPlane(GL_CLIP_PLANE0, above_ground);
+    glEnable(GL_CLIP_PLANE0);
+  }
   for (const Drawable& d : scene.drawables) {
     if (!Drawn(d)) continue;
     const Colour c = DrawableColour(d, options_.colour_mode);
@@ -404,14 +493,13 @@ void Renderer::RenderInto(const Scene& scene, const CameraView& view, ImageSize 
     if (mesh) glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_FALSE);
   }
   glDisable(GL_CULL_FACE);
+  glDisable(GL_CLIP_PLANE0);
   glFinish();
   const GLenum error = glGetError();
   if (error != GL_NO_ERROR) {
     throw std::runtime_error("renderer: OpenGL error " + std::to_string(error));
   }
 
-  if (image.size() != size) image = Image(size.width, size.height);
-  AreaDownsampleRgba(gl.buffer.data(), width, height, image, gl.rows);
 }
 
 }  // namespace robot3d::render

@@ -4,7 +4,9 @@
 // Gouraud shading, planar projected shadows on the ground, a ground grid,
 // supersampling anti-aliasing; output RGB8 rows top to bottom.
 
+#include <cstdint>
 #include <memory>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -46,6 +48,14 @@ class Renderer {
   /// Like Render, into `image` (resized when needed), reusing its memory.
   void RenderInto(const Scene& scene, const CameraView& view, ImageSize size, Image& image);
 
+  /// Draws `scene` for a frame of `size` into `frame` at the drawing size (DrawingSize),
+  /// without averaging it down (frame.rgba resized when needed, its memory reused).
+  void RenderRgba(const Scene& scene, const CameraView& view, ImageSize size, RgbaFrame& frame);
+
+  /// The size a frame of `size` is drawn at: `size` times the supersampling factor, lowered to
+  /// fit OSMesa's largest buffer.
+  ImageSize DrawingSize(ImageSize size) const;
+
   const RenderOptions& options() const { return options_; }
   RenderOptions& mutable_options() { return options_; }
 
@@ -57,6 +67,9 @@ class Renderer {
 
  private:
   struct Context;
+  // draws into `rgba` (drawing.width x drawing.height RGBA8, resized when needed)
+  void Draw(const Scene& scene, const CameraView& view, ImageSize size, ImageSize drawing,
+            std::vector<std::uint8_t>& rgba);
   RenderOptions options_;
   std::unique_ptr<Context> context_;
 };

@@ -103,6 +103,11 @@ struct GroundStyle {
   Colour line_colour{0.55f, 0.55f, 0.52f};
   double grid_spacing = 0.25;  ///< m between grid lines (0: no grid)
   double grid_extent = 12;     ///< grid drawn within this distance of the camera target, m
+  /// Grid lines fade linearly into the ground between these depths in front of the camera,
+  /// as multiples of the camera's distance to its target (far lines would otherwise shimmer
+  /// as the camera moves: aliasing on screen, bits in a video). fade_end <= 0: no fading.
+  double grid_fade_start = 1;
+  double grid_fade_end = 2.5;
 };
 
 /// Everything the renderer draws in one frame.

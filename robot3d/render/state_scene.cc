@@ -157,6 +157,7 @@ RecordingOptions ResolveRecordingFlags(const RecordingFlags& flags) {
   options.overlay = flags.overlay;
   options.progress = flags.progress;
   options.video_options.preset = flags.preset;
+  options.video_options.crf = flags.crf;
   if (!(flags.supersample >= 1 && flags.supersample <= 4)) {
     throw Error("--supersample: " + std::to_string(flags.supersample) + " is out of range (1..4)");
   }

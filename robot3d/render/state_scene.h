@@ -59,6 +59,7 @@ struct RecordingFlags {
   std::string colour = "type";       ///< --colour type|id|robot
   double supersample = 1.5;          ///< --supersample: anti-aliasing of video frames, 1..4
   std::string preset = "ultrafast";  ///< --preset: x264 preset (veryfast: smaller, slower)
+  int crf = 24;                      ///< --crf: x264 constant rate factor (lower: better, bigger)
   std::string frames;                ///< --frames DIR
   std::string snapshot;              ///< --snapshot T1,T2,...
   std::string snapshot_dir = ".";    ///< --snapshot-dir DIR

@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cerrno>
 #include <cmath>
@@ -48,42 +49,120 @@ constexpr int kUr = Fixed(-224.0 / 255 * 0.5 * kKr / (1 - kKb)),
 constexpr int kVr = Fixed(224.0 / 255 * 0.5), kVg = Fixed(-224.0 / 255 * 0.5 * kKg / (1 - kKr)),
               kVb = Fixed(-224.0 / 255 * 0.5 * kKb / (1 - kKr));
 
-}  // namespace
+// luma of one pixel; chroma of the sums of a 2x2 block's four pixels (weights / 4 in the shift)
+inline std::uint8_t Luma(unsigned r, unsigned g, unsigned b) {
+  return static_cast<std::uint8_t>((kYr * r + kYg * g + kYb * b + (16 << 16) + 32768) >> 16);
+}
+inline std::uint8_t ChromaU(int r, int g, int b) {
+  return static_cast<std::uint8_t>((kUr * r + kUg * g + kUb * b + (128 << 18) + (1 << 17)) >> 18);
+}
+inline std::uint8_t ChromaV(int r, int g, int b) {
+  return static_cast<std::uint8_t>((kVr * r + kVg * g + kVb * b + (128 << 18) + (1 << 17)) >> 18);
+}
 
-void RgbToYuv420(const std::uint8_t* rgb, int width, int height, std::uint8_t* yuv) {
-  std::uint8_t* y_plane = yuv;
-  std::uint8_t* u_plane = yuv + static_cast<std::size_t>(width) * height;
-  std::uint8_t* v_plane = u_plane + static_cast<std::size_t>(width / 2) * (height / 2);
-  const std::size_t stride = static_cast<std::size_t>(width) * 3;
+// the planes of a width x height YUV 4:2:0 buffer
+struct Planes {
+  std::uint8_t* y;
+  std::uint8_t* u;
+  std::uint8_t* v;
+  Planes(std::uint8_t* yuv, int width, int height)
+      : y(yuv),
+        u(yuv + static_cast<std::size_t>(width) * height),
+        v(u + static_cast<std::size_t>(width / 2) * (height / 2)) {}
+};
+
+// writes the 2x2 output block at (x, y) from its four RGB pixels p[0..3] (top left, top right,
+// bottom left, bottom right)
+inline void StoreBlock(const Planes& planes, int width, int x, int y, const unsigned (&p)[4][3]) {
+  std::uint8_t* y0 = planes.y + static_cast<std::size_t>(y) * width + x;
+  y0[0] = Luma(p[0][0], p[0][1], p[0][2]);
+  y0[1] = Luma(p[1][0], p[1][1], p[1][2]);
+  y0[width] = Luma(p[2][0], p[2][1], p[2][2]);
+  y0[width + 1] = Luma(p[3][0], p[3][1], p[3][2]);
+  const int r = static_cast<int>(p[0][0] + p[1][0] + p[2][0] + p[3][0]);
+  const int g = static_cast<int>(p[0][1] + p[1][1] + p[2][1] + p[3][1]);
+  const int b = static_cast<int>(p[0][2] + p[1][2] + p[2][2] + p[3][2]);
+  const std::size_t c = static_cast<std::size_t>(y / 2) * (width / 2) + x / 2;
+  planes.u[c] = ChromaU(r, g, b);
+  planes.v[c] = ChromaV(r, g, b);
+}
+
+// converts width x height pixels of kBytes bytes each (RGB, then alpha if 4), rows packed
+template <int kBytes>
+void ConvertPixels(const std::uint8_t* pixels, int width, int height, const Planes& planes) {
+  const std::size_t stride = static_cast<std::size_t>(width) * kBytes;
+  unsigned p[4][3];
   for (int y = 0; y < height; y += 2) {
-    const std::uint8_t* row0 = rgb + static_cast<std::size_t>(y) * stride;
-    const std::uint8_t* row1 = row0 + stride;
-    std::uint8_t* y0 = y_plane + static_cast<std::size_t>(y) * width;
-    std::uint8_t* y1 = y0 + width;
-    std::uint8_t* u = u_plane + static_cast<std::size_t>(y / 2) * (width / 2);
-    std::uint8_t* v = v_plane + static_cast<std::size_t>(y / 2) * (width / 2);
-    for (int x = 0; x < width; x += 2) {
-      const std::uint8_t* a = row0 + 3 * x;
-      const std::uint8_t* b = row1 + 3 * x;
-      // luma per pixel: 16 + weights . rgb, rounded
-      y0[x] = static_cast<std::uint8_t>(
-          (kYr * a[0] + kYg * a[1] + kYb * a[2] + (16 << 16) + 32768) >> 16);
-      y0[x + 1] = static_cast<std::uint8_t>(
-          (kYr * a[3] + kYg * a[4] + kYb * a[5] + (16 << 16) + 32768) >> 16);
-      y1[x] = static_cast<std::uint8_t>(
-          (kYr * b[0] + kYg * b[1] + kYb * b[2] + (16 << 16) + 32768) >> 16);
-      y1[x + 1] = static_cast<std::uint8_t>(
-          (kYr * b[3] + kYg * b[4] + kYb * b[5] + (16 << 16) + 32768) >> 16);
-      // chroma of the 2x2 block's mean colour (sums of four, weights divided by 4 in the shift)
-      const int r = a[0] + a[3] + b[0] + b[3];
-      const int g = a[1] + a[4] + b[1] + b[4];
-      const int bl = a[2] + a[5] + b[2] + b[5];
-      u[x / 2] =
-          static_cast<std::uint8_t>((kUr * r + kUg * g + kUb * bl + (128 << 18) + (1 << 17)) >> 18);
-      v[x / 2] =
-          static_cast<std::uint8_t>((kVr * r + kVg * g + kVb * bl + (128 << 18) + (1 << 17)) >> 18);
+    const std::uint8_t* a = pixels + static_cast<std::size_t>(y) * stride;
+    const std::uint8_t* b = a + stride;
+    for (int x = 0; x < width; x += 2, a += 2 * kBytes, b += 2 * kBytes) {
+      for (int c = 0; c < 3; ++c) {
+        p[0][c] = a[c];
+        p[1][c] = a[kBytes + c];
+        p[2][c] = b[c];
+        p[3][c] = b[kBytes + c];
+      }
+      StoreBlock(planes, width, x, y, p);
     }
   }
+}
+
+}  // namespace
+
+void DownsampleToYuv420(const RgbaFrame& frame, std::uint8_t* yuv, Image& rgb,
+                        std::vector<std::uint16_t>& rows) {
+  const int width = frame.size.width, height = frame.size.height;
+  const Planes planes(yuv, width, height);
+  const std::size_t stride = static_cast<std::size_t>(frame.width) * 4;
+  const std::uint8_t* source = frame.rgba.data();
+  unsigned p[4][3];
+  if (!IsExactAreaFactor({frame.width, frame.height}, frame.size)) {
+    if (rgb.size() != frame.size) rgb = Image(width, height);
+    AreaDownsampleRgba(source, frame.width, frame.height, rgb, rows);
+    RgbToYuv420(rgb.data(), width, height, yuv);
+  } else if (frame.width == width) {
+    ConvertPixels<4>(source, width, height, planes);
+  } else if (frame.width == 2 * width) {
+    // each output pixel the rounded mean of a 2x2 source block, as AreaDownsampleRgba
+    for (int y = 0; y < height; y += 2) {
+      const std::uint8_t* r0 = source + static_cast<std::size_t>(2 * y) * stride;
+      const std::uint8_t* r1 = r0 + stride;
+      const std::uint8_t* r2 = r1 + stride;
+      const std::uint8_t* r3 = r2 + stride;
+      for (int x = 0; x < width; x += 2, r0 += 16, r1 += 16, r2 += 16, r3 += 16) {
+        for (int c = 0; c < 3; ++c) {
+          p[0][c] = (r0[c] + r0[4 + c] + r1[c] + r1[4 + c] + 2) >> 2;
+          p[1][c] = (r0[8 + c] + r0[12 + c] + r1[8 + c] + r1[12 + c] + 2) >> 2;
+          p[2][c] = (r2[c] + r2[4 + c] + r3[c] + r3[4 + c] + 2) >> 2;
+          p[3][c] = (r2[8 + c] + r2[12 + c] + r3[8 + c] + r3[12 + c] + 2) >> 2;
+        }
+        StoreBlock(planes, width, x, y, p);
+      }
+    }
+  } else {
+    // 1.5x: every 3x3 source block gives one 2x2 output block, axis weights (2, 1), (1, 2) / 3
+    for (int y = 0; y < height; y += 2) {
+      const std::uint8_t* r0 = source + static_cast<std::size_t>(3 * (y / 2)) * stride;
+      const std::uint8_t* r1 = r0 + stride;
+      const std::uint8_t* r2 = r1 + stride;
+      for (int x = 0; x < width; x += 2, r0 += 12, r1 += 12, r2 += 12) {
+        for (int c = 0; c < 3; ++c) {
+          const unsigned a0 = 2 * r0[c] + r0[4 + c], b0 = r0[4 + c] + 2 * r0[8 + c];
+          const unsigned a1 = 2 * r1[c] + r1[4 + c], b1 = r1[4 + c] + 2 * r1[8 + c];
+          const unsigned a2 = 2 * r2[c] + r2[4 + c], b2 = r2[4 + c] + 2 * r2[8 + c];
+          p[0][c] = (2 * a0 + a1 + 4) / 9;
+          p[1][c] = (2 * b0 + b1 + 4) / 9;
+          p[2][c] = (a1 + 2 * a2 + 4) / 9;
+          p[3][c] = (b1 + 2 * b2 + 4) / 9;
+        }
+        StoreBlock(planes, width, x, y, p);
+      }
+    }
+  }
+}
+
+void RgbToYuv420(const std::uint8_t* rgb, int width, int height, std::uint8_t* yuv) {
+  ConvertPixels<3>(rgb, width, height, Planes(yuv, width, height));
 }
 
 std::string FindExecutable(const std::string& name) {
@@ -218,6 +297,57 @@ void VideoWriter::Write(const Image& frame) {
                 std::to_string(frame.height()) + " in a video of " + std::to_string(size_.width) +
                 "x" + std::to_string(size_.height));
   }
+  QueuedFrame queued;
+  {
+    std::lock_guard lock(mutex_);
+    if (!spare_rgb_.empty()) {
+      queued.rgb = std::move(spare_rgb_.back());
+      spare_rgb_.pop_back();
+    }
+  }
+  queued.rgb.assign(frame.data(), frame.data() + frame.byte_size());
+  Enqueue(std::move(queued));
+}
+
+void VideoWriter::Write(RgbaFrame&& frame, const Image& top) {
+  if (closed_) throw Error("video '" + path_ + "': write after close");
+  if (frame.size != size_ || frame.width < size_.width || frame.height < size_.height ||
+      frame.rgba.size() != static_cast<std::size_t>(frame.width) * frame.height * 4) {
+    throw Error("video '" + path_ + "': a drawing of " + std::to_string(frame.width) + "x" +
+                std::to_string(frame.height) + " for " + std::to_string(frame.size.width) + "x" +
+                std::to_string(frame.size.height) + " in a video of " +
+                std::to_string(size_.width) + "x" + std::to_string(size_.height));
+  }
+  if (!top.empty() && (top.width() != size_.width || top.height() % 2 != 0 ||
+                       top.height() > size_.height)) {
+    throw Error("video '" + path_ + "': top rows of " + std::to_string(top.width()) + "x" +
+                std::to_string(top.height()) + " (the video's width and an even height needed)");
+  }
+  QueuedFrame queued;
+  queued.drawing = std::move(frame);
+  if (!top.empty()) {
+    {
+      std::lock_guard lock(mutex_);
+      if (!spare_tops_.empty()) {
+        queued.top = std::move(spare_tops_.back());
+        spare_tops_.pop_back();
+      }
+    }
+    if (queued.top.size() != top.size()) queued.top = Image(top.width(), top.height());
+    std::copy(top.data(), top.data() + top.byte_size(), queued.top.data());
+  }
+  Enqueue(std::move(queued));
+}
+
+RgbaFrame VideoWriter::SpareDrawing() {
+  std::lock_guard lock(mutex_);
+  if (spare_drawings_.empty()) return {};
+  RgbaFrame drawing = std::move(spare_drawings_.back());
+  spare_drawings_.pop_back();
+  return drawing;
+}
+
+void VideoWriter::Enqueue(QueuedFrame&& frame) {
   std::unique_lock lock(mutex_);
   changed_.wait(lock,
                 [&] { return failed_ || static_cast<int>(queue_.size()) < options_.queue_frames; });
@@ -226,13 +356,7 @@ void VideoWriter::Write(const Image& frame) {
     throw Error("cannot write " + path_ + ": ffmpeg stopped (" + failure_ +
                 "): " + FfmpegMessage());
   }
-  std::vector<std::uint8_t> buffer;
-  if (!spare_.empty()) {
-    buffer = std::move(spare_.back());
-    spare_.pop_back();
-  }
-  buffer.assign(frame.data(), frame.data() + frame.byte_size());
-  queue_.push_back(std::move(buffer));
+  queue_.push_back(std::move(frame));
   ++frames_queued_;
   changed_.notify_all();
 }
@@ -244,8 +368,11 @@ void VideoWriter::WriterLoop() {
   sigaddset(&pipe_signal, SIGPIPE);
   pthread_sigmask(SIG_BLOCK, &pipe_signal, nullptr);
   std::vector<std::uint8_t> yuv(static_cast<std::size_t>(size_.width) * size_.height * 3 / 2);
+  std::vector<std::uint8_t> top_yuv;
+  Image scratch_rgb;
+  std::vector<std::uint16_t> scratch_rows;
   for (;;) {
-    std::vector<std::uint8_t> frame;
+    QueuedFrame frame;
     {
       std::unique_lock lock(mutex_);
       changed_.wait(lock, [&] { return done_ || !queue_.empty(); });
@@ -253,10 +380,30 @@ void VideoWriter::WriterLoop() {
       frame = std::move(queue_.front());
       queue_.pop_front();
     }
-    RgbToYuv420(frame.data(), size_.width, size_.height, yuv.data());
+    if (!frame.rgb.empty()) {
+      RgbToYuv420(frame.rgb.data(), size_.width, size_.height, yuv.data());
+    } else {
+      DownsampleToYuv420(frame.drawing, yuv.data(), scratch_rgb, scratch_rows);
+      if (!frame.top.empty()) {
+        // the top rows' planes replace the frame's: Y rows 0..h, Cb and Cr rows 0..h/2
+        const int w = size_.width, h = frame.top.height();
+        top_yuv.resize(static_cast<std::size_t>(w) * h * 3 / 2);
+        RgbToYuv420(frame.top.data(), w, h, top_yuv.data());
+        const std::size_t luma = static_cast<std::size_t>(w) * h;
+        const std::size_t chroma = static_cast<std::size_t>(w / 2) * (h / 2);
+        const std::size_t frame_luma = static_cast<std::size_t>(w) * size_.height;
+        const std::size_t frame_chroma = static_cast<std::size_t>(w / 2) * (size_.height / 2);
+        std::copy_n(top_yuv.data(), luma, yuv.data());
+        std::copy_n(top_yuv.data() + luma, chroma, yuv.data() + frame_luma);
+        std::copy_n(top_yuv.data() + luma + chroma, chroma,
+                    yuv.data() + frame_luma + frame_chroma);
+      }
+    }
     {
       std::lock_guard lock(mutex_);
-      spare_.push_back(std::move(frame));
+      if (!frame.rgb.empty()) spare_rgb_.push_back(std::move(frame.rgb));
+      if (!frame.drawing.rgba.empty()) spare_drawings_.push_back(std::move(frame.drawing));
+      if (!frame.top.empty()) spare_tops_.push_back(std::move(frame.top));
     }
     changed_.notify_all();
     const std::uint8_t* data = yuv.data();

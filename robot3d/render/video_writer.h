@@ -38,6 +38,12 @@ std::string RequireFfmpeg(const VideoOptions& options);
 /// (width * height * 3 / 2 bytes: the Y plane, then Cb, then Cr).
 void RgbToYuv420(const std::uint8_t* rgb, int width, int height, std::uint8_t* yuv);
 
+/// Averages `frame` down to frame.size (even sides) and converts it to YUV 4:2:0 as
+/// RgbToYuv420 does: the same bytes as AreaDownsampleRgba followed by RgbToYuv420, in one pass
+/// when IsExactAreaFactor (1x, 1.5x, 2x), else through both using `rgb` and `rows` as scratch.
+void DownsampleToYuv420(const RgbaFrame& frame, std::uint8_t* yuv, Image& rgb,
+                        std::vector<std::uint16_t>& rows);
+
 /// Throws robot3d::Error when a file cannot be created at `path` (missing directory, no
 /// permission); `what` names the output ("--video"). Leaves no file behind.
 void CheckWritable(const std::string& path, const std::string& what);
@@ -56,6 +62,16 @@ class VideoWriter {
   /// Queues a copy of one frame (must have the video's size); blocks while the queue is full.
   /// Throws robot3d::Error when ffmpeg has failed, with its last message.
   void Write(const Image& frame);
+
+  /// Queues a frame as the renderer drew it (frame.size must be the video's), averaged down
+  /// and converted in the writer thread, so the next frame is drawn meanwhile; `top` (the
+  /// video's width, an even height, or empty) replaces the frame's top rows: an overlay drawn
+  /// on them. Blocks while the queue is full; throws as Write(const Image&).
+  void Write(RgbaFrame&& frame, const Image& top);
+
+  /// A drawing for the next Write(RgbaFrame&&): one the writer thread has finished with
+  /// (its memory kept), or an empty one.
+  RgbaFrame SpareDrawing();
 
   /// Sends the last frames, closes the pipe and waits for ffmpeg. Throws robot3d::Error when
   /// ffmpeg failed or fewer than 2 frames were written (the file is then removed).
@@ -78,10 +94,21 @@ class VideoWriter {
   std::int64_t frames_queued_ = 0;
   bool closed_ = false;
 
+  // a frame waiting for the writer: RGB bytes of the video's size, or else a drawing and the
+  // rows that replace its top
+  struct QueuedFrame {
+    std::vector<std::uint8_t> rgb;
+    RgbaFrame drawing;
+    Image top;
+  };
+  void Enqueue(QueuedFrame&& frame);
+
   std::mutex mutex_;
   std::condition_variable changed_;
-  std::deque<std::vector<std::uint8_t>> queue_;   // RGB frames waiting for the writer
-  std::vector<std::vector<std::uint8_t>> spare_;  // RGB buffers to reuse
+  std::deque<QueuedFrame> queue_;
+  std::vector<std::vector<std::uint8_t>> spare_rgb_;  // buffers to reuse
+  std::vector<RgbaFrame> spare_drawings_;
+  std::vector<Image> spare_tops_;
   bool done_ = false;
   bool failed_ = false;
   std::string failure_;

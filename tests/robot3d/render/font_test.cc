@@ -74,3 +74,34 @@ TEST(FontTest, OverlayShowsTimeAndOnlyOnRequestGenerationAndFitness) {
 
 }  // namespace
 }  // namespace robot3d::render
+
+namespace robot3d::render {
+namespace {
+
+TEST(FontTest, TheOverlayOfAFrameIsTheOverlayOfItsTopRows) {
+  for (const int height : {96, 480, 720}) {
+    const std::vector<std::string> lines = OverlayLines(12.5, 3, 0.25);
+    Image frame(640, height, {200, 180, 160});
+    DrawOverlay(frame, lines);
+    const int bottom = OverlayBottom(height, lines);
+    ASSERT_GT(bottom, 0);
+    ASSERT_LT(bottom, height);
+    // nothing at or below OverlayBottom changes; the row above it does
+    bool above = false;
+    for (int x = 0; x < 640; ++x) {
+      EXPECT_EQ(frame.at(x, bottom), (Rgb8{200, 180, 160})) << height << ": " << x;
+      above = above || frame.at(x, bottom - 1) != Rgb8{200, 180, 160};
+    }
+    EXPECT_TRUE(above) << height;
+    // drawn on the top rows alone, sized for the whole frame: the same pixels
+    Image top(640, bottom, {200, 180, 160});
+    DrawOverlay(top, lines, height);
+    for (int y = 0; y < bottom; ++y) {
+      for (int x = 0; x < 640; x += 3) ASSERT_EQ(top.at(x, y), frame.at(x, y)) << x << "," << y;
+    }
+  }
+  EXPECT_EQ(OverlayBottom(720, {}), 0);
+}
+
+}  // namespace
+}  // namespace robot3d::render

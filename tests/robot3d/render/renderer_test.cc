@@ -139,6 +139,76 @@ TEST(RendererTest, HorizontalCameraSeesSkyAboveTheHorizonAndGroundBelow) {
   }
 }
 
+TEST(RendererTest, WhatIsBelowTheGroundIsHiddenAndTheGroundSeenFromBelowHidesTheRest) {
+  // a red box from z = -0.3 to 0.1: from above only its part above the ground shows
+  Scene scene = PlainScene();
+  scene.drawables.push_back(Drawable::Box({0.1, 0.1, 0.2}, {0, 0, -0.1}).WithColour({1, 0, 0}));
+  RenderOptions options;
+  options.shadows = false;
+  CameraView view;
+  view.eye = {0, -2, 0.4};
+  view.centre = {0, 0, 0};
+  const ImageSize size{200, 150};
+  const Image image = RenderWith(options, scene, view, size);
+  auto red_at = [&](const Image& frame, const Eigen::Vector3d& point) {
+    Eigen::Vector2d p;
+    EXPECT_TRUE(ProjectToPixel(view, size.width, size.height, point, p));
+    const Rgb8 c = frame.at(static_cast<int>(p.x()), static_cast<int>(p.y()));
+    return c.r > 150 && c.g < 60;
+  };
+  EXPECT_TRUE(red_at(image, {0, -0.1, 0.05}));    // front face, above the ground
+  EXPECT_FALSE(red_at(image, {0, -0.1, -0.2}));   // front face, below the ground
+  ExpectColour(image.at(100, 149), scene.ground.colour, Lit(options, Eigen::Vector3d::UnitZ()), 1,
+               "ground in front of the box");
+  // from below, the ground's underside covers what stands on it
+  CameraView below = view;
+  below.eye = {0, -2, -0.4};
+  const Image under = RenderWith(options, scene, below, size);
+  Eigen::Vector2d p;
+  ASSERT_TRUE(ProjectToPixel(below, size.width, size.height, {0, -0.1, -0.2}, p));
+  const Rgb8 c = under.at(static_cast<int>(p.x()), static_cast<int>(p.y()));
+  EXPECT_TRUE(c.r > 150 && c.g < 60) << "the part below the ground, seen from below";
+  ASSERT_TRUE(ProjectToPixel(below, size.width, size.height, {0, -0.1, 0.08}, p));
+  const Rgb8 hidden = under.at(static_cast<int>(p.x()), static_cast<int>(p.y()));
+  EXPECT_FALSE(hidden.r > 150 && hidden.g < 60) << "the part above the ground, seen from below";
+}
+
+TEST(RendererTest, GridLinesFadeIntoTheGroundWithDepth) {
+  Scene scene;
+  scene.ground.grid_spacing = 1;
+  CameraView view;
+  view.eye = {0.5, -2, 1};  // the line x = 0 runs away from the camera, left of centre
+  view.centre = {0.5, 0, 0};
+  RenderOptions options;
+  options.shadows = false;
+  const ImageSize size{320, 240};
+  // the darkest green within a few pixels of where the line x = 0 crosses y
+  auto darkest = [&](const Image& image, double y) {
+    Eigen::Vector2d p;
+    EXPECT_TRUE(ProjectToPixel(view, size.width, size.height, {0, y, 0}, p));
+    int least = 255;
+    for (int dx = -3; dx <= 3; ++dx) {
+      least = std::min<int>(least, image.at(static_cast<int>(p.x()) + dx, static_cast<int>(p.y())).g);
+    }
+    return least;
+  };
+  const int ground = Channel(scene.ground.colour.g, Lit(options, Eigen::Vector3d::UnitZ()));
+  const int line = Channel(scene.ground.line_colour.g, Lit(options, Eigen::Vector3d::UnitZ()));
+  // depth in front of the camera as a multiple of its distance to the target (sqrt 5)
+  const double distance = std::sqrt(5.0);
+  const Eigen::Vector3d forward = (view.centre - view.eye).normalized();
+  auto depth = [&](double y) { return (Eigen::Vector3d(0, y, 0) - view.eye).dot(forward) / distance; };
+  ASSERT_LT(depth(-1), scene.ground.grid_fade_start);
+  ASSERT_GT(depth(12), scene.ground.grid_fade_end);
+  const Image faded = RenderWith(options, scene, view, size);
+  EXPECT_NEAR(darkest(faded, -1), line, 12) << "a near line keeps its colour";
+  EXPECT_NEAR(darkest(faded, 12), ground, 2) << "a far line is gone";
+  scene.ground.grid_fade_end = 0;  // no fading
+  const Image plain = RenderWith(options, scene, view, size);
+  EXPECT_NEAR(darkest(plain, -1), line, 12);
+  EXPECT_LT(darkest(plain, 12), ground - 10) << "without fading the far line shows";
+}
+
 TEST(RendererTest, LitFacesAreBrighterThanFacesAwayFromTheLight) {
   Scene scene = PlainScene();
   scene.drawables.push_back(Drawable::Box({0.2, 0.2, 0.2}, {0, 0, 0.2}).WithColour({1, 1, 1}));

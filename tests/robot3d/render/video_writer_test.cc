@@ -117,6 +117,72 @@ TEST(VideoWriterTest, YuvConversionFollowsBt709LimitedRange) {
   EXPECT_EQ(yuv[5], 128);
 }
 
+TEST(VideoWriterTest, DownsampleToYuv420IsAreaDownsampleThenRgbToYuv420) {
+  const ImageSize size{64, 48};
+  std::uint32_t state = 12345;  // a fixed pseudo-random drawing
+  auto next = [&] {
+    state = state * 1664525u + 1013904223u;
+    return static_cast<std::uint8_t>(state >> 24);
+  };
+  // 1x, 1.5x and 2x take the one-pass kernels; 1.25x goes through both functions
+  for (const ImageSize drawing : {ImageSize{64, 48}, ImageSize{96, 72}, ImageSize{128, 96},
+                                  ImageSize{80, 60}}) {
+    RgbaFrame frame;
+    frame.width = drawing.width;
+    frame.height = drawing.height;
+    frame.size = size;
+    frame.rgba.resize(static_cast<std::size_t>(drawing.width) * drawing.height * 4);
+    for (std::uint8_t& byte : frame.rgba) byte = next();
+    Image rgb(size.width, size.height);
+    std::vector<std::uint16_t> rows;
+    AreaDownsampleRgba(frame.rgba.data(), drawing.width, drawing.height, rgb, rows);
+    std::vector<std::uint8_t> want(static_cast<std::size_t>(size.width) * size.height * 3 / 2);
+    RgbToYuv420(rgb.data(), size.width, size.height, want.data());
+    std::vector<std::uint8_t> got(want.size());
+    Image scratch;
+    DownsampleToYuv420(frame, got.data(), scratch, rows);
+    EXPECT_EQ(got, want) << drawing.width << "x" << drawing.height;
+    EXPECT_EQ(IsExactAreaFactor(drawing, size), drawing.width != 80);
+  }
+  EXPECT_FALSE(IsExactAreaFactor({96, 96}, {64, 48}));   // 1.5x across, 2x down
+  EXPECT_FALSE(IsExactAreaFactor({64, 96}, {64, 48}));   // 1x across, 2x down
+}
+
+TEST(VideoWriterTest, DrawingsWithTopRowsAreCheckedAgainstTheVideo) {
+  const auto dir = TempDir("drawings");
+  VideoWriter video((dir / "v.mp4").string(), {64, 48});
+  RgbaFrame frame;
+  frame.width = 96;
+  frame.height = 72;
+  frame.size = {64, 48};
+  frame.rgba.assign(96 * 72 * 4, 100);
+  EXPECT_THAT(ErrorOf([&] {
+                RgbaFrame wrong = frame;
+                wrong.size = {32, 24};
+                video.Write(std::move(wrong), Image());
+              }),
+              HasSubstr("a drawing of 96x72 for 32x24 in a video of 64x48"));
+  EXPECT_THAT(ErrorOf([&] {
+                RgbaFrame copy = frame;
+                video.Write(std::move(copy), Image(64, 5));
+              }),
+              HasSubstr("top rows of 64x5"));
+  video.Write(std::move(frame), Image(64, 8));
+  RgbaFrame again;
+  again.width = 64;
+  again.height = 48;
+  again.size = {64, 48};
+  again.rgba.assign(64 * 48 * 4, 50);
+  video.Write(std::move(again), Image());
+  video.Close();
+  // the writer thread keeps the drawings it has finished with, for the next frames
+  EXPECT_EQ(video.SpareDrawing().rgba.size(), 64u * 48 * 4);
+  EXPECT_EQ(video.SpareDrawing().rgba.size(), 96u * 72 * 4);
+  EXPECT_TRUE(video.SpareDrawing().rgba.empty());
+  EXPECT_EQ(Probe((dir / "v.mp4").string()).at("nb_read_frames"), "2");
+  std::filesystem::remove_all(dir);
+}
+
 TEST(VideoWriterTest, DecodedColoursMatchTheFramesWritten) {
   // ffmpeg decodes the file (tagged BT.709) back to RGB: flat colours come back within a few
   // levels; a BT.601/709 mix-up would shift saturated red or green by 20 or more
@@ -305,6 +371,45 @@ TEST(RecorderTest, RecordsVideoFramesSnapshotsAndFilmstrip) {
   const Image strip = ReadPng(options.filmstrip);
   EXPECT_EQ(strip.width(), 5 * 128 + 6 * 4);
   EXPECT_EQ(strip.height(), 96 + 2 * 4);
+  std::filesystem::remove_all(dir);
+}
+
+// the decoded YUV 4:2:0 frames of a video, concatenated
+std::vector<std::uint8_t> DecodedYuv(const std::string& path) {
+  const std::string command = "ffmpeg -v error -i '" + path + "' -f rawvideo -pix_fmt yuv420p -";
+  std::vector<std::uint8_t> bytes;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) return bytes;
+  std::uint8_t buffer[65536];
+  for (std::size_t n; (n = std::fread(buffer, 1, sizeof(buffer), pipe)) > 0;) {
+    bytes.insert(bytes.end(), buffer, buffer + n);
+  }
+  pclose(pipe);
+  return bytes;
+}
+
+TEST(RecorderTest, AVideoAveragedInTheWriterThreadIsTheVideoAveragedBeforeIt) {
+  // a video alone hands drawings to the writer thread; with a frame sequence beside it, each
+  // frame is averaged down (and the overlay drawn) before it is written: the same video
+  const auto dir = TempDir("drawing-path");
+  for (const double supersample : {1.5, 2.0, 1.25}) {
+    std::vector<std::uint8_t> decoded[2];
+    for (int with_frames = 0; with_frames < 2; ++with_frames) {
+      RecordingOptions options;
+      options.video = (dir / ("v" + std::to_string(with_frames) + ".mp4")).string();
+      if (with_frames == 1) options.frames_dir = (dir / "frames").string();
+      options.fps = 20;
+      options.size = {128, 96};
+      options.video_supersample = supersample;
+      options.progress = false;
+      Recorder recorder(options, 0.005, 0.5);
+      RunRecording(recorder, 0.005);
+      EXPECT_EQ(recorder.Finish().video_frames, 10);
+      decoded[with_frames] = DecodedYuv(options.video);
+    }
+    EXPECT_EQ(decoded[0].size(), 10u * 128 * 96 * 3 / 2) << supersample;
+    EXPECT_TRUE(decoded[0] == decoded[1]) << "supersampling " << supersample;
+  }
   std::filesystem::remove_all(dir);
 }
 

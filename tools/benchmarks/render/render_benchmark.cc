@@ -175,7 +175,7 @@ void BM_RenderMorphology(benchmark::State& state) {
 
 // what `robot3d run MORPHOLOGY --duration 20 --video out.mp4` does: load, simulate 20 s at
 // dt 5 ms with the sine gait, render 600 frames at 1280x720 and encode them (defaults of the
-// command line: 1.5x supersampling, x264 ultrafast); args: morphology
+// command line: 1.5x supersampling, x264 ultrafast, crf 24); args: morphology
 void BM_RunWithVideo20s(benchmark::State& state) {
   const std::string path = (std::filesystem::temp_directory_path() /
                             ("render-benchmark-run-" + std::to_string(getpid()) + ".mp4"))
