@@ -18,6 +18,7 @@
 
 #include "evorof/common/error.h"
 #include "evorof/common/files.h"
+#include "evorof/common/interrupt.h"
 #include "evorof/common/log.h"
 #include "evorof/control/evolvable.h"
 #include "evorof/engine/distributed.h"
@@ -71,6 +72,9 @@ int RunCommand(const RunOptions& options) {
   // under mpirun every rank runs the same engine; rank 0 alone writes the run directory
   // (docs/distributed.md)
   const int rank = distributed::Rank(), ranks = distributed::Size();
+  // Ctrl-C and SIGTERM stop a run of one process at the end of a generation, resumable (over
+  // MPI ranks the launcher ends the job; --resume continues it from its checkpoint)
+  if (ranks == 1) CatchInterrupts();
   const std::string file = resume ? options.resume + "/config.toml" : options.experiment;
   nlohmann::json checkpoint;
   if (resume) {
@@ -82,7 +86,7 @@ int RunCommand(const RunOptions& options) {
     const std::string summary_path = options.resume + "/summary.json";
     if (std::filesystem::is_regular_file(summary_path)) {
       const nlohmann::json summary = nlohmann::json::parse(ReadFile(summary_path), nullptr, false);
-      if (!summary.is_discarded() && summary.is_object() && !summary.contains("error")) {
+      if (!summary.is_discarded() && RunDirectory::Finished(summary)) {
         Logger("engine")->info("{} has finished: nothing to resume", options.resume);
         if (rank == 0) WriteStdout(summary.dump() + "\n");
         return kExitOk;
@@ -207,6 +211,12 @@ int RunCommand(const RunOptions& options) {
       WriteStdout(
           summary.ToJson(seed).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) +
           "\n");
+    if (summary.stop_reason == "interrupted") {
+      if (rank == 0 && directory)
+        std::fprintf(stderr, "evorof: interrupted; `evorof run --resume %s` continues the run\n",
+                     directory->path().c_str());
+      return InterruptedExitCode();
+    }
   } catch (const std::exception& e) {
     SetLogFile("");
     // the engine writes the summary of a run it stopped; before or beyond it, this one

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "evorof/common/error.h"
+#include "evorof/common/interrupt.h"
 #include "evorof/common/log.h"
 
 namespace evorof {
@@ -443,12 +444,20 @@ RunSummary Engine::Run() {
       for (std::size_t i = 0; i < islands_.size(); ++i)
         if (merged[i]) islands_[i].Breed(settings_.seed, generation_, Structural(generation_));
       // a generation ended: everything needed to continue from here
-      if (generation_done && seconds() - last_checkpoint_s_ >= settings_.checkpoint_interval_s) {
+      const bool interrupted = generation_done && Interrupted();
+      if (generation_done &&
+          (interrupted || seconds() - last_checkpoint_s_ >= settings_.checkpoint_interval_s)) {
         WriteCheckpoint(summary);
         last_checkpoint_s_ = seconds();
       }
+      if (interrupted) {
+        // Ctrl-C or SIGTERM: stopped where --resume continues as if nothing had happened
+        summary.stop_reason = "interrupted";
+        log->info("generation {}: interrupted by signal {}", generation_ - 1, InterruptSignal());
+        break;
+      }
     }
-    if (environment) {
+    if (environment && summary.stop_reason != "interrupted") {
       std::vector<Evolvable*> best;
       for (const Island& island : islands_)
         best.push_back(island.best() ? island.best()->controller.get() : nullptr);

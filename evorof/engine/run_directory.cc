@@ -116,6 +116,12 @@ void RunDirectory::WriteCheckpoint(const nlohmann::json& checkpoint) {
   WriteFile("checkpoint.json", checkpoint.dump(1) + "\n");
 }
 
+bool RunDirectory::Finished(const nlohmann::json& summary) {
+  if (!summary.is_object() || summary.contains("error")) return false;
+  const auto reason = summary.find("stop_reason");
+  return reason == summary.end() || !reason->is_string() || *reason != "interrupted";
+}
+
 nlohmann::json RunDirectory::ReadCheckpoint(const std::string& path) {
   const std::string file = path + "/checkpoint.json";
   if (!std::filesystem::exists(file)) return nullptr;

@@ -73,6 +73,9 @@ class RunDirectory {
   /// checkpoint.json of the run directory `path`, or null when there is none.
   /// Throws evorof::Error naming the file when it is not a checkpoint.
   static nlohmann::json ReadCheckpoint(const std::string& path);
+  /// True when `summary` (a summary.json) is of a run that ended: not one stopped by an error
+  /// or interrupted (Ctrl-C, SIGTERM), which --resume continues.
+  static bool Finished(const nlohmann::json& summary);
   /// best/island-N.genome
   void WriteBest(int island, const std::string& genome_text);
   /// best/champion.genome: the individual that solved the task

@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <glob.h>
+#include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -22,9 +23,11 @@
 
 #include "evorof/common/error.h"
 #include "evorof/common/files.h"
+#include "evorof/common/interrupt.h"
 #include "evorof/common/log.h"
 #include "evorof/common/options.h"
 #include "evorof/engine/distributed.h"
+#include "evorof/engine/run_directory.h"
 #include "evorof/statistics/statistics.h"
 #include "robot3d/model/descriptors.h"
 #include "robot3d/model/model.h"
@@ -120,7 +123,7 @@ RunResult ReadResult(const std::string& directory) {
   const std::string path = directory + "/summary.json";
   if (!fs::is_regular_file(path)) return r;
   const nlohmann::json j = nlohmann::json::parse(ReadText(path), nullptr, false);
-  if (j.is_discarded() || !j.is_object() || j.contains("error")) return r;
+  if (j.is_discarded() || !RunDirectory::Finished(j)) return r;
   r.finished = true;
   for (const std::string& key : kResultColumns) {
     const auto it = j.find(key);
@@ -473,8 +476,11 @@ int SweepCommand(const SweepOptions& options) {
   auto elapsed = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   };
+  // Ctrl-C and SIGTERM reach the runs too (one process group): each stops at the end of a
+  // generation; the sweep starts no more and waits for them (the same command continues it)
+  if (ranks == 1) CatchInterrupts();
   std::map<pid_t, std::size_t> running;
-  std::size_t done = 0, failed = 0, next = 0;
+  std::size_t done = 0, failed = 0, next = 0, interrupted = 0;
   std::string bad_input;  // the first run that stopped on bad input: its message
   // over ranks, rank 0 shows its own share of the runs
   const std::size_t total = ranks > 1 ? queue.size() + skipped : plan.runs.size();
@@ -490,7 +496,7 @@ int SweepCommand(const SweepOptions& options) {
   };
   bool report_progress = true;
   while (next < queue.size() || !running.empty()) {
-    while (bad_input.empty() && next < queue.size() &&
+    while (bad_input.empty() && !Interrupted() && next < queue.size() &&
            static_cast<int>(running.size()) < options.jobs) {
       const SweepRun& run = plan.runs[queue[next++]];
       fs::create_directories(fs::path(run.directory).parent_path(), ec);
@@ -523,6 +529,8 @@ int SweepCommand(const SweepOptions& options) {
     if (message.rfind('\n') != std::string::npos) message = message.substr(message.rfind('\n') + 1);
     if (code == 0) {
       ++done;
+    } else if (Interrupted() && (code == 128 + SIGINT || code == 128 + SIGTERM)) {
+      ++interrupted;  // stopped at a generation's end, resumable
       if (fs::file_size(stderr_path, ec) == 0) fs::remove(stderr_path, ec);
     } else {
       ++failed;
@@ -537,6 +545,13 @@ int SweepCommand(const SweepOptions& options) {
     report_progress = true;
   }
   if (report_progress) progress();
+  if (Interrupted()) {
+    std::fprintf(stderr,
+                 "sweep: interrupted: %zu runs done, %zu stopped where they resume, %zu not "
+                 "started; the same command continues the sweep\n",
+                 skipped + done, interrupted, queue.size() - next);
+    return InterruptedExitCode();
+  }
   if (ranks > 1) {
     // every rank's runs are done: rank 0 counts them and reports the first bad input
     const std::vector<std::string> shares = distributed::AllGather(

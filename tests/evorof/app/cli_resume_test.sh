@@ -40,17 +40,22 @@ for case in "experiments/xor.toml 7 6 10000" "experiments/pole_double_markov.tom
   same_run "$tmp/$name-a" "$tmp/$name-b" "$name"
 done
 
+# waits (up to 12 s) until the run in $1 has checkpointed generation $2
+wait_for_generation() {
+  for _ in $(seq 1 600); do
+    generation=$(/usr/bin/python3 -c "import json; print(json.load(open('$1/checkpoint.json'))['generation'])" 2>/dev/null)
+    [ "${generation:-0}" -ge "$2" ] && return
+    sleep 0.02
+  done
+}
+
 # an organism run killed (kill -9) in the middle of a generation
 cat=(experiments/caterpillar_cpg.toml --seed 4 --set stop.max_generations=30 --quiet
      --set run.checkpoint_interval_s=0)
 "$evorof" run "${cat[@]}" --out "$tmp/cat-a" >/dev/null 2>&1
 "$evorof" run "${cat[@]}" --out "$tmp/cat-b" >/dev/null 2>&1 &
 pid=$!
-for _ in $(seq 1 600); do
-  generation=$(/usr/bin/python3 -c "import json; print(json.load(open('$tmp/cat-b/checkpoint.json'))['generation'])" 2>/dev/null)
-  [ "${generation:-0}" -ge 5 ] && break
-  sleep 0.02
-done
+wait_for_generation "$tmp/cat-b" 5
 sleep 0.05
 kill -9 $pid 2>/dev/null
 wait $pid 2>/dev/null
@@ -60,6 +65,36 @@ check "[ -s '$tmp/cat-b/best/organism.json' ]" "a killed organism run has no bes
 rc=$?
 check "[ $rc -eq 0 ]" "organism: resume exited $rc: $(cat "$tmp/cat-b.err")"
 same_run "$tmp/cat-a" "$tmp/cat-b" "organism"
+# Ctrl-C (SIGINT) stops the organism run at the end of a generation: exit 130, summary.json
+# says "interrupted", and --resume continues it to the uninterrupted run's results
+# (a background job of a script starts with SIGINT ignored: the run is started with it caught)
+/usr/bin/python3 -c 'import os, signal, sys; signal.signal(signal.SIGINT, signal.SIG_DFL); os.execv(sys.argv[1], sys.argv[1:])' \
+  "$evorof" run "${cat[@]}" --out "$tmp/cat-c" >/dev/null 2>"$tmp/cat-c.err" &
+pid=$!
+wait_for_generation "$tmp/cat-c" 5
+kill -INT $pid 2>/dev/null
+wait $pid
+rc=$?
+check "[ $rc -eq 130 ]" "an interrupted run exited $rc, not 130: $(tail -2 "$tmp/cat-c.err")"
+check "grep -q '\"stop_reason\": *\"interrupted\"' '$tmp/cat-c/summary.json'" \
+  "an interrupted run's summary.json does not say so: $(head -c 300 "$tmp/cat-c/summary.json")"
+check "grep -q 'run --resume $tmp/cat-c' '$tmp/cat-c.err'" "an interrupted run does not say how to resume it"
+"$evorof" run --resume "$tmp/cat-c" --quiet >"$tmp/cat-c.out" 2>"$tmp/cat-c.err"
+rc=$?
+check "[ $rc -eq 0 ]" "resuming an interrupted run exited $rc: $(cat "$tmp/cat-c.err")"
+same_run "$tmp/cat-a" "$tmp/cat-c" "interrupted organism"
+# SIGTERM (what batch systems send before the end of a job's time) alike: exit 143
+"$evorof" run experiments/xor.toml --set stop.fitness_threshold=100 \
+  --set stop.max_evaluations=100000000 --out "$tmp/term" --quiet >/dev/null 2>&1 &
+pid=$!
+for _ in $(seq 1 600); do [ -s "$tmp/term/checkpoint.json" ] && break; sleep 0.02; done
+sleep 0.2
+kill -TERM $pid 2>/dev/null
+wait $pid
+rc=$?
+check "[ $rc -eq 143 ]" "a run ended by SIGTERM exited $rc, not 143"
+check "grep -q '\"interrupted\"' '$tmp/term/summary.json'" "SIGTERM: no summary.json saying interrupted"
+
 # the run's traces plot: com.csv seen from above, hinges.csv over time (one column naming)
 /usr/bin/python3 tools/plot_trajectory "$tmp/cat-a/com.csv" --out "$tmp/cat-com.png" >/dev/null
 check "[ \$? -eq 0 ]" "plot_trajectory cannot plot a run's com.csv"
