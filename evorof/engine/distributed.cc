@@ -5,6 +5,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <deque>
 #include <stdexcept>
 
 #ifdef EVOROF_WITH_MPI
@@ -210,6 +211,53 @@ void Send(int to, int tag, const std::string& text) {
   (void)tag;
   (void)text;
   throw std::logic_error("distributed::Send without MPI");
+#endif
+}
+
+#ifdef EVOROF_WITH_MPI
+namespace {
+// posted sends in flight: each request with the text it sends (deque: the texts stay put)
+struct Posted {
+  MPI_Request request;
+  std::string text;
+};
+std::deque<Posted> posted;
+
+// drops the posted sends at the front that have been delivered
+void DropDelivered() {
+  while (!posted.empty()) {
+    int done = 0;
+    Check(MPI_Test(&posted.front().request, &done, MPI_STATUS_IGNORE), "send");
+    if (!done) return;
+    posted.pop_front();
+  }
+}
+}  // namespace
+#endif
+
+void Post(int to, int tag, std::string text) {
+#ifdef EVOROF_WITH_MPI
+  if (!joined) throw std::logic_error("distributed::Post without MPI");
+  DropDelivered();
+  posted.push_back({MPI_REQUEST_NULL, std::move(text)});
+  Posted& p = posted.back();
+  Check(MPI_Isend(p.text.data(), Count(p.text.size()), MPI_CHAR, to, tag, MPI_COMM_WORLD,
+                  &p.request),
+        "send");
+#else
+  (void)to;
+  (void)tag;
+  (void)text;
+  throw std::logic_error("distributed::Post without MPI");
+#endif
+}
+
+void CompletePosts() {
+#ifdef EVOROF_WITH_MPI
+  while (!posted.empty()) {
+    Wait(posted.front().request, "send");
+    posted.pop_front();
+  }
 #endif
 }
 

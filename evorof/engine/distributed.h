@@ -44,6 +44,12 @@ std::vector<std::string> Gather(const std::string& text);
 void Barrier();
 /// Point to point: `text` to rank `to` under `tag`.
 void Send(int to, int tag, const std::string& text);
+/// Point to point without waiting for the receiver: `text` to rank `to` under `tag`, sent
+/// while this rank goes on (in order with this rank's other sends to `to`). A blocking Send
+/// of even a small message may wait until the receiver looks for it.
+void Post(int to, int tag, std::string text);
+/// Waits until every Post of this rank has been delivered.
+void CompletePosts();
 /// Point to point: waits for a message under `tag` from any rank; `from` gets its sender.
 std::string Receive(int tag, int& from);
 /// True when a message under `tag` is waiting (Receive then takes it without waiting).

@@ -137,12 +137,14 @@ std::vector<std::string> DistributedWrapper::Farm(const std::vector<EvaluationJo
       int from = 0;
       const long long j = std::atoll(distributed::Receive(kTagJob, from).c_str());
       if (j < 0) break;
-      const std::string reply =
+      std::string reply =
           Frame(static_cast<std::size_t>(j), EvaluateOne(jobs, static_cast<std::size_t>(j)));
-      distributed::Send(0, kTagResult, reply);
       bytes_sent_ += static_cast<long long>(reply.size());
       ++messages_sent_;
+      // posted: rank 0 takes it between its own episodes, this rank goes on with the next
+      distributed::Post(0, kTagResult, std::move(reply));
     }
+    distributed::CompletePosts();
   } else {
     std::size_t next = 0, sent = 0, received = 0;
     bool failed = false;
