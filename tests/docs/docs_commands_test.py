@@ -173,6 +173,9 @@ COMMANDS = {
          "tests/robot3d/data/chain7.urdf morphologies/hexapod.urdf models/scout.urdf", AS,
          "build/bin/robot3d_bare_ode_benchmark --repeat 1 --duration 0.2 morphologies/caterpillar.urdf "
          "morphologies/hexapod.urdf models/scout.urdf"),
+        ("perf record -F 2000 -o perf.data -- build/bin/evorof run experiments/caterpillar_cpg.toml "
+         "--out /tmp/cat --quiet", SKIP, "a profile (perf, root): by hand"),
+        ("perf report -i perf.data --no-children --sort dso,sym", SKIP, "reads the profile above"),
         ("build/bin/render_benchmark --benchmark_filter='BM_RenderMorphology|BM_RenderFrame'", SKIP, BENCHMARK),
         ("build/bin/render_benchmark --benchmark_filter='BM_RunWithVideo20s|BM_Video20s/0'", SKIP, BENCHMARK),
     ],
