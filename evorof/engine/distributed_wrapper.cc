@@ -149,7 +149,7 @@ std::vector<std::string> DistributedWrapper::Farm(const std::vector<EvaluationJo
     std::size_t next = 0, sent = 0, received = 0;
     bool failed = false;
     auto hand_out = [&](int to) {
-      distributed::Send(to, kTagJob, std::to_string(next++));
+      distributed::Post(to, kTagJob, std::to_string(next++));
       ++sent;
       ++messages_sent_;
     };
@@ -183,9 +183,10 @@ std::vector<std::string> DistributedWrapper::Farm(const std::vector<EvaluationJo
       }
     }
     for (int w = 1; w < ranks; ++w) {
-      distributed::Send(w, kTagJob, "-1");
+      distributed::Post(w, kTagJob, "-1");
       ++messages_sent_;
     }
+    distributed::CompletePosts();
   }
   // every rank gets every record
   std::string all;
