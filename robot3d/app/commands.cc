@@ -325,15 +325,22 @@ int Run(const RunSettings& s, bool bench) {
   const double minutes = state.time() / 60.0;
   std::int64_t collisions = 0;
   for (std::size_t k = 0; k < n; ++k) collisions += state.collisions(static_cast<int>(k));
-  const Model& model = robots[0].model;
+  // the counts of the world: the sums over its robots (robots[k] has each one's own)
+  std::size_t modules = 0, links = 0, bodies = 0, joints = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    modules += robots[k].model.modules.size();
+    links += robots[k].model.links.size();
+    bodies += robots[k].model.bodies.size();
+    joints += robots[k].model.joints.size();
+  }
   nlohmann::ordered_json summary;
   summary["command"] = bench ? "bench" : "run";
   summary["morphology"] = s.morphologies[0];
-  summary["robot"] = model.name;
-  summary["modules"] = model.modules.size();
-  summary["links"] = model.links.size();
-  summary["bodies"] = model.bodies.size();
-  summary["joints"] = model.joints.size();
+  summary["robot"] = robots[0].model.name;
+  summary["modules"] = modules;
+  summary["links"] = links;
+  summary["bodies"] = bodies;
+  summary["joints"] = joints;
   summary["controller"] = s.controller;
   summary["dt"] = s.dt;
   summary["iterations"] = s.iterations;
@@ -357,6 +364,8 @@ int Run(const RunSettings& s, bool bench) {
     nlohmann::ordered_json r;
     r["morphology"] = s.morphologies[k];
     r["robot"] = robots[k].model.name;
+    r["modules"] = robots[k].model.modules.size();
+    r["bodies"] = robots[k].model.bodies.size();
     r["displacement"] = displacement(k);
     r["distance_m"] = robots[k].path;
     r["collisions"] = c;

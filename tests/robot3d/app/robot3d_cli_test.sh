@@ -127,6 +127,9 @@ d = json.loads(open(sys.argv[1]).read().strip().splitlines()[-1])
 r = d["robots"]
 assert d["controller"] == "wheels" and len(r) == 2, d
 assert [x["robot"] for x in r] == ["scout", "activewheel"], r
+# the world's counts are the sums of the robots'
+assert d["modules"] == r[0]["modules"] + r[1]["modules"] and d["bodies"] == r[0]["bodies"] + r[1]["bodies"], d
+assert d["robot"] == "scout" and d["bodies"] > r[0]["bodies"], d
 assert r[0]["collisions"] == 1 and r[1]["collisions"] == 1 and d["collisions"] == 2, r
 assert abs(d["collisions_per_min"] - 2 / (4 / 60)) < 1e-6, d
 assert r[1]["displacement"][0] < -0.1, r  # the heavier Active Wheel pushes the Scout back
