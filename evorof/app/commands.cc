@@ -212,8 +212,15 @@ int RunCommand(const RunOptions& options) {
           summary.ToJson(seed).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) +
           "\n");
     if (summary.stop_reason == "interrupted") {
-      if (rank == 0 && directory)
+      const bool resumable =
+          directory && std::filesystem::is_regular_file(directory->path() + "/checkpoint.json");
+      if (rank == 0 && resumable)
         std::fprintf(stderr, "evorof: interrupted; `evorof run --resume %s` continues the run\n",
+                     directory->path().c_str());
+      else if (rank == 0 && directory)
+        std::fprintf(stderr,
+                     "evorof: interrupted; %s cannot be resumed (its environment's episodes "
+                     "carry on from one another)\n",
                      directory->path().c_str());
       return InterruptedExitCode();
     }

@@ -130,5 +130,16 @@ expect_error "--resume" "$evorof" run experiments/xor.toml --resume "$tmp/xor-b"
 check "[ ! -e '$tmp/online/checkpoint.json' ]" "an on-line organism run wrote a checkpoint"
 rm -f "$tmp/online/summary.json"
 expect_error "checkpoint" "$evorof" run --resume "$tmp/online"
+# interrupted, such a run says it cannot be resumed (not how to resume it)
+"$evorof" run experiments/caterpillar_cpg.toml --set stop.max_generations=1000 \
+  --set environment.mode='"on-line"' --out "$tmp/online-term" --quiet >/dev/null 2>"$tmp/online-term.err" &
+pid=$!
+for _ in $(seq 1 600); do grep -q "generation 1:" "$tmp/online-term/log.txt" 2>/dev/null && break; sleep 0.02; done
+kill -TERM $pid 2>/dev/null
+wait $pid
+rc=$?
+check "[ $rc -eq 143 ]" "an on-line run ended by SIGTERM exited $rc, not 143"
+check "grep -q 'cannot be resumed' '$tmp/online-term.err'" \
+  "an interrupted on-line run does not say it cannot be resumed: $(tail -1 "$tmp/online-term.err")"
 
 exit $fail
