@@ -83,9 +83,7 @@ void AreaDownsampleRgba(const std::uint8_t* source, int width, int height, Image
       const std::uint8_t* b = a + stride;
       std::uint8_t* o = out + static_cast<std::size_t>(y) * out_width * 3;
       for (int x = 0; x < out_width; ++x, a += 8, b += 8, o += 3) {
-        o[0] = static_cast<std::uint8_t>((a[0] + a[4] + b[0] + b[4] + 2) >> 2);
-        o[1] = static_cast<std::uint8_t>((a[1] + a[5] + b[1] + b[5] + 2) >> 2);
-        o[2] = static_cast<std::uint8_t>((a[2] + a[6] + b[2] + b[6] + 2) >> 2);
+        for (int c = 0; c < 3; ++c) o[c] = static_cast<std::uint8_t>(AreaMean2x(a, b, c));
       }
     }
     return;
@@ -100,14 +98,12 @@ void AreaDownsampleRgba(const std::uint8_t* source, int width, int height, Image
       std::uint8_t* o1 = o0 + static_cast<std::size_t>(out_width) * 3;
       for (int bx = 0; bx < out_width / 2; ++bx, r0 += 12, r1 += 12, r2 += 12, o0 += 6, o1 += 6) {
         for (int c = 0; c < 3; ++c) {
-          // columns first: (2 p0 + p1) and (p1 + 2 p2) per source row
-          const unsigned a0 = 2 * r0[c] + r0[4 + c], b0 = r0[4 + c] + 2 * r0[8 + c];
-          const unsigned a1 = 2 * r1[c] + r1[4 + c], b1 = r1[4 + c] + 2 * r1[8 + c];
-          const unsigned a2 = 2 * r2[c] + r2[4 + c], b2 = r2[4 + c] + 2 * r2[8 + c];
-          o0[c] = static_cast<std::uint8_t>((2 * a0 + a1 + 4) / 9);
-          o0[3 + c] = static_cast<std::uint8_t>((2 * b0 + b1 + 4) / 9);
-          o1[c] = static_cast<std::uint8_t>((a1 + 2 * a2 + 4) / 9);
-          o1[3 + c] = static_cast<std::uint8_t>((b1 + 2 * b2 + 4) / 9);
+          unsigned p[4];
+          AreaMean15x(r0, r1, r2, c, p);
+          o0[c] = static_cast<std::uint8_t>(p[0]);
+          o0[3 + c] = static_cast<std::uint8_t>(p[1]);
+          o1[c] = static_cast<std::uint8_t>(p[2]);
+          o1[3 + c] = static_cast<std::uint8_t>(p[3]);
         }
       }
     }

@@ -81,6 +81,25 @@ struct RgbaFrame {
   ImageSize size;  ///< the frame's size once averaged down, at most width x height
 };
 
+/// The exact kernels of AreaDownsampleRgba on RGBA8 rows (alpha ignored), channel `c`:
+/// the rounded mean of the 2x2 pixels at a (upper row) and b (the row below) for 2x ...
+inline unsigned AreaMean2x(const std::uint8_t* a, const std::uint8_t* b, int c) {
+  return (a[c] + a[4 + c] + b[c] + b[4 + c] + 2u) >> 2;
+}
+/// ... and for 1.5x the 2x2 output pixels (top left, top right, bottom left, bottom right)
+/// of the 3x3 pixels at r0, r1, r2, axis weights (2, 1) and (1, 2) over 3.
+inline void AreaMean15x(const std::uint8_t* r0, const std::uint8_t* r1, const std::uint8_t* r2,
+                        int c, unsigned (&p)[4]) {
+  // columns first: (2 p0 + p1) and (p1 + 2 p2) per source row
+  const unsigned a0 = 2u * r0[c] + r0[4 + c], b0 = r0[4 + c] + 2u * r0[8 + c];
+  const unsigned a1 = 2u * r1[c] + r1[4 + c], b1 = r1[4 + c] + 2u * r1[8 + c];
+  const unsigned a2 = 2u * r2[c] + r2[4 + c], b2 = r2[4 + c] + 2u * r2[8 + c];
+  p[0] = (2 * a0 + a1 + 4) / 9;
+  p[1] = (2 * b0 + b1 + 4) / 9;
+  p[2] = (a1 + 2 * a2 + 4) / 9;
+  p[3] = (b1 + 2 * b2 + 4) / 9;
+}
+
 /// True when a drawing of `source` averages down to `target` by 1x, 1.5x or 2x on both axes,
 /// the factors with exact integer kernels (and fast paths in AreaDownsampleRgba and
 /// DownsampleToYuv420); rows 0..k of the result then come from source rows 0..k*factor only.

@@ -123,7 +123,7 @@ void DownsampleToYuv420(const RgbaFrame& frame, std::uint8_t* yuv, Image& rgb,
   } else if (frame.width == width) {
     ConvertPixels<4>(source, width, height, planes);
   } else if (frame.width == 2 * width) {
-    // each output pixel the rounded mean of a 2x2 source block, as AreaDownsampleRgba
+    // each output pixel the rounded mean of a 2x2 source block (AreaDownsampleRgba's kernel)
     for (int y = 0; y < height; y += 2) {
       const std::uint8_t* r0 = source + static_cast<std::size_t>(2 * y) * stride;
       const std::uint8_t* r1 = r0 + stride;
@@ -131,29 +131,25 @@ void DownsampleToYuv420(const RgbaFrame& frame, std::uint8_t* yuv, Image& rgb,
       const std::uint8_t* r3 = r2 + stride;
       for (int x = 0; x < width; x += 2, r0 += 16, r1 += 16, r2 += 16, r3 += 16) {
         for (int c = 0; c < 3; ++c) {
-          p[0][c] = (r0[c] + r0[4 + c] + r1[c] + r1[4 + c] + 2) >> 2;
-          p[1][c] = (r0[8 + c] + r0[12 + c] + r1[8 + c] + r1[12 + c] + 2) >> 2;
-          p[2][c] = (r2[c] + r2[4 + c] + r3[c] + r3[4 + c] + 2) >> 2;
-          p[3][c] = (r2[8 + c] + r2[12 + c] + r3[8 + c] + r3[12 + c] + 2) >> 2;
+          p[0][c] = AreaMean2x(r0, r1, c);
+          p[1][c] = AreaMean2x(r0 + 8, r1 + 8, c);
+          p[2][c] = AreaMean2x(r2, r3, c);
+          p[3][c] = AreaMean2x(r2 + 8, r3 + 8, c);
         }
         StoreBlock(planes, width, x, y, p);
       }
     }
   } else {
-    // 1.5x: every 3x3 source block gives one 2x2 output block, axis weights (2, 1), (1, 2) / 3
+    // 1.5x: every 3x3 source block gives one 2x2 output block (AreaDownsampleRgba's kernel)
     for (int y = 0; y < height; y += 2) {
       const std::uint8_t* r0 = source + static_cast<std::size_t>(3 * (y / 2)) * stride;
       const std::uint8_t* r1 = r0 + stride;
       const std::uint8_t* r2 = r1 + stride;
       for (int x = 0; x < width; x += 2, r0 += 12, r1 += 12, r2 += 12) {
         for (int c = 0; c < 3; ++c) {
-          const unsigned a0 = 2 * r0[c] + r0[4 + c], b0 = r0[4 + c] + 2 * r0[8 + c];
-          const unsigned a1 = 2 * r1[c] + r1[4 + c], b1 = r1[4 + c] + 2 * r1[8 + c];
-          const unsigned a2 = 2 * r2[c] + r2[4 + c], b2 = r2[4 + c] + 2 * r2[8 + c];
-          p[0][c] = (2 * a0 + a1 + 4) / 9;
-          p[1][c] = (2 * b0 + b1 + 4) / 9;
-          p[2][c] = (a1 + 2 * a2 + 4) / 9;
-          p[3][c] = (b1 + 2 * b2 + 4) / 9;
+          unsigned q[4];
+          AreaMean15x(r0, r1, r2, c, q);
+          for (int k = 0; k < 4; ++k) p[k][c] = q[k];
         }
         StoreBlock(planes, width, x, y, p);
       }
