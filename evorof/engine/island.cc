@@ -149,7 +149,7 @@ bool Island::Accept(std::size_t k, double fitness, bool success) {
     best_revised_ = true;
     return true;
   }
-  if (best_.controller && !(ind.fitness > best_.fitness)) return false;
+  if (best_.controller && !BestBefore(ind, best_, selection_->best_evaluations())) return false;
   best_ = ind.Copy();
   best_.reevaluation = false;
   best_changed_ = true;
@@ -169,8 +169,13 @@ void Island::Merge() {
   pending_.clear();
   if (best_revised_ && !population_.empty()) {
     // the best's mean fell: a member may now rank above it
-    const Individual& top = *Ranked(population_).front();
-    if (top.fitness > best_.fitness) best_ = top.Copy();
+    const int evaluations = selection_->best_evaluations();
+    const Individual* top = &population_.front();
+    for (const Individual& member : population_)
+      if (BestBefore(member, *top, evaluations) ||
+          (!BestBefore(*top, member, evaluations) && member.id < top->id))
+        top = &member;
+    if (BestBefore(*top, best_, evaluations)) best_ = top->Copy();
     best_changed_ = true;
   }
   best_revised_ = false;

@@ -28,6 +28,12 @@ Individual MakeChild(const Individual& first, const Individual* second, Rng& rng
   return child;
 }
 
+bool BestBefore(const Individual& a, const Individual& b, int evaluations) {
+  const int ea = std::min(a.evaluations, evaluations), eb = std::min(b.evaluations, evaluations);
+  if (ea != eb) return ea > eb;
+  return a.fitness > b.fitness;
+}
+
 std::vector<const Individual*> Ranked(const std::vector<Individual>& population) {
   std::vector<const Individual*> ranked;
   for (const Individual& i : population) ranked.push_back(&i);
@@ -95,10 +101,12 @@ class TournamentSelection : public Selection {
       : tournament_size_(o.tournament_size),
         mating_(o.mating),
         offspring_(o.offspring),
-        reevaluation_(o.reevaluation) {}
+        reevaluation_(o.reevaluation),
+        best_evaluations_(reevaluation_ > 0 ? o.best_evaluations : 1) {}
 
   std::string name() const override { return "tournament"; }
   bool generational() const override { return false; }
+  int best_evaluations() const override { return best_evaluations_; }
 
   std::vector<Individual> Breed(const std::vector<Individual>& population,
                                 BreedContext& context) override {
@@ -165,6 +173,7 @@ class TournamentSelection : public Selection {
   bool mating_;
   int offspring_;
   double reevaluation_;
+  int best_evaluations_;
 };
 
 }  // namespace

@@ -9,7 +9,8 @@
 //   tournament-selected parent (two with mating), mutated and evaluated; a
 //   child replaces the worst member when it is fitter. With `reevaluation` > 0,
 //   a step may instead evaluate a tournament-selected member once more, whose
-//   fitness becomes the mean of its evaluations (noisy, on-line evaluations).
+//   fitness becomes the mean of its evaluations (noisy, on-line evaluations), and
+//   the island's best can be required to have `best_evaluations` of them.
 
 #include <cstdint>
 #include <memory>
@@ -46,6 +47,7 @@ struct TournamentOptions {
   bool mating = false;
   int offspring = 1;
   double reevaluation = 0.0;
+  int best_evaluations = 1;
   template <class Visitor>
   void Fields(Visitor& v) {
     v.Integer("tournament_size", tournament_size, 1, 1000000,
@@ -58,6 +60,10 @@ struct TournamentOptions {
     v.Number("reevaluation", reevaluation, 0.0, 1.0,
              "chance that an offspring slot re-evaluates a tournament-selected member instead "
              "of a new child; the member's fitness becomes the mean of its evaluations");
+    v.Integer("best_evaluations", best_evaluations, 1, 1000000,
+              "with `reevaluation`: the island's best (reported, written to best/, replayed) "
+              "is the best by mean among the members evaluated at least this often; a member "
+              "evaluated fewer times ranks below every one that was");
   }
 };
 
@@ -83,7 +89,13 @@ class Selection {
                                         BreedContext& context) = 0;
   /// Puts the evaluated `offspring` into `population`.
   virtual void Merge(std::vector<Individual>& population, std::vector<Individual> offspring) = 0;
+  /// Evaluations a member needs before it can be the island's best (BestBefore).
+  virtual int best_evaluations() const { return 1; }
 };
+
+/// True when `a` is a better choice of the island's best than `b`: a member evaluated at
+/// least `evaluations` times before one evaluated fewer times, else the fitter.
+bool BestBefore(const Individual& a, const Individual& b, int evaluations);
 
 /// The scheme called `name` ("generational", "tournament") with its keys read
 /// from `config` (the [selection] table). Throws evorof::Error otherwise.

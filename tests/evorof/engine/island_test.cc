@@ -216,6 +216,46 @@ TEST(IslandTest, ReevaluationAveragesAMembersEvaluationsAndRevisesTheBest) {
   EXPECT_EQ(island.best()->id, 3u);
 }
 
+TEST(IslandTest, TheBestNeedsBestEvaluationsEvaluationsToOutrankOnceLuckyMembers) {
+  Island island(0, 4, Scheme("tournament", 4, "reevaluation = 1.0\nbest_evaluations = 2"));
+  island.Initialize(VectorEvolvable(3), 7);
+  for (std::size_t k = 0; k < 4; ++k) island.Accept(k, static_cast<double>(k), false);
+  island.Merge();
+  // nobody has two evaluations yet: the fittest leads
+  ASSERT_EQ(island.best()->id, 3u);
+  std::int64_t generation = 1;
+  // re-evaluates member `id` at `fitness`; the others come up and keep their mean
+  auto again = [&](std::uint64_t id, double fitness) {
+    for (int s = 0; s < 200; ++s) {
+      island.Breed(9, generation++, true);
+      ASSERT_TRUE(island.pending()[0].reevaluation);
+      if (island.pending()[0].id == id) {
+        island.Accept(0, fitness, false);
+        island.Merge();
+        return;
+      }
+      // the others are left at one evaluation: this slot is dropped
+      island.pending().clear();
+      island.Merge();
+    }
+    FAIL() << "member " << id << " never re-evaluated";
+  };
+  // member 1, evaluated twice at 1, outranks member 3's single 3
+  again(1, 1.0);
+  EXPECT_EQ(island.best()->id, 1u);
+  EXPECT_EQ(island.best()->evaluations, 2);
+  EXPECT_DOUBLE_EQ(island.best()->fitness, 1.0);
+  // member 3 evaluated twice at a mean of 2.5 takes the lead back
+  again(3, 2.0);
+  EXPECT_EQ(island.best()->id, 3u);
+  EXPECT_DOUBLE_EQ(island.best()->fitness, 2.5);
+  // without re-evaluation the key changes nothing: the fittest single evaluation leads
+  Island plain(0, 4, Scheme("tournament", 4, "best_evaluations = 5"));
+  plain.Initialize(VectorEvolvable(3), 7);
+  for (std::size_t k = 0; k < 4; ++k) plain.Accept(k, static_cast<double>(k), false);
+  EXPECT_EQ(plain.best()->id, 3u);
+}
+
 TEST(IslandTest, ReevaluationChanceIsTheShareOfSlots) {
   Island island(0, 10, Scheme("tournament", 10, "reevaluation = 0.25"));
   island.Initialize(VectorEvolvable(3), 7);
