@@ -127,9 +127,11 @@ int RunCommand(const RunOptions& options) {
   // (under mpirun -np 1 too: its log then has the wrapper's times)
   if (distributed::Joined() && !carries_state) {
     DistributedWrapper::Mode mode = DistributedWrapper::Mode::kEvaluations;
+    // auto: static shares where they are even (every rank owns islands, or episodes of
+    // several agents in blocks sized to the ranks' speeds), the farm for the rest
     if (experiment.distribution == "islands" ||
-        (experiment.distribution == "auto" && experiment.wrapper->agents() == 1 &&
-         experiment.settings.islands >= ranks))
+        (experiment.distribution == "auto" &&
+         (experiment.wrapper->agents() > 1 || experiment.settings.islands >= ranks)))
       mode = DistributedWrapper::Mode::kIslands;
     experiment.wrapper = std::make_unique<DistributedWrapper>(std::move(experiment.wrapper), mode,
                                                               experiment.settings.islands);

@@ -1,12 +1,15 @@
 #include "evorof/engine/distributed_wrapper.h"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <optional>
 #include <stdexcept>
 
 #include "evorof/common/log.h"
 #include "evorof/engine/distributed.h"
+#include "evorof/genome/text_format.h"
 #include "evorof/wrapper/parallel_plain_wrapper.h"
 
 namespace evorof {
@@ -201,6 +204,49 @@ std::vector<std::string> DistributedWrapper::Farm(const std::vector<EvaluationJo
   return outcomes;
 }
 
+std::vector<int> DistributedWrapper::SharedOwners(const std::vector<EvaluationJob>& jobs,
+                                                  const std::vector<double>& speeds) {
+  // the jobs of no one island, numbered in job order, cut into one block per rank: rank r's
+  // block in proportion to its speed (equal until every rank has been measured)
+  const int ranks = static_cast<int>(speeds.size());
+  if (ranks < 1) throw std::logic_error("DistributedWrapper::SharedOwners: no ranks");
+  std::size_t shared = 0;
+  for (const EvaluationJob& job : jobs) shared += job.island < 0 ? 1 : 0;
+  std::vector<double> weight(speeds.size(), 1.0);
+  if (std::all_of(speeds.begin(), speeds.end(), [](double v) { return v > 0 && std::isfinite(v); }))
+    weight = speeds;
+  double total = 0.0;
+  for (double w : weight) total += w;
+  std::vector<std::size_t> end(static_cast<std::size_t>(ranks));
+  double sum = 0.0;
+  for (int r = 0; r < ranks; ++r) {
+    sum += weight[static_cast<std::size_t>(r)];
+    end[static_cast<std::size_t>(r)] =
+        r + 1 == ranks
+            ? shared
+            : static_cast<std::size_t>(std::llround(static_cast<double>(shared) * sum / total));
+  }
+  std::vector<int> owners(jobs.size(), -1);
+  std::size_t m = 0;
+  int r = 0;
+  for (std::size_t j = 0; j < jobs.size(); ++j) {
+    if (jobs[j].island >= 0) continue;
+    while (r + 1 < ranks && m >= end[static_cast<std::size_t>(r)]) ++r;
+    owners[j] = r;
+    ++m;
+  }
+  return owners;
+}
+
+void DistributedWrapper::UpdateSpeed(int rank, int ranks, double episodes, double seconds) {
+  if (static_cast<int>(speed_.size()) != ranks) speed_.assign(static_cast<std::size_t>(ranks), 0.0);
+  if (!(episodes > 0) || !(seconds > 0) || !std::isfinite(seconds)) return;
+  // episodes per second, smoothed over the batches
+  double& v = speed_[static_cast<std::size_t>(rank)];
+  const double now = episodes / seconds;
+  v = v > 0 ? 0.5 * (v + now) : now;
+}
+
 void DistributedWrapper::Close() {
   Logger("wrapper")->info(
       "{}: {} batches, {} episodes evaluated here in {:.6f} s, {:.6f} s in the wrapper in all; "
@@ -220,19 +266,27 @@ std::vector<EpisodeRecords> DistributedWrapper::Evaluate(const std::vector<Evalu
   const int ranks = distributed::Size(), rank = distributed::Rank();
   ++batches_;
   if (mode_ == Mode::kEvaluations) return Decode(Farm(jobs));
-  // islands: this rank's episodes, in job order, in one batch (its own workers share them)
+  // islands: this rank's episodes, in job order, in one batch (its own workers share them);
+  // episodes of no one island (several agents) in blocks sized to the ranks' speeds
+  if (static_cast<int>(speed_.size()) != ranks) speed_.assign(static_cast<std::size_t>(ranks), 0.0);
+  const std::vector<int> owners = SharedOwners(jobs, speed_);
   std::vector<std::size_t> mine;
   std::vector<EvaluationJob> own;
   for (std::size_t j = 0; j < jobs.size(); ++j) {
-    const int owner = jobs[j].island >= 0 ? Owner(jobs[j].island, islands_, ranks)
-                                          : static_cast<int>(j % static_cast<std::size_t>(ranks));
+    const int owner = jobs[j].island >= 0 ? Owner(jobs[j].island, islands_, ranks) : owners[j];
     if (owner != rank) continue;
     mine.push_back(j);
     own.push_back(jobs[j]);
   }
   std::string text;
+  double own_s = 0.0;
   if (!own.empty()) {
     const double evaluation_start = Now();
+    struct OwnTime {
+      double start;
+      double& total;
+      ~OwnTime() { total = Now() - start; }
+    } own_time{evaluation_start, own_s};
     episodes_ += static_cast<long long>(own.size());
     struct Evaluating {
       double start;
@@ -257,11 +311,21 @@ std::vector<EpisodeRecords> DistributedWrapper::Evaluate(const std::vector<Evalu
       }
     }
   }
+  // first line: this rank's episodes and their time, for the next batch's shares
+  text.insert(0, std::to_string(own.size()) + ' ' + FormatExact(own_s) + '\n');
   const std::vector<std::string> parts = distributed::AllGather(text);
   bytes_sent_ += static_cast<long long>(text.size());
   ++messages_sent_;
   std::vector<std::string> outcomes(jobs.size(), kSkipped);
-  for (const std::string& part : parts) Unframe(part, outcomes);
+  for (std::size_t r = 0; r < parts.size(); ++r) {
+    std::size_t at = 0;
+    const std::string head = NextLine(parts[r], at);
+    char* end = nullptr;
+    const double episodes = std::strtod(head.c_str(), &end);
+    const double seconds = std::strtod(end, nullptr);
+    UpdateSpeed(static_cast<int>(r), ranks, episodes, seconds);
+    Unframe(parts[r].substr(at), outcomes);
+  }
   return Decode(outcomes);
 }
 

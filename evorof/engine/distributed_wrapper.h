@@ -10,7 +10,10 @@
 //
 // "islands": the episodes of island i are evaluated by rank i * ranks / islands
 // (each rank owns a block of islands; its own wrapper may fork workers), then
-// every rank gathers the records of all (one MPI_Allgatherv per batch).
+// every rank gathers the records of all (one MPI_Allgatherv per batch). Episodes
+// of several agents (one controller from every island) are cut into one block
+// per rank, in job order, each in proportion to the episodes per second that
+// rank managed so far (unequal cores or hosts get unequal shares).
 // "evaluations": rank 0 hands out episodes one at a time to the ranks that are
 // free (evaluating some itself between their answers when there are at most 4
 // ranks), then broadcasts the records.
@@ -36,6 +39,11 @@ class DistributedWrapper : public Wrapper {
   Environment* environment() override { return local_->environment(); }
   void Close() override;
 
+  /// `islands`: the rank of every job of no one island (-1 for the others): contiguous
+  /// blocks in job order, one per rank (speeds.size() ranks), sized in proportion to
+  /// `speeds`, the ranks' episodes per second (equal blocks unless all are above 0).
+  static std::vector<int> SharedOwners(const std::vector<EvaluationJob>& jobs,
+                                       const std::vector<double>& speeds);
   /// The rank that owns island `island` of `islands` among `ranks`.
   static int Owner(int island, int islands, int ranks);
   /// Bytes sent between ranks by this wrapper so far (this rank's share), and messages.
@@ -46,6 +54,8 @@ class DistributedWrapper : public Wrapper {
   /// The outcome of job `j` as text: its records, or the error that stopped it.
   std::string EvaluateOne(const std::vector<EvaluationJob>& jobs, std::size_t j);
   std::vector<std::string> Farm(const std::vector<EvaluationJob>& jobs);
+  /// Takes in what rank `rank` evaluated in the last batch (episodes, seconds).
+  void UpdateSpeed(int rank, int ranks, double episodes, double seconds);
 
   std::unique_ptr<Wrapper> local_;
   Mode mode_;
@@ -56,6 +66,7 @@ class DistributedWrapper : public Wrapper {
   long long episodes_ = 0;     ///< evaluated on this rank
   double evaluating_s_ = 0.0;  ///< in the local wrapper
   double wrapper_s_ = 0.0;     ///< in Evaluate, communication and waiting included
+  std::vector<double> speed_;  ///< `islands`: every rank's episodes per second (0: unknown)
 };
 
 }  // namespace evorof

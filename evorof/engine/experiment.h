@@ -51,9 +51,10 @@ struct RunSettings {
              "starts from (docs/run-directory.md)");
     v.Choice("distribution", distribution, {"auto", "islands", "evaluations"},
              "under `mpirun` (docs/distributed.md): `islands` each rank evaluates the episodes of "
-             "its own block of islands; `evaluations` rank 0 hands out episodes to the ranks "
-             "that are free; `auto` islands when there are at least as many islands as ranks "
-             "and one agent per episode, else evaluations; the results are the same");
+             "its own block of islands (episodes of several agents: a block of them sized to "
+             "its speed); `evaluations` rank 0 hands out episodes to the ranks that are free; "
+             "`auto` islands when episodes have several agents or there are at least as many "
+             "islands as ranks, else evaluations; the results are the same");
   }
 };
 

@@ -185,11 +185,10 @@ std::unique_ptr<Selection> MakeSelection(const std::string& name, ConfigSection&
   // a key above what the population allows names the key
   auto at_most = [&](const char* key, int value, int max) {
     if (value > max)
-      throw Error(config.Location(key),
-                  "value " + std::to_string(value) + " is out of range [" +
-                      std::to_string(key == std::string("elites") ? 0 : 1) + ", " +
-                      std::to_string(max) + "] for a population of " +
-                      std::to_string(population_size));
+      throw Error(config.Location(key), "value " + std::to_string(value) + " is out of range [" +
+                                            std::to_string(key == std::string("elites") ? 0 : 1) +
+                                            ", " + std::to_string(max) + "] for a population of " +
+                                            std::to_string(population_size));
   };
   if (name == "generational") {
     GenerationalOptions o;

@@ -75,7 +75,7 @@ struct BreedContext {
   std::int64_t generation = 0;  ///< the generation the offspring are born in
   bool structural = true;
   std::uint64_t* next_id = nullptr;  ///< the island's birth counter
-  std::int64_t births = 0;  ///< births (offspring slots) so far in this generation
+  std::int64_t births = 0;           ///< births (offspring slots) so far in this generation
 };
 
 class Selection {

@@ -111,5 +111,31 @@ TEST(DistributedWrapperTest, EachRankOwnsABlockOfIslands) {
   EXPECT_THROW(DistributedWrapper::Owner(4, 4, 2), std::logic_error);
 }
 
+TEST(DistributedWrapperTest, EpisodesOfSeveralAgentsGoInBlocksSizedToTheRanksSpeeds) {
+  // ten episodes of no one island between two of island 0 (which SharedOwners leaves out)
+  std::vector<EvaluationJob> jobs;
+  for (int k = 0; k < 12; ++k)
+    jobs.push_back({{nullptr, nullptr}, 100u + k, k == 3 || k == 8 ? 0 : -1});
+  auto blocks = [&](const std::vector<double>& speeds) {
+    std::vector<int> shared;
+    const std::vector<int> owners = DistributedWrapper::SharedOwners(jobs, speeds);
+    EXPECT_EQ(owners[3], -1);
+    EXPECT_EQ(owners[8], -1);
+    for (std::size_t j = 0; j < jobs.size(); ++j)
+      if (jobs[j].island < 0) shared.push_back(owners[j]);
+    return shared;
+  };
+  // equal speeds (or one still unknown): equal blocks, in job order
+  EXPECT_EQ(blocks({2.0, 2.0}), (std::vector<int>{0, 0, 0, 0, 0, 1, 1, 1, 1, 1}));
+  EXPECT_EQ(blocks({0.0, 5.0}), (std::vector<int>{0, 0, 0, 0, 0, 1, 1, 1, 1, 1}));
+  // rank 1 three times as fast: 10 / 4 = 2.5, rounded to 3, for rank 0
+  EXPECT_EQ(blocks({1.0, 3.0}), (std::vector<int>{0, 0, 0, 1, 1, 1, 1, 1, 1, 1}));
+  // three ranks, the middle one twice as fast: 2.5 -> 3, 7.5 -> 8
+  EXPECT_EQ(blocks({1.0, 2.0, 1.0}), (std::vector<int>{0, 0, 0, 1, 1, 1, 1, 1, 2, 2}));
+  // one rank: all of them
+  EXPECT_EQ(blocks({7.0}), std::vector<int>(10, 0));
+  EXPECT_THROW(DistributedWrapper::SharedOwners(jobs, {}), std::logic_error);
+}
+
 }  // namespace
 }  // namespace evorof
