@@ -22,7 +22,8 @@ const std::vector<std::string> kMetrics = {
 // `controller` drives the robot of `world` for `seconds` from where it is, scored after
 // `unscored_s`; a fresh brain (the controller's state is its own, the robot's is the world's)
 DriveReport DriveController(wheeled::WheeledWorld& world, Evolvable& controller, double cell_m,
-                            double unscored_s, double seconds, wheeled::Trace* trace) {
+                            double collision_factor, double unscored_s, double seconds,
+                            wheeled::Trace* trace) {
   const std::unique_ptr<Brain> brain = controller.MakeBrain();
   const double tick = world.tick_s();
   const long ticks = std::max(1L, std::lround(seconds / tick));
@@ -73,8 +74,8 @@ DriveReport DriveController(wheeled::WheeledWorld& world, Evolvable& controller,
   r.straightness = straight / scored;
   r.clearance = clear / scored;
   r.collisions = state.collisions(0) - collisions_before;
-  // every collision event halves what the drive earned (docs/applications.md)
-  r.fitness *= std::pow(0.5, static_cast<double>(r.collisions));
+  // every collision event takes its share of what the drive earned (docs/applications.md)
+  if (r.collisions > 0) r.fitness *= std::pow(collision_factor, static_cast<double>(r.collisions));
   r.minutes = static_cast<double>(t) * tick / 60.0;
   r.diverged = state.diverged();
   return r;
@@ -128,7 +129,8 @@ std::vector<std::string> CollisionAvoidanceEnvironment::metric_names() const { r
 
 DriveReport CollisionAvoidanceEnvironment::Drive(Evolvable& controller, double unscored_s,
                                                  double seconds, wheeled::Trace* trace) {
-  return DriveController(*world_, controller, settings_.replay.cell_m, unscored_s, seconds, trace);
+  return DriveController(*world_, controller, settings_.replay.cell_m, settings_.collision_factor,
+                         unscored_s, seconds, trace);
 }
 
 EpisodeRecord CollisionAvoidanceEnvironment::RunEpisode(Evolvable& controller, std::uint64_t seed) {
@@ -258,8 +260,9 @@ nlohmann::json CollisionAvoidanceEnvironment::Replay(std::span<Evolvable* const>
     const robot3d::GroundPose start = world.RandomFreePose(0, rng);
     world.Place({&start, 1});
     if (k == 0 && request.before_first) request.before_first(world);
-    const DriveReport d = DriveController(world, controller, settings_.replay.cell_m, 0.0, seconds,
-                                          k == 0 ? request.first_trace : nullptr);
+    const DriveReport d =
+        DriveController(world, controller, settings_.replay.cell_m, settings_.collision_factor, 0.0,
+                        seconds, k == 0 ? request.first_trace : nullptr);
     if (k == 0) world.set_observer(nullptr);
     collisions += d.collisions;
     minutes += d.minutes;

@@ -35,6 +35,7 @@ struct CollisionAvoidanceSettings {
   double evaluation_s = 8.0;
   double recovery_s = 2.0;
   int starts = 1;
+  double collision_factor = 0.5;
   wheeled::ReplaySettings replay;
   wheeled::WheeledWorldSettings world;
   std::int64_t seed = 1;
@@ -54,6 +55,9 @@ struct CollisionAvoidanceSettings {
     v.Integer("starts", starts, 1, 1000,
               "off-line: drives of `evaluation_s` from as many random start poses per evaluation "
               "(its fitness and metrics: their means; collisions: their sum)");
+    v.Number("collision_factor", collision_factor, 0.0, 1.0,
+             "every collision event of a drive multiplies its fitness by this (0: a drive with a "
+             "collision scores nothing)");
     replay.Fields(v);
     world.Fields(v);
     v.Integer("seed", seed, 0, std::numeric_limits<std::int64_t>::max(),

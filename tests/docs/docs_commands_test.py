@@ -111,7 +111,7 @@ COMMANDS = {
     "docs/distributed.md": [
         ("mpirun -np 4 build/bin/evorof run experiments/xor.toml --set evolution.islands=8 --out runs/xor-mpi",
          SKIP, MPI),
-        ("tools/mpi_scaling experiments/caterpillar_cpg.toml --ranks 1,2 --repeats 3 --set stop.max_generations=8 "
+        ("tools/mpi_scaling experiments/caterpillar_cpg.toml --ranks 1,2 --repeats 5 --set stop.max_generations=8 "
          "--set evolution.population=40 --set selection.offspring=40", RUN,
          "--repeats 1 --set stop.max_generations=2"),
         ("mpirun --hostfile hosts.txt -np 32 build/bin/evorof run experiments/caterpillar_cpg.toml --out /shared/runs/cat",
