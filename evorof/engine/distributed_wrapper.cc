@@ -238,11 +238,10 @@ std::vector<int> DistributedWrapper::SharedOwners(const std::vector<EvaluationJo
   return owners;
 }
 
-void DistributedWrapper::UpdateSpeed(int rank, int ranks, double episodes, double seconds) {
-  if (static_cast<int>(speed_.size()) != ranks) speed_.assign(static_cast<std::size_t>(ranks), 0.0);
-  if (!(episodes > 0) || !(seconds > 0) || !std::isfinite(seconds)) return;
+void DistributedWrapper::UpdateSpeed(std::size_t rank, double episodes, double seconds) {
+  if (rank >= speed_.size() || !(episodes > 0) || !(seconds > 0) || !std::isfinite(seconds)) return;
   // episodes per second, smoothed over the batches
-  double& v = speed_[static_cast<std::size_t>(rank)];
+  double& v = speed_[rank];
   const double now = episodes / seconds;
   v = v > 0 ? 0.5 * (v + now) : now;
 }
@@ -279,14 +278,9 @@ std::vector<EpisodeRecords> DistributedWrapper::Evaluate(const std::vector<Evalu
     own.push_back(jobs[j]);
   }
   std::string text;
-  double own_s = 0.0;
+  const double evaluating_before = evaluating_s_;
   if (!own.empty()) {
     const double evaluation_start = Now();
-    struct OwnTime {
-      double start;
-      double& total;
-      ~OwnTime() { total = Now() - start; }
-    } own_time{evaluation_start, own_s};
     episodes_ += static_cast<long long>(own.size());
     struct Evaluating {
       double start;
@@ -312,7 +306,8 @@ std::vector<EpisodeRecords> DistributedWrapper::Evaluate(const std::vector<Evalu
     }
   }
   // first line: this rank's episodes and their time, for the next batch's shares
-  text.insert(0, std::to_string(own.size()) + ' ' + FormatExact(own_s) + '\n');
+  text.insert(
+      0, std::to_string(own.size()) + ' ' + FormatExact(evaluating_s_ - evaluating_before) + '\n');
   const std::vector<std::string> parts = distributed::AllGather(text);
   bytes_sent_ += static_cast<long long>(text.size());
   ++messages_sent_;
@@ -323,7 +318,7 @@ std::vector<EpisodeRecords> DistributedWrapper::Evaluate(const std::vector<Evalu
     char* end = nullptr;
     const double episodes = std::strtod(head.c_str(), &end);
     const double seconds = std::strtod(end, nullptr);
-    UpdateSpeed(static_cast<int>(r), ranks, episodes, seconds);
+    UpdateSpeed(r, episodes, seconds);
     Unframe(parts[r].substr(at), outcomes);
   }
   return Decode(outcomes);

@@ -55,7 +55,7 @@ class DistributedWrapper : public Wrapper {
   std::string EvaluateOne(const std::vector<EvaluationJob>& jobs, std::size_t j);
   std::vector<std::string> Farm(const std::vector<EvaluationJob>& jobs);
   /// Takes in what rank `rank` evaluated in the last batch (episodes, seconds).
-  void UpdateSpeed(int rank, int ranks, double episodes, double seconds);
+  void UpdateSpeed(std::size_t rank, double episodes, double seconds);
 
   std::unique_ptr<Wrapper> local_;
   Mode mode_;
