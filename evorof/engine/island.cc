@@ -170,12 +170,12 @@ void Island::Merge() {
   if (best_revised_ && !population_.empty()) {
     // the best's mean fell: a member may now rank above it
     const int evaluations = selection_->best_evaluations();
-    const Individual* top = &population_.front();
-    for (const Individual& member : population_)
-      if (BestBefore(member, *top, evaluations) ||
-          (!BestBefore(*top, member, evaluations) && member.id < top->id))
-        top = &member;
-    if (BestBefore(*top, best_, evaluations)) best_ = top->Copy();
+    // the first by BestBefore, the earliest birth among equals
+    const Individual& top = *std::min_element(
+        population_.begin(), population_.end(), [&](const Individual& a, const Individual& b) {
+          return BestBefore(a, b, evaluations) || (!BestBefore(b, a, evaluations) && a.id < b.id);
+        });
+    if (BestBefore(top, best_, evaluations)) best_ = top.Copy();
     best_changed_ = true;
   }
   best_revised_ = false;

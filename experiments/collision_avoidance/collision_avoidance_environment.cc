@@ -75,7 +75,7 @@ DriveReport DriveController(wheeled::WheeledWorld& world, Evolvable& controller,
   r.clearance = clear / scored;
   r.collisions = state.collisions(0) - collisions_before;
   // every collision event takes its share of what the drive earned (docs/applications.md)
-  if (r.collisions > 0) r.fitness *= std::pow(collision_factor, static_cast<double>(r.collisions));
+  r.fitness *= std::pow(collision_factor, static_cast<double>(r.collisions));
   r.minutes = static_cast<double>(t) * tick / 60.0;
   r.diverged = state.diverged();
   return r;
