@@ -58,6 +58,19 @@ void SayHowToResume(const std::string& directory, int ranks) {
   sigaction(SIGINT, &action, nullptr);
 }
 
+// "islands 0-3", "island 4" or "no island"
+std::string OwnedIslands(int islands, int rank, int ranks) {
+  int first = -1, last = -1;
+  for (int i = 0; i < islands; ++i) {
+    if (IslandOwner(i, islands, ranks) != rank) continue;
+    if (first < 0) first = i;
+    last = i;
+  }
+  if (first < 0) return "no island";
+  if (first == last) return "island " + std::to_string(first);
+  return "islands " + std::to_string(first) + "-" + std::to_string(last);
+}
+
 }  // namespace
 
 int RunCommand(const RunOptions& options) {
@@ -69,8 +82,8 @@ int RunCommand(const RunOptions& options) {
                 "--seed, --out, --set or --force");
   if (!resume && options.experiment.empty())
     throw Error(SourceLocation{"run", 0, ""}, "give an experiment file or --resume DIR");
-  // under mpirun every rank runs the same engine; rank 0 alone writes the run directory
-  // (docs/distributed.md)
+  // under mpirun every rank runs the engine (its own islands, or all of them); rank 0 alone
+  // writes the run directory (docs/distributed.md)
   const int rank = distributed::Rank(), ranks = distributed::Size();
   // Ctrl-C and SIGTERM stop a run of one process at the end of a generation, resumable (over
   // MPI ranks the launcher ends the job; --resume continues it from its checkpoint)
@@ -124,17 +137,22 @@ int RunCommand(const RunOptions& options) {
                 "this environment's episodes carry on from one another: they run in one "
                 "process, not over " +
                     std::to_string(ranks) + " MPI ranks");
-  // (under mpirun -np 1 too: its log then has the wrapper's times)
-  if (distributed::Joined() && !carries_state) {
-    DistributedWrapper::Mode mode = DistributedWrapper::Mode::kEvaluations;
-    // auto: static shares where they are even (every rank owns islands, or episodes of
-    // several agents in blocks sized to the ranks' speeds), the farm for the rest
-    if (experiment.distribution == "islands" ||
-        (experiment.distribution == "auto" &&
-         (experiment.wrapper->agents() > 1 || experiment.settings.islands >= ranks)))
-      mode = DistributedWrapper::Mode::kIslands;
-    experiment.wrapper = std::make_unique<DistributedWrapper>(std::move(experiment.wrapper), mode,
-                                                              experiment.settings.islands);
+  // auto: static shares where they are even (every rank owns islands, or episodes of
+  // several agents in blocks sized to the ranks' speeds), the farm for the rest
+  const bool by_islands =
+      experiment.distribution == "islands" ||
+      (experiment.distribution == "auto" &&
+       (experiment.wrapper->agents() > 1 || experiment.settings.islands >= ranks));
+  // islands of one agent each: every rank runs only the islands it owns (the engine's
+  // SpreadIslands, below); otherwise every rank runs the whole engine and this wrapper
+  // spreads the episodes (under mpirun -np 1 too: its log then has the wrapper's times)
+  const bool spread_islands =
+      distributed::Joined() && !carries_state && by_islands && experiment.wrapper->agents() == 1;
+  if (distributed::Joined() && !carries_state && !spread_islands) {
+    experiment.wrapper = std::make_unique<DistributedWrapper>(
+        std::move(experiment.wrapper),
+        by_islands ? DistributedWrapper::Mode::kIslands : DistributedWrapper::Mode::kEvaluations,
+        experiment.settings.islands);
   }
   std::string out = resume ? options.resume : options.out;
   if (out.empty() && rank == 0) {
@@ -177,6 +195,19 @@ int RunCommand(const RunOptions& options) {
 
     Engine engine(experiment.settings, std::move(experiment.selections), *experiment.wrapper,
                   *experiment.prototype, directory ? &*directory : nullptr);
+    if (spread_islands) {
+      RankGroup group;
+      group.rank = rank;
+      group.size = ranks;
+      group.name = distributed::Describe();
+      group.all_gather = [](const std::string& text) { return distributed::AllGather(text); };
+      group.gather = [](const std::string& text) { return distributed::Gather(text); };
+      group.broadcast = [](const std::string& text) { return distributed::Broadcast(text); };
+      group.error_is_collective = [] { distributed::SetErrorsCollective(true); };
+      engine.SpreadIslands(std::move(group), FactoryLoader());
+      Logger("engine")->info("islands over {} ranks: this rank owns {}", ranks,
+                             OwnedIslands(experiment.settings.islands, rank, ranks));
+    }
     if (resume) engine.Resume(std::move(checkpoint), FactoryLoader());
     auto last_line = std::chrono::steady_clock::now() - std::chrono::hours(1);
     auto print = [](const GenerationStats& stats) {

@@ -241,9 +241,9 @@ void Post(int to, int tag, std::string text) {
   DropDelivered();
   posted.push_back({MPI_REQUEST_NULL, std::move(text)});
   Posted& p = posted.back();
-  Check(MPI_Isend(p.text.data(), Count(p.text.size()), MPI_CHAR, to, tag, MPI_COMM_WORLD,
-                  &p.request),
-        "send");
+  Check(
+      MPI_Isend(p.text.data(), Count(p.text.size()), MPI_CHAR, to, tag, MPI_COMM_WORLD, &p.request),
+      "send");
 #else
   (void)to;
   (void)tag;

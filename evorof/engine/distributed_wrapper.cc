@@ -9,6 +9,7 @@
 
 #include "evorof/common/log.h"
 #include "evorof/engine/distributed.h"
+#include "evorof/engine/engine.h"
 #include "evorof/genome/text_format.h"
 #include "evorof/wrapper/parallel_plain_wrapper.h"
 
@@ -110,12 +111,6 @@ DistributedWrapper::DistributedWrapper(std::unique_ptr<Wrapper> local, Mode mode
 std::string DistributedWrapper::description() const {
   return local_->description() + " over " + std::to_string(distributed::Size()) + " ranks (" +
          (mode_ == Mode::kIslands ? "islands" : "evaluations") + ")";
-}
-
-int DistributedWrapper::Owner(int island, int islands, int ranks) {
-  if (islands <= 0 || ranks <= 0 || island < 0 || island >= islands)
-    throw std::logic_error("DistributedWrapper::Owner: bad arguments");
-  return static_cast<int>(static_cast<long long>(island) * ranks / islands);
 }
 
 std::string DistributedWrapper::EvaluateOne(const std::vector<EvaluationJob>& jobs, std::size_t j) {
@@ -272,7 +267,8 @@ std::vector<EpisodeRecords> DistributedWrapper::Evaluate(const std::vector<Evalu
   std::vector<std::size_t> mine;
   std::vector<EvaluationJob> own;
   for (std::size_t j = 0; j < jobs.size(); ++j) {
-    const int owner = jobs[j].island >= 0 ? Owner(jobs[j].island, islands_, ranks) : owners[j];
+    const int owner =
+        jobs[j].island >= 0 ? IslandOwner(jobs[j].island, islands_, ranks) : owners[j];
     if (owner != rank) continue;
     mine.push_back(j);
     own.push_back(jobs[j]);

@@ -8,12 +8,13 @@
 // migrations and champion tests with them) and the records are those of one
 // process: the results do not depend on the number of ranks.
 //
-// "islands": the episodes of island i are evaluated by rank i * ranks / islands
-// (each rank owns a block of islands; its own wrapper may fork workers), then
-// every rank gathers the records of all (one MPI_Allgatherv per batch). Episodes
-// of several agents (one controller from every island) are cut into one block
-// per rank, in job order, each in proportion to the episodes per second that
-// rank managed so far (unequal cores or hosts get unequal shares).
+// "islands": the episodes of island i are evaluated by rank IslandOwner(i) (its
+// own wrapper may fork workers), then every rank gathers the records of all (one
+// MPI_Allgatherv per batch). Episodes of several agents (one controller from every
+// island) are cut into one block per rank, in job order, each in proportion to the
+// episodes per second that rank managed so far (unequal cores or hosts get unequal
+// shares). (`evorof run` with islands of one agent each does not use this wrapper:
+// there each rank runs only its own islands, Engine::SpreadIslands.)
 // "evaluations": rank 0 hands out episodes one at a time to the ranks that are
 // free (evaluating some itself between their answers when there are at most 4
 // ranks), then broadcasts the records.
@@ -44,8 +45,6 @@ class DistributedWrapper : public Wrapper {
   /// `speeds`, the ranks' episodes per second (equal blocks unless all are above 0).
   static std::vector<int> SharedOwners(const std::vector<EvaluationJob>& jobs,
                                        const std::vector<double>& speeds);
-  /// The rank that owns island `island` of `islands` among `ranks`.
-  static int Owner(int island, int islands, int ranks);
   /// Bytes sent between ranks by this wrapper so far (this rank's share), and messages.
   long long bytes_sent() const { return bytes_sent_; }
   long long messages_sent() const { return messages_sent_; }

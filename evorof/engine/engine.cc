@@ -3,14 +3,80 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <optional>
+#include <sstream>
 #include <stdexcept>
 
 #include "evorof/common/error.h"
 #include "evorof/common/interrupt.h"
 #include "evorof/common/log.h"
+#include "evorof/common/options.h"
+#include "evorof/wrapper/parallel_plain_wrapper.h"
 
 namespace evorof {
+namespace {
+
+// Messages between the ranks of spread islands: frames "<tag> <bytes>\n<text>", one after
+// another (texts of any bytes: genomes, island texts, records).
+void AppendFrame(std::string& out, const std::string& tag, const std::string& text) {
+  out.append(tag).append(" ").append(std::to_string(text.size())).append("\n").append(text);
+}
+
+struct Frame {
+  std::string tag;
+  std::string text;
+};
+
+std::vector<Frame> ReadFrames(const std::string& message) {
+  std::vector<Frame> frames;
+  std::size_t at = 0;
+  while (at < message.size()) {
+    const std::size_t end = message.find('\n', at);
+    const std::size_t space = end == std::string::npos ? end : message.rfind(' ', end);
+    if (end == std::string::npos || space == std::string::npos || space < at)
+      throw std::runtime_error("Engine: a malformed message between ranks");
+    const unsigned long long bytes = std::strtoull(message.c_str() + space + 1, nullptr, 10);
+    if (bytes > message.size() - end - 1)
+      throw std::runtime_error("Engine: a truncated message between ranks");
+    frames.push_back({message.substr(at, space - at), message.substr(end + 1, bytes)});
+    at = end + 1 + bytes;
+  }
+  return frames;
+}
+
+// a row of fitness.csv but its evaluation number and metrics (rank 0 numbers the rows)
+std::string EncodeRow(const EvaluationRow& row) {
+  std::string text = "row " + std::to_string(row.generation) + ' ' + std::to_string(row.island) +
+                     ' ' + std::to_string(row.individual) + ' ';
+  text.append(row.parents.empty() ? "-" : row.parents)
+      .append(" ")
+      .append(OptionNumber(row.fitness))
+      .append(" ")
+      .append(std::to_string(row.genome_size));
+  return text;
+}
+
+EvaluationRow DecodeRow(const std::string& text) {
+  std::istringstream in(text);
+  std::string word, parents, fitness;
+  EvaluationRow row;
+  if (!(in >> word >> row.generation >> row.island >> row.individual >> parents >> fitness >>
+        row.genome_size) ||
+      word != "row")
+    throw std::runtime_error("Engine: a malformed row between ranks");
+  row.parents = parents == "-" ? "" : parents;
+  row.fitness = std::strtod(fitness.c_str(), nullptr);
+  return row;
+}
+
+}  // namespace
+
+int IslandOwner(int island, int islands, int ranks) {
+  if (islands <= 0 || ranks <= 0 || island < 0 || island >= islands)
+    throw std::logic_error("IslandOwner: bad arguments");
+  return static_cast<int>(static_cast<long long>(island) * ranks / islands);
+}
 
 nlohmann::json RunSummary::ToJson(std::uint64_t seed) const {
   nlohmann::json j;
@@ -55,6 +121,47 @@ Engine::Engine(EngineSettings settings, std::vector<std::unique_ptr<Selection>> 
     islands_.emplace_back(static_cast<int>(i), settings_.population, std::move(selections[i]));
 }
 
+void Engine::SpreadIslands(RankGroup group, ControllerLoader load) {
+  if (wrapper_.agents() != 1)
+    throw std::logic_error("Engine::SpreadIslands: for environments of one agent");
+  if (group.size < 1 || group.rank < 0 || group.rank >= group.size || !group.all_gather ||
+      !group.gather || !group.broadcast)
+    throw std::logic_error("Engine::SpreadIslands: an incomplete rank group");
+  group_ = std::move(group);
+  // every exchange counted and timed (the log's last line)
+  auto timed = [this](std::function<std::vector<std::string>(const std::string&)> f) {
+    return [this, f](const std::string& text) {
+      const auto start = std::chrono::steady_clock::now();
+      std::vector<std::string> all = f(text);
+      exchange_s_ +=
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      bytes_sent_ += static_cast<long long>(text.size());
+      ++messages_;
+      return all;
+    };
+  };
+  group_.all_gather = timed(group_.all_gather);
+  group_.gather = timed(group_.gather);
+  auto broadcast = group_.broadcast;
+  group_.broadcast = [this, broadcast](const std::string& text) {
+    const auto start = std::chrono::steady_clock::now();
+    std::string root = broadcast(text);
+    exchange_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (group_.rank == 0) bytes_sent_ += static_cast<long long>(text.size());
+    ++messages_;
+    return root;
+  };
+  load_ = std::move(load);
+  spread_ = true;
+  shared_.assign(islands_.size(), IslandState{});
+  remote_best_.clear();
+  remote_best_.resize(islands_.size());
+}
+
+bool Engine::Owns(int island) const {
+  return !spread_ || IslandOwner(island, settings_.islands, group_.size) == group_.rank;
+}
+
 const Individual* Engine::best(int island) const {
   return islands_.at(static_cast<std::size_t>(island)).best();
 }
@@ -73,9 +180,26 @@ std::vector<EvaluationJob> Engine::Jobs(std::int64_t evaluations,
   const int agents = wrapper_.agents();
   if (agents == 1) {
     // every island's offspring, in island order, cut to the remaining budget
+    std::int64_t allowed = budget;
+    if (spread_) {
+      // this rank's islands: after those of the ranks before it
+      std::int64_t own = 0;
+      for (const Island& island : islands_)
+        if (Owns(island.index())) own += static_cast<std::int64_t>(island.Unevaluated().size());
+      const std::vector<std::string> counts = group_.all_gather(std::to_string(own));
+      std::int64_t before = 0, all = 0;
+      for (std::size_t r = 0; r < counts.size(); ++r) {
+        const std::int64_t n = std::atoll(counts[r].c_str());
+        if (static_cast<int>(r) < group_.rank) before += n;
+        all += n;
+      }
+      allowed = std::max<std::int64_t>(0, budget - before);
+      batch_jobs_ = std::min(all, budget);
+    }
     for (Island& island : islands_) {
+      if (!Owns(island.index())) continue;
       for (std::size_t k : island.Unevaluated()) {
-        if (static_cast<std::int64_t>(jobs.size()) >= budget) break;
+        if (static_cast<std::int64_t>(jobs.size()) >= allowed) break;
         const Individual& ind = island.pending()[k];
         jobs.push_back({{ind.controller.get()},
                         StreamSeed(settings_.seed, island.index(), ind.generation, ind.id,
@@ -123,7 +247,18 @@ std::vector<bool> Engine::EvaluatePending(RunSummary& summary, bool& stop) {
   const std::vector<EvaluationJob> jobs = Jobs(summary.evaluations, slots);
   std::vector<EpisodeRecords> records;
   std::optional<Error> failure;
+  const auto evaluation_start = std::chrono::steady_clock::now();
+  struct Account {  // the time in the wrapper, also when it throws
+    std::chrono::steady_clock::time_point start;
+    double& total;
+    ~Account() {
+      total += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    }
+  };
+  ++batches_;
+  episodes_ += static_cast<long long>(jobs.size());
   try {
+    Account account{evaluation_start, evaluating_s_};
     records = wrapper_.Evaluate(jobs);
   } catch (const EvaluationError& e) {
     // keep the episodes that finished before the failure, in job order
@@ -137,17 +272,33 @@ std::vector<bool> Engine::EvaluatePending(RunSummary& summary, bool& stop) {
   const bool needs_success = environment && environment->has_success_criterion();
   const bool has_champion_test = environment && environment->has_champion_test();
   const std::int64_t evaluations_before = summary.evaluations;
+  const BestSoFar best_before{summary.best_fitness, summary.best_island, summary.best_genome_size};
+  // spread islands: the episodes of this rank the islands take in (those before the batch's
+  // first solving episode or failure, over all ranks in job order)
+  std::size_t take = records.size();
+  BatchPlan plan;
+  if (spread_) {
+    plan = PlanBatch(records, slots, failure.has_value(), failure ? failure->what() : "",
+                     needs_success, has_champion_test);
+    take = plan.take;
+  }
+  // spread islands, ranks but 0: what rank 0 writes of this rank's episodes
+  const bool share_rows = spread_ && group_.rank != 0;
+  std::string rows, champion;
 
-  for (std::size_t j = 0; j < records.size() && !stop; ++j) {
+  for (std::size_t j = 0; j < take && !stop; ++j) {
     if (records[j].size() != jobs[j].controllers.size())
       throw std::logic_error("Engine: an episode returned " + std::to_string(records[j].size()) +
                              " records for " + std::to_string(jobs[j].controllers.size()) +
                              " agents");
-    if (environment) environment->EpisodeFinished(generation_, records[j]);
+    if (environment && !share_rows) environment->EpisodeFinished(generation_, records[j]);
     for (std::size_t a = 0; a < records[j].size() && !stop; ++a) {
       const Slot slot = slots[j][a];
       const EpisodeRecord& record = records[j][a];
-      if (slot.index < 0 || !record.took_part) continue;
+      if (slot.index < 0 || !record.took_part) {
+        if (share_rows) AppendFrame(rows, "episode", ParallelPlainWrapper::EncodeRecord(record));
+        continue;
+      }
       const int island_index = slot.island;
       const std::size_t k = static_cast<std::size_t>(slot.index);
       Island& island = islands_[static_cast<std::size_t>(island_index)];
@@ -159,7 +310,7 @@ std::vector<bool> Engine::EvaluatePending(RunSummary& summary, bool& stop) {
       fitness = ind.fitness;
       ++summary.evaluations;
 
-      if (directory_) {
+      if (directory_ || share_rows) {
         EvaluationRow row;
         row.evaluation = summary.evaluations;
         row.generation = ind.generation;
@@ -172,7 +323,9 @@ std::vector<bool> Engine::EvaluatePending(RunSummary& summary, bool& stop) {
         row.fitness = fitness;
         row.genome_size = ind.controller->size();
         row.metrics = &record.metrics;
-        directory_->AppendEvaluation(row);
+        if (directory_) directory_->AppendEvaluation(row);
+        if (share_rows)
+          AppendFrame(rows, EncodeRow(row), ParallelPlainWrapper::EncodeRecord(record));
       }
       if (has_champion_test && fitness >= settings_.fitness_threshold)
         island.KeepCandidate(ind, settings_.champion_tests);
@@ -192,19 +345,62 @@ std::vector<bool> Engine::EvaluatePending(RunSummary& summary, bool& stop) {
                             {"fitness", fitness},
                             {"genome_size", ind.controller->size()}};
         if (directory_) directory_->WriteChampion(ind.controller->Serialize());
-        Logger("engine")->info("solved at evaluation {} (island {}, individual {}, fitness {})",
-                               summary.evaluations, island_index, ind.id, fitness);
+        if (share_rows) champion = ind.controller->Serialize();
         stop = true;
-      } else if (summary.evaluations >= settings_.max_evaluations) {
+      } else if (!spread_ && summary.evaluations >= settings_.max_evaluations) {
         summary.stop_reason = "max_evaluations";
         stop = true;
       }
     }
   }
+  std::vector<bool> merged(islands_.size(), false);
+  if (spread_) {
+    // the batch of all ranks: its count, its stop, then the islands that take in offspring
+    const std::int64_t own_evaluations = summary.evaluations - evaluations_before;
+    summary.evaluations = evaluations_before + plan.evaluations;
+    if (plan.solved) {
+      summary.solved = true;
+      summary.solved_at_evaluation = summary.evaluations;
+      summary.stop_reason = "fitness_threshold";
+      stop = true;
+    } else if (summary.evaluations >= settings_.max_evaluations) {
+      summary.stop_reason = "max_evaluations";
+      stop = true;
+    }
+    if (!failure && !plan.error.empty()) failure.emplace(Error(plan.error));
+    if (!failure && !stop && batch_jobs_ > 0 && plan.evaluations == 0) {
+      summary.stop_reason = "no_agents";
+      stop = true;
+      Logger("engine")->warn("no agent took part in the last episodes: the run stops");
+    }
+    if (!failure && !stop) {
+      for (std::size_t i = 0; i < islands_.size(); ++i) {
+        if (!Owns(static_cast<int>(i)) || !islands_[i].ready()) continue;
+        islands_[i].Merge();
+        merged[i] = true;
+      }
+    }
+    ShareBatch(summary, merged, rows, own_evaluations, evaluations_before, best_before, champion);
+    if (directory_) directory_->Flush();
+    if (summary.solved)
+      Logger("engine")->info("solved at evaluation {} (island {}, individual {}, fitness {})",
+                             summary.solved_at_evaluation, summary.solution.value("island", -1),
+                             summary.solution.value("individual", std::uint64_t{0}),
+                             summary.solution.value("fitness", 0.0));
+    if (failure) {
+      if (group_.error_is_collective) group_.error_is_collective();
+      throw *failure;
+    }
+    return merged;
+  }
   if (directory_) directory_->Flush();
+  if (summary.solved && summary.solved_at_evaluation > evaluations_before)
+    Logger("engine")->info("solved at evaluation {} (island {}, individual {}, fitness {})",
+                           summary.solved_at_evaluation, summary.solution.value("island", -1),
+                           summary.solution.value("individual", std::uint64_t{0}),
+                           summary.solution.value("fitness", 0.0));
   WriteBest();  // an improvement is on disk at once, not only at the end of its generation
   if (failure) throw *failure;
-  std::vector<bool> merged(islands_.size(), false);
   if (stop) return merged;
   if (!jobs.empty() && summary.evaluations == evaluations_before) {
     // no agent took part: nothing can evolve any more
@@ -222,10 +418,249 @@ std::vector<bool> Engine::EvaluatePending(RunSummary& summary, bool& stop) {
   return merged;
 }
 
+Engine::BatchPlan Engine::PlanBatch(const std::vector<EpisodeRecords>& records,
+                                    const std::vector<std::vector<Slot>>& slots, bool failed,
+                                    const std::string& error, bool needs_success,
+                                    bool has_champion_test) {
+  // this rank's episodes: the first that would solve the task, and the evaluations
+  long long solve = -1, counted = 0, counted_to_solve = 0;
+  for (std::size_t j = 0; j < records.size() && solve < 0; ++j) {
+    for (std::size_t a = 0; a < records[j].size() && a < slots[j].size(); ++a) {
+      const Slot slot = slots[j][a];
+      const EpisodeRecord& record = records[j][a];
+      if (slot.index < 0 || !record.took_part) continue;
+      ++counted;
+      const Island& island = islands_[static_cast<std::size_t>(slot.island)];
+      const std::size_t k = static_cast<std::size_t>(slot.index);
+      const double fitness = island.AcceptedFitness(
+          k,
+          settings_.fitness(record) -
+              settings_.size_penalty * static_cast<double>(island.pending()[k].controller->size()));
+      if (fitness >= settings_.fitness_threshold && (!needs_success || record.success) &&
+          !has_champion_test) {
+        solve = static_cast<long long>(j);
+        counted_to_solve = counted;
+        break;
+      }
+    }
+  }
+  std::string line = std::to_string(records.size()) + ' ' + std::to_string(solve) + ' ' +
+                     std::to_string(counted) + ' ' + std::to_string(counted_to_solve) + ' ' +
+                     (failed ? "1 " : "0 ");
+  for (char c : error) line.push_back(c == '\n' ? ' ' : c);
+  const std::vector<std::string> parts = group_.all_gather(line);
+  // in rank order (job order): everything up to the first solving episode or failure
+  BatchPlan plan;
+  bool ended = false;
+  for (std::size_t r = 0; r < parts.size(); ++r) {
+    std::istringstream in(parts[r]);
+    long long usable = 0, first = -1, n = 0, n_to_first = 0;
+    int rank_failed = 0;
+    if (!(in >> usable >> first >> n >> n_to_first >> rank_failed))
+      throw std::runtime_error("Engine: a malformed batch message from rank " + std::to_string(r));
+    std::string rank_error;
+    std::getline(in >> std::ws, rank_error);
+    long long take = 0;
+    if (!ended) {
+      if (first >= 0) {
+        take = first + 1;
+        plan.evaluations += n_to_first;
+        plan.solved = true;
+        ended = true;
+      } else {
+        take = usable;
+        plan.evaluations += n;
+      }
+      if (rank_failed) ended = true;
+    }
+    if (rank_failed && plan.error.empty())
+      plan.error = rank_error.empty() ? "an evaluation failed" : rank_error;
+    if (static_cast<int>(r) == group_.rank) plan.take = static_cast<std::size_t>(take);
+  }
+  return plan;
+}
+
+void Engine::ShareBatch(RunSummary& summary, std::vector<bool>& merged, const std::string& rows,
+                        std::int64_t own_evaluations, std::int64_t evaluations_before,
+                        const BestSoFar& best_before, const std::string& champion) {
+  // to every rank: this rank's best of the run so far, its solution, its islands' states
+  std::string light = OptionNumber(summary.best_fitness) + ' ' +
+                      std::to_string(summary.best_island) + ' ' +
+                      std::to_string(summary.best_genome_size) + '\n';
+  // to rank 0: this rank's episodes and rows, its islands' new best members, the solution
+  std::string heavy = rows;
+  for (Island& island : islands_) {
+    const int i = island.index();
+    if (!Owns(i)) continue;
+    const auto [mean, best] = MeanAndBest(island.population());
+    const std::size_t u = static_cast<std::size_t>(i);
+    light.append("island ").append(std::to_string(i)).append(merged[u] ? " 1 " : " 0 ");
+    light.append(island.GenerationFull() ? "1 " : "0 ").append(OptionNumber(mean));
+    light.append(" ").append(OptionNumber(best)).append("\n");
+    if (group_.rank != 0 && island.TakeBestChanged()) {
+      std::vector<Individual> one;
+      one.push_back(island.best()->Copy());
+      AppendFrame(heavy, "best " + std::to_string(i), SerializeMembers(one));
+      AppendFrame(heavy, "genome " + std::to_string(i), island.best()->controller->Serialize());
+    }
+  }
+  if (!summary.solution.is_null() && summary.solved_at_evaluation > evaluations_before)
+    light.append("solution ").append(summary.solution.dump()).append("\n");
+  if (!champion.empty()) AppendFrame(heavy, "champion", champion);
+
+  const std::vector<std::string> parts = group_.gather(heavy);
+  const std::vector<std::string> lights = group_.all_gather(light);
+
+  Environment* environment = wrapper_.environment();
+  bool changed = false;
+  if (group_.rank == 0) {
+    // every rank's episodes and rows after rank 0's own, in rank order (job order)
+    std::int64_t evaluation = evaluations_before + own_evaluations;
+    const std::string source = "rank message";
+    for (std::size_t r = 1; r < parts.size(); ++r) {
+      for (const Frame& frame : ReadFrames(parts[r])) {
+        const int island = frame.tag.rfind("best ", 0) == 0 || frame.tag.rfind("genome ", 0) == 0
+                               ? std::atoi(frame.tag.c_str() + frame.tag.find(' ') + 1)
+                               : -1;
+        if (frame.tag == "episode" || frame.tag.rfind("row ", 0) == 0) {
+          const EpisodeRecord record = ParallelPlainWrapper::DecodeRecord(frame.text);
+          if (environment) environment->EpisodeFinished(generation_, {record});
+          if (frame.tag == "episode" || !directory_) continue;
+          EvaluationRow row = DecodeRow(frame.tag);
+          row.evaluation = ++evaluation;
+          row.metrics = &record.metrics;
+          directory_->AppendEvaluation(row);
+        } else if (frame.tag.rfind("best ", 0) == 0) {
+          std::vector<Individual> one = DeserializeMembers(frame.text, source, load_);
+          if (one.size() != 1 || island < 0 || island >= settings_.islands)
+            throw std::runtime_error("Engine: a malformed best member from rank " +
+                                     std::to_string(r));
+          remote_best_.at(static_cast<std::size_t>(island)) = std::move(one[0]);
+        } else if (frame.tag.rfind("genome ", 0) == 0) {
+          if (directory_) directory_->WriteBest(island, frame.text);
+          changed = true;
+        } else if (frame.tag == "champion") {
+          if (directory_) directory_->WriteChampion(frame.text);
+        }
+      }
+    }
+    for (Island& island : islands_) {
+      if (!Owns(island.index()) || !island.TakeBestChanged()) continue;
+      if (directory_) directory_->WriteBest(island.index(), island.best()->controller->Serialize());
+      changed = true;
+    }
+  }
+  // the run's best: the first strictly better in rank order, as one process finds it
+  summary.best_fitness = best_before.fitness;
+  summary.best_island = best_before.island;
+  summary.best_genome_size = best_before.genome_size;
+  for (std::size_t r = 0; r < lights.size(); ++r) {
+    std::istringstream in(lights[r]);
+    std::string fitness, line;
+    int island = -1;
+    std::size_t size = 0;
+    if (!(in >> fitness >> island >> size))
+      throw std::runtime_error("Engine: a malformed batch message from rank " + std::to_string(r));
+    const double f = std::strtod(fitness.c_str(), nullptr);
+    if (f > summary.best_fitness) {
+      summary.best_fitness = f;
+      summary.best_island = island;
+      summary.best_genome_size = size;
+    }
+    std::getline(in, line);
+    while (std::getline(in, line)) {
+      if (line.rfind("solution ", 0) == 0) {
+        summary.solution = nlohmann::json::parse(line.substr(9));
+        continue;
+      }
+      std::istringstream fields(line);
+      std::string word, mean, best;
+      int i = -1, m = 0, full = 0;
+      if (!(fields >> word >> i >> m >> full >> mean >> best) || word != "island" || i < 0 ||
+          i >= settings_.islands)
+        throw std::runtime_error("Engine: a malformed island state from rank " + std::to_string(r));
+      IslandState& state = shared_[static_cast<std::size_t>(i)];
+      state.merged = m != 0;
+      state.generation_full = full != 0;
+      state.mean = std::strtod(mean.c_str(), nullptr);
+      state.best = std::strtod(best.c_str(), nullptr);
+      merged[static_cast<std::size_t>(i)] = state.merged;
+    }
+  }
+  if (changed && environment && directory_) environment->BestChanged(AllBest(), directory_->path());
+}
+
+std::vector<Evolvable*> Engine::AllBest() const {
+  std::vector<Evolvable*> best;
+  for (const Island& island : islands_) {
+    const std::size_t i = static_cast<std::size_t>(island.index());
+    if (spread_ && !Owns(island.index()))
+      best.push_back(i < remote_best_.size() ? remote_best_[i].controller.get() : nullptr);
+    else
+      best.push_back(island.best() ? island.best()->controller.get() : nullptr);
+  }
+  return best;
+}
+
+void Engine::GatherBest(const std::vector<int>& islands) {
+  std::string text;
+  for (int i : islands) {
+    const Island& island = islands_.at(static_cast<std::size_t>(i));
+    if (!Owns(i) || !island.best()) continue;
+    std::vector<Individual> one;
+    one.push_back(island.best()->Copy());
+    AppendFrame(text, "best " + std::to_string(i), SerializeMembers(one));
+  }
+  const std::vector<std::string> parts = group_.gather(text);
+  for (std::size_t r = 1; r < parts.size(); ++r) {
+    for (const Frame& frame : ReadFrames(parts[r])) {
+      const int island = std::atoi(frame.tag.c_str() + 5);
+      std::vector<Individual> one = DeserializeMembers(frame.text, "rank message", load_);
+      if (one.size() != 1 || island < 0 || island >= settings_.islands)
+        throw std::runtime_error("Engine: a malformed best member from rank " + std::to_string(r));
+      remote_best_.at(static_cast<std::size_t>(island)) = std::move(one[0]);
+    }
+  }
+}
+
+void Engine::MigrateSpread(const std::vector<std::vector<int>>& sources) {
+  // the emigrants of this rank's islands, chosen before any island changes, to every rank
+  std::string text;
+  for (const Island& island : islands_)
+    if (Owns(island.index()))
+      AppendFrame(text, "island " + std::to_string(island.index()),
+                  SerializeMembers(island.Emigrants(settings_.migrants)));
+  const std::vector<std::string> parts = group_.all_gather(text);
+  std::vector<std::string> emigrants(islands_.size());
+  for (const std::string& part : parts) {
+    for (const Frame& frame : ReadFrames(part)) {
+      const int i = std::atoi(frame.tag.c_str() + 7);
+      if (i < 0 || i >= settings_.islands)
+        throw std::runtime_error("Engine: a malformed migration message");
+      emigrants[static_cast<std::size_t>(i)] = frame.text;
+    }
+  }
+  for (std::size_t d = 0; d < islands_.size() && d < sources.size(); ++d) {
+    if (!Owns(static_cast<int>(d))) continue;
+    std::vector<Individual> arriving;
+    for (int i : sources[d]) {
+      std::vector<Individual> list =
+          DeserializeMembers(emigrants.at(static_cast<std::size_t>(i)),
+                             "the emigrants of island " + std::to_string(i), load_);
+      for (Individual& ind : list) arriving.push_back(std::move(ind));
+    }
+    islands_[d].Immigrate(std::move(arriving));
+  }
+}
+
 bool Engine::EndGeneration(std::int64_t generation, RunSummary& summary) {
   Environment* environment = wrapper_.environment();
   if (summary.solved || !environment || !environment->has_champion_test()) return false;
-  // the generation's champions (its best evaluations) face the champion test
+  // the generation's champions (its best evaluations) face the champion test, island by
+  // island, until one passes (spread islands: each rank tests its own islands' champions)
+  nlohmann::json last;  // the details of the last test
+  nlohmann::json solution;
+  std::string champion;
   for (Island& island : islands_) {
     const int i = island.index();
     for (const Individual& candidate : island.TakeCandidates()) {
@@ -237,21 +672,48 @@ bool Engine::EndGeneration(std::int64_t generation, RunSummary& summary) {
       report.details["generation"] = generation;
       report.details["passed"] = report.passed;
       Logger("engine")->info("champion test: {}", report.details.dump());
-      summary.champion_test = report.details;
+      last = report.details;
       if (report.passed) {
-        summary.solved = true;
-        summary.solved_at_evaluation = summary.evaluations;
-        summary.stop_reason = "fitness_threshold";
-        summary.solution = {{"island", i},
-                            {"individual", candidate.id},
-                            {"fitness", candidate.fitness},
-                            {"genome_size", candidate.controller->size()}};
-        if (directory_) directory_->WriteChampion(candidate.controller->Serialize());
-        return true;
+        solution = {{"island", i},
+                    {"individual", candidate.id},
+                    {"fitness", candidate.fitness},
+                    {"genome_size", candidate.controller->size()}};
+        champion = candidate.controller->Serialize();
+        break;
+      }
+    }
+    if (!solution.is_null()) break;
+  }
+  if (spread_) {
+    // in rank order (island order): the tests up to the first that passed
+    std::string text;
+    if (!last.is_null())
+      AppendFrame(text, "test",
+                  last.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
+    if (!solution.is_null()) {
+      AppendFrame(text, "solution", solution.dump());
+      AppendFrame(text, "champion", champion);
+    }
+    const std::vector<std::string> parts = group_.all_gather(text);
+    last = nullptr;
+    solution = nullptr;
+    champion.clear();
+    for (std::size_t r = 0; r < parts.size() && solution.is_null(); ++r) {
+      for (const Frame& frame : ReadFrames(parts[r])) {
+        if (frame.tag == "test") last = nlohmann::json::parse(frame.text);
+        if (frame.tag == "solution") solution = nlohmann::json::parse(frame.text);
+        if (frame.tag == "champion") champion = frame.text;
       }
     }
   }
-  return false;
+  if (!last.is_null()) summary.champion_test = last;
+  if (solution.is_null()) return false;
+  summary.solved = true;
+  summary.solved_at_evaluation = summary.evaluations;
+  summary.stop_reason = "fitness_threshold";
+  summary.solution = solution;
+  if (directory_) directory_->WriteChampion(champion);
+  return true;
 }
 
 std::pair<double, double> MeanAndBest(const std::vector<Individual>& population) {
@@ -273,6 +735,13 @@ GenerationStats Engine::Stats(std::int64_t generation, const RunSummary& summary
   stats.evaluations = summary.evaluations;
   stats.best = summary.best_fitness;
   for (const Island& island : islands_) {
+    if (spread_ && !Owns(island.index())) {
+      // another rank's island: as its last batch left it
+      const IslandState& state = shared_[static_cast<std::size_t>(island.index())];
+      stats.island_mean.push_back(state.mean);
+      stats.island_best.push_back(state.best);
+      continue;
+    }
     const auto [mean, best] = MeanAndBest(island.population());
     stats.island_mean.push_back(mean);
     stats.island_best.push_back(best);
@@ -283,7 +752,8 @@ GenerationStats Engine::Stats(std::int64_t generation, const RunSummary& summary
 }
 
 void Engine::WriteBest() {
-  if (!directory_) return;
+  // spread islands: every batch's ShareBatch writes the new best genomes
+  if (!directory_ || spread_) return;
   bool changed = false;
   for (Island& island : islands_) {
     if (!island.TakeBestChanged()) continue;
@@ -308,7 +778,25 @@ nlohmann::json Finite(double v) { return std::isfinite(v) ? nlohmann::json(v) : 
 
 void Engine::WriteCheckpoint(const RunSummary& summary) {
   Environment* environment = wrapper_.environment();
-  if (!directory_ || (environment && !environment->resumable())) return;
+  if (environment && !environment->resumable()) return;
+  nlohmann::json islands = nlohmann::json::array();
+  if (spread_) {
+    // every rank's islands to rank 0, in island order
+    std::string text;
+    for (const Island& island : islands_)
+      if (Owns(island.index()))
+        AppendFrame(text, "island " + std::to_string(island.index()), island.Serialize());
+    const std::vector<std::string> parts = group_.gather(text);
+    if (!directory_) return;
+    std::vector<std::string> texts(islands_.size());
+    for (const std::string& part : parts)
+      for (const Frame& frame : ReadFrames(part))
+        texts.at(static_cast<std::size_t>(std::atoi(frame.tag.c_str() + 7))) = frame.text;
+    for (const std::string& t : texts) islands.push_back(t);
+  } else {
+    if (!directory_) return;
+    for (const Island& island : islands_) islands.push_back(island.Serialize());
+  }
   nlohmann::json j;
   j["format"] = kCheckpointFormat;
   j["seed"] = settings_.seed;
@@ -321,8 +809,6 @@ void Engine::WriteCheckpoint(const RunSummary& summary) {
   j["champion_test"] = summary.champion_test;
   j["files"] = directory_->FileLengths();
   j["environment"] = environment ? environment->RunState() : nlohmann::json();
-  nlohmann::json islands = nlohmann::json::array();
-  for (const Island& island : islands_) islands.push_back(island.Serialize());
   j["islands"] = islands;
   directory_->WriteCheckpoint(j);
 }
@@ -350,7 +836,8 @@ void Engine::Restore(RunSummary& summary) {
       fail("the checkpoint has " + std::to_string(islands.size()) + " islands, the configuration " +
            std::to_string(islands_.size()));
     for (std::size_t i = 0; i < islands_.size(); ++i)
-      islands_[i].Restore(islands[i].get<std::string>(), source, load_);
+      if (Owns(static_cast<int>(i)))
+        islands_[i].Restore(islands[i].get<std::string>(), source, load_);
     generation_ = j.at("generation").get<std::int64_t>();
     summary.generations = j.at("generations").get<std::int64_t>();
     summary.evaluations = j.at("evaluations").get<std::int64_t>();
@@ -384,6 +871,12 @@ RunSummary Engine::Run() {
   try {
     if (!checkpoint_.is_null()) {
       Restore(summary);
+      if (spread_) {
+        // rank 0 keeps the best of every island of the other ranks
+        std::vector<int> all;
+        for (int i = 0; i < settings_.islands; ++i) all.push_back(i);
+        GatherBest(all);
+      }
       log->info("run resumed at generation {} after {} evaluations: seed {}, {} island(s) of {}",
                 generation_, summary.evaluations, settings_.seed, settings_.islands,
                 settings_.population);
@@ -393,7 +886,8 @@ RunSummary Engine::Run() {
                                                  : std::vector<std::string>{});
       if (environment) environment->BeginRun(directory_ ? directory_->path() : "");
       // generation 0: the initial population of every island
-      for (Island& island : islands_) island.Initialize(prototype_, settings_.seed);
+      for (Island& island : islands_)
+        if (Owns(island.index())) island.Initialize(prototype_, settings_.seed);
       log->info("run: seed {}, {} island(s) of {}, selection {}, environment {}", settings_.seed,
                 settings_.islands, settings_.population, summary.selection, wrapper_.description());
       generation_ = 0;
@@ -406,7 +900,7 @@ RunSummary Engine::Run() {
       bool generation_done = false;
       for (std::size_t i = 0; i < islands_.size(); ++i) {
         if (!merged[i]) continue;
-        generation_done = islands_[i].GenerationFull();
+        generation_done = spread_ ? shared_[i].generation_full : islands_[i].GenerationFull();
         break;
       }
       if (generation_done || stop) {
@@ -429,24 +923,36 @@ RunSummary Engine::Run() {
         if (stop) break;
         if (settings_.migration_interval > 0 && settings_.islands > 1 &&
             (generation_ + 1) % settings_.migration_interval == 0) {
-          Migrate(islands_, settings_.migrants,
-                  MigrationSources(settings_.islands, settings_.migration_topology, settings_.seed,
-                                   generation_));
+          const std::vector<std::vector<int>> sources = MigrationSources(
+              settings_.islands, settings_.migration_topology, settings_.seed, generation_);
+          if (spread_)
+            MigrateSpread(sources);
+          else
+            Migrate(islands_, settings_.migrants, sources);
           log->info("generation {}: {} migrant(s) from every island ({})", generation_,
                     settings_.migrants, settings_.migration_topology);
         }
         ++generation_;
         // steady state: births beyond a generation count towards the next one
         for (std::size_t i = 0; i < islands_.size(); ++i)
-          if (merged[i]) islands_[i].NextGeneration();
+          if (merged[i] && Owns(static_cast<int>(i))) islands_[i].NextGeneration();
       }
       // breed what is evaluated next (an island still waiting for evaluations keeps them)
       for (std::size_t i = 0; i < islands_.size(); ++i)
-        if (merged[i]) islands_[i].Breed(settings_.seed, generation_, Structural(generation_));
+        if (merged[i] && Owns(static_cast<int>(i)))
+          islands_[i].Breed(settings_.seed, generation_, Structural(generation_));
       // a generation ended: everything needed to continue from here
-      const bool interrupted = generation_done && Interrupted();
-      if (generation_done &&
-          (interrupted || seconds() - last_checkpoint_s_ >= settings_.checkpoint_interval_s)) {
+      bool interrupted = generation_done && Interrupted();
+      bool checkpoint = generation_done && (interrupted || seconds() - last_checkpoint_s_ >=
+                                                               settings_.checkpoint_interval_s);
+      if (spread_ && generation_done) {
+        // rank 0's clock and signals decide for every rank
+        const std::string decision =
+            group_.broadcast(std::string(checkpoint ? "1" : "0") + (interrupted ? "1" : "0"));
+        checkpoint = decision.size() == 2 && decision[0] == '1';
+        interrupted = decision.size() == 2 && decision[1] == '1';
+      }
+      if (checkpoint) {
         WriteCheckpoint(summary);
         last_checkpoint_s_ = seconds();
       }
@@ -457,12 +963,9 @@ RunSummary Engine::Run() {
         break;
       }
     }
-    if (environment && summary.stop_reason != "interrupted") {
-      std::vector<Evolvable*> best;
-      for (const Island& island : islands_)
-        best.push_back(island.best() ? island.best()->controller.get() : nullptr);
-      summary.environment = environment->FinishRun(best, directory_ ? directory_->path() : "");
-    }
+    // (spread islands: on rank 0, which holds every island's best)
+    if (environment && summary.stop_reason != "interrupted" && (!spread_ || group_.rank == 0))
+      summary.environment = environment->FinishRun(AllBest(), directory_ ? directory_->path() : "");
   } catch (const Error& e) {
     summary.error = e.what();
     summary.stop_reason = "error";
@@ -477,6 +980,12 @@ RunSummary Engine::Run() {
     throw;
   }
   wrapper_.Close();
+  if (spread_)
+    log->info(
+        "{}: {} batches, {} episodes evaluated here in {:.6f} s, {:.6f} s evaluating and "
+        "exchanging in all; {} messages, {} bytes sent by this rank",
+        group_.name, batches_, episodes_, evaluating_s_, evaluating_s_ + exchange_s_, messages_,
+        bytes_sent_);
   Finish(summary, seconds());
   log->info("done: {}", summary.ToJson(settings_.seed).dump());
   return summary;
@@ -487,7 +996,12 @@ void Engine::Finish(RunSummary& summary, double seconds) {
   summary.islands.clear();
   for (const Island& island : islands_) {
     RunSummary::IslandBest best;
-    if (const Individual* b = island.best()) {
+    const Individual* b = island.best();
+    if (spread_ && !Owns(island.index())) {
+      const Individual& remote = remote_best_.at(static_cast<std::size_t>(island.index()));
+      b = remote.controller ? &remote : nullptr;
+    }
+    if (b) {
       best.fitness = b->fitness;
       best.individual = b->id;
       best.genome_size = b->controller->size();

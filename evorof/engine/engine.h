@@ -148,6 +148,27 @@ struct RunSummary {
   nlohmann::json ToJson(std::uint64_t seed) const;
 };
 
+/// The processes of a job that share one run, each owning some of its islands
+/// (docs/distributed.md): this one's rank among `size`, and the collectives of the job
+/// (evorof/engine/distributed.h's, or a test's). Every rank calls them in the same order.
+struct RankGroup {
+  int rank = 0;
+  int size = 1;
+  std::string name;  ///< this rank, for the log ("rank R of N on HOST (pid P)")
+  /// every rank gets every rank's text, in rank order
+  std::function<std::vector<std::string>(const std::string&)> all_gather;
+  /// rank 0 gets every rank's text in rank order, the others an empty list
+  std::function<std::vector<std::string>(const std::string&)> gather;
+  /// every rank gets rank 0's text
+  std::function<std::string(const std::string&)> broadcast;
+  /// called before an error that every rank throws alike (an evaluation's)
+  std::function<void()> error_is_collective;
+};
+
+/// The rank that owns island `island` of `islands` among `ranks`: blocks of islands in
+/// island order, rank 0 first.
+int IslandOwner(int island, int islands, int ranks);
+
 class Engine {
  public:
   /// One selection scheme per island; `prototype` is cloned for every member
@@ -172,7 +193,16 @@ class Engine {
   /// this configuration.
   void Resume(nlohmann::json checkpoint, ControllerLoader load);
 
-  /// The best individual ever seen on `island` (null before any evaluation).
+  /// Shares the run among the ranks of `group`: this one breeds, evaluates and keeps only
+  /// the islands it owns (IslandOwner), the others' reach it as text -- emigrants, the
+  /// best genomes, the rows of the run directory (only rank 0's directory is written).
+  /// The evaluation budget, the stop criteria, migration, champion tests, the files and
+  /// the summary are those of one process. For environments of one agent; `load` makes
+  /// controllers of the genomes of other ranks. Call on every rank, before Run.
+  void SpreadIslands(RankGroup group, ControllerLoader load);
+
+  /// The best individual ever seen on `island` (null before any evaluation; on a rank
+  /// that does not own the island, see SpreadIslands, always null).
   const Individual* best(int island) const;
   /// The islands (one per agent of a multi-agent environment).
   const std::vector<Island>& islands() const { return islands_; }
@@ -197,6 +227,37 @@ class Engine {
   /// The next episodes: every island's offspring still to evaluate, cut to the
   /// evaluation budget; slots[job][agent] says whose controller each agent got.
   std::vector<EvaluationJob> Jobs(std::int64_t evaluations, std::vector<std::vector<Slot>>& slots);
+  bool Owns(int island) const;
+  /// Spread islands: what all ranks' episodes of a batch come to, before any island takes
+  /// one in (the first solving episode or failure in job order ends the batch).
+  struct BatchPlan {
+    std::size_t take = 0;          ///< this rank's episodes the islands take in
+    std::int64_t evaluations = 0;  ///< evaluations of the batch, all ranks
+    bool solved = false;           ///< an episode of the batch solved the task
+    std::string error;             ///< the first failure in job order (every rank's)
+  };
+  BatchPlan PlanBatch(const std::vector<EpisodeRecords>& records,
+                      const std::vector<std::vector<Slot>>& slots, bool failed,
+                      const std::string& error, bool needs_success, bool has_champion_test);
+  /// Spread islands, after a batch: rank 0 writes every rank's rows, episodes and changed
+  /// best genomes (`rows`: this rank's, framed; `evaluations_before`: the count before the
+  /// batch); every rank learns the run's best, its solution and every island's merge and
+  /// population fitness.
+  struct BestSoFar {
+    double fitness = 0.0;
+    int island = -1;
+    std::size_t genome_size = 0;
+  };
+  void ShareBatch(RunSummary& summary, std::vector<bool>& merged, const std::string& rows,
+                  std::int64_t own_evaluations, std::int64_t evaluations_before,
+                  const BestSoFar& best_before, const std::string& champion);
+  /// Spread islands: the emigrants of every rank's islands as text to every rank; each
+  /// takes in those its own islands receive.
+  void MigrateSpread(const std::vector<std::vector<int>>& sources);
+  /// Spread islands, rank 0: the best ever of every island (own or another rank's).
+  std::vector<Evolvable*> AllBest() const;
+  /// Spread islands: the best member of each of this rank's islands, as text to rank 0.
+  void GatherBest(const std::vector<int>& islands);
 
   EngineSettings settings_;
   Wrapper& wrapper_;
@@ -208,6 +269,27 @@ class Engine {
   nlohmann::json checkpoint_;  ///< to continue from (null: from generation 0)
   ControllerLoader load_;
   double last_checkpoint_s_ = 0.0;  ///< run time of the last checkpoint
+
+  // spread islands (SpreadIslands)
+  bool spread_ = false;
+  RankGroup group_;
+  std::int64_t batch_jobs_ = 0;  ///< episodes of the batch over all ranks
+  /// every island's state as the last batch left it (for the islands of other ranks)
+  struct IslandState {
+    bool merged = false;
+    bool generation_full = false;
+    double mean = 0.0;
+    double best = -std::numeric_limits<double>::infinity();
+  };
+  std::vector<IslandState> shared_;
+  /// rank 0: the best ever of the islands of other ranks (no controller: none yet)
+  std::vector<Individual> remote_best_;
+  long long bytes_sent_ = 0;   ///< by this rank between ranks
+  long long messages_ = 0;     ///< collectives this rank took part in
+  double exchange_s_ = 0.0;    ///< in those collectives, waiting included
+  long long batches_ = 0;      ///< batches of episodes handed to the wrapper
+  long long episodes_ = 0;     ///< episodes in them
+  double evaluating_s_ = 0.0;  ///< in the wrapper
 };
 
 }  // namespace evorof

@@ -50,11 +50,12 @@ struct RunSettings {
              "population is made; a resumed run writes the same files whichever checkpoint it "
              "starts from (docs/run-directory.md)");
     v.Choice("distribution", distribution, {"auto", "islands", "evaluations"},
-             "under `mpirun` (docs/distributed.md): `islands` each rank evaluates the episodes of "
-             "its own block of islands (episodes of several agents: a block of them sized to "
-             "its speed); `evaluations` rank 0 hands out episodes to the ranks that are free; "
-             "`auto` islands when episodes have several agents or there are at least as many "
-             "islands as ranks, else evaluations; the results are the same");
+             "under `mpirun` (docs/distributed.md): `islands` each rank owns a block of "
+             "islands, breeds and evaluates them, and migrants cross ranks as text (episodes of "
+             "several agents: every rank runs every island and evaluates a block of the episodes "
+             "sized to its speed); `evaluations` rank 0 hands out episodes to the ranks that are "
+             "free; `auto` islands when episodes have several agents or there are at least as "
+             "many islands as ranks, else evaluations; the results are the same");
   }
 };
 

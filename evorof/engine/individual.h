@@ -30,7 +30,7 @@ struct Individual {
   std::int64_t generation = 0;         ///< the generation it was born in
   std::vector<std::uint64_t> parents;  ///< ids of its parents (none for the initial population)
   double fitness = -std::numeric_limits<double>::infinity();
-  int evaluations = 0;  ///< evaluations its fitness is the mean of (0: none yet)
+  int evaluations = 0;     ///< evaluations its fitness is the mean of (0: none yet)
   bool evaluated = false;  ///< the evaluation it waits for (as an offspring) is done
   /// An offspring that is a copy of a member (same id) evaluated once more: its fitness
   /// becomes the mean of all its evaluations (tournament `reevaluation`).

@@ -107,6 +107,19 @@ class IslandReader {
 
 }  // namespace
 
+std::string SerializeMembers(const std::vector<Individual>& members) {
+  std::ostringstream out;
+  out << "members " << members.size() << '\n';
+  for (const Individual& ind : members) WriteMember(out, ind);
+  return out.str();
+}
+
+std::vector<Individual> DeserializeMembers(const std::string& text, const std::string& source,
+                                           const ControllerLoader& load) {
+  IslandReader in(text, source);
+  return in.Members("members", load);
+}
+
 Island::Island(int index, int size, std::unique_ptr<Selection> selection)
     : index_(index), size_(size), selection_(std::move(selection)) {}
 
@@ -130,15 +143,20 @@ std::vector<std::size_t> Island::Unevaluated() const {
   return list;
 }
 
-bool Island::Accept(std::size_t k, double fitness, bool success) {
-  Individual& ind = pending_.at(k);
+double Island::AcceptedFitness(std::size_t k, double fitness) const {
+  const Individual& ind = pending_.at(k);
   if (std::isnan(fitness)) fitness = -std::numeric_limits<double>::infinity();
   // a re-evaluated member: the mean of all its evaluations (-inf stays -inf)
   const double n = ind.reevaluation ? ind.evaluations : 0;
-  ind.fitness = n > 0 && std::isfinite(ind.fitness) && std::isfinite(fitness)
-                    ? (ind.fitness * n + fitness) / (n + 1)
-                    : (n > 0 ? std::min(ind.fitness, fitness) : fitness);
-  ind.evaluations = static_cast<int>(n) + 1;
+  return n > 0 && std::isfinite(ind.fitness) && std::isfinite(fitness)
+             ? (ind.fitness * n + fitness) / (n + 1)
+             : (n > 0 ? std::min(ind.fitness, fitness) : fitness);
+}
+
+bool Island::Accept(std::size_t k, double fitness, bool success) {
+  Individual& ind = pending_.at(k);
+  ind.fitness = AcceptedFitness(k, fitness);
+  ind.evaluations = (ind.reevaluation ? ind.evaluations : 0) + 1;
   ind.evaluated = true;
   ind.success = success;
   if (ind.reevaluation && best_.controller && best_.id == ind.id) {

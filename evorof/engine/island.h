@@ -41,6 +41,8 @@ class Island {
   void Initialize(const Evolvable& prototype, std::uint64_t run_seed);
   /// Indices into pending() of the members still to evaluate, in order.
   std::vector<std::size_t> Unevaluated() const;
+  /// The fitness pending()[k] gets from Accept(k, fitness, ...), without accepting it.
+  double AcceptedFitness(std::size_t k, double fitness) const;
   /// The evaluation of pending()[k]: its fitness (NaN counts as -inf) and success; a
   /// re-evaluated member's fitness becomes the mean of its evaluations. Returns true when it
   /// is the island's best ever (or is the best, re-evaluated).
@@ -95,6 +97,13 @@ class Island {
   bool best_revised_ = false;  ///< a re-evaluation changed the best's fitness (until Merge)
   std::vector<Individual> candidates_;
 };
+
+/// Members as text (a migration's emigrants between processes): "members N" and the members
+/// as in the island text; DeserializeMembers reads it back (throws evorof::Error naming
+/// `source` and the line).
+std::string SerializeMembers(const std::vector<Individual>& members);
+std::vector<Individual> DeserializeMembers(const std::string& text, const std::string& source,
+                                           const ControllerLoader& load);
 
 /// Ring migration: copies of the best `migrants` members of island i replace
 /// the worst members of island (i + 1) mod n, all chosen before any island changes.

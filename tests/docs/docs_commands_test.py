@@ -114,6 +114,9 @@ COMMANDS = {
         ("tools/mpi_scaling experiments/caterpillar_cpg.toml --ranks 1,2 --repeats 5 --set stop.max_generations=8 "
          "--set evolution.population=40 --set selection.offspring=40", RUN,
          "--repeats 1 --set stop.max_generations=2"),
+        ("tools/mpi_scaling experiments/target_zone.toml --ranks 1,2 --repeats 5 --set evolution.islands=4 "
+         "--set stop.fitness_threshold=inf --set stop.max_evaluations=480", RUN,
+         "--repeats 1 --set stop.max_evaluations=40"),
         ("mpirun --hostfile hosts.txt -np 32 build/bin/evorof run experiments/caterpillar_cpg.toml --out /shared/runs/cat",
          SKIP, "needs a cluster: 32 ranks on the hosts of a hostfile"),
         ("sbatch --ntasks 64 tools/evorof.sbatch run experiments/caterpillar_cpg.toml runs/cat-64", SKIP,

@@ -46,7 +46,7 @@ for n in 1 2 3; do
 done
 check "[ -s '$tmp/xor-3/log-rank-1.txt' ] && [ -s '$tmp/xor-3/log-rank-2.txt' ]" \
   "no log-rank-1.txt and log-rank-2.txt"
-check "grep -q 'over 3 ranks (islands)' '$tmp/xor-3/log-rank-2.txt'" "3 ranks: not by islands"
+check "grep -q 'islands over 3 ranks: this rank owns island 3' '$tmp/xor-3/log-rank-2.txt'" "3 ranks: not by islands"
 # --force on 2 ranks clears the logs of the earlier run's ranks
 mpi 2 "$evorof" run "${xor[@]}" --out "$tmp/xor-3" >/dev/null 2>&1
 check "[ ! -e '$tmp/xor-3/log-rank-2.txt' ] && [ -s '$tmp/xor-3/log-rank-1.txt' ]" \

@@ -1,5 +1,5 @@
 project_test(evorof_engine_test SOURCES engine_test.cc island_test.cc selection_test.cc experiment_test.cc
-             xor_ann_test.cc distributed_wrapper_test.cc
+             xor_ann_test.cc distributed_wrapper_test.cc engine_spread_test.cc
              LIBS evorof::evorof evorof::distributed)
 
 # the engine's defaults: one value per mutation default (struct, reader, docs/controllers.md) and

@@ -102,15 +102,6 @@ TEST(DistributedWrapperTest, AFailureKeepsTheEpisodesBeforeItAndItsMessage) {
   }
 }
 
-TEST(DistributedWrapperTest, EachRankOwnsABlockOfIslands) {
-  std::vector<int> owners;
-  for (int i = 0; i < 8; ++i) owners.push_back(DistributedWrapper::Owner(i, 8, 3));
-  EXPECT_EQ(owners, (std::vector<int>{0, 0, 0, 1, 1, 1, 2, 2}));
-  EXPECT_EQ(DistributedWrapper::Owner(3, 4, 4), 3);
-  EXPECT_EQ(DistributedWrapper::Owner(0, 1, 5), 0);
-  EXPECT_THROW(DistributedWrapper::Owner(4, 4, 2), std::logic_error);
-}
-
 TEST(DistributedWrapperTest, EpisodesOfSeveralAgentsGoInBlocksSizedToTheRanksSpeeds) {
   // ten episodes of no one island between two of island 0 (which SharedOwners leaves out)
   std::vector<EvaluationJob> jobs;
