@@ -92,6 +92,7 @@ nlohmann::json RunSummary::ToJson(std::uint64_t seed) const {
   j["stop_reason"] = stop_reason;
   if (!solution.is_null()) j["solution"] = solution;
   if (!champion_test.is_null()) j["champion_test"] = champion_test;
+  if (!validation.is_null()) j["validation"] = validation;
   nlohmann::json list = nlohmann::json::array();
   for (std::size_t i = 0; i < islands.size(); ++i) {
     list.push_back({{"island", i},
@@ -813,6 +814,76 @@ void Engine::WriteCheckpoint(const RunSummary& summary) {
   directory_->WriteCheckpoint(j);
 }
 
+void Engine::ValidateFinalists(RunSummary& summary) {
+  Environment* environment = wrapper_.environment();
+  if (settings_.validated_finalists <= 0 || !environment || !environment->has_validation()) return;
+  nlohmann::json list = nlohmann::json::array();
+  std::string shared;  // spread islands: the validations and chosen bests, to rank 0
+  for (Island& island : islands_) {
+    const int i = island.index();
+    if (!Owns(i) || !island.best()) continue;
+    // the best ever first, then the population's best; the first of equal scores is chosen
+    std::vector<Individual> finalists;
+    finalists.push_back(island.best()->Copy());
+    for (Individual& ind : island.Emigrants(settings_.validated_finalists))
+      if (ind.id != finalists[0].id) finalists.push_back(std::move(ind));
+    std::size_t chosen = 0;
+    double chosen_score = -std::numeric_limits<double>::infinity(), best_ever_score = 0.0;
+    for (std::size_t k = 0; k < finalists.size(); ++k) {
+      std::unique_ptr<Evolvable> copy = finalists[k].controller->Clone();
+      const double score = environment->Validate(
+          *copy,
+          StreamSeed(settings_.seed, i, generation_, finalists[k].id, SeedPurpose::kValidate));
+      if (k == 0) best_ever_score = score;
+      if (score > chosen_score) {
+        chosen_score = score;
+        chosen = k;
+      }
+    }
+    island.ChooseBest(finalists[chosen]);
+    const nlohmann::json entry = {{"island", i},
+                                  {"finalists", finalists.size()},
+                                  {"individual", finalists[chosen].id},
+                                  {"score", Finite(chosen_score)},
+                                  {"best_ever", finalists[0].id},
+                                  {"best_ever_score", Finite(best_ever_score)}};
+    Logger("engine")->info("validation: {}", entry.dump());
+    list.push_back(entry);
+    if (spread_ && group_.rank != 0) {
+      AppendFrame(shared, "validation", entry.dump());
+      std::vector<Individual> one;
+      one.push_back(island.best()->Copy());
+      AppendFrame(shared, "best " + std::to_string(i), SerializeMembers(one));
+      AppendFrame(shared, "genome " + std::to_string(i), island.best()->controller->Serialize());
+    }
+  }
+  if (spread_) {
+    const std::vector<std::string> parts = group_.gather(shared);
+    for (Island& island : islands_)
+      if (Owns(island.index()) && island.TakeBestChanged() && directory_)
+        directory_->WriteBest(island.index(), island.best()->controller->Serialize());
+    for (std::size_t r = 1; r < parts.size(); ++r) {
+      for (const Frame& frame : ReadFrames(parts[r])) {
+        if (frame.tag == "validation") {
+          list.push_back(nlohmann::json::parse(frame.text));
+        } else if (frame.tag.rfind("best ", 0) == 0) {
+          const int i = std::atoi(frame.tag.c_str() + 5);
+          std::vector<Individual> one = DeserializeMembers(frame.text, "rank message", load_);
+          if (one.size() != 1 || i < 0 || i >= settings_.islands)
+            throw std::runtime_error("Engine: a malformed best member from rank " +
+                                     std::to_string(r));
+          remote_best_.at(static_cast<std::size_t>(i)) = std::move(one[0]);
+        } else if (frame.tag.rfind("genome ", 0) == 0 && directory_) {
+          directory_->WriteBest(std::atoi(frame.tag.c_str() + 7), frame.text);
+        }
+      }
+    }
+  } else {
+    WriteBest();
+  }
+  summary.validation = list;
+}
+
 void Engine::Resume(nlohmann::json checkpoint, ControllerLoader load) {
   checkpoint_ = std::move(checkpoint);
   load_ = std::move(load);
@@ -963,6 +1034,7 @@ RunSummary Engine::Run() {
         break;
       }
     }
+    if (summary.stop_reason != "interrupted") ValidateFinalists(summary);
     // (spread islands: on rank 0, which holds every island's best)
     if (environment && summary.stop_reason != "interrupted" && (!spread_ || group_.rank == 0))
       summary.environment = environment->FinishRun(AllBest(), directory_ ? directory_->path() : "");

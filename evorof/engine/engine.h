@@ -43,6 +43,9 @@ struct EngineSettings {
   int champion_tests = 1;
   /// migration every this many generations (0: never), `migrants` per island, along
   /// `migration_topology` (MigrationSources)
+  /// at the run's end, the best this many members of each island and its best ever face the
+  /// environment's validation; the best by it becomes the island's best (0: off)
+  int validated_finalists = 0;
   int migration_interval = 0;
   int migrants = 1;
   std::string migration_topology = "ring";
@@ -89,6 +92,12 @@ struct EngineSettings {
               "tasks with a champion test: how many of each island's best evaluations of a "
               "generation (at or above the threshold) take it at the end of the generation; "
               "champion tests are not counted as evaluations");
+    v.Integer("validated_finalists", validated_finalists, 0, 1000000,
+              "at the run's end the best this many members of each island's population and its "
+              "best ever each face the environment's validation (episodes of their own from "
+              "their own seeds, purpose 7; not counted as evaluations); the best by it becomes "
+              "the island's best: best/, the summary's islands and `validation`, the final "
+              "replay (0: off; for environments with a validation: collision_avoidance)");
     v.Integer("migration_interval", migration_interval, 0, 1000000,
               "migration after every this many generations (0: off): copies of each island's "
               "best `migrants` members replace the worst of the islands `migration_topology` "
@@ -129,6 +138,9 @@ struct RunSummary {
   /// stopped taking part) or error
   std::string stop_reason;
   nlohmann::json champion_test;  ///< details of the last champion test, if any
+  /// per island, the finalists' validation (validated_finalists): the chosen and the best
+  /// ever's individual and score; null without validation
+  nlohmann::json validation;
   /// the individual that solved the task (island, individual, fitness,
   /// genome_size), saved as best/champion.genome; null when not solved
   nlohmann::json solution;
@@ -215,6 +227,9 @@ class Engine {
   bool EndGeneration(std::int64_t generation, RunSummary& summary);
   GenerationStats Stats(std::int64_t generation, const RunSummary& summary, double seconds) const;
   void WriteBest();
+  /// validated_finalists: each island's finalists face the environment's validation, and the
+  /// best by it becomes the island's best (spread islands: on the owners, then to rank 0).
+  void ValidateFinalists(RunSummary& summary);
   void Finish(RunSummary& summary, double seconds);
   void WriteCheckpoint(const RunSummary& summary);
   /// The state of `checkpoint_` into the islands, the summary and the files.

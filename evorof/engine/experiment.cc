@@ -167,6 +167,10 @@ Experiment BuildExperiment(const toml::table& table, const std::string& file,
                     std::to_string(agents));
   if (settings.islands > std::max(1024, agents))
     throw Error(SourceLocation{file, 0, "evolution.islands"}, "at most 1024 islands");
+  if (settings.validated_finalists > 0 &&
+      (!experiment.wrapper->environment() || !experiment.wrapper->environment()->has_validation()))
+    throw Error(SourceLocation{file, 0, "evolution.validated_finalists"},
+                "the environment '" + type + "' has no validation (0: off)");
   if (settings.migrants > settings.population)
     throw Error(SourceLocation{file, 0, "evolution.migrants"},
                 "at most the population (" + std::to_string(settings.population) + ")");

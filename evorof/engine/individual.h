@@ -18,6 +18,7 @@ enum class SeedPurpose : std::uint64_t {
   kChampion = 4,    ///< the seed of a champion test
   kReevaluate = 5,  ///< whether a step re-evaluates a member, and which
   kMigrate = 6,     ///< where each island sends its migrants (topology "random")
+  kValidate = 7,    ///< the seed of a finalist's validation at the run's end
 };
 
 /// The seed of one stream of the run.

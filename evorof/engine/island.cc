@@ -237,6 +237,12 @@ void Island::Immigrate(std::vector<Individual> migrants) {
   }
 }
 
+void Island::ChooseBest(const Individual& chosen) {
+  best_ = chosen.Copy();
+  best_.reevaluation = false;
+  best_changed_ = true;
+}
+
 bool Island::TakeBestChanged() {
   const bool changed = best_changed_ && best_.controller;
   best_changed_ = false;

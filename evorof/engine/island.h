@@ -67,6 +67,8 @@ class Island {
   /// The best member ever evaluated (null before the first evaluation); with re-evaluation,
   /// the best by the mean of its evaluations so far.
   const Individual* best() const { return best_.controller ? &best_ : nullptr; }
+  /// Makes a copy of `chosen` the island's best (as chosen by a validation at the run's end).
+  void ChooseBest(const Individual& chosen);
   /// True once after the best changed (to write it out).
   bool TakeBestChanged();
   /// Keeps `individual` among the generation's best `limit` champion candidates.

@@ -1,5 +1,7 @@
 #include "evorof/wrapper/environment.h"
 
+#include <stdexcept>
+
 #include <algorithm>
 #include <limits>
 
@@ -18,13 +20,17 @@ ChampionReport Environment::ChampionTest(Evolvable& /*controller*/, std::uint64_
   return ChampionReport{true, nlohmann::json::object()};
 }
 
+double Environment::Validate(Evolvable& /*controller*/, std::uint64_t /*seed*/) {
+  throw std::logic_error("Environment::Validate: the environment '" + type() +
+                         "' has no validation");
+}
+
 void Environment::CheckController(const Evolvable& /*prototype*/,
                                   const SourceLocation& /*where*/) const {}
 
 void Environment::BeginRun(const std::string& /*run_directory*/) {}
 
-void Environment::EpisodeFinished(std::int64_t /*generation*/, const EpisodeRecords& /*records*/) {
-}
+void Environment::EpisodeFinished(std::int64_t /*generation*/, const EpisodeRecords& /*records*/) {}
 
 nlohmann::json Environment::FinishRun(std::span<Evolvable* const> /*best*/,
                                       const std::string& /*run_directory*/) {
@@ -88,8 +94,7 @@ std::unique_ptr<Environment> EnvironmentRegistry::Make(const std::string& type,
   }
   std::string list = "external";
   for (const std::string& t : Types()) list += ", " + t;
-  throw Error(config.Location("type"),
-              "unknown environment '" + type + "'; known: " + list);
+  throw Error(config.Location("type"), "unknown environment '" + type + "'; known: " + list);
 }
 
 }  // namespace evorof

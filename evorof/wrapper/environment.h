@@ -85,6 +85,13 @@ class Environment {
   virtual bool has_champion_test() const { return false; }
   /// The champion test of one agent's controller; only called when has_champion_test().
   virtual ChampionReport ChampionTest(Evolvable& controller, std::uint64_t seed);
+  /// True when Validate can score a controller apart from evolution.
+  virtual bool has_validation() const { return false; }
+  /// A score of `controller` from episodes of its own, drawn from `seed` (higher is better):
+  /// at the run's end it chooses each island's best among its finalists (`[evolution]
+  /// validated_finalists`, docs/configuration.md). Throws std::logic_error unless
+  /// has_validation().
+  virtual double Validate(Evolvable& controller, std::uint64_t seed);
   /// True when an episode starts where the last one ended (no reset between
   /// episodes): then they run one after the other in one process.
   virtual bool carries_state() const { return false; }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <utility>
 
 #include "evorof/common/error.h"
@@ -290,6 +291,19 @@ nlohmann::json CollisionAvoidanceEnvironment::Replay(std::span<Evolvable* const>
   j["diverged"] = diverged;
   j["runs"] = runs;
   return j;
+}
+
+double CollisionAvoidanceEnvironment::Validate(Evolvable& controller, std::uint64_t seed) {
+  if (!has_validation())
+    throw std::logic_error("CollisionAvoidanceEnvironment::Validate: validation_s is 0");
+  wheeled::ReplayRequest request;
+  request.seconds = settings_.validation_s;
+  request.starts = settings_.validation_starts;
+  request.seed = seed;
+  Evolvable* one[] = {&controller};
+  const nlohmann::json drives = Replay(one, request);
+  return -drives.at("collisions_per_min").get<double>() +
+         drives.at("cells_visited").get<double>() / 1000.0;
 }
 
 nlohmann::json CollisionAvoidanceEnvironment::FinishRun(std::span<Evolvable* const> best,

@@ -36,6 +36,8 @@ struct CollisionAvoidanceSettings {
   double recovery_s = 2.0;
   int starts = 1;
   double collision_factor = 0.5;
+  double validation_s = 30.0;
+  int validation_starts = 5;
   wheeled::ReplaySettings replay;
   wheeled::WheeledWorldSettings world;
   std::int64_t seed = 1;
@@ -58,6 +60,13 @@ struct CollisionAvoidanceSettings {
     v.Number("collision_factor", collision_factor, 0.0, 1.0,
              "every collision event of a drive multiplies its fitness by this (0: a drive with a "
              "collision scores nothing)");
+    v.Number("validation_s", validation_s, 0.0, 36000.0,
+             "the validation of a finalist (`[evolution] validated_finalists`): drives of this "
+             "long in the task's arena, s (0: no validation)");
+    v.Integer("validation_starts", validation_starts, 1, 10000,
+              "... from as many random start poses, drawn from the finalist's own seed; its "
+              "score: minus the collisions per minute over all drives, plus a thousandth of the "
+              "median cells visited (no collision first, then the most ground)");
     replay.Fields(v);
     world.Fields(v);
     v.Integer("seed", seed, 0, std::numeric_limits<std::int64_t>::max(),
@@ -106,6 +115,10 @@ class CollisionAvoidanceEnvironment : public SingleAgentEnvironment, public whee
   void EpisodeFinished(std::int64_t generation, const EpisodeRecords& records) override;
   nlohmann::json FinishRun(std::span<Evolvable* const> best,
                            const std::string& run_directory) override;
+  bool has_validation() const override { return settings_.validation_s > 0; }
+  /// validation_starts drives of validation_s from random starts in the task's arena:
+  /// -collisions per minute + median cells visited / 1000.
+  double Validate(Evolvable& controller, std::uint64_t seed) override;
 
   /// The fitness of one tick (docs/applications.md): V (1 - sqrt(dV)) (1 - i) with V the
   /// robot's forward ground speed as a fraction of its top speed (clamped to [0, 1]), dV half

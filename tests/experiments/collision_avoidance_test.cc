@@ -160,6 +160,35 @@ TEST(CollisionAvoidance, AHandWrittenPerceptronMeetsTheClaimInTheMaze) {
   EXPECT_GE(replay["cells_visited"].get<double>(), 10.0) << replay.dump();
 }
 
+TEST(CollisionAvoidance, TheValidationScoresCollisionsFirstThenGround) {
+  // the validation (the run's finalists, docs/applications.md): -collisions per minute over
+  // validation_starts drives + median cells / 1000, from the seed's own starts in the maze
+  Experiment e = Build("wheel_speed_rad_s = 5.0\nvalidation_s = 20\nvalidation_starts = 3");
+  CollisionAvoidanceEnvironment& env = Env(e);
+  ASSERT_TRUE(env.has_validation());
+  FunctionController avoider(env.shape(), [](std::span<const double> in, std::span<double> out) {
+    const double r = in[0] + in[1], c = in[2] + in[3], l = in[4] + in[5];
+    out[0] = std::tanh(2.0 - 2.0 * r - 2.0 * c);
+    out[1] = std::tanh(2.0 - 2.0 * l + 2.0 * c - r);
+  });
+  FunctionController blind = Wheels(env.shape(), 1.0, 1.0);  // straight into the next wall
+  const double avoids = env.Validate(avoider, 17), rams = env.Validate(blind, 17);
+  // the score is the replay's figures: the same drives as Replay with that request
+  wheeled::ReplayRequest request;
+  request.seconds = 20;
+  request.starts = 3;
+  request.seed = 17;
+  Evolvable* controllers[] = {&blind};
+  const nlohmann::json drives = env.Replay(controllers, request);
+  EXPECT_DOUBLE_EQ(rams, -drives["collisions_per_min"].get<double>() +
+                             drives["cells_visited"].get<double>() / 1000.0);
+  EXPECT_LT(rams, -0.5) << drives.dump();  // at least one collision every two minutes
+  EXPECT_GT(avoids, rams + 1.0) << avoids << " " << rams;  // a collision a minute fewer or more
+  EXPECT_EQ(env.Validate(avoider, 17), avoids);            // its own seed: the same drives
+  Experiment off = Build("validation_s = 0");
+  EXPECT_FALSE(Env(off).has_validation());
+}
+
 TEST(CollisionAvoidance, DrivingStraightOnOpenGroundVisitsACellPerQuarterMetre) {
   Experiment e = Build("arena = ''\nwheel_speed_rad_s = 8.0\ncell_m = 0.25");
   CollisionAvoidanceEnvironment& env = Env(e);

@@ -17,8 +17,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "tests/common/last_json_line.h"
 #include <toml++/toml.h>
+#include "tests/common/last_json_line.h"
 
 #include "evorof/genome/mutation.h"
 
@@ -41,8 +41,8 @@ std::string Slurp(const std::string& path) {
 int RunEvorof(const std::string& file, const std::string& dir, const std::string& args,
               std::string& out) {
   const std::string stdout_file = dir + ".out";
-  const std::string command = Bin() + "/evorof run " + file + " --out " + dir + " --quiet " +
-                              args + " > " + stdout_file + " 2>&1";
+  const std::string command = Bin() + "/evorof run " + file + " --out " + dir + " --quiet " + args +
+                              " > " + stdout_file + " 2>&1";
   const int status = std::system(command.c_str());
   out = Slurp(stdout_file);
   return WEXITSTATUS(status);
@@ -106,7 +106,8 @@ TEST(Defaults, MutationDefaultsAgreeInStructReaderAndDocs) {
   for (const auto& [key, value] : declared) {
     const std::optional<double> read = resolved["controller"][key].value<double>();
     ASSERT_TRUE(read.has_value()) << key << " missing from the resolved config.toml";
-    EXPECT_EQ(*read, value) << key << ": the [controller] reader's default differs from the "
+    EXPECT_EQ(*read, value) << key
+                            << ": the [controller] reader's default differs from the "
                                "options struct's";
     ASSERT_TRUE(documented.count(key)) << key << " missing from docs/controllers.md";
     EXPECT_EQ(std::stod(documented.at(key)), value)
@@ -139,7 +140,8 @@ TEST(Defaults, ExternalDoublePoleIsSolvedWithTheDefaults) {
   EXPECT_LE(summary["evaluations"].get<long>(), 10000) << out;
   EXPECT_EQ(summary["best_fitness"].get<double>(), 10000.0) << out;
   // nothing but [environment] and [stop] in the file
-  const toml::table file = toml::parse_file("tests/evorof/engine/defaults/pole_double_external.toml");
+  const toml::table file =
+      toml::parse_file("tests/evorof/engine/defaults/pole_double_external.toml");
   for (const auto& [key, value] : file) {
     (void)value;
     EXPECT_TRUE(key.str() == "environment" || key.str() == "stop") << key.str();

@@ -66,6 +66,12 @@ class CountingSphere : public SphereEnvironment {
   CountingSphere(std::uint64_t failing_seed, bool champion_test)
       : SphereEnvironment(3), failing_seed_(failing_seed), champion_test_(champion_test) {}
   bool has_champion_test() const override { return champion_test_; }
+  bool has_validation() const override { return true; }
+  double Validate(Evolvable& controller, std::uint64_t seed) override {
+    std::vector<double> out(3, 0.0);
+    controller.MakeBrain()->Step(0.0, {}, out);
+    return -std::abs(out[1] + 0.3) + static_cast<double>(seed % 7) * 1e-9;
+  }
   ChampionReport ChampionTest(Evolvable& controller, std::uint64_t seed) override {
     ChampionReport report;
     report.details["value"] = SphereEnvironment::RunEpisode(controller, seed).reported;
@@ -107,6 +113,7 @@ struct RunSetup {
   std::uint64_t failing_seed = 0;
   bool champion_test = false;
   int champion_tests = 1;
+  int validated_finalists = 0;
 };
 
 std::string Slurp(const std::string& path) {
@@ -139,6 +146,7 @@ Outcome RunOn(int ranks, const RunSetup& setup, const std::string& name) {
   s.migration_topology = setup.topology;
   s.checkpoint_interval_s = 0.0;
   s.champion_tests = setup.champion_tests;
+  s.validated_finalists = setup.validated_finalists;
   s.fitness = FitnessByName("reported");
   Outcome outcome;
   std::mutex error_mutex;
@@ -242,6 +250,15 @@ TEST(EngineSpreadTest, ChampionTestsRunOnTheOwnersUntilTheFirstPassInIslandOrder
   ASSERT_EQ(summary["champion_test"]["passed"], true);
   EXPECT_TRUE(one.files.count("best/champion.genome"));
   for (int ranks : {2, 3, 4}) ExpectSameRun(one, RunOn(ranks, setup, "champion"), "champion");
+}
+
+TEST(EngineSpreadTest, FinalistsAreValidatedOnTheirOwnersAsInOneProcess) {
+  RunSetup setup;
+  setup.validated_finalists = 3;
+  const Outcome one = RunOn(0, setup, "validation");
+  const nlohmann::json summary = nlohmann::json::parse(one.files.at("summary.json"));
+  ASSERT_EQ(summary["validation"].size(), 4u);
+  for (int ranks : {2, 3}) ExpectSameRun(one, RunOn(ranks, setup, "validation"), "validation");
 }
 
 TEST(EngineSpreadTest, SteadyStateWithReevaluationIsThatOfOneProcess) {

@@ -309,6 +309,73 @@ TEST(EngineTest, ChampionTestDecidesWhenTheTaskHasOne) {
   EXPECT_EQ((summary.evaluations - 20) % 19, 0);  // solved at the end of a generation
 }
 
+// the sphere with a validation that prefers a first output near -0.5 (evolution: near 0.5)
+class ValidatedSphere : public SphereEnvironment {
+ public:
+  ValidatedSphere() : SphereEnvironment(2) {}
+  bool has_validation() const override { return true; }
+  double Validate(Evolvable& controller, std::uint64_t seed) override {
+    std::vector<double> out(2, 0.0);
+    controller.MakeBrain()->Step(0.0, {}, out);
+    validation_seeds.push_back(seed);
+    ++validations;
+    return -std::abs(out[0] + 0.5);
+  }
+  int validations = 0;
+  std::vector<std::uint64_t> validation_seeds;
+};
+
+TEST(EngineTest, ValidatedFinalistsChooseEachIslandsBest) {
+  auto environment = std::make_unique<ValidatedSphere>();
+  ValidatedSphere* validated = environment.get();
+  PlainWrapper wrapper(std::move(environment));
+  VectorEvolvable prototype(2);
+  EngineSettings s = Settings();
+  s.islands = 2;
+  s.population = 10;
+  s.max_evaluations = 200;
+  s.validated_finalists = 4;
+  const std::string dir = TempDir("validation");
+  {
+    RunDirectory directory(dir);
+    Engine engine(s, Selections("generational", 2, 10), wrapper, prototype, &directory);
+    const RunSummary summary = engine.Run();
+    ASSERT_EQ(summary.validation.size(), 2u);
+    // per island: the best ever and the population's best 4 (the best ever among them, or not)
+    EXPECT_GE(validated->validations, 8);
+    EXPECT_LE(validated->validations, 10);
+    for (int i = 0; i < 2; ++i) {
+      const nlohmann::json& v = summary.validation[static_cast<std::size_t>(i)];
+      EXPECT_EQ(v["island"], i);
+      const Individual* best = engine.best(i);
+      ASSERT_NE(best, nullptr);
+      // the island's best is the chosen finalist: its score is the highest of them
+      EXPECT_EQ(v["individual"].get<std::uint64_t>(), best->id);
+      EXPECT_GE(v["score"].get<double>(), v["best_ever_score"].get<double>());
+      std::vector<double> out(2, 0.0);
+      best->controller->MakeBrain()->Step(0.0, {}, out);
+      EXPECT_DOUBLE_EQ(v["score"].get<double>(), -std::abs(out[0] + 0.5));
+      // every other top-4 member of the population scores no higher
+      for (const Individual& ind : engine.islands()[static_cast<std::size_t>(i)].Emigrants(4)) {
+        std::vector<double> o(2, 0.0);
+        ind.controller->MakeBrain()->Step(0.0, {}, o);
+        EXPECT_LE(-std::abs(o[0] + 0.5), v["score"].get<double>());
+      }
+      // best/ holds the chosen
+      EXPECT_EQ(ReadFile(dir + "/best/island-" + std::to_string(i) + ".genome"),
+                best->controller->Serialize());
+    }
+    // the seeds are the finalists' own: purpose 7 of their island, generation and id
+    EXPECT_EQ(validated->validation_seeds[0],
+              StreamSeed(s.seed, 0, summary.generations - 1,
+                         summary.validation[0]["best_ever"].get<std::uint64_t>(),
+                         SeedPurpose::kValidate));
+  }
+  const nlohmann::json written = nlohmann::json::parse(ReadFile(dir + "/summary.json"));
+  EXPECT_EQ(written["validation"].size(), 2u);
+  std::filesystem::remove_all(dir);
+}
+
 // an environment that fails after some evaluations (like a broken external process)
 class FailingSphere : public SphereEnvironment {
  public:

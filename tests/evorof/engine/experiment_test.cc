@@ -97,6 +97,9 @@ TEST(ExperimentTest, OutOfRangeAndUnknownNamesAreErrors) {
             std::string::npos);
   EXPECT_NE(ErrorOf("[environment]\ntype = \"xor\"\nworkers = 2\n").find("environment.workers"),
             std::string::npos);
+  EXPECT_EQ(ErrorOf(std::string(kMinimal) + "[evolution]\nvalidated_finalists = 3\n"),
+            "e.toml: evolution.validated_finalists: the environment 'xor' has no validation (0: "
+            "off)");
 }
 
 // every key read outside [controller] (documented in controllers.md) is in configuration.md
