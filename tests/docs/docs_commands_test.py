@@ -33,7 +33,7 @@ RUN, EXIT, AS, SKIP = "run", "exit", "as", "skip"
 SHORT_ORGANISM = "--set stop.max_generations=2 --quiet"
 SHORT_CA = ("--set stop.max_evaluations=20 --set environment.evaluation_s=1.0 "
             "--set environment.recovery_s=0.2 --set environment.replay_s=2.0 "
-            "--set environment.replay_starts=2 --quiet")
+            "--set environment.replay_starts=2 --set environment.validation_s=0.5 --quiet")
 SHORT_TZ = "--set stop.max_evaluations=20 --quiet"
 SHORT_PAIR = ("--set stop.max_evaluations=40 --set environment.episode_s=1.0 "
               "--set environment.replay_s=2.0 --set environment.replay_starts=2 --quiet")

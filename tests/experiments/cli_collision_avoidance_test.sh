@@ -6,7 +6,7 @@ source "$(dirname "$0")/../common/cli_test.sh"
 py=/usr/bin/python3
 short=(--set stop.max_evaluations=20 --set environment.evaluation_s=1.0
        --set environment.recovery_s=0.2 --set environment.replay_s=4.0
-       --set environment.replay_starts=3 --quiet)
+       --set environment.replay_starts=3 --set environment.validation_s=0.5 --quiet)
 "$evorof" run experiments/collision_avoidance.toml --seed 3 --out "$tmp/a" "${short[@]}" >"$tmp/a.out"
 check "[ $? -eq 0 ]" "the run exited non-zero"
 "$py" - "$tmp/a" "$tmp/a.out" <<'PY' || fail=1
@@ -16,6 +16,10 @@ summary = json.loads(open(out).read().strip().splitlines()[-1])
 for key in ("collisions_per_min", "distance_m", "cells_visited", "replay"):
     assert key in summary, (key, summary)
 assert summary["evolution"] == "on-board", summary["evolution"]
+# the file's finalists: the best ever and the population (15), validated; the chosen is the best
+validation = summary["validation"][0]
+assert validation["finalists"] in (15, 16), validation
+assert summary["islands"][0]["best_individual"] == validation["individual"], summary
 rows = list(csv.DictReader(open(run + "/collisions.csv")))
 assert len(rows) == 20, len(rows)
 assert [int(r["evaluation"]) for r in rows] == list(range(20))
