@@ -45,6 +45,18 @@ std::vector<Frame> ReadFrames(const std::string& message) {
   return frames;
 }
 
+// the island of a frame tagged "<word> <island>" (`word` checked), one of `islands`
+int TagIsland(const Frame& frame, const std::string& word, int islands) {
+  const std::string prefix = word + ' ';
+  char* end = nullptr;
+  const long island = frame.tag.rfind(prefix, 0) == 0
+                          ? std::strtol(frame.tag.c_str() + prefix.size(), &end, 10)
+                          : -1;
+  if (island < 0 || island >= islands || !end || *end != '\0')
+    throw std::runtime_error("Engine: a malformed message between ranks ('" + frame.tag + "')");
+  return static_cast<int>(island);
+}
+
 // a row of fitness.csv but its evaluation number and metrics (rank 0 numbers the rows)
 std::string EncodeRow(const EvaluationRow& row) {
   std::string text = "row " + std::to_string(row.generation) + ' ' + std::to_string(row.island) +
@@ -445,22 +457,25 @@ Engine::BatchPlan Engine::PlanBatch(const std::vector<EpisodeRecords>& records,
       }
     }
   }
-  std::string line = std::to_string(records.size()) + ' ' + std::to_string(solve) + ' ' +
-                     std::to_string(counted) + ' ' + std::to_string(counted_to_solve) + ' ' +
-                     (failed ? "1 " : "0 ");
-  for (char c : error) line.push_back(c == '\n' ? ' ' : c);
+  // one line of counts, then the error's text as it is
+  const std::string line = std::to_string(records.size()) + ' ' + std::to_string(solve) + ' ' +
+                           std::to_string(counted) + ' ' + std::to_string(counted_to_solve) +
+                           (failed ? " 1\n" : " 0\n") + error;
   const std::vector<std::string> parts = group_.all_gather(line);
+  if (static_cast<int>(parts.size()) != group_.size)
+    throw std::logic_error("Engine: a batch message from " + std::to_string(parts.size()) +
+                           " ranks of " + std::to_string(group_.size));
   // in rank order (job order): everything up to the first solving episode or failure
   BatchPlan plan;
   bool ended = false;
   for (std::size_t r = 0; r < parts.size(); ++r) {
-    std::istringstream in(parts[r]);
+    const std::size_t end = parts[r].find('\n');
+    std::istringstream in(parts[r].substr(0, end));
     long long usable = 0, first = -1, n = 0, n_to_first = 0;
     int rank_failed = 0;
-    if (!(in >> usable >> first >> n >> n_to_first >> rank_failed))
+    if (end == std::string::npos || !(in >> usable >> first >> n >> n_to_first >> rank_failed))
       throw std::runtime_error("Engine: a malformed batch message from rank " + std::to_string(r));
-    std::string rank_error;
-    std::getline(in >> std::ws, rank_error);
+    const std::string rank_error = parts[r].substr(end + 1);
     long long take = 0;
     if (!ended) {
       if (first >= 0) {
@@ -520,9 +535,6 @@ void Engine::ShareBatch(RunSummary& summary, std::vector<bool>& merged, const st
     const std::string source = "rank message";
     for (std::size_t r = 1; r < parts.size(); ++r) {
       for (const Frame& frame : ReadFrames(parts[r])) {
-        const int island = frame.tag.rfind("best ", 0) == 0 || frame.tag.rfind("genome ", 0) == 0
-                               ? std::atoi(frame.tag.c_str() + frame.tag.find(' ') + 1)
-                               : -1;
         if (frame.tag == "episode" || frame.tag.rfind("row ", 0) == 0) {
           const EpisodeRecord record = ParallelPlainWrapper::DecodeRecord(frame.text);
           if (environment) environment->EpisodeFinished(generation_, {record});
@@ -532,12 +544,14 @@ void Engine::ShareBatch(RunSummary& summary, std::vector<bool>& merged, const st
           row.metrics = &record.metrics;
           directory_->AppendEvaluation(row);
         } else if (frame.tag.rfind("best ", 0) == 0) {
+          const int island = TagIsland(frame, "best", settings_.islands);
           std::vector<Individual> one = DeserializeMembers(frame.text, source, load_);
-          if (one.size() != 1 || island < 0 || island >= settings_.islands)
+          if (one.size() != 1)
             throw std::runtime_error("Engine: a malformed best member from rank " +
                                      std::to_string(r));
           remote_best_.at(static_cast<std::size_t>(island)) = std::move(one[0]);
         } else if (frame.tag.rfind("genome ", 0) == 0) {
+          const int island = TagIsland(frame, "genome", settings_.islands);
           if (directory_) directory_->WriteBest(island, frame.text);
           changed = true;
         } else if (frame.tag == "champion") {
@@ -615,9 +629,9 @@ void Engine::GatherBest(const std::vector<int>& islands) {
   const std::vector<std::string> parts = group_.gather(text);
   for (std::size_t r = 1; r < parts.size(); ++r) {
     for (const Frame& frame : ReadFrames(parts[r])) {
-      const int island = std::atoi(frame.tag.c_str() + 5);
+      const int island = TagIsland(frame, "best", settings_.islands);
       std::vector<Individual> one = DeserializeMembers(frame.text, "rank message", load_);
-      if (one.size() != 1 || island < 0 || island >= settings_.islands)
+      if (one.size() != 1)
         throw std::runtime_error("Engine: a malformed best member from rank " + std::to_string(r));
       remote_best_.at(static_cast<std::size_t>(island)) = std::move(one[0]);
     }
@@ -635,10 +649,8 @@ void Engine::MigrateSpread(const std::vector<std::vector<int>>& sources) {
   std::vector<std::string> emigrants(islands_.size());
   for (const std::string& part : parts) {
     for (const Frame& frame : ReadFrames(part)) {
-      const int i = std::atoi(frame.tag.c_str() + 7);
-      if (i < 0 || i >= settings_.islands)
-        throw std::runtime_error("Engine: a malformed migration message");
-      emigrants[static_cast<std::size_t>(i)] = frame.text;
+      emigrants[static_cast<std::size_t>(TagIsland(frame, "island", settings_.islands))] =
+          frame.text;
     }
   }
   for (std::size_t d = 0; d < islands_.size() && d < sources.size(); ++d) {
@@ -674,6 +686,7 @@ bool Engine::EndGeneration(std::int64_t generation, RunSummary& summary) {
       report.details["passed"] = report.passed;
       Logger("engine")->info("champion test: {}", report.details.dump());
       last = report.details;
+      summary.champion_test = last;  // kept should a later test fail
       if (report.passed) {
         solution = {{"island", i},
                     {"individual", candidate.id},
@@ -792,8 +805,11 @@ void Engine::WriteCheckpoint(const RunSummary& summary) {
     std::vector<std::string> texts(islands_.size());
     for (const std::string& part : parts)
       for (const Frame& frame : ReadFrames(part))
-        texts.at(static_cast<std::size_t>(std::atoi(frame.tag.c_str() + 7))) = frame.text;
-    for (const std::string& t : texts) islands.push_back(t);
+        texts[static_cast<std::size_t>(TagIsland(frame, "island", settings_.islands))] = frame.text;
+    for (const std::string& t : texts) {
+      if (t.empty()) throw std::runtime_error("Engine: an island missing from the checkpoint");
+      islands.push_back(t);
+    }
   } else {
     if (!directory_) return;
     for (const Island& island : islands_) islands.push_back(island.Serialize());
@@ -867,17 +883,19 @@ void Engine::ValidateFinalists(RunSummary& summary) {
         if (frame.tag == "validation") {
           list.push_back(nlohmann::json::parse(frame.text));
         } else if (frame.tag.rfind("best ", 0) == 0) {
-          const int i = std::atoi(frame.tag.c_str() + 5);
+          const int i = TagIsland(frame, "best", settings_.islands);
           std::vector<Individual> one = DeserializeMembers(frame.text, "rank message", load_);
-          if (one.size() != 1 || i < 0 || i >= settings_.islands)
+          if (one.size() != 1)
             throw std::runtime_error("Engine: a malformed best member from rank " +
                                      std::to_string(r));
           remote_best_.at(static_cast<std::size_t>(i)) = std::move(one[0]);
-        } else if (frame.tag.rfind("genome ", 0) == 0 && directory_) {
-          directory_->WriteBest(std::atoi(frame.tag.c_str() + 7), frame.text);
+        } else if (frame.tag.rfind("genome ", 0) == 0) {
+          const int i = TagIsland(frame, "genome", settings_.islands);
+          if (directory_) directory_->WriteBest(i, frame.text);
         }
       }
     }
+    if (group_.rank == 0 && directory_) environment->BestChanged(AllBest(), directory_->path());
   } else {
     WriteBest();
   }

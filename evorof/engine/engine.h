@@ -41,11 +41,11 @@ struct EngineSettings {
   /// the fitness threshold) face the environment's champion test, if it has
   /// one, at the end of that generation
   int champion_tests = 1;
-  /// migration every this many generations (0: never), `migrants` per island, along
-  /// `migration_topology` (MigrationSources)
   /// at the run's end, the best this many members of each island and its best ever face the
   /// environment's validation; the best by it becomes the island's best (0: off)
   int validated_finalists = 0;
+  /// migration every this many generations (0: never), `migrants` per island, along
+  /// `migration_topology` (MigrationSources)
   int migration_interval = 0;
   int migrants = 1;
   std::string migration_topology = "ring";
