@@ -513,12 +513,7 @@ void Engine::ShareBatch(RunSummary& summary, std::vector<bool>& merged, const st
     light.append("island ").append(std::to_string(i)).append(merged[u] ? " 1 " : " 0 ");
     light.append(island.GenerationFull() ? "1 " : "0 ").append(OptionNumber(mean));
     light.append(" ").append(OptionNumber(best)).append("\n");
-    if (group_.rank != 0 && island.TakeBestChanged()) {
-      std::vector<Individual> one;
-      one.push_back(island.best()->Copy());
-      AppendFrame(heavy, "best " + std::to_string(i), SerializeMembers(one));
-      AppendFrame(heavy, "genome " + std::to_string(i), island.best()->controller->Serialize());
-    }
+    if (group_.rank != 0 && island.TakeBestChanged()) AppendBest(heavy, island, true);
   }
   if (!summary.solution.is_null() && summary.solved_at_evaluation > evaluations_before)
     light.append("solution ").append(summary.solution.dump()).append("\n");
@@ -532,7 +527,6 @@ void Engine::ShareBatch(RunSummary& summary, std::vector<bool>& merged, const st
   if (group_.rank == 0) {
     // every rank's episodes and rows after rank 0's own, in rank order (job order)
     std::int64_t evaluation = evaluations_before + own_evaluations;
-    const std::string source = "rank message";
     for (std::size_t r = 1; r < parts.size(); ++r) {
       for (const Frame& frame : ReadFrames(parts[r])) {
         if (frame.tag == "episode" || frame.tag.rfind("row ", 0) == 0) {
@@ -543,16 +537,7 @@ void Engine::ShareBatch(RunSummary& summary, std::vector<bool>& merged, const st
           row.evaluation = ++evaluation;
           row.metrics = &record.metrics;
           directory_->AppendEvaluation(row);
-        } else if (frame.tag.rfind("best ", 0) == 0) {
-          const int island = TagIsland(frame, "best", settings_.islands);
-          std::vector<Individual> one = DeserializeMembers(frame.text, source, load_);
-          if (one.size() != 1)
-            throw std::runtime_error("Engine: a malformed best member from rank " +
-                                     std::to_string(r));
-          remote_best_.at(static_cast<std::size_t>(island)) = std::move(one[0]);
-        } else if (frame.tag.rfind("genome ", 0) == 0) {
-          const int island = TagIsland(frame, "genome", settings_.islands);
-          if (directory_) directory_->WriteBest(island, frame.text);
+        } else if (TakeBest(frame.tag, frame.text)) {
           changed = true;
         } else if (frame.tag == "champion") {
           if (directory_) directory_->WriteChampion(frame.text);
@@ -621,21 +606,38 @@ void Engine::GatherBest(const std::vector<int>& islands) {
   std::string text;
   for (int i : islands) {
     const Island& island = islands_.at(static_cast<std::size_t>(i));
-    if (!Owns(i) || !island.best()) continue;
-    std::vector<Individual> one;
-    one.push_back(island.best()->Copy());
-    AppendFrame(text, "best " + std::to_string(i), SerializeMembers(one));
+    if (Owns(i) && island.best()) AppendBest(text, island, false);
   }
   const std::vector<std::string> parts = group_.gather(text);
-  for (std::size_t r = 1; r < parts.size(); ++r) {
-    for (const Frame& frame : ReadFrames(parts[r])) {
-      const int island = TagIsland(frame, "best", settings_.islands);
-      std::vector<Individual> one = DeserializeMembers(frame.text, "rank message", load_);
-      if (one.size() != 1)
-        throw std::runtime_error("Engine: a malformed best member from rank " + std::to_string(r));
-      remote_best_.at(static_cast<std::size_t>(island)) = std::move(one[0]);
-    }
+  for (std::size_t r = 1; r < parts.size(); ++r)
+    for (const Frame& frame : ReadFrames(parts[r]))
+      if (!TakeBest(frame.tag, frame.text))
+        throw std::runtime_error("Engine: a malformed best between ranks");
+}
+
+void Engine::AppendBest(std::string& message, const Island& island, bool genome) const {
+  std::vector<Individual> one;
+  one.push_back(island.best()->Copy());
+  const std::string i = std::to_string(island.index());
+  AppendFrame(message, "best " + i, SerializeMembers(one));
+  if (genome) AppendFrame(message, "genome " + i, island.best()->controller->Serialize());
+}
+
+bool Engine::TakeBest(const std::string& tag, const std::string& text) {
+  const Frame frame{tag, text};
+  if (frame.tag.rfind("best ", 0) == 0) {
+    const int island = TagIsland(frame, "best", settings_.islands);
+    std::vector<Individual> one = DeserializeMembers(frame.text, "rank message", load_);
+    if (one.size() != 1) throw std::runtime_error("Engine: a malformed best between ranks");
+    remote_best_.at(static_cast<std::size_t>(island)) = std::move(one[0]);
+    return true;
   }
+  if (frame.tag.rfind("genome ", 0) == 0) {
+    const int island = TagIsland(frame, "genome", settings_.islands);
+    if (directory_) directory_->WriteBest(island, frame.text);
+    return true;
+  }
+  return false;
 }
 
 void Engine::MigrateSpread(const std::vector<std::vector<int>>& sources) {
@@ -867,10 +869,7 @@ void Engine::ValidateFinalists(RunSummary& summary) {
     list.push_back(entry);
     if (spread_ && group_.rank != 0) {
       AppendFrame(shared, "validation", entry.dump());
-      std::vector<Individual> one;
-      one.push_back(island.best()->Copy());
-      AppendFrame(shared, "best " + std::to_string(i), SerializeMembers(one));
-      AppendFrame(shared, "genome " + std::to_string(i), island.best()->controller->Serialize());
+      AppendBest(shared, island, true);
     }
   }
   if (spread_) {
@@ -880,19 +879,10 @@ void Engine::ValidateFinalists(RunSummary& summary) {
         directory_->WriteBest(island.index(), island.best()->controller->Serialize());
     for (std::size_t r = 1; r < parts.size(); ++r) {
       for (const Frame& frame : ReadFrames(parts[r])) {
-        if (frame.tag == "validation") {
+        if (frame.tag == "validation")
           list.push_back(nlohmann::json::parse(frame.text));
-        } else if (frame.tag.rfind("best ", 0) == 0) {
-          const int i = TagIsland(frame, "best", settings_.islands);
-          std::vector<Individual> one = DeserializeMembers(frame.text, "rank message", load_);
-          if (one.size() != 1)
-            throw std::runtime_error("Engine: a malformed best member from rank " +
-                                     std::to_string(r));
-          remote_best_.at(static_cast<std::size_t>(i)) = std::move(one[0]);
-        } else if (frame.tag.rfind("genome ", 0) == 0) {
-          const int i = TagIsland(frame, "genome", settings_.islands);
-          if (directory_) directory_->WriteBest(i, frame.text);
-        }
+        else
+          TakeBest(frame.tag, frame.text);
       }
     }
     if (group_.rank == 0 && directory_) environment->BestChanged(AllBest(), directory_->path());

@@ -273,6 +273,12 @@ class Engine {
   std::vector<Evolvable*> AllBest() const;
   /// Spread islands: the best member of each of this rank's islands, as text to rank 0.
   void GatherBest(const std::vector<int>& islands);
+  /// Spread islands: `island`'s best member as a frame of `message` ("best I"), and with
+  /// `genome` its genome text as best/ holds it ("genome I").
+  void AppendBest(std::string& message, const Island& island, bool genome) const;
+  /// Rank 0: takes in a "best I" frame (the island's best, for AllBest and the summary) or a
+  /// "genome I" frame (written to best/); false for a frame of another kind.
+  bool TakeBest(const std::string& tag, const std::string& text);
 
   EngineSettings settings_;
   Wrapper& wrapper_;
