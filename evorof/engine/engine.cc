@@ -46,15 +46,21 @@ std::vector<Frame> ReadFrames(const std::string& message) {
 }
 
 // the island of a frame tagged "<word> <island>" (`word` checked), one of `islands`
-int TagIsland(const Frame& frame, const std::string& word, int islands) {
+int TagIsland(const std::string& tag, const std::string& word, int islands) {
   const std::string prefix = word + ' ';
   char* end = nullptr;
-  const long island = frame.tag.rfind(prefix, 0) == 0
-                          ? std::strtol(frame.tag.c_str() + prefix.size(), &end, 10)
-                          : -1;
+  const long island =
+      tag.rfind(prefix, 0) == 0 ? std::strtol(tag.c_str() + prefix.size(), &end, 10) : -1;
   if (island < 0 || island >= islands || !end || *end != '\0')
-    throw std::runtime_error("Engine: a malformed message between ranks ('" + frame.tag + "')");
+    throw std::runtime_error("Engine: a malformed message between ranks ('" + tag + "')");
   return static_cast<int>(island);
+}
+
+void LogSolution(const RunSummary& summary) {
+  Logger("engine")->info("solved at evaluation {} (island {}, individual {}, fitness {})",
+                         summary.solved_at_evaluation, summary.solution.value("island", -1),
+                         summary.solution.value("individual", std::uint64_t{0}),
+                         summary.solution.value("fitness", 0.0));
 }
 
 // a row of fitness.csv but its evaluation number and metrics (rank 0 numbers the rows)
@@ -173,6 +179,18 @@ void Engine::SpreadIslands(RankGroup group, ControllerLoader load) {
 
 bool Engine::Owns(int island) const {
   return !spread_ || IslandOwner(island, settings_.islands, group_.size) == group_.rank;
+}
+
+double Engine::EpisodeFitness(const Island& island, std::size_t k,
+                              const EpisodeRecord& record) const {
+  return settings_.fitness(record) -
+         settings_.size_penalty * static_cast<double>(island.pending()[k].controller->size());
+}
+
+bool Engine::Solves(double fitness, bool success, bool needs_success,
+                    bool has_champion_test) const {
+  return fitness >= settings_.fitness_threshold && (!needs_success || success) &&
+         !has_champion_test;
 }
 
 const Individual* Engine::best(int island) const {
@@ -315,12 +333,9 @@ std::vector<bool> Engine::EvaluatePending(RunSummary& summary, bool& stop) {
       const int island_index = slot.island;
       const std::size_t k = static_cast<std::size_t>(slot.index);
       Island& island = islands_[static_cast<std::size_t>(island_index)];
-      double fitness =
-          settings_.fitness(record) -
-          settings_.size_penalty * static_cast<double>(island.pending()[k].controller->size());
-      island.Accept(k, fitness, record.success);
+      island.Accept(k, EpisodeFitness(island, k, record), record.success);
       const Individual& ind = island.pending()[k];
-      fitness = ind.fitness;
+      const double fitness = ind.fitness;
       ++summary.evaluations;
 
       if (directory_ || share_rows) {
@@ -347,8 +362,7 @@ std::vector<bool> Engine::EvaluatePending(RunSummary& summary, bool& stop) {
         summary.best_island = island_index;
         summary.best_genome_size = ind.controller->size();
       }
-      const bool solved = fitness >= settings_.fitness_threshold &&
-                          (!needs_success || ind.success) && !has_champion_test;
+      const bool solved = Solves(fitness, ind.success, needs_success, has_champion_test);
       if (solved) {
         summary.solved = true;
         summary.solved_at_evaluation = summary.evaluations;
@@ -395,11 +409,7 @@ std::vector<bool> Engine::EvaluatePending(RunSummary& summary, bool& stop) {
     }
     ShareBatch(summary, merged, rows, own_evaluations, evaluations_before, best_before, champion);
     if (directory_) directory_->Flush();
-    if (summary.solved)
-      Logger("engine")->info("solved at evaluation {} (island {}, individual {}, fitness {})",
-                             summary.solved_at_evaluation, summary.solution.value("island", -1),
-                             summary.solution.value("individual", std::uint64_t{0}),
-                             summary.solution.value("fitness", 0.0));
+    if (summary.solved && summary.solved_at_evaluation > evaluations_before) LogSolution(summary);
     if (failure) {
       if (group_.error_is_collective) group_.error_is_collective();
       throw *failure;
@@ -407,11 +417,7 @@ std::vector<bool> Engine::EvaluatePending(RunSummary& summary, bool& stop) {
     return merged;
   }
   if (directory_) directory_->Flush();
-  if (summary.solved && summary.solved_at_evaluation > evaluations_before)
-    Logger("engine")->info("solved at evaluation {} (island {}, individual {}, fitness {})",
-                           summary.solved_at_evaluation, summary.solution.value("island", -1),
-                           summary.solution.value("individual", std::uint64_t{0}),
-                           summary.solution.value("fitness", 0.0));
+  if (summary.solved && summary.solved_at_evaluation > evaluations_before) LogSolution(summary);
   WriteBest();  // an improvement is on disk at once, not only at the end of its generation
   if (failure) throw *failure;
   if (stop) return merged;
@@ -445,12 +451,8 @@ Engine::BatchPlan Engine::PlanBatch(const std::vector<EpisodeRecords>& records,
       ++counted;
       const Island& island = islands_[static_cast<std::size_t>(slot.island)];
       const std::size_t k = static_cast<std::size_t>(slot.index);
-      const double fitness = island.AcceptedFitness(
-          k,
-          settings_.fitness(record) -
-              settings_.size_penalty * static_cast<double>(island.pending()[k].controller->size()));
-      if (fitness >= settings_.fitness_threshold && (!needs_success || record.success) &&
-          !has_champion_test) {
+      const double fitness = island.AcceptedFitness(k, EpisodeFitness(island, k, record));
+      if (Solves(fitness, record.success, needs_success, has_champion_test)) {
         solve = static_cast<long long>(j);
         counted_to_solve = counted;
         break;
@@ -602,12 +604,10 @@ std::vector<Evolvable*> Engine::AllBest() const {
   return best;
 }
 
-void Engine::GatherBest(const std::vector<int>& islands) {
+void Engine::GatherBest() {
   std::string text;
-  for (int i : islands) {
-    const Island& island = islands_.at(static_cast<std::size_t>(i));
-    if (Owns(i) && island.best()) AppendBest(text, island, false);
-  }
+  for (const Island& island : islands_)
+    if (Owns(island.index()) && island.best()) AppendBest(text, island, false);
   const std::vector<std::string> parts = group_.gather(text);
   for (std::size_t r = 1; r < parts.size(); ++r)
     for (const Frame& frame : ReadFrames(parts[r]))
@@ -624,17 +624,16 @@ void Engine::AppendBest(std::string& message, const Island& island, bool genome)
 }
 
 bool Engine::TakeBest(const std::string& tag, const std::string& text) {
-  const Frame frame{tag, text};
-  if (frame.tag.rfind("best ", 0) == 0) {
-    const int island = TagIsland(frame, "best", settings_.islands);
-    std::vector<Individual> one = DeserializeMembers(frame.text, "rank message", load_);
+  if (tag.rfind("best ", 0) == 0) {
+    const int island = TagIsland(tag, "best", settings_.islands);
+    std::vector<Individual> one = DeserializeMembers(text, "rank message", load_);
     if (one.size() != 1) throw std::runtime_error("Engine: a malformed best between ranks");
     remote_best_.at(static_cast<std::size_t>(island)) = std::move(one[0]);
     return true;
   }
-  if (frame.tag.rfind("genome ", 0) == 0) {
-    const int island = TagIsland(frame, "genome", settings_.islands);
-    if (directory_) directory_->WriteBest(island, frame.text);
+  if (tag.rfind("genome ", 0) == 0) {
+    const int island = TagIsland(tag, "genome", settings_.islands);
+    if (directory_) directory_->WriteBest(island, text);
     return true;
   }
   return false;
@@ -651,7 +650,7 @@ void Engine::MigrateSpread(const std::vector<std::vector<int>>& sources) {
   std::vector<std::string> emigrants(islands_.size());
   for (const std::string& part : parts) {
     for (const Frame& frame : ReadFrames(part)) {
-      emigrants[static_cast<std::size_t>(TagIsland(frame, "island", settings_.islands))] =
+      emigrants[static_cast<std::size_t>(TagIsland(frame.tag, "island", settings_.islands))] =
           frame.text;
     }
   }
@@ -807,7 +806,8 @@ void Engine::WriteCheckpoint(const RunSummary& summary) {
     std::vector<std::string> texts(islands_.size());
     for (const std::string& part : parts)
       for (const Frame& frame : ReadFrames(part))
-        texts[static_cast<std::size_t>(TagIsland(frame, "island", settings_.islands))] = frame.text;
+        texts[static_cast<std::size_t>(TagIsland(frame.tag, "island", settings_.islands))] =
+            frame.text;
     for (const std::string& t : texts) {
       if (t.empty()) throw std::runtime_error("Engine: an island missing from the checkpoint");
       islands.push_back(t);
@@ -950,12 +950,7 @@ RunSummary Engine::Run() {
   try {
     if (!checkpoint_.is_null()) {
       Restore(summary);
-      if (spread_) {
-        // rank 0 keeps the best of every island of the other ranks
-        std::vector<int> all;
-        for (int i = 0; i < settings_.islands; ++i) all.push_back(i);
-        GatherBest(all);
-      }
+      if (spread_) GatherBest();  // rank 0 keeps the best of every island of the other ranks
       log->info("run resumed at generation {} after {} evaluations: seed {}, {} island(s) of {}",
                 generation_, summary.evaluations, settings_.seed, settings_.islands,
                 settings_.population);

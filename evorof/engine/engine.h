@@ -243,6 +243,11 @@ class Engine {
   /// evaluation budget; slots[job][agent] says whose controller each agent got.
   std::vector<EvaluationJob> Jobs(std::int64_t evaluations, std::vector<std::vector<Slot>>& slots);
   bool Owns(int island) const;
+  /// An episode's fitness for pending()[k] of `island`: the fitness function's, less the
+  /// size penalty (before the island averages re-evaluations).
+  double EpisodeFitness(const Island& island, std::size_t k, const EpisodeRecord& record) const;
+  /// True when an evaluation of `fitness` (and the task's own `success`) solves the task.
+  bool Solves(double fitness, bool success, bool needs_success, bool has_champion_test) const;
   /// Spread islands: what all ranks' episodes of a batch come to, before any island takes
   /// one in (the first solving episode or failure in job order ends the batch).
   struct BatchPlan {
@@ -272,7 +277,7 @@ class Engine {
   /// Spread islands, rank 0: the best ever of every island (own or another rank's).
   std::vector<Evolvable*> AllBest() const;
   /// Spread islands: the best member of each of this rank's islands, as text to rank 0.
-  void GatherBest(const std::vector<int>& islands);
+  void GatherBest();
   /// Spread islands: `island`'s best member as a frame of `message` ("best I"), and with
   /// `genome` its genome text as best/ holds it ("genome I").
   void AppendBest(std::string& message, const Island& island, bool genome) const;
