@@ -53,6 +53,7 @@ OrganismWorld::OrganismWorld(const WorldOptions& options, const FitnessOptions& 
   slot_of_.assign(n, std::vector<int>(n, -1));
   slots_.assign(n, std::vector<Slot>(static_cast<std::size_t>(options.inputs.port_slots)));
   own_phase_.assign(n, 0.0);
+  outbox_.assign(n, std::nullopt);
   for (std::size_t m = 0; m < n; ++m) {
     const robot3d::ModelModule& module = model_->modules[m];
     // the module's hinge: its first revolute (or continuous) joint
@@ -175,8 +176,12 @@ void OrganismWorld::Tick(const std::vector<Brain*>& brains) {
   state_->BeginControlTick();
   ReadMessages();
   const Clock::time_point t1 = Clock::now();
-  double messaging = 0.0;
+  // every controller steps, then every module that stepped broadcasts what it said: a
+  // broadcast reaches the inboxes of the next tick, so the order is one process's either
+  // way, and the tick reads the clock four times instead of twice per module
   for (int m = 0; m < modules(); ++m) {
+    std::optional<robot3d::MessagePayload>& said = outbox_[static_cast<std::size_t>(m)];
+    said.reset();
     Brain* c = brains[static_cast<std::size_t>(m)];
     if (!c || !alive(m)) continue;
     BuildInputs(m, input_);
@@ -184,22 +189,25 @@ void OrganismWorld::Tick(const std::vector<Brain*>& brains) {
     const int j = hinges_[static_cast<std::size_t>(m)];
     if (j >= 0) state_->SetJointTarget(j, output_[kCpgTarget]);
     own_phase_[static_cast<std::size_t>(m)] = output_[kCpgPhase];
-    const Clock::time_point b0 = Clock::now();
-    state_->bus().Broadcast(
-        m, {static_cast<float>(output_[kCpgPhase]), static_cast<float>(output_[kCpgAmplitude]),
-            static_cast<float>(output_[kCpgOffset]),
-            static_cast<float>(j >= 0 ? state_->JointPosition(j) : 0.0)});
-    messaging += Seconds(b0, Clock::now());
+    said = robot3d::MessagePayload{static_cast<float>(output_[kCpgPhase]),
+                                   static_cast<float>(output_[kCpgAmplitude]),
+                                   static_cast<float>(output_[kCpgOffset]),
+                                   static_cast<float>(j >= 0 ? state_->JointPosition(j) : 0.0)};
   }
   const Clock::time_point t2 = Clock::now();
+  for (int m = 0; m < modules(); ++m) {
+    const std::optional<robot3d::MessagePayload>& said = outbox_[static_cast<std::size_t>(m)];
+    if (said) state_->bus().Broadcast(m, *said);
+  }
+  const Clock::time_point t3 = Clock::now();
   for (int s = 0; s < options_.steps_per_tick; ++s) {
     robot3d::Step(*model_, *state_, options_.physics_dt_s);
     if (observer_) observer_(*state_);
   }
-  const Clock::time_point t3 = Clock::now();
-  times_.messaging += Seconds(t0, t1) + messaging;
-  times_.controllers += Seconds(t1, t2) - messaging;
-  times_.physics += Seconds(t2, t3);
+  const Clock::time_point t4 = Clock::now();
+  times_.messaging += Seconds(t0, t1) + Seconds(t2, t3);
+  times_.controllers += Seconds(t1, t2);
+  times_.physics += Seconds(t3, t4);
   ++times_.ticks;
 }
 

@@ -10,6 +10,7 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -17,6 +18,7 @@
 #include <Eigen/Core>
 
 #include "evorof/control/brain.h"
+#include "robot3d/comm/message_bus.h"
 #include "robot3d/model/model.h"
 #include "robot3d/sim/state.h"
 
@@ -139,8 +141,8 @@ class OrganismWorld {
   /// Runs `settle_ticks` uncounted and then `ticks` counted control ticks with
   /// brains[m] on module m (null for a failed module), each stepped with the
   /// control tick; fills `trace` when not null.
-  WindowResult RunWindow(const std::vector<evorof::Brain*>& brains, int settle_ticks,
-                         int ticks, Trace* trace = nullptr);
+  WindowResult RunWindow(const std::vector<evorof::Brain*>& brains, int settle_ticks, int ticks,
+                         Trace* trace = nullptr);
 
   /// The inputs module m's controller gets now (for tests), InputCount() values.
   void BuildInputs(int m, std::span<double> out) const;
@@ -170,6 +172,8 @@ class OrganismWorld {
   std::vector<std::vector<int>> slot_of_;  ///< per module: sender module -> slot (-1 none)
   std::vector<std::vector<Slot>> slots_;
   std::vector<double> own_phase_;  ///< last phase each module broadcast
+  /// per module: what it broadcasts at the end of this tick's controller pass (none: not stepped)
+  std::vector<std::optional<robot3d::MessagePayload>> outbox_;
   std::vector<double> input_, output_;
   TickTimes times_;
   std::function<void(const robot3d::State&)> observer_;
