@@ -21,6 +21,7 @@
 #include "tests/common/docs_block.h"
 #include "tests/common/error_of.h"
 #include "tests/common/function_controller.h"
+#include "tests/common/scratch_dir.h"
 #include "tests/experiments/wheeled_task_test.h"
 
 namespace evorof::collision_avoidance {
@@ -92,7 +93,8 @@ TEST(CollisionAvoidance, StartPosesAreInFreeSpace) {
 TEST(CollisionAvoidance, DrivingIntoAWallCollidesOnceAndScoresLittle) {
   // open ground with one wall (friction 1) 0.5 m ahead of a robot placed at the origin facing
   // +x; the body meets the wall first, so the wheels cannot climb it and tip the robot over
-  const std::string arena = std::filesystem::temp_directory_path() / "ca_wall.arena";
+  const test_support::ScratchDir scratch("ca_wall");
+  const std::string arena = scratch / "ca_wall.arena";
   std::ofstream(arena) << "wall 0.5 -2 0.5 2 0.2 0.05\n";
   Experiment e = Build("arena = '" + arena + "'\nwheel_speed_rad_s = 8.0");
   CollisionAvoidanceEnvironment& env = Env(e);
@@ -113,14 +115,14 @@ TEST(CollisionAvoidance, DrivingIntoAWallCollidesOnceAndScoresLittle) {
   EXPECT_EQ(back.collisions, 0);
   EXPECT_LT(env.world().Pose(0).position.x(), at_wall.position.x() - 0.1);
   EXPECT_LT(back.fitness, 0.05);  // backwards earns nothing (but the rebound)
-  std::filesystem::remove(arena);
 }
 
 TEST(CollisionAvoidance, DrivingIntoAWallAtAnyAngleKeepsItOnItsWheels) {
   // a wall of friction 1 0.3 m ahead; the robot drives into it at full speed forwards and
   // backwards, head-on and at glancing angles, and must stay on its wheels (tilted less than
   // 20 degrees): a robot that rears up against a wall ends every later on-line evaluation
-  const std::string arena = std::filesystem::temp_directory_path() / "ca_wall_angles.arena";
+  const test_support::ScratchDir scratch("ca_wall_angles");
+  const std::string arena = scratch / "ca_wall_angles.arena";
   std::ofstream(arena) << "wall 0.3 -2 0.3 2 0.25 0.05\n";
   Experiment e = Build("arena = '" + arena + "'");
   CollisionAvoidanceEnvironment& env = Env(e);
@@ -137,7 +139,6 @@ TEST(CollisionAvoidance, DrivingIntoAWallAtAnyAngleKeepsItOnItsWheels) {
       EXPECT_GT(state.BodyPose(0, body).linear()(2, 2), std::cos(20.0 * 3.14159265358979 / 180.0))
           << "heading " << degrees << " body " << body;
   }
-  std::filesystem::remove(arena);
 }
 
 TEST(CollisionAvoidance, AHandWrittenPerceptronMeetsTheClaimInTheMaze) {

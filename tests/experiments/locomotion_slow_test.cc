@@ -2,7 +2,6 @@
 // fitness rises over the paper-sized run, and an on-line organism keeps moving after a module
 // fails.
 #include <cmath>
-#include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -12,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "evorof/engine/run_directory.h"
+#include "tests/common/scratch_dir.h"
 #include "tests/experiments/organism_run.h"
 
 namespace evorof::locomotion {
@@ -33,11 +33,12 @@ std::vector<std::vector<double>> Rows(const std::string& path) {
 }
 
 TEST(LocomotionSlow, CaterpillarFitnessRises) {
+  const test_support::ScratchDir scratch("locomotion_slow_rise");
   for (std::uint64_t seed : {1u, 2u}) {
     ExperimentOptions options;
     options.seed = seed;
     Experiment e = testing::Load("experiments/caterpillar_cpg.toml", options);
-    const std::string dir = std::filesystem::temp_directory_path() / "locomotion_slow_rise";
+    const std::string dir = scratch / ("seed" + std::to_string(seed));
     {
       RunDirectory d(dir);
       testing::RunOrganism(std::move(e), &d);
@@ -64,8 +65,8 @@ TEST(LocomotionSlow, OnLineOrganismKeepsMovingAfterAFailure) {
   options.overrides = {"environment.mode=on-line", "environment.settle_ticks=100",
                        "environment.failure_module=2", "environment.failure_window=150"};
   Experiment e = testing::Load("experiments/caterpillar_cpg.toml", options);
-  const std::string dir = std::filesystem::temp_directory_path() / "locomotion_slow_failure";
-  std::filesystem::remove_all(dir);  // a run left by an earlier test run would be refused
+  const test_support::ScratchDir scratch("locomotion_slow_failure");
+  const std::string dir = scratch / "run";
   {
     RunDirectory d(dir);
     testing::RunOrganism(std::move(e), &d);

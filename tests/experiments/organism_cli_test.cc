@@ -2,17 +2,15 @@
 // `replay-organism`): exit codes, the summary as the last stdout line, the replay.
 #include <cstdio>
 #include <cstdlib>
-#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
-
-#include <unistd.h>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "tests/common/last_json_line.h"
+#include "tests/common/scratch_dir.h"
 
 namespace {
 
@@ -23,9 +21,9 @@ std::string Cli() {
 
 // runs `args`, returns the exit code; stdout into `out`
 int RunCli(const std::string& args, std::string& out) {
-  // per process: test programs of other checkouts may run at the same time
-  const std::string file = std::filesystem::temp_directory_path() /
-                           ("organism_cli_test_" + std::to_string(getpid()) + ".out");
+  // a fresh directory: test programs of other checkouts may run at the same time
+  const test_support::ScratchDir scratch("organism_cli_test");
+  const std::string file = scratch / "stdout";
   const int status = std::system((Cli() + " " + args + " > " + file + " 2>/dev/null").c_str());
   std::ifstream in(file);
   std::ostringstream s;
@@ -42,8 +40,8 @@ const std::string kSmall =
     "--set evolution.population=3 --set stop.max_generations=2 --set environment.ticks=60";
 
 TEST(OrganismCli, RunThenReplay) {
-  const std::string dir = std::filesystem::temp_directory_path() /
-                          ("organism_cli_run_" + std::to_string(getpid()));
+  const test_support::ScratchDir scratch("organism_cli_run");
+  const std::string dir = scratch / "run";
   std::string out;
   ASSERT_EQ(RunCli("run " + kSmall + " --seed 4 --out " + dir, out), 0) << out;
   const nlohmann::json summary = LastLine(out);
@@ -72,8 +70,9 @@ TEST(OrganismCli, RunThenReplay) {
 }
 
 TEST(OrganismCli, BadInputIsExitCodeTwo) {
+  const test_support::ScratchDir scratch("organism_cli_bad");
   std::string out;
-  EXPECT_EQ(RunCli("run " + kSmall + " --set environment.bogus=1 --out /tmp/organism_cli_bad", out),
+  EXPECT_EQ(RunCli("run " + kSmall + " --set environment.bogus=1 --out " + scratch / "run", out),
             2);
   EXPECT_EQ(RunCli("run no/such/file.toml", out), 2);
   EXPECT_EQ(RunCli("replay-organism /no/such/run", out), 2);

@@ -20,10 +20,11 @@
 #include "evorof/engine/experiment.h"
 #include "evorof/engine/run_directory.h"
 #include "experiments/locomotion/organism_environment.h"
+#include "experiments/locomotion/organism_world.h"
 #include "tests/common/csv_rows.h"
 #include "tests/common/docs_block.h"
+#include "tests/common/scratch_dir.h"
 #include "tests/experiments/organism_run.h"
-#include "experiments/locomotion/organism_world.h"
 
 namespace evorof::locomotion {
 namespace {
@@ -60,12 +61,6 @@ std::vector<std::vector<std::string>> Csv(const std::string& path) {
   return evorof::testing::CsvRows(path);
 }
 
-std::string TempDir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("organism_test_" + name);
-  std::filesystem::remove_all(dir);
-  return dir.string();
-}
-
 // controllers made from the experiment's prototype, initialised from seeds
 std::vector<std::unique_ptr<Evolvable>> Controllers(const Experiment& e, int n) {
   std::vector<std::unique_ptr<Evolvable>> list;
@@ -86,7 +81,6 @@ struct Brains {
   std::vector<std::unique_ptr<Brain>> owned;
   std::vector<Brain*> pointers;
 };
-
 
 TEST(OrganismWorld, PhaseMessagesAreBroadcastEveryTick) {
   Experiment e = Small(kCaterpillar);
@@ -153,8 +147,9 @@ TEST(OrganismWorld, FailedModuleSendsNothingAndGoesLimp) {
 }
 
 TEST(OrganismRun, SameSeedSameFitnessFile) {
+  const test_support::ScratchDir scratch("organism_test_seed");
   Experiment e = Small(kChain2);
-  const std::string a = TempDir("seed_a"), b = TempDir("seed_b");
+  const std::string a = scratch / "seed_a", b = scratch / "seed_b";
   {
     RunDirectory da(a), db(b);
     RunOrganism(std::move(e), &da);
@@ -166,7 +161,7 @@ TEST(OrganismRun, SameSeedSameFitnessFile) {
   EXPECT_EQ(Csv(a + "/fitness.csv").size(), 1u + 2 * 10);
   EXPECT_EQ(Read(a + "/hinges.csv"), Read(b + "/hinges.csv"));
   Experiment other = Small(kChain2, {"run.seed=2"});
-  const std::string c = TempDir("seed_c");
+  const std::string c = scratch / "seed_c";
   {
     RunDirectory dc(c);
     RunOrganism(std::move(other), &dc);
@@ -183,7 +178,8 @@ TEST(OrganismRun, OnBoardEqualsOffBoard) {
             Small(kChain2, {std::string("selection.type=") + selection,
                             std::string("environment.mode=") + mode,
                             std::string("evolution.placement=") + (k ? "off-board" : "on-board")});
-        const std::string dir = TempDir("board" + std::to_string(k));
+        const test_support::ScratchDir scratch("organism_test_board");
+        const std::string dir = scratch / "run";
         {
           RunDirectory d(dir);
           RunOrganism(std::move(e), &d);
@@ -200,7 +196,8 @@ TEST(OrganismRun, OnBoardEqualsOffBoard) {
 }
 
 TEST(OrganismRun, OnLineNeverResets) {
-  const std::string off = TempDir("offline"), on = TempDir("online");
+  const test_support::ScratchDir scratch("organism_test_online");
+  const std::string off = scratch / "offline", on = scratch / "online";
   {
     RunDirectory d1(off), d2(on);
     RunOrganism(Small(kChain2), &d1);
@@ -217,14 +214,15 @@ TEST(OrganismRun, OnLineNeverResets) {
 }
 
 TEST(OrganismRun, ModuleFailureKeepsTheOthersRunning) {
-  const std::string dir = TempDir("failure");
+  const test_support::ScratchDir scratch("organism_test_failure");
+  const std::string dir = scratch / "run";
   nlohmann::json summary;
   {
     RunDirectory d(dir);
-    summary = RunOrganism(Small(kCaterpillar, {"environment.mode=on-line",
-                                               "environment.failure_module=2",
-                                               "environment.failure_window=3"}),
-                          &d);
+    summary =
+        RunOrganism(Small(kCaterpillar, {"environment.mode=on-line", "environment.failure_module=2",
+                                         "environment.failure_window=3"}),
+                    &d);
   }
   // module 2 was evaluated in windows 0-2 only, the others in every window
   std::map<std::string, int> per_module;
@@ -241,7 +239,8 @@ TEST(OrganismRun, ModuleFailureKeepsTheOthersRunning) {
 }
 
 TEST(OrganismRun, OutputsAndReplay) {
-  const std::string dir = TempDir("outputs");
+  const test_support::ScratchDir scratch("organism_test_outputs");
+  const std::string dir = scratch / "run";
   Experiment e = Small(kChain2, {"selection.type=tournament"});
   nlohmann::json summary;
   {
@@ -333,8 +332,9 @@ TEST(OrganismExperimentFile, SettingsAreDeclaredOnce) {
       << "paste this table into docs/locomotion.md:\n"
       << table;
   // the settings of an organism file read back exactly (a 63-bit seed included)
-  Experiment e = Small(kChain2, {"environment.mode=on-line", "environment.simulation.seed=9007199254740993",
-                                 "environment.direction=[0.0, -2.0]"});
+  Experiment e =
+      Small(kChain2, {"environment.mode=on-line", "environment.simulation.seed=9007199254740993",
+                      "environment.direction=[0.0, -2.0]"});
   const OrganismSettings& s = Organism(e).settings();
   EXPECT_EQ(s.world.seed, 9007199254740993u);
   EXPECT_EQ(s.direction[1], -1.0);  // normalised
@@ -355,9 +355,10 @@ TEST(OrganismExperimentFile, SettingsAreDeclaredOnce) {
 }
 
 TEST(OrganismRun, WorkerProcessesGiveTheSameRows) {
+  const test_support::ScratchDir scratch("organism_test_workers");
   std::string rows[2];
   for (int k = 0; k < 2; ++k) {
-    const std::string dir = TempDir("workers" + std::to_string(k));
+    const std::string dir = scratch / ("workers" + std::to_string(k));
     {
       RunDirectory d(dir);
       RunOrganism(Small(kChain2, {k ? "environment.workers=2" : "environment.workers=1"}), &d);

@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "tests/common/error_of.h"
+#include "tests/common/scratch_dir.h"
 
 namespace evorof {
 namespace {
@@ -27,13 +28,11 @@ std::string Read(const std::string& path) {
 }
 
 TEST(FilesTest, WritesAtomicallyAndLeavesNoTemporary) {
-  const auto dir = std::filesystem::temp_directory_path() / "evorof_files_test";
-  std::filesystem::create_directories(dir);
-  const std::string path = (dir / "a.json").string();
+  const test_support::ScratchDir scratch("evorof_files_test");
+  const std::string path = scratch / "a.json";
   WriteFileAtomically(path, "{}\n");
   EXPECT_EQ(Read(path), "{}\n");
   EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
-  std::filesystem::remove_all(dir);
 }
 
 // a full device, a missing directory: "cannot write FILE: reason"

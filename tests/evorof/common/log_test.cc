@@ -1,13 +1,13 @@
 #include "evorof/common/log.h"
 
 #include <cstdio>
-#include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include <gtest/gtest.h>
 
 #include "evorof/common/error.h"
+#include "tests/common/scratch_dir.h"
 
 namespace evorof {
 namespace {
@@ -32,9 +32,9 @@ TEST(LogTest, BadLevelNamesTheEntry) {
 }
 
 TEST(LogTest, WritesToFile) {
-  const auto path = std::filesystem::temp_directory_path() / "evorof_log_test.txt";
-  std::filesystem::remove(path);
-  SetLogFile(path.string());
+  const test_support::ScratchDir scratch("evorof_log_test");
+  const std::string path = scratch / "evorof_log_test.txt";
+  SetLogFile(path);
   SetLogLevels("warn,filetest=info");
   Logger("filetest")->info("hello {}", 42);
   Logger("filetest")->flush();
@@ -43,14 +43,13 @@ TEST(LogTest, WritesToFile) {
   std::stringstream text;
   text << in.rdbuf();
   EXPECT_NE(text.str().find("[filetest] [info] hello 42"), std::string::npos) << text.str();
-  std::filesystem::remove(path);
 }
 
 // the console filter hides info lines from stderr while the file still gets them
 TEST(LogTest, ConsoleLevelFiltersOnlyTheTerminal) {
-  const auto path = std::filesystem::temp_directory_path() / "evorof_log_console_test.txt";
-  std::filesystem::remove(path);
-  SetLogFile(path.string());
+  const test_support::ScratchDir scratch("evorof_log_console_test");
+  const std::string path = scratch / "evorof_log_console_test.txt";
+  SetLogFile(path);
   SetLogLevels("warn,consoletest=info");
   SetConsoleLogLevel(spdlog::level::warn);
   testing::internal::CaptureStderr();
@@ -66,7 +65,6 @@ TEST(LogTest, ConsoleLevelFiltersOnlyTheTerminal) {
   EXPECT_EQ(console.find("only in the file"), std::string::npos) << console;
   EXPECT_NE(console.find("in both"), std::string::npos) << console;
   EXPECT_NE(text.str().find("only in the file"), std::string::npos) << text.str();
-  std::filesystem::remove(path);
 }
 
 }  // namespace

@@ -19,6 +19,7 @@
 
 #include <toml++/toml.h>
 #include "tests/common/last_json_line.h"
+#include "tests/common/scratch_dir.h"
 
 #include "evorof/genome/mutation.h"
 
@@ -75,9 +76,8 @@ std::map<std::string, std::string> DocumentedDefaults() {
 }
 
 TEST(Defaults, MutationDefaultsAgreeInStructReaderAndDocs) {
-  const std::string dir =
-      (std::filesystem::temp_directory_path() / "evorof_defaults_resolved").string();
-  std::filesystem::remove_all(dir);
+  const test_support::ScratchDir scratch("evorof_defaults_resolved");
+  const std::string dir = scratch / "run";
   const std::string file = dir + ".toml";
   {
     std::ofstream f(file);
@@ -117,16 +117,12 @@ TEST(Defaults, MutationDefaultsAgreeInStructReaderAndDocs) {
   ASSERT_TRUE(self.has_value());
   EXPECT_EQ(*self, s.recurrent_self);
   EXPECT_EQ(documented.at("recurrent_self"), s.recurrent_self ? "`true`" : "`false`");
-  std::filesystem::remove_all(dir);
-  std::filesystem::remove(file);
-  std::filesystem::remove(dir + ".out");
 }
 
 // one seed of the external double pole with the engine's defaults (seed 7: 1,117 evaluations)
 TEST(Defaults, ExternalDoublePoleIsSolvedWithTheDefaults) {
-  const std::string dir =
-      (std::filesystem::temp_directory_path() / "evorof_defaults_external").string();
-  std::filesystem::remove_all(dir);
+  const test_support::ScratchDir scratch("evorof_defaults_external");
+  const std::string dir = scratch / "run";
   const std::string env =
       (std::filesystem::absolute(Bin()) / ".." / "tests" / "evorof_double_pole_env").string();
   ASSERT_TRUE(std::filesystem::exists(env)) << env;
@@ -146,8 +142,6 @@ TEST(Defaults, ExternalDoublePoleIsSolvedWithTheDefaults) {
     (void)value;
     EXPECT_TRUE(key.str() == "environment" || key.str() == "stop") << key.str();
   }
-  std::filesystem::remove_all(dir);
-  std::filesystem::remove(dir + ".out");
 }
 
 }  // namespace

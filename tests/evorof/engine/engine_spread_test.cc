@@ -16,6 +16,7 @@
 
 #include "evorof/common/error.h"
 #include "evorof/engine/engine.h"
+#include "tests/common/scratch_dir.h"
 #include "tests/evorof/engine/test_evolvable.h"
 
 namespace evorof {
@@ -131,11 +132,10 @@ struct Outcome {
 
 // one run on `ranks` threads (0: one process, no SpreadIslands)
 Outcome RunOn(int ranks, const RunSetup& setup, const std::string& name) {
-  const std::string dir = (std::filesystem::temp_directory_path() /
-                           ("evorof_spread_test_" + name + "_" + std::to_string(ranks) + "_" +
-                            std::to_string(getpid())))
-                              .string();
-  std::filesystem::remove_all(dir);
+  std::string scratch_name = "evorof_spread_test_";
+  scratch_name.append(name).append("_").append(std::to_string(ranks));
+  const test_support::ScratchDir scratch(scratch_name);
+  const std::string dir = scratch / "run";
   EngineSettings s;
   s.seed = 11;
   s.islands = setup.islands;
@@ -196,7 +196,6 @@ Outcome RunOn(int ranks, const RunSetup& setup, const std::string& name) {
     }
     outcome.files[relative] = text;
   }
-  std::filesystem::remove_all(dir);
   return outcome;
 }
 

@@ -11,6 +11,7 @@
 
 #include "evorof/common/error.h"
 #include "tests/common/csv_rows.h"
+#include "tests/common/scratch_dir.h"
 #include "tests/evorof/engine/test_evolvable.h"
 
 namespace evorof {
@@ -44,14 +45,6 @@ std::string ReadFile(const std::string& path) {
   std::stringstream text;
   text << in.rdbuf();
   return text.str();
-}
-
-std::string TempDir(const std::string& name) {
-  const std::string dir = (std::filesystem::temp_directory_path() /
-                           ("evorof_engine_test_" + name + "_" + std::to_string(getpid())))
-                              .string();
-  std::filesystem::remove_all(dir);
-  return dir;
 }
 
 TEST(EngineTest, GenerationalImprovesTheSphereAndStopsAtTheBudget) {
@@ -125,7 +118,8 @@ TEST(EngineTest, IslandsEvolveApartAndEachWritesItsBest) {
   s.islands = 3;
   s.population = 10;
   s.max_evaluations = 600;
-  const std::string dir = TempDir("islands");
+  const test_support::ScratchDir scratch("evorof_engine_test_islands");
+  const std::string dir = scratch / "run";
   {
     RunDirectory directory(dir);
     Engine engine(s, Selections("generational", 3, 10, "elites = 0"), wrapper, prototype,
@@ -161,7 +155,6 @@ TEST(EngineTest, IslandsEvolveApartAndEachWritesItsBest) {
   EXPECT_EQ(summary["evaluations"], 600);
   EXPECT_EQ(summary["seed"], 5);
   EXPECT_EQ(summary["islands"].size(), 3u);
-  std::filesystem::remove_all(dir);
 }
 
 TEST(EngineTest, SameSeedSameFitnessFileOtherSeedOther) {
@@ -171,7 +164,8 @@ TEST(EngineTest, SameSeedSameFitnessFileOtherSeedOther) {
     EngineSettings s = Settings(seed);
     s.islands = 2;
     s.max_evaluations = 500;
-    const std::string dir = TempDir("determinism");
+    const test_support::ScratchDir scratch("evorof_engine_test_determinism");
+    const std::string dir = scratch / "run";
     {
       RunDirectory directory(dir);
       Engine engine(s, Selections(scheme, 2, 20, scheme == "tournament" ? "mating = true" : ""),
@@ -179,7 +173,6 @@ TEST(EngineTest, SameSeedSameFitnessFileOtherSeedOther) {
       engine.Run();
     }
     const std::string csv = ReadFile(dir + "/fitness.csv");
-    std::filesystem::remove_all(dir);
     return csv;
   };
   for (const std::string scheme : {"generational", "tournament"}) {
@@ -198,14 +191,14 @@ TEST(EngineTest, MigrationChangesTheRunAndStaysDeterministic) {
     s.population = 10;
     s.max_evaluations = 600;
     s.migration_interval = interval;
-    const std::string dir = TempDir("migration");
+    const test_support::ScratchDir scratch("evorof_engine_test_migration");
+    const std::string dir = scratch / "run";
     {
       RunDirectory directory(dir);
       Engine engine(s, Selections("generational", 3, 10), wrapper, prototype, &directory);
       engine.Run();
     }
     const std::string csv = ReadFile(dir + "/fitness.csv");
-    std::filesystem::remove_all(dir);
     return csv;
   };
   const std::string off = run(0), every_two = run(2);
@@ -335,7 +328,8 @@ TEST(EngineTest, ValidatedFinalistsChooseEachIslandsBest) {
   s.population = 10;
   s.max_evaluations = 200;
   s.validated_finalists = 4;
-  const std::string dir = TempDir("validation");
+  const test_support::ScratchDir scratch("evorof_engine_test_validation");
+  const std::string dir = scratch / "run";
   {
     RunDirectory directory(dir);
     Engine engine(s, Selections("generational", 2, 10), wrapper, prototype, &directory);
@@ -373,7 +367,6 @@ TEST(EngineTest, ValidatedFinalistsChooseEachIslandsBest) {
   }
   const nlohmann::json written = nlohmann::json::parse(ReadFile(dir + "/summary.json"));
   EXPECT_EQ(written["validation"].size(), 2u);
-  std::filesystem::remove_all(dir);
 }
 
 // an environment that fails after some evaluations (like a broken external process)
@@ -390,7 +383,8 @@ class FailingSphere : public SphereEnvironment {
 TEST(EngineTest, AnErrorStopsTheRunAfterFlushingWhatWasDone) {
   PlainWrapper wrapper(std::make_unique<FailingSphere>());
   VectorEvolvable prototype(2);
-  const std::string dir = TempDir("error");
+  const test_support::ScratchDir scratch("evorof_engine_test_error");
+  const std::string dir = scratch / "run";
   {
     RunDirectory directory(dir);
     Engine engine(Settings(), Selections("generational", 1, 20), wrapper, prototype, &directory);
@@ -404,7 +398,6 @@ TEST(EngineTest, AnErrorStopsTheRunAfterFlushingWhatWasDone) {
   const nlohmann::json summary = nlohmann::json::parse(ReadFile(dir + "/summary.json"));
   EXPECT_EQ(summary["stop_reason"], "error");
   EXPECT_NE(summary["error"].get<std::string>().find("broken"), std::string::npos);
-  std::filesystem::remove_all(dir);
 }
 
 using testing::CsvRows;
@@ -419,7 +412,8 @@ TEST(EngineTest, SeveralAgentsEvolveOneIslandEachFromSharedEpisodes) {
   settings.population = 8;
   settings.max_generations = 30;
   settings.max_evaluations = 1000000;
-  const std::string dir = TempDir("pair");
+  const test_support::ScratchDir scratch("evorof_engine_test_pair");
+  const std::string dir = scratch / "run";
   RunSummary summary;
   {
     RunDirectory directory(dir);
@@ -458,7 +452,8 @@ TEST(EngineTest, AnAgentThatStopsTakingPartLeavesItsIslandWaiting) {
   settings.population = 4;
   settings.max_generations = 6;
   settings.max_evaluations = 1000000;
-  const std::string dir = TempDir("decline");
+  const test_support::ScratchDir scratch("evorof_engine_test_decline");
+  const std::string dir = scratch / "run";
   RunSummary summary;
   {
     RunDirectory directory(dir);

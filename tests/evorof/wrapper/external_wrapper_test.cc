@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "tests/common/forwarding_brain.h"
+#include "tests/common/scratch_dir.h"
 
 #include "evorof/common/error.h"
 #include "evorof/common/rng.h"
@@ -166,8 +167,8 @@ TEST(ExternalWrapperTest, AFailureKeepsTheEpisodesThatFinished) {
 }
 
 TEST(ExternalWrapperTest, CloseEndsWhatTheCommandStarted) {
-  const std::string file = "/tmp/evorof_close_test_" + std::to_string(getpid());
-  std::remove(file.c_str());
+  const test_support::ScratchDir scratch("evorof_close_test");
+  const std::string file = scratch / "pid";
   {
     // the shell starts a long sleep in the background and waits for it, ignoring quit
     ExternalWrapper wrapper({"echo env 1 1; sleep 30 & echo $! > " + file + "; wait", 1, 5.0});
@@ -180,7 +181,6 @@ TEST(ExternalWrapperTest, CloseEndsWhatTheCommandStarted) {
   long pid = 0;
   ASSERT_EQ(std::fscanf(f, "%ld", &pid), 1);
   std::fclose(f);
-  std::remove(file.c_str());
   // the background sleep has ended (killed with its process group); a zombie waiting for
   // init to reap it counts as ended
   auto ended = [pid] {
@@ -203,8 +203,9 @@ TEST(ExternalWrapperTest, CloseEndsWhatTheCommandStarted) {
 
 TEST(ExternalWrapperTest, WorkersMustAgreeOnTheShape) {
   // the first worker to start makes the directory and says 2 inputs, the second says 3
+  const test_support::ScratchDir scratch("evorof_shape_test");
   std::string error;
-  const std::string dir = "/tmp/evorof_shape_test_" + std::to_string(getpid());
+  const std::string dir = scratch / "shape";
   try {
     ExternalWrapper wrapper(
         {"if mkdir " + dir + " 2>/dev/null; then echo env 2 1; else echo env 3 1; fi; cat", 2,
@@ -212,7 +213,6 @@ TEST(ExternalWrapperTest, WorkersMustAgreeOnTheShape) {
   } catch (const Error& e) {
     error = e.what();
   }
-  rmdir(dir.c_str());
   EXPECT_NE(error.find("workers disagree on the shape"), std::string::npos) << error;
 }
 
@@ -227,11 +227,9 @@ TEST(ExternalProtocolLines, EnvLine) {
   EXPECT_EQ(ParseEnvLine("obs 1 2", shape), "expected 'env <n_inputs> <n_outputs>'");
   EXPECT_NE(ParseEnvLine("env -1 2", shape).find("n_inputs '-1' is not a count"),
             std::string::npos);
-  EXPECT_NE(ParseEnvLine("env 1 0", shape).find("n_outputs '0' is not a count"),
-            std::string::npos);
+  EXPECT_NE(ParseEnvLine("env 1 0", shape).find("n_outputs '0' is not a count"), std::string::npos);
   EXPECT_NE(ParseEnvLine("env 1 1000001", shape).find("n_outputs"), std::string::npos);
-  EXPECT_NE(ParseEnvLine("env 99999999999999999999 1", shape).find("n_inputs"),
-            std::string::npos);
+  EXPECT_NE(ParseEnvLine("env 99999999999999999999 1", shape).find("n_inputs"), std::string::npos);
 }
 
 TEST(ExternalProtocolLines, EpisodeLine) {

@@ -13,6 +13,7 @@
 #include "robot3d/model/model.h"
 #include "robot3d/sim/scene.h"
 #include "robot3d/sim/state.h"
+#include "tests/common/scratch_dir.h"
 
 namespace robot3d {
 namespace {
@@ -55,14 +56,14 @@ TEST(MeshTest, ColladaUnitsAndScaleAreApplied) {
 }
 
 TEST(MeshTest, UnreadableMeshIsBadInput) {
-  const auto path = std::filesystem::temp_directory_path() / "robot3d_not_a_mesh.stl";
+  const test_support::ScratchDir scratch("robot3d_mesh_test");
+  const std::string path = scratch / "robot3d_not_a_mesh.stl";
   {
     std::FILE* f = std::fopen(path.c_str(), "w");
     std::fputs("this is not a mesh", f);
     std::fclose(f);
   }
-  EXPECT_THROW(LoadMesh(path.string(), Eigen::Vector3d::Ones(), {"x.urdf", 3, "mesh"}), Error);
-  std::filesystem::remove(path);
+  EXPECT_THROW(LoadMesh(path, Eigen::Vector3d::Ones(), {"x.urdf", 3, "mesh"}), Error);
 }
 
 // sine on every joint for `seconds`; returns whether it stayed finite and bounded

@@ -13,6 +13,7 @@
 #include "robot3d/model/model.h"
 #include "robot3d/model/urdf_loader.h"
 #include "robot3d/sim/state.h"
+#include "tests/common/scratch_dir.h"
 
 namespace robot3d {
 namespace {
@@ -490,13 +491,13 @@ TEST(UrdfLoaderTest, ResolvesPackageUrisThroughOptionsAndRosPackagePath) {
             "/opt/arm/meshes/a.stl");
   EXPECT_EQ(ResolveMeshPath("meshes/a.stl", "x/robot.urdf", options), "x/meshes/a.stl");
   EXPECT_EQ(ResolveMeshPath("file:///m/a.stl", "x/robot.urdf", options), "/m/a.stl");
-  const auto dir = std::filesystem::temp_directory_path() / "robot3d_ros_path_test";
+  const test_support::ScratchDir scratch("robot3d_ros_path_test");
+  const std::filesystem::path dir = scratch.path();
   std::filesystem::create_directories(dir / "other_description");
   setenv("ROS_PACKAGE_PATH", ("/nonexistent:" + dir.string()).c_str(), 1);
   EXPECT_EQ(ResolveMeshPath("package://other_description/m.dae", "r.urdf", options),
             (dir / "other_description" / "m.dae").string());
   unsetenv("ROS_PACKAGE_PATH");
-  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

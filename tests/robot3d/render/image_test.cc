@@ -2,26 +2,17 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
-#include <filesystem>
 
 #include "robot3d/common/error.h"
 #include "tests/common/error_of.h"
+#include "tests/common/scratch_dir.h"
 
 namespace robot3d::render {
 namespace {
 
 using ::testing::HasSubstr;
-
-std::filesystem::path TempDir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("robot3d-image-test-" + std::to_string(getpid()) + "-" + name);
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
 
 const auto ErrorOf = &test_support::ErrorOf<Error>;
 
@@ -116,7 +107,7 @@ TEST(AreaDownsampleTest, MatchesTheAreaMeanForWholeAndFractionalFactors) {
 }
 
 TEST(PngTest, RoundTripsExactly) {
-  const auto dir = TempDir("roundtrip");
+  const test_support::ScratchDir scratch("robot3d-image-test-roundtrip");
   Image image(37, 21);
   for (int y = 0; y < image.height(); ++y) {
     for (int x = 0; x < image.width(); ++x) {
@@ -125,7 +116,7 @@ TEST(PngTest, RoundTripsExactly) {
                  static_cast<std::uint8_t>(x * y)});
     }
   }
-  const std::string path = (dir / "a.png").string();
+  const std::string path = scratch / "a.png";
   WritePng(path, image);
   const Image back = ReadPng(path);
   ASSERT_EQ(back.size(), image.size());
@@ -138,7 +129,6 @@ TEST(PngTest, RoundTripsExactly) {
   EXPECT_EQ(signature[1], 'P');
   EXPECT_EQ(signature[2], 'N');
   EXPECT_EQ(signature[3], 'G');
-  std::filesystem::remove_all(dir);
 }
 
 TEST(PngTest, UnwritableAndUnreadablePathsAreErrors) {

@@ -2,7 +2,6 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -16,6 +15,7 @@
 #include "robot3d/model/model.h"
 #include "robot3d/render/renderer.h"
 #include "robot3d/sim/arena.h"
+#include "tests/common/scratch_dir.h"
 
 namespace robot3d::render {
 namespace {
@@ -272,9 +272,8 @@ TEST(StateSceneTest, ModuleTypeNames) {
 }
 
 TEST(StateRecorderTest, RecordsARunFromStatesAtTheFrameSteps) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("robot3d-state-recorder-" + std::to_string(getpid()));
-  std::filesystem::remove_all(dir);
+  const test_support::ScratchDir scratch("robot3d-state-recorder");
+  const std::filesystem::path dir = scratch.path();
   RecordingFlags flags;
   flags.video = (dir / "run.mp4").string();
   flags.frames = (dir / "frames").string();
@@ -314,7 +313,6 @@ TEST(StateRecorderTest, RecordsARunFromStatesAtTheFrameSteps) {
   EXPECT_TRUE(std::filesystem::exists(dir / "frames" / "frame_000024.png"));
   EXPECT_GT(std::filesystem::file_size(dir / "run.mp4"), 1000u);
   EXPECT_EQ(ReadPng((dir / "strip.png").string()).width(), 3 * 96 + 4 * 4);
-  std::filesystem::remove_all(dir);
 }
 
 TEST(StateRecorderTest, FlagErrorsNameTheFlag) {

@@ -2,7 +2,6 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -12,19 +11,12 @@
 #include "robot3d/common/error.h"
 #include "robot3d/render/recorder.h"
 #include "tests/common/error_of.h"
+#include "tests/common/scratch_dir.h"
 
 namespace robot3d::render {
 namespace {
 
 using ::testing::HasSubstr;
-
-std::filesystem::path TempDir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("robot3d-video-test-" + std::to_string(getpid()) + "-" + name);
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
 
 const auto ErrorOf = &test_support::ErrorOf<Error>;
 
@@ -57,7 +49,8 @@ Image Frame(ImageSize size, int k) {
 }
 
 TEST(VideoWriterTest, WritesH264Yuv420pWithTheFrameCountFpsAndSize) {
-  const auto dir = TempDir("probe");
+  const test_support::ScratchDir scratch("robot3d-video-test-probe");
+  const std::filesystem::path dir = scratch.path();
   const std::string path = (dir / "out.mp4").string();
   const ImageSize size{160, 96};
   {
@@ -74,7 +67,6 @@ TEST(VideoWriterTest, WritesH264Yuv420pWithTheFrameCountFpsAndSize) {
   EXPECT_EQ(probe.at("r_frame_rate"), "25/1");
   EXPECT_EQ(probe.at("nb_read_frames"), "50");
   EXPECT_NEAR(std::stod(probe.at("duration")), 2.0, 0.05);
-  std::filesystem::remove_all(dir);
 }
 
 TEST(VideoWriterTest, YuvConversionFollowsBt709LimitedRange) {
@@ -125,8 +117,8 @@ TEST(VideoWriterTest, DownsampleToYuv420IsAreaDownsampleThenRgbToYuv420) {
     return static_cast<std::uint8_t>(state >> 24);
   };
   // 1x, 1.5x and 2x take the one-pass kernels; 1.25x goes through both functions
-  for (const ImageSize drawing : {ImageSize{64, 48}, ImageSize{96, 72}, ImageSize{128, 96},
-                                  ImageSize{80, 60}}) {
+  for (const ImageSize drawing :
+       {ImageSize{64, 48}, ImageSize{96, 72}, ImageSize{128, 96}, ImageSize{80, 60}}) {
     RgbaFrame frame;
     frame.width = drawing.width;
     frame.height = drawing.height;
@@ -144,12 +136,13 @@ TEST(VideoWriterTest, DownsampleToYuv420IsAreaDownsampleThenRgbToYuv420) {
     EXPECT_EQ(got, want) << drawing.width << "x" << drawing.height;
     EXPECT_EQ(IsExactAreaFactor(drawing, size), drawing.width != 80);
   }
-  EXPECT_FALSE(IsExactAreaFactor({96, 96}, {64, 48}));   // 1.5x across, 2x down
-  EXPECT_FALSE(IsExactAreaFactor({64, 96}, {64, 48}));   // 1x across, 2x down
+  EXPECT_FALSE(IsExactAreaFactor({96, 96}, {64, 48}));  // 1.5x across, 2x down
+  EXPECT_FALSE(IsExactAreaFactor({64, 96}, {64, 48}));  // 1x across, 2x down
 }
 
 TEST(VideoWriterTest, DrawingsWithTopRowsAreCheckedAgainstTheVideo) {
-  const auto dir = TempDir("drawings");
+  const test_support::ScratchDir scratch("robot3d-video-test-drawings");
+  const std::filesystem::path dir = scratch.path();
   VideoWriter video((dir / "v.mp4").string(), {64, 48});
   RgbaFrame frame;
   frame.width = 96;
@@ -180,13 +173,13 @@ TEST(VideoWriterTest, DrawingsWithTopRowsAreCheckedAgainstTheVideo) {
   EXPECT_EQ(video.SpareDrawing().rgba.size(), 96u * 72 * 4);
   EXPECT_TRUE(video.SpareDrawing().rgba.empty());
   EXPECT_EQ(Probe((dir / "v.mp4").string()).at("nb_read_frames"), "2");
-  std::filesystem::remove_all(dir);
 }
 
 TEST(VideoWriterTest, DecodedColoursMatchTheFramesWritten) {
   // ffmpeg decodes the file (tagged BT.709) back to RGB: flat colours come back within a few
   // levels; a BT.601/709 mix-up would shift saturated red or green by 20 or more
-  const auto dir = TempDir("colours");
+  const test_support::ScratchDir scratch("robot3d-video-test-colours");
+  const std::filesystem::path dir = scratch.path();
   const std::string path = (dir / "colours.mp4").string();
   const Rgb8 colours[4] = {{220, 30, 30}, {30, 200, 40}, {40, 60, 210}, {128, 128, 128}};
   {
@@ -212,11 +205,11 @@ TEST(VideoWriterTest, DecodedColoursMatchTheFramesWritten) {
   }
   pclose(pipe);
   EXPECT_EQ(k, 8);
-  std::filesystem::remove_all(dir);
 }
 
 TEST(VideoWriterTest, EmptyAndOneFrameVideosAreErrorsAndLeaveNoFile) {
-  const auto dir = TempDir("short");
+  const test_support::ScratchDir scratch("robot3d-video-test-short");
+  const std::filesystem::path dir = scratch.path();
   for (int frames : {0, 1}) {
     const std::string path = (dir / ("v" + std::to_string(frames) + ".mp4")).string();
     VideoWriter video(path, {64, 64});
@@ -225,11 +218,11 @@ TEST(VideoWriterTest, EmptyAndOneFrameVideosAreErrorsAndLeaveNoFile) {
     EXPECT_THAT(message, HasSubstr("a video needs at least 2")) << frames;
     EXPECT_FALSE(std::filesystem::exists(path));
   }
-  std::filesystem::remove_all(dir);
 }
 
 TEST(VideoWriterTest, BadSettingsAreOneLineErrors) {
-  const auto dir = TempDir("bad");
+  const test_support::ScratchDir scratch("robot3d-video-test-bad");
+  const std::filesystem::path dir = scratch.path();
   const std::string path = (dir / "v.mp4").string();
   std::vector<std::pair<std::function<void()>, std::string>> cases = {
       {[&] {
@@ -281,12 +274,12 @@ TEST(VideoWriterTest, BadSettingsAreOneLineErrors) {
   EXPECT_FALSE(std::filesystem::exists(path));
   VideoWriter video(path, {64, 64});
   EXPECT_THAT(ErrorOf([&] { video.Write(Image(32, 32)); }), HasSubstr("frame of 32x32"));
-  std::filesystem::remove_all(dir);
 }
 
 TEST(VideoWriterTest, FfmpegFailingIsReportedNotACrash) {
   // a "ffmpeg" that exits at once with a message: the pipe breaks, the writer reports it
-  const auto dir = TempDir("failing");
+  const test_support::ScratchDir scratch("robot3d-video-test-failing");
+  const std::filesystem::path dir = scratch.path();
   const std::string fake = (dir / "ffmpeg").string();
   {
     FILE* f = std::fopen(fake.c_str(), "w");
@@ -302,7 +295,6 @@ TEST(VideoWriterTest, FfmpegFailingIsReportedNotACrash) {
   });
   EXPECT_THAT(message, HasSubstr("cannot write " + (dir / "v.mp4").string() + ": ffmpeg"));
   EXPECT_THAT(message, HasSubstr("Unknown encoder libx264"));
-  std::filesystem::remove_all(dir);
 }
 
 TEST(VideoWriterTest, FindsExecutablesOnPath) {
@@ -337,7 +329,8 @@ void RunRecording(Recorder& recorder, double dt) {
 }
 
 TEST(RecorderTest, RecordsVideoFramesSnapshotsAndFilmstrip) {
-  const auto dir = TempDir("recorder");
+  const test_support::ScratchDir scratch("robot3d-video-test-recorder");
+  const std::filesystem::path dir = scratch.path();
   RecordingOptions options;
   options.video = (dir / "run.mp4").string();
   options.frames_dir = (dir / "frames").string();
@@ -371,7 +364,6 @@ TEST(RecorderTest, RecordsVideoFramesSnapshotsAndFilmstrip) {
   const Image strip = ReadPng(options.filmstrip);
   EXPECT_EQ(strip.width(), 5 * 128 + 6 * 4);
   EXPECT_EQ(strip.height(), 96 + 2 * 4);
-  std::filesystem::remove_all(dir);
 }
 
 // the decoded YUV 4:2:0 frames of a video, concatenated
@@ -391,7 +383,8 @@ std::vector<std::uint8_t> DecodedYuv(const std::string& path) {
 TEST(RecorderTest, AVideoAveragedInTheWriterThreadIsTheVideoAveragedBeforeIt) {
   // a video alone hands drawings to the writer thread; with a frame sequence beside it, each
   // frame is averaged down (and the overlay drawn) before it is written: the same video
-  const auto dir = TempDir("drawing-path");
+  const test_support::ScratchDir scratch("robot3d-video-test-drawing-path");
+  const std::filesystem::path dir = scratch.path();
   for (const double supersample : {1.5, 2.0, 1.25}) {
     std::vector<std::uint8_t> decoded[2];
     for (int with_frames = 0; with_frames < 2; ++with_frames) {
@@ -410,11 +403,11 @@ TEST(RecorderTest, AVideoAveragedInTheWriterThreadIsTheVideoAveragedBeforeIt) {
     EXPECT_EQ(decoded[0].size(), 10u * 128 * 96 * 3 / 2) << supersample;
     EXPECT_TRUE(decoded[0] == decoded[1]) << "supersampling " << supersample;
   }
-  std::filesystem::remove_all(dir);
 }
 
 TEST(RecorderTest, ChecksEverythingBeforeTheSimulationStarts) {
-  const auto dir = TempDir("recorder-errors");
+  const test_support::ScratchDir scratch("robot3d-video-test-recorder-errors");
+  const std::filesystem::path dir = scratch.path();
   auto error_of = [&](const std::function<void(RecordingOptions&)>& edit, double duration = 1) {
     RecordingOptions options;
     options.progress = false;
@@ -455,11 +448,11 @@ TEST(RecorderTest, ChecksEverythingBeforeTheSimulationStarts) {
   Recorder idle(none, 0.005, 1);
   EXPECT_FALSE(idle.active());
   EXPECT_FALSE(idle.WantsStep(0));
-  std::filesystem::remove_all(dir);
 }
 
 TEST(RecorderTest, ARunThatStoppedEarlyKeepsWhatWasRecorded) {
-  const auto dir = TempDir("recorder-early");
+  const test_support::ScratchDir scratch("robot3d-video-test-recorder-early");
+  const std::filesystem::path dir = scratch.path();
   RecordingOptions options;
   options.video = (dir / "run.mp4").string();
   options.filmstrip = (dir / "strip.png").string();
@@ -495,7 +488,6 @@ TEST(RecorderTest, ARunThatStoppedEarlyKeepsWhatWasRecorded) {
     EXPECT_EQ(recorder.Finish(false).video_frames, 10);  // frames at steps 0, 7, 13, ..., 60
     EXPECT_EQ(Probe(options.video).at("nb_read_frames"), "10");
   }
-  std::filesystem::remove_all(dir);
 }
 
 TEST(RecorderTest, ParsesTimeLists) {
