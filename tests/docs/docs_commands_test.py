@@ -179,6 +179,9 @@ COMMANDS = {
         ("perf record -F 2000 -o perf.data -- build/bin/evorof run experiments/caterpillar_cpg.toml "
          "--out /tmp/cat --quiet", SKIP, "a profile (perf, root): by hand"),
         ("perf report -i perf.data --no-children --sort dso,sym", SKIP, "reads the profile above"),
+        ("for n in 6 8 10 15 200; do build/bin/robot3d bench tests/robot3d/data/chain7.urdf --duration 20 "
+         "--iterations $n; done", AS,
+         "for n in 6 200; do build/bin/robot3d bench morphologies/caterpillar.urdf --duration 1 --iterations $n; done"),
         ("build/bin/render_benchmark --benchmark_filter='BM_RenderMorphology|BM_RenderFrame'", SKIP, BENCHMARK),
         ("build/bin/render_benchmark --benchmark_filter='BM_RunWithVideo20s|BM_Video20s/0'", SKIP, BENCHMARK),
     ],
