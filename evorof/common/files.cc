@@ -44,13 +44,34 @@ void WriteFileAtomically(const std::string& path, const std::string& text) {
 }
 
 std::string ReadFile(const std::string& path) {
-  if (!std::filesystem::is_regular_file(path))
+  std::error_code ec;
+  const std::filesystem::file_status status = std::filesystem::status(path, ec);
+  if (!std::filesystem::exists(status))
     throw Error(SourceLocation{path, 0, ""}, "no such file");
+  if (std::filesystem::is_directory(status))
+    throw Error(SourceLocation{path, 0, ""}, "is a directory, not a file");
+  // a device or a pipe could hold no end (/dev/zero) or block for ever
+  if (!std::filesystem::is_regular_file(status))
+    throw Error(SourceLocation{path, 0, ""}, "not a regular file");
   std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(SourceLocation{path, 0, ""}, "cannot open: " + std::string(std::strerror(errno)));
   std::ostringstream text;
   text << in.rdbuf();
   if (!in && !in.eof()) throw Error(SourceLocation{path, 0, ""}, "cannot read");
   return text.str();
+}
+
+void CheckNotAnInput(const std::string& output, const std::string& flag,
+                     const std::vector<std::string>& inputs) {
+  if (output.empty()) return;
+  for (const std::string& input : inputs) {
+    std::error_code ec;
+    if (input.empty() || !std::filesystem::equivalent(output, input, ec)) continue;
+    std::string message = "'";
+    message.append(output).append("' is the input file ").append(input);
+    message.append(": it would be overwritten");
+    throw Error(SourceLocation{"command line", 0, flag}, message);
+  }
 }
 
 void WriteFile(const std::string& path, const std::string& text) {

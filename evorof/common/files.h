@@ -4,6 +4,7 @@
 // a file read is whole or an error naming the file.
 
 #include <string>
+#include <vector>
 
 #include "evorof/common/error.h"
 
@@ -21,8 +22,15 @@ void WriteFileAtomically(const std::string& path, const std::string& text);
 void WriteFile(const std::string& path, const std::string& text);
 
 /// The whole text of the regular file `path`; throws evorof::Error naming it ("no such
-/// file", "cannot read").
+/// file", "is a directory, not a file", "not a regular file" for devices and pipes, "cannot
+/// open: reason", "cannot read").
 std::string ReadFile(const std::string& path);
+
+/// Throws evorof::Error naming `flag` on the command line when the output file `output`
+/// (empty: none) is one of `inputs`, by path or by link: a result never overwrites what it
+/// is made from.
+void CheckNotAnInput(const std::string& output, const std::string& flag,
+                     const std::vector<std::string>& inputs);
 
 /// Writes `text` to stdout and flushes it. Throws WriteError naming "stdout".
 void WriteStdout(const std::string& text);

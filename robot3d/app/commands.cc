@@ -16,6 +16,7 @@
 
 #include "evorof/common/error.h"
 #include "evorof/common/files.h"
+#include "evorof/common/interrupt.h"
 #include "robot3d/actuation/servo.h"
 #include "robot3d/actuation/wheels.h"
 #include "robot3d/common/error.h"
@@ -162,7 +163,12 @@ int Run(const RunSettings& s, bool bench) {
   CheckFinite(s.phase_lag_deg, "--phase-lag", false);
   CheckFinite(s.duration, "--duration", true);
   CheckFinite(s.dt, "--dt", true);
-  if (s.dt > 0.1) throw Error(SourceLocation{"command line", 0, "--dt"}, "must be <= 0.1 s");
+  if (s.dt > 0.1 || s.dt < 1e-6)
+    throw Error(SourceLocation{"command line", 0, "--dt"}, "must be in [1e-6, 0.1] s");
+  if (s.duration / s.dt > 1e12) {
+    throw Error(SourceLocation{"command line", 0, "--duration"},
+                "--duration / --dt is more than 10^12 steps");
+  }
   if (s.controller != "none" && s.controller != "sine" && s.controller != "wheels") {
     throw Error(SourceLocation{"command line", 0, "--controller"}, "expected none, sine or wheels");
   }
@@ -184,6 +190,11 @@ int Run(const RunSettings& s, bool bench) {
   for (const std::string& text : s.spawns) spawns.push_back(ParseSpawn(text));
   std::vector<std::pair<double, double>> speeds;
   for (const std::string& text : s.wheel_speeds) speeds.push_back(ParseWheelSpeed(text));
+  std::vector<std::string> inputs = s.morphologies;
+  inputs.push_back(s.arena);
+  evorof::CheckNotAnInput(s.csv, "--csv", inputs);
+  evorof::CheckNotAnInput(s.recording.video, "--video", inputs);
+  evorof::CheckNotAnInput(s.recording.filmstrip, "--filmstrip", inputs);
   // rendering outputs are checked (ffmpeg, paths, sizes) before anything is loaded or simulated
   render::StateRecorder recorder(render::ResolveRecordingFlags(s.recording), s.dt, s.duration);
   const LoadOptions load = PackageOptions(s.packages, s.strict);
@@ -271,8 +282,11 @@ int Run(const RunSettings& s, bool bench) {
   const bool sine = s.controller == "sine", wheels = s.controller == "wheels";
   const double lag = s.phase_lag_deg * std::numbers::pi / 180.0;
   const auto steps = static_cast<std::int64_t>(std::llround(s.duration / s.dt));
+  // Ctrl-C or SIGTERM ends the loop after its step: the outputs and the summary are written
+  if (!bench) evorof::CatchInterrupts();
   const double cpu_start = ThreadSeconds();
-  for (std::int64_t step = 0; step < steps && !state.diverged(); ++step) {
+  for (std::int64_t step = 0; step < steps && !state.diverged() && !evorof::Interrupted();
+       ++step) {
     for (std::size_t k = 0; k < n; ++k) {
       const RunRobot& r = robots[k];
       const int robot = static_cast<int>(k);
@@ -372,6 +386,12 @@ int Run(const RunSettings& s, bool bench) {
     r["collisions_per_min"] = minutes > 0 ? static_cast<double>(c) / minutes : 0.0;
     summary["robots"].push_back(r);
   }
+  if (evorof::Interrupted()) {
+    summary["interrupted"] = true;
+    char time[32];
+    std::snprintf(time, sizeof(time), "%.4f", state.time());
+    evorof::WriteStderr(std::string("robot3d: interrupted at t = ") + time + " s\n");
+  }
   summary["diverged"] = state.diverged();
   if (state.diverged()) {
     summary["divergence"] = state.divergence();
@@ -381,7 +401,8 @@ int Run(const RunSettings& s, bool bench) {
                         " s: " + state.divergence() + "\n");
   }
   evorof::WriteStdout(summary.dump() + "\n");
-  return state.diverged() ? evorof::kExitDiverged : evorof::kExitOk;
+  if (state.diverged()) return evorof::kExitDiverged;
+  return evorof::Interrupted() ? evorof::InterruptedExitCode() : evorof::kExitOk;
 }
 
 int Check(const std::string& morphology, const std::vector<std::string>& packages, bool strict) {

@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "evorof/common/error.h"
+#include "evorof/common/files.h"
 
 namespace robot3d {
 
@@ -22,5 +23,15 @@ class Error : public evorof::Error {
       : evorof::Error(std::move(where), message) {}
   // what() and where() are evorof::Error's
 };
+
+/// The whole text of an input file (evorof::ReadFile: no directories, devices or pipes), its
+/// errors as robot3d::Error ("FILE: no such file").
+inline std::string ReadInputFile(const std::string& path) {
+  try {
+    return evorof::ReadFile(path);
+  } catch (const evorof::Error& e) {
+    throw Error(e.what());
+  }
+}
 
 }  // namespace robot3d

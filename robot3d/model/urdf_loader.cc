@@ -751,14 +751,7 @@ std::string ResolveMeshPath(const std::string& uri, const std::string& urdf_file
 }
 
 RobotSpec LoadUrdfFile(const std::string& path, const LoadOptions& options) {
-  std::ifstream in(path, std::ios::binary);
-  std::error_code ec;
-  if (!in || std::filesystem::is_directory(path, ec)) {
-    throw Error(SourceLocation{path, 0, ""}, "cannot open the URDF file");
-  }
-  std::ostringstream text;
-  text << in.rdbuf();
-  return LoadUrdfString(text.str(), path, options);
+  return LoadUrdfString(ReadInputFile(path), path, options);
 }
 
 RobotSpec LoadUrdfString(const std::string& xml, const std::string& file,

@@ -163,12 +163,6 @@ double ObstacleClearance(const Arena& arena, const Eigen::Vector2d& point) {
   return nearest;
 }
 
-Arena LoadArenaFile(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw Error(SourceLocation{path, 0, ""}, "cannot open the arena file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return ParseArena(text.str(), path);
-}
+Arena LoadArenaFile(const std::string& path) { return ParseArena(ReadInputFile(path), path); }
 
 }  // namespace robot3d
