@@ -10,24 +10,38 @@ namespace evorof {
 namespace {
 
 std::atomic<int> received{0};
+std::atomic<const char*> first_message{nullptr};
+constexpr int kGroups = 256;
+std::atomic<int> groups[kGroups];
 static_assert(std::atomic<int>::is_always_lock_free, "read and written in a signal handler");
+static_assert(std::atomic<const char*>::is_always_lock_free, "read in a signal handler");
 
 void OnSignal(int signal) {
+  if (received.load() != 0) {
+    // the second: the children's groups end, then this process as the signal would end it
+    for (std::atomic<int>& g : groups) {
+      const int pgid = g.load();
+      if (pgid > 0) kill(-pgid, SIGKILL);
+    }
+    struct sigaction action;
+    std::memset(&action, 0, sizeof(action));
+    action.sa_handler = SIG_DFL;
+    sigaction(signal, &action, nullptr);
+    raise(signal);  // delivered when this handler returns
+    return;
+  }
   received.store(signal);
-  // the next one takes the default action: a second Ctrl-C ends the process
-  struct sigaction action;
-  std::memset(&action, 0, sizeof(action));
-  action.sa_handler = SIG_DFL;
-  sigaction(signal, &action, nullptr);
-  static const char kMessage[] =
-      "evorof: interrupted: stopping at the end of this generation (again to stop at once)\n";
-  const ssize_t ignored = write(STDERR_FILENO, kMessage, sizeof(kMessage) - 1);
-  (void)ignored;
+  const char* message = first_message.load();
+  if (message) {
+    const ssize_t ignored = write(STDERR_FILENO, message, std::strlen(message));
+    (void)ignored;
+  }
 }
 
 }  // namespace
 
-void CatchInterrupts() {
+void CatchInterrupts(const char* message) {
+  first_message.store(message);
   struct sigaction action;
   std::memset(&action, 0, sizeof(action));
   action.sa_handler = OnSignal;
@@ -38,6 +52,22 @@ void CatchInterrupts() {
     struct sigaction before;
     if (sigaction(signal, nullptr, &before) == 0 && before.sa_handler == SIG_IGN) continue;
     sigaction(signal, &action, nullptr);
+  }
+}
+
+void SilenceInterruptMessage() { first_message.store(nullptr); }
+
+void AddChildProcessGroup(int pgid) {
+  for (std::atomic<int>& g : groups) {
+    int empty = 0;
+    if (g.compare_exchange_strong(empty, pgid)) return;
+  }
+}
+
+void RemoveChildProcessGroup(int pgid) {
+  for (std::atomic<int>& g : groups) {
+    int expected = pgid;
+    if (g.compare_exchange_strong(expected, 0)) return;
   }
 }
 

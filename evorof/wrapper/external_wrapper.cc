@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <poll.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 #include <csignal>
@@ -16,6 +17,7 @@
 #include <thread>
 
 #include "evorof/common/error.h"
+#include "evorof/common/interrupt.h"
 #include "evorof/common/log.h"
 #include "evorof/common/utf8.h"
 
@@ -160,6 +162,7 @@ void ExternalWrapper::Start(Worker& worker) {
     close(to_child[1]);
     throw Error("external: cannot create a pipe");
   }
+  const pid_t parent = getpid();
   const pid_t pid = fork();
   if (pid < 0) {
     for (int fd : {to_child[0], to_child[1], from_child[0], from_child[1]}) close(fd);
@@ -169,6 +172,10 @@ void ExternalWrapper::Start(Worker& worker) {
     // the child: its own process group (so that everything the command starts can be
     // ended together), the pipes as stdin and stdout, then the shell runs the command
     setpgid(0, 0);
+    // the shell ends with evorof however evorof ends (kill -9 too); what it started sees its
+    // input end (a second Ctrl-C ends the whole group: AddChildProcessGroup)
+    prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (getppid() != parent) _exit(127);
     dup2(to_child[0], STDIN_FILENO);
     dup2(from_child[1], STDOUT_FILENO);
     execl("/bin/sh", "sh", "-c", settings_.command.c_str(), static_cast<char*>(nullptr));
@@ -176,6 +183,7 @@ void ExternalWrapper::Start(Worker& worker) {
   }
   close(to_child[0]);
   close(from_child[1]);
+  AddChildProcessGroup(pid);  // a second Ctrl-C ends the command's whole group
   worker.pid = pid;
   worker.to_child = to_child[1];
   worker.from_child = from_child[0];
@@ -244,6 +252,7 @@ std::string ExternalWrapper::WaitStatus(Worker& worker, double seconds) {
     if (Clock::now() >= until) return "still running";
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
+  RemoveChildProcessGroup(worker.pid);
   worker.pid = -1;
   if (WIFEXITED(status)) return "exit status " + std::to_string(WEXITSTATUS(status));
   if (WIFSIGNALED(status)) return std::string("killed by signal ") + strsignal(WTERMSIG(status));
@@ -377,6 +386,7 @@ void ExternalWrapper::Shutdown(double grace_s) {
       kill(-worker.pid, SIGKILL);
       kill(worker.pid, SIGKILL);
       waitpid(worker.pid, nullptr, 0);
+      RemoveChildProcessGroup(worker.pid);
       worker.pid = -1;
     }
     if (worker.from_child >= 0) {

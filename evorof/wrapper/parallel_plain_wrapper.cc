@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "evorof/common/error.h"
+#include "evorof/common/interrupt.h"
 
 namespace evorof {
 namespace {
@@ -119,6 +120,8 @@ ParallelPlainWrapper::ParallelPlainWrapper(std::unique_ptr<Environment> environm
       throw Error("plain: cannot fork a worker process");
     }
     if (pid == 0) {
+      // a Ctrl-C reaches the whole process group: the worker finishes its episode silently
+      SilenceInterruptMessage();
       close(to_child[1]);
       close(from_child[0]);
       // the pipes of the workers forked before belong to the parent
@@ -264,7 +267,7 @@ void ParallelPlainWrapper::Close() {
   for (Worker& worker : workers_) {
     if (worker.pid > 0) {
       // the worker exits at the end of its input; an episode in progress is cut short
-      kill(worker.pid, SIGTERM);
+      kill(worker.pid, SIGKILL);
       waitpid(worker.pid, nullptr, 0);
       worker.pid = -1;
     }

@@ -283,7 +283,8 @@ int Run(const RunSettings& s, bool bench) {
   const double lag = s.phase_lag_deg * std::numbers::pi / 180.0;
   const auto steps = static_cast<std::int64_t>(std::llround(s.duration / s.dt));
   // Ctrl-C or SIGTERM ends the loop after its step: the outputs and the summary are written
-  if (!bench) evorof::CatchInterrupts();
+  if (!bench)
+    evorof::CatchInterrupts("robot3d: interrupted: stopping after this step (again to stop at once)\n");
   const double cpu_start = ThreadSeconds();
   for (std::int64_t step = 0; step < steps && !state.diverged() && !evorof::Interrupted();
        ++step) {

@@ -46,6 +46,8 @@ check "[ \"\$(sha256sum < '$tmp/a/fitness.csv')\" != \"\$(sha256sum < '$tmp/c/fi
 check "[ \$? -eq 0 ]" "xor with 3 workers failed: $(cat "$tmp/w3.err")"
 check "[ \"\$(sha256sum < '$tmp/a/fitness.csv')\" = \"\$(sha256sum < '$tmp/w3/fitness.csv')\" ]" \
   "xor: fitness.csv differs between 1 and 3 worker processes"
+# the workers end with the run without a word (no "interrupted" line from them)
+check "! grep -q interrupted '$tmp/w3.err'" "workers wrote: $(cat "$tmp/w3.err")"
 
 # replay the best genome on the four XOR inputs: it answers XOR
 "$evorof" replay "$tmp/a/best/champion.genome" --inputs experiments/xor_inputs.csv >"$tmp/r.csv"
