@@ -161,18 +161,18 @@ Experiment BuildExperiment(const toml::table& table, const std::string& file,
   FieldTable evolution_fields{settings, [](EngineSettings& s, auto& v) { s.EvolutionFields(v); }};
   ReadFields(evolution_fields, evolution);
   if (agents > 1 && settings.islands != agents)
-    throw Error(SourceLocation{file, 0, "evolution.islands"},
+    throw Error(evolution.Location("islands"),
                 "the environment has " + std::to_string(agents) +
                     " agents, each evolving its own island: leave islands out or set " +
                     std::to_string(agents));
   if (settings.islands > std::max(1024, agents))
-    throw Error(SourceLocation{file, 0, "evolution.islands"}, "at most 1024 islands");
+    throw Error(evolution.Location("islands"), "at most 1024 islands");
   if (settings.validated_finalists > 0 &&
       (!experiment.wrapper->environment() || !experiment.wrapper->environment()->has_validation()))
-    throw Error(SourceLocation{file, 0, "evolution.validated_finalists"},
+    throw Error(evolution.Location("validated_finalists"),
                 "the environment '" + type + "' has no validation (0: off)");
   if (settings.migrants > settings.population)
-    throw Error(SourceLocation{file, 0, "evolution.migrants"},
+    throw Error(evolution.Location("migrants"),
                 "at most the population (" + std::to_string(settings.population) + ")");
   evolution.Finish();
 
@@ -189,7 +189,22 @@ Experiment BuildExperiment(const toml::table& table, const std::string& file,
   try {
     settings.fitness = FitnessByName(function);
   } catch (const Error& e) {
-    throw Error(SourceLocation{file, 0, "fitness.function"}, e.what());
+    throw Error(fitness.Location("function"), e.what());
+  }
+  // metric:NAME of an in-process environment: one of the metrics it names (a misspelt name
+  // would make every fitness -inf and the whole run a random walk)
+  const std::string metric_prefix = "metric:";
+  if (task && function.rfind(metric_prefix, 0) == 0) {
+    const std::vector<std::string> metrics = task->metric_names();
+    const std::string name = function.substr(metric_prefix.size());
+    if (std::find(metrics.begin(), metrics.end(), name) == metrics.end()) {
+      std::string known;
+      for (const std::string& m : metrics) known.append(known.empty() ? "" : ", ").append(m);
+      throw Error(
+          fitness.Location("function"),
+          "the environment '" + type + "' has no metric '" + name + "'" +
+              (known.empty() ? std::string(": it reports none") : "; its metrics: " + known));
+    }
   }
   settings.size_penalty = fitness.Number("size_penalty", 0.0, 0.0, 1e9);
   fitness.Finish();

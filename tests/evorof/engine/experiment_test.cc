@@ -98,8 +98,12 @@ TEST(ExperimentTest, OutOfRangeAndUnknownNamesAreErrors) {
   EXPECT_NE(ErrorOf("[environment]\ntype = \"xor\"\nworkers = 2\n").find("environment.workers"),
             std::string::npos);
   EXPECT_EQ(ErrorOf(std::string(kMinimal) + "[evolution]\nvalidated_finalists = 3\n"),
-            "e.toml: evolution.validated_finalists: the environment 'xor' has no validation (0: "
+            "e.toml:8: evolution.validated_finalists: the environment 'xor' has no validation (0: "
             "off)");
+  // a metric the environment does not report would make every fitness -inf
+  EXPECT_EQ(ErrorOf(std::string(kMinimal) + "[fitness]\nfunction = \"metric:error\"\n"),
+            "e.toml:8: fitness.function: the environment 'xor' has no metric 'error': it reports "
+            "none");
 }
 
 // every key read outside [controller] (documented in controllers.md) is in configuration.md
