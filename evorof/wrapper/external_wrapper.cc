@@ -54,23 +54,6 @@ bool ParseCount(const std::string& token, int& value) {
   return true;
 }
 
-// at most 200 bytes of a line for a message, as printable ASCII: other bytes (invalid
-// UTF-8, a sequence the cut split) as \xHH, so the message is valid UTF-8 wherever it goes
-std::string Shorten(const std::string& line) {
-  std::string out;
-  for (std::size_t i = 0; i < line.size() && i < 200; ++i) {
-    const auto c = static_cast<unsigned char>(line[i]);
-    if (c >= 0x20 && c < 0x7F) {
-      out += static_cast<char>(c);
-    } else {
-      char hex[5];
-      std::snprintf(hex, sizeof hex, "\\x%02X", c);
-      out += hex;
-    }
-  }
-  return line.size() > 200 ? out + "..." : out;
-}
-
 }  // namespace
 
 std::string ParseEnvLine(const std::string& line, ControllerShape& shape) {
@@ -96,8 +79,7 @@ std::string ParseEpisodeLine(const std::string& line, std::vector<double>& input
              std::to_string(tokens.size() - 1);
     for (std::size_t k = 0; k < inputs.size(); ++k) {
       if (!ParseNumber(tokens[k + 1], inputs[k]))
-        return "value " + std::to_string(k + 1) + " '" + tokens[k + 1] +
-               "' is not a finite number";
+        return "value " + std::to_string(k + 1) + " '" + tokens[k + 1] + "' is not a finite number";
     }
     return "";
   }
@@ -229,7 +211,8 @@ void ExternalWrapper::Fail(const Worker& worker, const std::string& line,
                            const std::string& message) {
   const int index = static_cast<int>(&worker - workers_.data());
   std::string element = "worker " + std::to_string(index);
-  if (!line.empty() || worker.line > 0) element += ": line '" + Shorten(line) + "'";  // escaped
+  if (!line.empty() || worker.line > 0)
+    element += ": line '" + PrintableExcerpt(line) + "'";  // escaped
   throw Error(SourceLocation{"external command '" + settings_.command + "'", worker.line, element},
               message);
 }

@@ -56,6 +56,11 @@ OrganismEnvironment::OrganismEnvironment(OrganismSettings settings)
     : settings_(std::move(settings)),
       world_(settings_.world, settings_.fitness_options()),
       handover_(static_cast<std::size_t>(world_.modules())) {
+  // every module is an agent with its own island: none, nothing to evolve
+  if (world_.modules() == 0)
+    throw Error(SourceLocation{"", 0, "environment.morphology"},
+                "'" + settings_.world.morphology +
+                    "' has no modules (robot3d:module elements, or links other than 'world')");
   if (settings_.failure_module >= world_.modules())
     throw Error(SourceLocation{"", 0, "environment.failure_module"},
                 "the morphology has " + std::to_string(world_.modules()) + " modules");

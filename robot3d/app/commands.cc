@@ -1,5 +1,6 @@
 #include "robot3d/app/commands.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <chrono>
@@ -143,6 +144,9 @@ void CheckPerRobot(std::size_t given, std::size_t robots, const char* flag, bool
                   " robots: give it once per robot" + (one_for_all ? " or once for all" : ""));
 }
 
+// the fastest default wheel speed, rad/s (0.5 m/s at the rim of a 5 cm wheel)
+constexpr double kDefaultWheelSpeed = 10.0;
+
 // what one robot of the run is and what is measured of it
 struct RunRobot {
   std::string file;
@@ -219,13 +223,14 @@ int Run(const RunSettings& s, bool bench) {
     if (!speeds.empty()) {
       std::tie(r.left, r.right) = PerRobot(speeds, k);
     } else {
-      // default: straight ahead at half the lowest wheel speed limit
+      // default: straight ahead at half the lowest wheel speed limit, at most kDefaultWheelSpeed
+      // (files written for other simulators give limits of 1000 rad/s and more)
       const double limit = r.wheels.SpeedLimit();
       if (!(limit > 0)) {
         throw Error(SourceLocation{"command line", 0, "--wheel-speed"},
                     r.file + ": its wheels have no velocity limit: give --wheel-speed L,R");
       }
-      r.left = r.right = 0.5 * limit;
+      r.left = r.right = std::min(0.5 * limit, kDefaultWheelSpeed);
     }
   }
 
@@ -284,10 +289,10 @@ int Run(const RunSettings& s, bool bench) {
   const auto steps = static_cast<std::int64_t>(std::llround(s.duration / s.dt));
   // Ctrl-C or SIGTERM ends the loop after its step: the outputs and the summary are written
   if (!bench)
-    evorof::CatchInterrupts("robot3d: interrupted: stopping after this step (again to stop at once)\n");
+    evorof::CatchInterrupts(
+        "robot3d: interrupted: stopping after this step (again to stop at once)\n");
   const double cpu_start = ThreadSeconds();
-  for (std::int64_t step = 0; step < steps && !state.diverged() && !evorof::Interrupted();
-       ++step) {
+  for (std::int64_t step = 0; step < steps && !state.diverged() && !evorof::Interrupted(); ++step) {
     for (std::size_t k = 0; k < n; ++k) {
       const RunRobot& r = robots[k];
       const int robot = static_cast<int>(k);

@@ -49,9 +49,9 @@ void AddRunOptions(CLI::App& command, robot3d::app::RunSettings& s, bool bench) 
         ->take_all()
         ->allow_extra_args(false);
     command.add_option("--csv", s.csv, "per-step CSV: t, joint angles, centre of mass");
-    command.add_option("--package", s.packages, "NAME=DIR for package://NAME/ mesh paths");
     robot3d::app::AddRecordingFlags(command, s.recording);
   }
+  command.add_option("--package", s.packages, "NAME=DIR for package://NAME/ mesh paths");
   command.add_option("--duration", s.duration, "simulated time (s)");
   command.add_option("--dt", s.dt, "physics and control step (s)");
   command.add_option("--iterations", s.iterations, "QuickStep iterations");

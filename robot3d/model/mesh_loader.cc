@@ -58,6 +58,9 @@ std::shared_ptr<const TriangleMesh> LoadMesh(const std::string& path, const Eige
   if (mesh->indices.empty()) throw Error(where, "mesh '" + path + "' holds no triangles");
   for (float x : mesh->vertices) {
     if (!std::isfinite(x)) throw Error(where, "mesh '" + path + "' has a non-finite vertex");
+    // the sanity range of every origin (docs/urdf-extensions.md): ODE takes no 1e30 m vertex
+    if (std::abs(x) > 1e3)
+      throw Error(where, "mesh '" + path + "' has a vertex outside the sanity range [-1e3, 1e3] m");
   }
   return mesh;
 }

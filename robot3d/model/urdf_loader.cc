@@ -248,6 +248,16 @@ const std::map<std::string_view, ElementRule>& ElementRules() {
   return rules;
 }
 
+// a warning about element `e`: to the caller's warn function, else one line on stderr
+void Warn(const Context& ctx, const XMLElement* e, const std::string& message) {
+  const std::string line = FormatError(At(ctx, e), message);
+  if (ctx.options->warn) {
+    ctx.options->warn(line);
+  } else {
+    std::fprintf(stderr, "robot3d: warning: %s\n", line.c_str());
+  }
+}
+
 // an attribute its element does not have: a warning, or an error when strict; attributes
 // with a namespace prefix (xmlns:robot3d, xacro:...) belong to their namespace
 void CheckAttributes(const Context& ctx, const XMLElement* e, const ElementRule& rule) {
@@ -262,12 +272,7 @@ void CheckAttributes(const Context& ctx, const XMLElement* e, const ElementRule&
     const std::string message = "unknown attribute '" + std::string(name) + "' of <" + e->Name() +
                                 "> (" + (known.empty() ? "it has none" : "known: " + known) + ")";
     if (ctx.options->strict) Fail(ctx, e, message);
-    const std::string line = FormatError(At(ctx, e), message);
-    if (ctx.options->warn) {
-      ctx.options->warn(line);
-    } else {
-      std::fprintf(stderr, "robot3d: warning: %s\n", line.c_str());
-    }
+    Warn(ctx, e, message);
   }
   for (const XMLElement* c = e->FirstChildElement(); c != nullptr; c = c->NextSiblingElement()) {
     if (std::find(rule.children.begin(), rule.children.end(), std::string_view(c->Name())) ==
@@ -473,6 +478,13 @@ Structure CheckStructure(const Context& ctx, const XMLElement* robot) {
     if ((type == JointType::kRevolute || type == JointType::kPrismatic) && limit == nullptr) {
       Fail(ctx, joint, std::string(JointTypeName(type)) + " joint needs <limit effort velocity>");
     }
+    if (type == JointType::kContinuous &&
+        (limit == nullptr || ParseNumber(ctx, limit, "effort", 0, false) == 0)) {
+      // valid URDF (a caster), but no motor force: the sine and the wheels cannot drive it
+      Warn(ctx, joint,
+           "continuous joint without <limit effort>: no motor force, it turns freely (give "
+           "<limit effort=\"N m\" velocity=\"rad/s\"/> to drive it)");
+    }
     if (limit != nullptr) {
       const double lower = ParseNumber(ctx, limit, "lower", 0, false);
       const double upper = ParseNumber(ctx, limit, "upper", 0, false);
@@ -517,8 +529,8 @@ Structure CheckStructure(const Context& ctx, const XMLElement* robot) {
     const std::string child = joint->FirstChildElement("child")->Attribute("link");
     if (!reached.count(child)) {
       Fail(ctx, joint,
-           "the joints form a cycle through link '" + child + "', not connected to the root link '" +
-               roots[0] + "'");
+           "the joints form a cycle through link '" + child +
+               "', not connected to the root link '" + roots[0] + "'");
     }
   }
   return s;

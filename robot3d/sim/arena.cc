@@ -6,10 +6,14 @@
 #include <numbers>
 #include <sstream>
 
+#include "evorof/common/utf8.h"
 #include "robot3d/common/error.h"
 
 namespace robot3d {
 namespace {
+
+// the largest magnitude of any number in an arena file
+constexpr double kArenaNumberLimit = 1e4;
 
 struct LineReader {
   std::string file;
@@ -18,7 +22,7 @@ struct LineReader {
   std::vector<std::string> words;
 
   [[noreturn]] void Fail(const std::string& message) const {
-    throw Error(SourceLocation{file, line, keyword}, message);
+    throw Error(SourceLocation{file, line, evorof::PrintableExcerpt(keyword, 40)}, message);
   }
   void Expect(std::size_t lo, std::size_t hi, const char* usage) const {
     if (words.size() < lo || words.size() > hi) Fail(std::string("usage: ") + usage);
@@ -26,13 +30,22 @@ struct LineReader {
   double Number(std::size_t k) const {
     char* end = nullptr;
     const double value = std::strtod(words[k].c_str(), &end);
-    if (end == words[k].c_str() || *end != '\0') Fail("'" + words[k] + "' is not a number");
-    if (!std::isfinite(value)) Fail("'" + words[k] + "' is not finite");
+    std::string word = "'";
+    word.append(evorof::PrintableExcerpt(words[k], 40)).append("'");
+    if (end == words[k].c_str() || *end != '\0') Fail(word + " is not a number");
+    if (!std::isfinite(value)) Fail(word + " is not finite");
+    // coordinates, sizes, heights, frictions and angles alike (ODE takes no 1e300 m box)
+    if (std::abs(value) > kArenaNumberLimit)
+      Fail(word + " is outside the sanity range [-1e4, 1e4]");
     return value;
   }
   double Positive(std::size_t k) const {
     const double value = Number(k);
-    if (!(value > 0)) Fail("'" + words[k] + "' must be > 0");
+    if (!(value > 0)) {
+      std::string message = "'";
+      message.append(evorof::PrintableExcerpt(words[k], 40)).append("' must be > 0");
+      Fail(message);
+    }
     return value;
   }
 };
@@ -111,7 +124,10 @@ Arena ParseArena(const std::string& text, const std::string& file) {
       const std::string& cells = r.words[1];
       for (std::size_t c = 0; c < cells.size(); ++c) {
         if (cells[c] == '.') continue;
-        if (cells[c] != 'X') r.Fail("maze cells are 'X' (wall) or '.' (free), got '" + cells + "'");
+        if (cells[c] != 'X')
+          r.Fail(std::string("maze cells are 'X' (wall) or '.' (free), got '")
+                     .append(evorof::PrintableExcerpt(cells, 80))
+                     .append("'"));
         arena.boxes.push_back(
             {"maze",
              Eigen::Vector3d(maze_x + (static_cast<double>(c) + 0.5) * maze_cell,
