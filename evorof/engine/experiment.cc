@@ -97,7 +97,7 @@ void CheckLogLevels(const std::string& spec, const std::string& file) {
 
 Experiment BuildExperiment(const toml::table& table, const std::string& file,
                            const ControllerMakeFunction& make_controller,
-                           const ControllerLoadFunction& load_controller) {
+                           const ControllerLoadFunction& load_controller, bool check_only) {
   Experiment experiment;
   experiment.file = file;
   toml::table* resolved = &experiment.resolved;
@@ -125,7 +125,7 @@ Experiment BuildExperiment(const toml::table& table, const std::string& file,
     external.timeout_s = environment.Number("timeout_s", 10.0, 0.001, 86400.0);
     external.tick_s = environment.Number("tick_s", 0.0, 0.0, 3600.0);
     environment.Finish();
-    experiment.wrapper = std::make_unique<ExternalWrapper>(external);
+    if (!check_only) experiment.wrapper = std::make_unique<ExternalWrapper>(external);
   } else {
     if (environment.Has("command"))
       throw Error(SourceLocation{file, 0, "environment.command"},
@@ -137,7 +137,7 @@ Experiment BuildExperiment(const toml::table& table, const std::string& file,
       throw Error(SourceLocation{file, 0, "environment.workers"},
                   "this environment's episodes carry on from one another: they run in one "
                   "process (workers = 1)");
-    if (workers == 1) {
+    if (workers == 1 || (check_only && load_controller)) {
       experiment.wrapper = std::make_unique<PlainWrapper>(std::move(task));
     } else if (!load_controller) {
       throw Error(SourceLocation{file, 0, "environment.workers"},
@@ -155,7 +155,7 @@ Experiment BuildExperiment(const toml::table& table, const std::string& file,
 
   ConfigSection evolution = root.Section("evolution");
   // an environment of several agents evolves one island per agent
-  const int agents = experiment.wrapper->agents();
+  const int agents = experiment.wrapper ? experiment.wrapper->agents() : 1;
   settings.islands = agents;
   settings.placement = agents > 1 ? "on-board" : "off-board";
   FieldTable evolution_fields{settings, [](EngineSettings& s, auto& v) { s.EvolutionFields(v); }};
@@ -167,8 +167,8 @@ Experiment BuildExperiment(const toml::table& table, const std::string& file,
                     std::to_string(agents));
   if (settings.islands > std::max(1024, agents))
     throw Error(evolution.Location("islands"), "at most 1024 islands");
-  if (settings.validated_finalists > 0 &&
-      (!experiment.wrapper->environment() || !experiment.wrapper->environment()->has_validation()))
+  Environment* task = experiment.wrapper ? experiment.wrapper->environment() : nullptr;
+  if (settings.validated_finalists > 0 && (!task || !task->has_validation()))
     throw Error(evolution.Location("validated_finalists"),
                 "the environment '" + type + "' has no validation (0: off)");
   if (settings.migrants > settings.population)
@@ -183,7 +183,6 @@ Experiment BuildExperiment(const toml::table& table, const std::string& file,
   selection.Finish();
 
   ConfigSection fitness = root.Section("fitness");
-  Environment* task = experiment.wrapper->environment();
   const std::string function =
       fitness.String("function", task ? task->default_fitness() : "reported");
   try {
@@ -211,6 +210,10 @@ Experiment BuildExperiment(const toml::table& table, const std::string& file,
 
   ConfigSection controller = root.Section("controller");
   const std::string controller_type = controller.String("type", "ann");
+  if (!experiment.wrapper) {
+    root.Finish();  // a check of an external environment's experiment
+    return experiment;
+  }
   experiment.prototype = make_controller(controller_type, controller, experiment.wrapper->shape());
   controller.Finish();
   if (task)
@@ -230,7 +233,7 @@ Experiment LoadExperiment(const std::string& path, const ExperimentOptions& opti
       throw Error(SourceLocation{"--seed", 0, ""}, "must be an integer in [0, 2^63 - 1]");
     ApplyOverride(table, "run.seed=" + std::to_string(*options.seed));
   }
-  return BuildExperiment(table, path, make_controller, load_controller);
+  return BuildExperiment(table, path, make_controller, load_controller, options.check_only);
 }
 
 }  // namespace evorof

@@ -62,6 +62,10 @@ struct RunSettings {
 struct ExperimentOptions {
   std::optional<std::uint64_t> seed;   ///< replaces [run] seed
   std::vector<std::string> overrides;  ///< "section.key=value", applied in order
+  /// only checks the configuration: no worker process or external command is started (the
+  /// wrapper is in-process, or null for an external environment, whose controller is then
+  /// left unchecked: its shape comes from the command)
+  bool check_only = false;
 };
 
 struct Experiment {
@@ -83,10 +87,12 @@ void ApplyOverride(toml::table& table, const std::string& assignment);
 /// Reads an experiment table (`file` names it in errors). Throws evorof::Error
 /// for unknown keys, values out of range and unknown types. `load_controller`
 /// restores controllers in worker processes (in-process environments with
-/// workers > 1); without it such a configuration is an error.
+/// workers > 1); without it such a configuration is an error. `check_only`: see
+/// ExperimentOptions.
 Experiment BuildExperiment(const toml::table& table, const std::string& file,
                            const ControllerMakeFunction& make_controller,
-                           const ControllerLoadFunction& load_controller = nullptr);
+                           const ControllerLoadFunction& load_controller = nullptr,
+                           bool check_only = false);
 
 /// Parses `path`, applies `options`, builds the experiment.
 Experiment LoadExperiment(const std::string& path, const ExperimentOptions& options,

@@ -16,17 +16,20 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 
+#include "evorof/common/config_section.h"
 #include "evorof/common/error.h"
 #include "evorof/common/files.h"
 #include "evorof/common/interrupt.h"
 #include "evorof/common/log.h"
 #include "evorof/common/options.h"
 #include "evorof/engine/distributed.h"
+#include "evorof/engine/experiment.h"
 #include "evorof/engine/run_directory.h"
 #include "evorof/statistics/statistics.h"
 #include "robot3d/model/descriptors.h"
@@ -55,14 +58,18 @@ std::string ValueText(const toml::node& node) {
   return s;
 }
 
-// `key=value` overrides of a treatment table, nested tables flattened to dotted keys
-void Flatten(const toml::table& table, const std::string& prefix, std::vector<std::string>& out) {
+// `key=value` overrides of a treatment table, nested tables flattened to dotted keys, and the
+// node of each value (its line)
+void Flatten(const toml::table& table, const std::string& prefix, std::vector<std::string>& out,
+             std::vector<const toml::node*>& nodes) {
   for (auto&& [key, node] : table) {
     const std::string path = prefix + std::string(key.str());
-    if (const toml::table* nested = node.as_table())
-      Flatten(*nested, path + ".", out);
-    else
+    if (const toml::table* nested = node.as_table()) {
+      Flatten(*nested, path + ".", out, nodes);
+    } else {
       out.push_back(path + "=" + ValueText(node));
+      nodes.push_back(&node);
+    }
   }
 }
 
@@ -195,6 +202,7 @@ SweepPlan ReadSweep(const toml::table& table, const std::string& file, const std
 
   // morphologies: URDF paths, named by their file names
   std::vector<std::pair<std::string, std::string>> morphologies;  // name, path
+  std::vector<const toml::node*> morphology_nodes;                // their entries
   if (const toml::node* node = table.get("morphologies")) {
     const toml::array* list = node->as_array();
     if (!list || list->empty()) fail(node, "morphologies", "expected a list of URDF paths");
@@ -222,10 +230,12 @@ SweepPlan ReadSweep(const toml::table& table, const std::string& file, const std
           fail(&m, "morphologies",
                "two morphologies are called '" + name + "' (file names must differ)");
         morphologies.emplace_back(name, path);
+        morphology_nodes.push_back(&m);
       }
     }
   } else {
     morphologies.emplace_back("base", "");
+    morphology_nodes.push_back(experiment);
   }
 
   // seeds: a list, or { from, to }
@@ -260,6 +270,7 @@ SweepPlan ReadSweep(const toml::table& table, const std::string& file, const std
 
   // treatments: named sets of overrides
   std::vector<std::pair<std::string, std::vector<std::string>>> treatments;
+  std::vector<std::pair<const toml::node*, std::vector<const toml::node*>>> treatment_nodes;
   if (const toml::node* node = table.get("treatments")) {
     const toml::table* list = node->as_table();
     if (!list || list->empty()) fail(node, "treatments", "expected [treatments.NAME] tables");
@@ -275,11 +286,14 @@ SweepPlan ReadSweep(const toml::table& table, const std::string& file, const std
       const toml::table* overrides = value.as_table();
       if (!overrides) fail(&value, "treatments." + name, "expected a table of overrides");
       std::vector<std::string> flat;
-      Flatten(*overrides, "", flat);
+      std::vector<const toml::node*> nodes;
+      Flatten(*overrides, "", flat, nodes);
       treatments.emplace_back(name, flat);
+      treatment_nodes.emplace_back(&value, nodes);
     }
   } else {
     treatments.emplace_back("base", std::vector<std::string>{});
+    treatment_nodes.emplace_back(nullptr, std::vector<const toml::node*>{});
   }
 
   for (const auto& [name, path] : morphologies) plan.morphologies.push_back(name);
@@ -301,6 +315,53 @@ SweepPlan ReadSweep(const toml::table& table, const std::string& file, const std
                 .string();
         plan.runs.push_back(std::move(run));
       }
+
+  // every morphology with every treatment read as its runs read it (evorof run: the experiment
+  // with the run's overrides), before any run starts: a mistake in the last treatment is found
+  // now, not when its runs start; nothing is started (no worker, no external command)
+  ExperimentOptions check;
+  check.seed = plan.seeds.front();
+  check.check_only = true;
+  auto error_of = [&](const std::vector<std::string>& overrides) -> std::optional<Error> {
+    check.overrides = overrides;
+    try {
+      LoadExperiment(plan.experiment, check, FactoryControllers(), FactoryLoader());
+    } catch (const Error& e) {
+      return e;
+    }
+    return std::nullopt;
+  };
+  // the message of an override, given here and not on the command line: without "--set: "
+  auto message_of = [](const Error& e) {
+    std::string message = e.what();
+    const std::string prefix = std::string(kOverrideSource) + ": ";
+    if (message.rfind(prefix, 0) == 0) message.erase(0, prefix.size());
+    return message;
+  };
+  for (std::size_t m = 0; m < morphologies.size(); ++m)
+    for (std::size_t t = 0; t < treatments.size(); ++t) {
+      const std::vector<std::string>& overrides =
+          plan.runs[(m * treatments.size() + t) * plan.seeds.size()].overrides;
+      const std::optional<Error> error = error_of(overrides);
+      if (!error) continue;
+      const auto& [name, own] = treatments[t];
+      // the morphology's (or the experiment's) when it fails without the treatment's overrides
+      const std::optional<Error> alone =
+          own.empty()
+              ? error
+              : error_of(std::vector<std::string>(overrides.begin(), overrides.end() - own.size()));
+      if (alone)
+        fail(morphology_nodes[m], morphologies[m].second.empty() ? "experiment" : "morphologies",
+             message_of(*alone));
+      // the treatment's: at the override the error names, else at the treatment
+      const toml::node* where = treatment_nodes[t].first;
+      for (std::size_t k = 0; k < own.size(); ++k)
+        if (error->where().file == kOverrideSource &&
+            (error->where().element == own[k] ||
+             error->where().element == own[k].substr(0, own[k].find('='))))
+          where = treatment_nodes[t].second[k];
+      fail(where, "treatments." + name, message_of(*error));
+    }
   return plan;
 }
 

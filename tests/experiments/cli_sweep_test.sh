@@ -122,6 +122,30 @@ sed 's/population = 30/population = 20/' "$tmp/sweeps/xor.toml" >"$tmp/sweeps/ot
 expect_error "another sweep" "$evorof" sweep "$tmp/sweeps/other.toml" --out "$tmp/a" --quiet
 printf 'experiment = "%s"\n[treatments.bad]\n"stop.max_evaluations" = -5\n' "$PWD/experiments/xor.toml" >"$tmp/sweeps/badrun.toml"
 expect_error "max_evaluations" "$evorof" sweep "$tmp/sweeps/badrun.toml" --out "$tmp/e7" --quiet
+# every treatment is checked before the first run: a mistake in the second runs nothing, makes
+# no directory and leaves a sweep directory being continued as it was
+printf 'experiment = "%s"\n[treatments.a]\n"evolution.population" = 10\n[treatments.b]\n"stop.max_generatons" = 3\n' \
+  "$PWD/experiments/xor.toml" >"$tmp/sweeps/late.toml"
+expect_error "late.toml:5: treatments.b: stop.max_generatons: unknown key" \
+  "$evorof" sweep "$tmp/sweeps/late.toml" --out "$tmp/e8" --quiet
+check "[ ! -e '$tmp/e8' ]" "a sweep with a bad treatment made its directory"
+printf 'experiment = "%s"\n[treatments.a]\n"evolution.population" = 10\n[treatments.b.stop]\nmax_generations = 3\nmax_evaluations = -5\n' \
+  "$PWD/experiments/xor.toml" >"$tmp/sweeps/late_range.toml"
+expect_error "late_range.toml:6: treatments.b: stop.max_evaluations: value -5 is out of range" \
+  "$evorof" sweep "$tmp/sweeps/late_range.toml" --out "$tmp/e9" --quiet
+check "[ ! -e '$tmp/e9' ]" "a sweep with an out-of-range treatment made its directory"
+cp "$tmp/a/sweep.json" "$tmp/sweep.json.before"
+{ cat "$tmp/sweeps/xor4.toml"; printf '[treatments.typo]\n"evolution.populaton" = 5\n'; } >"$tmp/sweeps/xor_typo.toml"
+expect_error "xor_typo.toml:8: treatments.typo: evolution.populaton: unknown key" \
+  "$evorof" sweep "$tmp/sweeps/xor_typo.toml" --out "$tmp/a" --quiet
+check "cmp -s '$tmp/a/sweep.json' '$tmp/sweep.json.before' && [ ! -e '$tmp/a/runs/base/typo' ]" \
+  "a bad treatment added to a sweep changed its directory"
+# the check starts no external command
+printf '[environment]\ntype = "external"\ncommand = "touch %s/started"\n' "$tmp" >"$tmp/sweeps/external.toml"
+printf 'experiment = "external.toml"\n[treatments.a]\n[treatments.b]\n"environment.timeout_z" = 3\n' >"$tmp/sweeps/late_external.toml"
+expect_error "late_external.toml:4: treatments.b: environment.timeout_z: unknown key" \
+  "$evorof" sweep "$tmp/sweeps/late_external.toml" --out "$tmp/e10" --quiet
+check "[ ! -e '$tmp/started' ] && [ ! -e '$tmp/e10' ]" "checking a sweep started its external command"
 mkdir -p "$tmp/noresults"
 expect_error "plot_sweep: $tmp/noresults/results.csv" tools/plot_sweep "$tmp/noresults"
 printf 'morphology,treatment,seed\n\377\376,x\n' >"$tmp/noresults/results.csv"
