@@ -51,7 +51,7 @@ AnnOptions ReadAnnOptions(ConfigSection& config) {
 }  // namespace
 
 AnnController::AnnController(ConfigSection& config, const ControllerShape& shape)
-    : AnnController(ReadCgeOptions(config), shape, ReadAnnOptions(config)) {}
+    : AnnController(ReadCgeOptions(config, shape), shape, ReadAnnOptions(config)) {}
 
 AnnController::AnnController(const CgeOptions& options, const ControllerShape& shape,
                              const AnnOptions& activations)

@@ -16,6 +16,9 @@ struct ControllerShape {
   int inputs = 0;       ///< sensor values per step (without the bias)
   int outputs = 0;      ///< actuator values per step
   double tick_s = 0.0;  ///< control tick, s, for controllers that keep time (0: untimed)
+  /// The inputs leave out state the task depends on (the pole velocities of
+  /// pole_double_nonmarkov): a network needs memory, so recurrence is on by default.
+  bool needs_memory = false;
 };
 
 class Brain {

@@ -4,9 +4,9 @@
 
 #include "evorof/common/error.h"
 #include "evorof/common/options.h"
-#include "evorof/genome/text_format.h"
 #include "evorof/genome/crossover.h"
 #include "evorof/genome/initialization.h"
+#include "evorof/genome/text_format.h"
 
 namespace evorof {
 
@@ -24,8 +24,9 @@ void CheckCgeOptions(CgeOptions& o, Fail fail) {
 
 }  // namespace
 
-CgeOptions ReadCgeOptions(ConfigSection& config) {
+CgeOptions ReadCgeOptions(ConfigSection& config, const ControllerShape& shape) {
   CgeOptions o;
+  o.recurrent = shape.needs_memory;
   ReadFields(o, config);
   CheckCgeOptions(o, [&](const std::string& key, const std::string& message) {
     throw Error(config.Location(key), message);

@@ -4,11 +4,11 @@
 
 #include <array>
 #include <initializer_list>
+#include <memory>
+#include <string>
 #include <string_view>
 #include <utility>
 #include <vector>
-#include <memory>
-#include <string>
 
 #include "evorof/common/options.h"
 #include "evorof/control/evolvable.h"
@@ -39,7 +39,8 @@ struct CgeOptions {
     v.Boolean("hidden", hidden,
               "hidden neurons allowed; `false` keeps a perceptron (no `add_subgenome`)");
     v.Boolean("recurrent", recurrent,
-              "recurrent jumpers allowed; `false` keeps the network feed-forward");
+              "recurrent jumpers allowed; `false` keeps the network feed-forward; `true` unless "
+              "set for a task whose inputs leave out state it depends on (pole_double_nonmarkov)");
     v.Choice("initialization", initialization, {"minimal", "hidden-layer", "eant"},
              "initial genome: every input and the bias linked to every output; or one hidden "
              "layer; or minimal plus `eant_mutations` random structural mutations");
@@ -52,8 +53,7 @@ struct CgeOptions {
               "random weights)");
     v.Number("initial_weight_range", weights.initial_range, 0.0, 1000.0,
              "initial and replacement weights uniform in [−r, r)");
-    v.Number("weight_limit", weights.limit, 0.001, 1e6,
-             "weights are clamped to [−limit, limit]");
+    v.Number("weight_limit", weights.limit, 0.001, 1e6, "weights are clamped to [−limit, limit]");
     v.Number("weight_mutation_probability", weights.probability, 0.0, 1.0,
              "per gene and mutation: chance its weight changes");
     v.Number("weight_sigma", weights.sigma, 0.0, 1000.0,
@@ -79,8 +79,9 @@ struct CgeOptions {
   }
 };
 
-/// Reads the keys of CgeOptions from `config` (see docs/controllers.md).
-CgeOptions ReadCgeOptions(ConfigSection& config);
+/// Reads the keys of CgeOptions from `config` (see docs/controllers.md); `recurrent`
+/// defaults to the shape's needs_memory.
+CgeOptions ReadCgeOptions(ConfigSection& config, const ControllerShape& shape);
 /// The CGE options of a saved genome, from its `cge.<key>` settings (absent keys keep
 /// their defaults, as in genomes of earlier versions); the other settings, which belong
 /// to the controller type, are returned in `own`.

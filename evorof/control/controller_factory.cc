@@ -112,7 +112,8 @@ std::unique_ptr<Evolvable> ControllerFactory::Make(const std::string& type, Conf
     }
     return made;
   }
-  throw Error(config.Location("type"), "unknown controller type '" + type + "' (known: " + KnownTypes(*this) + ")");
+  throw Error(config.Location("type"),
+              "unknown controller type '" + type + "' (known: " + KnownTypes(*this) + ")");
 }
 
 std::unique_ptr<Evolvable> ControllerFactory::Load(const std::string& text,

@@ -10,7 +10,8 @@ namespace evorof {
 
 void SnnOptions::Resolve(const std::function<void(const std::string&, const std::string&)>& fail) {
   network.model = model == "lif" ? NeuronModel::kLif : NeuronModel::kIzhikevich;
-  network.input_encoding = input_encoding == "rate" ? InputEncoding::kRate : InputEncoding::kCurrent;
+  network.input_encoding =
+      input_encoding == "rate" ? InputEncoding::kRate : InputEncoding::kCurrent;
   network.output_decoding =
       output_decoding == "membrane" ? OutputDecoding::kMembrane : OutputDecoding::kRate;
   if (network.model == NeuronModel::kLif && lif_threshold_mv <= lif_reset_mv)
@@ -68,7 +69,7 @@ SnnOptions ReadSnnOptions(ConfigSection& config) {
 }  // namespace
 
 SnnController::SnnController(ConfigSection& config, const ControllerShape& shape)
-    : SnnController(ReadCgeOptions(config), shape, ReadSnnOptions(config)) {}
+    : SnnController(ReadCgeOptions(config, shape), shape, ReadSnnOptions(config)) {}
 
 SnnController::SnnController(const CgeOptions& options, const ControllerShape& shape,
                              const SnnOptions& snn)

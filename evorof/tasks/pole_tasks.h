@@ -41,7 +41,9 @@ class PoleDoubleTask : public SingleAgentEnvironment {
   std::string type() const override {
     return markov_ ? "pole_double_markov" : "pole_double_nonmarkov";
   }
-  ControllerShape shape() const override { return {markov_ ? 6 : 3, 1, 2 * DoublePole::kH}; }
+  ControllerShape shape() const override {
+    return {markov_ ? 6 : 3, 1, 2 * DoublePole::kH, !markov_};
+  }
   EpisodeRecord RunEpisode(Evolvable& controller, std::uint64_t seed) override;
   std::string default_fitness() const override {
     return markov_ ? "balance_steps" : "gruau_damping";

@@ -77,6 +77,20 @@ TEST(AnnControllerTest, DefaultsAreMinimalSigmoidAndResolved) {
   }
 }
 
+// a task whose inputs leave out state it depends on gets recurrence unless the file says
+TEST(AnnControllerTest, RecurrentByDefaultWhereTheTaskNeedsMemory) {
+  ControllerShape shape{3, 1};
+  shape.needs_memory = true;
+  for (const auto& [text, needs, expected] :
+       {std::tuple{"[controller]\n", false, false}, std::tuple{"[controller]\n", true, true},
+        std::tuple{"[controller]\nrecurrent = false\n", true, false}}) {
+    toml::table resolved;
+    shape.needs_memory = needs;
+    Make(text, shape, &resolved);
+    EXPECT_EQ(resolved["controller"]["recurrent"].value<bool>(), expected) << text << needs;
+  }
+}
+
 TEST(AnnControllerTest, UnknownAndOutOfRangeKeysAreErrors) {
   EXPECT_EQ(ErrorOf([] {
               Make("[controller]\nweight_sigmaa = 1\n", {2, 1});
