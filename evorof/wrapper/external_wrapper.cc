@@ -43,7 +43,10 @@ bool ParseNumber(const std::string& token, double& value) {
   return end != begin && *end == '\0' && errno != ERANGE && std::isfinite(value);
 }
 
-constexpr long kMaxCount = 1000000;  // inputs or outputs an environment may declare
+// inputs or outputs an environment may declare: an obs line of as many numbers stays within
+// the 1 MiB line limit, and the minimal network (inputs x outputs links) within memory
+constexpr long kMaxCount = 50000;
+constexpr long kMaxLinks = 1000000;
 
 bool ParseCount(const std::string& token, int& value) {
   const char* begin = token.c_str();
@@ -65,6 +68,9 @@ std::string ParseEnvLine(const std::string& line, ControllerShape& shape) {
     return "n_inputs '" + tokens[1] + "' is not a count" + counts;
   if (!ParseCount(tokens[2], shape.outputs) || shape.outputs < 1)
     return "n_outputs '" + tokens[2] + "' is not a count" + counts;
+  if (static_cast<long long>(shape.inputs + 1) * shape.outputs > kMaxLinks)
+    return "(n_inputs + 1) x n_outputs is more than " + std::to_string(kMaxLinks) +
+           " (the links of the smallest network)";
   return "";
 }
 

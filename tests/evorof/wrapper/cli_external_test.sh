@@ -44,7 +44,7 @@ expect_error "invalid UTF-8 at byte 7 of the line" \
 check "grep -qF 'obs 1 \\xFF' '$tmp/e.err'" "invalid UTF-8: the line is not shown escaped: $(cat "$tmp/e.err")"
 check "grep -q '\"stop_reason\": \"error\"' '$tmp/utf8/summary.json'" "invalid UTF-8: no summary.json"
 # a count out of range is named as the one it is
-expect_error "is not a count (0 <= n_inputs <= 1000000, 1 <= n_outputs <= 1000000)" \
+expect_error "is not a count (0 <= n_inputs <= 50000, 1 <= n_outputs <= 50000)" \
   "$evorof" run $exp --seed 4 --out "$tmp/big" --quiet --set "environment.command=echo env 100000000 1; sleep 5"
 check "grep -qF \"n_inputs '100000000'\" '$tmp/e.err'" "env 100000000 1 does not blame n_inputs: $(cat "$tmp/e.err")"
 expect_error "is not a count" \

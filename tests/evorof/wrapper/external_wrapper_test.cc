@@ -122,8 +122,9 @@ TEST(ExternalWrapperTest, ProtocolViolationsNameTheCommandAndTheLine) {
       {"echo env 2 1; read a; echo done inf", "expected 'done <fitness>' with one finite number"},
       {"echo env 2 1; read a; exit 3", "the process ended early (exit status 3)"},
       {"echo hello", "line 'hello': expected 'env <n_inputs> <n_outputs>'"},
-      {"echo env 2 0", "n_outputs '0' is not a count (0 <= n_inputs <= 1000000, 1 <= n_outputs"},
+      {"echo env 2 0", "n_outputs '0' is not a count (0 <= n_inputs <= 50000, 1 <= n_outputs"},
       {"echo env 100000000 1", "n_inputs '100000000' is not a count"},
+      {"echo env 1000 1000", "(n_inputs + 1) x n_outputs is more than 1000000"},
       {"printf 'obs \\377\\n'", "invalid UTF-8 at byte 5 of the line"},
       {"exit 0", "the process ended early (exit status 0)"},
   };
