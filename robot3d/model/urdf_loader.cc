@@ -295,7 +295,8 @@ std::vector<double> ParseNumbers(const Context& ctx, const XMLElement* e, const 
   while (in >> token) {
     char* end = nullptr;
     const double value = std::strtod(token.c_str(), &end);
-    if (end == token.c_str() || *end != '\0') {
+    // decimal only, as urdfdom reads them: strtod would take 0x10 as 16
+    if (end == token.c_str() || *end != '\0' || token.find_first_of("xX") != std::string::npos) {
       Fail(ctx, e,
            std::string("attribute '") + attribute + "' is not a number list: '" + text + "'");
     }

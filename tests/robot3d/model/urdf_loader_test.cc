@@ -248,6 +248,8 @@ INSTANTIATE_TEST_SUITE_P(
                 "link 'a'/collision/geometry/box", "must be > 0"},
         BadCase{"not a number", Robot(LinkWithInertial("<mass value='heavy'/>")),
                 "link 'a'/inertial/mass", "not a number"},
+        BadCase{"hexadecimal", Robot(LinkWithInertial("<mass value='0x10'/>")),
+                "link 'a'/inertial/mass", "not a number"},
         BadCase{"moving massless body",
                 Robot("<link name='a'/><link name='b'/>" + Joint("j", "a", "b")), "link 'a'",
                 "no mass"},
