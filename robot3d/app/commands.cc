@@ -114,10 +114,10 @@ Spawn ParseSpawn(const std::string& text) {
     throw Error(SourceLocation{"command line", 0, "--spawn"},
                 "expected finite numbers X,Y or X,Y,Z (m), got '" + text + "'");
   }
-  // the arena's range: a robot 1e300 m away only diverges
-  if (std::abs(x) > 1e4 || std::abs(y) > 1e4 || std::abs(z) > 1e4) {
+  // within the divergence guard's reach: a robot 1e300 m away would only diverge
+  if (std::abs(x) >= 1e3 || std::abs(y) >= 1e3 || std::abs(z) >= 1e3) {
     throw Error(SourceLocation{"command line", 0, "--spawn"},
-                "'" + text + "' is outside the sanity range [-1e4, 1e4] m");
+                "'" + text + "' is outside the simulated space (-1000, 1000) m");
   }
   spawn.position = {x, y, n == 3 ? z : 0.0};
   spawn.on_ground = n == 2;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <exception>
 #include <stdexcept>
 
@@ -208,9 +209,22 @@ void State::CheckDivergence() {
                                  model.links[model.bodies[b].links.front()].name + "'";
         const bool finite =
             std::isfinite(p[0] + p[1] + p[2] + v[0] + v[1] + v[2] + w[0] + w[1] + w[2]);
-        divergence_ = finite ? link + " left the limits (position " + std::to_string(far) +
-                                   " m, speed " + std::to_string(fast) + ")"
-                             : link + " has a non-finite state";
+        if (!finite) {
+          divergence_ = link + " has a non-finite state";
+          return;
+        }
+        // what broke the limit: the largest coordinate or speed, with its limit
+        const double position = std::max({std::abs(p[0]), std::abs(p[1]), std::abs(p[2])});
+        const double speed = std::max({std::abs(v[0]), std::abs(v[1]), std::abs(v[2])});
+        const double spin = std::max({std::abs(w[0]), std::abs(w[1]), std::abs(w[2])});
+        char what[160];
+        if (position >= far)
+          std::snprintf(what, sizeof what, "a coordinate of %g m (limit %g m)", position, far);
+        else if (speed >= fast)
+          std::snprintf(what, sizeof what, "a speed of %g m/s (limit %g)", speed, fast);
+        else
+          std::snprintf(what, sizeof what, "an angular speed of %g rad/s (limit %g)", spin, fast);
+        divergence_ = link + " left the limits: " + what;
         return;
       }
     }
