@@ -37,9 +37,11 @@ bool ParseInt(const std::string& word, int& value) {
   return ec == std::errc() && ptr == end;
 }
 
+// the lines of a genome text, without CR line ends and a leading UTF-8 byte-order mark (an
+// editor's, as in TOML files)
 std::vector<std::string> Lines(const std::string& text) {
   std::vector<std::string> lines;
-  std::istringstream in(text);
+  std::istringstream in(text.rfind("\xEF\xBB\xBF", 0) == 0 ? text.substr(3) : text);
   std::string line;
   while (std::getline(in, line)) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
@@ -105,12 +107,11 @@ std::string GenomeText::Word(const std::string& key, const std::string& default_
 }
 
 std::string ReadGenomeType(const std::string& text, const std::string& source) {
-  std::istringstream in(text);
-  std::string first;
-  std::getline(in, first);
+  std::vector<std::string> first = Lines(text.substr(0, text.find('\n')));
+  if (first.empty()) first.emplace_back();
   int version = 0;
   std::string type;
-  ParseHeader({first}, source, version, type);
+  ParseHeader({first[0]}, source, version, type);
   return type;
 }
 

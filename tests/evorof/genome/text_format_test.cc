@@ -60,6 +60,21 @@ TEST(TextFormatTest, ParsesGenesSettingsAndLines) {
             "g.txt:6: activation: unknown setting for a 'ann' genome");
 }
 
+// an editor's byte-order mark and CRLF line ends read as the plain text does
+TEST(TextFormatTest, AByteOrderMarkAndCrlfLineEndsAreRead) {
+  std::string crlf = "\xEF\xBB\xBF";
+  for (const char c : std::string(kExample))
+    crlf += c == '\n' ? std::string("\r\n") : std::string(1, c);
+  const GenomeText plain = ParseGenomeText(kExample, "g.txt"),
+                   edited = ParseGenomeText(crlf, "g.txt");
+  EXPECT_EQ(edited.type, "ann");
+  ASSERT_EQ(edited.genome.genes.size(), plain.genome.genes.size());
+  for (std::size_t g = 0; g < plain.genome.genes.size(); ++g)
+    EXPECT_EQ(edited.genome.genes[g].weight, plain.genome.genes[g].weight);
+  EXPECT_EQ(edited.gene_lines, plain.gene_lines);
+  EXPECT_EQ(ReadGenomeType(crlf, "g.txt"), "ann");
+}
+
 TEST(TextFormatTest, WriteReadIsExactAndIndented) {
   Rng rng(7);
   Genome g = HiddenLayerGenome(3, 2, 4, true, rng, 3.0);
