@@ -1,8 +1,28 @@
 #include "evorof/common/error.h"
 
 #include <algorithm>
+#include <string_view>
 
 namespace evorof {
+
+namespace {
+
+// control characters of a user's text (a NUL in a TOML key, an escape sequence) as \xHH: an
+// error stays one line and shows what the file holds, whatever prints it
+void AppendVisible(std::string& out, std::string_view text) {
+  for (const char c : text) {
+    const auto byte = static_cast<unsigned char>(c);
+    if (byte >= 0x20 && byte != 0x7F) {
+      out.push_back(c);
+    } else {
+      static const char kHex[] = "0123456789ABCDEF";
+      out.append("\\x").push_back(kHex[byte >> 4]);
+      out.push_back(kHex[byte & 15]);
+    }
+  }
+}
+
+}  // namespace
 
 std::string FormatError(const SourceLocation& where, const std::string& message) {
   std::string out;
@@ -13,8 +33,11 @@ std::string FormatError(const SourceLocation& where, const std::string& message)
   } else if (where.line > 0) {
     out.append("line ").append(std::to_string(where.line)).append(": ");
   }
-  if (!where.element.empty()) out.append(where.element).append(": ");
-  out.append(message);
+  if (!where.element.empty()) {
+    AppendVisible(out, where.element);
+    out.append(": ");
+  }
+  AppendVisible(out, message);
   return out;
 }
 

@@ -19,7 +19,8 @@ struct SourceLocation {
   std::string element;  ///< key, gene, element or field name
 };
 
-/// Formats "file:line: element: message", leaving out what is unknown.
+/// Formats "file:line: element: message", leaving out what is unknown; control characters
+/// of the element and the message (a NUL in a key, a tab) as \xHH, so it stays one line.
 std::string FormatError(const SourceLocation& where, const std::string& message);
 
 /// " (did you mean `max_generations`?)" naming the candidate nearest to `name` (fewest

@@ -18,5 +18,12 @@ TEST(ErrorTest, LeavesOutUnknownParts) {
   EXPECT_EQ(FormatError({}, "plain"), "plain");
 }
 
+TEST(ErrorTest, ControlCharactersOfAUsersTextAreShownNotPrinted) {
+  EXPECT_EQ(FormatError({"a.toml", 4, std::string("stop.weird\0key", 14)}, "unknown key"),
+            "a.toml:4: stop.weird\\x00key: unknown key");
+  EXPECT_EQ(FormatError({"", 0, ""}, "line 'a\tb\x1B[31m'"), "line 'a\\x09b\\x1B[31m'");
+  EXPECT_EQ(FormatError({"", 0, ""}, "10\u2078 \u00b1 1"), "10\u2078 \u00b1 1");  // UTF-8 stays
+}
+
 }  // namespace
 }  // namespace evorof
