@@ -322,6 +322,10 @@ int ReplayCommand(const ReplayOptions& options) {
   const ControllerShape shape = controller->shape();
   const auto rows = ReadNumberCsv(options.inputs, shape.inputs);
 
+  // 0 is "not given" (an untimed controller needs none); anything else a real tick
+  if (options.dt_s != 0 &&
+      !(std::isfinite(options.dt_s) && options.dt_s > 0 && options.dt_s <= 3600))
+    throw Error(SourceLocation{"--dt", 0, ""}, "must be a number of seconds in (0, 3600]");
   if (controller->keeps_time() && !(options.dt_s > 0))
     throw Error(SourceLocation{"--dt", 0, ""},
                 "a '" + controller->type() +
