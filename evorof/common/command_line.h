@@ -39,4 +39,15 @@ inline std::string CommandLineMessage(const CLI::App& app, const CLI::ParseError
   return message;
 }
 
+/// The check of a --seed flag: a non-negative integer (CLI11 would wrap a negative one and
+/// take an empty one as no value).
+inline CLI::Validator SeedValidator() {
+  return CLI::Validator(
+      [](const std::string& text) {
+        return !text.empty() && text.find('-') == std::string::npos ? std::string()
+                                                                    : "must be an integer >= 0";
+      },
+      "UINT");
+}
+
 }  // namespace evorof

@@ -60,11 +60,7 @@ int Main(int argc, char** argv) {
   CLI::App* run_command = app.add_subcommand("run", "evolve with an experiment file (TOML)");
   run_command->add_option("experiment", run.experiment, "experiment file (TOML)");
   run_command->add_option("--seed", run.seed, "run seed (replaces [run] seed)")
-      ->check(CLI::Validator(
-          [](const std::string& text) {
-            return text.find('-') == std::string::npos ? std::string() : "must be an integer >= 0";
-          },
-          "UINT"));
+      ->check(evorof::SeedValidator());
   run_command->add_option("--out", run.out, "run directory (default runs/<name>-seed<N>)");
   run_command->add_option("--set", run.overrides, "override a key: section.key=value")
       ->allow_extra_args(false);
@@ -115,8 +111,10 @@ int Main(int argc, char** argv) {
                                  "simulated time per start (s); default: the run's replay_s");
   replay_run_command->add_option("--starts", replay_run.starts,
                                  "random start poses; default: the run's replay_starts");
-  replay_run_command->add_option("--seed", replay_run.seed,
-                                 "seed of the start poses; default: the run's replay seed");
+  replay_run_command
+      ->add_option("--seed", replay_run.seed,
+                   "seed of the start poses; default: the run's replay seed")
+      ->check(evorof::SeedValidator());
   replay_run_command->add_option("--csv", replay_run.csv, "trajectory of the first start");
   robot3d::app::AddRecordingFlags(*replay_run_command, replay_run.recording);
 

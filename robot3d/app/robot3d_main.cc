@@ -33,12 +33,7 @@ void AddRunOptions(CLI::App& command, robot3d::app::RunSettings& s, bool bench) 
     command.add_option("--frequency", s.frequency, "sine frequency f (Hz)");
     command.add_option("--phase-lag", s.phase_lag_deg, "phase lag between joints (degrees)");
     command.add_option("--seed", s.seed, "seed of ODE, IR noise and message drops")
-        ->check(CLI::Validator(
-            [](const std::string& text) {
-              return text.find('-') == std::string::npos ? std::string()
-                                                         : "must be an integer >= 0";
-            },
-            "UINT"));
+        ->check(evorof::SeedValidator());
     command.add_option("--arena", s.arena, "arena file (default: flat ground)");
     command
         .add_option("--spawn", s.spawns,

@@ -168,6 +168,8 @@ expect_bad "far fused link, run" "far.urdf:1: joint 'j'/origin: origin x 1e+30" 
 "$bin" run morphologies/caterpillar.urdf --seed -1 --duration 0.1 >/dev/null 2>"$tmp/seed.err"; rc=$?
 [ $rc -eq 2 ] && grep -q -- "--seed: must be an integer >= 0" "$tmp/seed.err" || say "--seed -1: exit $rc"
 [ "$(wc -l <"$tmp/seed.err")" -eq 1 ] || say "--seed -1: not one line: $(cat "$tmp/seed.err")"
+"$bin" run morphologies/caterpillar.urdf --seed "" --duration 0.1 >/dev/null 2>"$tmp/seed.err"; rc=$?
+[ $rc -eq 2 ] && grep -q -- "--seed: must be an integer >= 0" "$tmp/seed.err" || say "--seed '': exit $rc"
 "$bin" run morphologies/caterpillar.urdf --no-such-flag >/dev/null 2>"$tmp/flag.err"; rc=$?
 [ $rc -eq 2 ] && [ "$(wc -l <"$tmp/flag.err")" -eq 1 ] || say "unknown flag: exit $rc, $(cat "$tmp/flag.err")"
 
