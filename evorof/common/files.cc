@@ -46,15 +46,15 @@ void WriteFileAtomically(const std::string& path, const std::string& text) {
 std::string ReadFile(const std::string& path) {
   std::error_code ec;
   const std::filesystem::file_status status = std::filesystem::status(path, ec);
-  if (!std::filesystem::exists(status))
-    throw Error(SourceLocation{path, 0, ""}, "no such file");
+  if (!std::filesystem::exists(status)) throw Error(SourceLocation{path, 0, ""}, "no such file");
   if (std::filesystem::is_directory(status))
     throw Error(SourceLocation{path, 0, ""}, "is a directory, not a file");
   // a device or a pipe could hold no end (/dev/zero) or block for ever
   if (!std::filesystem::is_regular_file(status))
     throw Error(SourceLocation{path, 0, ""}, "not a regular file");
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(SourceLocation{path, 0, ""}, "cannot open: " + std::string(std::strerror(errno)));
+  if (!in)
+    throw Error(SourceLocation{path, 0, ""}, "cannot open: " + std::string(std::strerror(errno)));
   std::ostringstream text;
   text << in.rdbuf();
   if (!in && !in.eof()) throw Error(SourceLocation{path, 0, ""}, "cannot read");

@@ -43,6 +43,34 @@ TEST(FilesTest, FailedWritesNameTheFileAndTheReason) {
             "cannot write /no/such/dir/summary.json: No such file or directory");
 }
 
+// a read is of a regular file: a directory, a device without end or a pipe is named so
+TEST(FilesTest, ReadsOnlyRegularFiles) {
+  const test_support::ScratchDir scratch("evorof_read_test");
+  const std::string file = scratch / "a.txt";
+  WriteFile(file, "text\n");
+  EXPECT_EQ(ReadFile(file), "text\n");
+  EXPECT_EQ(ErrorOf<Error>([&] { ReadFile(scratch / "none.txt"); }),
+            (scratch / "none.txt") + ": no such file");
+  EXPECT_EQ(ErrorOf<Error>([&] { ReadFile(scratch.path()); }),
+            scratch.path() + ": is a directory, not a file");
+  EXPECT_EQ(ErrorOf<Error>([] { ReadFile("/dev/zero"); }), "/dev/zero: not a regular file");
+}
+
+// an output that is one of the inputs, by path or by link, is refused before anything is written
+TEST(FilesTest, AnOutputThatIsAnInputIsRefused) {
+  const test_support::ScratchDir scratch("evorof_output_test");
+  const std::string input = scratch / "robot.urdf", link = scratch / "link.urdf";
+  WriteFile(input, "<robot/>\n");
+  std::filesystem::create_symlink(input, link);
+  EXPECT_THAT(ErrorOf<Error>([&] {
+                CheckNotAnInput(link, "--csv", {"", input});
+              }),
+              HasSubstr("command line: --csv: '" + link + "' is the input file " + input));
+  EXPECT_EQ(ErrorOf<Error>([&] { CheckNotAnInput(scratch / "out.csv", "--csv", {input}); }), "");
+  EXPECT_EQ(ErrorOf<Error>([&] { CheckNotAnInput("", "--csv", {input}); }), "");
+  EXPECT_EQ(Read(input), "<robot/>\n");
+}
+
 // output printed piece by piece to a full stdout: CheckStdout reports it (in a child process,
 // whose stdout is /dev/full)
 TEST(FilesTest, CheckStdoutReportsAFailedPrintf) {
