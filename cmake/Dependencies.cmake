@@ -37,15 +37,20 @@ if(NOT TARGET GTest::gmock)
 endif()
 # the benchmarks (tools/benchmarks) alone need Google Benchmark and MuJoCo:
 # with -DEVOROF_BENCHMARKS=OFF they are not looked for
-if(EVOROF_BENCHMARKS)
-  find_package(benchmark QUIET)
-  require_found(benchmark_FOUND libbenchmark-dev "Google Benchmark (EVOROF_BENCHMARKS=ON)")
-  find_package(mujoco QUIET)
-  require_found(mujoco_FOUND libmujoco-dev "MuJoCo (benchmark peer, EVOROF_BENCHMARKS=ON)")
+# MuJoCo: robot3d's second physics engine (on where found; -DROBOT3D_MUJOCO=OFF builds without
+# it) and the benchmarks' speed peer
+find_package(mujoco QUIET)
+option(ROBOT3D_MUJOCO "robot3d's second physics engine, MuJoCo (Debian: libmujoco-dev)" ${mujoco_FOUND})
+if(ROBOT3D_MUJOCO OR EVOROF_BENCHMARKS)
+  require_found(mujoco_FOUND libmujoco-dev "MuJoCo (ROBOT3D_MUJOCO=ON or EVOROF_BENCHMARKS=ON)")
   # Debian's mujoco target names the qhull headers, which come with another package
   if(NOT EXISTS /usr/include/libqhull_r)
     message(FATAL_ERROR "qhull headers not found: install the Debian package 'libqhull-dev' (or run tools/setup)")
   endif()
+endif()
+if(EVOROF_BENCHMARKS)
+  find_package(benchmark QUIET)
+  require_found(benchmark_FOUND libbenchmark-dev "Google Benchmark (EVOROF_BENCHMARKS=ON)")
 endif()
 
 # pkg-config packages

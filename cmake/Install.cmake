@@ -29,5 +29,9 @@ install(FILES ${PROJECT_BINARY_DIR}/EvoRoFConfig.cmake ${PROJECT_BINARY_DIR}/Evo
         DESTINATION ${EVOROF_CMAKE_DIR})
 # relocatable: the prefix relative to the .pc file
 file(RELATIVE_PATH EVOROF_PC_TO_PREFIX /p/${CMAKE_INSTALL_LIBDIR}/pkgconfig /p)
+# MuJoCo has no pkg-config file: robot3d's second engine is linked by name where it was built
+if(ROBOT3D_MUJOCO)
+  set(EVOROF_PC_MUJOCO "-lmujoco ")
+endif()
 configure_file(cmake/evorof.pc.in ${PROJECT_BINARY_DIR}/evorof.pc @ONLY)
 install(FILES ${PROJECT_BINARY_DIR}/evorof.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

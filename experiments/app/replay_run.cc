@@ -18,7 +18,7 @@
 #include "robot3d/app/recording_flags.h"
 #include "robot3d/common/error.h"
 #include "robot3d/render/state_scene.h"
-#include "robot3d/sim/arena.h"
+#include "robot3d/world/arena.h"
 
 namespace evorof {
 namespace {

@@ -24,7 +24,7 @@
 #include "evorof/wrapper/environment.h"
 #include "experiments/wheeled/wheeled_task.h"
 #include "experiments/wheeled/wheeled_world.h"
-#include "robot3d/sim/arena.h"
+#include "robot3d/world/arena.h"
 
 namespace evorof::coordinated_pair {
 

@@ -18,11 +18,16 @@
 #include "evorof/common/error.h"
 #include "evorof/common/files.h"
 #include "evorof/common/interrupt.h"
+#include "evorof/common/utf8.h"
 #include "robot3d/actuation/servo.h"
 #include "robot3d/actuation/wheels.h"
 #include "robot3d/common/error.h"
 #include "robot3d/model/descriptors.h"
 #include "robot3d/model/model.h"
+#include "robot3d/physics/mjcf_writer.h"
+#ifdef ROBOT3D_HAS_MUJOCO
+#include "robot3d/physics/mujoco/mujoco_engine.h"
+#endif
 #include "robot3d/sim/csv_columns.h"
 #include "robot3d/sim/state.h"
 
@@ -89,6 +94,14 @@ double ThreadSeconds() {
   timespec t{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+// --engine: one of the engines of this build
+void CheckEngine(const std::string& engine) {
+  if (!HasPhysicsEngine(engine)) {
+    throw Error(SourceLocation{"command line", 0, "--engine"},
+                "unknown engine '" + engine + "': this build has " + PhysicsEngineList());
+  }
 }
 
 void CheckFinite(double value, const char* flag, bool positive) {
@@ -184,6 +197,7 @@ int Run(const RunSettings& s, bool bench) {
   if (s.iterations < 1 || s.iterations > 1000) {
     throw Error(SourceLocation{"command line", 0, "--iterations"}, "must be in [1, 1000]");
   }
+  CheckEngine(s.engine);
   if (s.morphologies.empty())
     throw Error(SourceLocation{"command line", 0, "morphology"}, "give at least one URDF");
   const std::size_t n = s.morphologies.size();
@@ -242,7 +256,8 @@ int Run(const RunSettings& s, bool bench) {
   // placements: --spawn and --heading, else side by side along -y, each resting on the ground
   SimOptions options;
   options.seed = s.seed;
-  options.iterations = s.iterations;
+  options.engine = s.engine;
+  options.ode.iterations = s.iterations;
   if (!s.arena.empty()) options.arena = LoadArenaFile(s.arena);
   std::vector<RobotPlacement> placements;
   double y = 0;
@@ -368,6 +383,7 @@ int Run(const RunSettings& s, bool bench) {
   summary["joints"] = joints;
   summary["controller"] = s.controller;
   summary["dt"] = s.dt;
+  summary["engine"] = s.engine;
   summary["iterations"] = s.iterations;
   summary["seed"] = s.seed;
   summary["steps"] = state.steps();
@@ -416,9 +432,21 @@ int Run(const RunSettings& s, bool bench) {
   return evorof::Interrupted() ? evorof::InterruptedExitCode() : evorof::kExitOk;
 }
 
-int Check(const std::string& morphology, const std::vector<std::string>& packages, bool strict) {
+int Check(const std::string& morphology, const std::vector<std::string>& packages, bool strict,
+          const std::string& engine) {
+  CheckEngine(engine);
   const RobotSpec spec = LoadUrdfFile(morphology, PackageOptions(packages, strict));
   const Model model = Compile(spec);
+  if (engine != "ode") {
+    // the engine builds it (its own compiler may refuse what ODE takes)
+    SimOptions options;
+    options.engine = engine;
+    try {
+      const State world(model, options);
+    } catch (const Error& e) {
+      throw Error(SourceLocation{morphology, 0, "--engine " + engine}, e.what());
+    }
+  }
   std::map<std::string, int> types, joint_types;
   for (const ModelModule& m : model.modules) ++types[m.type];
   int fixed = 0;
@@ -470,7 +498,41 @@ int Check(const std::string& morphology, const std::vector<std::string>& package
   summary["ir_sensors"] = model.ir_sensors.size();
   summary["total_mass"] = model.total_mass;
   for (const auto& [name, value] : descriptors.values) summary["descriptors"][name] = value;
+  summary["engine"] = engine;
   summary["valid"] = true;
+  std::printf("%s\n", summary.dump().c_str());
+  evorof::CheckStdout();
+  return evorof::kExitOk;
+}
+
+int Export(const ExportSettings& s) {
+  if (s.mjcf.empty()) throw Error(SourceLocation{"command line", 0, "--mjcf"}, "give the output file");
+  std::vector<std::string> inputs{s.morphology, s.arena};
+  evorof::CheckNotAnInput(s.mjcf, "--mjcf", inputs);
+  const Model model = LoadModel(s.morphology, PackageOptions(s.packages, s.strict));
+  MjcfWorld world;
+  if (!s.arena.empty()) world.options.arena = LoadArenaFile(s.arena);
+  // where a run puts it: resting on the ground at the origin (fixed robots where they are)
+  RobotPlacement placement{&model, Eigen::Vector3d::Zero(), 0.0};
+  if (!model.fixed_to_world)
+    placement = RobotPlacement::OnGround(model, 0, 0, 0, world.options.spawn_clearance);
+  world.robots.push_back(placement);
+  const std::string text = WriteMjcf(world);
+#ifdef ROBOT3D_HAS_MUJOCO
+  // what MuJoCo's own compiler refuses is not written
+  if (const MjcfReport report = LoadMjcfReport(text); !report.error.empty()) {
+    throw Error(SourceLocation{s.morphology, 0, "export"},
+                "MuJoCo does not load its MJCF: " + evorof::PrintableExcerpt(report.error, 300));
+  }
+#endif
+  evorof::WriteFileAtomically(s.mjcf, text);
+  nlohmann::ordered_json summary;
+  summary["command"] = "export";
+  summary["morphology"] = s.morphology;
+  summary["mjcf"] = s.mjcf;
+  summary["bodies"] = model.bodies.size();
+  summary["joints"] = model.joints.size();
+  summary["geoms"] = model.collisions.size();
   std::printf("%s\n", summary.dump().c_str());
   evorof::CheckStdout();
   return evorof::kExitOk;

@@ -18,7 +18,8 @@ struct RunSettings {
   double duration = 10.0;           ///< s
   double dt = 0.005;                ///< s
   std::uint64_t seed = 1;
-  int iterations = 10;  ///< QuickStep iterations
+  std::string engine = "ode";  ///< physics engine (PhysicsEngineNames)
+  int iterations = 10;        ///< QuickStep iterations (engine ode)
   std::string arena;
   std::vector<std::string> spawns;        ///< --spawn X,Y[,Z] per robot (all or none)
   std::vector<double> headings_deg;       ///< --heading per robot, or one for all
@@ -32,8 +33,21 @@ struct RunSettings {
 /// Simulates and prints the summary JSON as the last stdout line; returns the exit code.
 int Run(const RunSettings& settings, bool bench);
 
-/// Validates and describes a morphology; returns the exit code.
+/// Validates and describes a morphology (and, with an engine other than ODE, builds it on that
+/// engine); returns the exit code.
 int Check(const std::string& morphology, const std::vector<std::string>& packages,
-          bool strict = false);
+          bool strict = false, const std::string& engine = "ode");
+
+/// What `robot3d export` writes.
+struct ExportSettings {
+  std::string morphology;
+  std::string mjcf;   ///< output MJCF file
+  std::string arena;  ///< optional arena file
+  std::vector<std::string> packages;
+  bool strict = false;
+};
+
+/// Writes the morphology (resting on the ground, in the arena) as MJCF; returns the exit code.
+int Export(const ExportSettings& settings);
 
 }  // namespace robot3d::app

@@ -12,6 +12,7 @@
 #include "robot3d/app/recording_flags.h"
 #include "robot3d/common/error.h"
 #include "robot3d/model/urdf_loader.h"
+#include "robot3d/physics/physics_engine.h"
 
 namespace {
 
@@ -49,19 +50,23 @@ void AddRunOptions(CLI::App& command, robot3d::app::RunSettings& s, bool bench) 
   command.add_option("--package", s.packages, "NAME=DIR for package://NAME/ mesh paths");
   command.add_option("--duration", s.duration, "simulated time (s)");
   command.add_option("--dt", s.dt, "physics and control step (s)");
-  command.add_option("--iterations", s.iterations, "QuickStep iterations");
+  command.add_option("--iterations", s.iterations, "QuickStep iterations (engine ode)");
+  command.add_option("--engine", s.engine,
+                     "physics engine: " + robot3d::PhysicsEngineList() + " (default ode)");
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"robot3d: simulate modular robot organisms described as URDF (ODE)"};
+  CLI::App app{"robot3d: simulate modular robot organisms described as URDF (ODE or MuJoCo)"};
   app.set_version_flag("--version", std::string("robot3d ") + evorof::kVersion);
   app.require_subcommand(0, 1);
   robot3d::app::RunSettings run, bench;
   std::string check_file;
   std::vector<std::string> check_packages;
   bool check_strict = false;
+  std::string check_engine = "ode";
+  robot3d::app::ExportSettings export_settings;
   CLI::App* run_command =
       app.add_subcommand("run", "simulate a morphology; last stdout line: JSON summary");
   AddRunOptions(*run_command, run, false);
@@ -73,6 +78,17 @@ int main(int argc, char** argv) {
   check_command->add_option("morphology", check_file, "organism URDF file")->required();
   check_command->add_option("--package", check_packages, "NAME=DIR for package://NAME/ mesh paths");
   check_command->add_flag("--strict", check_strict, kStrictHelp);
+  check_command->add_option("--engine", check_engine,
+                            "also build it on this engine: " + robot3d::PhysicsEngineList());
+  CLI::App* export_command =
+      app.add_subcommand("export", "write a morphology (and arena) as MJCF, MuJoCo's format");
+  export_command->add_option("morphology", export_settings.morphology, "organism URDF file")
+      ->required();
+  export_command->add_option("--mjcf", export_settings.mjcf, "output MJCF file")->required();
+  export_command->add_option("--arena", export_settings.arena, "arena file (default: flat ground)");
+  export_command->add_option("--package", export_settings.packages,
+                             "NAME=DIR for package://NAME/ mesh paths");
+  export_command->add_flag("--strict", export_settings.strict, kStrictHelp);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -91,8 +107,9 @@ int main(int argc, char** argv) {
     }
     if (bench_command->parsed()) return robot3d::app::Run(bench, true);
     if (check_command->parsed()) {
-      return robot3d::app::Check(check_file, check_packages, check_strict);
+      return robot3d::app::Check(check_file, check_packages, check_strict, check_engine);
     }
+    if (export_command->parsed()) return robot3d::app::Export(export_settings);
     std::fputs(app.help().c_str(), stdout);
   } catch (const evorof::Error& e) {  // robot3d::Error too
     std::fprintf(stderr, "robot3d: %s\n", e.what());

@@ -7,19 +7,16 @@
 #include <numbers>
 
 #include "robot3d/sensors/sensors.h"
-#include "robot3d/sim/ode_world.h"
 #include "robot3d/sim/state.h"
 
 namespace robot3d {
 
 double State::JointPosition(int robot, int joint) const {
-  const Ode::Joint& js = ode_->robots[robot].joints[joint];
-  return js.hinge ? dJointGetHingeAngle(js.id) : dJointGetSliderPosition(js.id);
+  return engine_->JointPosition(robot, joint);
 }
 
 double State::JointVelocity(int robot, int joint) const {
-  const Ode::Joint& js = ode_->robots[robot].joints[joint];
-  return js.hinge ? dJointGetHingeAngleRate(js.id) : dJointGetSliderPositionRate(js.id);
+  return engine_->JointVelocity(robot, joint);
 }
 
 ImuReading State::Imu(int robot, int module) const {
@@ -29,66 +26,28 @@ ImuReading State::Imu(int robot, int module) const {
   const Eigen::Isometry3d pose = LinkPose(robot, m.modules[module].main_link);
   imu.orientation = Eigen::Quaterniond(pose.linear());
   if (l.body >= 0) {
-    const dBodyID body = ode_->robots[robot].bodies[l.body];
-    const dReal* w = dBodyGetAngularVel(body);
-    imu.angular_velocity = pose.linear().transpose() * Eigen::Vector3d(w[0], w[1], w[2]);
-    dVector3 v;
-    const Eigen::Vector3d p = pose.translation();
-    dBodyGetPointVel(body, p.x(), p.y(), p.z(), v);
-    imu.linear_velocity = Eigen::Vector3d(v[0], v[1], v[2]);
+    const Eigen::Vector3d w = engine_->Body(robot, l.body).angular_velocity;
+    imu.angular_velocity = pose.linear().transpose() * w;
+    imu.linear_velocity = engine_->PointVelocity(robot, l.body, pose.translation());
   }
   return imu;
 }
-
-namespace {
-
-struct RayHit {
-  dBodyID own;
-  double best;
-};
-
-// the nearest hit of a ray on a geom, or on the geoms of a space (the robots' spaces when
-// they sit in one hash space: the nearest hit does not depend on the order of the pairs)
-void RayCallback(void* data, dGeomID a, dGeomID b) {
-  if (dGeomIsSpace(a) || dGeomIsSpace(b)) {
-    dSpaceCollide2(a, b, data, &RayCallback);
-    return;
-  }
-  auto* h = static_cast<RayHit*>(data);
-  const dGeomID other = dGeomGetClass(a) == dRayClass ? b : a;
-  if (h->own != nullptr && dGeomGetBody(other) == h->own) return;
-  dContactGeom contact;
-  if (dCollide(a, b, 1, &contact, sizeof(contact)) > 0) h->best = std::min(h->best, contact.depth);
-}
-
-}  // namespace
 
 void State::UpdateIrSensors() {
   for (std::size_t r = 0; r < robots_.size(); ++r) {
     RobotState& rs = robots_[r];
     const Model& m = *rs.model;
-    const Ode::Robot& orb = ode_->robots[r];
-    for (std::size_t s = 0; s < orb.rays.size(); ++s) {
+    const int robot = static_cast<int>(r);
+    for (std::size_t s = 0; s < m.ir_sensors.size(); ++s) {
       const ModelIrSensor& ir = m.ir_sensors[s];
       const Eigen::Isometry3d pose =
-          ir.body >= 0 ? BodyPose(static_cast<int>(r), ir.body) * ir.offset : rs.Pose(ir.offset);
-      const Eigen::Vector3d p = pose.translation(), d = pose.linear().col(0);
-      const dGeomID ray = orb.rays[s];
-      dGeomRaySet(ray, p.x(), p.y(), p.z(), d.x(), d.y(), d.z());
-      dGeomRaySetLength(ray, ir.range);
+          ir.body >= 0 ? BodyPose(robot, ir.body) * ir.offset : rs.placement.Pose(ir.offset);
       // the nearest hit on the ground, the obstacles and every robot but its own body
-      RayHit hit{ir.body >= 0 ? orb.bodies[ir.body] : nullptr, ir.range + 1.0};
-      if (ode_->ground) RayCallback(&hit, ray, ode_->ground);
-      dSpaceCollide2(ray, reinterpret_cast<dGeomID>(ode_->obstacles), &hit, &RayCallback);
-      if (ode_->robot_spaces) {
-        dSpaceCollide2(ray, reinterpret_cast<dGeomID>(ode_->robot_spaces), &hit, &RayCallback);
-      } else {
-        for (const Ode::Robot& target : ode_->robots)
-          dSpaceCollide2(ray, reinterpret_cast<dGeomID>(target.space), &hit, &RayCallback);
-      }
+      const double hit = engine_->CastRay(robot, ir.body, pose.translation(),
+                                          pose.linear().col(0), ir.range);
       double distance = ir.range;
-      if (hit.best <= ir.range) {
-        distance = hit.best + (ir.noise > 0 ? ir.noise * rs.ir_rng.Normal() : 0.0);
+      if (hit <= ir.range) {
+        distance = hit + (ir.noise > 0 ? ir.noise * rs.ir_rng.Normal() : 0.0);
         distance = std::clamp(distance, 0.0, ir.range);
       }
       rs.ir_distance[s] = distance;

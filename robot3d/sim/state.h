@@ -6,10 +6,11 @@
 // and stepped by Step(). A world holds one robot (the organism) or several,
 // each at its own placement; robot 0 is what the single-robot API addresses.
 //
-// The physics engine (ODE) is private to robot3d: its handles live in
-// State::Ode (robot3d/sim/ode_world.h, included by robot3d's .cc files only),
-// so nothing that includes this header sees an ODE type. ODE keeps
-// process-global state: step one world at a time per process.
+// The bodies, joints and contacts are a PhysicsEngine's (robot3d/physics/physics_engine.h),
+// chosen by SimOptions::engine; everything here above it (servos, brakes, touch, collision
+// events, IR noise, the buses, the divergence guard) is the same for every engine. Worlds
+// are values: several may live in one process and be stepped in any order, or from several
+// threads, each giving the results it gives alone.
 
 #include <cstdint>
 #include <memory>
@@ -23,20 +24,10 @@
 #include "robot3d/actuation/servo.h"
 #include "robot3d/comm/message_bus.h"
 #include "robot3d/model/model.h"
-#include "robot3d/sim/sim_options.h"
+#include "robot3d/physics/physics_engine.h"
+#include "robot3d/world/sim_options.h"
 
 namespace robot3d {
-
-/// Collision geoms of one robot above which its geoms sit in a hash space (candidate pairs in
-/// about O(n) per step, whatever the robot's shape: ODE's sweep-and-prune space sorts along one
-/// axis first and degrades to O(n^2) on a chain across it) instead of a simple space (every
-/// pair tested, O(n^2)); robots of at most this many geoms keep the simple space's pair order
-/// and so their trajectories.
-constexpr std::size_t kHashSpaceGeoms = 256;
-/// Robots in one world above which their spaces sit in one hash space, so that the pairs of
-/// robots whose geoms may touch are found in about O(n) instead of testing all n(n-1)/2 pairs;
-/// worlds up to that size keep the pairwise order their recorded trajectories depend on.
-constexpr std::size_t kHashSpaceRobots = 16;
 
 /// Inertial measurement of a module (its main link).
 struct ImuReading {
@@ -45,23 +36,11 @@ struct ImuReading {
   Eigen::Vector3d linear_velocity = Eigen::Vector3d::Zero();        ///< m/s, world frame
 };
 
-/// Where one robot of a world starts: its Model's zero configuration (root link at the
-/// origin) turned by `heading_rad` about +z and moved so that the root link's origin is at
-/// `position`.
-struct RobotPlacement {
-  const Model* model = nullptr;                        ///< must outlive the State
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< root link origin, world (m)
-  double heading_rad = 0.0;                            ///< rotation about +z (rad)
-
-  /// `model` at (x, y) with its lowest collision point `clearance` above the ground z = 0.
-  static RobotPlacement OnGround(const Model& model, double x, double y, double heading_rad = 0.0,
-                                 double clearance = 0.001);
-};
-
 class State {
  public:
-  /// Builds the world: organism at its spawn pose, ground, arena. Seeds ODE's
-  /// global generator from options.seed (SeedOde). The organism is robot 0 of the world,
+  /// Builds the world on the engine options.engine: organism at its spawn pose, ground,
+  /// arena; the engine's generator seeded from options.seed. Throws robot3d::Error for bad
+  /// options or an engine this build does not have. The organism is robot 0 of the world,
   /// placed at options.spawn (or resting on the ground, docs/robot3d.md) with heading 0.
   explicit State(const Model& model, SimOptions options = {});
   /// A world of several robots, indexed 0..n-1 in the order given, each at its placement
@@ -179,17 +158,18 @@ class State {
   Eigen::Isometry3d VisualGeomPose(int robot, int g) const;
   /// Translation applied to robot 0 at spawn (m): its placement's position.
   const Eigen::Vector3d& spawn_offset() const { return robots_[0].placement.position; }
-  /// Contacts created in the last step (all robots).
+  /// Contact points created in the last step (all robots).
   int contact_count() const { return contact_count_; }
+  /// The engine this world runs on ("ode", "mujoco").
+  const char* engine_name() const { return engine_->name(); }
 
  private:
-  struct Ode;  ///< every ODE handle (robot3d/sim/ode_world.h)
   /// what the controller asked of a joint
   struct JointCommand {
     JointMode mode = JointMode::kPassive;
     double target = 0.0;
   };
-  /// what changes of one robot, besides its ODE objects
+  /// what changes of one robot, besides its engine's bodies and joints
   struct RobotState {
     const Model* model = nullptr;
     RobotPlacement placement;
@@ -204,26 +184,21 @@ class State {
     std::vector<std::pair<int, double>> contacts_recent;
     std::int64_t collisions = 0;
     bool colliding = false;
-
-    // the placement applied to a point, direction, rotation, pose of the zero configuration
-    Eigen::Vector3d Point(const Eigen::Vector3d& p) const;
-    Eigen::Vector3d Direction(const Eigen::Vector3d& d) const;
-    Eigen::Matrix3d Rotation(const Eigen::Matrix3d& r) const;
-    Eigen::Isometry3d Pose(const Eigen::Isometry3d& pose) const;
   };
   void CheckOptions() const;
   void Build();
   void BuildRobot(int robot);
   void RejectTarget(int robot, int joint);
   std::string RobotPrefix(int robot) const;
-  void Collide();
+  void TakeContacts();
   void CountCollisions(double time);
   void ApplyActuators();
   void CheckDivergence();
 
   SimOptions options_;
   std::vector<RobotState> robots_;
-  std::unique_ptr<Ode> ode_;
+  std::unique_ptr<PhysicsEngine> engine_;
+  WorldMotors motors_;  ///< per robot per joint, set by ApplyActuators for each step
   double time_ = 0.0;
   std::int64_t steps_ = 0;
   int contact_count_ = 0;
@@ -231,8 +206,8 @@ class State {
   std::string divergence_;
 };
 
-/// Advances `state` by one physics step of `dt` seconds: actuators, contacts,
-/// QuickStep, divergence guard. After divergence it does nothing. `model`
+/// Advances `state` by one physics step of `dt` seconds: actuators, the engine's step,
+/// touch and collision events, divergence guard. After divergence it does nothing. `model`
 /// must be the model the state was built from (robot 0's).
 void Step(const Model& model, State& state, double dt);
 

@@ -16,7 +16,7 @@
 #include "evorof/common/options.h"
 #include "evorof/engine/experiment.h"
 #include "experiments/collision_avoidance/collision_avoidance_environment.h"
-#include "robot3d/sim/arena.h"
+#include "robot3d/world/arena.h"
 #include "robot3d/sim/state.h"
 #include "tests/common/docs_block.h"
 #include "tests/common/error_of.h"

@@ -1,4 +1,4 @@
-// libFuzzer target: an arena file (robot3d/sim/arena.h). Bad input is evorof::Error;
+// libFuzzer target: an arena file (robot3d/world/arena.h). Bad input is evorof::Error;
 // anything else is a finding.
 
 #include <cstddef>
@@ -6,7 +6,7 @@
 #include <string>
 
 #include "robot3d/common/error.h"
-#include "robot3d/sim/arena.h"
+#include "robot3d/world/arena.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

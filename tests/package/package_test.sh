@@ -9,6 +9,10 @@ tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 say() { echo "FAILED: $*"; fail=1; }
 cmake --install "$build" --prefix "$tmp/prefix" >"$tmp/install.log" 2>&1 \
   || { cat "$tmp/install.log"; echo "FAILED: cmake --install"; exit 1; }
+# no installed header includes a physics engine's header (the engines are private to robot3d)
+engine_includes=$(grep -rlE '^\s*#\s*include\s*<(ode|mujoco)/' "$tmp/prefix/include" 2>/dev/null)
+[ -z "$engine_includes" ] || say "installed headers include ODE or MuJoCo: $engine_includes"
+[ -f "$tmp/prefix/include/robot3d/physics/physics_engine.h" ] || say "physics_engine.h not installed"
 # the snippet: its #include lines on top, the rest in main
 /usr/bin/python3 - "$tmp/main.cc" <<'PY' || exit 1
 import re, sys

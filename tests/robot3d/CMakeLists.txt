@@ -32,3 +32,8 @@ endif()
 add_test(NAME robot3d_ode_boundary COMMAND ${PROJECT_SOURCE_DIR}/tests/robot3d/common/ode_boundary_test.sh
                                            ${PROJECT_SOURCE_DIR})
 set_tests_properties(robot3d_ode_boundary PROPERTIES LABELS unit)
+# the physics references on every engine of the build, MJCF export, several worlds per process
+project_test(robot3d_physics_test SOURCES physics/engines_test.cc LIBS robot3d::robot3d)
+if(ROBOT3D_MUJOCO)
+  target_compile_definitions(robot3d_physics_test PRIVATE ROBOT3D_HAS_MUJOCO)
+endif()

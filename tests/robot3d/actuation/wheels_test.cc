@@ -40,7 +40,7 @@ std::string PlainCart() {
 
 SimOptions Accurate() {
   SimOptions options;
-  options.iterations = 20;
+  options.ode.iterations = 20;
   return options;
 }
 

@@ -194,6 +194,30 @@ if command -v ffmpeg >/dev/null; then
     || say "video to a full device: exit $rc: $(tail -n 1 "$tmp/video.err")"
 fi
 
+# engines: an unknown one names the engines of the build; every engine of the build runs the
+# caterpillar forward with the same summary; export writes MJCF and refuses to overwrite inputs
+expect_bad "unknown engine" "--engine: unknown engine 'bullet': this build has ode" \
+  run morphologies/caterpillar.urdf --engine bullet
+expect_bad "unknown check engine" "--engine" check morphologies/caterpillar.urdf --engine bullet
+for engine in $("$bin" run --help | sed -n 's/.*physics engine: \([a-z, ]*\) (default.*/\1/p' | tr -d ,); do
+  "$bin" run morphologies/caterpillar.urdf --engine "$engine" --duration 4 >"$tmp/e.out" 2>"$tmp/e.err" \
+    || say "run --engine $engine exited $?: $(cat "$tmp/e.err")"
+  check_json "$tmp/e.out" $keys engine || say "run --engine $engine summary"
+  $py -c "
+import json; d=json.loads(open('$tmp/e.out').read().splitlines()[-1])
+assert d['engine'] == '$engine' and not d['diverged'] and d['displacement'][0] < -0.05, d" \
+    || say "run --engine $engine: not the engine or no forward motion"
+  "$bin" check morphologies/hexapod.urdf --engine "$engine" >"$tmp/c.out" 2>&1 || say "check --engine $engine"
+done
+"$bin" export morphologies/caterpillar.urdf --mjcf "$tmp/cat.xml" --arena models/arenas/walls.arena \
+  >"$tmp/x.out" 2>"$tmp/x.err" || say "export exited $?: $(cat "$tmp/x.err")"
+check_json "$tmp/x.out" command mjcf bodies joints geoms || say "export summary"
+grep -q '<freejoint name="r0free0"/>' "$tmp/cat.xml" || say "export: no free root joint"
+[ "$(grep -c '<general ' "$tmp/cat.xml")" -eq 5 ] || say "export: not one motor per joint"
+cp morphologies/caterpillar.urdf "$tmp/own.urdf"
+expect_bad "export onto its input" "--mjcf" export "$tmp/own.urdf" --mjcf "$tmp/own.urdf"
+cmp -s morphologies/caterpillar.urdf "$tmp/own.urdf" || say "export overwrote its input"
+
 # divergence: without ground the organism falls past the 1 km guard (exit 3)
 write void.arena "ground none"
 "$bin" run morphologies/caterpillar.urdf --arena "$tmp/void.arena" --duration 20 --csv "$tmp/d.csv" \

@@ -1,9 +1,8 @@
 #!/usr/bin/env bash
-# The physics boundary of robot3d, checked in the sources: ODE is private to
-# robot3d (no header includes <ode/...>, robot3d/sim/ode_world.h is included
-# by robot3d's .cc files only) and ODE's global generator is seeded in one
-# place (robot3d/common/ode_library.cc, SeedOde). Raw-ODE users outside
-# robot3d are listed here and link ODE themselves.
+# The physics boundary of robot3d, checked in the sources: ODE is private to the ODE engine
+# (only the .cc files of robot3d/physics/ode/ include <ode/...>; no header does) and ODE's
+# global generator is set in one place (robot3d/physics/ode/ode_library.cc, SeedOde), called
+# by the ODE engine only. Raw-ODE users outside robot3d are listed here and link ODE themselves.
 set -u
 root=$1
 cd "$root" || exit 1
@@ -15,33 +14,26 @@ sources() {
 }
 raw_ode_users='^(tests/robot3d/common/ode_library_test\.cc|tools/benchmarks/robot3d/bare_ode_benchmark\.cc)$'
 
-# <ode/...>: only robot3d's .cc files and robot3d/sim/ode_world.h, plus the listed raw-ODE users
+# <ode/...>: only the ODE engine's .cc files, plus the listed raw-ODE users
 while read -r f; do
   case $f in
-    robot3d/*.cc | robot3d/sim/ode_world.h) ;;
+    robot3d/physics/ode/*.cc) ;;
     *) echo "$f" | grep -qE "$raw_ode_users" || say "$f includes <ode/...>" ;;
   esac
 done < <(sources | xargs grep -lE '^\s*#\s*include\s*<ode/' 2>/dev/null)
 
-# ode_world.h: only robot3d's .cc files
-while read -r f; do
-  case $f in
-    robot3d/*.cc) ;;
-    *) say "$f includes robot3d/sim/ode_world.h (private to robot3d's .cc files)" ;;
-  esac
-done < <(sources | xargs grep -lE '^\s*#\s*include\s*"robot3d/sim/ode_world\.h"' 2>/dev/null)
-
 # dRandSetSeed: only SeedOde
 while read -r f; do
-  [ "$f" = robot3d/common/ode_library.cc ] || say "$f calls dRandSetSeed (seed ODE through SeedOde)"
+  [ "$f" = robot3d/physics/ode/ode_library.cc ] || say "$f calls dRandSetSeed (seed ODE through SeedOde)"
 done < <(sources | xargs grep -lE '\bdRandSetSeed\s*\(' 2>/dev/null)
 
-# SeedOde: called by State (and its own test) only
+# SeedOde: called by the ODE engine (and its own test) only
 while read -r f; do
   case $f in
-    robot3d/sim/state.cc | robot3d/common/ode_library.* | tests/robot3d/common/ode_library_test.cc) ;;
-    tools/benchmarks/robot3d/bare_ode_benchmark.cc) ;;  # seeds its bare world as State seeds its own
-    *) say "$f calls SeedOde (State seeds ODE from SimOptions::seed)" ;;
+    robot3d/physics/ode/*) ;;
+    tests/robot3d/common/ode_library_test.cc) ;;
+    tools/benchmarks/robot3d/bare_ode_benchmark.cc) ;;  # seeds its bare world as the engine seeds its own
+    *) say "$f calls SeedOde (the ODE engine seeds ODE from SimOptions::seed)" ;;
   esac
 done < <(sources | xargs grep -lE '\bSeedOde\s*\(' 2>/dev/null)
 

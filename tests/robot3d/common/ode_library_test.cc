@@ -1,4 +1,4 @@
-#include "robot3d/common/ode_library.h"
+#include "robot3d/physics/ode/ode_library.h"
 
 #include <gtest/gtest.h>
 #include <ode/ode.h>

@@ -14,7 +14,7 @@
 #include "robot3d/common/error.h"
 #include "robot3d/model/model.h"
 #include "robot3d/render/renderer.h"
-#include "robot3d/sim/arena.h"
+#include "robot3d/world/arena.h"
 #include "tests/common/scratch_dir.h"
 
 namespace robot3d::render {

@@ -8,7 +8,7 @@
 
 #include "robot3d/model/model.h"
 #include "robot3d/sensors/sensors.h"
-#include "robot3d/sim/arena.h"
+#include "robot3d/world/arena.h"
 #include "robot3d/sim/state.h"
 
 namespace robot3d {

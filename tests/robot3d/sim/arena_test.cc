@@ -12,7 +12,7 @@
 
 #include "robot3d/common/error.h"
 #include "robot3d/model/model.h"
-#include "robot3d/sim/arena.h"
+#include "robot3d/world/arena.h"
 #include "robot3d/sim/state.h"
 
 namespace robot3d {

@@ -14,6 +14,7 @@
 #include "robot3d/model/model.h"
 #include "robot3d/sensors/sensors.h"
 #include "robot3d/sim/scene.h"
+#include "robot3d/physics/ode/ode_engine.h"
 #include "robot3d/sim/state.h"
 
 namespace robot3d {

@@ -9,6 +9,7 @@
 
 #include "robot3d/model/model.h"
 #include "robot3d/sim/state.h"
+#include "tests/common/test_robots.h"
 
 namespace robot3d {
 namespace {
@@ -22,25 +23,8 @@ void RunUntil(const Model& model, State& state, double until, double dt) {
   ASSERT_FALSE(state.diverged()) << state.divergence();
 }
 
-std::string BoxUrdf(double mass, double size) {
-  const double i = mass * size * size / 6.0;
-  return "<robot name='box'><link name='box'><inertial><mass value='" + std::to_string(mass) +
-         "'/><inertia ixx='" + std::to_string(i) + "' iyy='" + std::to_string(i) + "' izz='" +
-         std::to_string(i) + "'/></inertial><collision><geometry><box size='" +
-         std::to_string(size) + " " + std::to_string(size) + " " + std::to_string(size) +
-         "'/></geometry></collision></link></robot>";
-}
-
-// a bob of 1 kg (a 5 cm sphere: I = 1e-3 kg m^2 about its centre) at distance
-// L below a hinge fixed to the world, displaced by theta0 from the vertical
-std::string PendulumUrdf(double length, double theta0) {
-  const double x = length * std::sin(theta0), z = -length * std::cos(theta0);
-  return "<robot name='pendulum'><link name='world'/><link name='bob'><inertial><origin xyz='" +
-         std::to_string(x) + " 0 " + std::to_string(z) +
-         "'/><mass value='1'/><inertia ixx='1e-3' iyy='1e-3' izz='1e-3'/></inertial></link>"
-         "<joint name='pivot' type='continuous'><parent link='world'/><child link='bob'/>"
-         "<origin xyz='0 0 2'/><axis xyz='0 1 0'/></joint></robot>";
-}
+using test::BoxUrdf;
+using test::PendulumUrdf;
 
 TEST(PhysicsTest, PendulumPeriodMatchesAnalytic) {
   const double length = 0.5, theta0 = 0.1;
@@ -135,7 +119,7 @@ TEST(PhysicsTest, BoxSticksBelowTheFrictionAngle) {
     const double a = alpha * std::numbers::pi / 180.0;
     options.gravity = Eigen::Vector3d(kG * std::sin(a), 0, -kG * std::cos(a));
     options.arena.ground_friction = mu;
-    options.iterations = 20;  // at 10 the box creeps by millimetres (accuracy test)
+    options.ode.iterations = 20;  // at 10 the box creeps by millimetres (accuracy test)
     State state(model, options);
     RunUntil(model, state, 0.5, 0.005);
     const double x0 = state.CenterOfMass().x();
@@ -228,7 +212,7 @@ TEST(PhysicsTest, PassiveJointFrictionHoldsBelowItsTorque) {
         std::to_string(friction) + "'/></joint></robot>";
     const Model model = Compile(LoadUrdfString(urdf, "arm.urdf"));
     SimOptions options;
-    options.iterations = 100;  // joint friction converges slowly in QuickStep (see accuracy test)
+    options.ode.iterations = 100;  // joint friction converges slowly in QuickStep (see accuracy test)
     State state(model, options);
     for (int i = 0; i < 200; ++i) Step(model, state, 0.005);
     if (friction > 0.2) {

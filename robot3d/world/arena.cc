@@ -1,4 +1,4 @@
-#include "robot3d/sim/arena.h"
+#include "robot3d/world/arena.h"
 
 #include <algorithm>
 #include <cmath>

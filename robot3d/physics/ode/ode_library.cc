@@ -1,4 +1,4 @@
-#include "robot3d/common/ode_library.h"
+#include "robot3d/physics/ode/ode_library.h"
 
 #include <cstdio>
 #include <cstdlib>
@@ -58,9 +58,33 @@ void EnsureOdeInitialised() {
   });
 }
 
+namespace {
+std::recursive_mutex& OdeMutex() {
+  static std::recursive_mutex mutex;
+  return mutex;
+}
+}  // namespace
+
+OdeLock::OdeLock() : lock_(OdeMutex()) {
+  EnsureOdeInitialised();
+  // ODE's collision data is per thread: allocated once for each thread that calls ODE
+  thread_local bool allocated = false;
+  if (!allocated) {
+    dAllocateODEDataForThread(dAllocateMaskAll);
+    allocated = true;
+  }
+}
+
+OdeLock::~OdeLock() = default;
+
 void SeedOde(std::uint64_t seed) {
   EnsureOdeInitialised();
   dRandSetSeed(static_cast<unsigned long>(seed));
+}
+
+std::uint64_t OdeRandomState() {
+  EnsureOdeInitialised();
+  return dRandGetSeed();
 }
 
 std::string TakeOdeMessages() {

@@ -1,0 +1,76 @@
+#include "robot3d/physics/physics_engine.h"
+
+#include "robot3d/common/error.h"
+#include "robot3d/physics/ode/ode_engine.h"
+#ifdef ROBOT3D_HAS_MUJOCO
+#include "robot3d/physics/mujoco/mujoco_engine.h"
+#endif
+
+namespace robot3d {
+
+RobotPlacement RobotPlacement::OnGround(const Model& model, double x, double y, double heading_rad,
+                                        double clearance) {
+  // a turn about z moves no point up or down: the lowest point stays the model's
+  return RobotPlacement{&model, Eigen::Vector3d(x, y, clearance - model.lowest_point), heading_rad};
+}
+
+Eigen::Vector3d RobotPlacement::Point(const Eigen::Vector3d& p) const {
+  if (heading_rad == 0.0) return p + position;
+  return Eigen::AngleAxisd(heading_rad, Eigen::Vector3d::UnitZ()) * p + position;
+}
+
+Eigen::Vector3d RobotPlacement::Direction(const Eigen::Vector3d& d) const {
+  if (heading_rad == 0.0) return d;
+  return Eigen::AngleAxisd(heading_rad, Eigen::Vector3d::UnitZ()) * d;
+}
+
+Eigen::Matrix3d RobotPlacement::Rotation(const Eigen::Matrix3d& r) const {
+  if (heading_rad == 0.0) return r;
+  return Eigen::AngleAxisd(heading_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix() * r;
+}
+
+Eigen::Isometry3d RobotPlacement::Pose(const Eigen::Isometry3d& pose) const {
+  if (heading_rad == 0.0) return Eigen::Translation3d(position) * pose;
+  return Eigen::Translation3d(position) * Eigen::AngleAxisd(heading_rad, Eigen::Vector3d::UnitZ()) *
+         pose;
+}
+
+Eigen::Isometry3d BodyMotion::Pose() const {
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.linear() = orientation.toRotationMatrix();
+  pose.translation() = position;
+  return pose;
+}
+
+std::vector<std::string> PhysicsEngineNames() {
+#ifdef ROBOT3D_HAS_MUJOCO
+  return {"ode", "mujoco"};
+#else
+  return {"ode"};
+#endif
+}
+
+bool HasPhysicsEngine(const std::string& name) {
+  for (const std::string& n : PhysicsEngineNames())
+    if (n == name) return true;
+  return false;
+}
+
+std::string PhysicsEngineList() {
+  std::string list;
+  for (const std::string& n : PhysicsEngineNames()) list += (list.empty() ? "" : ", ") + n;
+  return list;
+}
+
+std::unique_ptr<PhysicsEngine> MakePhysicsEngine(const std::vector<RobotPlacement>& robots,
+                                                 const SimOptions& options) {
+  if (options.engine == "ode") return MakeOdeEngine(robots, options);
+#ifdef ROBOT3D_HAS_MUJOCO
+  if (options.engine == "mujoco") return MakeMujocoEngine(robots, options);
+#endif
+  throw Error("unknown physics engine '" + options.engine + "': this build has " +
+              PhysicsEngineList() +
+              (options.engine == "mujoco" ? " (built with -DROBOT3D_MUJOCO=OFF)" : ""));
+}
+
+}  // namespace robot3d

@@ -1,0 +1,124 @@
+#pragma once
+// The physics engine interface: what the world model (robot3d/sim/state.h) asks of a rigid-body
+// engine, and nothing more. An engine builds the bodies, joints, collision shapes and arena
+// of a world from the compiled Models and their placements, steps it with one velocity motor
+// per joint, and answers for poses, velocities, joint positions, contacts and rays. Servos,
+// brakes, wheels, sensors, touch, collision counting, the message bus and the divergence guard
+// live above it and are the same for every engine (docs/architecture.md, "Physics engines").
+//
+// Engines in this build: PhysicsEngineNames(). ODE (robot3d/physics/ode/) is the default;
+// MuJoCo (robot3d/physics/mujoco/) is built where Debian's libmujoco-dev is found
+// (-DROBOT3D_MUJOCO=OFF leaves it out). No engine type or header is visible here.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "robot3d/model/model.h"
+#include "robot3d/world/sim_options.h"
+
+namespace robot3d {
+
+/// Where one robot of a world starts: its Model's zero configuration (root link at the
+/// origin) turned by `heading_rad` about +z and moved so that the root link's origin is at
+/// `position`.
+struct RobotPlacement {
+  const Model* model = nullptr;                        ///< must outlive the world
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< root link origin, world (m)
+  double heading_rad = 0.0;                            ///< rotation about +z (rad)
+
+  /// `model` at (x, y) with its lowest collision point `clearance` above the ground z = 0.
+  static RobotPlacement OnGround(const Model& model, double x, double y, double heading_rad = 0.0,
+                                 double clearance = 0.001);
+
+  // the placement applied to a point, direction, rotation or pose of the zero configuration;
+  // a heading of 0 is a pure translation, computed as one (bit for bit the unturned spawn)
+  Eigen::Vector3d Point(const Eigen::Vector3d& p) const;
+  Eigen::Vector3d Direction(const Eigen::Vector3d& d) const;
+  Eigen::Matrix3d Rotation(const Eigen::Matrix3d& r) const;
+  Eigen::Isometry3d Pose(const Eigen::Isometry3d& pose) const;
+};
+
+/// What one motor of a joint is asked to do in a step: hold `velocity` (rad/s or m/s) with at
+/// most `max_force` (N m or N). Servos, wheels and passive brakes are all such motors.
+struct JointMotor {
+  double velocity = 0.0;
+  double max_force = 0.0;
+};
+
+/// One side of a contact: a robot's collision geom, the ground or an arena box.
+struct ContactSide {
+  enum class Kind : unsigned char { kRobot, kGround, kObstacle };
+  Kind kind = Kind::kGround;
+  int robot = -1;   ///< kRobot: the robot
+  int module = -1;  ///< kRobot: the geom's module (-1: a link of no module)
+  int box = -1;     ///< kObstacle: index into Arena::boxes
+};
+
+/// Two things in contact during a step, with the number of contact points between them.
+struct ContactPair {
+  ContactSide a, b;
+  int points = 0;
+};
+
+/// A rigid body's state: its frame (the body's centre of mass, Model::bodies) and velocities.
+struct BodyMotion {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();                ///< m, world
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();   ///< body frame in world
+  Eigen::Vector3d linear_velocity = Eigen::Vector3d::Zero();         ///< m/s, world
+  Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();        ///< rad/s, world
+  Eigen::Isometry3d Pose() const;
+};
+
+/// The motors of a world: motors[robot][joint] for every Model::joints entry of every robot.
+using WorldMotors = std::vector<std::vector<JointMotor>>;
+
+class PhysicsEngine {
+ public:
+  virtual ~PhysicsEngine() = default;
+  /// "ode" or "mujoco"
+  virtual const char* name() const = 0;
+
+  /// One step of `dt` seconds with the given motors. The contacts found for the step (at its
+  /// start, as every engine detects them) are in contacts() afterwards.
+  virtual void Step(double dt, const WorldMotors& motors) = 0;
+  /// The contacts of the last step, every pair that touched, in the engine's order.
+  virtual const std::vector<ContactPair>& contacts() const = 0;
+  /// What went wrong in the last step as the engine reported it ("" when nothing): a solver
+  /// failure, a memory limit. The world stops as diverged on it. Clears it.
+  virtual std::string TakeProblems() = 0;
+
+  virtual BodyMotion Body(int robot, int body) const = 0;
+  /// Velocity (m/s, world) of the world point `point` moving with body `body`.
+  virtual Eigen::Vector3d PointVelocity(int robot, int body,
+                                        const Eigen::Vector3d& point) const = 0;
+  /// rad in [-pi, pi] (hinge) or m (slider), with the URDF's sign
+  virtual double JointPosition(int robot, int joint) const = 0;
+  virtual double JointVelocity(int robot, int joint) const = 0;
+
+  /// Distance (m) from `origin` along the unit `direction` to the nearest ground, obstacle or
+  /// robot geom within `range`, ignoring body `own_body` of robot `robot` (-1: none); a value
+  /// above `range` when nothing is hit.
+  virtual double CastRay(int robot, int own_body, const Eigen::Vector3d& origin,
+                         const Eigen::Vector3d& direction, double range) = 0;
+};
+
+/// The engines this build has, the default ("ode") first.
+std::vector<std::string> PhysicsEngineNames();
+
+/// True when `name` is one of PhysicsEngineNames().
+bool HasPhysicsEngine(const std::string& name);
+
+/// "ode, mujoco": the engines of this build for messages.
+std::string PhysicsEngineList();
+
+/// Builds the world of `robots` (each placement's model set and finite) with `options`
+/// (gravity, contacts, arena, seed, the engine's own table) on the engine `options.engine`.
+/// Throws robot3d::Error naming the engines of this build for an unknown engine.
+std::unique_ptr<PhysicsEngine> MakePhysicsEngine(const std::vector<RobotPlacement>& robots,
+                                                 const SimOptions& options);
+
+}  // namespace robot3d

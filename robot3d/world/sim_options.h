@@ -1,0 +1,66 @@
+#pragma once
+// Settings of one simulated world: the physics engine and its own table, gravity, contacts,
+// spawn, divergence guard, messages. Defaults are the documented ones (docs/robot3d.md).
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "robot3d/comm/message_bus.h"
+#include "robot3d/world/arena.h"
+
+namespace robot3d {
+
+/// Contact parameters every engine honours.
+struct ContactOptions {
+  double friction = 1.0;         ///< Coulomb coefficient between organism parts (ground: arena)
+  int max_contacts = 4;          ///< contact points per geom pair
+  double bounce = 0.0;           ///< restitution
+  double bounce_velocity = 0.1;  ///< m/s, minimum approach speed for bounce
+};
+
+/// ODE's own knobs (engine "ode"): QuickStep and its constraint softness.
+struct OdeOptions {
+  int iterations = 10;           ///< QuickStep iterations (see docs/performance.md)
+  double over_relaxation = 1.3;  ///< QuickStep SOR factor
+  double erp = 0.2;              ///< joint error reduction per step
+  double cfm = 1e-5;             ///< global constraint force mixing
+  double contact_erp = 0.2;      ///< contact error reduction per step
+  double contact_cfm = 1e-5;     ///< contact constraint force mixing (softness)
+};
+
+/// MuJoCo's own knobs (engine "mujoco"): its solver and contact softness (docs/robot3d.md).
+struct MujocoOptions {
+  int iterations = 100;               ///< constraint solver iterations (Newton)
+  double tolerance = 1e-8;            ///< solver early-termination tolerance
+  double contact_time_s = 0.02;       ///< contact solref time constant (s), >= 2 physics steps
+  double contact_damping_ratio = 1.0;  ///< contact solref damping ratio
+  /// per motor: its velocity gain is this many times the joint's effective inertia per step
+  /// (at 30 an unloaded joint's velocity error falls 31-fold in a step; a wheel carrying a
+  /// Scout keeps its speed within 1 %)
+  double motor_stiffness = 30;
+};
+
+struct SimOptions {
+  std::string engine = "ode";                ///< PhysicsEngineNames(): "ode" or "mujoco"
+  Eigen::Vector3d gravity{0.0, 0.0, -9.81};  ///< m/s^2
+  ContactOptions contact;
+  OdeOptions ode;
+  MujocoOptions mujoco;
+  bool self_collision = true;  ///< contacts between organism bodies not joined by a joint
+  /// root link position; default: x = y = 0, lowest collision point `spawn_clearance` above ground
+  std::optional<Eigen::Vector3d> spawn;
+  double spawn_clearance = 0.001;  ///< m
+  double max_distance = 1000.0;    ///< m from the origin: further is divergence
+  double max_speed = 1000.0;       ///< m/s or rad/s: faster is divergence
+  /// s: a robot's contact with an obstacle or robot it touched less than this long ago
+  /// continues the collision event instead of starting one (State::collisions)
+  double collision_gap_s = 0.5;
+  std::uint64_t seed = 1;          ///< the engine's generator, IR noise, message drops
+  Arena arena;
+  MessageBusOptions messages;
+};
+
+}  // namespace robot3d
