@@ -5,7 +5,7 @@
 //   mpirun -np N evorof run|sweep ...: the same over N ranks (docs/distributed.md)
 //   evorof sweep SWEEP.toml --out DIR [--jobs N] [--quiet]
 //   evorof replay GENOME --inputs CSV [--out FILE] [--dt S]
-//   evorof replay-organism RUN_DIR [--duration S] [--csv FILE] [rendering flags]
+//   evorof replay-organism RUN_DIR [--duration S] [--engine E] [--csv FILE] [rendering flags]
 //   evorof replay-run RUN_DIR [--arena FILE] [--duration S] [--starts N] [--seed N] [--csv FILE]
 //                     [rendering flags]
 // (the rendering flags of robot3d run: --video, --camera, --colour, --snapshot, --filmstrip, ...,
@@ -33,6 +33,7 @@
 #include "experiments/app/sweep.h"
 #include "experiments/environments.h"
 #include "robot3d/app/recording_flags.h"
+#include "robot3d/physics/physics_engine.h"
 
 namespace {
 
@@ -98,6 +99,9 @@ int Main(int argc, char** argv) {
       ->required();
   replay_organism_command->add_option("--duration", replay_organism.duration_s,
                                       "simulated time (s); default: one evaluation window");
+  replay_organism_command->add_option(
+      "--engine", replay_organism.engine,
+      "physics engine to replay on: " + robot3d::PhysicsEngineList() + " (default: the run's)");
   replay_organism_command->add_option("--csv", replay_organism.csv,
                                       "hinge angles and centre of mass per tick");
   robot3d::app::AddRecordingFlags(*replay_organism_command, replay_organism.recording);

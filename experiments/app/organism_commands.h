@@ -2,7 +2,8 @@
 // The organism command of build/bin/evorof (organism runs are `evorof run`
 // with [environment] type = "organism"):
 //
-//   evorof replay-organism RUN_DIR [--duration S] [--csv FILE] [robot3d run's rendering flags]
+//   evorof replay-organism RUN_DIR [--duration S] [--engine ode|mujoco] [--csv FILE]
+//                          [robot3d run's rendering flags]
 //
 // docs/locomotion.md describes the files and outputs.
 
@@ -16,6 +17,7 @@ struct ReplayOrganismOptions {
   std::string run_dir;      ///< a run directory (its best/organism.json) or an organism.json file
   double duration_s = 0.0;  ///< simulated time; 0: one evaluation window
   std::string csv;          ///< hinge angles and centre of mass per tick (optional)
+  std::string engine;       ///< physics engine to replay on; "": the run's own
   /// video, snapshots, filmstrip, camera, colours: robot3d run's flags (docs/rendering.md)
   robot3d::render::RecordingFlags recording;
 };

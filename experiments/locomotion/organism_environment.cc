@@ -290,6 +290,12 @@ OrganismSettings ReadOrganismFile(const nlohmann::json& organism, const std::str
     else
       throw Error(SourceLocation{source, 0, "format"},
                   "not an organism file (expected 'evorof-organism 2')");
+    // files written before the engines had their own tables give ODE's iterations flat
+    if (fields.contains("simulation") && fields["simulation"].is_object() &&
+        fields["simulation"].contains("iterations")) {
+      fields["simulation"]["ode"]["iterations"] = fields["simulation"]["iterations"];
+      fields["simulation"].erase("iterations");
+    }
     FieldsFromJson(settings, fields, source);
     CheckDirection(settings, SourceLocation{source, 0, "direction"});
     if (controllers) {
@@ -309,9 +315,11 @@ OrganismSettings ReadOrganismFile(const nlohmann::json& organism, const std::str
 
 nlohmann::json ReplayOrganismFile(const nlohmann::json& organism, const std::string& source,
                                   long ticks, Trace* trace,
-                                  const std::function<void(OrganismWorld&)>& prepare) {
+                                  const std::function<void(OrganismWorld&)>& prepare,
+                                  const std::string& engine) {
   std::vector<std::unique_ptr<Evolvable>> controllers;
-  const OrganismSettings settings = ReadOrganismFile(organism, source, &controllers);
+  OrganismSettings settings = ReadOrganismFile(organism, source, &controllers);
+  if (!engine.empty()) settings.world.physics.engine = engine;
   const WorldOptions& w = settings.world;
   if (ticks <= 0) ticks = settings.ticks;
   const int failure_module = settings.failure_module;
@@ -336,6 +344,7 @@ nlohmann::json ReplayOrganismFile(const nlohmann::json& organism, const std::str
   if (prepare) prepare(world);
   const WindowResult r = world.RunWindow(pointers, 0, static_cast<int>(ticks), trace);
   return {{"morphology", w.morphology},
+          {"engine", w.physics.engine},
           {"modules", world.modules()},
           {"ticks", ticks},
           {"duration_s", r.duration_s},

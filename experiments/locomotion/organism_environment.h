@@ -120,9 +120,11 @@ OrganismSettings ReadOrganismFile(const nlohmann::json& organism, const std::str
 /// Re-simulates an organism file for `ticks` control ticks from a reset
 /// (0: its window length); returns {displacement_m, speed_m_per_s, ...};
 /// fills `trace` when not null. `prepare` (when set) sees the world before the
-/// first tick, e.g. to attach an observer.
+/// first tick, e.g. to attach an observer. A non-empty `engine` replaces the file's physics
+/// engine (the gait of one engine replayed on another).
 nlohmann::json ReplayOrganismFile(const nlohmann::json& organism, const std::string& source,
                                   long ticks, Trace* trace,
-                                  const std::function<void(OrganismWorld&)>& prepare = {});
+                                  const std::function<void(OrganismWorld&)>& prepare = {},
+                                  const std::string& engine = "");
 
 }  // namespace evorof::locomotion

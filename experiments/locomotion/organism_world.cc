@@ -42,7 +42,7 @@ OrganismWorld::OrganismWorld(const WorldOptions& options, const FitnessOptions& 
     for (auto& s : model.ir_sensors) s.noise = options.ir_noise_m;
   model_ = std::make_unique<robot3d::Model>(std::move(model));
   robot3d::SimOptions sim;
-  sim.ode.iterations = options.iterations;
+  sim.physics = options.physics;
   sim.seed = options.seed;
   sim.messages.latency_ticks = options.latency_ticks;
   sim.messages.drop_probability = options.drop_probability;

@@ -57,7 +57,7 @@ struct WorldOptions {
   std::string morphology;
   double physics_dt_s = 0.005;  ///< physics step, s
   int steps_per_tick = 1;       ///< physics steps per control tick
-  int iterations = 10;          ///< QuickStep iterations
+  robot3d::EngineOptions physics;  ///< engine, [simulation.ode], [simulation.mujoco]
   std::uint64_t seed = 1;       ///< simulator seed (ODE, IR noise, message drops)
   int latency_ticks = 1;
   double drop_probability = 0.0;
@@ -70,12 +70,12 @@ struct WorldOptions {
   void Fields(Visitor& v) {
     v.Number("physics_dt_s", physics_dt_s, 1e-5, 0.05, "physics step, s");
     v.Integer("steps_per_tick", steps_per_tick, 1, 1000, "physics steps per control tick");
-    v.Integer("iterations", iterations, 1, 1000, "QuickStep iterations");
     v.Integer("seed", seed, 0, std::numeric_limits<std::int64_t>::max(),
               "simulator seed (ODE, IR noise, drops); default derived from `run.seed`");
     v.Integer("latency_ticks", latency_ticks, 1, 10000, "message latency, ticks");
     v.Number("drop_probability", drop_probability, 0.0, 1.0, "message loss");
     v.Number("ir_noise_m", ir_noise_m, -1.0, 10.0, "IR noise sd, m (−1: the model's)");
+    physics.Fields(v);
   }
 };
 

@@ -137,7 +137,7 @@ TargetZoneEnvironment::TargetZoneEnvironment(TargetZoneSettings settings, std::s
       ir_sensors_.push_back(static_cast<int>(k));
 
   robot3d::SimOptions options;
-  options.ode.iterations = settings_.iterations;
+  options.physics = settings_.physics;
   options.seed = static_cast<std::uint64_t>(settings_.seed);
   if (!settings_.arena.empty()) {
     try {

@@ -25,6 +25,7 @@
 
 #include "evorof/wrapper/environment.h"
 #include "robot3d/actuation/wheels.h"
+#include "robot3d/world/sim_options.h"
 
 namespace robot3d {
 struct Model;
@@ -45,7 +46,10 @@ struct TargetZoneSettings {
   double episode_s = 8.0;
   double physics_dt_s = 0.005;
   int steps_per_tick = 4;
-  int iterations = 20;
+  /// the engine; ODE at 20 QuickStep iterations: at 10 the wheel speeds track within about
+  /// ±10 % only and the Scout veers off a straight line by 0.14 rad in 3 s; at 20 its speed is
+  /// within 3 % of r·ω and it keeps its heading within 0.01 rad
+  robot3d::EngineOptions physics = robot3d::EngineOptions{"ode", robot3d::OdeOptions{.iterations = 20}, {}};
   double zone_bonus = 1.0;
   bool ir_inputs = false;
   double wheel_speed_rad_s = 0.0;
@@ -65,10 +69,6 @@ struct TargetZoneSettings {
     v.Number("physics_dt_s", physics_dt_s, 1e-4, 0.05, "physics step, s");
     v.Integer("steps_per_tick", steps_per_tick, 1, 1000,
               "physics steps per control tick (tick: 20 ms)");
-    v.Integer("iterations", iterations, 1, 1000,
-              "QuickStep iterations; at 10 the wheel speeds track within about ±10 % only and "
-              "the Scout veers off a straight line by 0.14 rad in 3 s; at 20 its speed is within "
-              "3 % of r·ω and it keeps its heading within 0.01 rad");
     v.Number("zone_bonus", zone_bonus, 0.0, 1e6,
              "added to the objective when the episode ends in the zone");
     v.Boolean("ir_inputs", ir_inputs, "the robot's IR sensors as further inputs");
@@ -77,6 +77,7 @@ struct TargetZoneSettings {
              "velocity limit, which must then be there");
     v.Integer("seed", seed, 0, std::numeric_limits<std::int64_t>::max(),
               "simulator seed (ODE, IR noise); default derived from `run.seed`");
+    physics.Fields(v);
   }
   /// An explicit zone instead of the arena's, read only when used (then config.toml
   /// reproduces the run): with `target_name` it is an error.

@@ -58,7 +58,7 @@ WheeledWorld::WheeledWorld(const std::vector<std::string>& robot_files,
         robot3d::RobotPlacement::OnGround(*r.model, 0.0, -0.5 * static_cast<double>(k)));
   }
   robot3d::SimOptions options;
-  options.ode.iterations = settings.iterations;
+  options.physics = settings.physics;
   options.seed = seed;
   if (!arena_file.empty()) {
     try {
@@ -72,7 +72,7 @@ WheeledWorld::WheeledWorld(const std::vector<std::string>& robot_files,
   for (std::size_t k = 0; k < robots_.size(); ++k) {
     Robot& r = robots_[k];
     robot3d::SimOptions open;
-    open.ode.iterations = settings.iterations;
+    open.physics = settings.physics;
     open.seed = seed;
     robot3d::State alone({robot3d::RobotPlacement::OnGround(*r.model, 0, 0)}, open);
     const auto ticks = static_cast<long>(std::lround(1.0 / tick_s()));

@@ -15,6 +15,7 @@
 #include "evorof/common/rng.h"
 #include "robot3d/actuation/wheels.h"
 #include "robot3d/sensors/sensors.h"
+#include "robot3d/world/sim_options.h"
 
 namespace robot3d {
 struct Model;
@@ -28,7 +29,8 @@ namespace evorof::wheeled {
 struct WheeledWorldSettings {
   double physics_dt_s = 0.005;
   int steps_per_tick = 4;
-  int iterations = 20;
+  /// the engine; ODE at 20 QuickStep iterations: the wheels track their speed within 5 %
+  robot3d::EngineOptions physics = robot3d::EngineOptions{"ode", robot3d::OdeOptions{.iterations = 20}, {}};
   double wheel_speed_rad_s = 0.0;
 
   template <class Visitor>
@@ -36,11 +38,10 @@ struct WheeledWorldSettings {
     v.Number("physics_dt_s", physics_dt_s, 1e-4, 0.05, "physics step, s");
     v.Integer("steps_per_tick", steps_per_tick, 1, 1000,
               "physics steps per control tick (tick: 20 ms)");
-    v.Integer("iterations", iterations, 1, 1000,
-              "QuickStep iterations; at 20 the wheels track their speed within 5 %");
     v.Number("wheel_speed_rad_s", wheel_speed_rad_s, 0.0, 1e4,
              "wheel speed at output 1, rad/s (capped by the URDF limit); 0: the lowest URDF "
              "velocity limit of the robot's wheels, which must then be there");
+    physics.Fields(v);
   }
 };
 

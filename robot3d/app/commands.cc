@@ -256,8 +256,8 @@ int Run(const RunSettings& s, bool bench) {
   // placements: --spawn and --heading, else side by side along -y, each resting on the ground
   SimOptions options;
   options.seed = s.seed;
-  options.engine = s.engine;
-  options.ode.iterations = s.iterations;
+  options.physics.engine = s.engine;
+  options.physics.ode.iterations = s.iterations;
   if (!s.arena.empty()) options.arena = LoadArenaFile(s.arena);
   std::vector<RobotPlacement> placements;
   double y = 0;
@@ -440,7 +440,7 @@ int Check(const std::string& morphology, const std::vector<std::string>& package
   if (engine != "ode") {
     // the engine builds it (its own compiler may refuse what ODE takes)
     SimOptions options;
-    options.engine = engine;
+    options.physics.engine = engine;
     try {
       const State world(model, options);
     } catch (const Error& e) {

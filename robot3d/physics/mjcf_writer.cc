@@ -43,8 +43,8 @@ class Writer {
     out_ += "<mujoco model=\"robot3d\">\n";
     out_ += "  <compiler angle=\"radian\" inertiafromgeom=\"false\"/>\n";
     out_ += "  <option" + Attr("timestep", Num(world_.timestep)) + Attr("gravity", Vec(o.gravity)) +
-            Attr("integrator", "implicit") + Attr("iterations", std::to_string(o.mujoco.iterations)) +
-            Attr("tolerance", Num(o.mujoco.tolerance)) + Attr("cone", "pyramidal") + "/>\n";
+            Attr("integrator", "implicit") + Attr("iterations", std::to_string(o.physics.mujoco.iterations)) +
+            Attr("tolerance", Num(o.physics.mujoco.tolerance)) + Attr("cone", "pyramidal") + "/>\n";
     std::size_t geoms = o.arena.boxes.size() + 1, joints = 0;
     for (const RobotPlacement& r : world_.robots) {
       geoms += r.model->collisions.size();
@@ -54,7 +54,7 @@ class Writer {
     out_ += "  <size" + Attr("nconmax", std::to_string(contacts)) +
             Attr("njmax", std::to_string(3 * contacts + 2 * joints)) + "/>\n";
     out_ += "  <default><geom condim=\"3\" contype=\"1\" conaffinity=\"1\"" +
-            Attr("solref", Num(o.mujoco.contact_time_s) + " " + Num(o.mujoco.contact_damping_ratio)) +
+            Attr("solref", Num(o.physics.mujoco.contact_time_s) + " " + Num(o.physics.mujoco.contact_damping_ratio)) +
             Attr("friction", Num(o.contact.friction) + " 0 0") + "/></default>\n";
     Meshes();
     out_ += "  <worldbody>\n";

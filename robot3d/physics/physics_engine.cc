@@ -64,13 +64,13 @@ std::string PhysicsEngineList() {
 
 std::unique_ptr<PhysicsEngine> MakePhysicsEngine(const std::vector<RobotPlacement>& robots,
                                                  const SimOptions& options) {
-  if (options.engine == "ode") return MakeOdeEngine(robots, options);
+  if (options.physics.engine == "ode") return MakeOdeEngine(robots, options);
 #ifdef ROBOT3D_HAS_MUJOCO
-  if (options.engine == "mujoco") return MakeMujocoEngine(robots, options);
+  if (options.physics.engine == "mujoco") return MakeMujocoEngine(robots, options);
 #endif
-  throw Error("unknown physics engine '" + options.engine + "': this build has " +
+  throw Error("unknown physics engine '" + options.physics.engine + "': this build has " +
               PhysicsEngineList() +
-              (options.engine == "mujoco" ? " (built with -DROBOT3D_MUJOCO=OFF)" : ""));
+              (options.physics.engine == "mujoco" ? " (built with -DROBOT3D_MUJOCO=OFF)" : ""));
 }
 
 }  // namespace robot3d

@@ -116,7 +116,7 @@ bool HasPhysicsEngine(const std::string& name);
 std::string PhysicsEngineList();
 
 /// Builds the world of `robots` (each placement's model set and finite) with `options`
-/// (gravity, contacts, arena, seed, the engine's own table) on the engine `options.engine`.
+/// (gravity, contacts, arena, seed, the engine's own table) on the engine `options.physics.engine`.
 /// Throws robot3d::Error naming the engines of this build for an unknown engine.
 std::unique_ptr<PhysicsEngine> MakePhysicsEngine(const std::vector<RobotPlacement>& robots,
                                                  const SimOptions& options);

@@ -47,13 +47,13 @@ State::State(std::vector<RobotPlacement> robots, SimOptions options)
 }
 
 void State::CheckOptions() const {
-  if (!HasPhysicsEngine(options_.engine)) {
-    throw Error("unknown physics engine '" + options_.engine + "': this build has " +
+  if (!HasPhysicsEngine(options_.physics.engine)) {
+    throw Error("unknown physics engine '" + options_.physics.engine + "': this build has " +
                 PhysicsEngineList());
   }
-  if (!(options_.ode.iterations >= 1)) throw Error("QuickStep iterations must be >= 1");
-  if (!(options_.mujoco.iterations >= 1)) throw Error("MuJoCo solver iterations must be >= 1");
-  const MujocoOptions& mj = options_.mujoco;
+  if (!(options_.physics.ode.iterations >= 1)) throw Error("QuickStep iterations must be >= 1");
+  if (!(options_.physics.mujoco.iterations >= 1)) throw Error("MuJoCo solver iterations must be >= 1");
+  const MujocoOptions& mj = options_.physics.mujoco;
   if (!(mj.tolerance >= 0 && mj.contact_time_s > 0 && mj.contact_damping_ratio > 0 &&
         mj.motor_stiffness > 0 && std::isfinite(mj.tolerance) && std::isfinite(mj.contact_time_s) &&
         std::isfinite(mj.contact_damping_ratio) && std::isfinite(mj.motor_stiffness))) {
@@ -62,10 +62,10 @@ void State::CheckOptions() const {
         "stiffness > 0");
   }
   const bool finite =
-      options_.gravity.allFinite() && std::isfinite(options_.ode.over_relaxation) &&
-      std::isfinite(options_.ode.erp) && std::isfinite(options_.ode.cfm) &&
-      std::isfinite(options_.contact.friction) && std::isfinite(options_.ode.contact_erp) &&
-      std::isfinite(options_.ode.contact_cfm) && std::isfinite(options_.contact.bounce) &&
+      options_.gravity.allFinite() && std::isfinite(options_.physics.ode.over_relaxation) &&
+      std::isfinite(options_.physics.ode.erp) && std::isfinite(options_.physics.ode.cfm) &&
+      std::isfinite(options_.contact.friction) && std::isfinite(options_.physics.ode.contact_erp) &&
+      std::isfinite(options_.physics.ode.contact_cfm) && std::isfinite(options_.contact.bounce) &&
       std::isfinite(options_.spawn_clearance) && (!options_.spawn || options_.spawn->allFinite()) &&
       std::isfinite(options_.collision_gap_s) && options_.collision_gap_s >= 0;
   if (!finite) {

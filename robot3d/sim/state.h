@@ -38,7 +38,7 @@ struct ImuReading {
 
 class State {
  public:
-  /// Builds the world on the engine options.engine: organism at its spawn pose, ground,
+  /// Builds the world on the engine options.physics.engine: organism at its spawn pose, ground,
   /// arena; the engine's generator seeded from options.seed. Throws robot3d::Error for bad
   /// options or an engine this build does not have. The organism is robot 0 of the world,
   /// placed at options.spawn (or resting on the ground, docs/robot3d.md) with heading 0.

@@ -21,6 +21,9 @@ struct ContactOptions {
   double bounce_velocity = 0.1;  ///< m/s, minimum approach speed for bounce
 };
 
+// Each options struct lists its fields once for experiment files (`Fields`, the visitors of
+// evorof/common/options.h): [environment.simulation.ode], [environment.simulation.mujoco].
+
 /// ODE's own knobs (engine "ode"): QuickStep and its constraint softness.
 struct OdeOptions {
   int iterations = 10;           ///< QuickStep iterations (see docs/performance.md)
@@ -29,6 +32,16 @@ struct OdeOptions {
   double cfm = 1e-5;             ///< global constraint force mixing
   double contact_erp = 0.2;      ///< contact error reduction per step
   double contact_cfm = 1e-5;     ///< contact constraint force mixing (softness)
+
+  template <class Visitor>
+  void Fields(Visitor& v) {
+    v.Integer("iterations", iterations, 1, 1000, "QuickStep iterations");
+    v.Number("over_relaxation", over_relaxation, 0.1, 1.9, "QuickStep SOR over-relaxation");
+    v.Number("erp", erp, 0.0, 1.0, "joint error reduction per step");
+    v.Number("cfm", cfm, 0.0, 1.0, "joint constraint force mixing");
+    v.Number("contact_erp", contact_erp, 0.0, 1.0, "contact error reduction per step");
+    v.Number("contact_cfm", contact_cfm, 0.0, 1.0, "contact constraint force mixing (softness)");
+  }
 };
 
 /// MuJoCo's own knobs (engine "mujoco"): its solver and contact softness (docs/robot3d.md).
@@ -41,14 +54,39 @@ struct MujocoOptions {
   /// (at 30 an unloaded joint's velocity error falls 31-fold in a step; a wheel carrying a
   /// Scout keeps its speed within 1 %)
   double motor_stiffness = 30;
+
+  template <class Visitor>
+  void Fields(Visitor& v) {
+    v.Integer("iterations", iterations, 1, 1000, "constraint solver (Newton) iterations");
+    v.Number("tolerance", tolerance, 0.0, 1.0, "solver early-termination tolerance");
+    v.Number("contact_time_s", contact_time_s, 1e-4, 10.0,
+             "contact time constant, s (at least two physics steps)");
+    v.Number("contact_damping_ratio", contact_damping_ratio, 0.01, 100.0, "contact damping ratio");
+    v.Number("motor_stiffness", motor_stiffness, 0.01, 1e4,
+             "motor velocity gain per step, in units of the joint's effective inertia");
+  }
+};
+
+/// The physics engine of a world and every engine's own knobs. A task's simulation table reads
+/// it: `engine`, and the tables `ode` and `mujoco`; only the chosen engine's table acts.
+struct EngineOptions {
+  std::string engine = "ode";  ///< PhysicsEngineNames(): "ode" or "mujoco"
+  OdeOptions ode;
+  MujocoOptions mujoco;
+
+  template <class Visitor>
+  void Fields(Visitor& v) {
+    v.Choice("engine", engine, {"ode", "mujoco"},
+             "physics engine (docs/robot3d.md, Engines); mujoco where the build has it");
+    v.Table("ode", ode, "ODE's settings (engine ode)");
+    v.Table("mujoco", mujoco, "MuJoCo's settings (engine mujoco)");
+  }
 };
 
 struct SimOptions {
-  std::string engine = "ode";                ///< PhysicsEngineNames(): "ode" or "mujoco"
+  EngineOptions physics;                     ///< the engine and its own knobs
   Eigen::Vector3d gravity{0.0, 0.0, -9.81};  ///< m/s^2
   ContactOptions contact;
-  OdeOptions ode;
-  MujocoOptions mujoco;
   bool self_collision = true;  ///< contacts between organism bodies not joined by a joint
   /// root link position; default: x = y = 0, lowest collision point `spawn_clearance` above ground
   std::optional<Eigen::Vector3d> spawn;

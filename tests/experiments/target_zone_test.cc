@@ -215,7 +215,9 @@ TEST(TargetZone, EveryKeyIsDocumented) {
     for (auto&& [key, value] : *e.resolved["environment"].as_table()) {
       ++keys;
       if (key.str() == "type" || key.str() == "workers") continue;
-      EXPECT_NE(table.find("| `" + std::string(key.str()) + "` |"), std::string::npos)
+      // a table of keys (the engines' own) is documented by its keys, `ode.iterations` ...
+      const std::string name = std::string(key.str()) + (value.is_table() ? "." : "` |");
+      EXPECT_NE(table.find("| `" + name), std::string::npos)
           << "environment." << key.str() << " is not in the keys table of docs/extending.md";
     }
   }

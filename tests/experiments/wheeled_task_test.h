@@ -45,7 +45,9 @@ void ExpectKeysTableIsTheDeclaration(Settings settings, const std::string& block
       << table;
   for (auto&& [key, value] : *experiment.resolved["environment"].as_table()) {
     if (key.str() == "type" || key.str() == "workers") continue;
-    EXPECT_NE(table.find("| `" + std::string(key.str()) + "` |"), std::string::npos) << key.str();
+    // a table of keys (the engines' own) is documented by its keys, `ode.iterations` ...
+    const std::string name = std::string(key.str()) + (value.is_table() ? "." : "` |");
+    EXPECT_NE(table.find("| `" + name), std::string::npos) << key.str();
   }
 }
 

@@ -101,6 +101,56 @@ mjModel* LoadMjcf(const std::string& mjcf, std::string& error) {
   return call.model;
 }
 
+// The models compiled lately, by their MJCF text: a world rebuilt on Reset, or the next
+// evaluation's world of the same robots, copies its model instead of compiling it again
+// (compiling is most of the cost of building a small world). Shared by every thread.
+class ModelCache {
+ public:
+  static ModelCache& Instance() {
+    static ModelCache cache;
+    return cache;
+  }
+  ~ModelCache() {
+    for (Entry& e : entries_) mj_deleteModel(e.model);
+  }
+  /// A copy of the compiled `mjcf` (the caller deletes it); throws robot3d::Error.
+  mjModel* Copy(const std::string& mjcf) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (std::size_t k = 0; k < entries_.size(); ++k) {
+      if (entries_[k].mjcf == mjcf) {
+        std::rotate(entries_.begin(), entries_.begin() + static_cast<std::ptrdiff_t>(k),
+                    entries_.begin() + static_cast<std::ptrdiff_t>(k) + 1);
+        return CopyOf(entries_.front().model);
+      }
+    }
+    std::string error;
+    mjModel* model = LoadMjcf(mjcf, error);
+    if (model == nullptr) throw Error("MuJoCo: " + error);
+    if (entries_.size() == kEntries) {
+      mj_deleteModel(entries_.back().model);
+      entries_.pop_back();
+    }
+    entries_.insert(entries_.begin(), Entry{mjcf, model});
+    return CopyOf(model);
+  }
+
+ private:
+  static constexpr std::size_t kEntries = 8;
+  struct Entry {
+    std::string mjcf;
+    mjModel* model;
+  };
+  static mjModel* CopyOf(const mjModel* model) {
+    mjModel* copy = mj_copyModel(nullptr, model);
+    if (copy == nullptr) throw Error("MuJoCo: cannot copy a model");
+    return copy;
+  }
+  std::mutex mutex_;
+  std::vector<Entry> entries_;
+};
+
+mjModel* CompiledModel(const std::string& mjcf) { return ModelCache::Instance().Copy(mjcf); }
+
 struct ModelData {
   mjModel* m;
   mjData* d;
@@ -200,9 +250,7 @@ void MujocoEngine::Compile(const MjcfWorld& world) {
   if (d_) mj_deleteData(d_);
   if (m_) mj_deleteModel(m_);
   d_ = nullptr;
-  std::string error;
-  m_ = LoadMjcf(WriteMjcf(world), error);
-  if (m_ == nullptr) throw Error("MuJoCo: " + error);
+  m_ = CompiledModel(WriteMjcf(world));
   d_ = mj_makeData(m_);
   if (d_ == nullptr) throw Error("MuJoCo: cannot allocate the world's data");
   ModelData call{m_, d_};
@@ -312,7 +360,7 @@ void MujocoEngine::Step(double dt, const WorldMotors& motors) {
   // per step, integrated implicitly, within +-max_force; a motor that would need more than its
   // force (by the implicit step of the joint alone, the least inertia it can have) pushes
   // with its whole force instead, which cannot overshoot its target within the step
-  const double stiffness = options_.mujoco.motor_stiffness;
+  const double stiffness = options_.physics.mujoco.motor_stiffness;
   for (std::size_t r = 0; r < robots_.size(); ++r) {
     const std::vector<Joint>& joints = robots_[r].joints;
     for (std::size_t j = 0; j < joints.size(); ++j) {

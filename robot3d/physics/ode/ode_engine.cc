@@ -129,10 +129,10 @@ OdeEngine::OdeEngine(const std::vector<RobotPlacement>& robots, const SimOptions
   obstacles_ = dHashSpaceCreate(nullptr);
   contact_joints_ = dJointGroupCreate(0);
   dWorldSetGravity(world_, options_.gravity.x(), options_.gravity.y(), options_.gravity.z());
-  dWorldSetERP(world_, options_.ode.erp);
-  dWorldSetCFM(world_, options_.ode.cfm);
-  dWorldSetQuickStepNumIterations(world_, options_.ode.iterations);
-  dWorldSetQuickStepW(world_, options_.ode.over_relaxation);
+  dWorldSetERP(world_, options_.physics.ode.erp);
+  dWorldSetCFM(world_, options_.physics.ode.cfm);
+  dWorldSetQuickStepNumIterations(world_, options_.physics.ode.iterations);
+  dWorldSetQuickStepW(world_, options_.physics.ode.over_relaxation);
   robots_.resize(robots.size());
   for (std::size_t r = 0; r < robots.size(); ++r) {
     models_.push_back(robots[r].model);
@@ -173,8 +173,8 @@ OdeEngine::OdeEngine(const std::vector<RobotPlacement>& robots, const SimOptions
   for (dContact& c : contact_buffer_) {
     c.surface.mode = dContactApprox1 | dContactSoftERP | dContactSoftCFM;
     if (options_.contact.bounce > 0) c.surface.mode |= dContactBounce;
-    c.surface.soft_erp = options_.ode.contact_erp;
-    c.surface.soft_cfm = options_.ode.contact_cfm;
+    c.surface.soft_erp = options_.physics.ode.contact_erp;
+    c.surface.soft_cfm = options_.physics.ode.contact_cfm;
     c.surface.bounce = options_.contact.bounce;
     c.surface.bounce_vel = options_.contact.bounce_velocity;
   }

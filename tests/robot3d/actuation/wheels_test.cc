@@ -40,7 +40,7 @@ std::string PlainCart() {
 
 SimOptions Accurate() {
   SimOptions options;
-  options.ode.iterations = 20;
+  options.physics.ode.iterations = 20;
   return options;
 }
 

@@ -39,8 +39,8 @@ class Engines : public ::testing::TestWithParam<std::string> {
  protected:
   SimOptions Options() const {
     SimOptions options;
-    options.engine = GetParam();
-    options.ode.iterations = 20;
+    options.physics.engine = GetParam();
+    options.physics.ode.iterations = 20;
     return options;
   }
 };
@@ -85,8 +85,8 @@ TEST_P(Engines, BoxAtRestStaysAtRest) {
 double SlideAcceleration(const std::string& engine, double alpha_deg, double mu) {
   const Model model = Compile(LoadUrdfString(BoxUrdf(1.0, 0.1), "box.urdf"));
   SimOptions options;
-  options.engine = engine;
-  options.ode.iterations = 20;
+  options.physics.engine = engine;
+  options.physics.ode.iterations = 20;
   const double alpha = alpha_deg * std::numbers::pi / 180.0;
   options.gravity = Eigen::Vector3d(kG * std::sin(alpha), 0, -kG * std::cos(alpha));
   options.arena.ground_friction = mu;
@@ -307,7 +307,7 @@ INSTANTIATE_TEST_SUITE_P(EveryEngine, Worlds, ::testing::ValuesIn(PhysicsEngineN
 TEST(EngineChoice, AnUnknownEngineNamesTheEnginesOfTheBuild) {
   const Model model = Compile(LoadUrdfString(BoxUrdf(1.0, 0.1), "box.urdf"));
   SimOptions options;
-  options.engine = "bullet";
+  options.physics.engine = "bullet";
   try {
     State state(model, options);
     FAIL() << "an unknown engine was accepted";

@@ -26,7 +26,7 @@ constexpr double kDt = 0.005;
 // a wall across the x axis at x = 0.4 (its near face at 0.375)
 SimOptions WallAhead() {
   SimOptions options;
-  options.ode.iterations = 20;
+  options.physics.ode.iterations = 20;
   options.arena = ParseArena("wall 0.4 -1 0.4 1 0.2 0.05\n", "wall.arena");
   return options;
 }
@@ -67,7 +67,7 @@ TEST(Collisions, TwoRobotsMeetingHeadOnCountOneEach) {
   const Model scout = LoadModel("models/scout.urdf");
   const WheelSet wheels = FindWheels(scout);
   SimOptions options;
-  options.ode.iterations = 20;
+  options.physics.ode.iterations = 20;
   State state({RobotPlacement::OnGround(scout, 0, 0, 0.0),
                RobotPlacement::OnGround(scout, 0.5, 0, std::numbers::pi)},
               options);

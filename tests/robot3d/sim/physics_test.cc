@@ -119,7 +119,7 @@ TEST(PhysicsTest, BoxSticksBelowTheFrictionAngle) {
     const double a = alpha * std::numbers::pi / 180.0;
     options.gravity = Eigen::Vector3d(kG * std::sin(a), 0, -kG * std::cos(a));
     options.arena.ground_friction = mu;
-    options.ode.iterations = 20;  // at 10 the box creeps by millimetres (accuracy test)
+    options.physics.ode.iterations = 20;  // at 10 the box creeps by millimetres (accuracy test)
     State state(model, options);
     RunUntil(model, state, 0.5, 0.005);
     const double x0 = state.CenterOfMass().x();
@@ -212,7 +212,7 @@ TEST(PhysicsTest, PassiveJointFrictionHoldsBelowItsTorque) {
         std::to_string(friction) + "'/></joint></robot>";
     const Model model = Compile(LoadUrdfString(urdf, "arm.urdf"));
     SimOptions options;
-    options.ode.iterations = 100;  // joint friction converges slowly in QuickStep (see accuracy test)
+    options.physics.ode.iterations = 100;  // joint friction converges slowly in QuickStep (see accuracy test)
     State state(model, options);
     for (int i = 0; i < 200; ++i) Step(model, state, 0.005);
     if (friction > 0.2) {

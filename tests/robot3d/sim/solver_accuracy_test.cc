@@ -21,7 +21,7 @@ struct Gait {
 
 Gait RunGait(const Model& model, int iterations) {
   SimOptions options;
-  options.ode.iterations = iterations;
+  options.physics.ode.iterations = iterations;
   State state(model, options);
   const double x0 = state.CenterOfMass().x();
   double squared = 0;
@@ -70,7 +70,7 @@ double SlopeCreep(int iterations) {
   const double a = 25 * std::numbers::pi / 180;
   options.gravity = Eigen::Vector3d(9.81 * std::sin(a), 0, -9.81 * std::cos(a));
   options.arena.ground_friction = 0.5;
-  options.ode.iterations = iterations;
+  options.physics.ode.iterations = iterations;
   State state(model, options);
   for (int k = 0; k < 100; ++k) Step(model, state, 0.005);
   const double x0 = state.CenterOfMass().x();

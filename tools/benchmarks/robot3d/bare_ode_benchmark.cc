@@ -59,10 +59,10 @@ class BareWorld {
     robot3d::SeedOde(o.seed);
     world_ = dWorldCreate();
     dWorldSetGravity(world_, o.gravity.x(), o.gravity.y(), o.gravity.z());
-    dWorldSetERP(world_, o.ode.erp);
-    dWorldSetCFM(world_, o.ode.cfm);
-    dWorldSetQuickStepNumIterations(world_, o.ode.iterations);
-    dWorldSetQuickStepW(world_, o.ode.over_relaxation);
+    dWorldSetERP(world_, o.physics.ode.erp);
+    dWorldSetCFM(world_, o.physics.ode.cfm);
+    dWorldSetQuickStepNumIterations(world_, o.physics.ode.iterations);
+    dWorldSetQuickStepW(world_, o.physics.ode.over_relaxation);
     contacts_ = dJointGroupCreate(0);
     space_ = model.collisions.size() > robot3d::kHashSpaceGeoms ? dHashSpaceCreate(nullptr)
                                                                 : dSimpleSpaceCreate(nullptr);
@@ -166,8 +166,8 @@ class BareWorld {
     contact_.assign(static_cast<std::size_t>(o.contact.max_contacts), dContact{});
     for (dContact& c : contact_) {
       c.surface.mode = dContactApprox1 | dContactSoftERP | dContactSoftCFM;
-      c.surface.soft_erp = o.ode.contact_erp;
-      c.surface.soft_cfm = o.ode.contact_cfm;
+      c.surface.soft_erp = o.physics.ode.contact_erp;
+      c.surface.soft_cfm = o.physics.ode.contact_cfm;
     }
     targets_.assign(joints_.size(), 0.0);
   }
@@ -286,7 +286,7 @@ class BareWorld {
 
 Result RunBare(const robot3d::Model& model, const Settings& s) {
   robot3d::SimOptions options;
-  options.ode.iterations = s.iterations;
+  options.physics.ode.iterations = s.iterations;
   BareWorld world(model, options);
   std::vector<int> actuated;
   for (std::size_t j = 0; j < model.joints.size(); ++j) {

@@ -78,7 +78,7 @@ inline long StepCount(const Settings& s) { return std::lround(s.duration / s.dt)
 /// robot3d's loop: State and Step with the travelling sine, as `robot3d bench` runs it.
 inline Result RunRobot3d(const Model& model, const Settings& s) {
   SimOptions options;
-  options.ode.iterations = s.iterations;
+  options.physics.ode.iterations = s.iterations;
   State state(model, options);
   std::vector<int> actuated;
   for (std::size_t j = 0; j < model.joints.size(); ++j) {
