@@ -84,7 +84,6 @@ class SpikingNetwork {
   /// Records every spike from now on into spikes() (off by default).
   void RecordSpikes(bool on) { record_ = on; }
   const std::vector<Spike>& spikes() const { return spikes_; }
-  void ClearSpikes() { spikes_.clear(); }
   /// The neuron id of each slot (slots number the neurons in genome order).
   const std::vector<std::int32_t>& neuron_ids() const { return ids_; }
   /// Spikes of each neuron slot in the last control step.

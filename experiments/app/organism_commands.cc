@@ -13,8 +13,8 @@
 #include "evorof/genome/text_format.h"
 #include "experiments/locomotion/organism_environment.h"
 #include "robot3d/app/recording_flags.h"
-#include "robot3d/physics/physics_engine.h"
 #include "robot3d/common/error.h"
+#include "robot3d/physics/physics_engine.h"
 #include "robot3d/render/state_scene.h"
 
 namespace evorof {
@@ -59,9 +59,9 @@ int ReplayOrganismCommand(const ReplayOrganismOptions& options) {
   if (!(options.duration_s >= 0) || !std::isfinite(options.duration_s))
     throw Error(SourceLocation{"--duration", 0, ""}, "must be a finite time >= 0");
   if (!options.engine.empty() && !robot3d::HasPhysicsEngine(options.engine)) {
-    throw Error(SourceLocation{"command line", 0, "--engine"},
-                "unknown engine '" + options.engine + "': this build has " +
-                    robot3d::PhysicsEngineList());
+    throw Error(
+        SourceLocation{"command line", 0, "--engine"},
+        "unknown engine '" + options.engine + "': this build has " + robot3d::PhysicsEngineList());
   }
   const locomotion::OrganismSettings settings = locomotion::ReadOrganismFile(organism, path);
   long ticks = 0;

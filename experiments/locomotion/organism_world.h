@@ -55,10 +55,10 @@ int InputCount(const InputOptions& options);
 /// Settings of the simulated organism.
 struct WorldOptions {
   std::string morphology;
-  double physics_dt_s = 0.005;  ///< physics step, s
-  int steps_per_tick = 1;       ///< physics steps per control tick
+  double physics_dt_s = 0.005;     ///< physics step, s
+  int steps_per_tick = 1;          ///< physics steps per control tick
   robot3d::EngineOptions physics;  ///< engine, [simulation.ode], [simulation.mujoco]
-  std::uint64_t seed = 1;       ///< simulator seed (ODE, IR noise, message drops)
+  std::uint64_t seed = 1;          ///< simulator seed (ODE, IR noise, message drops)
   int latency_ticks = 1;
   double drop_probability = 0.0;
   double ir_noise_m = -1.0;  ///< < 0: the model's own IR noise

@@ -506,7 +506,8 @@ int Check(const std::string& morphology, const std::vector<std::string>& package
 }
 
 int Export(const ExportSettings& s) {
-  if (s.mjcf.empty()) throw Error(SourceLocation{"command line", 0, "--mjcf"}, "give the output file");
+  if (s.mjcf.empty())
+    throw Error(SourceLocation{"command line", 0, "--mjcf"}, "give the output file");
   std::vector<std::string> inputs{s.morphology, s.arena};
   evorof::CheckNotAnInput(s.mjcf, "--mjcf", inputs);
   const Model model = LoadModel(s.morphology, PackageOptions(s.packages, s.strict));

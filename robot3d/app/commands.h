@@ -12,14 +12,14 @@ namespace robot3d::app {
 struct RunSettings {
   std::vector<std::string> morphologies;  ///< one URDF per robot of the world
   std::string controller = "sine";        ///< "none", "sine" or "wheels"
-  double amplitude = 0.6;           ///< rad
-  double frequency = 0.5;           ///< Hz
-  double phase_lag_deg = 90.0;      ///< degrees
-  double duration = 10.0;           ///< s
-  double dt = 0.005;                ///< s
+  double amplitude = 0.6;                 ///< rad
+  double frequency = 0.5;                 ///< Hz
+  double phase_lag_deg = 90.0;            ///< degrees
+  double duration = 10.0;                 ///< s
+  double dt = 0.005;                      ///< s
   std::uint64_t seed = 1;
   std::string engine = "ode";  ///< physics engine (PhysicsEngineNames)
-  int iterations = 10;        ///< QuickStep iterations (engine ode)
+  int iterations = 10;         ///< QuickStep iterations (engine ode)
   std::string arena;
   std::vector<std::string> spawns;        ///< --spawn X,Y[,Z] per robot (all or none)
   std::vector<double> headings_deg;       ///< --heading per robot, or one for all

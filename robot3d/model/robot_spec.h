@@ -22,9 +22,6 @@ struct TriangleMesh {
 
 enum class ShapeType { kBox, kCylinder, kSphere, kMesh };
 
-/// Name of a shape type: "box", "cylinder", "sphere", "mesh".
-const char* ShapeTypeName(ShapeType type);
-
 /// The shape of one geometry element.
 struct Shape {
   ShapeType type = ShapeType::kBox;

@@ -25,20 +25,6 @@
 
 namespace robot3d {
 
-const char* ShapeTypeName(ShapeType type) {
-  switch (type) {
-    case ShapeType::kBox:
-      return "box";
-    case ShapeType::kCylinder:
-      return "cylinder";
-    case ShapeType::kSphere:
-      return "sphere";
-    case ShapeType::kMesh:
-      return "mesh";
-  }
-  return "?";
-}
-
 const char* JointTypeName(JointType type) {
   switch (type) {
     case JointType::kRevolute:

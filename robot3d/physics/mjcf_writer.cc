@@ -18,7 +18,9 @@ std::string Num(double v) {
   return buffer;
 }
 
-std::string Vec(const Eigen::Vector3d& v) { return Num(v.x()) + " " + Num(v.y()) + " " + Num(v.z()); }
+std::string Vec(const Eigen::Vector3d& v) {
+  return Num(v.x()) + " " + Num(v.y()) + " " + Num(v.z());
+}
 
 std::string Quat(const Eigen::Matrix3d& r) {
   const Eigen::Quaterniond q(r);
@@ -43,18 +45,23 @@ class Writer {
     out_ += "<mujoco model=\"robot3d\">\n";
     out_ += "  <compiler angle=\"radian\" inertiafromgeom=\"false\"/>\n";
     out_ += "  <option" + Attr("timestep", Num(world_.timestep)) + Attr("gravity", Vec(o.gravity)) +
-            Attr("integrator", "implicit") + Attr("iterations", std::to_string(o.physics.mujoco.iterations)) +
+            Attr("integrator", "implicit") +
+            Attr("iterations", std::to_string(o.physics.mujoco.iterations)) +
             Attr("tolerance", Num(o.physics.mujoco.tolerance)) + Attr("cone", "pyramidal") + "/>\n";
     std::size_t geoms = o.arena.boxes.size() + 1, joints = 0;
     for (const RobotPlacement& r : world_.robots) {
       geoms += r.model->collisions.size();
       joints += r.model->joints.size();
     }
-    const std::size_t contacts = 128 + 4 * geoms * static_cast<std::size_t>(o.contact.max_contacts);
+    // room for every geom touching the ground and a neighbour at once (a full buffer stops the
+    // world with a message); MuJoCo 2.2.2 allocates its constraint matrices at this size, the
+    // largest growing with its square, so it is kept as small as that
+    const std::size_t contacts = 64 + 4 * geoms;
     out_ += "  <size" + Attr("nconmax", std::to_string(contacts)) +
-            Attr("njmax", std::to_string(3 * contacts + 2 * joints)) + "/>\n";
+            Attr("njmax", std::to_string(4 * contacts + 2 * joints)) + "/>\n";
     out_ += "  <default><geom condim=\"3\" contype=\"1\" conaffinity=\"1\"" +
-            Attr("solref", Num(o.physics.mujoco.contact_time_s) + " " + Num(o.physics.mujoco.contact_damping_ratio)) +
+            Attr("solref", Num(o.physics.mujoco.contact_time_s) + " " +
+                               Num(o.physics.mujoco.contact_damping_ratio)) +
             Attr("friction", Num(o.contact.friction) + " 0 0") + "/></default>\n";
     Meshes();
     out_ += "  <worldbody>\n";
@@ -64,9 +71,9 @@ class Writer {
     }
     for (std::size_t k = 0; k < o.arena.boxes.size(); ++k) {
       const ArenaBox& box = o.arena.boxes[k];
-      out_ += "    <geom" + Attr("name", "box" + std::to_string(k)) + " type=\"box\" priority=\"1\"" +
-              Attr("pos", Vec(box.center)) + Attr("size", Vec(0.5 * box.size)) +
-              Attr("euler", "0 0 " + Num(box.yaw)) +
+      out_ += "    <geom" + Attr("name", "box" + std::to_string(k)) +
+              " type=\"box\" priority=\"1\"" + Attr("pos", Vec(box.center)) +
+              Attr("size", Vec(0.5 * box.size)) + Attr("euler", "0 0 " + Num(box.yaw)) +
               Attr("friction", Num(o.arena.obstacle_friction) + " 0 0") + "/>\n";
     }
     for (std::size_t r = 0; r < world_.robots.size(); ++r) Robot(static_cast<int>(r));
@@ -86,11 +93,12 @@ class Writer {
         const int robot = static_cast<int>(r), joint = static_cast<int>(j);
         const double effort = m.joints[j].effort;
         // a velocity servo: force kv (ctrl - velocity) within +-effort
-        out_ += "    <general" + Attr("name", MjcfMotorName(robot, joint)) +
-                Attr("joint", MjcfJointName(robot, joint)) + Attr("gainprm", "1") +
-                Attr("biastype", "affine") + Attr("biasprm", "0 0 -1") +
-                Attr("forcelimited", "true") +
-                Attr("forcerange", Num(-std::max(effort, 1e-9)) + " " + Num(std::max(effort, 1e-9))) + "/>\n";
+        out_ +=
+            "    <general" + Attr("name", MjcfMotorName(robot, joint)) +
+            Attr("joint", MjcfJointName(robot, joint)) + Attr("gainprm", "1") +
+            Attr("biastype", "affine") + Attr("biasprm", "0 0 -1") + Attr("forcelimited", "true") +
+            Attr("forcerange", Num(-std::max(effort, 1e-9)) + " " + Num(std::max(effort, 1e-9))) +
+            "/>\n";
       }
     }
     out_ += "  </actuator>\n</mujoco>\n";
@@ -117,8 +125,8 @@ class Writer {
           if (!faces.empty()) faces.push_back(' ');
           faces.append(std::to_string(i));
         }
-        out_ += "    <mesh" + Attr("name", name) + Attr("vertex", vertices) +
-                Attr("face", faces) + "/>\n";
+        out_ += "    <mesh" + Attr("name", name) + Attr("vertex", vertices) + Attr("face", faces) +
+                "/>\n";
       }
     }
     if (any) out_ += "  </asset>\n";
@@ -170,8 +178,7 @@ class Writer {
       }
       out_ += "    </body>\n";
     }
-    for (int b : children_[m.bodies.size()])
-      Body(robot, b, Eigen::Isometry3d::Identity(), "    ");
+    for (int b : children_[m.bodies.size()]) Body(robot, b, Eigen::Isometry3d::Identity(), "    ");
   }
 
   void Body(int robot, int b, const Eigen::Isometry3d& parent_world, const std::string& indent) {

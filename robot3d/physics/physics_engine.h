@@ -66,10 +66,10 @@ struct ContactPair {
 
 /// A rigid body's state: its frame (the body's centre of mass, Model::bodies) and velocities.
 struct BodyMotion {
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();                ///< m, world
-  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();   ///< body frame in world
-  Eigen::Vector3d linear_velocity = Eigen::Vector3d::Zero();         ///< m/s, world
-  Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();        ///< rad/s, world
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();               ///< m, world
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  ///< body frame in world
+  Eigen::Vector3d linear_velocity = Eigen::Vector3d::Zero();        ///< m/s, world
+  Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();       ///< rad/s, world
   Eigen::Isometry3d Pose() const;
 };
 

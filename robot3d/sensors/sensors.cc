@@ -43,8 +43,8 @@ void State::UpdateIrSensors() {
       const Eigen::Isometry3d pose =
           ir.body >= 0 ? BodyPose(robot, ir.body) * ir.offset : rs.placement.Pose(ir.offset);
       // the nearest hit on the ground, the obstacles and every robot but its own body
-      const double hit = engine_->CastRay(robot, ir.body, pose.translation(),
-                                          pose.linear().col(0), ir.range);
+      const double hit =
+          engine_->CastRay(robot, ir.body, pose.translation(), pose.linear().col(0), ir.range);
       double distance = ir.range;
       if (hit <= ir.range) {
         distance = hit + (ir.noise > 0 ? ir.noise * rs.ir_rng.Normal() : 0.0);

@@ -52,7 +52,8 @@ void State::CheckOptions() const {
                 PhysicsEngineList());
   }
   if (!(options_.physics.ode.iterations >= 1)) throw Error("QuickStep iterations must be >= 1");
-  if (!(options_.physics.mujoco.iterations >= 1)) throw Error("MuJoCo solver iterations must be >= 1");
+  if (!(options_.physics.mujoco.iterations >= 1))
+    throw Error("MuJoCo solver iterations must be >= 1");
   const MujocoOptions& mj = options_.physics.mujoco;
   if (!(mj.tolerance >= 0 && mj.contact_time_s > 0 && mj.contact_damping_ratio > 0 &&
         mj.motor_stiffness > 0 && std::isfinite(mj.tolerance) && std::isfinite(mj.contact_time_s) &&

@@ -46,9 +46,9 @@ struct OdeOptions {
 
 /// MuJoCo's own knobs (engine "mujoco"): its solver and contact softness (docs/robot3d.md).
 struct MujocoOptions {
-  int iterations = 100;               ///< constraint solver iterations (Newton)
-  double tolerance = 1e-8;            ///< solver early-termination tolerance
-  double contact_time_s = 0.02;       ///< contact solref time constant (s), >= 2 physics steps
+  int iterations = 100;                ///< constraint solver iterations (Newton)
+  double tolerance = 1e-8;             ///< solver early-termination tolerance
+  double contact_time_s = 0.02;        ///< contact solref time constant (s), >= 2 physics steps
   double contact_damping_ratio = 1.0;  ///< contact solref damping ratio
   /// per motor: its velocity gain is this many times the joint's effective inertia per step
   /// (at 30 an unloaded joint's velocity error falls 31-fold in a step; a wheel carrying a
@@ -96,7 +96,7 @@ struct SimOptions {
   /// s: a robot's contact with an obstacle or robot it touched less than this long ago
   /// continues the collision event instead of starting one (State::collisions)
   double collision_gap_s = 0.5;
-  std::uint64_t seed = 1;          ///< the engine's generator, IR noise, message drops
+  std::uint64_t seed = 1;  ///< the engine's generator, IR noise, message drops
   Arena arena;
   MessageBusOptions messages;
 };

@@ -68,12 +68,15 @@ COMMANDS = {
         ("build/bin/evorof run experiments/caterpillar_cpg.toml --set environment.morphology='\"morphologies/snake.urdf\"'",
          RUN, SHORT_ORGANISM),
         ("build/bin/evorof replay-organism runs/cat3 --video runs/cat3/best.mp4", RUN, SHORT_VIDEO),
+        ("build/bin/evorof replay-organism runs/cat3 --engine mujoco", RUN),
         ("tools/plot_fitness runs/cat3 && tools/plot_hinges runs/cat3", RUN),
         ("build/bin/evorof sweep SWEEP.toml --out runs/sweep --jobs 2", SKIP,
          "SWEEP.toml stands for a sweep file (docs/comparisons.md; test evorof_cli_sweep)"),
         ("build/bin/robot3d check morphologies/hexapod.urdf", RUN),
         ("build/bin/robot3d run morphologies/caterpillar.urdf --controller sine --phase-lag 120 --csv runs/cat.csv", RUN),
         ("build/bin/robot3d bench morphologies/caterpillar.urdf", RUN, "--duration 1"),
+        ("build/bin/robot3d run morphologies/caterpillar.urdf --engine mujoco", RUN, "--duration 1"),
+        ("build/bin/robot3d export morphologies/caterpillar.urdf --mjcf runs/caterpillar.xml", RUN),
         ("tools/plot_trajectory runs/cat.csv --out runs/cat.png", RUN),
         ("build/bin/robot3d run morphologies/caterpillar.urdf --duration 20 --video runs/cat.mp4", AS,
          "build/bin/robot3d run morphologies/caterpillar.urdf --duration 2 --video runs/cat.mp4 "
@@ -152,6 +155,11 @@ COMMANDS = {
         ("build/bin/evorof run experiments/target_zone.toml --set environment.workers=2 "
          "--out runs/target_zone_w2", RUN, SHORT_TZ),
     ],
+    "docs/locomotion.md": [
+        ("build/bin/evorof run experiments/caterpillar_cpg.toml --seed 1 --out runs/cat-mujoco-1 "
+         "--set environment.simulation.engine='\"mujoco\"'", RUN, SHORT_ORGANISM),
+        ("build/bin/evorof replay-organism runs/cat-mujoco-1 --engine ode", RUN),
+    ],
     "docs/models.md": [
         ("tools/build_morphology --random 20 --modules 6 --seed 1 --out runs/random", RUN),
         ("tools/build_morphology --random 5 --modules 8 --seed 2 --types backbone", RUN),
@@ -170,6 +178,10 @@ COMMANDS = {
          SKIP, BENCHMARK),
         ("done", SKIP, BENCHMARK),
         ("cmake --build build --target render_benchmark", SKIP, "a build: CI builds everything"),
+        ("build/bin/robot3d bench morphologies/caterpillar.urdf --duration 100 --engine ode", AS,
+         "build/bin/robot3d bench morphologies/caterpillar.urdf --duration 1 --engine mujoco"),
+        ("tools/benchmark_scale --sizes 10,30,100 --engines ode,mujoco --duration 1", SKIP,
+         "a benchmark (the 100-module caterpillar is refused on MuJoCo: exit 2, as the text says)"),
         ("tools/benchmark_scale --out runs/scale", RUN, "--sizes 3,20 --duration 0.25"),
         ("cmake --build build --target robot3d_bare_ode_benchmark", SKIP, "a build: CI builds everything"),
         ("build/bin/robot3d_bare_ode_benchmark --repeat 3 --duration 5 morphologies/caterpillar.urdf "

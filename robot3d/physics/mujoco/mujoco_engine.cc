@@ -14,12 +14,11 @@
 #include "robot3d/physics/mujoco/mujoco_engine.h"
 
 #include <algorithm>
-#include <csetjmp>
 #include <cmath>
-#include <cstring>
-#include <cstdlib>
+#include <csetjmp>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <mutex>
 #include <numbers>
 
@@ -101,6 +100,24 @@ mjModel* LoadMjcf(const std::string& mjcf, std::string& error) {
   return call.model;
 }
 
+// MuJoCo's message, with what it means for a robot3d world where that is known
+std::string Explained(std::string error) {
+  // one line: MuJoCo's XML messages span several
+  for (char& c : error)
+    if (c == '\n' || c == '\r') c = ' ';
+  // MJCF nests a body in its parent: the XML reader (tinyxml2) stops at 100 levels
+  if (error.find("XML_ELEMENT_DEPTH_EXCEEDED") != std::string::npos)
+    return "a chain of bodies nested deeper than MuJoCo's XML reader takes (tinyxml2: elements 100 "
+           "deep, about 97 bodies): " +
+           error;
+  // its data are allocated at the largest size: memory grows with the constraint rows squared
+  if (error.find("could not create mjData") != std::string::npos)
+    return "the world is too large for MuJoCo 2.2.2's memory (it grows with the square of the "
+           "contact constraints; use fewer robots or the ode engine): " +
+           error;
+  return error;
+}
+
 // The models compiled lately, by their MJCF text: a world rebuilt on Reset, or the next
 // evaluation's world of the same robots, copies its model instead of compiling it again
 // (compiling is most of the cost of building a small world). Shared by every thread.
@@ -125,7 +142,9 @@ class ModelCache {
     }
     std::string error;
     mjModel* model = LoadMjcf(mjcf, error);
-    if (model == nullptr) throw Error("MuJoCo: " + error);
+    if (model == nullptr) {
+      throw Error("MuJoCo: " + Explained(error));
+    }
     if (entries_.size() == kEntries) {
       mj_deleteModel(entries_.back().model);
       entries_.pop_back();
@@ -156,6 +175,16 @@ struct ModelData {
   mjData* d;
 };
 
+struct MakeDataCall {
+  const mjModel* m;
+  mjData* d;
+};
+
+void MakeDataFn(void* p) {
+  auto* c = static_cast<MakeDataCall*>(p);
+  c->d = mj_makeData(c->m);
+}
+
 void ForwardFn(void* p) {
   auto* c = static_cast<ModelData*>(p);
   mj_forward(c->m, c->d);
@@ -169,14 +198,22 @@ void StepFn(void* p) {
 
 const char* WarningName(int w) {
   switch (w) {
-    case mjWARN_INERTIA: return "a (near) singular inertia matrix";
-    case mjWARN_CONTACTFULL: return "too many contacts";
-    case mjWARN_CNSTRFULL: return "too many constraints";
-    case mjWARN_BADQPOS: return "a bad number in a position";
-    case mjWARN_BADQVEL: return "a bad number in a velocity";
-    case mjWARN_BADQACC: return "a bad number in an acceleration";
-    case mjWARN_BADCTRL: return "a bad number in a control";
-    default: return "a warning";
+    case mjWARN_INERTIA:
+      return "a (near) singular inertia matrix";
+    case mjWARN_CONTACTFULL:
+      return "too many contacts";
+    case mjWARN_CNSTRFULL:
+      return "too many constraints";
+    case mjWARN_BADQPOS:
+      return "a bad number in a position";
+    case mjWARN_BADQVEL:
+      return "a bad number in a velocity";
+    case mjWARN_BADQACC:
+      return "a bad number in an acceleration";
+    case mjWARN_BADCTRL:
+      return "a bad number in a control";
+    default:
+      return "a warning";
   }
 }
 
@@ -251,8 +288,9 @@ void MujocoEngine::Compile(const MjcfWorld& world) {
   if (m_) mj_deleteModel(m_);
   d_ = nullptr;
   m_ = CompiledModel(WriteMjcf(world));
-  d_ = mj_makeData(m_);
-  if (d_ == nullptr) throw Error("MuJoCo: cannot allocate the world's data");
+  MakeDataCall make{m_, nullptr};
+  if (Guarded(&MakeDataFn, &make)) d_ = make.d;
+  if (d_ == nullptr) throw Error("MuJoCo: " + Explained("could not create mjData"));
   ModelData call{m_, d_};
   if (!Guarded(&ForwardFn, &call)) throw Error(std::string("MuJoCo: ") + tls_error);
 }
@@ -337,7 +375,8 @@ MujocoEngine::MujocoEngine(const std::vector<RobotPlacement>& robots, const SimO
     }
   }
   warnings_seen_.assign(mjNWARNING, 0);
-  for (int w = 0; w < mjNWARNING; ++w) warnings_seen_[static_cast<std::size_t>(w)] = d_->warning[w].number;
+  for (int w = 0; w < mjNWARNING; ++w)
+    warnings_seen_[static_cast<std::size_t>(w)] = d_->warning[w].number;
   contacts_.reserve(64);
 }
 
@@ -458,7 +497,8 @@ MjcfReport LoadMjcfReport(const std::string& mjcf) {
   MjcfReport report;
   mjModel* m = LoadMjcf(mjcf, report.error);
   if (m == nullptr) return report;
-  mjData* d = mj_makeData(m);
+  MakeDataCall make{m, nullptr};
+  mjData* d = Guarded(&MakeDataFn, &make) ? make.d : nullptr;
   ModelData call{m, d};
   if (d == nullptr || !Guarded(&ForwardFn, &call)) {
     report.error = d == nullptr ? "MuJoCo: cannot allocate the world's data" : tls_error;

@@ -22,12 +22,12 @@ std::unique_ptr<PhysicsEngine> MakeMujocoEngine(const std::vector<RobotPlacement
 struct MjcfReport {
   std::string error;
   std::vector<std::string> bodies;
-  std::vector<double> masses;                   ///< kg, per body
-  std::vector<Eigen::Vector3d> inertias;        ///< kg m^2, principal moments ascending, per body
-  std::vector<Eigen::Vector3d> positions;       ///< m, world, per body frame
+  std::vector<double> masses;              ///< kg, per body
+  std::vector<Eigen::Vector3d> inertias;   ///< kg m^2, principal moments ascending, per body
+  std::vector<Eigen::Vector3d> positions;  ///< m, world, per body frame
   std::vector<std::string> joints;
-  std::vector<Eigen::Vector3d> joint_axes;      ///< world, per joint
-  std::vector<Eigen::Vector3d> joint_anchors;   ///< m, world, per joint
+  std::vector<Eigen::Vector3d> joint_axes;     ///< world, per joint
+  std::vector<Eigen::Vector3d> joint_anchors;  ///< m, world, per joint
   int actuators = 0;
 };
 

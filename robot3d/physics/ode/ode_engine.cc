@@ -363,8 +363,8 @@ ContactSide OdeEngine::SideOf(dGeomID g) const {
 }
 
 void OdeEngine::AddContacts(dGeomID a, dGeomID b, double friction) {
-  const int n = dCollide(a, b, static_cast<int>(contact_buffer_.size()),
-                         &contact_buffer_[0].geom, sizeof(dContact));
+  const int n = dCollide(a, b, static_cast<int>(contact_buffer_.size()), &contact_buffer_[0].geom,
+                         sizeof(dContact));
   if (n == 0) return;
   const dBodyID ba = dGeomGetBody(a), bb = dGeomGetBody(b);
   for (int i = 0; i < n; ++i) {

@@ -12,8 +12,8 @@
 #include <utility>
 #include <vector>
 
-#include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
+#include <Eigen/Eigenvalues>
 
 #include "robot3d/actuation/servo.h"
 #include "robot3d/actuation/wheels.h"
@@ -61,7 +61,7 @@ TEST_P(Engines, PendulumPeriodMatchesAnalytic) {
     if (previous < 0 && now >= 0) crossings.push_back(state.time() - dt * now / (now - previous));
     previous = now;
   }
-  ASSERT_GE(crossings.size(), 5u);
+  ASSERT_GE(crossings.size(), 5u) << state.divergence();
   const double period = (crossings.back() - crossings.front()) / (crossings.size() - 1);
   const double inertia = length * length + 1e-3;
   const double analytic =
@@ -200,8 +200,8 @@ TEST_P(Engines, TouchCollisionsAndRaysAboveTheEngine) {
   // collision; pushed into the wall by tilted gravity it collides once
   const Model model = Compile(LoadUrdfString(BoxUrdf(1.0, 0.1), "box.urdf"));
   SimOptions options = Options();
-  options.arena.boxes.push_back(ArenaBox{"wall", Eigen::Vector3d(0.5, 0, 0.25),
-                                         Eigen::Vector3d(0.1, 2, 0.5), 0.0, 1});
+  options.arena.boxes.push_back(
+      ArenaBox{"wall", Eigen::Vector3d(0.5, 0, 0.25), Eigen::Vector3d(0.1, 2, 0.5), 0.0, 1});
   options.gravity = Eigen::Vector3d(3.0, 0, -kG);
   options.arena.ground_friction = 0.1;
   State state(model, options);
@@ -322,9 +322,9 @@ TEST(EngineChoice, AnUnknownEngineNamesTheEnginesOfTheBuild) {
 // the MJCF of a morphology, loaded by MuJoCo's own compiler: the same bodies (masses, principal
 // inertias, frames), joints (anchors and axes) and one motor per joint as the compiled Model
 TEST(MjcfExport, MujocoLoadsTheModelsBodiesAndJoints) {
-  for (const char* file : {"morphologies/caterpillar.urdf", "morphologies/hexapod.urdf",
-                           "models/scout.urdf", "models/activewheel.urdf",
-                           "tests/robot3d/data/chain7.urdf"}) {
+  for (const char* file :
+       {"morphologies/caterpillar.urdf", "morphologies/hexapod.urdf", "models/scout.urdf",
+        "models/activewheel.urdf", "tests/robot3d/data/chain7.urdf"}) {
     const Model model = LoadModel(file);
     MjcfWorld world;
     const RobotPlacement placement = RobotPlacement::OnGround(model, 0.3, -0.2, 0.7);
