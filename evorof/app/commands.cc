@@ -90,6 +90,8 @@ int RunCommand(const RunOptions& options) {
   if (ranks == 1) CatchInterrupts();
   const std::string file = resume ? options.resume + "/config.toml" : options.experiment;
   nlohmann::json checkpoint;
+  // rank 0 makes (or, resumed, opens) the run directory and holds its lock: one writer
+  std::optional<RunDirectory> directory;
   if (resume) {
     if (!std::filesystem::is_directory(options.resume))
       throw Error(SourceLocation{options.resume, 0, ""}, "no such run directory");
@@ -109,6 +111,8 @@ int RunCommand(const RunOptions& options) {
     std::string text, error;
     if (rank == 0) {
       try {
+        // locked before the checkpoint is read: a run still writing it is refused
+        directory.emplace(RunDirectory::Existing(options.resume));
         checkpoint = RunDirectory::ReadCheckpoint(options.resume);
         text = checkpoint.dump();
       } catch (const Error& e) {
@@ -166,16 +170,13 @@ int RunCommand(const RunOptions& options) {
     if (!options.quiet) WriteStderr(std::string("evorof: run directory ").append(out).append("\n"));
   }
   out = distributed::Broadcast(out);
-  // rank 0 makes the directory; an error there is every rank's
-  std::optional<RunDirectory> directory;
-  {
+  // rank 0 makes the directory of a new run; an error there is every rank's
+  if (!resume) {
     std::string error;
     if (rank == 0) {
       try {
-        directory.emplace(resume ? RunDirectory::Existing(out)
-                                 : RunDirectory(out, options.force ? ExistingRun::kReplace
-                                                                   : ExistingRun::kRefuse));
-        if (!resume) directory->WriteConfig(experiment.resolved);
+        directory.emplace(out, options.force ? ExistingRun::kReplace : ExistingRun::kRefuse);
+        directory->WriteConfig(experiment.resolved);
       } catch (const Error& e) {
         error = e.what();
       }

@@ -1,11 +1,19 @@
 #include "evorof/common/files.h"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <algorithm>
 #include <cerrno>
+#include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 namespace evorof {
 namespace {
@@ -18,7 +26,99 @@ int WriteAll(std::FILE* out, const std::string& text) {
   return 0;
 }
 
+// the lock files this process holds, closed by ReleaseInheritedLocks in a forked child
+std::vector<int>& HeldLocks() {
+  static std::vector<int> held;
+  return held;
+}
+
+// the pid written in the lock file `fd`, -1 when there is none yet
+long PidIn(int fd) {
+  char text[32] = {};
+  const ssize_t n = pread(fd, text, sizeof text - 1, 0);
+  if (n <= 0) return -1;
+  char* end = nullptr;
+  const long pid = std::strtol(text, &end, 10);
+  return end != text && pid > 0 ? pid : -1;
+}
+
 }  // namespace
+
+DirectoryLock::DirectoryLock(const std::string& directory) {
+  const std::string file = directory + "/" + kFileName;
+  fd_ = open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw WriteError(file, errno);
+  // a moment's patience: Holder() of another process looks with a shared lock for an instant
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::milliseconds(200);
+  while (flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    const int failure = errno;
+    if ((failure == EWOULDBLOCK || failure == EINTR) &&
+        std::chrono::steady_clock::now() < give_up) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      continue;
+    }
+    const long pid = PidIn(fd_);
+    close(fd_);
+    fd_ = -1;
+    if (failure != EWOULDBLOCK)
+      throw Error(SourceLocation{directory, 0, ""},
+                  std::string("cannot lock ") + kFileName + ": " + std::strerror(failure));
+    throw Error(SourceLocation{directory, 0, ""},
+                "is being written by another process (pid " +
+                    (pid > 0 ? std::to_string(pid) : std::string("unknown")) +
+                    "): one writer at a time; wait for it to end or stop it");
+  }
+  const std::string pid = std::to_string(static_cast<long>(getpid())) + "\n";
+  if (ftruncate(fd_, 0) != 0 ||
+      pwrite(fd_, pid.data(), pid.size(), 0) != static_cast<ssize_t>(pid.size())) {
+    const int failure = errno != 0 ? errno : EIO;
+    close(fd_);
+    fd_ = -1;
+    throw WriteError(file, failure);
+  }
+  HeldLocks().push_back(fd_);
+}
+
+DirectoryLock::DirectoryLock(DirectoryLock&& other) noexcept : fd_(other.fd_) { other.fd_ = -1; }
+
+DirectoryLock& DirectoryLock::operator=(DirectoryLock&& other) noexcept {
+  if (this != &other) {
+    this->~DirectoryLock();
+    fd_ = other.fd_;
+    other.fd_ = -1;
+  }
+  return *this;
+}
+
+DirectoryLock::~DirectoryLock() {
+  if (fd_ < 0) return;
+  std::vector<int>& held = HeldLocks();
+  const auto it = std::find(held.begin(), held.end(), fd_);
+  // not there: a forked child released its copy already (the number may be reused)
+  if (it != held.end()) {
+    held.erase(it);
+    close(fd_);  // the kernel drops the lock with the last descriptor
+  }
+  fd_ = -1;
+}
+
+long DirectoryLock::Holder(const std::string& directory) {
+  const std::string file = directory + "/" + kFileName;
+  const int fd = open(file.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return 0;
+  long holder = 0;
+  if (flock(fd, LOCK_SH | LOCK_NB) == 0)
+    flock(fd, LOCK_UN);
+  else
+    holder = PidIn(fd);
+  close(fd);
+  return holder;
+}
+
+void DirectoryLock::ReleaseInheritedLocks() {
+  for (const int fd : HeldLocks()) close(fd);
+  HeldLocks().clear();
+}
 
 Error WriteError(const std::string& file, int error_number) {
   return Error("cannot write " + file + ": " + std::strerror(error_number));

@@ -32,6 +32,36 @@ std::string ReadFile(const std::string& path);
 void CheckNotAnInput(const std::string& output, const std::string& flag,
                      const std::vector<std::string>& inputs);
 
+/// One writer per directory: an advisory lock (flock) on DIRECTORY/lock, which holds the
+/// holder's pid, taken for the object's life and released by the kernel when the process
+/// ends however it ends (kill -9 too). Children started with exec do not inherit it; forked
+/// children that do not exec drop their copy with ReleaseInheritedLocks.
+class DirectoryLock {
+ public:
+  /// Takes the lock of the existing directory `directory`. Throws evorof::Error naming the
+  /// directory and the holder's pid when another process holds it ("is being written by
+  /// another process (pid N)"), or when the lock file cannot be made.
+  explicit DirectoryLock(const std::string& directory);
+  DirectoryLock(DirectoryLock&& other) noexcept;
+  DirectoryLock& operator=(DirectoryLock&& other) noexcept;
+  DirectoryLock(const DirectoryLock&) = delete;
+  DirectoryLock& operator=(const DirectoryLock&) = delete;
+  ~DirectoryLock();
+
+  /// The pid of the process holding the lock of `directory`, 0 when none does (-1 when one
+  /// does whose pid is not written yet).
+  static long Holder(const std::string& directory);
+  /// In a forked child that goes on without exec (a worker): closes its copies of this
+  /// process's locks, so that only the parent holds them.
+  static void ReleaseInheritedLocks();
+
+  /// The lock file's name inside the directory.
+  static constexpr const char* kFileName = "lock";
+
+ private:
+  int fd_ = -1;
+};
+
 /// Writes `text` to stdout and flushes it. Throws WriteError naming "stdout".
 void WriteStdout(const std::string& text);
 

@@ -30,6 +30,20 @@ void CheckStream(const std::ofstream& out, const std::string& file) {
   if (!out) throw WriteError(file, errno != 0 ? errno : EIO);
 }
 
+// `path`, made if missing; throws evorof::Error when it cannot be
+const std::string& MadeDirectory(const std::string& path) {
+  std::error_code ec;
+  fs::create_directories(path, ec);
+  if (ec) throw Error(SourceLocation{path, 0, ""}, "cannot create run directory: " + ec.message());
+  return path;
+}
+
+// `path`, an existing directory; throws evorof::Error when it is not one
+const std::string& ExistingDirectory(const std::string& path) {
+  if (!fs::is_directory(path)) throw Error(SourceLocation{path, 0, ""}, "no such run directory");
+  return path;
+}
+
 }  // namespace
 
 std::string RunDirectory::UnusedPath(const std::string& base) {
@@ -38,7 +52,8 @@ std::string RunDirectory::UnusedPath(const std::string& base) {
   return path;
 }
 
-RunDirectory::RunDirectory(std::string path, ExistingRun existing) : path_(std::move(path)) {
+RunDirectory::RunDirectory(std::string path, ExistingRun existing)
+    : path_(std::move(path)), lock_(MadeDirectory(path_)) {
   std::error_code ec;
   if (HoldsRun(path_)) {
     if (existing == ExistingRun::kRefuse)
@@ -63,10 +78,8 @@ RunDirectory::RunDirectory(std::string path, ExistingRun existing) : path_(std::
   BeginEvaluations({});
 }
 
-RunDirectory::RunDirectory(std::string path, ExistingTag) : path_(std::move(path)) {
-  if (!std::filesystem::is_directory(path_))
-    throw Error(SourceLocation{path_, 0, ""}, "no such run directory");
-}
+RunDirectory::RunDirectory(std::string path, ExistingTag)
+    : path_(std::move(path)), lock_(ExistingDirectory(path_)) {}
 
 RunDirectory RunDirectory::Existing(std::string path) {
   return RunDirectory(std::move(path), ExistingTag{});

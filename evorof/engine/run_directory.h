@@ -10,6 +10,8 @@
 #include <toml++/toml.h>
 #include <nlohmann/json.hpp>
 
+#include "evorof/common/files.h"
+
 namespace evorof {
 
 struct Metric;  // evorof/wrapper/environment.h
@@ -36,11 +38,14 @@ enum class ExistingRun {
 
 class RunDirectory {
  public:
-  /// Creates `path` and path/best and opens fitness.csv. Throws evorof::Error when it
-  /// cannot, or when `path` holds a run and `existing` is kRefuse.
+  /// Creates `path`, takes its lock (DirectoryLock: one writer per run directory, held while
+  /// this object lives), makes path/best and opens fitness.csv. Throws evorof::Error when it
+  /// cannot, when another process writes `path`, or when `path` holds a run and `existing` is
+  /// kRefuse.
   explicit RunDirectory(std::string path, ExistingRun existing = ExistingRun::kRefuse);
-  /// Opens the existing run directory `path` to continue it: nothing is
-  /// replaced until ResumeEvaluations. Throws evorof::Error when it is not one.
+  /// Opens the existing run directory `path` to continue it and takes its lock: nothing is
+  /// replaced until ResumeEvaluations. Throws evorof::Error when it is not one or when another
+  /// process writes it.
   static RunDirectory Existing(std::string path);
   /// `base` when it holds no run, else the first of base-2, base-3, ... that holds none:
   /// default run directories that never collide.
@@ -95,6 +100,7 @@ class RunDirectory {
   RunDirectory(std::string path, ExistingTag);
 
   std::string path_;
+  DirectoryLock lock_;
   std::ofstream fitness_;
   std::ofstream generations_;
   std::vector<std::string> metric_names_;

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "evorof/common/error.h"
+#include "evorof/common/files.h"
 #include "evorof/common/interrupt.h"
 
 namespace evorof {
@@ -122,6 +123,8 @@ ParallelPlainWrapper::ParallelPlainWrapper(std::unique_ptr<Environment> environm
     if (pid == 0) {
       // a Ctrl-C reaches the whole process group: the worker finishes its episode silently
       SilenceInterruptMessage();
+      // the run directory's lock stays the parent's alone (a killed run frees it at once)
+      DirectoryLock::ReleaseInheritedLocks();
       close(to_child[1]);
       close(from_child[0]);
       // the pipes of the workers forked before belong to the parent

@@ -3,7 +3,7 @@
 #include <fcntl.h>
 #include <glob.h>
 #include <signal.h>
-#include <spawn.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -139,6 +139,13 @@ RunResult ReadResult(const std::string& directory) {
   return r;
 }
 
+// what the run in `directory` gave, when no process writes it any more: a run that another
+// process (an orphan of an earlier sweep, a run started by hand) still writes is not finished
+RunResult ReadFinished(const std::string& directory) {
+  if (DirectoryLock::Holder(directory) != 0) return RunResult{};
+  return ReadResult(directory);
+}
+
 // the descriptor columns of results.csv (robot3d's, docs/robot3d.md); none when it does not load
 std::vector<std::pair<std::string, double>> DescribeMorphology(const std::string& path) {
   try {
@@ -148,22 +155,36 @@ std::vector<std::pair<std::string, double>> DescribeMorphology(const std::string
   }
 }
 
-// a child process (by default this executable, `evorof`) with stdout to /dev/null
+// a child process (by default this executable, `evorof`) with stdout to /dev/null, in its own
+// process group (a signal reaches it once, from the sweep: Forward) and ended with the sweep
+// however the sweep ends (kill -9 too: PR_SET_PDEATHSIG), so that no run of it writes on
+// unseen after it
 pid_t Spawn(const std::vector<std::string>& arguments, const std::string& stderr_path,
             const std::string& program = "/proc/self/exe") {
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, stderr_path.c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
   std::vector<char*> argv;
   for (const std::string& a : arguments) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
-  pid_t pid = -1;
-  const int rc = posix_spawn(&pid, program.c_str(), &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (rc != 0) throw Error(SourceLocation{"sweep", 0, ""}, "cannot start " + program);
+  std::fflush(nullptr);
+  const pid_t parent = getpid();
+  const pid_t pid = fork();
+  if (pid < 0) throw Error(SourceLocation{"sweep", 0, ""}, "cannot start " + program);
+  if (pid == 0) {
+    // the child: only async-signal-safe calls until exec
+    setpgid(0, 0);
+    prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (getppid() != parent) _exit(127);
+    const int in = open("/dev/null", O_RDONLY);
+    const int out = open("/dev/null", O_WRONLY);
+    const int err = open(stderr_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (in < 0 || out < 0 || err < 0) _exit(127);
+    dup2(in, STDIN_FILENO);
+    dup2(out, STDOUT_FILENO);
+    dup2(err, STDERR_FILENO);
+    execve(program.c_str(), argv.data(), environ);
+    _exit(127);
+  }
+  setpgid(pid, pid);          // also here: whichever of the two runs first
+  AddChildProcessGroup(pid);  // a second Ctrl-C ends it at once with the sweep
   return pid;
 }
 
@@ -175,6 +196,7 @@ bool RunToEnd(const std::vector<std::string>& arguments, const std::string& stde
   while (waitpid(pid, &status, 0) < 0) {
     if (errno != EINTR) return false;
   }
+  RemoveChildProcessGroup(pid);
   std::error_code ec;
   if (fs::file_size(stderr_path, ec) == 0) fs::remove(stderr_path, ec);
   return WIFEXITED(status) && WEXITSTATUS(status) == 0;
@@ -455,11 +477,14 @@ int SweepCommand(const SweepOptions& options) {
   std::map<std::string, std::vector<std::pair<std::string, double>>> descriptors;
   std::vector<std::string> descriptor_names;
   std::string setup_error;
+  std::optional<DirectoryLock> lock;  // rank 0's, for the sweep's life
   if (rank == 0) {
     try {
       // the same directory holds the same sweep only
       fs::create_directories(fs::path(options.out) / "runs", ec);
       if (ec) throw Error(SourceLocation{options.out, 0, ""}, "cannot create: " + ec.message());
+      // one sweep at a time in it
+      lock.emplace(options.out);
       nlohmann::json identity;
       identity["format"] = "evorof-sweep 1";
       identity["experiment"] = plan.experiment;
@@ -491,7 +516,7 @@ int SweepCommand(const SweepOptions& options) {
 
       // what is done already, what continues from a checkpoint, what starts
       for (std::size_t k = 0; k < plan.runs.size(); ++k) {
-        if (ReadResult(plan.runs[k].directory).finished)
+        if (ReadFinished(plan.runs[k].directory).finished)
           ++skipped;
         else
           queue.push_back(k);
@@ -556,6 +581,7 @@ int SweepCommand(const SweepOptions& options) {
                  finished, total, skipped, failed, running.size(), eta.c_str());
   };
   bool report_progress = true;
+  bool forwarded = false;  // the interrupt was passed on to the runs
   while (next < queue.size() || !running.empty()) {
     while (bad_input.empty() && !Interrupted() && next < queue.size() &&
            static_cast<int>(running.size()) < options.jobs) {
@@ -577,8 +603,20 @@ int SweepCommand(const SweepOptions& options) {
     report_progress = false;
     if (running.empty()) break;
     int status = 0;
-    const pid_t pid = waitpid(-1, &status, 0);
+    const pid_t pid = waitpid(-1, &status, WNOHANG);
+    if (pid < 0 && errno == EINTR) continue;
     if (pid < 0) break;
+    if (pid == 0) {
+      // Ctrl-C or SIGTERM reached the sweep: once to each run (each its own process group),
+      // which stops at the end of its generation
+      if (Interrupted() && !forwarded) {
+        for (const auto& [child, k] : running) kill(-child, InterruptSignal());
+        forwarded = true;
+      }
+      usleep(20000);
+      continue;
+    }
+    RemoveChildProcessGroup(pid);
     const auto it = running.find(pid);
     if (it == running.end()) continue;
     const SweepRun& run = plan.runs[it->second];
@@ -598,7 +636,10 @@ int SweepCommand(const SweepOptions& options) {
       if (message.rfind("evorof: ", 0) == 0) message = message.substr(8);
       if (code == 2) {
         // bad input: the sweep stops with this message (the other runs would fail alike)
-        if (bad_input.empty()) bad_input = run.directory + ": " + message;
+        // (its directory named once, when the message names it already)
+        if (bad_input.empty())
+          bad_input = message.rfind(run.directory + ": ", 0) == 0 ? message
+                                                                  : run.directory + ": " + message;
       } else {
         Logger("sweep")->warn("{}: exit code {}: {}", run.directory, code, message);
       }
@@ -646,7 +687,7 @@ int SweepCommand(const SweepOptions& options) {
   std::size_t finished = 0;
   std::vector<RunResult> run_results;  // per run, read once
   for (const SweepRun& run : plan.runs) {
-    run_results.push_back(ReadResult(run.directory));
+    run_results.push_back(ReadFinished(run.directory));
     const RunResult& r = run_results.back();
     finished += r.finished ? 1 : 0;
     results << Cell(run.morphology) << ',' << Cell(run.treatment) << ',' << run.seed;

@@ -29,3 +29,10 @@ add_test(NAME evorof_cli_mpi COMMAND ${PROJECT_SOURCE_DIR}/tests/evorof/app/cli_
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(evorof_cli_mpi PROPERTIES LABELS "integration;mpi" TIMEOUT 180
                                                SKIP_RETURN_CODE 77)
+
+# one writer per run directory and per sweep directory: a second writer refused, naming the
+# holder's pid; the lock freed by kill -9; a killed sweep's runs die with it
+add_test(NAME evorof_cli_one_writer
+         COMMAND ${PROJECT_SOURCE_DIR}/tests/evorof/app/cli_one_writer_test.sh ${PROJECT_BINARY_DIR}/bin
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(evorof_cli_one_writer PROPERTIES LABELS integration TIMEOUT 120)

@@ -1,5 +1,6 @@
 #include "evorof/common/files.h"
 
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -92,6 +93,61 @@ TEST(FilesTest, CheckStdoutReportsAFailedPrintf) {
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 0);
   EXPECT_NO_THROW(CheckStdout());
+}
+
+// one writer per directory: a second lock is refused naming the holder's pid, the lock goes
+// with its holder (a process that ends, kill -9 too) and a forked worker does not keep it
+TEST(FilesTest, ADirectoryHasOneWriterAtATime) {
+  const test_support::ScratchDir scratch("evorof_lock_test");
+  const std::string dir = scratch.path();
+  EXPECT_EQ(DirectoryLock::Holder(dir), 0);
+  pid_t worker = -1;
+  {
+    DirectoryLock lock(dir);
+    EXPECT_EQ(DirectoryLock::Holder(dir), getpid());
+    EXPECT_EQ(ErrorOf<Error>([&] { DirectoryLock second(dir); }),
+              dir + ": is being written by another process (pid " + std::to_string(getpid()) +
+                  "): one writer at a time; wait for it to end or stop it");
+    // a worker forked without exec drops its copy: the lock goes with the parent's
+    int released[2];
+    ASSERT_EQ(pipe(released), 0);
+    worker = fork();
+    ASSERT_GE(worker, 0);
+    if (worker == 0) {
+      DirectoryLock::ReleaseInheritedLocks();
+      (void)!write(released[1], "r", 1);
+      sleep(30);
+      _exit(0);
+    }
+    char byte = 0;
+    ASSERT_EQ(read(released[0], &byte, 1), 1);
+    close(released[0]);
+    close(released[1]);
+    const DirectoryLock moved(std::move(lock));  // moved, still held
+    EXPECT_EQ(DirectoryLock::Holder(dir), getpid());
+  }
+  EXPECT_EQ(DirectoryLock::Holder(dir), 0);  // the worker still lives
+  kill(worker, SIGKILL);
+  waitpid(worker, nullptr, 0);
+  // a holder killed with SIGKILL: the kernel frees its lock
+  const pid_t holder = fork();
+  ASSERT_GE(holder, 0);
+  if (holder == 0) {
+    const DirectoryLock lock(dir);
+    sleep(30);
+    _exit(0);
+  }
+  for (int k = 0; k < 500 && DirectoryLock::Holder(dir) != holder; ++k) usleep(10000);
+  EXPECT_EQ(DirectoryLock::Holder(dir), holder);
+  EXPECT_THAT(ErrorOf<Error>([&] { DirectoryLock second(dir); }),
+              HasSubstr("(pid " + std::to_string(holder) + ")"));
+  kill(holder, SIGKILL);
+  waitpid(holder, nullptr, 0);
+  EXPECT_EQ(DirectoryLock::Holder(dir), 0);
+  EXPECT_EQ(ErrorOf<Error>([&] { DirectoryLock again(dir); }), "");
+  // a directory that cannot hold the lock file
+  EXPECT_THAT(ErrorOf<Error>([&] { DirectoryLock none(dir + "/missing"); }),
+              HasSubstr("cannot write " + dir + "/missing/lock: No such file or directory"));
 }
 
 }  // namespace
