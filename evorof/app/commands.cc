@@ -322,6 +322,7 @@ int ReplayCommand(const ReplayOptions& options) {
   std::unique_ptr<Evolvable> controller = ControllerFactory::Instance().Load(text, options.genome);
   const ControllerShape shape = controller->shape();
   const auto rows = ReadNumberCsv(options.inputs, shape.inputs);
+  CheckNotAnInput(options.out, "--out", {options.genome, options.inputs});
 
   // 0 is "not given" (an untimed controller needs none); anything else a real tick
   if (options.dt_s != 0 &&

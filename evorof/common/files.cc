@@ -161,17 +161,52 @@ std::string ReadFile(const std::string& path) {
   return text.str();
 }
 
+namespace {
+
+// `a` and `b` name one file: by link when both exist, else by their resolved paths
+bool SameFile(const std::string& a, const std::string& b) {
+  std::error_code ec;
+  if (std::filesystem::equivalent(a, b, ec)) return true;
+  // absolute, through links (one whose target does not exist yet too), then normalized
+  auto resolved = [&ec](const std::string& path) {
+    std::filesystem::path p = std::filesystem::absolute(path, ec);
+    for (int k = 0; k < 40 && std::filesystem::is_symlink(p, ec); ++k) {
+      const std::filesystem::path target = std::filesystem::read_symlink(p, ec);
+      p = target.is_absolute() ? target : p.parent_path() / target;
+    }
+    return std::filesystem::weakly_canonical(p, ec);
+  };
+  const std::filesystem::path resolved_a = resolved(a);
+  if (ec) return false;
+  const std::filesystem::path resolved_b = resolved(b);
+  return !ec && resolved_a == resolved_b;
+}
+
+}  // namespace
+
+void CheckNotAnInput(const std::vector<OutputFile>& outputs,
+                     const std::vector<std::string>& inputs) {
+  for (std::size_t k = 0; k < outputs.size(); ++k) {
+    const OutputFile& output = outputs[k];
+    if (output.path.empty()) continue;
+    const SourceLocation where{"command line", 0, output.flag};
+    for (const std::string& input : inputs) {
+      std::error_code ec;
+      if (input.empty() || !std::filesystem::equivalent(output.path, input, ec)) continue;
+      throw Error(where,
+                  "'" + output.path + "' is the input file " + input + ": it would be overwritten");
+    }
+    for (std::size_t e = 0; e < k; ++e) {
+      if (outputs[e].path.empty() || !SameFile(outputs[e].path, output.path)) continue;
+      throw Error(where, "'" + output.path + "' is also the file of " + outputs[e].flag +
+                             ": one output would replace the other");
+    }
+  }
+}
+
 void CheckNotAnInput(const std::string& output, const std::string& flag,
                      const std::vector<std::string>& inputs) {
-  if (output.empty()) return;
-  for (const std::string& input : inputs) {
-    std::error_code ec;
-    if (input.empty() || !std::filesystem::equivalent(output, input, ec)) continue;
-    std::string message = "'";
-    message.append(output).append("' is the input file ").append(input);
-    message.append(": it would be overwritten");
-    throw Error(SourceLocation{"command line", 0, flag}, message);
-  }
+  CheckNotAnInput({OutputFile{flag, output}}, inputs);
 }
 
 void WriteFile(const std::string& path, const std::string& text) {

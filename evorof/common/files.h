@@ -26,9 +26,20 @@ void WriteFile(const std::string& path, const std::string& text);
 /// open: reason", "cannot read").
 std::string ReadFile(const std::string& path);
 
-/// Throws evorof::Error naming `flag` on the command line when the output file `output`
-/// (empty: none) is one of `inputs`, by path or by link: a result never overwrites what it
-/// is made from.
+/// An output file of a command and the flag that names it (an empty path: not asked for).
+struct OutputFile {
+  std::string flag;
+  std::string path;
+};
+
+/// Throws evorof::Error naming the output's flag on the command line when an output file is
+/// one of `inputs` (by path, symbolic link or hard link: a result never overwrites what it is
+/// made from), or the same file as an earlier output (also when it does not exist yet: one
+/// would replace the other). Empty paths are skipped.
+void CheckNotAnInput(const std::vector<OutputFile>& outputs,
+                     const std::vector<std::string>& inputs);
+
+/// The same for one output.
 void CheckNotAnInput(const std::string& output, const std::string& flag,
                      const std::vector<std::string>& inputs);
 

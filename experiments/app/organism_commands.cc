@@ -58,6 +58,8 @@ int ReplayOrganismCommand(const ReplayOrganismOptions& options) {
   if (!(options.duration_s >= 0) || !std::isfinite(options.duration_s))
     throw Error(SourceLocation{"--duration", 0, ""}, "must be a finite time >= 0");
   const locomotion::OrganismSettings settings = locomotion::ReadOrganismFile(organism, path);
+  CheckNotAnInput(robot3d::app::OutputFiles(options.recording, {{"--csv", options.csv}}),
+                  {path, run_dir + "/summary.json", settings.world.morphology});
   long ticks = 0;
   if (options.duration_s > 0) {
     const double tick = settings.world.physics_dt_s * settings.world.steps_per_tick;

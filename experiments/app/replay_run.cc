@@ -61,6 +61,9 @@ int ReplayRunCommand(const ReplayRunOptions& o) {
   if (env == nullptr)
     throw Error(SourceLocation{config_path, 0, "environment.type"},
                 "replay-run replays robot runs (collision_avoidance, coordinated_pair, organism)");
+  // what the replay reads: no output may overwrite it (below)
+  std::vector<std::string> inputs = {config_path, (fs::path(o.run_dir) / "summary.json").string(),
+                                     o.arena};
   // the best controller of every island: one per robot
   std::vector<std::unique_ptr<Evolvable>> best;
   std::vector<Evolvable*> controllers;
@@ -69,7 +72,14 @@ int ReplayRunCommand(const ReplayRunOptions& o) {
         (fs::path(o.run_dir) / "best" / ("island-" + std::to_string(k) + ".genome")).string();
     best.push_back(ControllerFactory::Instance().Load(ReadFile(genome_path), genome_path));
     controllers.push_back(best.back().get());
+    inputs.push_back(genome_path);
   }
+
+  // and the files its configuration names (robots, arena)
+  if (const toml::table* environment = config["environment"].as_table())
+    for (auto&& [key, value] : *environment)
+      if (const auto* text = value.as_string()) inputs.push_back(text->get());
+  CheckNotAnInput(robot3d::app::OutputFiles(o.recording, {{"--csv", o.csv}}), inputs);
 
   wheeled::ReplayRequest request = env->DefaultReplay();
   request.arena = o.arena;

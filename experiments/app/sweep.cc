@@ -467,6 +467,14 @@ int SweepCommand(const SweepOptions& options) {
                 std::string(e.description()));
   }
   const SweepPlan plan = ReadSweep(table, options.sweep, options.out);
+  // the sweep's own files never overwrite what it reads
+  std::vector<std::string> inputs = {options.sweep, plan.experiment};
+  for (const SweepRun& run : plan.runs) inputs.push_back(run.morphology_path);
+  std::vector<OutputFile> outputs;
+  for (const char* name :
+       {"sweep.json", "results.csv", "stats.csv", "stats_treatments.csv", "report.md"})
+    outputs.push_back({"--out", (fs::path(options.out) / name).string()});
+  CheckNotAnInput(outputs, inputs);
 
   // under mpirun (docs/distributed.md) rank 0 checks the directory and decides what is to run;
   // each rank runs its share (every ranks-th run of the queue); rank 0 writes the results

@@ -20,6 +20,7 @@
 #include "evorof/common/interrupt.h"
 #include "robot3d/actuation/servo.h"
 #include "robot3d/actuation/wheels.h"
+#include "robot3d/app/recording_flags.h"
 #include "robot3d/common/error.h"
 #include "robot3d/model/descriptors.h"
 #include "robot3d/model/model.h"
@@ -201,9 +202,8 @@ int Run(const RunSettings& s, bool bench) {
   for (const std::string& text : s.wheel_speeds) speeds.push_back(ParseWheelSpeed(text));
   std::vector<std::string> inputs = s.morphologies;
   inputs.push_back(s.arena);
-  evorof::CheckNotAnInput(s.csv, "--csv", inputs);
-  evorof::CheckNotAnInput(s.recording.video, "--video", inputs);
-  evorof::CheckNotAnInput(s.recording.filmstrip, "--filmstrip", inputs);
+  // no output overwrites an input, nor another output (--video X.mp4 --csv X.mp4)
+  evorof::CheckNotAnInput(app::OutputFiles(s.recording, {{"--csv", s.csv}}), inputs);
   // rendering outputs are checked (ffmpeg, paths, sizes) before anything is loaded or simulated
   render::StateRecorder recorder(render::ResolveRecordingFlags(s.recording), s.dt, s.duration);
   const LoadOptions load = PackageOptions(s.packages, s.strict);

@@ -3,8 +3,11 @@
 // evorof replay-organism and evorof replay-run (docs/rendering.md, "Command line").
 // Header-only: each executable links CLI11 itself.
 
+#include <vector>
+
 #include <CLI/CLI.hpp>
 
+#include "evorof/common/files.h"
 #include "robot3d/render/state_scene.h"
 
 namespace robot3d::app {
@@ -35,6 +38,14 @@ inline void AddRecordingFlags(CLI::App& command, render::RecordingFlags& r) {
 /// True when any output is asked for (video, frame sequence, snapshots, filmstrip).
 inline bool AnyRecording(const render::RecordingFlags& r) {
   return !r.video.empty() || !r.frames.empty() || !r.snapshot.empty() || !r.filmstrip.empty();
+}
+
+/// The output files of the flags (--video, --filmstrip) with the command's own (`more`, e.g.
+/// --csv), for evorof::CheckNotAnInput: none may be an input or another of them.
+inline std::vector<evorof::OutputFile> OutputFiles(const render::RecordingFlags& r,
+                                                   std::vector<evorof::OutputFile> more) {
+  more.insert(more.begin(), {{"--video", r.video}, {"--filmstrip", r.filmstrip}});
+  return more;
 }
 
 }  // namespace robot3d::app

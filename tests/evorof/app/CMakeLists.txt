@@ -36,3 +36,9 @@ add_test(NAME evorof_cli_one_writer
          COMMAND ${PROJECT_SOURCE_DIR}/tests/evorof/app/cli_one_writer_test.sh ${PROJECT_BINARY_DIR}/bin
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(evorof_cli_one_writer PROPERTIES LABELS integration TIMEOUT 120)
+
+# no output of an evorof command is one of its inputs (path, link, hard link) or another output
+add_test(NAME evorof_cli_outputs
+         COMMAND ${PROJECT_SOURCE_DIR}/tests/evorof/app/cli_outputs_test.sh ${PROJECT_BINARY_DIR}/bin
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(evorof_cli_outputs PROPERTIES LABELS integration TIMEOUT 120)

@@ -70,6 +70,23 @@ TEST(FilesTest, AnOutputThatIsAnInputIsRefused) {
   EXPECT_EQ(ErrorOf<Error>([&] { CheckNotAnInput(scratch / "out.csv", "--csv", {input}); }), "");
   EXPECT_EQ(ErrorOf<Error>([&] { CheckNotAnInput("", "--csv", {input}); }), "");
   EXPECT_EQ(Read(input), "<robot/>\n");
+  // two outputs, one file: by path (neither exists yet), through ./ and a dangling link
+  const std::string video = scratch / "X.mp4", dangling = scratch / "dangling.csv";
+  std::filesystem::create_symlink(video, dangling);
+  EXPECT_EQ(ErrorOf<Error>([&] {
+              CheckNotAnInput({{"--video", video}, {"--csv", video}}, {input});
+            }),
+            "command line: --csv: '" + video +
+                "' is also the file of --video: one output would replace the other");
+  EXPECT_THAT(ErrorOf<Error>([&] {
+                CheckNotAnInput({{"--video", scratch / "./X.mp4"}, {"--csv", dangling}}, {});
+              }),
+              HasSubstr("--csv: '" + dangling + "' is also the file of --video"));
+  EXPECT_EQ(ErrorOf<Error>([&] {
+              CheckNotAnInput({{"--video", video}, {"--filmstrip", ""}, {"--csv", scratch / "a"}},
+                              {input});
+            }),
+            "");
 }
 
 // output printed piece by piece to a full stdout: CheckStdout reports it (in a child process,

@@ -184,6 +184,19 @@ for command in "run morphologies/caterpillar.urdf --duration 0.1" "check morphol
   [ $rc -eq 2 ] && [ "$(cat "$tmp/full.err")" = "robot3d: cannot write stdout: No space left on device" ] \
     || say "$command >/dev/full: exit $rc: $(cat "$tmp/full.err")"
 done
+# two outputs that are one file (by path, ./, a link): refused before anything is written
+expect_bad "--video and --csv one file" "--csv: '$tmp/X.mp4' is also the file of --video" \
+  run morphologies/caterpillar.urdf --duration 0.1 --video "$tmp/X.mp4" --csv "$tmp/X.mp4"
+ln -s "$tmp/X.png" "$tmp/X-link.csv"
+expect_bad "--filmstrip and --csv one file" "is also the file of --filmstrip" \
+  run morphologies/caterpillar.urdf --duration 0.1 --filmstrip "$tmp/./X.png" --csv "$tmp/X-link.csv"
+[ ! -e "$tmp/X.mp4" ] && [ ! -e "$tmp/X.png" ] || say "a refused run wrote an output"
+# an output that is an input (the URDF by a hard link)
+ln morphologies/caterpillar.urdf "$tmp/hard.urdf" 2>/dev/null || cp morphologies/caterpillar.urdf "$tmp/hard.urdf"
+if [ "$(stat -c %i "$tmp/hard.urdf")" = "$(stat -c %i morphologies/caterpillar.urdf)" ]; then
+  expect_bad "--csv a hard link of the URDF" "is the input file morphologies/caterpillar.urdf" \
+    run morphologies/caterpillar.urdf --duration 0.1 --csv "$tmp/hard.urdf"
+fi
 expect_bad "filmstrip to a full device" "cannot write /dev/full: No space left on device" \
   run morphologies/caterpillar.urdf --duration 0.2 --filmstrip /dev/full --every 0.1 --size 64x48
 if command -v ffmpeg >/dev/null; then
