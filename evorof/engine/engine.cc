@@ -181,6 +181,12 @@ std::vector<bool> Engine::EvaluatePending(RunSummary& summary, bool& stop) {
   try {
     Account account{evaluation_start, evaluating_s_};
     records = wrapper_.Evaluate(jobs);
+  } catch (const EvaluationInterrupted&) {
+    // Ctrl-C or SIGTERM during episodes that may not end soon: nothing of the batch counts,
+    // the run stops at its last checkpoint
+    summary.stop_reason = "interrupted";
+    stop = true;
+    return std::vector<bool>(islands_.size(), false);
   } catch (const EvaluationError& e) {
     // keep the episodes that finished before the failure, in job order
     for (const auto& record : e.finished()) {
@@ -642,6 +648,11 @@ RunSummary Engine::Run() {
     bool stop = false;
     while (true) {
       const std::vector<bool> merged = EvaluatePending(summary, stop);
+      if (summary.stop_reason == "interrupted") {
+        log->info("generation {}: interrupted by signal {} during its evaluations", generation_,
+                  InterruptSignal());
+        break;
+      }
       // the generation ends when the islands that took in offspring filled it
       bool generation_done = false;
       for (std::size_t i = 0; i < islands_.size(); ++i) {

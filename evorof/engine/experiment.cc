@@ -124,6 +124,9 @@ Experiment BuildExperiment(const toml::table& table, const std::string& file,
     external.workers = workers;
     external.timeout_s = environment.Number("timeout_s", 10.0, 0.001, 86400.0);
     external.tick_s = environment.Number("tick_s", 0.0, 0.0, 3600.0);
+    external.max_episode_steps =
+        environment.Integer("max_episode_steps", 10000000, 1, 1000000000000LL);
+    external.max_episode_s = environment.Number("max_episode_s", 3600.0, 0.001, 1e7);
     environment.Finish();
     if (!check_only) experiment.wrapper = std::make_unique<ExternalWrapper>(external);
   } else {

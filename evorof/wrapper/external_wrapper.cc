@@ -19,6 +19,7 @@
 #include "evorof/common/error.h"
 #include "evorof/common/interrupt.h"
 #include "evorof/common/log.h"
+#include "evorof/common/options.h"
 #include "evorof/common/utf8.h"
 
 namespace evorof {
@@ -263,6 +264,8 @@ std::vector<EpisodeRecords> ExternalWrapper::Evaluate(const std::vector<Evaluati
   if (jobs.empty()) return {};
   const auto timeout = std::chrono::duration_cast<Clock::duration>(
       std::chrono::duration<double>(settings_.timeout_s));
+  const auto episode_time = std::chrono::duration_cast<Clock::duration>(
+      std::chrono::duration<double>(settings_.max_episode_s));
   std::size_t next = 0, done = 0;
   std::vector<double> outputs(static_cast<std::size_t>(shape_.outputs));
   std::vector<double> inputs(static_cast<std::size_t>(shape_.inputs));
@@ -274,6 +277,13 @@ std::vector<EpisodeRecords> ExternalWrapper::Evaluate(const std::vector<Evaluati
     worker.brain = jobs[static_cast<std::size_t>(worker.job)].controllers[0]->MakeBrain();
     Send(worker, "reset " + std::to_string(jobs[static_cast<std::size_t>(worker.job)].seed) + "\n");
     worker.deadline = Clock::now() + timeout;
+    worker.episode_deadline = Clock::now() + episode_time;
+  };
+  // an episode that never ends (an environment that answers every act, never done)
+  auto episode_too_long = [&](const Worker& worker) {
+    Fail(worker, "",
+         "the episode did not end within " + OptionNumber(settings_.max_episode_s) +
+             " s (environment.max_episode_s)");
   };
   // one protocol line from a busy worker
   auto handle = [&](Worker& worker, const std::string& line) {
@@ -284,6 +294,11 @@ std::vector<EpisodeRecords> ExternalWrapper::Evaluate(const std::vector<Evaluati
         !error.empty())
       Fail(worker, line, error);
     if (!episode_done) {
+      if (worker.steps >= settings_.max_episode_steps)
+        Fail(worker, line,
+             "the episode did not end within " + std::to_string(settings_.max_episode_steps) +
+                 " steps (environment.max_episode_steps)");
+      if (Clock::now() > worker.episode_deadline) episode_too_long(worker);
       std::fill(outputs.begin(), outputs.end(), 0.0);
       worker.brain->Step(settings_.tick_s, inputs, outputs);
       std::string act = "act";
@@ -321,18 +336,25 @@ std::vector<EpisodeRecords> ExternalWrapper::Evaluate(const std::vector<Evaluati
         polled.push_back(&worker);
         earliest = std::min(earliest, worker.deadline);
       }
+      // (at least every 100 ms a look at the signals)
       const long long ms = std::max<long long>(
           0,
           std::chrono::duration_cast<std::chrono::milliseconds>(earliest - Clock::now()).count() +
               1);
-      const int ready =
-          poll(fds.data(), fds.size(), static_cast<int>(std::min<long long>(ms, 1 << 30)));
+      const int ready = poll(fds.data(), fds.size(), static_cast<int>(std::min(ms, 100LL)));
       if (ready < 0 && errno != EINTR) throw Error("external: poll failed");
+      if (Interrupted()) {
+        // Ctrl-C or SIGTERM: the episodes under way may never end; the run stops at its
+        // last checkpoint (the workers get quit, then SIGKILL after 1 s)
+        Shutdown(1.0);
+        throw EvaluationInterrupted();
+      }
       for (std::size_t k = 0; k < fds.size(); ++k) {
         Worker& worker = *polled[k];
         if (fds[k].revents == 0) {
           if (Clock::now() > worker.deadline)
             Fail(worker, "", "no reply within " + std::to_string(settings_.timeout_s) + " s");
+          if (Clock::now() > worker.episode_deadline) episode_too_long(worker);
           continue;
         }
         if (!Receive(worker)) FailExited(worker);

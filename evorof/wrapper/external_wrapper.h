@@ -9,6 +9,10 @@
 //   env -> engine:                 obs ... (next step)  or  done <fitness>
 //   engine -> env, at the end:     quit
 //
+// An episode ends within max_episode_steps steps and max_episode_s seconds, or the run stops
+// with an error naming the environment. Ctrl-C or SIGTERM abandons the episodes under way
+// (EvaluationInterrupted): the workers get `quit` and are killed after 1 s.
+//
 // `workers` copies of the command run at the same time, each running one
 // episode after the other; the engine steps the controllers in one thread as
 // the observations arrive. A protocol violation throws evorof::Error naming
@@ -28,7 +32,11 @@ struct ExternalSettings {
   std::string command;      ///< run through /bin/sh -c
   int workers = 1;          ///< processes in parallel
   double timeout_s = 10.0;  ///< longest wait for any reply [s]
-  double tick_s = 0.0;      ///< the environment's control tick handed to the brains [s] (0: untimed)
+  double tick_s = 0.0;  ///< the environment's control tick handed to the brains [s] (0: untimed)
+  /// the most `obs` lines of one episode; a longer episode is a failure of the environment
+  long long max_episode_steps = 10000000;
+  /// the longest wall time of one episode [s]; a longer episode is a failure of the environment
+  double max_episode_s = 3600.0;
 };
 
 /// Reads the `env <n_inputs> <n_outputs>` line into `shape` (inputs and outputs). Returns
@@ -65,8 +73,9 @@ class ExternalWrapper : public Wrapper {
     int line = 0;         ///< lines received so far
     int job = -1;         ///< the job it is running, -1 when idle
     long steps = 0;
-    Clock::time_point deadline;
-    std::unique_ptr<Brain> brain;  ///< the running controller of its job
+    Clock::time_point deadline;          ///< of the next line (timeout_s)
+    Clock::time_point episode_deadline;  ///< of the episode's end (max_episode_s)
+    std::unique_ptr<Brain> brain;        ///< the running controller of its job
   };
 
   void Start(Worker& worker);

@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -41,6 +42,14 @@ class EvaluationError : public Error {
 
  private:
   std::vector<std::optional<EpisodeRecords>> finished_;
+};
+
+/// Thrown by Wrapper::Evaluate when Ctrl-C or SIGTERM (evorof/common/interrupt.h) ended the
+/// batch before its episodes did (an external environment's episodes may never end): nothing
+/// of the batch is kept, and the run stops at its last checkpoint.
+class EvaluationInterrupted : public std::runtime_error {
+ public:
+  EvaluationInterrupted() : std::runtime_error("evaluations interrupted") {}
 };
 
 class Wrapper {

@@ -50,4 +50,39 @@ check "grep -qF \"n_inputs '100000000'\" '$tmp/e.err'" "env 100000000 1 does not
 expect_error "is not a count" \
   "$evorof" run $exp --seed 4 --out "$tmp/zero" --quiet --set "environment.command=echo env 2 0; sleep 5"
 check "grep -qF \"n_outputs '0'\" '$tmp/e.err'" "env 2 0 does not blame n_outputs: $(cat "$tmp/e.err")"
+
+# an episode that never ends: bounded in steps and in wall time, one line naming the bound
+env_cmd='/usr/bin/python3 tests/evorof/wrapper/env_target.py'
+expect_error "the episode did not end within 1000 steps (environment.max_episode_steps)" \
+  "$evorof" run $exp --seed 4 --out "$tmp/endless" --quiet --set environment.max_episode_steps=1000 \
+  --set "environment.command=$env_cmd --endless-after 5"
+check "grep -qF \"external command '$env_cmd --endless-after 5'\" '$tmp/e.err'" "the endless episode's environment is not named"
+rows=$(($(wc -l < "$tmp/endless/fitness.csv") - 1))
+check "[ $rows -eq 4 ]" "expected the 4 finished evaluations before the endless episode, found $rows"
+start=$(date +%s%3N)
+expect_error "the episode did not end within 0.5 s (environment.max_episode_s)" \
+  "$evorof" run $exp --seed 4 --out "$tmp/endless-s" --quiet --set environment.max_episode_s=0.5 \
+  --set "environment.command=$env_cmd --endless-after 5"
+check "[ \$((\$(date +%s%3N) - start)) -lt 5000 ]" "max_episode_s=0.5 took more than 5 s"
+# SIGTERM during an episode that does not end stops the run at once (interrupted, exit 143);
+# --resume then ends as the uninterrupted run
+resumable=(--seed 4 --quiet --set run.checkpoint_interval_s=0
+           --set "environment.command=$env_cmd --endless-while $tmp/endless.flag")
+"$evorof" run $exp "${resumable[@]}" --out "$tmp/term-a" >/dev/null 2>&1
+"$evorof" run $exp "${resumable[@]}" --out "$tmp/term-b" >/dev/null 2>"$tmp/term-b.err" &
+pid=$!
+for _ in $(seq 1 500); do [ "$(wc -l < "$tmp/term-b/fitness.csv" 2>/dev/null || echo 0)" -gt 45 ] && break; sleep 0.02; done
+touch "$tmp/endless.flag"
+sleep 1
+start=$(date +%s%3N)
+kill -TERM $pid
+wait $pid
+rc=$?
+check "[ $rc -eq 143 ]" "SIGTERM during an endless episode exited $rc, not 143: $(tail -1 "$tmp/term-b.err")"
+check "[ \$((\$(date +%s%3N) - start)) -lt 3000 ]" "SIGTERM during an endless episode took more than 3 s"
+check "grep -q '\"stop_reason\": \"interrupted\"' '$tmp/term-b/summary.json'" "the run stopped by SIGTERM does not say interrupted"
+rm -f "$tmp/endless.flag"
+"$evorof" run --resume "$tmp/term-b" --quiet >/dev/null 2>"$tmp/term-b.err"
+check "[ \$? -eq 0 ]" "resuming the interrupted run failed: $(cat "$tmp/term-b.err")"
+check "cmp -s '$tmp/term-a/fitness.csv' '$tmp/term-b/fitness.csv'" "the resumed run's fitness.csv differs"
 exit $fail

@@ -4,17 +4,24 @@
 Episodes of 3 steps; the observations depend on the reset seed; the fitness is minus the
 squared distance of the actions to a target that depends on the observations. With
 --die-after N the process exits (status 3) when the N-th episode starts; with
---bad-line-after N it answers the N-th episode with a line that is not a number.
+--bad-line-after N it answers the N-th episode with a line that is not a number; with
+--endless-after N the N-th and later episodes never end (every act answered with obs, no
+done), and with --endless-while FILE every episode started while FILE exists.
 """
+import os
 import sys
 
-die_after = bad_after = None
+die_after = bad_after = endless_after = endless_while = None
 args = sys.argv[1:]
 while args:
     if args[0] == "--die-after":
         die_after = int(args[1])
     elif args[0] == "--bad-line-after":
         bad_after = int(args[1])
+    elif args[0] == "--endless-after":
+        endless_after = int(args[1])
+    elif args[0] == "--endless-while":
+        endless_while = args[1]
     args = args[2:]
 
 print("env 2 1", flush=True)
@@ -32,6 +39,8 @@ for line in sys.stdin:
         seed = int(parts[1])
         a = (seed % 1000) / 1000.0
         step, total = 0, 0.0
+        endless = (endless_after is not None and episodes >= endless_after) or (
+            endless_while is not None and os.path.exists(endless_while))
         if bad_after is not None and episodes >= bad_after:
             print("obs %r zebra" % a, flush=True)
             continue
@@ -41,7 +50,7 @@ for line in sys.stdin:
         step += 1
         target = 0.25 + 0.5 * a * step / 3.0
         total -= (y - target) ** 2
-        if step < 3:
-            print("obs %r %r" % (a, step / 3.0), flush=True)
+        if step < 3 or endless:
+            print("obs %r %r" % (a, min(step, 3) / 3.0), flush=True)
         else:
             print("done %r" % total, flush=True)

@@ -7,12 +7,16 @@
 #include <cstring>
 #include <thread>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include "tests/common/forwarding_brain.h"
 #include "tests/common/scratch_dir.h"
 
 #include "evorof/common/error.h"
+#include "evorof/common/interrupt.h"
 #include "evorof/common/rng.h"
 
 namespace evorof {
@@ -200,6 +204,76 @@ TEST(ExternalWrapperTest, CloseEndsWhatTheCommandStarted) {
     if (!gone) std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   EXPECT_TRUE(gone) << "process " << pid << " still runs";
+}
+
+// an environment that answers every act and never says done: the episode ends at its bound
+// of steps or of wall time, an error naming the environment and the key
+TEST(ExternalWrapperTest, AnEpisodeThatNeverEndsIsBounded) {
+  const std::string endless = std::string(kEnv) + " --endless-after 2";
+  ExternalSettings steps{endless, 1, 5.0};
+  steps.max_episode_steps = 50;
+  Affine c(0.1, 0.1, 0.1);
+  try {
+    ExternalWrapper wrapper(steps);
+    wrapper.Evaluate({{{&c}, 1}, {{&c}, 2}});
+    FAIL() << "no error";
+  } catch (const EvaluationError& e) {
+    EXPECT_NE(std::string(e.what()).find("external command '" + endless + "':"), std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find(
+                  "the episode did not end within 50 steps (environment.max_episode_steps)"),
+              std::string::npos)
+        << e.what();
+    EXPECT_TRUE(e.finished()[0].has_value());  // the first episode ended in 3 steps
+  }
+  ExternalSettings time{endless, 1, 5.0};
+  time.max_episode_s = 0.3;
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    ExternalWrapper wrapper(time);
+    wrapper.Evaluate({{{&c}, 1}, {{&c}, 2}});
+    FAIL() << "no error";
+  } catch (const EvaluationError& e) {
+    EXPECT_NE(std::string(e.what()).find(
+                  "the episode did not end within 0.3 s (environment.max_episode_s)"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 3.0);
+}
+
+// SIGTERM during an episode that never ends: Evaluate gives up the batch within about a second
+// (in a child process: the signal is remembered for the rest of the process)
+TEST(ExternalWrapperTest, ASignalEndsAnEpisodeThatNeverEnds) {
+  std::fflush(nullptr);
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    CatchInterrupts("");
+    ExternalWrapper wrapper({std::string(kEnv) + " --endless-after 1", 1, 5.0});
+    std::thread signal([] {
+      std::this_thread::sleep_for(std::chrono::milliseconds(300));
+      kill(getpid(), SIGTERM);
+    });
+    Affine c(0.1, 0.1, 0.1);
+    const auto start = std::chrono::steady_clock::now();
+    int code = 10;
+    try {
+      wrapper.Evaluate({{{&c}, 1}});
+    } catch (const EvaluationInterrupted&) {
+      const double seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      code = seconds < 2.0 ? 0 : 11;
+    } catch (...) {
+      code = 12;
+    }
+    signal.join();
+    _exit(code);
+  }
+  int status = 0;
+  ASSERT_EQ(waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0);
 }
 
 TEST(ExternalWrapperTest, WorkersMustAgreeOnTheShape) {
