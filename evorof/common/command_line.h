@@ -4,7 +4,11 @@
 //
 //   evorof: command line: The following argument was not expected: --seeds (did you mean `--seed`?)
 
+#include <charconv>
+#include <cstdint>
+#include <limits>
 #include <string>
+#include <system_error>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -39,13 +43,19 @@ inline std::string CommandLineMessage(const CLI::App& app, const CLI::ParseError
   return message;
 }
 
-/// The check of a --seed flag: a non-negative integer (CLI11 would wrap a negative one and
-/// take an empty one as no value).
+/// The check of a --seed flag: an integer in [0, 2^63 - 1], the range of `[run] seed` (CLI11
+/// would wrap a negative one, saturate one beyond 2^64 - 1 and take an empty one as no value).
 inline CLI::Validator SeedValidator() {
   return CLI::Validator(
       [](const std::string& text) {
-        return !text.empty() && text.find('-') == std::string::npos ? std::string()
-                                                                    : "must be an integer >= 0";
+        std::uint64_t value = 0;
+        const char* end = text.data() + text.size();
+        const auto [stop, error] = std::from_chars(text.data(), end, value);
+        const bool valid =
+            !text.empty() && text.front() != '-' && text.front() != '+' && error == std::errc() &&
+            stop == end &&
+            value <= static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max());
+        return valid ? std::string() : "must be an integer in [0, 2^63 - 1]";
       },
       "UINT");
 }

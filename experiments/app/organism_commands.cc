@@ -10,6 +10,7 @@
 
 #include "evorof/common/error.h"
 #include "evorof/common/files.h"
+#include "evorof/common/options.h"
 #include "evorof/genome/text_format.h"
 #include "experiments/locomotion/organism_environment.h"
 #include "robot3d/app/recording_flags.h"
@@ -62,7 +63,13 @@ int ReplayOrganismCommand(const ReplayOrganismOptions& options) {
                   {path, run_dir + "/summary.json", settings.world.morphology});
   long ticks = 0;
   if (options.duration_s > 0) {
+    // at most the ticks of the longest window (2,160,000,000 used to wrap and simulate none)
     const double tick = settings.world.physics_dt_s * settings.world.steps_per_tick;
+    if (!(options.duration_s / tick <= locomotion::kMaxTicks))
+      throw Error(SourceLocation{"--duration", 0, ""},
+                  "must be at most " + OptionNumber(locomotion::kMaxTicks * tick) + " s (" +
+                      std::to_string(locomotion::kMaxTicks) + " control ticks of " +
+                      OptionNumber(tick) + " s)");
     ticks = std::max(1L, std::lround(options.duration_s / tick));
   }
   locomotion::Trace trace;

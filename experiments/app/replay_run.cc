@@ -11,6 +11,7 @@
 
 #include "evorof/common/error.h"
 #include "evorof/common/files.h"
+#include "evorof/common/options.h"
 #include "evorof/engine/experiment.h"
 #include "experiments/app/organism_commands.h"
 #include "experiments/wheeled/wheeled_task.h"
@@ -83,13 +84,17 @@ int ReplayRunCommand(const ReplayRunOptions& o) {
 
   wheeled::ReplayRequest request = env->DefaultReplay();
   request.arena = o.arena;
+  // the ranges of the run's replay_s and replay_starts
   if (o.duration_s) {
-    if (!(*o.duration_s > 0) || !std::isfinite(*o.duration_s))
-      throw Error(Flag("--duration"), "must be a finite time > 0");
+    if (!(*o.duration_s > 0 && *o.duration_s <= wheeled::kMaxReplaySeconds))
+      throw Error(Flag("--duration"),
+                  "must be a time in (0, " + OptionNumber(wheeled::kMaxReplaySeconds) + "] s");
     request.seconds = *o.duration_s;
   }
   if (o.starts) {
-    if (*o.starts < 1) throw Error(Flag("--starts"), "must be >= 1");
+    if (*o.starts < 1 || *o.starts > wheeled::kMaxReplayStarts)
+      throw Error(Flag("--starts"),
+                  "must be in [1, " + std::to_string(wheeled::kMaxReplayStarts) + "]");
     request.starts = *o.starts;
   }
   if (o.seed) request.seed = *o.seed;

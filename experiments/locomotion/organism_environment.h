@@ -26,6 +26,9 @@
 
 namespace evorof::locomotion {
 
+/// The most control ticks of an evaluation window (`ticks`) and of a replay.
+constexpr int kMaxTicks = 100000000;
+
 /// The environment's settings ([environment] with type = "organism"); also
 /// the settings of best/organism.json.
 struct OrganismSettings {
@@ -49,7 +52,7 @@ struct OrganismSettings {
     v.RequiredText("morphology", world.morphology,
                    "a URDF path (relative to the working directory): the organism");
     v.Choice("mode", mode, {"off-line", "on-line"}, "reset between windows or never");
-    v.Integer("ticks", ticks, 1, 100000000, "counted control ticks per window");
+    v.Integer("ticks", ticks, 1, kMaxTicks, "counted control ticks per window");
     v.Integer("settle_ticks", settle_ticks, 0, 100000000,
               "on-line: uncounted ticks at the start of each window");
     v.Choice("fitness", fitness, {"local", "global"}, "module position or centre of mass");

@@ -63,6 +63,11 @@ struct ReplayRequest {
   std::function<void(WheeledWorld&)> before_first;
 };
 
+/// The longest drive of a replay start (s) and the most starts: `replay_s`, `replay_starts`
+/// and evorof replay-run's --duration and --starts.
+constexpr double kMaxReplaySeconds = 36000.0;
+constexpr int kMaxReplayStarts = 10000;
+
 /// The keys of the replay test every wheeled task shares, declared once
 /// (evorof/common/options.h): a task sets its own defaults.
 struct ReplaySettings {
@@ -74,10 +79,11 @@ struct ReplaySettings {
   void Fields(Visitor& v) {
     v.Number("cell_m", cell_m, 1e-3, 100.0,
              "edge of the ground cells counted by `cells_visited`, m");
-    v.Number("replay_s", replay_s, 0.0, 36000.0,
+    v.Number("replay_s", replay_s, 0.0, kMaxReplaySeconds,
              "at the run's end the best controllers (one per robot) drive this long from each "
              "replay start, s (0: no replay)");
-    v.Integer("replay_starts", replay_starts, 1, 10000, "random start poses of the final replay");
+    v.Integer("replay_starts", replay_starts, 1, kMaxReplayStarts,
+              "random start poses of the final replay");
   }
   /// The request a task's FinishRun makes (best/replay.json): replay_s, replay_starts, and a
   /// seed derived from the task's simulator seed.

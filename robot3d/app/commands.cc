@@ -99,6 +99,15 @@ void CheckFinite(double value, const char* flag, bool positive) {
   }
 }
 
+// a finite value in [-limit, limit] (in `unit`): beyond it the sine's targets stop being
+// finite numbers, which would read as a diverged simulation
+void CheckWithin(double value, const char* flag, double limit, const std::string& unit) {
+  if (std::abs(value) <= limit) return;
+  char range[64];
+  std::snprintf(range, sizeof range, "[-%.4g, %.4g] ", limit, limit);
+  throw Error(SourceLocation{"command line", 0, flag}, "must be in " + std::string(range) + unit);
+}
+
 // "X,Y" (resting on the ground there) or "X,Y,Z" (the root link's origin), in metres
 struct Spawn {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
@@ -168,9 +177,9 @@ struct RunRobot {
 }  // namespace
 
 int Run(const RunSettings& s, bool bench) {
-  CheckFinite(s.amplitude, "--amplitude", false);
-  CheckFinite(s.frequency, "--frequency", false);
-  CheckFinite(s.phase_lag_deg, "--phase-lag", false);
+  CheckWithin(s.amplitude, "--amplitude", 2 * std::numbers::pi, "rad");
+  CheckWithin(s.frequency, "--frequency", 1000, "Hz");
+  CheckWithin(s.phase_lag_deg, "--phase-lag", 3600, "deg");
   CheckFinite(s.duration, "--duration", true);
   CheckFinite(s.dt, "--dt", true);
   if (s.dt > 0.1 || s.dt < 1e-6)

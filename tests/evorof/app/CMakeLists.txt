@@ -42,3 +42,9 @@ add_test(NAME evorof_cli_outputs
          COMMAND ${PROJECT_SOURCE_DIR}/tests/evorof/app/cli_outputs_test.sh ${PROJECT_BINARY_DIR}/bin
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(evorof_cli_outputs PROPERTIES LABELS integration TIMEOUT 120)
+
+# durations, counts and seeds of the command line range-checked (no wrapping, no saturating)
+add_test(NAME evorof_cli_numbers
+         COMMAND ${PROJECT_SOURCE_DIR}/tests/evorof/app/cli_numbers_test.sh ${PROJECT_BINARY_DIR}/bin
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(evorof_cli_numbers PROPERTIES LABELS integration TIMEOUT 120)

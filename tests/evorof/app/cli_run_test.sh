@@ -135,7 +135,7 @@ check "! grep -q 'seed 7' '$tmp/a/log.txt'" "--force: log.txt still holds the fi
 expect_error "give no experiment file, --seed, --out, --set or --force" \
   "$evorof" run --resume "$tmp/a" --force
 "$evorof" run experiments/xor.toml --seed -1 --out "$tmp/neg" >/dev/null 2>"$tmp/neg.err"
-check "[ \$? -eq 2 ] && grep -q -- '--seed: must be an integer >= 0' '$tmp/neg.err'" "--seed -1 was not refused"
+check "[ \$? -eq 2 ] && grep -q -- '--seed: must be an integer in \[0, 2^63 - 1\]' '$tmp/neg.err'" "--seed -1 was not refused"
 check "[ \$(wc -l < '$tmp/neg.err') -eq 1 ]" "--seed -1: not one line on stderr"
 check "[ ! -e '$tmp/neg' ]" "--seed -1 created a run directory"
 

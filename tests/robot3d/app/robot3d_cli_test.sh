@@ -166,10 +166,24 @@ expect_bad "far fused link, run" "far.urdf:1: joint 'j'/origin: origin x 1e+30" 
 
 # a negative seed is refused (CLI11 would wrap it to 2^64 - 1)
 "$bin" run morphologies/caterpillar.urdf --seed -1 --duration 0.1 >/dev/null 2>"$tmp/seed.err"; rc=$?
-[ $rc -eq 2 ] && grep -q -- "--seed: must be an integer >= 0" "$tmp/seed.err" || say "--seed -1: exit $rc"
+[ $rc -eq 2 ] && grep -q -- "--seed: must be an integer in \[0, 2^63 - 1\]" "$tmp/seed.err" || say "--seed -1: exit $rc"
 [ "$(wc -l <"$tmp/seed.err")" -eq 1 ] || say "--seed -1: not one line: $(cat "$tmp/seed.err")"
 "$bin" run morphologies/caterpillar.urdf --seed "" --duration 0.1 >/dev/null 2>"$tmp/seed.err"; rc=$?
-[ $rc -eq 2 ] && grep -q -- "--seed: must be an integer >= 0" "$tmp/seed.err" || say "--seed '': exit $rc"
+[ $rc -eq 2 ] && grep -q -- "--seed: must be an integer in \[0, 2^63 - 1\]" "$tmp/seed.err" || say "--seed '': exit $rc"
+# the sine's numbers bounded: beyond, its targets would not be finite (a false "diverged")
+expect_bad "--frequency 1e308" "--frequency: must be in [-1000, 1000] Hz" \
+  run morphologies/caterpillar.urdf --frequency 1e308 --duration 0.1
+expect_bad "--phase-lag 1e308" "--phase-lag: must be in [-3600, 3600] deg" \
+  run morphologies/caterpillar.urdf --phase-lag 1e308 --duration 0.1
+expect_bad "--amplitude nan" "--amplitude: must be in [-6.283, 6.283] rad" \
+  run morphologies/caterpillar.urdf --amplitude nan --duration 0.1
+# a seed beyond 2^63 - 1 is refused, not saturated (CLI11 would make 999...9 2^64 - 1)
+for seed in 99999999999999999999999 18446744073709551615 9223372036854775808 +5 7x; do
+  "$bin" run morphologies/caterpillar.urdf --seed $seed --duration 0.1 >/dev/null 2>"$tmp/seed.err"; rc=$?
+  [ $rc -eq 2 ] && grep -q -- "--seed: must be an integer in \[0, 2^63 - 1\]" "$tmp/seed.err" || say "--seed $seed: exit $rc"
+done
+"$bin" run morphologies/caterpillar.urdf --seed 9223372036854775807 --duration 0.01 >"$tmp/seed.out" 2>&1 \
+  && grep -q '"seed":9223372036854775807' "$tmp/seed.out" || say "--seed 2^63 - 1: $(tail -c 200 "$tmp/seed.out")"
 "$bin" run morphologies/caterpillar.urdf --no-such-flag >/dev/null 2>"$tmp/flag.err"; rc=$?
 [ $rc -eq 2 ] && [ "$(wc -l <"$tmp/flag.err")" -eq 1 ] || say "unknown flag: exit $rc, $(cat "$tmp/flag.err")"
 
