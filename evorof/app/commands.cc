@@ -56,6 +56,7 @@ void SayHowToResume(const std::string& directory, int ranks) {
   sigemptyset(&action.sa_mask);
   sigaction(SIGTERM, &action, nullptr);
   sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGHUP, &action, nullptr);
 }
 
 // "islands 0-3", "island 4" or "no island"

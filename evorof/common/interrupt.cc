@@ -47,7 +47,7 @@ void CatchInterrupts(const char* message) {
   action.sa_handler = OnSignal;
   sigemptyset(&action.sa_mask);
   action.sa_flags = SA_RESTART;  // reads and writes of the run go on
-  for (const int signal : {SIGINT, SIGTERM}) {
+  for (const int signal : {SIGINT, SIGTERM, SIGHUP}) {
     // a signal ignored from the start stays ignored (a shell's background job ignores SIGINT)
     struct sigaction before;
     if (sigaction(signal, nullptr, &before) == 0 && before.sa_handler == SIG_IGN) continue;

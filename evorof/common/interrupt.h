@@ -1,15 +1,15 @@
 #pragma once
-// Ctrl-C (SIGINT) and SIGTERM during a run: the first asks the run to stop at the end of
-// its current generation (checkpoint and summary written, `evorof run --resume` continues
-// it); a second ends the process at once, as the signal would have, and with it the process
-// groups of its children (external environments).
+// Ctrl-C (SIGINT), SIGTERM and SIGHUP (the terminal closed) during a run: the first asks the run to
+// stop at the end of its current generation (checkpoint and summary written, `evorof run --resume`
+// continues it); a second ends the process at once, as the signal would have, and with it the
+// process groups of its children (external environments).
 
 namespace evorof {
 
-/// Catches SIGINT and SIGTERM from now on, unless the process started with one ignored (a
-/// shell's background job ignores SIGINT); the first signal writes `message` (a line) to
-/// stderr. Call it before forking workers: they inherit it and finish their episodes
-/// instead of dying under the parent. Idempotent.
+/// Catches SIGINT, SIGTERM and SIGHUP from now on, unless the process started with one
+/// ignored (a shell's background job ignores SIGINT, nohup SIGHUP); the first signal writes
+/// `message` (a line) to stderr. Call it before forking workers: they inherit it and finish their
+/// episodes instead of dying under the parent. Idempotent.
 void CatchInterrupts(
     const char* message =
         "evorof: interrupted: stopping at the end of this generation (again to stop at once)\n");
@@ -24,10 +24,10 @@ void SilenceInterruptMessage();
 void AddChildProcessGroup(int pgid);
 void RemoveChildProcessGroup(int pgid);
 
-/// True once SIGINT or SIGTERM arrived after CatchInterrupts().
+/// True once SIGINT, SIGTERM or SIGHUP arrived after CatchInterrupts().
 bool Interrupted();
 
-/// The signal that arrived (SIGINT or SIGTERM), 0 if none.
+/// The signal that arrived (SIGINT, SIGTERM or SIGHUP), 0 if none.
 int InterruptSignal();
 
 /// Exit status of a run stopped by a signal: 128 + the signal, as shells report it.

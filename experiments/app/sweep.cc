@@ -310,6 +310,11 @@ SweepPlan ReadSweep(const toml::table& table, const std::string& file, const std
       std::vector<std::string> flat;
       std::vector<const toml::node*> nodes;
       Flatten(*overrides, "", flat, nodes);
+      // each run's seed is the sweep's (seeds): a treatment's would be overridden unseen
+      for (std::size_t k = 0; k < flat.size(); ++k)
+        if (flat[k].rfind("run.seed=", 0) == 0)
+          fail(nodes[k], "treatments." + name + ".run.seed",
+               "a treatment cannot set the seed: give the runs' seeds in `seeds`");
       treatments.emplace_back(name, flat);
       treatment_nodes.emplace_back(&value, nodes);
     }
@@ -636,7 +641,7 @@ int SweepCommand(const SweepOptions& options) {
     if (message.rfind('\n') != std::string::npos) message = message.substr(message.rfind('\n') + 1);
     if (code == 0) {
       ++done;
-    } else if (Interrupted() && (code == 128 + SIGINT || code == 128 + SIGTERM)) {
+    } else if (Interrupted() && code == 128 + InterruptSignal()) {
       ++interrupted;  // stopped at a generation's end, resumable
       if (fs::file_size(stderr_path, ec) == 0) fs::remove(stderr_path, ec);
     } else {

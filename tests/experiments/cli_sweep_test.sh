@@ -146,6 +146,12 @@ printf 'experiment = "external.toml"\n[treatments.a]\n[treatments.b]\n"environme
 expect_error "late_external.toml:4: treatments.b: environment.timeout_z: unknown key" \
   "$evorof" sweep "$tmp/sweeps/late_external.toml" --out "$tmp/e10" --quiet
 check "[ ! -e '$tmp/started' ] && [ ! -e '$tmp/e10' ]" "checking a sweep started its external command"
+# a treatment setting the seed, which the sweep's seeds set: refused at its line
+printf 'experiment = "%s"\nseeds = [1, 2]\n[treatments.a]\n"run.seed" = 5\n' "$PWD/experiments/xor.toml" >"$tmp/sweeps/seed.toml"
+expect_error "seed.toml:4: treatments.a.run.seed: a treatment cannot set the seed" \
+  "$evorof" sweep "$tmp/sweeps/seed.toml" --out "$tmp/e11" --quiet
+printf 'experiment = "%s"\n[treatments.a.run]\nseed = 5\n' "$PWD/experiments/xor.toml" >"$tmp/sweeps/seed_table.toml"
+expect_error "seed_table.toml:3: treatments.a.run.seed" "$evorof" sweep "$tmp/sweeps/seed_table.toml" --out "$tmp/e12" --quiet
 mkdir -p "$tmp/noresults"
 expect_error "plot_sweep: $tmp/noresults/results.csv" tools/plot_sweep "$tmp/noresults"
 printf 'morphology,treatment,seed\n\377\376,x\n' >"$tmp/noresults/results.csv"

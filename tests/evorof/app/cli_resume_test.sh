@@ -83,17 +83,23 @@ check "grep -q 'run --resume $tmp/cat-c' '$tmp/cat-c.err'" "an interrupted run d
 rc=$?
 check "[ $rc -eq 0 ]" "resuming an interrupted run exited $rc: $(cat "$tmp/cat-c.err")"
 same_run "$tmp/cat-a" "$tmp/cat-c" "interrupted organism"
-# SIGTERM (what batch systems send before the end of a job's time) alike: exit 143
-"$evorof" run experiments/xor.toml --set stop.fitness_threshold=100 \
-  --set stop.max_evaluations=100000000 --out "$tmp/term" --quiet >/dev/null 2>&1 &
-pid=$!
-for _ in $(seq 1 600); do [ -s "$tmp/term/checkpoint.json" ] && break; sleep 0.02; done
-sleep 0.2
-kill -TERM $pid 2>/dev/null
-wait $pid
-rc=$?
-check "[ $rc -eq 143 ]" "a run ended by SIGTERM exited $rc, not 143"
-check "grep -q '\"interrupted\"' '$tmp/term/summary.json'" "SIGTERM: no summary.json saying interrupted"
+# SIGTERM (what batch systems send before the end of a job's time) and SIGHUP (the terminal
+# closed) alike: exit 143 and 129, the summary written, fitness.csv ending with a whole row
+for case in "TERM 143" "HUP 129"; do
+  set -- $case
+  "$evorof" run experiments/xor.toml --set stop.fitness_threshold=100 \
+    --set stop.max_evaluations=100000000 --out "$tmp/sig$1" --quiet >/dev/null 2>&1 &
+  pid=$!
+  for _ in $(seq 1 600); do [ -s "$tmp/sig$1/checkpoint.json" ] && break; sleep 0.02; done
+  sleep 0.2
+  kill -$1 $pid 2>/dev/null
+  wait $pid
+  rc=$?
+  check "[ $rc -eq $2 ]" "a run ended by SIG$1 exited $rc, not $2"
+  check "grep -q '\"interrupted\"' '$tmp/sig$1/summary.json'" "SIG$1: no summary.json saying interrupted"
+  check "[ \"\$(tail -c 1 '$tmp/sig$1/fitness.csv' | od -An -c | tr -d ' ')\" = '\\n' ]" \
+    "SIG$1: fitness.csv ends inside a row"
+done
 
 # the run's traces plot: com.csv seen from above, hinges.csv over time (one column naming)
 /usr/bin/python3 tools/plot_trajectory "$tmp/cat-a/com.csv" --out "$tmp/cat-com.png" >/dev/null
