@@ -28,23 +28,30 @@ std::string FormatError(const SourceLocation& where, const std::string& message)
 /// none is that near. For unknown keys and flags.
 std::string DidYouMean(std::string_view name, const std::vector<std::string>& candidates);
 
-/// Bad input to evorof: a configuration key, a genome line, a protocol line.
-class Error : public std::runtime_error {
- public:
-  explicit Error(const std::string& message) : std::runtime_error(message) {}
-  Error(SourceLocation where, const std::string& message)
-      : std::runtime_error(FormatError(where, message)), where_(std::move(where)) {}
-
-  const SourceLocation& where() const { return where_; }
-
- private:
-  SourceLocation where_;
-};
-
 /// Exit codes shared by the executables.
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitInternal = 1;  ///< a bug: an invariant broke
 inline constexpr int kExitBadInput = 2;  ///< the user's input was wrong
 inline constexpr int kExitDiverged = 3;  ///< the simulation blew up
+
+/// Bad input to evorof: a configuration key, a genome line, a protocol line; or, with another
+/// exit code, a failure that is not the input's but keeps what was done (a worker process
+/// killed by a signal: kExitInternal).
+class Error : public std::runtime_error {
+ public:
+  explicit Error(const std::string& message) : std::runtime_error(message) {}
+  Error(SourceLocation where, const std::string& message, int exit_code = kExitBadInput)
+      : std::runtime_error(FormatError(where, message)),
+        where_(std::move(where)),
+        exit_code_(exit_code) {}
+
+  const SourceLocation& where() const { return where_; }
+  /// The exit code the executables end with: kExitBadInput unless said otherwise.
+  int exit_code() const { return exit_code_; }
+
+ private:
+  SourceLocation where_;
+  int exit_code_ = kExitBadInput;
+};
 
 }  // namespace evorof

@@ -1,6 +1,7 @@
 #include "evorof/common/interrupt.h"
 
 #include <signal.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -74,6 +75,14 @@ void RemoveChildProcessGroup(int pgid) {
 bool Interrupted() { return received.load() != 0; }
 
 int InterruptSignal() { return received.load(); }
+
+std::string DescribeWaitStatus(int status) {
+  if (WIFEXITED(status)) return "exit status " + std::to_string(WEXITSTATUS(status));
+  if (WIFSIGNALED(status))
+    return "killed by signal " + std::to_string(WTERMSIG(status)) + " (" +
+           strsignal(WTERMSIG(status)) + ")";
+  return "stopped";
+}
 
 int InterruptedExitCode() { return 128 + (received.load() != 0 ? received.load() : SIGINT); }
 

@@ -4,6 +4,8 @@
 // continues it); a second ends the process at once, as the signal would have, and with it the
 // process groups of its children (external environments).
 
+#include <string>
+
 namespace evorof {
 
 /// Catches SIGINT, SIGTERM and SIGHUP from now on, unless the process started with one
@@ -32,5 +34,9 @@ int InterruptSignal();
 
 /// Exit status of a run stopped by a signal: 128 + the signal, as shells report it.
 int InterruptedExitCode();
+
+/// How a child process ended, from its waitpid status: "exit status 3", "killed by signal 9
+/// (Killed)".
+std::string DescribeWaitStatus(int status);
 
 }  // namespace evorof

@@ -244,9 +244,7 @@ std::string ExternalWrapper::WaitStatus(Worker& worker, double seconds) {
   }
   RemoveChildProcessGroup(worker.pid);
   worker.pid = -1;
-  if (WIFEXITED(status)) return "exit status " + std::to_string(WEXITSTATUS(status));
-  if (WIFSIGNALED(status)) return std::string("killed by signal ") + strsignal(WTERMSIG(status));
-  return "stopped";
+  return DescribeWaitStatus(status);
 }
 
 std::vector<EpisodeRecords> ExternalWrapper::Evaluate(const std::vector<EvaluationJob>& jobs) {

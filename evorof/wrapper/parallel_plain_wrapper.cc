@@ -192,11 +192,25 @@ std::vector<EpisodeRecords> ParallelPlainWrapper::Evaluate(const std::vector<Eva
   std::vector<EpisodeRecords> records(jobs.size());
   std::vector<bool> finished(jobs.size(), false);
   std::size_t next = 0, done = 0;
-  auto fail = [&](const std::string& message) {
+  auto fail = [&](const std::string& message, int exit_code = kExitBadInput) {
     std::vector<std::optional<EpisodeRecords>> kept(jobs.size());
     for (std::size_t k = 0; k < jobs.size(); ++k)
       if (finished[k]) kept[k] = records[k];
-    throw EvaluationError(Error(SourceLocation{description(), 0, ""}, message), std::move(kept));
+    throw EvaluationError(Error(SourceLocation{description(), 0, ""}, message, exit_code),
+                          std::move(kept));
+  };
+  // a worker gone (killed by a signal, the OOM killer, a crash): no fault of the input, so
+  // exit code 1, naming how it ended
+  auto ended = [&](Worker& worker) {
+    int status = 0;
+    pid_t reaped = 0;
+    for (int k = 0; k < 200 && (reaped = waitpid(worker.pid, &status, WNOHANG)) == 0; ++k)
+      usleep(5000);
+    const std::string how = reaped == worker.pid ? DescribeWaitStatus(status) : "still running";
+    if (reaped == worker.pid) worker.pid = -1;
+    fail("worker process " + std::to_string(&worker - workers_.data()) + " ended early (" + how +
+             ")",
+         kExitInternal);
   };
   auto start = [&](Worker& worker) {
     if (next >= jobs.size()) return;
@@ -212,7 +226,7 @@ std::vector<EpisodeRecords> ParallelPlainWrapper::Evaluate(const std::vector<Eva
       const std::string text = controller->Serialize();
       message << text.size() << '\n' << text;
     }
-    if (!WriteAll(worker.to_child, message.str())) fail("a worker process ended early");
+    if (!WriteAll(worker.to_child, message.str())) ended(worker);
   };
   for (Worker& worker : workers_) start(worker);
   std::vector<pollfd> fds;
@@ -232,7 +246,7 @@ std::vector<EpisodeRecords> ParallelPlainWrapper::Evaluate(const std::vector<Eva
       char chunk[4096];
       const ssize_t n = read(worker.from_child, chunk, sizeof chunk);
       if (n < 0 && errno == EINTR) continue;
-      if (n <= 0) fail("a worker process ended early");
+      if (n <= 0) ended(worker);
       worker.buffer.append(chunk, static_cast<std::size_t>(n));
       const std::size_t end = worker.buffer.find('\n');
       if (end == std::string::npos) continue;

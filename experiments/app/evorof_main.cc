@@ -133,7 +133,7 @@ int Main(int argc, char** argv) {
     if (replay_command->parsed()) return evorof::ReplayCommand(replay);
     std::fputs(app.help().c_str(), stdout);
   } catch (const evorof::Error& e) {
-    return Failed("", e.what(), evorof::kExitBadInput);
+    return Failed("", e.what(), e.exit_code());
   } catch (const std::exception& e) {
     return Failed("internal error: ", e.what(), evorof::kExitInternal);
   }

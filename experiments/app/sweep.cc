@@ -654,7 +654,8 @@ int SweepCommand(const SweepOptions& options) {
           bad_input = message.rfind(run.directory + ": ", 0) == 0 ? message
                                                                   : run.directory + ": " + message;
       } else {
-        Logger("sweep")->warn("{}: exit code {}: {}", run.directory, code, message);
+        Logger("sweep")->warn("{}: exit code {} ({}): {}", run.directory, code,
+                              DescribeWaitStatus(status), message);
       }
     }
     report_progress = true;

@@ -96,7 +96,7 @@ int main(int argc, char** argv) {
     std::fputs(app.help().c_str(), stdout);
   } catch (const evorof::Error& e) {  // robot3d::Error too
     std::fprintf(stderr, "robot3d: %s\n", e.what());
-    return evorof::kExitBadInput;
+    return e.exit_code();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "robot3d: internal error: %s\n", e.what());
     return evorof::kExitInternal;

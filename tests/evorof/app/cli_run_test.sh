@@ -162,4 +162,19 @@ check "[ \$(wc -l < '$tmp/huge.out') -eq 2 ]" "replay: the rows before the non-f
 printf '0,nan\n' >"$tmp/only.csv"
 expect_error "only.csv:1: expected 2 finite numbers" \
   "$evorof" replay "$tmp/w3/best/island-0.genome" --inputs "$tmp/only.csv"
+
+# a worker process killed by a signal: no bad input (exit 1), named with its signal, the run's
+# summary records it
+"$evorof" run experiments/pole_double_nonmarkov.toml --set environment.workers=2 \
+  --set stop.max_evaluations=100000000 --set stop.fitness_threshold=1e300 \
+  --set run.checkpoint_interval_s=0 --out "$tmp/killed" --quiet >/dev/null 2>"$tmp/killed.err" &
+pid=$!
+for _ in $(seq 1 500); do [ -s "$tmp/killed/checkpoint.json" ] && break; sleep 0.02; done
+kill -9 "$(pgrep -P $pid | head -1)"
+wait $pid
+rc=$?
+check "[ $rc -eq 1 ]" "a run whose worker was killed exited $rc, not 1: $(cat "$tmp/killed.err")"
+check "[ \$(wc -l < '$tmp/killed.err') -eq 1 ] && grep -q 'worker process 0 ended early (killed by signal 9 (Killed))' '$tmp/killed.err'" \
+  "a killed worker is not named with its signal: $(cat "$tmp/killed.err")"
+check "grep -q 'killed by signal 9' '$tmp/killed/summary.json'" "summary.json does not record the killed worker"
 exit $fail
