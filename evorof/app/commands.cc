@@ -259,6 +259,14 @@ int RunCommand(const RunOptions& options) {
                      directory->path().c_str());
       return InterruptedExitCode();
     }
+    // evaluated, and not one finite fitness: every simulation diverged (a diverged window is
+    // worth -inf), which is no result
+    if (summary.evaluations > 0 && !std::isfinite(summary.best_fitness)) {
+      if (rank == 0)
+        WriteStderr("evorof: " + out + ": no evaluation gave a finite fitness: all " +
+                    std::to_string(summary.evaluations) + " diverged\n");
+      return kExitDiverged;
+    }
   } catch (const std::exception& e) {
     SetLogFile("");
     // the engine writes the summary of a run it stopped; before or beyond it, this one

@@ -177,4 +177,15 @@ check "[ $rc -eq 1 ]" "a run whose worker was killed exited $rc, not 1: $(cat "$
 check "[ \$(wc -l < '$tmp/killed.err') -eq 1 ] && grep -q 'worker process 0 ended early (killed by signal 9 (Killed))' '$tmp/killed.err'" \
   "a killed worker is not named with its signal: $(cat "$tmp/killed.err")"
 check "grep -q 'killed by signal 9' '$tmp/killed/summary.json'" "summary.json does not record the killed worker"
+
+# every window of an organism run diverges (diverging.urdf: a 1000 kg link driving a 0.1 g
+# one): exit 3, one line, the summary written with best_fitness null
+"$evorof" run experiments/caterpillar_cpg.toml --set "environment.morphology=\"tests/evorof/app/diverging.urdf\"" \
+  --set stop.max_generations=2 --set 'run.log_level="error"' --out "$tmp/diverged" --quiet \
+  >"$tmp/diverged.out" 2>"$tmp/diverged.err"
+rc=$?
+check "[ $rc -eq 3 ]" "a run whose every window diverged exited $rc, not 3"
+check "grep -v '\[warning\]' '$tmp/diverged.err' | grep -q 'diverged: no evaluation gave a finite fitness: all 40 diverged'" \
+  "no line saying every evaluation diverged: $(tail -1 "$tmp/diverged.err")"
+check "grep -q '\"best_fitness\": null' '$tmp/diverged/summary.json'" "summary.json of the diverged run"
 exit $fail
