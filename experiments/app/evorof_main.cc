@@ -16,6 +16,7 @@
 // docs/applications.md; the target_zone example, docs/extending.md) with the framework, whose
 // engine runs every experiment file.
 
+#include <csignal>
 #include <cstdio>
 #include <exception>
 #include <string>
@@ -50,6 +51,9 @@ int Failed(const char* prefix, const std::string& message, int code) {
 }
 
 int Main(int argc, char** argv) {
+  // a closed stdout (`| head`) makes a write fail: "cannot write stdout", exit 2, instead of
+  // the signal ending the process (exit 141)
+  std::signal(SIGPIPE, SIG_IGN);
   evorof::RegisterExperimentEnvironments(evorof::EnvironmentRegistry::Instance());
 
   CLI::App app{"evorof: evolve controllers (CGE genomes as rate or spiking networks)"};

@@ -101,8 +101,7 @@ int ReplayOrganismCommand(const ReplayOrganismOptions& options) {
   }
   if (!options.csv.empty()) WriteFile(options.csv, locomotion::TraceCsv(trace, true, true));
   result["command"] = "replay-organism";
-  std::printf("%s\n", result.dump().c_str());
-  std::fflush(stdout);
+  WriteStdout(result.dump() + "\n");
   return result.value("diverged", false) ? kExitDiverged : kExitOk;
 }
 

@@ -865,8 +865,7 @@ int SweepCommand(const SweepOptions& options) {
   nlohmann::json summary = {{"runs", plan.runs.size()}, {"finished", finished},
                             {"skipped", skipped},       {"failed", failed},
                             {"wall_time_s", elapsed()}, {"out", options.out}};
-  std::printf("%s\n", summary.dump().c_str());
-  std::fflush(stdout);
+  WriteStdout(summary.dump() + "\n");
   return failed > 0 ? kExitInternal : kExitOk;
 }
 

@@ -1,5 +1,6 @@
 // build/bin/robot3d: the simulator's command line (run, bench, check).
 
+#include <csignal>
 #include <cstdio>
 #include <exception>
 
@@ -58,6 +59,9 @@ int main(int argc, char** argv) {
   CLI::App app{"robot3d: simulate modular robot organisms described as URDF (ODE)"};
   app.set_version_flag("--version", std::string("robot3d ") + evorof::kVersion);
   app.require_subcommand(0, 1);
+  // a closed stdout (`| head`) makes a write fail: "cannot write stdout", exit 2, instead of
+  // the signal ending the process (exit 141)
+  std::signal(SIGPIPE, SIG_IGN);
   robot3d::app::RunSettings run, bench;
   std::string check_file;
   std::vector<std::string> check_packages;

@@ -52,6 +52,9 @@ check "cmp -s '$tmp/a/stats.csv' '$tmp/b/stats.csv' && cmp -s '$tmp/a/stats_trea
 # again: every run is skipped; more seeds: only the new runs run
 "$evorof" sweep "$tmp/sweeps/xor.toml" --out "$tmp/a" --quiet >"$tmp/again.out" 2>&1
 check "tail -1 '$tmp/again.out' | grep -q '\"skipped\":6'" "a finished sweep ran again: $(tail -1 "$tmp/again.out")"
+# its summary line to a full stdout: exit 2, "cannot write stdout"
+expect_error "cannot write stdout: No space left on device" \
+  bash -c "'$evorof' sweep '$tmp/sweeps/xor.toml' --out '$tmp/a' --quiet >/dev/full"
 sed 's/to = 3/to = 4/' "$tmp/sweeps/xor.toml" >"$tmp/sweeps/xor4.toml"
 "$evorof" sweep "$tmp/sweeps/xor4.toml" --out "$tmp/a" --quiet >"$tmp/more.out" 2>&1
 check "tail -1 '$tmp/more.out' | grep -q '\"runs\":8,.*\"skipped\":6' || tail -1 '$tmp/more.out' | grep -q '\"skipped\":6'" \

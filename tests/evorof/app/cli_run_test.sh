@@ -188,4 +188,19 @@ check "[ $rc -eq 3 ]" "a run whose every window diverged exited $rc, not 3"
 check "grep -v '\[warning\]' '$tmp/diverged.err' | grep -q 'diverged: no evaluation gave a finite fitness: all 40 diverged'" \
   "no line saying every evaluation diverged: $(tail -1 "$tmp/diverged.err")"
 check "grep -q '\"best_fitness\": null' '$tmp/diverged/summary.json'" "summary.json of the diverged run"
+
+# stdout a pipe whose reader is gone: exit 2 "cannot write stdout: Broken pipe", not SIGPIPE
+# (141), for evorof and robot3d alike
+closed_pipe() { /usr/bin/python3 -c '
+import os, subprocess, sys
+r, w = os.pipe()
+os.close(r)
+p = subprocess.run(sys.argv[1:], stdout=w, stderr=subprocess.PIPE, text=True)
+print(p.returncode, p.stderr.strip())' "$@"; }
+for command in "$evorof replay $tmp/a/best/island-0.genome --inputs experiments/xor_inputs.csv" \
+               "$bin/robot3d run morphologies/caterpillar.urdf --duration 0.01"; do
+  result=$(closed_pipe $command)
+  name=$(basename "${command%% *}")
+  check "[ \"\$result\" = '2 $name: cannot write stdout: Broken pipe' ]" "$command to a closed pipe: $result"
+done
 exit $fail
