@@ -56,6 +56,7 @@ void SayHowToResume(const std::string& directory, int ranks) {
   sigemptyset(&action.sa_mask);
   sigaction(SIGTERM, &action, nullptr);
   sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGHUP, &action, nullptr);
 }
 
 // "islands 0-3", "island 4" or "no island"
@@ -90,6 +91,8 @@ int RunCommand(const RunOptions& options) {
   if (ranks == 1) CatchInterrupts();
   const std::string file = resume ? options.resume + "/config.toml" : options.experiment;
   nlohmann::json checkpoint;
+  // rank 0 makes (or, resumed, opens) the run directory and holds its lock: one writer
+  std::optional<RunDirectory> directory;
   if (resume) {
     if (!std::filesystem::is_directory(options.resume))
       throw Error(SourceLocation{options.resume, 0, ""}, "no such run directory");
@@ -109,6 +112,8 @@ int RunCommand(const RunOptions& options) {
     std::string text, error;
     if (rank == 0) {
       try {
+        // locked before the checkpoint is read: a run still writing it is refused
+        directory.emplace(RunDirectory::Existing(options.resume));
         checkpoint = RunDirectory::ReadCheckpoint(options.resume);
         text = checkpoint.dump();
       } catch (const Error& e) {
@@ -166,16 +171,13 @@ int RunCommand(const RunOptions& options) {
     if (!options.quiet) WriteStderr(std::string("evorof: run directory ").append(out).append("\n"));
   }
   out = distributed::Broadcast(out);
-  // rank 0 makes the directory; an error there is every rank's
-  std::optional<RunDirectory> directory;
-  {
+  // rank 0 makes the directory of a new run; an error there is every rank's
+  if (!resume) {
     std::string error;
     if (rank == 0) {
       try {
-        directory.emplace(resume ? RunDirectory::Existing(out)
-                                 : RunDirectory(out, options.force ? ExistingRun::kReplace
-                                                                   : ExistingRun::kRefuse));
-        if (!resume) directory->WriteConfig(experiment.resolved);
+        directory.emplace(out, options.force ? ExistingRun::kReplace : ExistingRun::kRefuse);
+        directory->WriteConfig(experiment.resolved);
       } catch (const Error& e) {
         error = e.what();
       }
@@ -257,6 +259,14 @@ int RunCommand(const RunOptions& options) {
                      directory->path().c_str());
       return InterruptedExitCode();
     }
+    // evaluated, and not one finite fitness: every simulation diverged (a diverged window is
+    // worth -inf), which is no result
+    if (summary.evaluations > 0 && !std::isfinite(summary.best_fitness)) {
+      if (rank == 0)
+        WriteStderr("evorof: " + out + ": no evaluation gave a finite fitness: all " +
+                    std::to_string(summary.evaluations) + " diverged\n");
+      return kExitDiverged;
+    }
   } catch (const std::exception& e) {
     SetLogFile("");
     // the engine writes the summary of a run it stopped; before or beyond it, this one
@@ -321,6 +331,7 @@ int ReplayCommand(const ReplayOptions& options) {
   std::unique_ptr<Evolvable> controller = ControllerFactory::Instance().Load(text, options.genome);
   const ControllerShape shape = controller->shape();
   const auto rows = ReadNumberCsv(options.inputs, shape.inputs);
+  CheckNotAnInput(options.out, "--out", {options.genome, options.inputs});
 
   // 0 is "not given" (an untimed controller needs none); anything else a real tick
   if (options.dt_s != 0 &&

@@ -1,6 +1,7 @@
 #include "evorof/common/interrupt.h"
 
 #include <signal.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -47,7 +48,7 @@ void CatchInterrupts(const char* message) {
   action.sa_handler = OnSignal;
   sigemptyset(&action.sa_mask);
   action.sa_flags = SA_RESTART;  // reads and writes of the run go on
-  for (const int signal : {SIGINT, SIGTERM}) {
+  for (const int signal : {SIGINT, SIGTERM, SIGHUP}) {
     // a signal ignored from the start stays ignored (a shell's background job ignores SIGINT)
     struct sigaction before;
     if (sigaction(signal, nullptr, &before) == 0 && before.sa_handler == SIG_IGN) continue;
@@ -74,6 +75,14 @@ void RemoveChildProcessGroup(int pgid) {
 bool Interrupted() { return received.load() != 0; }
 
 int InterruptSignal() { return received.load(); }
+
+std::string DescribeWaitStatus(int status) {
+  if (WIFEXITED(status)) return "exit status " + std::to_string(WEXITSTATUS(status));
+  if (WIFSIGNALED(status))
+    return "killed by signal " + std::to_string(WTERMSIG(status)) + " (" +
+           strsignal(WTERMSIG(status)) + ")";
+  return "stopped";
+}
 
 int InterruptedExitCode() { return 128 + (received.load() != 0 ? received.load() : SIGINT); }
 

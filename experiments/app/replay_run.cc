@@ -11,6 +11,7 @@
 
 #include "evorof/common/error.h"
 #include "evorof/common/files.h"
+#include "evorof/common/options.h"
 #include "evorof/engine/experiment.h"
 #include "experiments/app/organism_commands.h"
 #include "experiments/wheeled/wheeled_task.h"
@@ -61,6 +62,9 @@ int ReplayRunCommand(const ReplayRunOptions& o) {
   if (env == nullptr)
     throw Error(SourceLocation{config_path, 0, "environment.type"},
                 "replay-run replays robot runs (collision_avoidance, coordinated_pair, organism)");
+  // what the replay reads: no output may overwrite it (below)
+  std::vector<std::string> inputs = {config_path, (fs::path(o.run_dir) / "summary.json").string(),
+                                     o.arena};
   // the best controller of every island: one per robot
   std::vector<std::unique_ptr<Evolvable>> best;
   std::vector<Evolvable*> controllers;
@@ -69,17 +73,28 @@ int ReplayRunCommand(const ReplayRunOptions& o) {
         (fs::path(o.run_dir) / "best" / ("island-" + std::to_string(k) + ".genome")).string();
     best.push_back(ControllerFactory::Instance().Load(ReadFile(genome_path), genome_path));
     controllers.push_back(best.back().get());
+    inputs.push_back(genome_path);
   }
+
+  // and the files its configuration names (robots, arena)
+  if (const toml::table* environment = config["environment"].as_table())
+    for (auto&& [key, value] : *environment)
+      if (const auto* text = value.as_string()) inputs.push_back(text->get());
+  CheckNotAnInput(robot3d::app::OutputFiles(o.recording, {{"--csv", o.csv}}), inputs);
 
   wheeled::ReplayRequest request = env->DefaultReplay();
   request.arena = o.arena;
+  // the ranges of the run's replay_s and replay_starts
   if (o.duration_s) {
-    if (!(*o.duration_s > 0) || !std::isfinite(*o.duration_s))
-      throw Error(Flag("--duration"), "must be a finite time > 0");
+    if (!(*o.duration_s > 0 && *o.duration_s <= wheeled::kMaxReplaySeconds))
+      throw Error(Flag("--duration"),
+                  "must be a time in (0, " + OptionNumber(wheeled::kMaxReplaySeconds) + "] s");
     request.seconds = *o.duration_s;
   }
   if (o.starts) {
-    if (*o.starts < 1) throw Error(Flag("--starts"), "must be >= 1");
+    if (*o.starts < 1 || *o.starts > wheeled::kMaxReplayStarts)
+      throw Error(Flag("--starts"),
+                  "must be in [1, " + std::to_string(wheeled::kMaxReplayStarts) + "]");
     request.starts = *o.starts;
   }
   if (o.seed) request.seed = *o.seed;

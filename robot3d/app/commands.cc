@@ -21,6 +21,7 @@
 #include "evorof/common/utf8.h"
 #include "robot3d/actuation/servo.h"
 #include "robot3d/actuation/wheels.h"
+#include "robot3d/app/recording_flags.h"
 #include "robot3d/common/error.h"
 #include "robot3d/model/descriptors.h"
 #include "robot3d/model/model.h"
@@ -111,6 +112,15 @@ void CheckFinite(double value, const char* flag, bool positive) {
   }
 }
 
+// a finite value in [-limit, limit] (in `unit`): beyond it the sine's targets stop being
+// finite numbers, which would read as a diverged simulation
+void CheckWithin(double value, const char* flag, double limit, const std::string& unit) {
+  if (std::abs(value) <= limit) return;
+  char range[64];
+  std::snprintf(range, sizeof range, "[-%.4g, %.4g] ", limit, limit);
+  throw Error(SourceLocation{"command line", 0, flag}, "must be in " + std::string(range) + unit);
+}
+
 // "X,Y" (resting on the ground there) or "X,Y,Z" (the root link's origin), in metres
 struct Spawn {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
@@ -180,9 +190,9 @@ struct RunRobot {
 }  // namespace
 
 int Run(const RunSettings& s, bool bench) {
-  CheckFinite(s.amplitude, "--amplitude", false);
-  CheckFinite(s.frequency, "--frequency", false);
-  CheckFinite(s.phase_lag_deg, "--phase-lag", false);
+  CheckWithin(s.amplitude, "--amplitude", 2 * std::numbers::pi, "rad");
+  CheckWithin(s.frequency, "--frequency", 1000, "Hz");
+  CheckWithin(s.phase_lag_deg, "--phase-lag", 3600, "deg");
   CheckFinite(s.duration, "--duration", true);
   CheckFinite(s.dt, "--dt", true);
   if (s.dt > 0.1 || s.dt < 1e-6)
@@ -215,9 +225,8 @@ int Run(const RunSettings& s, bool bench) {
   for (const std::string& text : s.wheel_speeds) speeds.push_back(ParseWheelSpeed(text));
   std::vector<std::string> inputs = s.morphologies;
   inputs.push_back(s.arena);
-  evorof::CheckNotAnInput(s.csv, "--csv", inputs);
-  evorof::CheckNotAnInput(s.recording.video, "--video", inputs);
-  evorof::CheckNotAnInput(s.recording.filmstrip, "--filmstrip", inputs);
+  // no output overwrites an input, nor another output (--video X.mp4 --csv X.mp4)
+  evorof::CheckNotAnInput(app::OutputFiles(s.recording, {{"--csv", s.csv}}), inputs);
   // rendering outputs are checked (ffmpeg, paths, sizes) before anything is loaded or simulated
   render::StateRecorder recorder(render::ResolveRecordingFlags(s.recording), s.dt, s.duration);
   const LoadOptions load = PackageOptions(s.packages, s.strict);

@@ -52,6 +52,9 @@ check "cmp -s '$tmp/a/stats.csv' '$tmp/b/stats.csv' && cmp -s '$tmp/a/stats_trea
 # again: every run is skipped; more seeds: only the new runs run
 "$evorof" sweep "$tmp/sweeps/xor.toml" --out "$tmp/a" --quiet >"$tmp/again.out" 2>&1
 check "tail -1 '$tmp/again.out' | grep -q '\"skipped\":6'" "a finished sweep ran again: $(tail -1 "$tmp/again.out")"
+# its summary line to a full stdout: exit 2, "cannot write stdout"
+expect_error "cannot write stdout: No space left on device" \
+  bash -c "'$evorof' sweep '$tmp/sweeps/xor.toml' --out '$tmp/a' --quiet >/dev/full"
 sed 's/to = 3/to = 4/' "$tmp/sweeps/xor.toml" >"$tmp/sweeps/xor4.toml"
 "$evorof" sweep "$tmp/sweeps/xor4.toml" --out "$tmp/a" --quiet >"$tmp/more.out" 2>&1
 check "tail -1 '$tmp/more.out' | grep -q '\"runs\":8,.*\"skipped\":6' || tail -1 '$tmp/more.out' | grep -q '\"skipped\":6'" \
@@ -146,6 +149,12 @@ printf 'experiment = "external.toml"\n[treatments.a]\n[treatments.b]\n"environme
 expect_error "late_external.toml:4: treatments.b: environment.timeout_z: unknown key" \
   "$evorof" sweep "$tmp/sweeps/late_external.toml" --out "$tmp/e10" --quiet
 check "[ ! -e '$tmp/started' ] && [ ! -e '$tmp/e10' ]" "checking a sweep started its external command"
+# a treatment setting the seed, which the sweep's seeds set: refused at its line
+printf 'experiment = "%s"\nseeds = [1, 2]\n[treatments.a]\n"run.seed" = 5\n' "$PWD/experiments/xor.toml" >"$tmp/sweeps/seed.toml"
+expect_error "seed.toml:4: treatments.a.run.seed: a treatment cannot set the seed" \
+  "$evorof" sweep "$tmp/sweeps/seed.toml" --out "$tmp/e11" --quiet
+printf 'experiment = "%s"\n[treatments.a.run]\nseed = 5\n' "$PWD/experiments/xor.toml" >"$tmp/sweeps/seed_table.toml"
+expect_error "seed_table.toml:3: treatments.a.run.seed" "$evorof" sweep "$tmp/sweeps/seed_table.toml" --out "$tmp/e12" --quiet
 mkdir -p "$tmp/noresults"
 expect_error "plot_sweep: $tmp/noresults/results.csv" tools/plot_sweep "$tmp/noresults"
 printf 'morphology,treatment,seed\n\377\376,x\n' >"$tmp/noresults/results.csv"

@@ -29,3 +29,22 @@ add_test(NAME evorof_cli_mpi COMMAND ${PROJECT_SOURCE_DIR}/tests/evorof/app/cli_
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(evorof_cli_mpi PROPERTIES LABELS "integration;mpi" TIMEOUT 180
                                                SKIP_RETURN_CODE 77)
+
+# one writer per run directory and per sweep directory: a second writer refused, naming the
+# holder's pid; the lock freed by kill -9; a killed sweep's runs die with it
+add_test(NAME evorof_cli_one_writer
+         COMMAND ${PROJECT_SOURCE_DIR}/tests/evorof/app/cli_one_writer_test.sh ${PROJECT_BINARY_DIR}/bin
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(evorof_cli_one_writer PROPERTIES LABELS integration TIMEOUT 120)
+
+# no output of an evorof command is one of its inputs (path, link, hard link) or another output
+add_test(NAME evorof_cli_outputs
+         COMMAND ${PROJECT_SOURCE_DIR}/tests/evorof/app/cli_outputs_test.sh ${PROJECT_BINARY_DIR}/bin
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(evorof_cli_outputs PROPERTIES LABELS integration TIMEOUT 120)
+
+# durations, counts and seeds of the command line range-checked (no wrapping, no saturating)
+add_test(NAME evorof_cli_numbers
+         COMMAND ${PROJECT_SOURCE_DIR}/tests/evorof/app/cli_numbers_test.sh ${PROJECT_BINARY_DIR}/bin
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(evorof_cli_numbers PROPERTIES LABELS integration TIMEOUT 120)

@@ -135,7 +135,7 @@ check "! grep -q 'seed 7' '$tmp/a/log.txt'" "--force: log.txt still holds the fi
 expect_error "give no experiment file, --seed, --out, --set or --force" \
   "$evorof" run --resume "$tmp/a" --force
 "$evorof" run experiments/xor.toml --seed -1 --out "$tmp/neg" >/dev/null 2>"$tmp/neg.err"
-check "[ \$? -eq 2 ] && grep -q -- '--seed: must be an integer >= 0' '$tmp/neg.err'" "--seed -1 was not refused"
+check "[ \$? -eq 2 ] && grep -q -- '--seed: must be an integer in \[0, 2^63 - 1\]' '$tmp/neg.err'" "--seed -1 was not refused"
 check "[ \$(wc -l < '$tmp/neg.err') -eq 1 ]" "--seed -1: not one line on stderr"
 check "[ ! -e '$tmp/neg' ]" "--seed -1 created a run directory"
 
@@ -162,4 +162,45 @@ check "[ \$(wc -l < '$tmp/huge.out') -eq 2 ]" "replay: the rows before the non-f
 printf '0,nan\n' >"$tmp/only.csv"
 expect_error "only.csv:1: expected 2 finite numbers" \
   "$evorof" replay "$tmp/w3/best/island-0.genome" --inputs "$tmp/only.csv"
+
+# a worker process killed by a signal: no bad input (exit 1), named with its signal, the run's
+# summary records it
+"$evorof" run experiments/pole_double_nonmarkov.toml --set environment.workers=2 \
+  --set stop.max_evaluations=100000000 --set stop.fitness_threshold=1e300 \
+  --set run.checkpoint_interval_s=0 --out "$tmp/killed" --quiet >/dev/null 2>"$tmp/killed.err" &
+pid=$!
+for _ in $(seq 1 500); do [ -s "$tmp/killed/checkpoint.json" ] && break; sleep 0.02; done
+kill -9 "$(pgrep -P $pid | head -1)"
+wait $pid
+rc=$?
+check "[ $rc -eq 1 ]" "a run whose worker was killed exited $rc, not 1: $(cat "$tmp/killed.err")"
+check "[ \$(wc -l < '$tmp/killed.err') -eq 1 ] && grep -q 'worker process 0 ended early (killed by signal 9 (Killed))' '$tmp/killed.err'" \
+  "a killed worker is not named with its signal: $(cat "$tmp/killed.err")"
+check "grep -q 'killed by signal 9' '$tmp/killed/summary.json'" "summary.json does not record the killed worker"
+
+# every window of an organism run diverges (diverging.urdf: a 1000 kg link driving a 0.1 g
+# one): exit 3, one line, the summary written with best_fitness null
+"$evorof" run experiments/caterpillar_cpg.toml --set "environment.morphology=\"tests/evorof/app/diverging.urdf\"" \
+  --set stop.max_generations=2 --set 'run.log_level="error"' --out "$tmp/diverged" --quiet \
+  >"$tmp/diverged.out" 2>"$tmp/diverged.err"
+rc=$?
+check "[ $rc -eq 3 ]" "a run whose every window diverged exited $rc, not 3"
+check "grep -v '\[warning\]' '$tmp/diverged.err' | grep -q 'diverged: no evaluation gave a finite fitness: all 40 diverged'" \
+  "no line saying every evaluation diverged: $(tail -1 "$tmp/diverged.err")"
+check "grep -q '\"best_fitness\": null' '$tmp/diverged/summary.json'" "summary.json of the diverged run"
+
+# stdout a pipe whose reader is gone: exit 2 "cannot write stdout: Broken pipe", not SIGPIPE
+# (141), for evorof and robot3d alike
+closed_pipe() { /usr/bin/python3 -c '
+import os, subprocess, sys
+r, w = os.pipe()
+os.close(r)
+p = subprocess.run(sys.argv[1:], stdout=w, stderr=subprocess.PIPE, text=True)
+print(p.returncode, p.stderr.strip())' "$@"; }
+for command in "$evorof replay $tmp/a/best/island-0.genome --inputs experiments/xor_inputs.csv" \
+               "$bin/robot3d run morphologies/caterpillar.urdf --duration 0.01"; do
+  result=$(closed_pipe $command)
+  name=$(basename "${command%% *}")
+  check "[ \"\$result\" = '2 $name: cannot write stdout: Broken pipe' ]" "$command to a closed pipe: $result"
+done
 exit $fail

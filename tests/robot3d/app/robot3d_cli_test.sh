@@ -166,10 +166,24 @@ expect_bad "far fused link, run" "far.urdf:1: joint 'j'/origin: origin x 1e+30" 
 
 # a negative seed is refused (CLI11 would wrap it to 2^64 - 1)
 "$bin" run morphologies/caterpillar.urdf --seed -1 --duration 0.1 >/dev/null 2>"$tmp/seed.err"; rc=$?
-[ $rc -eq 2 ] && grep -q -- "--seed: must be an integer >= 0" "$tmp/seed.err" || say "--seed -1: exit $rc"
+[ $rc -eq 2 ] && grep -q -- "--seed: must be an integer in \[0, 2^63 - 1\]" "$tmp/seed.err" || say "--seed -1: exit $rc"
 [ "$(wc -l <"$tmp/seed.err")" -eq 1 ] || say "--seed -1: not one line: $(cat "$tmp/seed.err")"
 "$bin" run morphologies/caterpillar.urdf --seed "" --duration 0.1 >/dev/null 2>"$tmp/seed.err"; rc=$?
-[ $rc -eq 2 ] && grep -q -- "--seed: must be an integer >= 0" "$tmp/seed.err" || say "--seed '': exit $rc"
+[ $rc -eq 2 ] && grep -q -- "--seed: must be an integer in \[0, 2^63 - 1\]" "$tmp/seed.err" || say "--seed '': exit $rc"
+# the sine's numbers bounded: beyond, its targets would not be finite (a false "diverged")
+expect_bad "--frequency 1e308" "--frequency: must be in [-1000, 1000] Hz" \
+  run morphologies/caterpillar.urdf --frequency 1e308 --duration 0.1
+expect_bad "--phase-lag 1e308" "--phase-lag: must be in [-3600, 3600] deg" \
+  run morphologies/caterpillar.urdf --phase-lag 1e308 --duration 0.1
+expect_bad "--amplitude nan" "--amplitude: must be in [-6.283, 6.283] rad" \
+  run morphologies/caterpillar.urdf --amplitude nan --duration 0.1
+# a seed beyond 2^63 - 1 is refused, not saturated (CLI11 would make 999...9 2^64 - 1)
+for seed in 99999999999999999999999 18446744073709551615 9223372036854775808 +5 7x; do
+  "$bin" run morphologies/caterpillar.urdf --seed $seed --duration 0.1 >/dev/null 2>"$tmp/seed.err"; rc=$?
+  [ $rc -eq 2 ] && grep -q -- "--seed: must be an integer in \[0, 2^63 - 1\]" "$tmp/seed.err" || say "--seed $seed: exit $rc"
+done
+"$bin" run morphologies/caterpillar.urdf --seed 9223372036854775807 --duration 0.01 >"$tmp/seed.out" 2>&1 \
+  && grep -q '"seed":9223372036854775807' "$tmp/seed.out" || say "--seed 2^63 - 1: $(tail -c 200 "$tmp/seed.out")"
 "$bin" run morphologies/caterpillar.urdf --no-such-flag >/dev/null 2>"$tmp/flag.err"; rc=$?
 [ $rc -eq 2 ] && [ "$(wc -l <"$tmp/flag.err")" -eq 1 ] || say "unknown flag: exit $rc, $(cat "$tmp/flag.err")"
 
@@ -184,6 +198,19 @@ for command in "run morphologies/caterpillar.urdf --duration 0.1" "check morphol
   [ $rc -eq 2 ] && [ "$(cat "$tmp/full.err")" = "robot3d: cannot write stdout: No space left on device" ] \
     || say "$command >/dev/full: exit $rc: $(cat "$tmp/full.err")"
 done
+# two outputs that are one file (by path, ./, a link): refused before anything is written
+expect_bad "--video and --csv one file" "--csv: '$tmp/X.mp4' is also the file of --video" \
+  run morphologies/caterpillar.urdf --duration 0.1 --video "$tmp/X.mp4" --csv "$tmp/X.mp4"
+ln -s "$tmp/X.png" "$tmp/X-link.csv"
+expect_bad "--filmstrip and --csv one file" "is also the file of --filmstrip" \
+  run morphologies/caterpillar.urdf --duration 0.1 --filmstrip "$tmp/./X.png" --csv "$tmp/X-link.csv"
+[ ! -e "$tmp/X.mp4" ] && [ ! -e "$tmp/X.png" ] || say "a refused run wrote an output"
+# an output that is an input (the URDF by a hard link)
+ln morphologies/caterpillar.urdf "$tmp/hard.urdf" 2>/dev/null || cp morphologies/caterpillar.urdf "$tmp/hard.urdf"
+if [ "$(stat -c %i "$tmp/hard.urdf")" = "$(stat -c %i morphologies/caterpillar.urdf)" ]; then
+  expect_bad "--csv a hard link of the URDF" "is the input file morphologies/caterpillar.urdf" \
+    run morphologies/caterpillar.urdf --duration 0.1 --csv "$tmp/hard.urdf"
+fi
 expect_bad "filmstrip to a full device" "cannot write /dev/full: No space left on device" \
   run morphologies/caterpillar.urdf --duration 0.2 --filmstrip /dev/full --every 0.1 --size 64x48
 if command -v ffmpeg >/dev/null; then
