@@ -584,6 +584,49 @@ void Engine::Restore(RunSummary& summary) {
   if (environment && !environment->resumable())
     fail("this environment's episodes carry on from one another: its runs cannot be resumed");
   const nlohmann::json& j = checkpoint_;
+  auto fail_at = [&](const std::string& field, const std::string& message) {
+    throw Error(SourceLocation{source, 0, field}, message);
+  };
+  // every field checked against the run before any is used: an edited or foreign checkpoint
+  // is one line naming the field, never a run continued from nonsense
+  const std::vector<std::string> keys = {
+      "format",        "seed",         "generation",  "generations",
+      "evaluations",   "best_fitness", "best_island", "best_genome_size",
+      "champion_test", "files",        "environment", "islands"};
+  for (const auto& [key, value] : j.items())
+    if (std::find(keys.begin(), keys.end(), key) == keys.end())
+      fail_at(key, "unknown field" + DidYouMean(key, keys));
+  for (const std::string& key : keys)
+    if (!j.contains(key)) fail_at(key, "missing");
+  // an integer field in [low, high]
+  auto integer = [&](const char* key, std::int64_t low, std::int64_t high) {
+    const nlohmann::json& v = j.at(key);
+    if (!v.is_number_integer() || v.get<std::int64_t>() < low || v.get<std::int64_t>() > high ||
+        (v.is_number_unsigned() && v.get<std::uint64_t>() > static_cast<std::uint64_t>(high)))
+      fail_at(key, "must be an integer in [" + std::to_string(low) + ", " + std::to_string(high) +
+                       "], not " + v.dump());
+    return v.get<std::int64_t>();
+  };
+  constexpr std::int64_t kCount = std::numeric_limits<std::int64_t>::max();
+  if (!j.at("seed").is_number_unsigned())
+    fail_at("seed", "must be an integer >= 0, not " + j.at("seed").dump());
+  const std::int64_t generations = integer("generations", 0, kCount);
+  integer("generation", std::max<std::int64_t>(0, generations - 1), generations);
+  integer("evaluations", 0, kCount);
+  integer("best_island", -1, static_cast<std::int64_t>(islands_.size()) - 1);
+  integer("best_genome_size", 0, kCount);
+  if (!j.at("best_fitness").is_null() &&
+      !(j.at("best_fitness").is_number() && std::isfinite(j.at("best_fitness").get<double>())))
+    fail_at("best_fitness", "must be a finite number or null, not " + j.at("best_fitness").dump());
+  if (!j.at("champion_test").is_null() && !j.at("champion_test").is_object())
+    fail_at("champion_test", "must be an object or null");
+  const nlohmann::json& files = j.at("files");
+  if (!files.is_object() || files.size() != 2 || !files.contains("fitness.csv") ||
+      !files.contains("generations.csv"))
+    fail_at("files", "must hold the lengths of fitness.csv and generations.csv");
+  for (const auto& [name, length] : files.items())
+    if (!length.is_number_unsigned())
+      fail_at("files", "the length of " + name + " must be an integer >= 0, not " + length.dump());
   try {
     if (j.at("seed").get<std::uint64_t>() != settings_.seed)
       fail("the checkpoint is of seed " + std::to_string(j.at("seed").get<std::uint64_t>()) +

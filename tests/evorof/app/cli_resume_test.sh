@@ -129,6 +129,28 @@ expect_error "checkpoint.json" "$evorof" run --resume "$tmp/garbage"
 stopped_early experiments/xor.toml 7 3 "$tmp/other" 10000
 sed -i 's/^seed = 7$/seed = 8/' "$tmp/other/config.toml"
 expect_error "seed" "$evorof" run --resume "$tmp/other"
+# every field of checkpoint.json checked against the run: one line naming the field
+stopped_early experiments/xor.toml 7 3 "$tmp/fields" 10000
+cp "$tmp/fields/checkpoint.json" "$tmp/checkpoint.good"
+for edit in "best_island=99|best_island: must be an integer in [-1, 0], not 99" \
+            "generation=-4|generation: must be an integer in" \
+            "evaluations=1e300|evaluations: must be an integer" \
+            "best_genome_size=-1|best_genome_size: must be an integer" \
+            "best_fitness=\"x\"|best_fitness: must be a finite number or null" \
+            "files={\"fitness.csv\": -3, \"generations.csv\": 0}|files: the length of fitness.csv" \
+            "seed=-7|seed: must be an integer >= 0" \
+            "evaluatons=5|evaluatons: unknown field (did you mean \`evaluations\`?)"; do
+  /usr/bin/python3 -c "
+import json, sys
+j = json.load(open(sys.argv[1]))
+key, value = sys.argv[2].split('=', 1)
+j[key] = json.loads(value)
+json.dump(j, open(sys.argv[1], 'w'))" "$tmp/fields/checkpoint.json" "${edit%%|*}"
+  expect_error "checkpoint.json: ${edit#*|}" "$evorof" run --resume "$tmp/fields"
+  cp "$tmp/checkpoint.good" "$tmp/fields/checkpoint.json"
+done
+"$evorof" run --resume "$tmp/fields" --quiet >/dev/null 2>"$tmp/fields.err"
+check "[ \$? -eq 0 ]" "the checkpoint restored after the refused edits does not resume: $(cat "$tmp/fields.err")"
 expect_error "--resume" "$evorof" run experiments/xor.toml --resume "$tmp/xor-b"
 # an on-line organism carries its world from one window to the next: no checkpoint
 "$evorof" run experiments/caterpillar_cpg.toml --set stop.max_generations=2 \
