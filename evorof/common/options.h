@@ -18,6 +18,7 @@
 // test). Cross-field rules (a minimum below a maximum) stay with the struct's
 // own code after reading.
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <initializer_list>
@@ -108,8 +109,7 @@ class FieldTextWriter {
     Add(key, OptionNumber(field));
   }
   template <class T>
-  void Integer(std::string_view key, const T& field, std::int64_t, std::int64_t,
-               std::string_view) {
+  void Integer(std::string_view key, const T& field, std::int64_t, std::int64_t, std::string_view) {
     Add(key, std::to_string(field));
   }
   void Boolean(std::string_view key, const bool& field, std::string_view) {
@@ -260,8 +260,7 @@ class FieldJsonWriter {
     json[std::string(key)] = field;
   }
   template <class T>
-  void Integer(std::string_view key, const T& field, std::int64_t, std::int64_t,
-               std::string_view) {
+  void Integer(std::string_view key, const T& field, std::int64_t, std::int64_t, std::string_view) {
     json[std::string(key)] = field;
   }
   void Boolean(std::string_view key, const bool& field, std::string_view) {
@@ -301,13 +300,14 @@ class FieldJsonReader {
       if (!v->is_number_integer()) Fail(key, "expected an integer");
       const bool negative = v->is_number_unsigned() ? false : v->get<std::int64_t>() < 0;
       if (v->is_number_unsigned() &&
-          v->get<std::uint64_t>() > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max()))
+          v->get<std::uint64_t>() >
+              static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max()))
         Fail(key, "out of range");
-      const std::int64_t i = negative ? v->get<std::int64_t>()
-                                      : static_cast<std::int64_t>(v->get<std::uint64_t>());
+      const std::int64_t i =
+          negative ? v->get<std::int64_t>() : static_cast<std::int64_t>(v->get<std::uint64_t>());
       if (i < min || i > max)
-        Fail(key, "value " + std::to_string(i) + " is out of range [" + std::to_string(min) +
-                      ", " + std::to_string(max) + "]");
+        Fail(key, "value " + std::to_string(i) + " is out of range [" + std::to_string(min) + ", " +
+                      std::to_string(max) + "]");
       field = static_cast<T>(i);
     }
   }
@@ -343,12 +343,14 @@ class FieldJsonReader {
   }
   template <class Options>
   void Table(std::string_view key, Options& options, std::string_view) {
-    if (const nlohmann::json* v = Find(key)) FieldsFromJson(options, *v, source_ + " " + std::string(key));
+    if (const nlohmann::json* v = Find(key))
+      FieldsFromJson(options, *v, source_ + " " + std::string(key));
   }
 
  private:
-  const nlohmann::json* Find(std::string_view key) const {
+  const nlohmann::json* Find(std::string_view key) {
     if (!json_.is_object()) Fail("", "expected an object");
+    known_.emplace_back(key);
     auto it = json_.find(std::string(key));
     return it == json_.end() ? nullptr : &*it;
   }
@@ -371,6 +373,17 @@ class FieldJsonReader {
   }
   const nlohmann::json& json_;
   std::string source_;
+  std::vector<std::string> known_;  ///< the keys the fields looked for
+
+ public:
+  /// After Fields: a key of the object that no field looked for is an error (a misspelt key
+  /// is never ignored), naming the nearest known one.
+  void Finish() const {
+    if (!json_.is_object()) return;
+    for (const auto& [key, value] : json_.items())
+      if (std::find(known_.begin(), known_.end(), key) == known_.end())
+        Fail(key, "unknown key" + DidYouMean(key, known_));
+  }
 };
 
 template <class Options>
@@ -384,6 +397,7 @@ template <class Options>
 void FieldsFromJson(Options& options, const nlohmann::json& json, const std::string& source) {
   FieldJsonReader reader(json, source);
   options.Fields(reader);
+  reader.Finish();
 }
 
 /// The rows of a docs key table, `| \`prefix.key\` | default | range | meaning |`.

@@ -52,6 +52,17 @@ OrganismSettings ReadOrganismSettings(ConfigSection& config, const EnvironmentCo
   return e;
 }
 
+namespace {
+
+// the failing module (-1: none) is one of the morphology's `modules`
+void CheckFailureModule(int failure_module, int modules, const SourceLocation& where) {
+  if (failure_module >= modules)
+    throw Error(where, "module " + std::to_string(failure_module) + " of a morphology of " +
+                           std::to_string(modules) + " modules");
+}
+
+}  // namespace
+
 OrganismEnvironment::OrganismEnvironment(OrganismSettings settings)
     : settings_(std::move(settings)),
       world_(settings_.world, settings_.fitness_options()),
@@ -61,9 +72,8 @@ OrganismEnvironment::OrganismEnvironment(OrganismSettings settings)
     throw Error(SourceLocation{"", 0, "environment.morphology"},
                 "'" + settings_.world.morphology +
                     "' has no modules (robot3d:module elements, or links other than 'world')");
-  if (settings_.failure_module >= world_.modules())
-    throw Error(SourceLocation{"", 0, "environment.failure_module"},
-                "the morphology has " + std::to_string(world_.modules()) + " modules");
+  CheckFailureModule(settings_.failure_module, world_.modules(),
+                     SourceLocation{"", 0, "environment.failure_module"});
 }
 
 ControllerShape OrganismEnvironment::shape() const {
@@ -283,9 +293,14 @@ OrganismSettings ReadOrganismFile(const nlohmann::json& organism, const std::str
     if (!organism.is_object()) throw Error(SourceLocation{source, 0, ""}, "not an organism file");
     const std::string format = organism.value("format", "");
     nlohmann::json fields;
-    if (format == "evorof-organism 2")
+    if (format == "evorof-organism 2") {
+      // what OrganismFile writes, nothing else (a misspelt key is never ignored)
+      const std::vector<std::string> keys = {"format", "settings", "modules"};
+      for (const auto& [key, value] : organism.items())
+        if (std::find(keys.begin(), keys.end(), key) == keys.end())
+          throw Error(SourceLocation{source, 0, key}, "unknown key" + DidYouMean(key, keys));
       fields = organism.at("settings");
-    else if (format == "evorof-organism 1")
+    } else if (format == "evorof-organism 1")
       fields = SettingsOfFormat1(organism);
     else
       throw Error(SourceLocation{source, 0, "format"},
@@ -316,6 +331,7 @@ nlohmann::json ReplayOrganismFile(const nlohmann::json& organism, const std::str
   if (ticks <= 0) ticks = settings.ticks;
   const int failure_module = settings.failure_module;
   OrganismWorld world(w, settings.fitness_options());
+  CheckFailureModule(failure_module, world.modules(), SourceLocation{source, 0, "failure_module"});
   if (static_cast<int>(controllers.size()) != world.modules())
     throw Error(SourceLocation{source, 0, "modules"},
                 std::to_string(controllers.size()) + " controllers for " +

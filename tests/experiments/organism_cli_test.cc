@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <string>
 
@@ -77,6 +78,31 @@ TEST(OrganismCli, BadInputIsExitCodeTwo) {
   EXPECT_EQ(RunCli("run no/such/file.toml", out), 2);
   EXPECT_EQ(RunCli("replay-organism /no/such/run", out), 2);
   EXPECT_EQ(RunCli("replay-organism /tmp --duration -1", out), 2);
+}
+
+// a replay refuses what a run refuses: a failing module the morphology does not have, keys
+// that no setting reads (misspelt), at any level of the file
+TEST(OrganismCli, AReplayRefusesWhatARunRefuses) {
+  const test_support::ScratchDir scratch("organism_cli_replay_bad");
+  const std::string dir = scratch / "run";
+  std::string out;
+  ASSERT_EQ(RunCli("run " + kSmall + " --seed 4 --out " + dir, out), 0) << out;
+  std::ifstream in(dir + "/best/organism.json");
+  const nlohmann::json organism = nlohmann::json::parse(in);
+  auto replay = [&](const std::function<void(nlohmann::json&)>& edit) {
+    nlohmann::json j = organism;
+    edit(j);
+    const std::string file = scratch / "edited.json";
+    std::ofstream(file) << j.dump();
+    return RunCli("replay-organism " + file, out);
+  };
+  EXPECT_EQ(replay([](nlohmann::json&) {}), 0);
+  EXPECT_EQ(replay([](nlohmann::json& j) { j["settings"]["failure_module"] = 99; }), 2);
+  EXPECT_EQ(replay([](nlohmann::json& j) { j["settings"]["failure_module"] = 2; }), 2);
+  EXPECT_EQ(replay([](nlohmann::json& j) { j["settings"]["failure_module"] = 1; }), 0);
+  EXPECT_EQ(replay([](nlohmann::json& j) { j["modulez"] = 1; }), 2);
+  EXPECT_EQ(replay([](nlohmann::json& j) { j["settings"]["tikcs"] = 60; }), 2);
+  EXPECT_EQ(replay([](nlohmann::json& j) { j["settings"]["simulation"]["sed"] = 1; }), 2);
 }
 
 }  // namespace
