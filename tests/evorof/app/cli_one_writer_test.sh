@@ -73,4 +73,18 @@ kill -TERM $orphan
 wait $orphan 2>/dev/null
 whole_rows "$run_dir/fitness.csv" || check false "fitness.csv of the sweep's run is broken"
 
+# SIGTERM to the sweep alone (not its process group) reaches its run, which stops at the end
+# of its generation; the sweep exits 143 and says how to continue
+"$evorof" sweep "$tmp/sweeps/endless.toml" --out "$tmp/s" >/dev/null 2>"$tmp/term.err" &
+sweep=$!
+for _ in $(seq 1 500); do [ "$(cat "$run_dir/lock" 2>/dev/null)" != "$orphan" ] && kill -0 "$(cat "$run_dir/lock")" 2>/dev/null && break; sleep 0.02; done
+child=$(cat "$run_dir/lock")
+kill -TERM $sweep
+wait $sweep
+rc=$?
+check "[ $rc -eq 143 ]" "a sweep stopped by SIGTERM exited $rc: $(tail -1 "$tmp/term.err")"
+check "grep -q 'the same command continues the sweep' '$tmp/term.err'" "the stopped sweep does not say how to continue"
+check "! kill -0 $child 2>/dev/null" "the run of a sweep stopped by SIGTERM goes on"
+check "grep -q '\"interrupted\"' '$run_dir/summary.json'" "the sweep's run did not stop as interrupted"
+
 exit $fail
