@@ -19,12 +19,16 @@ bad() {  # expected-message description-lines...
 bad "bad.txt:3: module 'a' has no port 'nope'" "robot x" "module a backbone" "module b backbone a nope front 0"
 bad "bad.txt:3: no module model models/wheelie.urdf" "robot x" "module a backbone" "module b wheelie a back front 0"
 bad "bad.txt:3: parent module 'zz' is not defined above" "robot x" "module a backbone" "module b backbone zz back front 0"
-bad "bad.txt:3: orientation 'ninety' is not a number" "robot x" "module a backbone" "module b backbone a back front ninety"
+bad "bad.txt:3: orientation 'ninety' is not a finite number (degrees)" "robot x" "module a backbone" "module b backbone a back front ninety"
 bad "bad.txt:3: every module but the first docks to a parent" "robot x" "module a backbone" "module b backbone"
 bad "bad.txt:4: port 'back' of 'a' is already used" "robot x" "module a backbone" "module b backbone a back front 0" "module c backbone a back front 0"
 bad "bad.txt:3: duplicate module 'a'" "robot x" "module a backbone" "module a backbone a back front 0"
 bad "bad.txt:3: port 'back' is not on the root link" "robot x" "module a backbone" "module b backbone a back back 0"
 bad "bad.txt:1: expected 'robot NAME'" "garbage"
+# a robot name that is a path would write outside --out; an orientation nan would write nan
+bad "bad.txt:1: robot name '../../escape' cannot name a file" "robot ../../escape" "module a backbone"
+bad "bad.txt:3: orientation 'nan' is not a finite number" "robot x" "module a backbone" "module b backbone a back front nan"
+bad "bad.txt:3: orientation 'inf' is not a finite number" "robot x" "module a backbone" "module b backbone a back front inf"
 bad "bad.txt:4: module 'c' overlaps module 'b'" "robot x" "module a backbone" "module b backbone a left front 0" "module c backbone a front left 180"
 
 # a mixed organism: a Scout pushing a Backbone, an Active Wheel behind it
