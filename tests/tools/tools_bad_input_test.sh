@@ -23,6 +23,13 @@ expect2 tools/plot_hinges "$tmp/run"
 expect2 tools/plot_trajectory "$tmp/none.csv" --out "$tmp/x.png"
 expect2 tools/plot_trajectory "$tmp/binary" --out "$tmp/x.png"
 expect2 tools/plot_sweep "$tmp/none"
+# a plot written to a full device: one line "No space left on device", exit 2 (savefig alone
+# left the failed write unseen and exited 0)
+mkdir "$tmp/good" && printf 'evaluation,generation,island,individual,parents,fitness,genome_size\n1,0,0,0,,1.5,3\n2,0,0,1,,2.5,3\n' >"$tmp/good/fitness.csv"
+printf 'generation,evaluations,island,mean,best,best_ever\n0,2,0,2,2.5,2.5\n' >"$tmp/good/generations.csv"
+tools/plot_fitness "$tmp/good" --out "$tmp/good.png" >/dev/null || { echo "FAIL: plot_fitness of a good run"; fail=1; }
+expect2 tools/plot_fitness "$tmp/good" --out /dev/full
+[[ $(tools/plot_fitness "$tmp/good" --out /dev/full 2>&1) == *"No space left on device"* ]] || { echo "FAIL: plot_fitness /dev/full: no reason"; fail=1; }
 expect2 tools/build_morphology "$tmp/none.txt"
 expect2 tools/benchmark_scale --sizes x
 expect2 tools/benchmark_scale --robot3d "$tmp/none/robot3d"
