@@ -1,7 +1,11 @@
 #!/usr/bin/env bash
 # The include layering of docs/architecture.md, checked on the sources:
 #   evorof/   includes no robot3d/ or experiments/ header, no ODE (<ode/...>), no GL/OSMesa;
-#   robot3d/  includes no experiments/ header; GL/OSMesa only in robot3d/render/ and robot3d/app/.
+#   robot3d/  includes no experiments/ header; GL/OSMesa only in robot3d/render/ and robot3d/app/;
+#             inside it the layers below the world model stay below it: model/ includes none of
+#             robot3d's other folders but common/, world/ only comm/ and common/, physics/ (the
+#             engines) only model/, world/, common/ and comm/ -- never sim/, sensors/,
+#             actuation/ or render/.
 # Every offending include is printed as FILE:LINE: INCLUDE-LINE (why); any one fails the test.
 #
 #   layering_test.sh ROOT [SKIP-PREFIX...]   check the tree at ROOT, skipping files whose path
@@ -37,6 +41,12 @@ check() {  # check ROOT [SKIP-PREFIX...]: prints offences, returns 1 when there 
   rule robot3d 'experiments/' "robot3d must not include experiments"
   rule robot3d "$gl_headers" "GL/OSMesa only in robot3d/render/ and robot3d/app/" \
        robot3d/render/ robot3d/app/
+  rule robot3d/model 'robot3d/(sim|physics|world|sensors|actuation|comm|render|app)/' \
+       "robot3d/model is below every other robot3d folder but common/"
+  rule robot3d/world 'robot3d/(sim|physics|model|sensors|actuation|render|app)/' \
+       "robot3d/world (arenas, options) includes only comm/ and common/"
+  rule robot3d/physics 'robot3d/(sim|sensors|actuation|render|app)/' \
+       "the physics engines sit below the world model (sim/, sensors/, actuation/)"
   return $found
 }
 
@@ -80,6 +90,9 @@ self_check() {
   expect_caught g robot3d/render/recorder.cc '#include "experiments/organism_commands.h"'
   expect_caught h robot3d/sim/scene.cc '#include <GL/gl.h>'
   expect_caught i robot3d/model/model.h '#include <GL/osmesa.h>'
+  expect_caught l robot3d/physics/ode/ode_engine.cc '#include "robot3d/sim/state.h"'
+  expect_caught m robot3d/world/arena.h '#include "robot3d/physics/physics_engine.h"'
+  expect_caught n robot3d/model/model.cc '#include "robot3d/world/arena.h"'
   # a skip prefix skips only the files under it
   expect_caught j evorof/genome/genome.cc '#include "experiments/task.h"' evorof/app/
   local t; t=$(tree k)
