@@ -59,11 +59,9 @@ int ReplayOrganismCommand(const ReplayOrganismOptions& options) {
   }
   if (!(options.duration_s >= 0) || !std::isfinite(options.duration_s))
     throw Error(SourceLocation{"--duration", 0, ""}, "must be a finite time >= 0");
-  if (!options.engine.empty() && !robot3d::HasPhysicsEngine(options.engine)) {
-    throw Error(
-        SourceLocation{"command line", 0, "--engine"},
-        "unknown engine '" + options.engine + "': this build has " + robot3d::PhysicsEngineList());
-  }
+  if (const std::string unknown = robot3d::UnknownEngine(options.engine);
+      !options.engine.empty() && !unknown.empty())
+    throw Error(SourceLocation{"command line", 0, "--engine"}, unknown);
   const locomotion::OrganismSettings settings = locomotion::ReadOrganismFile(organism, path);
   CheckNotAnInput(robot3d::app::OutputFiles(options.recording, {{"--csv", options.csv}}),
                   {path, run_dir + "/summary.json", settings.world.morphology});

@@ -99,10 +99,8 @@ double ThreadSeconds() {
 
 // --engine: one of the engines of this build
 void CheckEngine(const std::string& engine) {
-  if (!HasPhysicsEngine(engine)) {
-    throw Error(SourceLocation{"command line", 0, "--engine"},
-                "unknown engine '" + engine + "': this build has " + PhysicsEngineList());
-  }
+  if (const std::string unknown = UnknownEngine(engine); !unknown.empty())
+    throw Error(SourceLocation{"command line", 0, "--engine"}, unknown);
 }
 
 void CheckFinite(double value, const char* flag, bool positive) {

@@ -50,10 +50,11 @@ std::vector<std::string> PhysicsEngineNames() {
 #endif
 }
 
-bool HasPhysicsEngine(const std::string& name) {
+std::string UnknownEngine(const std::string& name) {
   for (const std::string& n : PhysicsEngineNames())
-    if (n == name) return true;
-  return false;
+    if (n == name) return "";
+  return "unknown physics engine '" + name + "': this build has " + PhysicsEngineList() +
+         (name == "mujoco" ? " (built with -DROBOT3D_MUJOCO=OFF)" : "");
 }
 
 std::string PhysicsEngineList() {
@@ -68,9 +69,7 @@ std::unique_ptr<PhysicsEngine> MakePhysicsEngine(const std::vector<RobotPlacemen
 #ifdef ROBOT3D_HAS_MUJOCO
   if (options.physics.engine == "mujoco") return MakeMujocoEngine(robots, options);
 #endif
-  throw Error("unknown physics engine '" + options.physics.engine + "': this build has " +
-              PhysicsEngineList() +
-              (options.physics.engine == "mujoco" ? " (built with -DROBOT3D_MUJOCO=OFF)" : ""));
+  throw Error(UnknownEngine(options.physics.engine));
 }
 
 }  // namespace robot3d

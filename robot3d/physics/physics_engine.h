@@ -89,7 +89,11 @@ class PhysicsEngine {
   virtual const std::vector<ContactPair>& contacts() const = 0;
   /// What went wrong in the last step as the engine reported it ("" when nothing): a solver
   /// failure, a memory limit. The world stops as diverged on it. Clears it.
-  virtual std::string TakeProblems() = 0;
+  std::string TakeProblems() {
+    std::string problems;
+    problems.swap(problems_);
+    return problems;
+  }
 
   virtual BodyMotion Body(int robot, int body) const = 0;
   /// Velocity (m/s, world) of the world point `point` moving with body `body`.
@@ -104,13 +108,17 @@ class PhysicsEngine {
   /// above `range` when nothing is hit.
   virtual double CastRay(int robot, int own_body, const Eigen::Vector3d& origin,
                          const Eigen::Vector3d& direction, double range) = 0;
+
+ protected:
+  std::string problems_;  ///< what the engine reported in its last step (TakeProblems)
 };
 
 /// The engines this build has, the default ("ode") first.
 std::vector<std::string> PhysicsEngineNames();
 
-/// True when `name` is one of PhysicsEngineNames().
-bool HasPhysicsEngine(const std::string& name);
+/// "" when `name` is one of PhysicsEngineNames(), else the one-line reason: "unknown physics
+/// engine 'NAME': this build has ode, mujoco" (and why mujoco is missing where it is).
+std::string UnknownEngine(const std::string& name);
 
 /// "ode, mujoco": the engines of this build for messages.
 std::string PhysicsEngineList();

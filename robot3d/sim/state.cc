@@ -47,10 +47,8 @@ State::State(std::vector<RobotPlacement> robots, SimOptions options)
 }
 
 void State::CheckOptions() const {
-  if (!HasPhysicsEngine(options_.physics.engine)) {
-    throw Error("unknown physics engine '" + options_.physics.engine + "': this build has " +
-                PhysicsEngineList());
-  }
+  if (const std::string unknown = UnknownEngine(options_.physics.engine); !unknown.empty())
+    throw Error(unknown);
   if (!(options_.physics.ode.iterations >= 1)) throw Error("QuickStep iterations must be >= 1");
   if (!(options_.physics.mujoco.iterations >= 1))
     throw Error("MuJoCo solver iterations must be >= 1");

@@ -230,11 +230,6 @@ class MujocoEngine final : public PhysicsEngine {
   const char* name() const override { return "mujoco"; }
   void Step(double dt, const WorldMotors& motors) override;
   const std::vector<ContactPair>& contacts() const override { return contacts_; }
-  std::string TakeProblems() override {
-    std::string p;
-    p.swap(problems_);
-    return p;
-  }
   BodyMotion Body(int robot, int body) const override;
   Eigen::Vector3d PointVelocity(int robot, int body, const Eigen::Vector3d& point) const override;
   double JointPosition(int robot, int joint) const override;
@@ -261,7 +256,6 @@ class MujocoEngine final : public PhysicsEngine {
   std::vector<ContactSide> geom_side_;  ///< per MuJoCo geom
   std::vector<int> warnings_seen_;
   std::vector<ContactPair> contacts_;
-  std::string problems_;
   mjModel* m_ = nullptr;
   mjData* d_ = nullptr;
 };

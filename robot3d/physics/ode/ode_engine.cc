@@ -41,11 +41,6 @@ class OdeEngine final : public PhysicsEngine {
   const char* name() const override { return "ode"; }
   void Step(double dt, const WorldMotors& motors) override;
   const std::vector<ContactPair>& contacts() const override { return contacts_; }
-  std::string TakeProblems() override {
-    std::string p;
-    p.swap(problems_);
-    return p;
-  }
   BodyMotion Body(int robot, int body) const override;
   Eigen::Vector3d PointVelocity(int robot, int body, const Eigen::Vector3d& point) const override;
   double JointPosition(int robot, int joint) const override;
@@ -103,7 +98,6 @@ class OdeEngine final : public PhysicsEngine {
   SimOptions options_;
   std::vector<const Model*> models_;
   std::uint64_t random_state_ = 0;  ///< ODE's generator as this world left it
-  std::string problems_;
   std::vector<ContactPair> contacts_;
 
   dWorldID world_ = nullptr;

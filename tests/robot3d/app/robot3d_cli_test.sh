@@ -223,7 +223,7 @@ fi
 
 # engines: an unknown one names the engines of the build; every engine of the build runs the
 # caterpillar forward with the same summary; export writes MJCF and refuses to overwrite inputs
-expect_bad "unknown engine" "--engine: unknown engine 'bullet': this build has ode" \
+expect_bad "unknown engine" "--engine: unknown physics engine 'bullet': this build has ode" \
   run morphologies/caterpillar.urdf --engine bullet
 expect_bad "unknown check engine" "--engine" check morphologies/caterpillar.urdf --engine bullet
 for engine in $("$bin" run --help | sed -n 's/.*physics engine: \([a-z, ]*\) (default.*/\1/p' | tr -d ,); do

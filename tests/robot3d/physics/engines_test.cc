@@ -195,9 +195,9 @@ TEST_P(Engines, ServoTracksItsTargetWithinTheVelocityLimit) {
   EXPECT_GT(fastest, 2.0 * 0.9) << GetParam();   // reached while far from the target
 }
 
-TEST_P(Engines, TouchCollisionsAndRaysAboveTheEngine) {
-  // a box dropped next to a wall: it touches the ground (touch), the IR-less world counts no
-  // collision; pushed into the wall by tilted gravity it collides once
+TEST_P(Engines, TouchAndCollisionsAboveTheEngine) {
+  // a box on the ground touches it (touch, no collision event); pushed into a wall by tilted
+  // gravity it collides once and rests against it
   const Model model = Compile(LoadUrdfString(BoxUrdf(1.0, 0.1), "box.urdf"));
   SimOptions options = Options();
   options.arena.boxes.push_back(
@@ -210,6 +210,36 @@ TEST_P(Engines, TouchCollisionsAndRaysAboveTheEngine) {
   EXPECT_TRUE(state.Touching(0)) << GetParam();
   EXPECT_EQ(state.collisions(0), 1) << GetParam();
   EXPECT_NEAR(state.CenterOfMass().x(), 0.5 - 0.05 - 0.05, 5e-3) << GetParam();
+}
+
+TEST_P(Engines, IrRaysMeasureTheDistanceToAWall) {
+  // the Active Wheel's IR rays (noise off) against a wall 0.15 m ahead of its front: every ray
+  // pointing at the wall reads the distance along it to the wall's face
+  Model model = LoadModel("models/activewheel.urdf");
+  for (ModelIrSensor& ir : model.ir_sensors) ir.noise = 0.0;
+  SimOptions options = Options();
+  State probe(model, options);
+  double front = -1e9;
+  for (const ModelIrSensor& ir : model.ir_sensors)
+    front = std::max(front, (probe.BodyPose(ir.body) * ir.offset).translation().x());
+  const double face = front + 0.15;
+  options.arena.boxes.push_back(ArenaBox{"wall", Eigen::Vector3d(face + 0.05, 0, 0.25),
+                                         Eigen::Vector3d(0.1, 4, 0.5), 0.0, 1});
+  State state(model, options);
+  state.BeginControlTick();
+  int seen = 0;
+  for (std::size_t s = 0; s < model.ir_sensors.size(); ++s) {
+    const ModelIrSensor& ir = model.ir_sensors[s];
+    const Eigen::Isometry3d pose = state.BodyPose(ir.body) * ir.offset;
+    const Eigen::Vector3d p = pose.translation(), d = pose.linear().col(0);
+    if (d.x() < 0.5) continue;  // not facing the wall
+    const double expected = (face - p.x()) / d.x();
+    if (expected > ir.range) continue;
+    EXPECT_NEAR(state.ir_distance(static_cast<int>(s)), expected, 1e-6)
+        << GetParam() << " " << ir.name;
+    ++seen;
+  }
+  EXPECT_GE(seen, 3) << GetParam();
 }
 
 // the trajectory of a caterpillar's sine gait: every body's pose after every step, as bits
