@@ -13,6 +13,9 @@ add_library(robot3d STATIC
   physics/ode/ode_engine.cc
   sim/state.cc
   sim/step.cc
+  sim/collision_events.cc
+  physics/kinematics.cc
+  actuation/actuators.cc
   sim/scene.cc
   actuation/wheels.cc
   sensors/sensors.cc

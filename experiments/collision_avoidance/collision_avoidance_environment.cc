@@ -32,7 +32,7 @@ DriveReport DriveController(wheeled::WheeledWorld& world, Evolvable& controller,
   const int n_ir = world.ir_sensors(0);
   std::vector<double> in(static_cast<std::size_t>(n_ir)), out(2);
   robot3d::State& state = world.state();
-  const std::int64_t collisions_before = state.collisions(0);
+  const std::int64_t collisions_before = state.collisions(robot3d::RobotId{0});
   DriveReport r;
   wheeled::PathMeter path(cell_m);
   auto visit = [&] {
@@ -60,7 +60,7 @@ DriveReport DriveController(wheeled::WheeledWorld& world, Evolvable& controller,
     const double f =
         CollisionAvoidanceEnvironment::TickFitness(forward, left - right, max_ir, &v, &s, &c);
     // a tick in contact with a wall or another robot scores nothing (docs/applications.md)
-    if (!state.colliding(0)) fitness += f;
+    if (!state.colliding(robot3d::RobotId{0})) fitness += f;
     speed += v;
     straight += s;
     clear += c;
@@ -74,7 +74,7 @@ DriveReport DriveController(wheeled::WheeledWorld& world, Evolvable& controller,
   r.speed = speed / scored;
   r.straightness = straight / scored;
   r.clearance = clear / scored;
-  r.collisions = state.collisions(0) - collisions_before;
+  r.collisions = state.collisions(robot3d::RobotId{0}) - collisions_before;
   // every collision event takes its share of what the drive earned (docs/applications.md)
   r.fitness *= std::pow(collision_factor, static_cast<double>(r.collisions));
   r.minutes = static_cast<double>(t) * tick / 60.0;

@@ -51,7 +51,7 @@ PairReport DrivePair(wheeled::WheeledWorld& world, const std::vector<robot3d::Ta
     brains.push_back(c ? c->MakeBrain() : nullptr);
     paths.emplace_back(s.replay.cell_m);
     paths.back().Visit(world.Pose(r).position);
-    collisions_before.push_back(state.collisions(r));
+    collisions_before.push_back(state.collisions(robot3d::RobotId{r}));
   }
   if (trace) trace->push_back(wheeled::TraceRow(world));
   const int inputs = world.ir_sensors(0) + kVirtualInputs;
@@ -98,7 +98,8 @@ PairReport DrivePair(wheeled::WheeledWorld& world, const std::vector<robot3d::Ta
   for (int r = 0; r < kRobots; ++r) {
     PairReport::Robot robot;
     robot.approach = approach[static_cast<std::size_t>(r)] / static_cast<double>(std::max(1L, t));
-    robot.collisions = state.collisions(r) - collisions_before[static_cast<std::size_t>(r)];
+    robot.collisions =
+        state.collisions(robot3d::RobotId{r}) - collisions_before[static_cast<std::size_t>(r)];
     robot.distance_m = paths[static_cast<std::size_t>(r)].distance_m();
     robot.cells_visited = paths[static_cast<std::size_t>(r)].cells_visited();
     robot.fitness =

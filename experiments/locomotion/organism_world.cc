@@ -98,16 +98,18 @@ void OrganismWorld::Reset() {
   for (int m = 0; m < modules(); ++m) failed[static_cast<std::size_t>(m)] = !alive(m);
   state_->Reset();
   for (int m = 0; m < modules(); ++m)
-    if (failed[static_cast<std::size_t>(m)]) state_->SetModuleAlive(m, false);
+    if (failed[static_cast<std::size_t>(m)]) state_->bus(robot3d::RobotId{0}).SetAlive(m, false);
   for (auto& module_slots : slots_)
     for (Slot& s : module_slots) s = Slot{};
   std::fill(own_phase_.begin(), own_phase_.end(), 0.0);
 }
 
-void OrganismWorld::FailModule(int m) { state_->SetModuleAlive(m, false); }
+void OrganismWorld::FailModule(int m) { state_->bus(robot3d::RobotId{0}).SetAlive(m, false); }
 
 Eigen::Vector3d OrganismWorld::Position(int m) const {
-  return fitness_.global ? state_->CenterOfMass() : state_->ModulePosition(m);
+  return fitness_.global
+             ? state_->kinematics().CenterOfMass(robot3d::RobotId{0})
+             : state_->kinematics().ModulePosition(robot3d::RobotId{0}, robot3d::ModuleId{m});
 }
 
 double OrganismWorld::Project(const Eigen::Vector3d& d) const {
@@ -119,7 +121,7 @@ void OrganismWorld::ReadMessages() {
   for (int m = 0; m < modules(); ++m) {
     auto& module_slots = slots_[static_cast<std::size_t>(m)];
     for (Slot& s : module_slots) ++s.silent;
-    for (const robot3d::Message& msg : state_->bus().Inbox(m)) {
+    for (const robot3d::Message& msg : state_->bus(robot3d::RobotId{0}).Inbox(m)) {
       const int s = slot_of_[static_cast<std::size_t>(m)][static_cast<std::size_t>(msg.from)];
       if (s < 0) continue;
       Slot& slot = module_slots[static_cast<std::size_t>(s)];
@@ -138,23 +140,33 @@ void OrganismWorld::BuildInputs(int m, std::span<double> out) const {
   if (o.hinge) {
     const robot3d::ModelJoint* joint =
         j >= 0 ? &model_->joints[static_cast<std::size_t>(j)] : nullptr;
-    out[k++] = joint ? state_->JointPosition(j) / (0.5 * std::numbers::pi) : 0.0;
+    out[k++] = joint
+                   ? state_->kinematics().JointPosition(robot3d::RobotId{0}, robot3d::JointId{j}) /
+                         (0.5 * std::numbers::pi)
+                   : 0.0;
     const double vmax = joint && joint->velocity > 0 ? joint->velocity : 3.0;
-    out[k++] = joint ? state_->JointVelocity(j) / vmax : 0.0;
+    out[k++] =
+        joint ? state_->kinematics().JointVelocity(robot3d::RobotId{0}, robot3d::JointId{j}) / vmax
+              : 0.0;
   }
   if (o.imu) {
-    const robot3d::ImuReading imu = state_->Imu(m);
+    const robot3d::ImuReading imu =
+        state_->sensors().Imu(robot3d::RobotId{0}, robot3d::ModuleId{m});
     const Eigen::Vector3d down = imu.orientation.conjugate() * Eigen::Vector3d(0, 0, -1);
     out[k++] = down.x();
     out[k++] = down.y();
   }
-  if (o.touch) out[k++] = state_->Touching(m) ? 1.0 : 0.0;
+  if (o.touch)
+    out[k++] = state_->sensors().Touching(robot3d::RobotId{0}, robot3d::ModuleId{m}) ? 1.0 : 0.0;
   for (int s = 0; s < o.ir_slots; ++s) {
     double v = 0.0;
     if (s < static_cast<int>(module.ir_sensors.size())) {
       const int id = module.ir_sensors[static_cast<std::size_t>(s)];
       const double range = model_->ir_sensors[static_cast<std::size_t>(id)].range;
-      v = range > 0 ? 1.0 - state_->ir_distance(id) / range : 0.0;
+      v = range > 0
+              ? 1.0 -
+                    state_->sensors().IrDistance(robot3d::RobotId{0}, robot3d::SensorId{id}) / range
+              : 0.0;
     }
     out[k++] = v;
   }
@@ -187,21 +199,25 @@ void OrganismWorld::Tick(const std::vector<Brain*>& brains) {
     BuildInputs(m, input_);
     c->Step(tick_s(), input_, output_);
     const int j = hinges_[static_cast<std::size_t>(m)];
-    if (j >= 0) state_->SetJointTarget(j, output_[kCpgTarget]);
+    if (j >= 0)
+      state_->actuators().SetJointTarget(robot3d::RobotId{0}, robot3d::JointId{j},
+                                         output_[kCpgTarget]);
     own_phase_[static_cast<std::size_t>(m)] = output_[kCpgPhase];
-    said = robot3d::MessagePayload{static_cast<float>(output_[kCpgPhase]),
-                                   static_cast<float>(output_[kCpgAmplitude]),
-                                   static_cast<float>(output_[kCpgOffset]),
-                                   static_cast<float>(j >= 0 ? state_->JointPosition(j) : 0.0)};
+    said = robot3d::MessagePayload{
+        static_cast<float>(output_[kCpgPhase]), static_cast<float>(output_[kCpgAmplitude]),
+        static_cast<float>(output_[kCpgOffset]),
+        static_cast<float>(
+            j >= 0 ? state_->kinematics().JointPosition(robot3d::RobotId{0}, robot3d::JointId{j})
+                   : 0.0)};
   }
   const Clock::time_point t2 = Clock::now();
   for (int m = 0; m < modules(); ++m) {
     const std::optional<robot3d::MessagePayload>& said = outbox_[static_cast<std::size_t>(m)];
-    if (said) state_->bus().Broadcast(m, *said);
+    if (said) state_->bus(robot3d::RobotId{0}).Broadcast(m, *said);
   }
   const Clock::time_point t3 = Clock::now();
   for (int s = 0; s < options_.steps_per_tick; ++s) {
-    robot3d::Step(*model_, *state_, options_.physics_dt_s);
+    state_->Step(options_.physics_dt_s);
     if (observer_) observer_(*state_);
   }
   const Clock::time_point t4 = Clock::now();
@@ -218,7 +234,7 @@ WindowResult OrganismWorld::RunWindow(const std::vector<Brain*>& brains, int set
   for (int t = 0; t < settle_ticks && !state_->diverged(); ++t) Tick(brains);
   std::vector<Eigen::Vector3d> start(static_cast<std::size_t>(n));
   for (int m = 0; m < n; ++m) start[static_cast<std::size_t>(m)] = Position(m);
-  result.com_start = state_->CenterOfMass();
+  result.com_start = state_->kinematics().CenterOfMass(robot3d::RobotId{0});
   const double t_start = state_->time();
   if (trace && trace->hinge_columns.empty()) {
     for (int m = 0; m < n; ++m) {
@@ -234,17 +250,18 @@ WindowResult OrganismWorld::RunWindow(const std::vector<Brain*>& brains, int set
     for (int m = 0; m < n; ++m) {
       const int j = hinges_[static_cast<std::size_t>(m)];
       angles[static_cast<std::size_t>(m)] =
-          j >= 0 ? state_->JointPosition(j) : std::numeric_limits<double>::quiet_NaN();
+          j >= 0 ? state_->kinematics().JointPosition(robot3d::RobotId{0}, robot3d::JointId{j})
+                 : std::numeric_limits<double>::quiet_NaN();
     }
     trace->hinges.push_back(std::move(angles));
-    trace->com.push_back(state_->CenterOfMass());
+    trace->com.push_back(state_->kinematics().CenterOfMass(robot3d::RobotId{0}));
   };
   if (trace) record();
   for (int t = 0; t < ticks && !state_->diverged(); ++t) {
     Tick(brains);
     if (trace) record();
   }
-  result.com_end = state_->CenterOfMass();
+  result.com_end = state_->kinematics().CenterOfMass(robot3d::RobotId{0});
   result.duration_s = state_->time() - t_start;
   result.diverged = state_->diverged();
   result.divergence = state_->divergence();

@@ -23,24 +23,26 @@ namespace {
 
 // The robot's position (x, y) and heading (rad) from its main link's pose.
 Eigen::Vector3d ReadPose(const robot3d::State& state, int module) {
-  const Eigen::Vector3d p = state.ModulePosition(module);
-  const Eigen::Vector3d forward = state.Imu(module).orientation * Eigen::Vector3d::UnitX();
+  const Eigen::Vector3d p =
+      state.kinematics().ModulePosition(robot3d::RobotId{0}, robot3d::ModuleId{module});
+  const Eigen::Vector3d forward =
+      state.sensors().Imu(robot3d::RobotId{0}, robot3d::ModuleId{module}).orientation *
+      Eigen::Vector3d::UnitX();
   return {p.x(), p.y(), std::atan2(forward.y(), forward.x())};
 }
 
 // Back to the spawn pose; the other actuated joints (e.g. the Scout's head hinge) held straight.
 void ResetToSpawn(robot3d::State& state, const robot3d::WheelSet& wheels) {
   state.Reset();
-  for (int j : wheels.held_joints) state.SetJointTarget(j, 0.0);
+  for (int j : wheels.held_joints)
+    state.actuators().SetJointTarget(robot3d::RobotId{0}, robot3d::JointId{j}, 0.0);
 }
 
 // Wheel speeds from the outputs (left, right) in [-1, 1], then one control tick.
-void DriveAndStep(const robot3d::Model& model, robot3d::State& state,
-                  const robot3d::WheelSet& wheels, double left, double right, double max_speed,
-                  const TargetZoneSettings& s) {
-  robot3d::DriveWheels(state, 0, wheels, left * max_speed, right * max_speed);
-  for (int k = 0; k < s.steps_per_tick && !state.diverged(); ++k)
-    robot3d::Step(model, state, s.physics_dt_s);
+void DriveAndStep(robot3d::State& state, const robot3d::WheelSet& wheels, double left, double right,
+                  double max_speed, const TargetZoneSettings& s) {
+  DriveWheels(state.actuators(), robot3d::RobotId{0}, wheels, left * max_speed, right * max_speed);
+  for (int k = 0; k < s.steps_per_tick && !state.diverged(); ++k) state.Step(s.physics_dt_s);
 }
 
 // 1 - distance / range of each IR sensor (0: nothing in range).
@@ -49,7 +51,8 @@ void ReadIr(robot3d::State& state, const robot3d::Model& model, const std::vecto
   state.UpdateIrSensors();
   for (std::size_t k = 0; k < sensors.size(); ++k) {
     const double range = model.ir_sensors[static_cast<std::size_t>(sensors[k])].range;
-    out[k] = 1.0 - state.ir_distance(sensors[k]) / range;
+    out[k] = 1.0 -
+             state.sensors().IrDistance(robot3d::RobotId{0}, robot3d::SensorId{sensors[k]}) / range;
   }
 }
 
@@ -72,9 +75,7 @@ TargetZoneSettings ReadTargetZoneSettings(ConfigSection& c, const EnvironmentCon
   const std::string name = s.target_name;
   const bool named = !name.empty();
 
-  auto where = [&](const std::string& key) {
-    return c.Location(key);
-  };
+  auto where = [&](const std::string& key) { return c.Location(key); };
   // the target: explicit, or a `target` line of the arena (by name, or its first)
   robot3d::Arena arena;
   if (!s.arena.empty()) {
@@ -178,8 +179,7 @@ void TargetZoneEnvironment::Observe(std::span<double> in) {
 }
 
 void TargetZoneEnvironment::Act(std::span<const double> out) {
-  DriveAndStep(*model_, *state_, wheels_, Clamp(out[0]), Clamp(out[1]), max_wheel_speed_,
-               settings_);
+  DriveAndStep(*state_, wheels_, Clamp(out[0]), Clamp(out[1]), max_wheel_speed_, settings_);
 }
 
 EpisodeRecord TargetZoneEnvironment::RunEpisode(Evolvable& controller, std::uint64_t /*seed*/) {

@@ -8,8 +8,8 @@
 #include "robot3d/common/error.h"
 #include "robot3d/model/descriptors.h"
 #include "robot3d/model/model.h"
-#include "robot3d/world/arena.h"
 #include "robot3d/sim/state.h"
+#include "robot3d/world/arena.h"
 
 namespace evorof::wheeled {
 namespace {
@@ -78,11 +78,15 @@ WheeledWorld::WheeledWorld(const std::vector<std::string>& robot_files,
     const auto ticks = static_cast<long>(std::lround(1.0 / tick_s()));
     Eigen::Vector2d start = Eigen::Vector2d::Zero();
     for (long t = 0; t < 2 * ticks && !alone.diverged(); ++t) {
-      if (t == ticks) start = robot3d::ReadGroundPose(alone, 0, r.wheels.module).position;
-      robot3d::DriveWheels(alone, 0, r.wheels, r.max_speed, r.max_speed);
-      for (int s = 0; s < settings.steps_per_tick; ++s) robot3d::Step(alone, settings.physics_dt_s);
+      if (t == ticks)
+        start = alone.sensors()
+                    .Locate(robot3d::RobotId{0}, robot3d::ModuleId{r.wheels.module})
+                    .position;
+      DriveWheels(alone.actuators(), robot3d::RobotId{0}, r.wheels, r.max_speed, r.max_speed);
+      for (int s = 0; s < settings.steps_per_tick; ++s) alone.Step(settings.physics_dt_s);
     }
-    const Eigen::Vector2d end = robot3d::ReadGroundPose(alone, 0, r.wheels.module).position;
+    const Eigen::Vector2d end =
+        alone.sensors().Locate(robot3d::RobotId{0}, robot3d::ModuleId{r.wheels.module}).position;
     r.top_speed = (end - start).norm() / (static_cast<double>(ticks) * tick_s());
     if (!(r.top_speed > 1e-4))
       throw Error(robot_key(k), robot_files[k] + ": its wheels do not move it on flat ground");
@@ -102,14 +106,16 @@ void WheeledWorld::Sense() { state_->BeginControlTick(); }
 void WheeledWorld::ReadIr(int robot, std::span<double> out) const {
   const robot3d::Model& m = *robots_[static_cast<std::size_t>(robot)].model;
   for (std::size_t s = 0; s < m.ir_sensors.size(); ++s) {
-    out[s] = 1.0 - state_->ir_distance(robot, static_cast<int>(s)) / m.ir_sensors[s].range;
+    out[s] = 1.0 - state_->sensors().IrDistance(robot3d::RobotId{robot},
+                                                robot3d::SensorId{static_cast<int>(s)}) /
+                       m.ir_sensors[s].range;
   }
 }
 
 void WheeledWorld::Drive(int robot, double left, double right) {
   const Robot& r = robots_[static_cast<std::size_t>(robot)];
-  robot3d::DriveWheels(*state_, robot, r.wheels, Clamp(left) * r.max_speed,
-                       Clamp(right) * r.max_speed);
+  DriveWheels(state_->actuators(), robot3d::RobotId{robot}, r.wheels, Clamp(left) * r.max_speed,
+              Clamp(right) * r.max_speed);
 }
 
 std::pair<double, double> WheeledWorld::WheelSpeeds(int robot) const {
@@ -117,7 +123,8 @@ std::pair<double, double> WheeledWorld::WheelSpeeds(int robot) const {
   double left = 0, right = 0;
   int n_left = 0, n_right = 0;
   for (const robot3d::Wheel& w : r.wheels.wheels) {
-    const double v = w.forward * state_->JointVelocity(robot, w.joint);
+    const double v = w.forward * state_->kinematics().JointVelocity(robot3d::RobotId{robot},
+                                                                    robot3d::JointId{w.joint});
     if (w.side >= 0) left += v, ++n_left;
     if (w.side <= 0) right += v, ++n_right;
   }
@@ -126,27 +133,30 @@ std::pair<double, double> WheeledWorld::WheelSpeeds(int robot) const {
 
 void WheeledWorld::Tick() {
   for (int k = 0; k < settings_.steps_per_tick && !state_->diverged(); ++k) {
-    robot3d::Step(*state_, settings_.physics_dt_s);
+    state_->Step(settings_.physics_dt_s);
     if (observer_) observer_(*state_);
   }
 }
 
 robot3d::GroundPose WheeledWorld::Pose(int robot) const {
-  return robot3d::ReadGroundPose(*state_, robot,
-                                 robots_[static_cast<std::size_t>(robot)].wheels.module);
+  return state_->sensors().Locate(
+      robot3d::RobotId{robot},
+      robot3d::ModuleId{robots_[static_cast<std::size_t>(robot)].wheels.module});
 }
 
 double WheeledWorld::ForwardSpeed(int robot) const {
   const robot3d::GroundPose pose = Pose(robot);
-  const robot3d::ImuReading imu =
-      state_->Imu(robot, robots_[static_cast<std::size_t>(robot)].wheels.module);
+  const robot3d::ImuReading imu = state_->sensors().Imu(
+      robot3d::RobotId{robot},
+      robot3d::ModuleId{robots_[static_cast<std::size_t>(robot)].wheels.module});
   return imu.linear_velocity.head<2>().dot(
       Eigen::Vector2d(std::cos(pose.heading), std::sin(pose.heading)));
 }
 
 bool WheeledWorld::Upright(int robot) const {
-  const robot3d::ImuReading imu =
-      state_->Imu(robot, robots_[static_cast<std::size_t>(robot)].wheels.module);
+  const robot3d::ImuReading imu = state_->sensors().Imu(
+      robot3d::RobotId{robot},
+      robot3d::ModuleId{robots_[static_cast<std::size_t>(robot)].wheels.module});
   return (imu.orientation * Eigen::Vector3d::UnitZ()).z() > 0.5;
 }
 
@@ -172,7 +182,7 @@ void WheeledWorld::Place(std::span<const robot3d::GroundPose> poses) {
   for (std::size_t k = 0; k < poses.size() && k < robots_.size(); ++k) {
     const robot3d::RobotPlacement p = robot3d::RobotPlacement::OnGround(
         *robots_[k].model, poses[k].position.x(), poses[k].position.y(), poses[k].heading);
-    state_->Place(static_cast<int>(k), p.position, p.heading_rad);
+    state_->Place(robot3d::RobotId{static_cast<int>(k)}, p.position, p.heading_rad);
   }
 }
 

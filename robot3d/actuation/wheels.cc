@@ -4,8 +4,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "robot3d/actuation/actuators.h"
 #include "robot3d/model/model.h"
-#include "robot3d/sim/state.h"
 
 namespace robot3d {
 namespace {
@@ -79,12 +79,13 @@ WheelSet FindWheels(const Model& m) {
   return set;
 }
 
-void DriveWheels(State& state, int robot, const WheelSet& set, double left, double right) {
+void DriveWheels(Actuators& actuators, RobotId robot, const WheelSet& set, double left,
+                 double right) {
   for (const Wheel& w : set.wheels) {
     const double u = w.side > 0 ? left : w.side < 0 ? right : 0.5 * (left + right);
-    state.SetJointVelocity(robot, w.joint, w.forward * u);
+    actuators.SetJointVelocity(robot, JointId{w.joint}, w.forward * u);
   }
-  for (int j : set.held_joints) state.SetJointTarget(robot, j, 0.0);
+  for (int j : set.held_joints) actuators.SetJointTarget(robot, JointId{j}, 0.0);
 }
 
 }  // namespace robot3d

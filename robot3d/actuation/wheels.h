@@ -12,10 +12,12 @@
 #include <string>
 #include <vector>
 
+#include "robot3d/common/ids.h"
+
 namespace robot3d {
 
 struct Model;
-class State;
+class Actuators;
 
 /// One drive wheel of a robot.
 struct Wheel {
@@ -48,9 +50,10 @@ struct WheelSet {
 /// Finds the drive wheels of `model` (see the header comment).
 WheelSet FindWheels(const Model& model);
 
-/// Drives robot `robot` of `state`: every left wheel at `left`, every right wheel at `right`
-/// (rad/s, positive forward), a wheel on the centre line at their mean; ODE caps each at its
-/// URDF velocity limit and its effort. The held joints servo to 0.
-void DriveWheels(State& state, int robot, const WheelSet& wheels, double left, double right);
+/// Drives robot `robot` through a world's actuators: every left wheel at `left`, every right
+/// wheel at `right` (rad/s, positive forward), a wheel on the centre line at their mean; each
+/// capped at its URDF velocity limit and its effort. The held joints servo to 0.
+void DriveWheels(Actuators& actuators, RobotId robot, const WheelSet& wheels, double left,
+                 double right);
 
 }  // namespace robot3d

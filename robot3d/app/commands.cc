@@ -307,7 +307,7 @@ int Run(const RunSettings& s, bool bench) {
     csv->Text(header + "\n");
   }
   for (std::size_t k = 0; k < n; ++k) {
-    robots[k].start = state.CenterOfMass(static_cast<int>(k));
+    robots[k].start = state.kinematics().CenterOfMass(RobotId{static_cast<int>(k)});
     robots[k].last = robots[k].start.head<2>();
   }
 
@@ -326,20 +326,20 @@ int Run(const RunSettings& s, bool bench) {
       if (sine) {
         const double t = state.time();
         for (std::size_t a = 0; a < r.actuated.size(); ++a) {
-          state.SetJointTarget(
-              robot, r.actuated[a],
+          state.actuators().SetJointTarget(
+              RobotId{robot}, JointId{r.actuated[a]},
               TravellingSine(static_cast<int>(a), t, s.amplitude, s.frequency, lag));
         }
       } else if (wheels) {
-        DriveWheels(state, robot, r.wheels, r.left, r.right);
+        DriveWheels(state.actuators(), RobotId{robot}, r.wheels, r.left, r.right);
       }
     }
-    Step(state, s.dt);
+    state.Step(s.dt);
     recorder.Observe(state);
     if (state.diverged()) break;
     for (std::size_t k = 0; k < n; ++k) {
       RunRobot& r = robots[k];
-      const Eigen::Vector3d com = state.CenterOfMass(static_cast<int>(k));
+      const Eigen::Vector3d com = state.kinematics().CenterOfMass(RobotId{static_cast<int>(k)});
       r.path += (com.head<2>() - r.last).norm();
       r.last = com.head<2>();
     }
@@ -348,9 +348,11 @@ int Run(const RunSettings& s, bool bench) {
       for (std::size_t k = 0; k < n; ++k) {
         const int robot = static_cast<int>(k);
         for (std::size_t j = 0; j < robots[k].model.joints.size(); ++j) {
-          csv->Number(state.JointPosition(robot, static_cast<int>(j)), false);
+          csv->Number(
+              state.kinematics().JointPosition(RobotId{robot}, JointId{static_cast<int>(j)}),
+              false);
         }
-        const Eigen::Vector3d com = state.CenterOfMass(robot);
+        const Eigen::Vector3d com = state.kinematics().CenterOfMass(RobotId{robot});
         csv->Number(com.x(), false);
         csv->Number(com.y(), false);
         csv->Number(com.z(), false);
@@ -365,13 +367,14 @@ int Run(const RunSettings& s, bool bench) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
   for (const std::string& note : recording.notes) evorof::WriteStderr("robot3d: " + note + "\n");
   auto displacement = [&](std::size_t k) {
-    const Eigen::Vector3d d = state.CenterOfMass(static_cast<int>(k)) - robots[k].start;
+    const Eigen::Vector3d d =
+        state.kinematics().CenterOfMass(RobotId{static_cast<int>(k)}) - robots[k].start;
     return std::isfinite(d.x() + d.y() + d.z()) ? nlohmann::json{d.x(), d.y(), d.z()}
                                                 : nlohmann::json{nullptr, nullptr, nullptr};
   };
   const double minutes = state.time() / 60.0;
   std::int64_t collisions = 0;
-  for (std::size_t k = 0; k < n; ++k) collisions += state.collisions(static_cast<int>(k));
+  for (std::size_t k = 0; k < n; ++k) collisions += state.collisions(RobotId{static_cast<int>(k)});
   // the counts of the world: the sums over its robots (robots[k] has each one's own)
   std::size_t modules = 0, links = 0, bodies = 0, joints = 0;
   for (std::size_t k = 0; k < n; ++k) {
@@ -408,7 +411,7 @@ int Run(const RunSettings& s, bool bench) {
   summary["collisions_per_min"] = minutes > 0 ? static_cast<double>(collisions) / minutes : 0.0;
   summary["robots"] = nlohmann::json::array();
   for (std::size_t k = 0; k < n; ++k) {
-    const std::int64_t c = state.collisions(static_cast<int>(k));
+    const std::int64_t c = state.collisions(RobotId{static_cast<int>(k)});
     nlohmann::ordered_json r;
     r["morphology"] = s.morphologies[k];
     r["robot"] = robots[k].model.name;

@@ -40,7 +40,7 @@ void StateSceneBuilder::Build(const State& state, Scene& scene) {
   ListGeoms(state, set_, geoms_);
   if (roles_.size() != static_cast<std::size_t>(state.robots())) {
     roles_.clear();
-    for (int r = 0; r < state.robots(); ++r) roles_.push_back(ModuleRoles(state.model(r)));
+    for (int r = 0; r < state.robots(); ++r) roles_.push_back(ModuleRoles(state.model(RobotId{r})));
   }
   for (const SceneGeom& g : geoms_) {
     Drawable d;
@@ -89,7 +89,7 @@ void StateSceneBuilder::Build(const State& state, Scene& scene) {
     d.robot_id = g.robot;
     if (g.module >= 0) {
       const auto m = static_cast<std::size_t>(g.module);
-      const ModelModule& module = state.model(g.robot).modules[m];
+      const ModelModule& module = state.model(RobotId{g.robot}).modules[m];
       d.module_role = roles_[static_cast<std::size_t>(g.robot)][m];
       d.past_hinge = !module.links.empty() && g.link != module.links.front();
     }
@@ -197,12 +197,13 @@ void StateRecorder::Observe(const State& state) {
 Eigen::Vector3d CameraTarget(const State& state, std::vector<Eigen::Vector3d>& first_com) {
   if (first_com.size() != static_cast<std::size_t>(state.robots())) {
     first_com.clear();
-    for (int r = 0; r < state.robots(); ++r) first_com.push_back(state.CenterOfMass(r));
+    for (int r = 0; r < state.robots(); ++r)
+      first_com.push_back(state.kinematics().CenterOfMass(RobotId{r}));
   }
   Eigen::Vector3d target = Eigen::Vector3d::Zero();
   for (int r = 0; r < state.robots(); ++r) {
-    target += state.model(r).fixed_to_world ? first_com[static_cast<std::size_t>(r)]
-                                            : state.CenterOfMass(r);
+    target += state.model(RobotId{r}).fixed_to_world ? first_com[static_cast<std::size_t>(r)]
+                                                     : state.kinematics().CenterOfMass(RobotId{r});
   }
   return target / state.robots();
 }

@@ -1,50 +1,81 @@
-// Sensors of a State: hinge angle and velocity, IMU, IR distance rays (with
-// noise from the seeded generator). Touch is recorded by the contact
-// callback (sim/step.cc); positions are in sim/state.cc.
+#include "robot3d/sensors/sensors.h"
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 
-#include "robot3d/sensors/sensors.h"
-#include "robot3d/sim/state.h"
-
 namespace robot3d {
 
-double State::JointPosition(int robot, int joint) const {
-  return engine_->JointPosition(robot, joint);
+Sensors::Sensors(const Kinematics* kinematics, const std::vector<RobotPlacement>& robots,
+                 const std::vector<std::uint64_t>& seeds)
+    : kinematics_(kinematics) {
+  robots_.resize(robots.size());
+  for (std::size_t r = 0; r < robots.size(); ++r) {
+    RobotSensors& rs = robots_[r];
+    const Model& m = *robots[r].model;
+    rs.model = &m;
+    rs.placement = robots[r];
+    rs.ir_distance.resize(m.ir_sensors.size());
+    for (std::size_t s = 0; s < m.ir_sensors.size(); ++s) rs.ir_distance[s] = m.ir_sensors[s].range;
+    rs.ir_rng = evorof::Rng(evorof::DeriveSeed(seeds[r], "ir-noise"));
+    rs.touching.assign(m.modules.size(), 0);
+  }
 }
 
-double State::JointVelocity(int robot, int joint) const {
-  return engine_->JointVelocity(robot, joint);
+const Sensors::RobotSensors& Sensors::Robot(RobotId robot) const {
+  CheckId(robot, robots_.size(), "the world");
+  return robots_[robot];
 }
 
-ImuReading State::Imu(int robot, int module) const {
-  const Model& m = *robots_[robot].model;
-  const ModelLink& l = m.links[m.modules[module].main_link];
+double Sensors::IrDistance(RobotId robot, SensorId sensor) const {
+  const RobotSensors& rs = Robot(robot);
+  CheckId(sensor, rs.ir_distance.size(), RobotName(robot));
+  return rs.ir_distance[sensor];
+}
+
+bool Sensors::Touching(RobotId robot, ModuleId module) const {
+  const RobotSensors& rs = Robot(robot);
+  CheckId(module, rs.touching.size(), RobotName(robot));
+  return rs.touching[module] != 0;
+}
+
+ImuReading Sensors::Imu(RobotId robot, ModuleId module) const {
+  const Model& m = *Robot(robot).model;
+  CheckId(module, m.modules.size(), RobotName(robot));
+  const LinkId main(m.modules[module].main_link);
+  const ModelLink& l = m.links[main];
   ImuReading imu;
-  const Eigen::Isometry3d pose = LinkPose(robot, m.modules[module].main_link);
+  const Eigen::Isometry3d pose = kinematics_->LinkPose(robot, main);
   imu.orientation = Eigen::Quaterniond(pose.linear());
   if (l.body >= 0) {
-    const Eigen::Vector3d w = engine_->Body(robot, l.body).angular_velocity;
+    const BodyId body(l.body);
+    const Eigen::Vector3d w = kinematics_->Body(robot, body).angular_velocity;
     imu.angular_velocity = pose.linear().transpose() * w;
-    imu.linear_velocity = engine_->PointVelocity(robot, l.body, pose.translation());
+    imu.linear_velocity = kinematics_->PointVelocity(robot, body, pose.translation());
   }
   return imu;
 }
 
-void State::UpdateIrSensors() {
+GroundPose Sensors::Locate(RobotId robot, ModuleId module) const {
+  const Model& m = *Robot(robot).model;
+  CheckId(module, m.modules.size(), RobotName(robot));
+  const Eigen::Isometry3d pose = kinematics_->LinkPose(robot, LinkId(m.modules[module].main_link));
+  const Eigen::Vector3d forward = pose.linear() * Eigen::Vector3d::UnitX();
+  return {pose.translation().head<2>(), std::atan2(forward.y(), forward.x())};
+}
+
+void Sensors::CastIrRays(PhysicsEngine& engine) {
   for (std::size_t r = 0; r < robots_.size(); ++r) {
-    RobotState& rs = robots_[r];
+    RobotSensors& rs = robots_[r];
     const Model& m = *rs.model;
     const int robot = static_cast<int>(r);
     for (std::size_t s = 0; s < m.ir_sensors.size(); ++s) {
       const ModelIrSensor& ir = m.ir_sensors[s];
-      const Eigen::Isometry3d pose =
-          ir.body >= 0 ? BodyPose(robot, ir.body) * ir.offset : rs.placement.Pose(ir.offset);
+      const Eigen::Isometry3d pose = ir.body >= 0 ? engine.Body(robot, ir.body).Pose() * ir.offset
+                                                  : rs.placement.Pose(ir.offset);
       // the nearest hit on the ground, the obstacles and every robot but its own body
       const double hit =
-          engine_->CastRay(robot, ir.body, pose.translation(), pose.linear().col(0), ir.range);
+          engine.CastRay(robot, ir.body, pose.translation(), pose.linear().col(0), ir.range);
       double distance = ir.range;
       if (hit <= ir.range) {
         distance = hit + (ir.noise > 0 ? ir.noise * rs.ir_rng.Normal() : 0.0);
@@ -55,35 +86,15 @@ void State::UpdateIrSensors() {
   }
 }
 
-}  // namespace robot3d
-
-namespace robot3d {
-
-void ReadModuleSensors(const State& state, int module, ModuleSensors& out) {
-  ReadModuleSensors(state, 0, module, out);
-}
-
-void ReadModuleSensors(const State& state, int robot, int module, ModuleSensors& out) {
-  const ModelModule& m = state.model(robot).modules[module];
-  out.ir.resize(m.ir_sensors.size());
-  for (std::size_t s = 0; s < m.ir_sensors.size(); ++s)
-    out.ir[s] = state.ir_distance(robot, m.ir_sensors[s]);
-  out.joint_positions.resize(m.joints.size());
-  out.joint_velocities.resize(m.joints.size());
-  for (std::size_t j = 0; j < m.joints.size(); ++j) {
-    out.joint_positions[j] = state.JointPosition(robot, m.joints[j]);
-    out.joint_velocities[j] = state.JointVelocity(robot, m.joints[j]);
+void Sensors::TakeContacts(const std::vector<ContactPair>& contacts) {
+  for (RobotSensors& rs : robots_) std::fill(rs.touching.begin(), rs.touching.end(), 0);
+  for (const ContactPair& c : contacts) {
+    // touch: the organism geoms on either side
+    for (const ContactSide* side : {&c.a, &c.b}) {
+      if (side->kind == ContactSide::Kind::kRobot && side->module >= 0)
+        robots_[static_cast<std::size_t>(side->robot)].touching[side->module] = 1;
+    }
   }
-  out.imu = state.Imu(robot, module);
-  out.touching = state.Touching(robot, module);
-  out.position = state.ModulePosition(robot, module);
-}
-
-GroundPose ReadGroundPose(const State& state, int robot, int module) {
-  const Model& m = state.model(robot);
-  const Eigen::Isometry3d pose = state.LinkPose(robot, m.modules.at(module).main_link);
-  const Eigen::Vector3d forward = pose.linear() * Eigen::Vector3d::UnitX();
-  return {pose.translation().head<2>(), std::atan2(forward.y(), forward.x())};
 }
 
 RangeBearing Sight(const GroundPose& from, const Eigen::Vector2d& point) {

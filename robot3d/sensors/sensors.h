@@ -1,42 +1,37 @@
 #pragma once
-// Everything one module senses in a control tick, gathered in one call: what
-// a module's controller (issue: organism locomotion) reads each tick.
+// Sensors: what the modules of a world sense -- IR distance rays (with noise from each robot's
+// seeded generator), touch, the IMU of each module's main link -- and the virtual sensors of a
+// position system on the ground plane (docs/robot3d.md, "Virtual sensors"). One part of a
+// world (robot3d/sim/state.h: state.sensors()), the same for every engine; joint positions
+// and velocities are the world's kinematics (robot3d/physics/kinematics.h). Every id is
+// checked (robot3d/common/ids.h).
 
+#include <cstdint>
 #include <vector>
 
 #include <Eigen/Geometry>
 
-#include "robot3d/sim/state.h"
+#include "evorof/common/rng.h"
+#include "robot3d/common/ids.h"
+#include "robot3d/model/model.h"
+#include "robot3d/physics/kinematics.h"
+#include "robot3d/physics/physics_engine.h"
+#include "robot3d/world/arena.h"
 
 namespace robot3d {
 
-struct ModuleSensors {
-  std::vector<double> ir;                ///< m, per Model::modules[m].ir_sensors, in that order
-  std::vector<double> joint_positions;   ///< rad or m, per Model::modules[m].joints
-  std::vector<double> joint_velocities;  ///< rad/s or m/s, per Model::modules[m].joints
-  ImuReading imu;
-  bool touching = false;
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< main link origin, world (m)
+/// Inertial measurement of a module (its main link).
+struct ImuReading {
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  ///< link frame in world
+  Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();       ///< rad/s, link frame
+  Eigen::Vector3d linear_velocity = Eigen::Vector3d::Zero();        ///< m/s, world frame
 };
-
-/// Fills `out` for module `module` from the state as it is now (IR values from
-/// the last UpdateIrSensors / BeginControlTick). Reuses `out`'s storage.
-void ReadModuleSensors(const State& state, int module, ModuleSensors& out);
-
-/// The same for module `module` of robot `robot` (robot 0 above).
-void ReadModuleSensors(const State& state, int robot, int module, ModuleSensors& out);
-
-// Virtual sensors: what a robot would know from a position system, on the ground plane
-// (docs/robot3d.md, "Virtual sensors"). Tasks scale them into controller inputs.
 
 /// Where a robot is on the ground: the main link of one of its modules.
 struct GroundPose {
   Eigen::Vector2d position = Eigen::Vector2d::Zero();  ///< m, world x and y
   double heading = 0.0;  ///< rad in (-pi, pi]: the link's +x from world +x, counter-clockwise
 };
-
-/// The ground pose of module `module` of robot `robot` (its main link), as it is now.
-GroundPose ReadGroundPose(const State& state, int robot, int module);
 
 /// Distance and bearing from a pose to a point on the ground.
 struct RangeBearing {
@@ -49,5 +44,40 @@ RangeBearing Sight(const GroundPose& from, const Eigen::Vector2d& point);
 inline bool InZone(const GroundPose& pose, const TargetZone& zone) {
   return (pose.position - zone.center).norm() <= zone.radius;
 }
+
+class Sensors {
+ public:
+  Sensors() = default;
+  /// The sensors of the robots placed at `robots`, read through `kinematics` (which must
+  /// outlive it); robot r's IR noise drawn from a generator seeded with `seeds[r]`. IR
+  /// distances start at their range, nothing touches.
+  Sensors(const Kinematics* kinematics, const std::vector<RobotPlacement>& robots,
+          const std::vector<std::uint64_t>& seeds);
+
+  /// Distance (m) in [0, range] from the last CastIrRays(); range when nothing is hit.
+  double IrDistance(RobotId robot, SensorId sensor) const;
+  /// True when a geom of `module` touched something outside its body in the last step.
+  bool Touching(RobotId robot, ModuleId module) const;
+  ImuReading Imu(RobotId robot, ModuleId module) const;
+  /// The ground pose of the module's main link, as it is now.
+  GroundPose Locate(RobotId robot, ModuleId module) const;
+
+  /// Casts every IR ray of every robot once on `engine`.
+  void CastIrRays(PhysicsEngine& engine);
+  /// Touch from the contacts of the last step.
+  void TakeContacts(const std::vector<ContactPair>& contacts);
+
+ private:
+  struct RobotSensors {
+    const Model* model = nullptr;
+    RobotPlacement placement;
+    std::vector<double> ir_distance;  ///< per Model::ir_sensors
+    evorof::Rng ir_rng{0};
+    std::vector<unsigned char> touching;  ///< per Model::modules
+  };
+  const RobotSensors& Robot(RobotId robot) const;
+  const Kinematics* kinematics_ = nullptr;
+  std::vector<RobotSensors> robots_;
+};
 
 }  // namespace robot3d

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
-#include <unordered_map>
 
 #include "robot3d/common/error.h"
 
@@ -36,10 +35,10 @@ State::State(std::vector<RobotPlacement> robots, SimOptions options)
   robots_.resize(robots.size());
   for (std::size_t r = 0; r < robots.size(); ++r) {
     const RobotPlacement& p = robots[r];
-    if (p.model == nullptr) throw Error("robot " + std::to_string(r) + ": no model");
-    if (!p.position.allFinite() || !std::isfinite(p.heading_rad)) {
-      throw Error("robot " + std::to_string(r) + ": the placement must be finite");
-    }
+    const std::string robot = RobotName(RobotId(static_cast<int>(r)));
+    if (p.model == nullptr) throw Error(robot + ": no model");
+    if (!p.position.allFinite() || !std::isfinite(p.heading_rad))
+      throw Error(robot + ": the placement must be finite");
     robots_[r].model = p.model;
     robots_[r].placement = p;
   }
@@ -80,26 +79,44 @@ State::~State() = default;
 
 void State::Reset() { Build(); }
 
-void State::Place(int robot, const Eigen::Vector3d& position, double heading_rad) {
-  RobotState& rs = robots_.at(static_cast<std::size_t>(robot));
+void State::Place(RobotId robot, const Eigen::Vector3d& position, double heading_rad) {
+  RobotState& rs = robots_[static_cast<std::size_t>(CheckedRobot(robot))];
   if (!position.allFinite() || !std::isfinite(heading_rad))
-    throw Error(RobotPrefix(robot) + "the placement must be finite");
+    throw Error(RobotPrefix(robot, robots_.size()) + "the placement must be finite");
   rs.placement.position = position;
   rs.placement.heading_rad = heading_rad;
   Build();
 }
 
-std::string State::RobotPrefix(int robot) const {
-  return robots_.size() > 1 ? "robot " + std::to_string(robot) + ": " : std::string();
-}
-
 void State::Build() {
+  // the parts hold pointers to the engine: they are rebuilt with it
   engine_.reset();
   std::vector<RobotPlacement> placements;
-  for (const RobotState& rs : robots_) placements.push_back(rs.placement);
+  std::vector<const Model*> models;
+  std::vector<std::uint64_t> seeds;
+  for (std::size_t r = 0; r < robots_.size(); ++r) {
+    placements.push_back(robots_[r].placement);
+    models.push_back(robots_[r].model);
+    // robot 0 draws from the world's seed as a single organism does; the others from their own
+    seeds.push_back(r == 0 ? options_.seed
+                           : evorof::DeriveSeed(evorof::DeriveSeed(options_.seed, "robot"),
+                                                {static_cast<std::uint64_t>(r)}));
+  }
   engine_ = MakePhysicsEngine(placements, options_);
+  kinematics_ = Kinematics(engine_.get(), placements);
+  actuators_ = Actuators(models);
+  sensors_ = Sensors(&kinematics_, placements, seeds);
+  collisions_ =
+      CollisionEvents(robots_.size(), options_.arena.boxes.size(), options_.collision_gap_s);
   motors_.assign(robots_.size(), {});
-  for (std::size_t r = 0; r < robots_.size(); ++r) BuildRobot(static_cast<int>(r));
+  buses_.clear();
+  for (std::size_t r = 0; r < robots_.size(); ++r) {
+    motors_[r].assign(models[r]->joints.size(), JointMotor{});
+    std::vector<std::vector<int>> neighbours;
+    for (const ModelModule& module : models[r]->modules) neighbours.push_back(module.neighbours);
+    buses_.push_back(
+        std::make_unique<MessageBus>(std::move(neighbours), options_.messages, seeds[r]));
+  }
   time_ = 0.0;
   steps_ = 0;
   contact_count_ = 0;
@@ -107,110 +124,13 @@ void State::Build() {
   divergence_.clear();
 }
 
-void State::BuildRobot(int robot) {
-  RobotState& rs = robots_[static_cast<std::size_t>(robot)];
-  const Model& m = *rs.model;
-  rs.joints.assign(m.joints.size(), JointCommand{});
-  motors_[static_cast<std::size_t>(robot)].assign(m.joints.size(), JointMotor{});
-  rs.ir_distance.assign(m.ir_sensors.size(), 0.0);
-  for (std::size_t s = 0; s < m.ir_sensors.size(); ++s) rs.ir_distance[s] = m.ir_sensors[s].range;
-  // robot 0 draws from the world's seed as a single organism does; the others from their own
-  const std::uint64_t seed = robot == 0
-                                 ? options_.seed
-                                 : evorof::DeriveSeed(evorof::DeriveSeed(options_.seed, "robot"),
-                                                      {static_cast<std::uint64_t>(robot)});
-  rs.ir_rng = evorof::Rng(evorof::DeriveSeed(seed, "ir-noise"));
-  rs.touching.assign(m.modules.size(), 0);
-  rs.contacts_now.clear();
-  rs.contacts_recent.clear();
-  rs.contacts_now.reserve(16);
-  rs.contacts_recent.reserve(16);
-  rs.collisions = 0;
-  rs.colliding = false;
-  std::vector<std::vector<int>> neighbours;
-  for (const ModelModule& module : m.modules) neighbours.push_back(module.neighbours);
-  rs.bus = std::make_unique<MessageBus>(std::move(neighbours), options_.messages, seed);
-}
-
-void State::SetJointTarget(int robot, int joint, double position) {
-  JointCommand& c = robots_.at(robot).joints.at(joint);
-  c.mode = JointMode::kPosition;
-  c.target = position;
-  if (!std::isfinite(position)) RejectTarget(robot, joint);
-}
-
-void State::SetJointVelocity(int robot, int joint, double velocity) {
-  JointCommand& c = robots_.at(robot).joints.at(joint);
-  c.mode = JointMode::kVelocity;
-  c.target = velocity;
-  if (!std::isfinite(velocity)) RejectTarget(robot, joint);
-}
-
-void State::RejectTarget(int robot, int joint) {
-  // a controller that computes NaN ends the run like a blow-up would, before
-  // the value reaches ODE
-  RobotState& rs = robots_[static_cast<std::size_t>(robot)];
-  rs.joints[joint].mode = JointMode::kPassive;
-  rs.joints[joint].target = 0.0;
-  if (!diverged_) {
-    diverged_ = true;
-    divergence_ =
-        RobotPrefix(robot) + "non-finite target for joint '" + rs.model->joints[joint].name + "'";
-  }
-}
-
-void State::SetJointPassive(int robot, int joint) {
-  JointCommand& c = robots_.at(robot).joints.at(joint);
-  c.mode = JointMode::kPassive;
-  c.target = 0.0;
-}
-
-Eigen::Isometry3d State::BodyPose(int robot, int body) const {
-  return engine_->Body(robot, body).Pose();
-}
-
-Eigen::Isometry3d State::LinkPose(int robot, int link) const {
-  const RobotState& rs = robots_[robot];
-  const ModelLink& l = rs.model->links[link];
-  if (l.body < 0) return rs.placement.Pose(l.offset);
-  return BodyPose(robot, l.body) * l.offset;
-}
-
-Eigen::Vector3d State::ModulePosition(int robot, int module) const {
-  return LinkPose(robot, robots_[robot].model->modules[module].main_link).translation();
-}
-
-Eigen::Vector3d State::CenterOfMass(int robot) const {
-  const RobotState& rs = robots_.at(robot);
-  const std::size_t bodies = rs.model->bodies.size();
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  double mass = 0.0;
-  for (std::size_t b = 0; b < bodies; ++b) {
-    sum += rs.model->bodies[b].mass * engine_->Body(robot, static_cast<int>(b)).position;
-    mass += rs.model->bodies[b].mass;
-  }
-  return mass > 0 ? Eigen::Vector3d(sum / mass) : rs.placement.position;
-}
-
-Eigen::Isometry3d State::CollisionGeomPose(int robot, int g) const {
-  const RobotState& rs = robots_[robot];
-  const ModelGeom& mg = rs.model->collisions[g];
-  if (mg.body < 0) return rs.placement.Pose(mg.offset);
-  return BodyPose(robot, mg.body) * mg.offset;
-}
-
-Eigen::Isometry3d State::VisualGeomPose(int robot, int g) const {
-  const RobotState& rs = robots_[robot];
-  const ModelGeom& mg = rs.model->visuals[g];
-  if (mg.body < 0) return rs.placement.Pose(mg.offset);
-  return BodyPose(robot, mg.body) * mg.offset;
-}
-
 void State::BeginControlTick() {
-  for (RobotState& rs : robots_) rs.bus->AdvanceTick();
+  for (std::unique_ptr<MessageBus>& bus : buses_) bus->AdvanceTick();
   bool rays = false;
   for (const RobotState& rs : robots_) rays = rays || !rs.model->ir_sensors.empty();
   if (rays) UpdateIrSensors();
 }
+
+void State::UpdateIrSensors() { sensors_.CastIrRays(*engine_); }
 
 }  // namespace robot3d

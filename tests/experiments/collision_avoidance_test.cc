@@ -16,8 +16,8 @@
 #include "evorof/common/options.h"
 #include "evorof/engine/experiment.h"
 #include "experiments/collision_avoidance/collision_avoidance_environment.h"
-#include "robot3d/world/arena.h"
 #include "robot3d/sim/state.h"
+#include "robot3d/world/arena.h"
 #include "tests/common/docs_block.h"
 #include "tests/common/error_of.h"
 #include "tests/common/function_controller.h"
@@ -136,7 +136,9 @@ TEST(CollisionAvoidance, DrivingIntoAWallAtAnyAngleKeepsItOnItsWheels) {
     EXPECT_GE(d.collisions, 1) << degrees;
     const robot3d::State& state = env.world().state();
     for (int body = 0; body < 2; ++body)
-      EXPECT_GT(state.BodyPose(0, body).linear()(2, 2), std::cos(20.0 * 3.14159265358979 / 180.0))
+      EXPECT_GT(
+          state.kinematics().BodyPose(robot3d::RobotId{0}, robot3d::BodyId{body}).linear()(2, 2),
+          std::cos(20.0 * 3.14159265358979 / 180.0))
           << "heading " << degrees << " body " << body;
   }
 }

@@ -90,14 +90,14 @@ TEST(OrganismWorld, PhaseMessagesAreBroadcastEveryTick) {
   Brains brains(controllers);
   world.RunWindow(brains.pointers, 0, 50);
   // every module to each neighbour every tick: 2 * 4 links in the chain
-  EXPECT_EQ(world.state().bus().sent(), 50 * 8);
-  EXPECT_EQ(world.state().bus().dropped(), 0);
+  EXPECT_EQ(world.state().bus(robot3d::RobotId{0}).sent(), 50 * 8);
+  EXPECT_EQ(world.state().bus(robot3d::RobotId{0}).dropped(), 0);
   // module 1's slots for its neighbours (front port: m0, back port: m1's back -> m2) are fresh,
   // and carry the phase difference of what they sent last tick
   std::vector<double> in(static_cast<std::size_t>(InputCount(Organism(e).settings().world.inputs)));
   world.BuildInputs(1, in);
   const int first_slot = 2 + 2 + 1 + 4;
-  const auto& inbox = world.state().bus().Inbox(1);
+  const auto& inbox = world.state().bus(robot3d::RobotId{0}).Inbox(1);
   ASSERT_EQ(inbox.size(), 2u);
   int fresh = 0;
   for (int s = 0; s < 4; ++s) fresh += in[static_cast<std::size_t>(first_slot + 4 * s)] == 1.0;
@@ -122,9 +122,10 @@ TEST(OrganismWorld, ModuleWithoutNeighboursStillWorks) {
   Brains brains(controllers);
   const WindowResult r = world.RunWindow(brains.pointers, 0, 200);
   EXPECT_FALSE(r.diverged);
-  EXPECT_EQ(world.state().bus().sent(), 0);
+  EXPECT_EQ(world.state().bus(robot3d::RobotId{0}).sent(), 0);
   // the hinge follows the oscillator's target
-  EXPECT_NE(world.state().joint_target(world.hinge(0)), 0.0);
+  EXPECT_NE(world.state().actuators().target(robot3d::RobotId{0}, robot3d::JointId{world.hinge(0)}),
+            0.0);
   EXPECT_TRUE(std::isfinite(r.fitness[0]));
 }
 
@@ -138,8 +139,9 @@ TEST(OrganismWorld, FailedModuleSendsNothingAndGoesLimp) {
   pointers[2] = nullptr;
   world.RunWindow(pointers, 0, 40);
   // m2's two links are silent: 8 - 2 messages per tick
-  EXPECT_EQ(world.state().bus().sent(), 40 * 6);
-  EXPECT_EQ(world.state().joint_mode(world.hinge(2)), robot3d::JointMode::kPassive);
+  EXPECT_EQ(world.state().bus(robot3d::RobotId{0}).sent(), 40 * 6);
+  EXPECT_EQ(world.state().actuators().mode(robot3d::RobotId{0}, robot3d::JointId{world.hinge(2)}),
+            robot3d::JointMode::kPassive);
   // a reset keeps the failure
   world.Reset();
   EXPECT_FALSE(world.alive(2));

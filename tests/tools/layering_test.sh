@@ -5,7 +5,9 @@
 #             inside it the layers below the world model stay below it: model/ includes none of
 #             robot3d's other folders but common/, world/ only comm/ and common/, physics/ (the
 #             engines) only model/, world/, common/ and comm/ -- never sim/, sensors/,
-#             actuation/ or render/.
+#             actuation/ or render/; comm/ (the message bus) only common/; actuation/ and
+#             sensors/ (parts of a world) sit below sim/ and beside each other: neither
+#             includes sim/, render/, app/ or the other.
 # Every offending include is printed as FILE:LINE: INCLUDE-LINE (why); any one fails the test.
 #
 #   layering_test.sh ROOT [SKIP-PREFIX...]   check the tree at ROOT, skipping files whose path
@@ -47,6 +49,12 @@ check() {  # check ROOT [SKIP-PREFIX...]: prints offences, returns 1 when there 
        "robot3d/world (arenas, options) includes only comm/ and common/"
   rule robot3d/physics 'robot3d/(sim|sensors|actuation|render|app)/' \
        "the physics engines sit below the world model (sim/, sensors/, actuation/)"
+  rule robot3d/comm 'robot3d/(sim|physics|model|world|sensors|actuation|render|app)/' \
+       "robot3d/comm (the message bus) includes only common/"
+  rule robot3d/actuation 'robot3d/(sim|sensors|render|app)/' \
+       "the actuators are a part of the world below sim/, beside the sensors"
+  rule robot3d/sensors 'robot3d/(sim|actuation|render|app)/' \
+       "the sensors are a part of the world below sim/, beside the actuators"
   return $found
 }
 
@@ -93,6 +101,10 @@ self_check() {
   expect_caught l robot3d/physics/ode/ode_engine.cc '#include "robot3d/sim/state.h"'
   expect_caught m robot3d/world/arena.h '#include "robot3d/physics/physics_engine.h"'
   expect_caught n robot3d/model/model.cc '#include "robot3d/world/arena.h"'
+  expect_caught o robot3d/actuation/wheels.cc '#include "robot3d/sim/state.h"'
+  expect_caught p robot3d/sensors/sensors.h '#include "robot3d/actuation/actuators.h"'
+  expect_caught q robot3d/actuation/actuators.cc '#include "robot3d/sensors/sensors.h"'
+  expect_caught r robot3d/comm/message_bus.h '#include "robot3d/world/sim_options.h"'
   # a skip prefix skips only the files under it
   expect_caught j evorof/genome/genome.cc '#include "experiments/task.h"' evorof/app/
   local t; t=$(tree k)

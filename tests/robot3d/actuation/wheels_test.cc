@@ -48,10 +48,10 @@ SimOptions Accurate() {
 GroundPose Drive(State& state, const WheelSet& wheels, double left, double right, double seconds) {
   const double dt = 0.005;
   for (long k = 0; k < std::lround(seconds / dt); ++k) {
-    DriveWheels(state, 0, wheels, left, right);
-    Step(state, dt);
+    DriveWheels(state.actuators(), robot3d::RobotId{0}, wheels, left, right);
+    state.Step(dt);
   }
-  return ReadGroundPose(state, 0, wheels.module);
+  return state.sensors().Locate(robot3d::RobotId{0}, robot3d::ModuleId{wheels.module});
 }
 
 struct Case {
@@ -87,7 +87,8 @@ TEST_P(WheeledRobots, StraightAtRadiusTimesOmegaAndTurnOnTheSpot) {
   }
   {
     State state({RobotPlacement::OnGround(model, 0, 0, 0.0)}, Accurate());
-    const GroundPose start = ReadGroundPose(state, 0, wheels.module);
+    const GroundPose start =
+        state.sensors().Locate(robot3d::RobotId{0}, robot3d::ModuleId{wheels.module});
     // left forward, right backward: clockwise seen from above (the heading decreases)
     const GroundPose quarter = Drive(state, wheels, 4.0, -4.0, 0.3);
     EXPECT_LT(quarter.heading, -0.2);

@@ -95,12 +95,12 @@ TEST(MessageBusTest, StateBusFollowsTheDockingConnections) {
   State state(model);
   const int a1 = model.FindModule("a1"), b0 = model.FindModule("b0"), a0 = model.FindModule("a0");
   const int b1 = model.FindModule("b1");
-  EXPECT_EQ(state.bus().neighbours(a1).size(), 3u);  // a0, a2, b0
-  state.bus().Send(a1, b0, {1.f, 0.f, 0.f, 0.f});
-  EXPECT_THROW(state.bus().Send(a0, b1, {}), std::invalid_argument);
+  EXPECT_EQ(state.bus(robot3d::RobotId{0}).neighbours(a1).size(), 3u);  // a0, a2, b0
+  state.bus(robot3d::RobotId{0}).Send(a1, b0, {1.f, 0.f, 0.f, 0.f});
+  EXPECT_THROW(state.bus(robot3d::RobotId{0}).Send(a0, b1, {}), std::invalid_argument);
   state.BeginControlTick();
-  ASSERT_EQ(state.bus().Inbox(b0).size(), 1u);
-  EXPECT_EQ(state.bus().Inbox(b0)[0].from, a1);
+  ASSERT_EQ(state.bus(robot3d::RobotId{0}).Inbox(b0).size(), 1u);
+  EXPECT_EQ(state.bus(robot3d::RobotId{0}).Inbox(b0)[0].from, a1);
 }
 
 // a horizontal arm on a vertical hinge: no gravity torque, so only the servo moves it
@@ -116,13 +116,15 @@ TEST(MessageBusTest, DeadModuleServoGoesLimp) {
   const Model model = Compile(LoadUrdfString(kArmUrdf, "arm.urdf"));
   for (bool alive : {true, false}) {
     State state(model);
-    state.SetModuleAlive(model.joints[0].module, alive);
-    state.SetJointTarget(0, 1.0);
-    for (int k = 0; k < 300; ++k) Step(model, state, 0.005);
+    state.bus(robot3d::RobotId{0}).SetAlive(model.joints[0].module, alive);
+    state.actuators().SetJointTarget(robot3d::RobotId{0}, robot3d::JointId{0}, 1.0);
+    for (int k = 0; k < 300; ++k) state.Step(0.005);
     if (alive) {
-      EXPECT_NEAR(state.JointPosition(0), 1.0, 1e-3);
+      EXPECT_NEAR(state.kinematics().JointPosition(robot3d::RobotId{0}, robot3d::JointId{0}), 1.0,
+                  1e-3);
     } else {
-      EXPECT_NEAR(state.JointPosition(0), 0.0, 1e-3);  // drift only
+      EXPECT_NEAR(state.kinematics().JointPosition(robot3d::RobotId{0}, robot3d::JointId{0}), 0.0,
+                  1e-3);  // drift only
     }
   }
 }
@@ -133,19 +135,21 @@ TEST(MessageBusTest, ModuleLivenessHasOneOwner) {
   const Model model = Compile(LoadUrdfString(kArmUrdf, "arm.urdf"));
   const int m = model.joints[0].module;
   State state(model);
-  state.SetModuleAlive(m, false);
-  EXPECT_FALSE(state.bus().alive(m));
-  state.bus().SetAlive(m, true);
-  EXPECT_TRUE(state.module_alive(m));
-  state.bus().SetAlive(m, false);  // through the bus: the joint goes limp as well
-  EXPECT_FALSE(state.module_alive(m));
-  state.SetJointTarget(0, 1.0);
-  for (int k = 0; k < 300; ++k) Step(model, state, 0.005);
-  EXPECT_NEAR(state.JointPosition(0), 0.0, 1e-3);
+  state.bus(robot3d::RobotId{0}).SetAlive(m, false);
+  EXPECT_FALSE(state.bus(robot3d::RobotId{0}).alive(m));
+  state.bus(robot3d::RobotId{0}).SetAlive(m, true);
+  EXPECT_TRUE(state.bus(robot3d::RobotId{0}).alive(m));
+  state.bus(robot3d::RobotId{0})
+      .SetAlive(m, false);  // through the bus: the joint goes limp as well
+  EXPECT_FALSE(state.bus(robot3d::RobotId{0}).alive(m));
+  state.actuators().SetJointTarget(robot3d::RobotId{0}, robot3d::JointId{0}, 1.0);
+  for (int k = 0; k < 300; ++k) state.Step(0.005);
+  EXPECT_NEAR(state.kinematics().JointPosition(robot3d::RobotId{0}, robot3d::JointId{0}), 0.0,
+              1e-3);
   // Reset brings every module back
   state.Reset();
-  EXPECT_TRUE(state.module_alive(m));
-  EXPECT_TRUE(state.bus().alive(m));
+  EXPECT_TRUE(state.bus(robot3d::RobotId{0}).alive(m));
+  EXPECT_TRUE(state.bus(robot3d::RobotId{0}).alive(m));
 }
 
 }  // namespace

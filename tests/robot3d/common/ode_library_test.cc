@@ -42,10 +42,10 @@ TEST(OdeLibraryTest, AMessageDuringAStepIsADivergence) {
       "</geometry></collision></link></robot>",
       "ball.urdf"));
   State state(model);
-  Step(model, state, 0.005);
+  state.Step(0.005);
   ASSERT_FALSE(state.diverged()) << state.divergence();
   dMessage(3, "LCP internal error");
-  Step(model, state, 0.005);
+  state.Step(0.005);
   EXPECT_TRUE(state.diverged());
   EXPECT_EQ(state.divergence(), "ODE reported: ODE 3: LCP internal error");
   EXPECT_EQ(state.steps(), 1);

@@ -75,7 +75,7 @@ TEST_P(CorruptInputTest, MutatedUrdfLoadsOrFailsCleanly) {
       // the fixture's meshes resolve through the package option, not the file name
       const Model model = Compile(LoadUrdfString(text, "mutated.urdf", options));
       State state(model);
-      for (int k = 0; k < 20; ++k) Step(model, state, 0.005);
+      for (int k = 0; k < 20; ++k) state.Step(0.005);
       ++simulated;
     } catch (const Error& e) {
       ++rejected;

@@ -72,11 +72,12 @@ bool SimulatesWithoutDiverging(const Model& model, bool sine, double seconds) {
   for (int k = 0; k < static_cast<int>(seconds / 0.005); ++k) {
     if (sine) {
       for (std::size_t j = 0; j < model.joints.size(); ++j) {
-        state.SetJointTarget(static_cast<int>(j),
-                             TravellingSine(static_cast<int>(j), state.time(), 0.6, 0.5, 1.57));
+        state.actuators().SetJointTarget(
+            robot3d::RobotId{0}, robot3d::JointId{static_cast<int>(j)},
+            TravellingSine(static_cast<int>(j), state.time(), 0.6, 0.5, 1.57));
       }
     }
-    Step(model, state, 0.005);
+    state.Step(0.005);
   }
   if (state.diverged()) ADD_FAILURE() << state.divergence();
   return !state.diverged();

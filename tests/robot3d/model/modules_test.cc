@@ -39,14 +39,14 @@ TEST(ModulesTest, ScoutDrivesAtWheelSpeedTimesRadius) {
   const int left = model.FindJoint("wheel_left_joint"),
             right = model.FindJoint("wheel_right_joint");
   ASSERT_GE(left, 0);
-  for (int k = 0; k < 100; ++k) Step(model, state, 0.005);  // settle on wheels and caster
-  const Eigen::Vector3d start = state.CenterOfMass();
-  state.SetJointVelocity(left, 4.0);
-  state.SetJointVelocity(right, 4.0);
-  for (int k = 0; k < 100; ++k) Step(model, state, 0.005);  // accelerate
-  const Eigen::Vector3d mid = state.CenterOfMass();
-  for (int k = 0; k < 400; ++k) Step(model, state, 0.005);  // 2 s at speed
-  const Eigen::Vector3d end = state.CenterOfMass();
+  for (int k = 0; k < 100; ++k) state.Step(0.005);  // settle on wheels and caster
+  const Eigen::Vector3d start = state.kinematics().CenterOfMass(robot3d::RobotId{0});
+  state.actuators().SetJointVelocity(robot3d::RobotId{0}, robot3d::JointId{left}, 4.0);
+  state.actuators().SetJointVelocity(robot3d::RobotId{0}, robot3d::JointId{right}, 4.0);
+  for (int k = 0; k < 100; ++k) state.Step(0.005);  // accelerate
+  const Eigen::Vector3d mid = state.kinematics().CenterOfMass(robot3d::RobotId{0});
+  for (int k = 0; k < 400; ++k) state.Step(0.005);  // 2 s at speed
+  const Eigen::Vector3d end = state.kinematics().CenterOfMass(robot3d::RobotId{0});
   ASSERT_FALSE(state.diverged()) << state.divergence();
   // 4 rad/s on 0.035 m wheels: 0.14 m/s along the body axis
   const double speed = (end - mid).head<2>().norm() / 2.0;
@@ -54,16 +54,18 @@ TEST(ModulesTest, ScoutDrivesAtWheelSpeedTimesRadius) {
   EXPECT_LT(std::abs(end.y() - start.y()), 0.3 * std::abs(end.x() - start.x()));  // mostly straight
   // opposite wheel speeds turn it on the spot
   State turning(model);
-  for (int k = 0; k < 100; ++k) Step(model, turning, 0.005);
-  const Eigen::Vector3d before = turning.CenterOfMass();
-  turning.SetJointVelocity(left, 4.0);
-  turning.SetJointVelocity(right, -4.0);
-  for (int k = 0; k < 200; ++k) Step(model, turning, 0.005);
-  const Eigen::Quaterniond q = turning.Imu(0).orientation;
+  for (int k = 0; k < 100; ++k) turning.Step(0.005);
+  const Eigen::Vector3d before = turning.kinematics().CenterOfMass(robot3d::RobotId{0});
+  turning.actuators().SetJointVelocity(robot3d::RobotId{0}, robot3d::JointId{left}, 4.0);
+  turning.actuators().SetJointVelocity(robot3d::RobotId{0}, robot3d::JointId{right}, -4.0);
+  for (int k = 0; k < 200; ++k) turning.Step(0.005);
+  const Eigen::Quaterniond q =
+      turning.sensors().Imu(robot3d::RobotId{0}, robot3d::ModuleId{0}).orientation;
   const double yaw =
       std::atan2(2 * (q.w() * q.z() + q.x() * q.y()), 1 - 2 * (q.y() * q.y() + q.z() * q.z()));
   EXPECT_GT(std::abs(yaw), 0.3);
-  EXPECT_LT((turning.CenterOfMass() - before).head<2>().norm(), 0.05);
+  EXPECT_LT((turning.kinematics().CenterOfMass(robot3d::RobotId{0}) - before).head<2>().norm(),
+            0.05);
 }
 
 TEST(ModulesTest, BackboneHingeStopsAtNinetyDegrees) {
@@ -72,10 +74,11 @@ TEST(ModulesTest, BackboneHingeStopsAtNinetyDegrees) {
   options.spawn = Eigen::Vector3d(0, 0, 1);
   options.gravity = Eigen::Vector3d::Zero();  // floating: only the servo acts
   State state(model, options);
-  state.SetJointTarget(0, 2.5);
-  for (int k = 0; k < 400; ++k) Step(model, state, 0.005);
+  state.actuators().SetJointTarget(robot3d::RobotId{0}, robot3d::JointId{0}, 2.5);
+  for (int k = 0; k < 400; ++k) state.Step(0.005);
   // the servo aims at the limit, not past it
-  EXPECT_NEAR(state.JointPosition(0), 1.5708, 0.01);
+  EXPECT_NEAR(state.kinematics().JointPosition(robot3d::RobotId{0}, robot3d::JointId{0}), 1.5708,
+              0.01);
 }
 
 }  // namespace

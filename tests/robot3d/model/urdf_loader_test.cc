@@ -459,8 +459,8 @@ TEST(UrdfLoaderTest, WhateverCompilesSimulatesOrDiverges) {
             continue;
           }
           State state(model);
-          state.SetJointTarget(0, 1.0);
-          for (int k = 0; k < 10; ++k) Step(model, state, 0.005);
+          state.actuators().SetJointTarget(robot3d::RobotId{0}, robot3d::JointId{0}, 1.0);
+          for (int k = 0; k < 10; ++k) state.Step(0.005);
           ++simulated;
         }
       }

@@ -54,10 +54,12 @@ TEST_P(Engines, PendulumPeriodMatchesAnalytic) {
   State state(model, options);
   const double dt = 0.005;
   std::vector<double> crossings;
-  double previous = state.JointPosition(0) - theta0;
+  double previous =
+      state.kinematics().JointPosition(robot3d::RobotId{0}, robot3d::JointId{0}) - theta0;
   for (int k = 0; k < 2000; ++k) {
-    Step(state, dt);
-    const double now = state.JointPosition(0) - theta0;
+    state.Step(dt);
+    const double now =
+        state.kinematics().JointPosition(robot3d::RobotId{0}, robot3d::JointId{0}) - theta0;
     if (previous < 0 && now >= 0) crossings.push_back(state.time() - dt * now / (now - previous));
     previous = now;
   }
@@ -72,10 +74,10 @@ TEST_P(Engines, PendulumPeriodMatchesAnalytic) {
 TEST_P(Engines, BoxAtRestStaysAtRest) {
   const Model model = Compile(LoadUrdfString(BoxUrdf(0.5, 0.1), "box.urdf"));
   State state(model, Options());
-  const Eigen::Vector3d start = state.CenterOfMass();
-  for (int k = 0; k < 2000; ++k) Step(state, 0.005);
+  const Eigen::Vector3d start = state.kinematics().CenterOfMass(robot3d::RobotId{0});
+  for (int k = 0; k < 2000; ++k) state.Step(0.005);
   ASSERT_FALSE(state.diverged()) << state.divergence();
-  const Eigen::Vector3d end = state.CenterOfMass();
+  const Eigen::Vector3d end = state.kinematics().CenterOfMass(robot3d::RobotId{0});
   EXPECT_LT((end.head<2>() - start.head<2>()).norm(), 1e-3);
   EXPECT_NEAR(end.z(), 0.05, 2e-3);  // on the ground, sunk by at most the contacts' softness
 }
@@ -93,14 +95,14 @@ double SlideAcceleration(const std::string& engine, double alpha_deg, double mu)
   State state(model, options);
   const double dt = 0.005;
   const auto run = [&](double until) {
-    while (state.time() < until - 1e-9 && !state.diverged()) Step(state, dt);
+    while (state.time() < until - 1e-9 && !state.diverged()) state.Step(dt);
   };
   run(0.5);
-  const double x0 = state.CenterOfMass().x();
+  const double x0 = state.kinematics().CenterOfMass(robot3d::RobotId{0}).x();
   run(1.5);
-  const double x1 = state.CenterOfMass().x();
+  const double x1 = state.kinematics().CenterOfMass(robot3d::RobotId{0}).x();
   run(2.5);
-  const double x2 = state.CenterOfMass().x();
+  const double x2 = state.kinematics().CenterOfMass(robot3d::RobotId{0}).x();
   EXPECT_FALSE(state.diverged()) << state.divergence();
   return x2 - 2 * x1 + x0;  // a (1 s)^2
 }
@@ -137,10 +139,10 @@ TEST_P(Engines, WheeledRobotDrivesAtRadiusTimesOmega) {
     const double omega = 5.0, dt = 0.005;
     const auto drive = [&](double seconds) {
       for (long k = 0; k < std::lround(seconds / dt); ++k) {
-        DriveWheels(state, 0, wheels, omega, omega);
-        Step(state, dt);
+        DriveWheels(state.actuators(), robot3d::RobotId{0}, wheels, omega, omega);
+        state.Step(dt);
       }
-      return ReadGroundPose(state, 0, wheels.module);
+      return state.sensors().Locate(robot3d::RobotId{0}, robot3d::ModuleId{wheels.module});
     };
     const GroundPose settled = drive(0.5);
     const GroundPose end = drive(2.0);
@@ -156,17 +158,18 @@ TEST_P(Engines, CaterpillarMovesAgainstItsTravellingWave) {
   const Model model = LoadModel("morphologies/caterpillar.urdf");
   for (const double lag_deg : {90.0, -90.0}) {
     State state(model, Options());
-    const Eigen::Vector3d start = state.CenterOfMass();
+    const Eigen::Vector3d start = state.kinematics().CenterOfMass(robot3d::RobotId{0});
     const double lag = lag_deg * std::numbers::pi / 180.0, dt = 0.005;
     for (int k = 0; k < 2000; ++k) {
       for (std::size_t j = 0; j < model.joints.size(); ++j) {
-        state.SetJointTarget(static_cast<int>(j),
-                             TravellingSine(static_cast<int>(j), state.time(), 0.6, 0.5, lag));
+        state.actuators().SetJointTarget(
+            robot3d::RobotId{0}, robot3d::JointId{static_cast<int>(j)},
+            TravellingSine(static_cast<int>(j), state.time(), 0.6, 0.5, lag));
       }
-      Step(state, dt);
+      state.Step(dt);
     }
     ASSERT_FALSE(state.diverged()) << state.divergence();
-    const Eigen::Vector3d moved = state.CenterOfMass() - start;
+    const Eigen::Vector3d moved = state.kinematics().CenterOfMass(robot3d::RobotId{0}) - start;
     // the wave runs from m0 to m4 at +90 degrees: the organism goes the other way, along its axis
     EXPECT_GT(-std::copysign(1.0, lag_deg) * moved.x(), 0.1) << GetParam() << " " << lag_deg;
     EXPECT_LT(std::abs(moved.y()), 0.2 * std::abs(moved.x())) << GetParam() << " " << lag_deg;
@@ -186,11 +189,13 @@ TEST_P(Engines, ServoTracksItsTargetWithinTheVelocityLimit) {
   State state(model, options);
   double fastest = 0;
   for (int k = 0; k < 400; ++k) {
-    state.SetJointTarget(0, 1.0);
-    Step(state, 0.005);
-    fastest = std::max(fastest, std::abs(state.JointVelocity(0)));
+    state.actuators().SetJointTarget(robot3d::RobotId{0}, robot3d::JointId{0}, 1.0);
+    state.Step(0.005);
+    fastest = std::max(fastest, std::abs(state.kinematics().JointVelocity(robot3d::RobotId{0},
+                                                                          robot3d::JointId{0})));
   }
-  EXPECT_NEAR(state.JointPosition(0), 1.0, 0.01) << GetParam();
+  EXPECT_NEAR(state.kinematics().JointPosition(robot3d::RobotId{0}, robot3d::JointId{0}), 1.0, 0.01)
+      << GetParam();
   EXPECT_LT(fastest, 2.0 * 1.02) << GetParam();  // the URDF velocity limit
   EXPECT_GT(fastest, 2.0 * 0.9) << GetParam();   // reached while far from the target
 }
@@ -205,11 +210,12 @@ TEST_P(Engines, TouchAndCollisionsAboveTheEngine) {
   options.gravity = Eigen::Vector3d(3.0, 0, -kG);
   options.arena.ground_friction = 0.1;
   State state(model, options);
-  for (int k = 0; k < 600; ++k) Step(state, 0.005);
+  for (int k = 0; k < 600; ++k) state.Step(0.005);
   ASSERT_FALSE(state.diverged()) << state.divergence();
-  EXPECT_TRUE(state.Touching(0)) << GetParam();
-  EXPECT_EQ(state.collisions(0), 1) << GetParam();
-  EXPECT_NEAR(state.CenterOfMass().x(), 0.5 - 0.05 - 0.05, 5e-3) << GetParam();
+  EXPECT_TRUE(state.sensors().Touching(robot3d::RobotId{0}, robot3d::ModuleId{0})) << GetParam();
+  EXPECT_EQ(state.collisions(robot3d::RobotId{0}), 1) << GetParam();
+  EXPECT_NEAR(state.kinematics().CenterOfMass(robot3d::RobotId{0}).x(), 0.5 - 0.05 - 0.05, 5e-3)
+      << GetParam();
 }
 
 TEST_P(Engines, IrRaysMeasureTheDistanceToAWall) {
@@ -221,7 +227,11 @@ TEST_P(Engines, IrRaysMeasureTheDistanceToAWall) {
   State probe(model, options);
   double front = -1e9;
   for (const ModelIrSensor& ir : model.ir_sensors)
-    front = std::max(front, (probe.BodyPose(ir.body) * ir.offset).translation().x());
+    front = std::max(
+        front,
+        (probe.kinematics().BodyPose(robot3d::RobotId{0}, robot3d::BodyId{ir.body}) * ir.offset)
+            .translation()
+            .x());
   const double face = front + 0.15;
   options.arena.boxes.push_back(ArenaBox{"wall", Eigen::Vector3d(face + 0.05, 0, 0.25),
                                          Eigen::Vector3d(0.1, 4, 0.5), 0.0, 1});
@@ -230,12 +240,15 @@ TEST_P(Engines, IrRaysMeasureTheDistanceToAWall) {
   int seen = 0;
   for (std::size_t s = 0; s < model.ir_sensors.size(); ++s) {
     const ModelIrSensor& ir = model.ir_sensors[s];
-    const Eigen::Isometry3d pose = state.BodyPose(ir.body) * ir.offset;
+    const Eigen::Isometry3d pose =
+        state.kinematics().BodyPose(robot3d::RobotId{0}, robot3d::BodyId{ir.body}) * ir.offset;
     const Eigen::Vector3d p = pose.translation(), d = pose.linear().col(0);
     if (d.x() < 0.5) continue;  // not facing the wall
     const double expected = (face - p.x()) / d.x();
     if (expected > ir.range) continue;
-    EXPECT_NEAR(state.ir_distance(static_cast<int>(s)), expected, 1e-6)
+    EXPECT_NEAR(
+        state.sensors().IrDistance(robot3d::RobotId{0}, robot3d::SensorId{static_cast<int>(s)}),
+        expected, 1e-6)
         << GetParam() << " " << ir.name;
     ++seen;
   }
@@ -246,20 +259,22 @@ TEST_P(Engines, IrRaysMeasureTheDistanceToAWall) {
 using Trajectory = std::vector<double>;
 
 void Record(const State& state, Trajectory& out) {
-  for (std::size_t b = 0; b < state.model().bodies.size(); ++b) {
-    const Eigen::Isometry3d pose = state.BodyPose(static_cast<int>(b));
+  for (std::size_t b = 0; b < state.model(robot3d::RobotId{0}).bodies.size(); ++b) {
+    const Eigen::Isometry3d pose =
+        state.kinematics().BodyPose(robot3d::RobotId{0}, robot3d::BodyId{static_cast<int>(b)});
     for (int i = 0; i < 3; ++i) out.push_back(pose.translation()[i]);
     for (int i = 0; i < 9; ++i) out.push_back(pose.linear().data()[i]);
   }
 }
 
 void Drive(State& state, double lag) {
-  const Model& model = state.model();
+  const Model& model = state.model(robot3d::RobotId{0});
   for (std::size_t j = 0; j < model.joints.size(); ++j) {
-    state.SetJointTarget(static_cast<int>(j),
-                         TravellingSine(static_cast<int>(j), state.time(), 0.6, 0.5, lag));
+    state.actuators().SetJointTarget(
+        robot3d::RobotId{0}, robot3d::JointId{static_cast<int>(j)},
+        TravellingSine(static_cast<int>(j), state.time(), 0.6, 0.5, lag));
   }
-  Step(state, 0.005);
+  state.Step(0.005);
 }
 
 Trajectory Alone(const Model& model, const SimOptions& options, double lag, int steps) {

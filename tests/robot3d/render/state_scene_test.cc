@@ -55,10 +55,12 @@ TEST(StateSceneTest, TheCameraHoldsAFixedBaseRobotWhereItWasFirstSeen) {
   std::vector<Eigen::Vector3d> first;
   const Eigen::Vector3d start = CameraTarget(state, first);
   for (int k = 0; k < 200; ++k) {
-    for (int j = 0; j < static_cast<int>(arm.joints.size()); ++j) state.SetJointTarget(j, 0.8);
-    Step(arm, state, 0.005);
+    for (int j = 0; j < static_cast<int>(arm.joints.size()); ++j)
+      state.actuators().SetJointTarget(robot3d::RobotId{0}, robot3d::JointId{j}, 0.8);
+    state.Step(0.005);
   }
-  ASSERT_GT((state.CenterOfMass() - start).norm(), 1e-3);   // the arm moved its centre of mass
+  ASSERT_GT((state.kinematics().CenterOfMass(robot3d::RobotId{0}) - start).norm(),
+            1e-3);                                          // the arm moved its centre of mass
   EXPECT_TRUE(CameraTarget(state, first).isApprox(start));  // the camera did not follow it
   // a free robot is followed
   const Model caterpillar = LoadModel("morphologies/caterpillar.urdf");
@@ -67,10 +69,11 @@ TEST(StateSceneTest, TheCameraHoldsAFixedBaseRobotWhereItWasFirstSeen) {
   CameraTarget(free, free_first);
   for (int k = 0; k < 200; ++k) {
     for (int j = 0; j < static_cast<int>(caterpillar.joints.size()); ++j)
-      free.SetJointTarget(j, 0.8);
-    Step(caterpillar, free, 0.005);
+      free.actuators().SetJointTarget(robot3d::RobotId{0}, robot3d::JointId{j}, 0.8);
+    free.Step(0.005);
   }
-  EXPECT_TRUE(CameraTarget(free, free_first).isApprox(free.CenterOfMass()));
+  EXPECT_TRUE(
+      CameraTarget(free, free_first).isApprox(free.kinematics().CenterOfMass(robot3d::RobotId{0})));
 }
 
 TEST(StateSceneTest, CaterpillarGeomsBecomeBackboneDrawablesAtTheirPoses) {
@@ -140,8 +143,11 @@ TEST(StateSceneTest, RenderedCaterpillarIsBackboneBlueInTheCentre) {
   CameraOptions top;
   top.mode = CameraMode::kTop;
   Camera camera(top);
-  const Image image = renderer.Render(
-      scene, camera.Update(0, state.CenterOfMass(), OrganismExtent(scene).radius), {160, 120});
+  const Image image =
+      renderer.Render(scene,
+                      camera.Update(0, state.kinematics().CenterOfMass(robot3d::RobotId{0}),
+                                    OrganismExtent(scene).radius),
+                      {160, 120});
   // more blue than red and green in the middle, ground at the corners
   const Rgb8 centre = image.at(80, 60);
   EXPECT_GT(centre.b, centre.r + 40);
@@ -152,7 +158,8 @@ TEST(StateSceneTest, RenderedCaterpillarIsBackboneBlueInTheCentre) {
     Renderer fine;
     scene.ground.grid_spacing = 0.25;
     WritePng(out, fine.Render(scene,
-                              follow.Update(0, state.CenterOfMass(), OrganismExtent(scene).radius),
+                              follow.Update(0, state.kinematics().CenterOfMass(robot3d::RobotId{0}),
+                                            OrganismExtent(scene).radius),
                               {640, 360}));
   }
 }
@@ -191,13 +198,14 @@ TEST(StateSceneTest, FollowCameraKeepsASimulatedSnakeInFrameFor10Seconds) {
   // the control: a camera fixed where the follow camera starts
   std::optional<Camera> still;
   const ImageSize size{96, 54};
-  const Eigen::Vector3d start = state.CenterOfMass();
+  const Eigen::Vector3d start = state.kinematics().CenterOfMass(robot3d::RobotId{0});
   int still_off_centre = 0;
   for (int k = 0; k <= 2000; ++k) {
     if (k % 20 == 0) {
       builder.Build(state, scene);
       const CameraView view =
-          follow.Update(state.time(), state.CenterOfMass(), OrganismExtent(scene).radius);
+          follow.Update(state.time(), state.kinematics().CenterOfMass(robot3d::RobotId{0}),
+                        OrganismExtent(scene).radius);
       if (!still) {
         CameraOptions fixed;
         fixed.mode = CameraMode::kFixed;
@@ -217,13 +225,14 @@ TEST(StateSceneTest, FollowCameraKeepsASimulatedSnakeInFrameFor10Seconds) {
     }
     for (std::size_t j = 0, a = 0; j < model.joints.size(); ++j) {
       if (!model.joints[j].actuated()) continue;
-      state.SetJointTarget(static_cast<int>(j), TravellingSine(static_cast<int>(a++), state.time(),
-                                                               0.6, 0.5, std::numbers::pi / 2));
+      state.actuators().SetJointTarget(
+          robot3d::RobotId{0}, robot3d::JointId{static_cast<int>(j)},
+          TravellingSine(static_cast<int>(a++), state.time(), 0.6, 0.5, std::numbers::pi / 2));
     }
-    Step(model, state, 0.005);
+    state.Step(0.005);
   }
   ASSERT_FALSE(state.diverged());
-  EXPECT_GT((state.CenterOfMass() - start).head<2>().norm(), 0.5);
+  EXPECT_GT((state.kinematics().CenterOfMass(robot3d::RobotId{0}) - start).head<2>().norm(), 0.5);
   // the same run leaves the centre of the fixed view for a good part of the 10 s
   EXPECT_GT(still_off_centre, 20);
 }
@@ -297,10 +306,11 @@ TEST(StateRecorderTest, RecordsARunFromStatesAtTheFrameSteps) {
   for (std::int64_t k = 0; k < steps; ++k) {
     for (std::size_t j = 0, a = 0; j < model.joints.size(); ++j) {
       if (!model.joints[j].actuated()) continue;
-      state.SetJointTarget(static_cast<int>(j), TravellingSine(static_cast<int>(a++), state.time(),
-                                                               0.6, 0.5, std::numbers::pi / 2));
+      state.actuators().SetJointTarget(
+          robot3d::RobotId{0}, robot3d::JointId{static_cast<int>(j)},
+          TravellingSine(static_cast<int>(a++), state.time(), 0.6, 0.5, std::numbers::pi / 2));
     }
-    Step(model, state, dt);
+    state.Step(dt);
     recorder.Observe(state);
   }
   const RecordingSummary summary = recorder.Finish(state);

@@ -8,8 +8,8 @@
 
 #include "robot3d/model/model.h"
 #include "robot3d/sensors/sensors.h"
-#include "robot3d/world/arena.h"
 #include "robot3d/sim/state.h"
+#include "robot3d/world/arena.h"
 
 namespace robot3d {
 namespace {
@@ -35,11 +35,12 @@ TEST(SensorsTest, InfraredMeasuresTheDistanceWithSeededNoise) {
   std::vector<double> first;
   for (int k = 0; k < n; ++k) {
     state.UpdateIrSensors();
-    const double d = state.ir_distance(front);
+    const double d = state.sensors().IrDistance(robot3d::RobotId{0}, robot3d::SensorId{front});
     sum += d;
     sum2 += d * d;
     if (k < 10) first.push_back(d);
-    EXPECT_EQ(state.ir_distance(back), model.ir_sensors[back].range);  // nothing behind
+    EXPECT_EQ(state.sensors().IrDistance(robot3d::RobotId{0}, robot3d::SensorId{back}),
+              model.ir_sensors[back].range);  // nothing behind
   }
   const double mean = sum / n, sd = std::sqrt(sum2 / n - mean * mean);
   EXPECT_NEAR(mean, 0.15 - 0.0505, 4 * sigma / std::sqrt(n));
@@ -50,8 +51,8 @@ TEST(SensorsTest, InfraredMeasuresTheDistanceWithSeededNoise) {
   for (int k = 0; k < 10; ++k) {
     again.UpdateIrSensors();
     other.UpdateIrSensors();
-    EXPECT_EQ(again.ir_distance(front), first[k]);
-    EXPECT_NE(other.ir_distance(front), first[k]);
+    EXPECT_EQ(again.sensors().IrDistance(robot3d::RobotId{0}, robot3d::SensorId{front}), first[k]);
+    EXPECT_NE(other.sensors().IrDistance(robot3d::RobotId{0}, robot3d::SensorId{front}), first[k]);
   }
 }
 
@@ -69,20 +70,21 @@ TEST(SensorsTest, InfraredIgnoresItsOwnBodyButSeesOtherModules) {
   }
   ASSERT_GE(left, 0);
   // the wall's near face is at y = 0.14; the sensor at y = 0.0505
-  EXPECT_NEAR(state.ir_distance(left), 0.14 - 0.0505, 5 * model.ir_sensors[left].noise);
+  EXPECT_NEAR(state.sensors().IrDistance(robot3d::RobotId{0}, robot3d::SensorId{left}),
+              0.14 - 0.0505, 5 * model.ir_sensors[left].noise);
 }
 
 TEST(SensorsTest, TouchIsSetByGroundContact) {
   const Model model = LoadModel("models/backbone.urdf");
   State resting(model);
-  for (int k = 0; k < 20; ++k) Step(model, resting, 0.005);
-  EXPECT_TRUE(resting.Touching(0));
+  for (int k = 0; k < 20; ++k) resting.Step(0.005);
+  EXPECT_TRUE(resting.sensors().Touching(robot3d::RobotId{0}, robot3d::ModuleId{0}));
   EXPECT_GT(resting.contact_count(), 0);
   SimOptions high;
   high.spawn = Eigen::Vector3d(0, 0, 1);
   State falling(model, high);
-  for (int k = 0; k < 20; ++k) Step(model, falling, 0.005);
-  EXPECT_FALSE(falling.Touching(0));
+  for (int k = 0; k < 20; ++k) falling.Step(0.005);
+  EXPECT_FALSE(falling.sensors().Touching(robot3d::RobotId{0}, robot3d::ModuleId{0}));
 }
 
 TEST(SensorsTest, ImuReadsOrientationAndAngularVelocityInTheLinkFrame) {
@@ -95,45 +97,82 @@ TEST(SensorsTest, ImuReadsOrientationAndAngularVelocityInTheLinkFrame) {
       "<limit effort='10' velocity='5'/></joint></robot>";
   const Model model = Compile(LoadUrdfString(urdf, "turntable.urdf"));
   State state(model);
-  state.SetJointVelocity(0, 2.0);
-  for (int k = 0; k < 100; ++k) Step(model, state, 0.005);
-  const ImuReading imu = state.Imu(0);
+  state.actuators().SetJointVelocity(robot3d::RobotId{0}, robot3d::JointId{0}, 2.0);
+  for (int k = 0; k < 100; ++k) state.Step(0.005);
+  const ImuReading imu = state.sensors().Imu(robot3d::RobotId{0}, robot3d::ModuleId{0});
   // the link's z axis is the joint axis: angular velocity (0, 0, 2) in the link frame
   EXPECT_NEAR(imu.angular_velocity.x(), 0.0, 1e-3);
   EXPECT_NEAR(imu.angular_velocity.y(), 0.0, 1e-3);
   EXPECT_NEAR(imu.angular_velocity.z(), 2.0, 1e-2);
-  EXPECT_NEAR(state.JointVelocity(0), 2.0, 1e-2);
+  EXPECT_NEAR(state.kinematics().JointVelocity(robot3d::RobotId{0}, robot3d::JointId{0}), 2.0,
+              1e-2);
   // orientation: roll of 90 degrees, then the accumulated spin about the link z
   const Eigen::Quaterniond expected =
       Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitX()) *
-      Eigen::AngleAxisd(state.JointPosition(0), Eigen::Vector3d::UnitZ());
+      Eigen::AngleAxisd(state.kinematics().JointPosition(robot3d::RobotId{0}, robot3d::JointId{0}),
+                        Eigen::Vector3d::UnitZ());
   EXPECT_NEAR(std::abs(imu.orientation.dot(expected)), 1.0, 1e-6);
 }
 
-TEST(SensorsTest, ModuleSensorsGatherWhatTheModuleSees) {
+TEST(SensorsTest, AModuleSeesTheWallTouchesTheGroundAndFeelsItsHinge) {
   const Model model = LoadModel("morphologies/caterpillar.urdf");
   SimOptions options;
   options.arena = ParseArena("wall -1 0.15 1 0.15 0.3 0.02\n", "wall.arena");
   State state(model, options);
-  const int m = 1;
-  state.SetJointTarget(model.modules[m].joints[0], 0.4);
-  for (int k = 0; k < 100; ++k) Step(model, state, 0.005);
+  const RobotId organism{0};
+  const ModuleId m{1};
+  const JointId hinge{model.modules[m].joints[0]};
+  state.actuators().SetJointTarget(organism, hinge, 0.4);
+  for (int k = 0; k < 100; ++k) state.Step(0.005);
   state.BeginControlTick();
-  ModuleSensors sensors;
-  ReadModuleSensors(state, m, sensors);
-  ASSERT_EQ(sensors.ir.size(), 4u);
-  ASSERT_EQ(sensors.joint_positions.size(), 1u);
-  EXPECT_EQ(sensors.joint_positions[0], state.JointPosition(model.modules[m].joints[0]));
-  EXPECT_GT(sensors.joint_positions[0], 0.3);
-  EXPECT_EQ(sensors.joint_velocities[0], state.JointVelocity(model.modules[m].joints[0]));
-  for (std::size_t s = 0; s < sensors.ir.size(); ++s) {
-    EXPECT_EQ(sensors.ir[s], state.ir_distance(model.modules[m].ir_sensors[s]));
-  }
-  EXPECT_LT(sensors.ir[2],
-            model.ir_sensors[model.modules[m].ir_sensors[2]].range);  // the wall, left
-  EXPECT_EQ(sensors.position, state.ModulePosition(m));
-  EXPECT_TRUE(sensors.touching);
-  EXPECT_NEAR(sensors.imu.orientation.norm(), 1.0, 1e-12);
+  const std::vector<int>& ir = model.modules[m].ir_sensors;
+  ASSERT_EQ(ir.size(), 4u);
+  EXPECT_GT(state.kinematics().JointPosition(organism, hinge), 0.3);
+  EXPECT_LT(state.sensors().IrDistance(organism, SensorId{ir[2]}),
+            model.ir_sensors[ir[2]].range);  // the wall, left
+  EXPECT_TRUE(state.sensors().Touching(organism, m));
+  EXPECT_NEAR(state.sensors().Imu(organism, m).orientation.norm(), 1.0, 1e-12);
+  const GroundPose ground = state.sensors().Locate(organism, m);
+  EXPECT_EQ(ground.position, state.kinematics().ModulePosition(organism, m).head<2>());
+}
+
+TEST(SensorsTest, EveryIdOutOfRangeIsAnErrorNamingIt) {
+  const Model model = LoadModel("morphologies/caterpillar.urdf");
+  State state(model);
+  const RobotId organism{0};
+  auto message = [](auto call) -> std::string {
+    try {
+      call();
+    } catch (const Error& e) {
+      return e.what();
+    }
+    return "no error";
+  };
+  const int joints = static_cast<int>(model.joints.size());
+  EXPECT_EQ(message([&] { state.kinematics().JointPosition(organism, JointId{joints}); }),
+            "joint " + std::to_string(joints) + " is out of range: robot 0 has " +
+                std::to_string(joints) + " joints");
+  EXPECT_EQ(message([&] { state.actuators().SetJointTarget(organism, JointId{-1}, 0.0); }),
+            "joint -1 is out of range: robot 0 has " + std::to_string(joints) + " joints");
+  EXPECT_EQ(message([&] { state.sensors().Touching(organism, ModuleId{5}); }),
+            "module 5 is out of range: robot 0 has 5 modules");
+  EXPECT_EQ(message([&] { state.kinematics().CenterOfMass(RobotId{1}); }),
+            "robot 1 is out of range: the world has 1 robot");
+  EXPECT_EQ(message([&] { state.bus(RobotId{2}); }),
+            "robot 2 is out of range: the world has 1 robot");
+  EXPECT_EQ(message([&] { state.collisions(RobotId{1}); }),
+            "robot 1 is out of range: the world has 1 robot");
+  const int sensors = static_cast<int>(model.ir_sensors.size());
+  EXPECT_EQ(message([&] { state.sensors().IrDistance(organism, SensorId{sensors}); }),
+            "IR sensor " + std::to_string(sensors) + " is out of range: robot 0 has " +
+                std::to_string(sensors) + " IR sensors");
+  EXPECT_EQ(
+      message([&] { state.kinematics().LinkPose(organism, LinkId{1000}); }),
+      "link 1000 is out of range: robot 0 has " + std::to_string(model.links.size()) + " links");
+  EXPECT_EQ(message([&] { state.Place(RobotId{3}, Eigen::Vector3d::Zero(), 0.0); }),
+            "robot 3 is out of range: the world has 1 robot");
+  // nothing was changed by the refused calls
+  EXPECT_FALSE(state.diverged());
 }
 
 TEST(SensorsTest, SightGivesDistanceAndBearingOnTheGround) {
@@ -149,7 +188,8 @@ TEST(SensorsTest, SightGivesDistanceAndBearingOnTheGround) {
   // straight behind: +pi, never -pi
   r = Sight(origin, Eigen::Vector2d(-3, 0));
   EXPECT_EQ(r.bearing, kPi);
-  EXPECT_NEAR(Sight({Eigen::Vector2d(0, 0), 3.0}, Eigen::Vector2d(-1, 0)).bearing, kPi - 3.0, 1e-12);
+  EXPECT_NEAR(Sight({Eigen::Vector2d(0, 0), 3.0}, Eigen::Vector2d(-1, 0)).bearing, kPi - 3.0,
+              1e-12);
   EXPECT_NEAR(Sight({Eigen::Vector2d(0, 0), -3.0}, Eigen::Vector2d(-1, 0)).bearing, -kPi + 3.0,
               1e-12);
   // the zone's rim is inside
@@ -161,7 +201,7 @@ TEST(SensorsTest, SightGivesDistanceAndBearingOnTheGround) {
 TEST(SensorsTest, GroundPoseFollowsThePlacement) {
   const Model scout = LoadModel("models/scout.urdf");
   State state({RobotPlacement::OnGround(scout, 0.3, -0.2, 2.0)}, SimOptions{});
-  const GroundPose pose = ReadGroundPose(state, 0, 0);
+  const GroundPose pose = state.sensors().Locate(robot3d::RobotId{0}, robot3d::ModuleId{0});
   EXPECT_NEAR(pose.position.x(), 0.3, 1e-9);
   EXPECT_NEAR(pose.position.y(), -0.2, 1e-9);
   EXPECT_NEAR(pose.heading, 2.0, 1e-9);

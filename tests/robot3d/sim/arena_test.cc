@@ -12,8 +12,8 @@
 
 #include "robot3d/common/error.h"
 #include "robot3d/model/model.h"
-#include "robot3d/world/arena.h"
 #include "robot3d/sim/state.h"
+#include "robot3d/world/arena.h"
 
 namespace robot3d {
 namespace {
@@ -80,7 +80,8 @@ TEST(ArenaTest, BadLinesNameFileAndLine) {
 TEST(ArenaTest, ExtentAndClearanceOfObstacles) {
   const Arena empty = ParseArena("", "empty.arena");
   EXPECT_EQ(ArenaExtent(empty, 2.0), Eigen::Vector4d(-2, -2, 2, 2));
-  EXPECT_EQ(ObstacleClearance(empty, Eigen::Vector2d(0, 0)), std::numeric_limits<double>::infinity());
+  EXPECT_EQ(ObstacleClearance(empty, Eigen::Vector2d(0, 0)),
+            std::numeric_limits<double>::infinity());
   // a 1 x 0.5 m box at (2, 0) turned by 90 degrees: it covers x in [1.75, 2.25], y in [-0.5, 0.5]
   const Arena a = ParseArena("box 2 0 1 0.5 0.3 90\ntarget t -1 0 0.25\n", "a.arena");
   const Eigen::Vector4d e = ArenaExtent(a, 0.4);
@@ -107,10 +108,10 @@ TEST(ArenaTest, WallStopsASlidingBox) {
   options.gravity = Eigen::Vector3d(9.81 * std::sin(a), 0, -9.81 * std::cos(a));
   options.arena = ParseArena("ground friction 0.3\nwall 0.51 -1 0.51 1 0.3 0.02\n", "w.arena");
   State state(model, options);
-  for (int k = 0; k < 600; ++k) Step(model, state, 0.005);
+  for (int k = 0; k < 600; ++k) state.Step(0.005);
   ASSERT_FALSE(state.diverged());
   // resting against the wall face at x = 0.5: centre at 0.45
-  EXPECT_NEAR(state.CenterOfMass().x(), 0.45, 2e-3);
+  EXPECT_NEAR(state.kinematics().CenterOfMass(robot3d::RobotId{0}).x(), 0.45, 2e-3);
 }
 
 TEST(ArenaTest, ShippedArenasLoadAndHoldTheCaterpillar) {
@@ -124,7 +125,8 @@ TEST(ArenaTest, ShippedArenasLoadAndHoldTheCaterpillar) {
     State state(model, options);
     // no obstacle covers a module (0.05 m half size) at the spawn pose
     for (int m = 0; m < 5; ++m) {
-      const Eigen::Vector3d p = state.ModulePosition(m);
+      const Eigen::Vector3d p =
+          state.kinematics().ModulePosition(robot3d::RobotId{0}, robot3d::ModuleId{m});
       for (const ArenaBox& box : options.arena.boxes) {
         const Eigen::Vector2d local =
             Eigen::Rotation2Dd(-box.yaw) * Eigen::Vector2d((p - box.center).head<2>());
@@ -134,7 +136,7 @@ TEST(ArenaTest, ShippedArenasLoadAndHoldTheCaterpillar) {
                              << box.line;
       }
     }
-    for (int k = 0; k < 400; ++k) Step(model, state, 0.005);
+    for (int k = 0; k < 400; ++k) state.Step(0.005);
     EXPECT_FALSE(state.diverged()) << entry.path();
   }
   EXPECT_EQ(files, 6);  // boxes, flat, maze, pair, targets, walls

@@ -13,10 +13,10 @@
 #include "robot3d/common/error.h"
 #include "robot3d/model/model.h"
 #include "robot3d/model/urdf_loader.h"
-#include "robot3d/sensors/sensors.h"
-#include "robot3d/world/arena.h"
 #include "robot3d/physics/ode/ode_engine.h"
+#include "robot3d/sensors/sensors.h"
 #include "robot3d/sim/state.h"
+#include "robot3d/world/arena.h"
 
 namespace robot3d {
 namespace {
@@ -33,8 +33,8 @@ SimOptions WallAhead() {
 
 void Drive(State& state, int robot, const WheelSet& wheels, double speed, double seconds) {
   for (long k = 0; k < std::lround(seconds / kDt); ++k) {
-    DriveWheels(state, robot, wheels, speed, speed);
-    Step(state, kDt);
+    DriveWheels(state.actuators(), robot3d::RobotId{robot}, wheels, speed, speed);
+    state.Step(kDt);
   }
 }
 
@@ -43,11 +43,11 @@ TEST(Collisions, PushingAgainstAWallIsOneEvent) {
   const WheelSet wheels = FindWheels(scout);
   State state({RobotPlacement::OnGround(scout, 0, 0)}, WallAhead());
   Drive(state, 0, wheels, 8.0, 0.5);  // 0.14 m at 0.28 m/s: not there yet
-  EXPECT_EQ(state.collisions(), 0);
-  EXPECT_FALSE(state.colliding());
+  EXPECT_EQ(state.collisions(robot3d::RobotId{0}), 0);
+  EXPECT_FALSE(state.colliding(robot3d::RobotId{0}));
   Drive(state, 0, wheels, 8.0, 4.0);  // hits the wall and keeps pushing for seconds
-  EXPECT_EQ(state.collisions(), 1);
-  EXPECT_TRUE(state.colliding());
+  EXPECT_EQ(state.collisions(robot3d::RobotId{0}), 1);
+  EXPECT_TRUE(state.colliding(robot3d::RobotId{0}));
 }
 
 TEST(Collisions, BackingOffAndHittingAgainIsASecondEvent) {
@@ -55,12 +55,12 @@ TEST(Collisions, BackingOffAndHittingAgainIsASecondEvent) {
   const WheelSet wheels = FindWheels(scout);
   State state({RobotPlacement::OnGround(scout, 0, 0)}, WallAhead());
   Drive(state, 0, wheels, 8.0, 2.0);
-  EXPECT_EQ(state.collisions(), 1);
+  EXPECT_EQ(state.collisions(robot3d::RobotId{0}), 1);
   Drive(state, 0, wheels, -8.0, 1.0);
-  EXPECT_FALSE(state.colliding());
-  EXPECT_EQ(state.collisions(), 1);
+  EXPECT_FALSE(state.colliding(robot3d::RobotId{0}));
+  EXPECT_EQ(state.collisions(robot3d::RobotId{0}), 1);
   Drive(state, 0, wheels, 8.0, 2.0);
-  EXPECT_EQ(state.collisions(), 2);
+  EXPECT_EQ(state.collisions(robot3d::RobotId{0}), 2);
 }
 
 TEST(Collisions, TwoRobotsMeetingHeadOnCountOneEach) {
@@ -72,12 +72,12 @@ TEST(Collisions, TwoRobotsMeetingHeadOnCountOneEach) {
                RobotPlacement::OnGround(scout, 0.5, 0, std::numbers::pi)},
               options);
   for (long k = 0; k < std::lround(3.0 / kDt); ++k) {
-    DriveWheels(state, 0, wheels, 8.0, 8.0);
-    DriveWheels(state, 1, wheels, 8.0, 8.0);
-    Step(state, kDt);
+    DriveWheels(state.actuators(), robot3d::RobotId{0}, wheels, 8.0, 8.0);
+    DriveWheels(state.actuators(), robot3d::RobotId{1}, wheels, 8.0, 8.0);
+    state.Step(kDt);
   }
-  EXPECT_EQ(state.collisions(0), 1);
-  EXPECT_EQ(state.collisions(1), 1);
+  EXPECT_EQ(state.collisions(robot3d::RobotId{0}), 1);
+  EXPECT_EQ(state.collisions(robot3d::RobotId{1}), 1);
 }
 
 TEST(Collisions, TheGroundAndTheRobotsOwnPartsNeverCount) {
@@ -85,12 +85,13 @@ TEST(Collisions, TheGroundAndTheRobotsOwnPartsNeverCount) {
   State state(caterpillar);
   for (long k = 0; k < std::lround(5.0 / kDt); ++k) {
     for (std::size_t j = 0; j < caterpillar.joints.size(); ++j)
-      state.SetJointTarget(static_cast<int>(j),
-                           TravellingSine(static_cast<int>(j), state.time(), 1.2, 1.0, 1.5));
-    Step(state, kDt);
+      state.actuators().SetJointTarget(
+          robot3d::RobotId{0}, robot3d::JointId{static_cast<int>(j)},
+          TravellingSine(static_cast<int>(j), state.time(), 1.2, 1.0, 1.5));
+    state.Step(kDt);
   }
   EXPECT_GT(state.contact_count(), 0);
-  EXPECT_EQ(state.collisions(), 0);
+  EXPECT_EQ(state.collisions(robot3d::RobotId{0}), 0);
 }
 
 // a chain of `links` boxes 0.13 m long, 0.05 m apart along x: each overlaps the next two at
@@ -120,15 +121,16 @@ TEST(Collisions, ATenThousandLinkChainSimulates) {
   State state({RobotPlacement::OnGround(chain, 0, 0)});
   for (int k = 0; k < 8; ++k) {
     for (std::size_t j = 0; j < chain.joints.size(); j += 2)
-      state.SetJointTarget(static_cast<int>(j), 0.3);
-    Step(state, kDt);
+      state.actuators().SetJointTarget(robot3d::RobotId{0}, robot3d::JointId{static_cast<int>(j)},
+                                       0.3);
+    state.Step(kDt);
   }
   EXPECT_FALSE(state.diverged()) << state.divergence();
   // the boxes rest on the ground (at most 4 contacts each) and touch nothing else
   EXPECT_GT(state.contact_count(), 3 * kLinks);
   EXPECT_LE(state.contact_count(), 4 * kLinks);
-  EXPECT_EQ(state.collisions(), 0);
-  EXPECT_LT(state.CenterOfMass().z(), 0.026);
+  EXPECT_EQ(state.collisions(robot3d::RobotId{0}), 0);
+  EXPECT_LT(state.kinematics().CenterOfMass(robot3d::RobotId{0}).z(), 0.026);
 }
 
 TEST(Collisions, PlaceMovesTheRobotAndStartsCountingAgain) {
@@ -136,19 +138,20 @@ TEST(Collisions, PlaceMovesTheRobotAndStartsCountingAgain) {
   const WheelSet wheels = FindWheels(scout);
   State state({RobotPlacement::OnGround(scout, 0, 0)}, WallAhead());
   Drive(state, 0, wheels, 8.0, 3.0);
-  ASSERT_EQ(state.collisions(), 1);
+  ASSERT_EQ(state.collisions(robot3d::RobotId{0}), 1);
   const RobotPlacement p = RobotPlacement::OnGround(scout, -1.0, 0.5, std::numbers::pi / 2);
-  state.Place(0, p.position, p.heading_rad);
-  EXPECT_EQ(state.collisions(), 0);
+  state.Place(robot3d::RobotId{0}, p.position, p.heading_rad);
+  EXPECT_EQ(state.collisions(robot3d::RobotId{0}), 0);
   EXPECT_EQ(state.time(), 0.0);
-  const GroundPose pose = ReadGroundPose(state, 0, wheels.module);
+  const GroundPose pose =
+      state.sensors().Locate(robot3d::RobotId{0}, robot3d::ModuleId{wheels.module});
   EXPECT_NEAR(pose.position.x(), -1.0, 1e-9);
   EXPECT_NEAR(pose.position.y(), 0.5, 1e-9);
   EXPECT_NEAR(pose.heading, std::numbers::pi / 2, 1e-9);
   // facing +y, away from the wall: no more collisions
   Drive(state, 0, wheels, 8.0, 2.0);
-  EXPECT_EQ(state.collisions(), 0);
-  EXPECT_THROW(state.Place(0, Eigen::Vector3d(NAN, 0, 0), 0.0), Error);
+  EXPECT_EQ(state.collisions(robot3d::RobotId{0}), 0);
+  EXPECT_THROW(state.Place(robot3d::RobotId{0}, Eigen::Vector3d(NAN, 0, 0), 0.0), Error);
 }
 
 }  // namespace
@@ -164,10 +167,13 @@ TEST(Collisions, TheActiveWheelsIrSensorsSeeAMazeWallAhead) {
   state.UpdateIrSensors();
   // the front face is 0.0605 m ahead of the robot's origin: 0.16 m from the wall
   for (int s = 0; s < 6; ++s) {
-    std::printf("ir %d: %.3f m\n", s, state.ir_distance(s));
-    EXPECT_LT(state.ir_distance(s), 0.3);
+    std::printf("ir %d: %.3f m\n", s,
+                state.sensors().IrDistance(robot3d::RobotId{0}, robot3d::SensorId{s}));
+    EXPECT_LT(state.sensors().IrDistance(robot3d::RobotId{0}, robot3d::SensorId{s}), 0.3);
   }
-  for (int s = 6; s < 12; ++s) EXPECT_GT(state.ir_distance(s), 0.29);  // nothing behind
+  for (int s = 6; s < 12; ++s)
+    EXPECT_GT(state.sensors().IrDistance(robot3d::RobotId{0}, robot3d::SensorId{s}),
+              0.29);  // nothing behind
 }
 
 }  // namespace

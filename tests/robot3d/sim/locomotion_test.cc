@@ -17,18 +17,19 @@ namespace {
 // centre-of-mass displacement after `seconds` of the sine gait
 Eigen::Vector3d Displacement(const Model& model, double phase_lag_deg, double seconds) {
   State state(model);
-  const Eigen::Vector3d start = state.CenterOfMass();
+  const Eigen::Vector3d start = state.kinematics().CenterOfMass(robot3d::RobotId{0});
   const double lag = phase_lag_deg * std::numbers::pi / 180.0;
   const double dt = 0.005;
   for (int k = 0; k < static_cast<int>(seconds / dt); ++k) {
     for (std::size_t j = 0; j < model.joints.size(); ++j) {
-      state.SetJointTarget(static_cast<int>(j),
-                           TravellingSine(static_cast<int>(j), state.time(), 0.6, 0.5, lag));
+      state.actuators().SetJointTarget(
+          robot3d::RobotId{0}, robot3d::JointId{static_cast<int>(j)},
+          TravellingSine(static_cast<int>(j), state.time(), 0.6, 0.5, lag));
     }
-    Step(model, state, dt);
+    state.Step(dt);
   }
   EXPECT_FALSE(state.diverged()) << state.divergence();
-  return state.CenterOfMass() - start;
+  return state.kinematics().CenterOfMass(robot3d::RobotId{0}) - start;
 }
 
 TEST(LocomotionTest, CaterpillarDirectionFollowsThePhaseLagSign) {

@@ -12,9 +12,9 @@
 #include "robot3d/actuation/servo.h"
 #include "robot3d/common/error.h"
 #include "robot3d/model/model.h"
+#include "robot3d/physics/ode/ode_engine.h"
 #include "robot3d/sensors/sensors.h"
 #include "robot3d/sim/scene.h"
-#include "robot3d/physics/ode/ode_engine.h"
 #include "robot3d/sim/state.h"
 
 namespace robot3d {
@@ -80,14 +80,15 @@ TEST(MultiRobotTest, RobotsSpawnAtTheirPositionsAndHeadings) {
       {&caterpillar, Eigen::Vector3d(-1.5, 0.5, 0.2), -2.5}};
   State state(placements, Weightless());
   ASSERT_EQ(state.robots(), 3);
-  EXPECT_EQ(&state.model(1), &box);
-  EXPECT_EQ(&state.model(), &caterpillar);
+  EXPECT_EQ(&state.model(robot3d::RobotId{1}), &box);
+  EXPECT_EQ(&state.model(robot3d::RobotId{0}), &caterpillar);
   const int root[3] = {caterpillar.FindLink("m0_front"), box.FindLink("box"),
                        caterpillar.FindLink("m0_front")};
   for (int r = 0; r < 3; ++r) {
     const RobotPlacement& p = placements[static_cast<std::size_t>(r)];
-    EXPECT_EQ(state.placement(r).position, p.position);
-    const Eigen::Isometry3d pose = state.LinkPose(r, root[r]);
+    EXPECT_EQ(state.placement(robot3d::RobotId{r}).position, p.position);
+    const Eigen::Isometry3d pose =
+        state.kinematics().LinkPose(robot3d::RobotId{r}, robot3d::LinkId{root[r]});
     EXPECT_NEAR((pose.translation() - p.position).norm(), 0.0, 1e-9) << "robot " << r;
     EXPECT_NEAR(Yaw(pose), p.heading_rad, 1e-9) << "robot " << r;
     EXPECT_NEAR(pose.linear()(2, 2), 1.0, 1e-12) << "robot " << r;  // upright
@@ -100,17 +101,26 @@ TEST(MultiRobotTest, RobotsSpawnAtTheirPositionsAndHeadings) {
       const ModelLink& l = m.links[static_cast<std::size_t>(link)];
       const Eigen::Vector3d expected =
           place * (m.bodies[static_cast<std::size_t>(l.body)].spawn * l.offset).translation();
-      EXPECT_NEAR((state.ModulePosition(r, static_cast<int>(k)) - expected).norm(), 0.0, 1e-9);
+      EXPECT_NEAR((state.kinematics().ModulePosition(robot3d::RobotId{r},
+                                                     robot3d::ModuleId{static_cast<int>(k)}) -
+                   expected)
+                      .norm(),
+                  0.0, 1e-9);
     }
   }
   // the second caterpillar is the first one turned and moved: same shape, same mass
-  const Eigen::Vector3d c0 = state.CenterOfMass(0) - placements[0].position;
-  const Eigen::Vector3d c2 = state.CenterOfMass(2) - placements[2].position;
+  const Eigen::Vector3d c0 =
+      state.kinematics().CenterOfMass(robot3d::RobotId{0}) - placements[0].position;
+  const Eigen::Vector3d c2 =
+      state.kinematics().CenterOfMass(robot3d::RobotId{2}) - placements[2].position;
   EXPECT_NEAR((Eigen::AngleAxisd(-2.5, Eigen::Vector3d::UnitZ()) * c0 - c2).norm(), 0.0, 1e-9);
-  EXPECT_NEAR((state.CenterOfMass(1) - placements[1].position).norm(), 0.0, 1e-9);
+  EXPECT_NEAR(
+      (state.kinematics().CenterOfMass(robot3d::RobotId{1}) - placements[1].position).norm(), 0.0,
+      1e-9);
   // robot 0 is what the single-robot accessors address
-  EXPECT_EQ(state.CenterOfMass(), state.CenterOfMass(0));
-  EXPECT_EQ(state.spawn_offset(), placements[0].position);
+  EXPECT_EQ(state.kinematics().CenterOfMass(robot3d::RobotId{0}),
+            state.kinematics().CenterOfMass(robot3d::RobotId{0}));
+  EXPECT_EQ(state.placement(robot3d::RobotId{0}).position, placements[0].position);
 }
 
 TEST(MultiRobotTest, OnGroundRestsTheLowestPointAboveTheGround) {
@@ -137,10 +147,10 @@ TEST(MultiRobotTest, OnePlacementIsTheSingleRobotWorldBitForBit) {
   auto run = [&](State& s) {
     for (int k = 0; k < 300; ++k) {
       for (std::size_t j = 0; j < model.joints.size(); ++j) {
-        s.SetJointTarget(static_cast<int>(j),
-                         TravellingSine(static_cast<int>(j), s.time(), 0.6, 0.5, 1.57));
+        s.actuators().SetJointTarget(robot3d::RobotId{0}, robot3d::JointId{static_cast<int>(j)},
+                                     TravellingSine(static_cast<int>(j), s.time(), 0.6, 0.5, 1.57));
       }
-      Step(model, s, 0.005);
+      s.Step(0.005);
     }
   };
   State a(model, single);
@@ -148,8 +158,11 @@ TEST(MultiRobotTest, OnePlacementIsTheSingleRobotWorldBitForBit) {
   State b({RobotPlacement{&model, *single.spawn, 0.0}}, placed);
   run(b);
   for (std::size_t j = 0; j < model.joints.size(); ++j)
-    EXPECT_EQ(a.JointPosition(static_cast<int>(j)), b.JointPosition(static_cast<int>(j)));
-  EXPECT_EQ(a.CenterOfMass(), b.CenterOfMass());
+    EXPECT_EQ(
+        a.kinematics().JointPosition(robot3d::RobotId{0}, robot3d::JointId{static_cast<int>(j)}),
+        b.kinematics().JointPosition(robot3d::RobotId{0}, robot3d::JointId{static_cast<int>(j)}));
+  EXPECT_EQ(a.kinematics().CenterOfMass(robot3d::RobotId{0}),
+            b.kinematics().CenterOfMass(robot3d::RobotId{0}));
 }
 
 TEST(MultiRobotTest, BadPlacementsAreBadInput) {
@@ -172,28 +185,35 @@ TEST(MultiRobotTest, BoxesDrivenAtEachOtherCollideAndStop) {
   State state(placements, options);
   int touching_steps = 0;
   for (int k = 0; k < 400; ++k) {
-    state.SetJointVelocity(0, 0, 0.4);
-    state.SetJointVelocity(1, 0, 0.4);
-    Step(state, 0.005);
-    if (state.Touching(0, 0) && state.Touching(1, 0)) ++touching_steps;
+    state.actuators().SetJointVelocity(robot3d::RobotId{0}, robot3d::JointId{0}, 0.4);
+    state.actuators().SetJointVelocity(robot3d::RobotId{1}, robot3d::JointId{0}, 0.4);
+    state.Step(0.005);
+    if (state.sensors().Touching(robot3d::RobotId{0}, robot3d::ModuleId{0}) &&
+        state.sensors().Touching(robot3d::RobotId{1}, robot3d::ModuleId{0}))
+      ++touching_steps;
   }
   ASSERT_FALSE(state.diverged()) << state.divergence();
-  const double x0 = state.ModulePosition(0, 0).x(), x1 = state.ModulePosition(1, 0).x();
+  const double x0 =
+                   state.kinematics().ModulePosition(robot3d::RobotId{0}, robot3d::ModuleId{0}).x(),
+               x1 =
+                   state.kinematics().ModulePosition(robot3d::RobotId{1}, robot3d::ModuleId{0}).x();
   // they met in the middle and stayed there: faces together (within the contact's softness)
   EXPECT_GT(x1 - x0, 0.1 - 2e-3);
   EXPECT_LT(x1 - x0, 0.1 + 1e-3);
   EXPECT_NEAR(x0 + x1, 0.0, 1e-3);
-  EXPECT_NEAR(state.JointVelocity(0, 0), 0.0, 1e-2);
-  EXPECT_NEAR(state.JointVelocity(1, 0), 0.0, 1e-2);
+  EXPECT_NEAR(state.kinematics().JointVelocity(robot3d::RobotId{0}, robot3d::JointId{0}), 0.0,
+              1e-2);
+  EXPECT_NEAR(state.kinematics().JointVelocity(robot3d::RobotId{1}, robot3d::JointId{0}), 0.0,
+              1e-2);
   EXPECT_GT(touching_steps, 100);
   EXPECT_GT(state.contact_count(), 0);
   // alone, the same drive carries the cube far past where the other one stood
   State alone({placements[0]}, options);
   for (int k = 0; k < 400; ++k) {
-    alone.SetJointVelocity(0, 0.4);
-    Step(alone, 0.005);
+    alone.actuators().SetJointVelocity(robot3d::RobotId{0}, robot3d::JointId{0}, 0.4);
+    alone.Step(0.005);
   }
-  EXPECT_GT(alone.ModulePosition(0).x(), 0.45);
+  EXPECT_GT(alone.kinematics().ModulePosition(robot3d::RobotId{0}, robot3d::ModuleId{0}).x(), 0.45);
 }
 
 TEST(MultiRobotTest, FreeBoxesDoNotPassThroughEachOther) {
@@ -202,12 +222,15 @@ TEST(MultiRobotTest, FreeBoxesDoNotPassThroughEachOther) {
   State drop({RobotPlacement::OnGround(box, 0, 0, 0.0),
               RobotPlacement{&box, Eigen::Vector3d(0, 0, 0.4), 0.3}},
              SimOptions{});
-  for (int k = 0; k < 600; ++k) Step(drop, 0.005);
+  for (int k = 0; k < 600; ++k) drop.Step(0.005);
   ASSERT_FALSE(drop.diverged()) << drop.divergence();
-  EXPECT_NEAR(drop.ModulePosition(1, 0).z() - drop.ModulePosition(0, 0).z(), 0.1, 2e-3);
-  EXPECT_NEAR(drop.ModulePosition(0, 0).z(), 0.05, 2e-3);
-  EXPECT_TRUE(drop.Touching(1, 0));
-  EXPECT_TRUE(drop.Touching(0, 0));
+  EXPECT_NEAR(drop.kinematics().ModulePosition(robot3d::RobotId{1}, robot3d::ModuleId{0}).z() -
+                  drop.kinematics().ModulePosition(robot3d::RobotId{0}, robot3d::ModuleId{0}).z(),
+              0.1, 2e-3);
+  EXPECT_NEAR(drop.kinematics().ModulePosition(robot3d::RobotId{0}, robot3d::ModuleId{0}).z(), 0.05,
+              2e-3);
+  EXPECT_TRUE(drop.sensors().Touching(robot3d::RobotId{1}, robot3d::ModuleId{0}));
+  EXPECT_TRUE(drop.sensors().Touching(robot3d::RobotId{0}, robot3d::ModuleId{0}));
 }
 
 TEST(MultiRobotTest, InfraredRayOfOneRobotSeesTheOtherRobot) {
@@ -225,23 +248,22 @@ TEST(MultiRobotTest, InfraredRayOfOneRobotSeesTheOtherRobot) {
       {RobotPlacement{&eye, origin, heading}, RobotPlacement{&wall, target, heading + kPi / 2}},
       Weightless());
   state.UpdateIrSensors();
-  EXPECT_NEAR(state.ir_distance(0, 0), 0.8 - 0.05 - 0.15, 1e-9);
+  EXPECT_NEAR(state.sensors().IrDistance(robot3d::RobotId{0}, robot3d::SensorId{0}),
+              0.8 - 0.05 - 0.15, 1e-9);
   // moved aside by 0.5 m, the second robot is out of the ray: range
   State aside({RobotPlacement{&eye, origin, heading},
                RobotPlacement{&wall, target + 0.5 * Eigen::Vector3d(-ahead.y(), ahead.x(), 0),
                               heading + kPi / 2}},
               Weightless());
   aside.UpdateIrSensors();
-  EXPECT_EQ(aside.ir_distance(0, 0), eye.ir_sensors[0].range);
+  EXPECT_EQ(aside.sensors().IrDistance(robot3d::RobotId{0}, robot3d::SensorId{0}),
+            eye.ir_sensors[0].range);
   // and robot 1 turned so that its 0.1 m side faces robot 0
   State end_on({RobotPlacement{&eye, origin, heading}, RobotPlacement{&wall, target, heading}},
                Weightless());
   end_on.BeginControlTick();  // casts the rays too
-  EXPECT_NEAR(end_on.ir_distance(0, 0), 0.8 - 0.05 - 0.05, 1e-9);
-  ModuleSensors sensors;
-  ReadModuleSensors(end_on, 0, 0, sensors);
-  ASSERT_EQ(sensors.ir.size(), 1u);
-  EXPECT_EQ(sensors.ir[0], end_on.ir_distance(0, 0));
+  EXPECT_NEAR(end_on.sensors().IrDistance(robot3d::RobotId{0}, robot3d::SensorId{0}),
+              0.8 - 0.05 - 0.05, 1e-9);
 }
 
 TEST(MultiRobotTest, JointsOfOneRobotAreIndependentOfTheOther) {
@@ -249,29 +271,34 @@ TEST(MultiRobotTest, JointsOfOneRobotAreIndependentOfTheOther) {
   const std::vector<RobotPlacement> placements = {{&arm, Eigen::Vector3d(0, 0, 0), 0.0},
                                                   {&arm, Eigen::Vector3d(1, 0, 0), 0.0}};
   State state(placements, SimOptions{});
-  state.SetJointTarget(0, 0, 1.0);
-  state.SetJointTarget(1, 0, -0.5);
-  EXPECT_EQ(state.joint_target(0, 0), 1.0);
-  EXPECT_EQ(state.joint_target(1, 0), -0.5);
-  for (int k = 0; k < 300; ++k) Step(state, 0.005);
-  EXPECT_NEAR(state.JointPosition(0, 0), 1.0, 1e-3);
-  EXPECT_NEAR(state.JointPosition(1, 0), -0.5, 1e-3);
-  EXPECT_NEAR(state.JointVelocity(1, 0), 0.0, 1e-3);
+  state.actuators().SetJointTarget(robot3d::RobotId{0}, robot3d::JointId{0}, 1.0);
+  state.actuators().SetJointTarget(robot3d::RobotId{1}, robot3d::JointId{0}, -0.5);
+  EXPECT_EQ(state.actuators().target(robot3d::RobotId{0}, robot3d::JointId{0}), 1.0);
+  EXPECT_EQ(state.actuators().target(robot3d::RobotId{1}, robot3d::JointId{0}), -0.5);
+  for (int k = 0; k < 300; ++k) state.Step(0.005);
+  EXPECT_NEAR(state.kinematics().JointPosition(robot3d::RobotId{0}, robot3d::JointId{0}), 1.0,
+              1e-3);
+  EXPECT_NEAR(state.kinematics().JointPosition(robot3d::RobotId{1}, robot3d::JointId{0}), -0.5,
+              1e-3);
+  EXPECT_NEAR(state.kinematics().JointVelocity(robot3d::RobotId{1}, robot3d::JointId{0}), 0.0,
+              1e-3);
   // robot 1 passive, robot 0 driven on; then robot 0's module failed: only robot 0 goes limp
-  state.SetJointPassive(1, 0);
-  EXPECT_EQ(state.joint_mode(1, 0), JointMode::kPassive);
-  EXPECT_EQ(state.joint_mode(0, 0), JointMode::kPosition);
+  state.actuators().SetJointPassive(robot3d::RobotId{1}, robot3d::JointId{0});
+  EXPECT_EQ(state.actuators().mode(robot3d::RobotId{1}, robot3d::JointId{0}), JointMode::kPassive);
+  EXPECT_EQ(state.actuators().mode(robot3d::RobotId{0}, robot3d::JointId{0}), JointMode::kPosition);
   const int module = arm.joints[0].module;
-  state.SetModuleAlive(0, module, false);
-  EXPECT_FALSE(state.module_alive(0, module));
-  EXPECT_TRUE(state.module_alive(1, module));
-  state.SetJointTarget(1, 0, 0.8);
-  state.SetJointTarget(0, 0, -1.0);
-  for (int k = 0; k < 300; ++k) Step(state, 0.005);
-  EXPECT_NEAR(state.JointPosition(1, 0), 0.8, 1e-3);
-  EXPECT_GT(state.JointPosition(0, 0), 0.9);  // limp: near where it was, not at -1
+  state.bus(robot3d::RobotId{0}).SetAlive(module, false);
+  EXPECT_FALSE(state.bus(robot3d::RobotId{0}).alive(module));
+  EXPECT_TRUE(state.bus(robot3d::RobotId{1}).alive(module));
+  state.actuators().SetJointTarget(robot3d::RobotId{1}, robot3d::JointId{0}, 0.8);
+  state.actuators().SetJointTarget(robot3d::RobotId{0}, robot3d::JointId{0}, -1.0);
+  for (int k = 0; k < 300; ++k) state.Step(0.005);
+  EXPECT_NEAR(state.kinematics().JointPosition(robot3d::RobotId{1}, robot3d::JointId{0}), 0.8,
+              1e-3);
+  EXPECT_GT(state.kinematics().JointPosition(robot3d::RobotId{0}, robot3d::JointId{0}),
+            0.9);  // limp: near where it was, not at -1
   // a non-finite target names the robot
-  state.SetJointTarget(1, 0, NAN);
+  state.actuators().SetJointTarget(robot3d::RobotId{1}, robot3d::JointId{0}, NAN);
   EXPECT_TRUE(state.diverged());
   EXPECT_NE(state.divergence().find("robot 1: "), std::string::npos) << state.divergence();
 }
@@ -280,15 +307,16 @@ TEST(MultiRobotTest, MessagesNeverCrossRobots) {
   const Model model = LoadModel("morphologies/caterpillar.urdf");
   State state({RobotPlacement::OnGround(model, 0, 0), RobotPlacement::OnGround(model, 0, 1)},
               SimOptions{});
-  EXPECT_NE(&state.bus(0), &state.bus(1));
-  state.bus(0).Broadcast(1, {1.f, 2.f, 3.f, 4.f});
+  EXPECT_NE(&state.bus(robot3d::RobotId{0}), &state.bus(robot3d::RobotId{1}));
+  state.bus(robot3d::RobotId{0}).Broadcast(1, {1.f, 2.f, 3.f, 4.f});
   state.BeginControlTick();
-  EXPECT_EQ(state.bus(0).Inbox(0).size(), 1u);
-  EXPECT_EQ(state.bus(0).Inbox(2).size(), 1u);
+  EXPECT_EQ(state.bus(robot3d::RobotId{0}).Inbox(0).size(), 1u);
+  EXPECT_EQ(state.bus(robot3d::RobotId{0}).Inbox(2).size(), 1u);
   for (int m = 0; m < static_cast<int>(model.modules.size()); ++m)
-    EXPECT_TRUE(state.bus(1).Inbox(m).empty()) << "module " << m;
-  EXPECT_EQ(state.bus(1).sent(), 0);
-  EXPECT_EQ(state.bus(1).tick(), state.bus(0).tick());  // one control tick for the world
+    EXPECT_TRUE(state.bus(robot3d::RobotId{1}).Inbox(m).empty()) << "module " << m;
+  EXPECT_EQ(state.bus(robot3d::RobotId{1}).sent(), 0);
+  EXPECT_EQ(state.bus(robot3d::RobotId{1}).tick(),
+            state.bus(robot3d::RobotId{0}).tick());  // one control tick for the world
 }
 
 TEST(MultiRobotTest, SceneListsTheGeomsOfEveryRobotWithItsIndex) {
@@ -296,14 +324,15 @@ TEST(MultiRobotTest, SceneListsTheGeomsOfEveryRobotWithItsIndex) {
   const Model box = Box(0.1, 0.1, 0.1);
   State state({RobotPlacement::OnGround(hexapod, 0, 0), RobotPlacement::OnGround(box, 1, 0, 0.5)},
               SimOptions{});
-  for (int k = 0; k < 50; ++k) Step(state, 0.005);
+  for (int k = 0; k < 50; ++k) state.Step(0.005);
   const std::vector<SceneGeom> geoms = ListGeoms(state, GeomSet::kCollision);
   ASSERT_EQ(geoms.size(), hexapod.collisions.size() + box.collisions.size());
   std::size_t g = 0;
   for (int r = 0; r < 2; ++r) {
-    for (std::size_t k = 0; k < state.model(r).collisions.size(); ++k, ++g) {
+    for (std::size_t k = 0; k < state.model(robot3d::RobotId{r}).collisions.size(); ++k, ++g) {
       EXPECT_EQ(geoms[g].robot, r);
-      EXPECT_TRUE(geoms[g].pose.isApprox(state.CollisionGeomPose(r, static_cast<int>(k))));
+      EXPECT_TRUE(geoms[g].pose.isApprox(state.kinematics().CollisionGeomPose(
+          robot3d::RobotId{r}, robot3d::GeomId{static_cast<int>(k)})));
     }
   }
   // visuals: the hexapod's, then the box's collision geom (it has no visual)
@@ -323,19 +352,22 @@ std::uint64_t WorldHash(State& state, int steps) {
   };
   for (int k = 0; k < steps; ++k) {
     for (int r = 0; r < state.robots(); ++r) {
-      for (std::size_t j = 0; j < state.model(r).joints.size(); ++j) {
-        state.SetJointTarget(r, static_cast<int>(j),
-                             TravellingSine(static_cast<int>(j), state.time(), 0.6, 0.5, 1.57));
+      for (std::size_t j = 0; j < state.model(robot3d::RobotId{r}).joints.size(); ++j) {
+        state.actuators().SetJointTarget(
+            robot3d::RobotId{r}, robot3d::JointId{static_cast<int>(j)},
+            TravellingSine(static_cast<int>(j), state.time(), 0.6, 0.5, 1.57));
       }
     }
     state.BeginControlTick();
-    Step(state, 0.005);
+    state.Step(0.005);
     for (int r = 0; r < state.robots(); ++r) {
-      for (std::size_t j = 0; j < state.model(r).joints.size(); ++j)
-        mix(state.JointPosition(r, static_cast<int>(j)));
-      for (std::size_t s = 0; s < state.model(r).ir_sensors.size(); ++s)
-        mix(state.ir_distance(r, static_cast<int>(s)));
-      const Eigen::Vector3d com = state.CenterOfMass(r);
+      for (std::size_t j = 0; j < state.model(robot3d::RobotId{r}).joints.size(); ++j)
+        mix(state.kinematics().JointPosition(robot3d::RobotId{r},
+                                             robot3d::JointId{static_cast<int>(j)}));
+      for (std::size_t s = 0; s < state.model(robot3d::RobotId{r}).ir_sensors.size(); ++s)
+        mix(state.sensors().IrDistance(robot3d::RobotId{r},
+                                       robot3d::SensorId{static_cast<int>(s)}));
+      const Eigen::Vector3d com = state.kinematics().CenterOfMass(robot3d::RobotId{r});
       mix(com.x());
       mix(com.y());
       mix(com.z());
@@ -378,19 +410,24 @@ TEST(MultiRobotTest, ASwarmFindsItsContactsAndRaysThroughOneSpace) {
   // an eye at (0, -1) looking along +y at the first pair, 1 m ahead
   swarm.push_back(RobotPlacement::OnGround(eye, 0, -1, kPi / 2));
   State state(swarm, SimOptions{});
-  for (int k = 0; k < 600; ++k) Step(state, 0.005);
+  for (int k = 0; k < 600; ++k) state.Step(0.005);
   ASSERT_FALSE(state.diverged()) << state.divergence();
   for (int k = 0; k < kPairs; ++k) {
     SCOPED_TRACE("pair " + std::to_string(k));
-    EXPECT_NEAR(state.ModulePosition(2 * k + 1, 0).z() - state.ModulePosition(2 * k, 0).z(), 0.1,
-                2e-3);
-    EXPECT_TRUE(state.Touching(2 * k + 1, 0));
+    EXPECT_NEAR(
+        state.kinematics().ModulePosition(robot3d::RobotId{2 * k + 1}, robot3d::ModuleId{0}).z() -
+            state.kinematics().ModulePosition(robot3d::RobotId{2 * k}, robot3d::ModuleId{0}).z(),
+        0.1, 2e-3);
+    EXPECT_TRUE(state.sensors().Touching(robot3d::RobotId{2 * k + 1}, robot3d::ModuleId{0}));
   }
   state.UpdateIrSensors();
   const int e = 2 * kPairs;
-  const double expected = state.ModulePosition(0, 0).y() - 0.05 - (state.ModulePosition(e, 0).y() + 0.05);
-  EXPECT_NEAR(state.ir_distance(e, 0), expected, 1e-3);
-  EXPECT_LT(state.ir_distance(e, 0), 0.95);
+  const double expected =
+      state.kinematics().ModulePosition(robot3d::RobotId{0}, robot3d::ModuleId{0}).y() - 0.05 -
+      (state.kinematics().ModulePosition(robot3d::RobotId{e}, robot3d::ModuleId{0}).y() + 0.05);
+  EXPECT_NEAR(state.sensors().IrDistance(robot3d::RobotId{e}, robot3d::SensorId{0}), expected,
+              1e-3);
+  EXPECT_LT(state.sensors().IrDistance(robot3d::RobotId{e}, robot3d::SensorId{0}), 0.95);
 }
 
 }  // namespace

@@ -17,9 +17,9 @@ namespace {
 constexpr double kG = 9.81;
 
 // steps until `until` seconds; a diverged state stops time, so count steps
-void RunUntil(const Model& model, State& state, double until, double dt) {
+void RunUntil(State& state, double until, double dt) {
   const auto steps = static_cast<long>(std::llround((until - state.time()) / dt));
-  for (long k = 0; k < steps; ++k) Step(model, state, dt);
+  for (long k = 0; k < steps; ++k) state.Step(dt);
   ASSERT_FALSE(state.diverged()) << state.divergence();
 }
 
@@ -36,10 +36,12 @@ TEST(PhysicsTest, PendulumPeriodMatchesAnalytic) {
   // the bob starts at -theta0 about +y, so the joint angle swings about +theta0:
   // time the upward crossings of +theta0
   std::vector<double> crossings;
-  double previous = state.JointPosition(0) - theta0;
+  double previous =
+      state.kinematics().JointPosition(robot3d::RobotId{0}, robot3d::JointId{0}) - theta0;
   for (int k = 0; k < 2000; ++k) {
-    Step(model, state, dt);
-    const double now = state.JointPosition(0) - theta0;
+    state.Step(dt);
+    const double now =
+        state.kinematics().JointPosition(robot3d::RobotId{0}, robot3d::JointId{0}) - theta0;
     if (previous < 0 && now >= 0) {
       crossings.push_back(state.time() - dt * now / (now - previous));
     }
@@ -60,9 +62,9 @@ TEST(PhysicsTest, FreeFallMatchesAnalytic) {
   State state(model, options);
   const double dt = 0.005;
   for (int n = 1; n <= 200; ++n) {
-    Step(model, state, dt);
+    state.Step(dt);
     const double t = state.time();
-    const double z = state.CenterOfMass().z();
+    const double z = state.kinematics().CenterOfMass(robot3d::RobotId{0}).z();
     // semi-implicit Euler: v_n = -g n dt, z_n = z0 - g dt^2 n (n + 1) / 2
     EXPECT_NEAR(z, 10.0 - kG * dt * dt * n * (n + 1) / 2.0, 1e-9);
     // and within the first-order bound of the continuous solution
@@ -73,15 +75,15 @@ TEST(PhysicsTest, FreeFallMatchesAnalytic) {
 TEST(PhysicsTest, BoxRestsWithoutSinkingOrDrifting) {
   const Model model = Compile(LoadUrdfString(BoxUrdf(0.5, 0.1), "box.urdf"));
   State state(model);
-  const Eigen::Vector3d start = state.CenterOfMass();
+  const Eigen::Vector3d start = state.kinematics().CenterOfMass(robot3d::RobotId{0});
   EXPECT_NEAR(start.z(), 0.051, 1e-12);  // lowest point 1 mm above the ground
   double lowest = start.z(), highest = start.z();
   for (int k = 0; k < 2000; ++k) {
-    Step(model, state, 0.005);
-    lowest = std::min(lowest, state.CenterOfMass().z());
-    highest = std::max(highest, state.CenterOfMass().z());
+    state.Step(0.005);
+    lowest = std::min(lowest, state.kinematics().CenterOfMass(robot3d::RobotId{0}).z());
+    highest = std::max(highest, state.kinematics().CenterOfMass(robot3d::RobotId{0}).z());
   }
-  const Eigen::Vector3d end = state.CenterOfMass();
+  const Eigen::Vector3d end = state.kinematics().CenterOfMass(robot3d::RobotId{0});
   EXPECT_FALSE(state.diverged());
   EXPECT_LT((end.head<2>() - start.head<2>()).norm(), 1e-3);
   EXPECT_GT(end.z(), 0.05 - 1e-3);  // sinks less than 1 mm
@@ -100,12 +102,12 @@ double SlideAcceleration(double alpha_deg, double mu) {
   options.arena.ground_friction = mu;
   State state(model, options);
   const double dt = 0.005;
-  RunUntil(model, state, 0.5, dt);  // settle onto the slope
-  const double x0 = state.CenterOfMass().x(), t0 = state.time();
-  RunUntil(model, state, 1.5, dt);
-  const double x1 = state.CenterOfMass().x();
-  RunUntil(model, state, 2.5, dt);
-  const double x2 = state.CenterOfMass().x();
+  RunUntil(state, 0.5, dt);  // settle onto the slope
+  const double x0 = state.kinematics().CenterOfMass(robot3d::RobotId{0}).x(), t0 = state.time();
+  RunUntil(state, 1.5, dt);
+  const double x1 = state.kinematics().CenterOfMass(robot3d::RobotId{0}).x();
+  RunUntil(state, 2.5, dt);
+  const double x2 = state.kinematics().CenterOfMass(robot3d::RobotId{0}).x();
   EXPECT_NEAR(state.time() - t0, 2.0, 1e-9);
   // second difference over two 1 s intervals: x2 - 2 x1 + x0 = a (1 s)^2
   return x2 - 2 * x1 + x0;
@@ -121,10 +123,11 @@ TEST(PhysicsTest, BoxSticksBelowTheFrictionAngle) {
     options.arena.ground_friction = mu;
     options.physics.ode.iterations = 20;  // at 10 the box creeps by millimetres (accuracy test)
     State state(model, options);
-    RunUntil(model, state, 0.5, 0.005);
-    const double x0 = state.CenterOfMass().x();
-    RunUntil(model, state, 5.0, 0.005);
-    EXPECT_LT(std::abs(state.CenterOfMass().x() - x0), 1e-3) << alpha << " degrees";
+    RunUntil(state, 0.5, 0.005);
+    const double x0 = state.kinematics().CenterOfMass(robot3d::RobotId{0}).x();
+    RunUntil(state, 5.0, 0.005);
+    EXPECT_LT(std::abs(state.kinematics().CenterOfMass(robot3d::RobotId{0}).x() - x0), 1e-3)
+        << alpha << " degrees";
   }
 }
 
@@ -149,12 +152,17 @@ TEST(PhysicsTest, HingeAngleFollowsTheUrdfSign) {
   SimOptions options;
   options.arena.ground = false;
   State state(model, options);
-  for (int i = 0; i < 40; ++i) Step(model, state, 0.005);
-  EXPECT_LT(state.JointPosition(0), -0.05);
-  EXPECT_LT(state.JointVelocity(0), 0.0);
-  const Eigen::Vector3d tip = state.LinkPose(model.FindLink("arm")) * Eigen::Vector3d(0.5, 0, 0);
+  for (int i = 0; i < 40; ++i) state.Step(0.005);
+  EXPECT_LT(state.kinematics().JointPosition(robot3d::RobotId{0}, robot3d::JointId{0}), -0.05);
+  EXPECT_LT(state.kinematics().JointVelocity(robot3d::RobotId{0}, robot3d::JointId{0}), 0.0);
+  const Eigen::Vector3d tip =
+      state.kinematics().LinkPose(robot3d::RobotId{0}, robot3d::LinkId{model.FindLink("arm")}) *
+      Eigen::Vector3d(0.5, 0, 0);
   // the hinge constraint holds to a fraction of a millimetre (ERP 0.2)
-  EXPECT_NEAR(tip.z(), 2.0 + 0.5 * std::sin(state.JointPosition(0)), 2e-4);
+  EXPECT_NEAR(tip.z(),
+              2.0 + 0.5 * std::sin(state.kinematics().JointPosition(robot3d::RobotId{0},
+                                                                    robot3d::JointId{0})),
+              2e-4);
 }
 
 TEST(PhysicsTest, PrismaticPositionFollowsTheUrdfSign) {
@@ -169,10 +177,13 @@ TEST(PhysicsTest, PrismaticPositionFollowsTheUrdfSign) {
   SimOptions options;
   options.arena.ground = false;
   State state(model, options);
-  for (int i = 0; i < 60; ++i) Step(model, state, 0.005);
+  for (int i = 0; i < 60; ++i) state.Step(0.005);
   // gravity pulls along the axis (0 0 -1): the position grows as g t^2 / 2
-  EXPECT_NEAR(state.JointPosition(0), 0.5 * kG * 0.3 * 0.3, 0.01);
-  EXPECT_NEAR(state.CenterOfMass().z(), 2.0 - state.JointPosition(0), 1e-6);
+  EXPECT_NEAR(state.kinematics().JointPosition(robot3d::RobotId{0}, robot3d::JointId{0}),
+              0.5 * kG * 0.3 * 0.3, 0.01);
+  EXPECT_NEAR(state.kinematics().CenterOfMass(robot3d::RobotId{0}).z(),
+              2.0 - state.kinematics().JointPosition(robot3d::RobotId{0}, robot3d::JointId{0}),
+              1e-6);
 }
 
 TEST(PhysicsTest, ServoTracksItsTargetWithinTheVelocityLimit) {
@@ -185,19 +196,22 @@ TEST(PhysicsTest, ServoTracksItsTargetWithinTheVelocityLimit) {
       "</joint></robot>";
   const Model model = Compile(LoadUrdfString(urdf, "arm.urdf"));
   State state(model);
-  state.SetJointTarget(0, 1.0);
+  state.actuators().SetJointTarget(robot3d::RobotId{0}, robot3d::JointId{0}, 1.0);
   double fastest = 0;
   for (int i = 0; i < 400; ++i) {
-    Step(model, state, 0.005);
-    fastest = std::max(fastest, std::abs(state.JointVelocity(0)));
+    state.Step(0.005);
+    fastest = std::max(fastest, std::abs(state.kinematics().JointVelocity(robot3d::RobotId{0},
+                                                                          robot3d::JointId{0})));
   }
-  EXPECT_NEAR(state.JointPosition(0), 1.0, 1e-3);
+  EXPECT_NEAR(state.kinematics().JointPosition(robot3d::RobotId{0}, robot3d::JointId{0}), 1.0,
+              1e-3);
   EXPECT_LT(fastest, 2.0 * 1.01);  // the motor constraint is met to QuickStep accuracy
   EXPECT_GT(fastest, 1.9);         // saturated at the URDF velocity limit on the way
   // past the upper limit the stop holds the hinge
-  state.SetJointTarget(0, 3.0);
-  for (int i = 0; i < 400; ++i) Step(model, state, 0.005);
-  EXPECT_NEAR(state.JointPosition(0), 1.5, 0.02);
+  state.actuators().SetJointTarget(robot3d::RobotId{0}, robot3d::JointId{0}, 3.0);
+  for (int i = 0; i < 400; ++i) state.Step(0.005);
+  EXPECT_NEAR(state.kinematics().JointPosition(robot3d::RobotId{0}, robot3d::JointId{0}), 1.5,
+              0.02);
 }
 
 TEST(PhysicsTest, PassiveJointFrictionHoldsBelowItsTorque) {
@@ -212,13 +226,18 @@ TEST(PhysicsTest, PassiveJointFrictionHoldsBelowItsTorque) {
         std::to_string(friction) + "'/></joint></robot>";
     const Model model = Compile(LoadUrdfString(urdf, "arm.urdf"));
     SimOptions options;
-    options.physics.ode.iterations = 100;  // joint friction converges slowly in QuickStep (see accuracy test)
+    options.physics.ode.iterations =
+        100;  // joint friction converges slowly in QuickStep (see accuracy test)
     State state(model, options);
-    for (int i = 0; i < 200; ++i) Step(model, state, 0.005);
+    for (int i = 0; i < 200; ++i) state.Step(0.005);
     if (friction > 0.2) {
-      EXPECT_LT(std::abs(state.JointPosition(0)), 1e-3);
+      EXPECT_LT(
+          std::abs(state.kinematics().JointPosition(robot3d::RobotId{0}, robot3d::JointId{0})),
+          1e-3);
     } else {
-      EXPECT_GT(std::abs(state.JointPosition(0)), 0.3);
+      EXPECT_GT(
+          std::abs(state.kinematics().JointPosition(robot3d::RobotId{0}, robot3d::JointId{0})),
+          0.3);
     }
   }
 }

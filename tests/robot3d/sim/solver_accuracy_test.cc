@@ -23,24 +23,28 @@ Gait RunGait(const Model& model, int iterations) {
   SimOptions options;
   options.physics.ode.iterations = iterations;
   State state(model, options);
-  const double x0 = state.CenterOfMass().x();
+  const double x0 = state.kinematics().CenterOfMass(robot3d::RobotId{0}).x();
   double squared = 0;
   long count = 0;
   for (int k = 0; k < 4000; ++k) {
     for (std::size_t j = 0; j < model.joints.size(); ++j) {
-      state.SetJointTarget(static_cast<int>(j), TravellingSine(static_cast<int>(j), state.time(),
-                                                               0.6, 0.5, std::numbers::pi / 2));
+      state.actuators().SetJointTarget(
+          robot3d::RobotId{0}, robot3d::JointId{static_cast<int>(j)},
+          TravellingSine(static_cast<int>(j), state.time(), 0.6, 0.5, std::numbers::pi / 2));
     }
-    Step(model, state, 0.005);
+    state.Step(0.005);
     for (std::size_t j = 0; j < model.joints.size(); ++j) {
       const double e =
-          state.JointPosition(static_cast<int>(j)) - state.joint_target(static_cast<int>(j));
+          state.kinematics().JointPosition(robot3d::RobotId{0},
+                                           robot3d::JointId{static_cast<int>(j)}) -
+          state.actuators().target(robot3d::RobotId{0}, robot3d::JointId{static_cast<int>(j)});
       squared += e * e;
       ++count;
     }
   }
   EXPECT_FALSE(state.diverged());
-  return {state.CenterOfMass().x() - x0, std::sqrt(squared / count)};
+  return {state.kinematics().CenterOfMass(robot3d::RobotId{0}).x() - x0,
+          std::sqrt(squared / count)};
 }
 
 TEST(SolverAccuracyTest, TenIterationsAgainstAConvergedSolveOnTheGaits) {
@@ -72,10 +76,10 @@ double SlopeCreep(int iterations) {
   options.arena.ground_friction = 0.5;
   options.physics.ode.iterations = iterations;
   State state(model, options);
-  for (int k = 0; k < 100; ++k) Step(model, state, 0.005);
-  const double x0 = state.CenterOfMass().x();
-  for (int k = 0; k < 200; ++k) Step(model, state, 0.005);  // 1 s
-  return state.CenterOfMass().x() - x0;
+  for (int k = 0; k < 100; ++k) state.Step(0.005);
+  const double x0 = state.kinematics().CenterOfMass(robot3d::RobotId{0}).x();
+  for (int k = 0; k < 200; ++k) state.Step(0.005);  // 1 s
+  return state.kinematics().CenterOfMass(robot3d::RobotId{0}).x() - x0;
 }
 
 TEST(SolverAccuracyTest, StickingOnASlopeCreepsAtTenIterationsOnly) {

@@ -26,13 +26,15 @@ std::uint64_t TrajectoryHash(const Model& model, State& state, int steps) {
   };
   for (int k = 0; k < steps; ++k) {
     for (std::size_t j = 0; j < model.joints.size(); ++j) {
-      state.SetJointTarget(static_cast<int>(j),
-                           TravellingSine(static_cast<int>(j), state.time(), 0.6, 0.5, 1.57));
+      state.actuators().SetJointTarget(
+          robot3d::RobotId{0}, robot3d::JointId{static_cast<int>(j)},
+          TravellingSine(static_cast<int>(j), state.time(), 0.6, 0.5, 1.57));
     }
-    Step(model, state, 0.005);
+    state.Step(0.005);
     for (std::size_t j = 0; j < model.joints.size(); ++j)
-      mix(state.JointPosition(static_cast<int>(j)));
-    const Eigen::Vector3d com = state.CenterOfMass();
+      mix(state.kinematics().JointPosition(robot3d::RobotId{0},
+                                           robot3d::JointId{static_cast<int>(j)}));
+    const Eigen::Vector3d com = state.kinematics().CenterOfMass(robot3d::RobotId{0});
     mix(com.x());
     mix(com.y());
     mix(com.z());
@@ -58,7 +60,8 @@ TEST(StateTest, SpawnsLowestPointOneMillimetreAboveGround) {
   State state(model);
   double lowest = std::numeric_limits<double>::infinity();
   for (std::size_t g = 0; g < model.collisions.size(); ++g) {
-    const Eigen::Isometry3d pose = state.CollisionGeomPose(static_cast<int>(g));
+    const Eigen::Isometry3d pose = state.kinematics().CollisionGeomPose(
+        robot3d::RobotId{0}, robot3d::GeomId{static_cast<int>(g)});
     const Eigen::Vector3d half = 0.5 * model.collisions[g].shape.size;
     for (int corner = 0; corner < 8; ++corner) {
       const Eigen::Vector3d c((corner & 1 ? 1 : -1) * half.x(), (corner & 2 ? 1 : -1) * half.y(),
@@ -74,22 +77,26 @@ TEST(StateTest, SpawnOptionPlacesTheRootLink) {
   SimOptions options;
   options.spawn = Eigen::Vector3d(1, 2, 0.3);
   State state(model, options);
-  const Eigen::Vector3d root = state.LinkPose(model.FindLink("m0_front")).translation();
+  const Eigen::Vector3d root =
+      state.kinematics()
+          .LinkPose(robot3d::RobotId{0}, robot3d::LinkId{model.FindLink("m0_front")})
+          .translation();
   EXPECT_NEAR((root - Eigen::Vector3d(1, 2, 0.3)).norm(), 0.0, 1e-12);
 }
 
 TEST(StateTest, NonFiniteTargetIsDivergenceNotACrash) {
   const Model model = LoadModel("morphologies/caterpillar.urdf");
   State state(model);
-  for (int k = 0; k < 10; ++k) Step(model, state, 0.005);
-  state.SetJointTarget(2, std::numeric_limits<double>::quiet_NaN());
+  for (int k = 0; k < 10; ++k) state.Step(0.005);
+  state.actuators().SetJointTarget(robot3d::RobotId{0}, robot3d::JointId{2},
+                                   std::numeric_limits<double>::quiet_NaN());
   EXPECT_TRUE(state.diverged());
   EXPECT_NE(state.divergence().find("m2_hinge"), std::string::npos) << state.divergence();
   // stepping after divergence does nothing
   const double t = state.time();
-  Step(model, state, 0.005);
+  state.Step(0.005);
   EXPECT_EQ(state.time(), t);
-  EXPECT_TRUE(state.CenterOfMass().allFinite());
+  EXPECT_TRUE(state.kinematics().CenterOfMass(robot3d::RobotId{0}).allFinite());
 }
 
 TEST(StateTest, NonFiniteOptionsAreBadInput) {
@@ -107,7 +114,7 @@ TEST(StateTest, BodyFlyingOffIsDivergence) {
   State state(model, options);
   int steps = 0;
   while (!state.diverged() && steps < 1000) {
-    Step(model, state, 0.005);
+    state.Step(0.005);
     ++steps;
   }
   EXPECT_TRUE(state.diverged());
@@ -120,13 +127,18 @@ TEST(StateTest, ModulePositionsAndCentreOfMass) {
   State state(model);
   // modules 0.1 m apart along -x, all at the same height
   for (int m = 1; m < 5; ++m) {
-    const Eigen::Vector3d d = state.ModulePosition(m) - state.ModulePosition(m - 1);
+    const Eigen::Vector3d d =
+        state.kinematics().ModulePosition(robot3d::RobotId{0}, robot3d::ModuleId{m}) -
+        state.kinematics().ModulePosition(robot3d::RobotId{0}, robot3d::ModuleId{m - 1});
     EXPECT_NEAR(d.x(), -0.1, 1e-12);
     EXPECT_NEAR(d.y(), 0.0, 1e-12);
     EXPECT_NEAR(d.z(), 0.0, 1e-12);
   }
-  EXPECT_NEAR(state.CenterOfMass().x(), state.ModulePosition(2).x() - 0.026 + 0.026, 0.03);
-  EXPECT_NEAR(state.CenterOfMass().z(), 0.051, 1e-12);
+  EXPECT_NEAR(state.kinematics().CenterOfMass(robot3d::RobotId{0}).x(),
+              state.kinematics().ModulePosition(robot3d::RobotId{0}, robot3d::ModuleId{2}).x() -
+                  0.026 + 0.026,
+              0.03);
+  EXPECT_NEAR(state.kinematics().CenterOfMass(robot3d::RobotId{0}).z(), 0.051, 1e-12);
 }
 
 TEST(StateTest, SceneListsEveryGeomWithItsWorldPoseAndModule) {
@@ -134,13 +146,14 @@ TEST(StateTest, SceneListsEveryGeomWithItsWorldPoseAndModule) {
   SimOptions options;
   options.arena = LoadArenaFile("models/arenas/boxes.arena");
   State state(model, options);
-  for (int k = 0; k < 200; ++k) Step(model, state, 0.005);
+  for (int k = 0; k < 200; ++k) state.Step(0.005);
   std::vector<SceneGeom> geoms;
   ListGeoms(state, GeomSet::kCollision, geoms);
   ASSERT_EQ(geoms.size(), model.collisions.size());
   for (std::size_t g = 0; g < geoms.size(); ++g) {
     const SceneGeom& s = geoms[g];
-    EXPECT_TRUE(s.pose.isApprox(state.CollisionGeomPose(static_cast<int>(g))));
+    EXPECT_TRUE(s.pose.isApprox(state.kinematics().CollisionGeomPose(
+        robot3d::RobotId{0}, robot3d::GeomId{static_cast<int>(g)})));
     ASSERT_GE(s.module, 0);
     EXPECT_EQ(*s.module_type, "backbone");
     EXPECT_EQ(model.links[s.link].module, s.module);

@@ -143,10 +143,10 @@ void SineStep(const Model& model, State& state, double dt) {
   int k = 0;
   for (std::size_t j = 0; j < model.joints.size(); ++j) {
     if (!model.joints[j].actuated()) continue;
-    state.SetJointTarget(static_cast<int>(j),
-                         TravellingSine(k++, state.time(), 0.6, 0.5, M_PI / 2));
+    state.actuators().SetJointTarget(robot3d::RobotId{0}, robot3d::JointId{static_cast<int>(j)},
+                                     TravellingSine(k++, state.time(), 0.6, 0.5, M_PI / 2));
   }
-  Step(model, state, dt);
+  state.Step(dt);
 }
 
 const char* kMorphologies[] = {"morphologies/caterpillar.urdf", "morphologies/hexapod.urdf"};
@@ -166,7 +166,9 @@ void BM_RenderMorphology(benchmark::State& state) {
   Image image;
   for (auto _ : state) {
     builder.Build(sim, scene);
-    renderer.RenderInto(scene, camera.Update(sim.time(), sim.CenterOfMass(), 0.3), kSize, image);
+    renderer.RenderInto(
+        scene, camera.Update(sim.time(), sim.kinematics().CenterOfMass(robot3d::RobotId{0}), 0.3),
+        kSize, image);
     DrawOverlay(image, OverlayLines(sim.time()));
     benchmark::DoNotOptimize(image.data());
   }

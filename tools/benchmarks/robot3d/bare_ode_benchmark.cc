@@ -25,9 +25,9 @@
 #include <ode/ode.h>
 
 #include "robot3d/actuation/servo.h"
-#include "robot3d/physics/ode/ode_library.h"
 #include "robot3d/model/model.h"
 #include "robot3d/physics/ode/ode_engine.h"
+#include "robot3d/physics/ode/ode_library.h"
 #include "robot3d/sim/state.h"
 #include "tools/benchmarks/robot3d/peer_loop.h"
 
@@ -41,7 +41,7 @@ class BareWorld {
  public:
   BareWorld(const robot3d::Model& model, const robot3d::SimOptions& o) : model_(model), o_(o) {
     // robot3d's placement on the ground, applied as robot3d applies it
-    const robot3d::RobotPlacement placed = robot3d::State(model, o).placement(0);
+    const robot3d::RobotPlacement placed = robot3d::State(model, o).placement(robot3d::RobotId{0});
     const double heading = placed.heading_rad;
     const Eigen::Matrix3d turn =
         Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitZ()).toRotationMatrix();
@@ -247,8 +247,8 @@ class BareWorld {
     return b ? static_cast<int>(reinterpret_cast<std::intptr_t>(dBodyGetData(b))) : static_slot_;
   }
   void AddContacts(dGeomID a, dGeomID b, double friction) {
-    const int n = dCollide(a, b, static_cast<int>(contact_.size()), &contact_[0].geom,
-                           sizeof(dContact));
+    const int n =
+        dCollide(a, b, static_cast<int>(contact_.size()), &contact_[0].geom, sizeof(dContact));
     const dBodyID ba = dGeomGetBody(a), bb = dGeomGetBody(b);
     for (int i = 0; i < n; ++i) {
       contact_[static_cast<std::size_t>(i)].surface.mu = friction;

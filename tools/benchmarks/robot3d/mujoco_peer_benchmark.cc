@@ -28,9 +28,9 @@
 #include <tinyxml2.h>
 
 #include "robot3d/actuation/servo.h"
-#include "tools/benchmarks/robot3d/peer_loop.h"
 #include "robot3d/model/model.h"
 #include "robot3d/sim/state.h"
+#include "tools/benchmarks/robot3d/peer_loop.h"
 
 namespace {
 
@@ -87,7 +87,7 @@ void LoadMujoco(const robot3d::Model& r3d, const std::string& urdf, MujocoModel&
   if (option == nullptr) option = root->InsertNewChildElement("option");
   robot3d::SimOptions defaults;
   const robot3d::State probe(r3d, defaults);
-  const Eigen::Vector3d spawn = probe.spawn_offset();
+  const Eigen::Vector3d spawn = probe.placement(robot3d::RobotId{0}).position;
   tinyxml2::XMLElement* world = root->FirstChildElement("worldbody");
   tinyxml2::XMLElement* body = world->FirstChildElement("body");
   body->SetAttribute("pos", (std::to_string(spawn.x()) + " " + std::to_string(spawn.y()) + " " +
@@ -150,8 +150,8 @@ int main(int argc, char** argv) {
       const robot3d::Model model = robot3d::LoadModel(file);
       MujocoModel mj;
       LoadMujoco(model, file, mj);
-      const auto [best_r3d, best_mj] = robot3d::bench::BestOfAlternating(
-          model, s, [&] { return RunMujoco(mj.model, s); });
+      const auto [best_r3d, best_mj] =
+          robot3d::bench::BestOfAlternating(model, s, [&] { return RunMujoco(mj.model, s); });
       const double ratio = best_r3d.steps_per_second / best_mj.steps_per_second;
       std::printf("%-36s %14.0f %14.0f %7.2f %10.3f %10.3f\n", file.c_str(),
                   best_r3d.steps_per_second, best_mj.steps_per_second, ratio,

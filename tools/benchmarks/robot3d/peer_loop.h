@@ -85,19 +85,21 @@ inline Result RunRobot3d(const Model& model, const Settings& s) {
     if (model.joints[j].actuated()) actuated.push_back(static_cast<int>(j));
   }
   const long steps = StepCount(s);
-  const double x0 = state.CenterOfMass().x();
+  const double x0 = state.kinematics().CenterOfMass(robot3d::RobotId{0}).x();
   const double start = ThreadSeconds();
   for (long k = 0; k < steps; ++k) {
     const double t = state.time();
     for (std::size_t a = 0; a < actuated.size(); ++a) {
-      state.SetJointTarget(actuated[a], TravellingSine(static_cast<int>(a), t, s.amplitude,
-                                                       s.frequency, s.phase_lag));
+      state.actuators().SetJointTarget(
+          robot3d::RobotId{0}, robot3d::JointId{actuated[a]},
+          TravellingSine(static_cast<int>(a), t, s.amplitude, s.frequency, s.phase_lag));
     }
-    Step(model, state, s.dt);
+    state.Step(s.dt);
   }
   const double seconds = ThreadSeconds() - start;
   if (state.diverged()) std::fprintf(stderr, "robot3d diverged: %s\n", state.divergence().c_str());
-  return {static_cast<double>(steps) / seconds, state.CenterOfMass().x() - x0};
+  return {static_cast<double>(steps) / seconds,
+          state.kinematics().CenterOfMass(robot3d::RobotId{0}).x() - x0};
 }
 
 /// The fastest of `s.repeat` alternating runs of robot3d's loop and a peer's on `model`.
