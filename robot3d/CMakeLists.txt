@@ -14,6 +14,7 @@ add_library(robot3d STATIC
   sim/state.cc
   sim/step.cc
   sim/collision_events.cc
+  sim/control_loop.cc
   physics/kinematics.cc
   actuation/actuators.cc
   sim/scene.cc

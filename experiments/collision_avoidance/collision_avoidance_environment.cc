@@ -27,7 +27,7 @@ DriveReport DriveController(wheeled::WheeledWorld& world, Evolvable& controller,
                             wheeled::Trace* trace) {
   const std::unique_ptr<Brain> brain = controller.MakeBrain();
   const double tick = world.tick_s();
-  const long ticks = std::max(1L, std::lround(seconds / tick));
+  const long ticks = world.timing().TicksIn(seconds);
   const long unscored = std::min(ticks - 1, std::lround(unscored_s / tick));
   const int n_ir = world.ir_sensors(0);
   std::vector<double> in(static_cast<std::size_t>(n_ir)), out(2);

@@ -40,7 +40,7 @@ PairReport DrivePair(wheeled::WheeledWorld& world, const std::vector<robot3d::Ta
                      std::span<Evolvable* const> controllers, double seconds, int first,
                      wheeled::Trace* trace) {
   const double tick = world.tick_s();
-  const long ticks = std::max(1L, std::lround(seconds / tick));
+  const long ticks = world.timing().TicksIn(seconds);
   ZoneHarvest harvest(zones, std::max(1L, std::lround(s.dwell_s / tick)), first);
   robot3d::State& state = world.state();
   std::vector<std::unique_ptr<Brain>> brains;

@@ -216,10 +216,7 @@ void OrganismWorld::Tick(const std::vector<Brain*>& brains) {
     if (said) state_->bus(robot3d::RobotId{0}).Broadcast(m, *said);
   }
   const Clock::time_point t3 = Clock::now();
-  for (int s = 0; s < options_.steps_per_tick; ++s) {
-    state_->Step(options_.physics_dt_s);
-    if (observer_) observer_(*state_);
-  }
+  robot3d::StepTick(*state_, timing(), observer_);
   const Clock::time_point t4 = Clock::now();
   times_.messaging += Seconds(t0, t1) + Seconds(t2, t3);
   times_.controllers += Seconds(t1, t2);

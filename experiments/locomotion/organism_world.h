@@ -20,6 +20,7 @@
 #include "evorof/control/brain.h"
 #include "robot3d/comm/message_bus.h"
 #include "robot3d/model/model.h"
+#include "robot3d/sim/control_loop.h"
 #include "robot3d/sim/state.h"
 
 namespace evorof::locomotion {
@@ -128,7 +129,9 @@ class OrganismWorld {
   robot3d::State& state() { return *state_; }
   int modules() const { return static_cast<int>(model_->modules.size()); }
   const WorldOptions& options() const { return options_; }
-  double tick_s() const { return options_.physics_dt_s * options_.steps_per_tick; }
+  /// The control tick: steps_per_tick physics steps of physics_dt_s.
+  robot3d::ControlTiming timing() const { return {options_.physics_dt_s, options_.steps_per_tick}; }
+  double tick_s() const { return timing().tick_s(); }
   /// Hinge joint driven by module m (-1: none).
   int hinge(int m) const { return hinges_[static_cast<std::size_t>(m)]; }
 
@@ -150,9 +153,7 @@ class OrganismWorld {
   const TickTimes& times() const { return times_; }
 
   /// Called with the state after every physics step (e.g. a video recorder); empty: none.
-  void set_observer(std::function<void(const robot3d::State&)> observer) {
-    observer_ = std::move(observer);
-  }
+  void set_observer(robot3d::StepObserver observer) { observer_ = std::move(observer); }
 
  private:
   struct Slot {
@@ -176,7 +177,7 @@ class OrganismWorld {
   std::vector<std::optional<robot3d::MessagePayload>> outbox_;
   std::vector<double> input_, output_;
   TickTimes times_;
-  std::function<void(const robot3d::State&)> observer_;
+  robot3d::StepObserver observer_;
 };
 
 }  // namespace evorof::locomotion

@@ -11,6 +11,7 @@
 #include "evorof/common/rng.h"
 #include "robot3d/common/error.h"
 #include "robot3d/model/model.h"
+#include "robot3d/sim/control_loop.h"
 #include "robot3d/sim/state.h"
 
 namespace evorof::target_zone {
@@ -42,7 +43,7 @@ void ResetToSpawn(robot3d::State& state, const robot3d::WheelSet& wheels) {
 void DriveAndStep(robot3d::State& state, const robot3d::WheelSet& wheels, double left, double right,
                   double max_speed, const TargetZoneSettings& s) {
   DriveWheels(state.actuators(), robot3d::RobotId{0}, wheels, left * max_speed, right * max_speed);
-  for (int k = 0; k < s.steps_per_tick && !state.diverged(); ++k) state.Step(s.physics_dt_s);
+  robot3d::StepTick(state, {s.physics_dt_s, s.steps_per_tick});
 }
 
 // 1 - distance / range of each IR sensor (0: nothing in range).
@@ -185,8 +186,9 @@ void TargetZoneEnvironment::Act(std::span<const double> out) {
 EpisodeRecord TargetZoneEnvironment::RunEpisode(Evolvable& controller, std::uint64_t /*seed*/) {
   Reset();
   const std::unique_ptr<Brain> brain = controller.MakeBrain();
-  const double tick = settings_.physics_dt_s * settings_.steps_per_tick;
-  const long ticks = std::max(1L, std::lround(settings_.episode_s / tick));
+  const robot3d::ControlTiming timing{settings_.physics_dt_s, settings_.steps_per_tick};
+  const double tick = timing.tick_s();
+  const long ticks = timing.TicksIn(settings_.episode_s);
   std::vector<double> in(static_cast<std::size_t>(shape().inputs)), out(2);
   auto inside = [&] {
     return (settings_.target - Pose().head<2>()).norm() <= settings_.target_radius_m;

@@ -83,7 +83,7 @@ WheeledWorld::WheeledWorld(const std::vector<std::string>& robot_files,
                     .Locate(robot3d::RobotId{0}, robot3d::ModuleId{r.wheels.module})
                     .position;
       DriveWheels(alone.actuators(), robot3d::RobotId{0}, r.wheels, r.max_speed, r.max_speed);
-      for (int s = 0; s < settings.steps_per_tick; ++s) alone.Step(settings.physics_dt_s);
+      robot3d::StepTick(alone, {settings.physics_dt_s, settings.steps_per_tick});
     }
     const Eigen::Vector2d end =
         alone.sensors().Locate(robot3d::RobotId{0}, robot3d::ModuleId{r.wheels.module}).position;
@@ -131,12 +131,7 @@ std::pair<double, double> WheeledWorld::WheelSpeeds(int robot) const {
   return {left / std::max(1, n_left) / r.max_speed, right / std::max(1, n_right) / r.max_speed};
 }
 
-void WheeledWorld::Tick() {
-  for (int k = 0; k < settings_.steps_per_tick && !state_->diverged(); ++k) {
-    state_->Step(settings_.physics_dt_s);
-    if (observer_) observer_(*state_);
-  }
-}
+void WheeledWorld::Tick() { robot3d::StepTick(*state_, timing(), observer_); }
 
 robot3d::GroundPose WheeledWorld::Pose(int robot) const {
   return state_->sensors().Locate(

@@ -15,6 +15,7 @@
 #include "evorof/common/rng.h"
 #include "robot3d/actuation/wheels.h"
 #include "robot3d/sensors/sensors.h"
+#include "robot3d/sim/control_loop.h"
 #include "robot3d/world/sim_options.h"
 
 namespace robot3d {
@@ -62,7 +63,11 @@ class WheeledWorld {
   robot3d::State& state() { return *state_; }
   const robot3d::State& state() const { return *state_; }
   const robot3d::Arena& arena() const;
-  double tick_s() const { return settings_.physics_dt_s * settings_.steps_per_tick; }
+  /// The control tick: steps_per_tick physics steps of physics_dt_s.
+  robot3d::ControlTiming timing() const {
+    return {settings_.physics_dt_s, settings_.steps_per_tick};
+  }
+  double tick_s() const { return timing().tick_s(); }
   int ir_sensors(int robot) const;
 
   /// Starts a control tick: the IR rays are cast (and every message bus advances).
@@ -78,9 +83,7 @@ class WheeledWorld {
   /// One control tick: steps_per_tick physics steps (none once diverged).
   void Tick();
   /// Called with the state after every physics step (e.g. a video recorder); empty: none.
-  void set_observer(std::function<void(const robot3d::State&)> observer) {
-    observer_ = std::move(observer);
-  }
+  void set_observer(robot3d::StepObserver observer) { observer_ = std::move(observer); }
 
   robot3d::GroundPose Pose(int robot) const;
   /// The robot's ground speed along its heading (m/s), positive forwards.
@@ -113,7 +116,7 @@ class WheeledWorld {
   WheeledWorldSettings settings_;
   std::vector<Robot> robots_;
   std::unique_ptr<robot3d::State> state_;
-  std::function<void(const robot3d::State&)> observer_;
+  robot3d::StepObserver observer_;
 };
 
 }  // namespace evorof::wheeled

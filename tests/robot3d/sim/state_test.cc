@@ -10,6 +10,7 @@
 #include "robot3d/actuation/servo.h"
 #include "robot3d/common/error.h"
 #include "robot3d/model/model.h"
+#include "robot3d/sim/control_loop.h"
 #include "robot3d/sim/scene.h"
 #include "robot3d/sim/state.h"
 
@@ -97,6 +98,34 @@ TEST(StateTest, NonFiniteTargetIsDivergenceNotACrash) {
   state.Step(0.005);
   EXPECT_EQ(state.time(), t);
   EXPECT_TRUE(state.kinematics().CenterOfMass(robot3d::RobotId{0}).allFinite());
+}
+
+TEST(StateTest, AControlTickIsItsPhysicsStepsAndStopsAtDivergence) {
+  const Model model = LoadModel("morphologies/caterpillar.urdf");
+  const ControlTiming timing{0.004, 5};
+  EXPECT_DOUBLE_EQ(timing.tick_s(), 0.02);
+  EXPECT_EQ(timing.TicksIn(1.0), 50);
+  EXPECT_EQ(timing.TicksIn(0.029), 1);  // rounded to whole ticks
+  EXPECT_EQ(timing.TicksIn(0.0), 1);    // at least one
+  State ticked(model), stepped(model);
+  int observed = 0;
+  for (int t = 0; t < 20; ++t) {
+    ticked.actuators().SetJointTarget(RobotId{0}, JointId{0}, 0.5);
+    StepTick(ticked, timing, [&](const State& s) { observed += &s == &ticked; });
+    stepped.actuators().SetJointTarget(RobotId{0}, JointId{0}, 0.5);
+    for (int k = 0; k < 5; ++k) stepped.Step(0.004);
+  }
+  EXPECT_EQ(observed, 100);
+  EXPECT_EQ(ticked.steps(), 100);
+  // the same steps as stepping by hand, bit for bit
+  EXPECT_EQ(ticked.kinematics().CenterOfMass(RobotId{0}),
+            stepped.kinematics().CenterOfMass(RobotId{0}));
+  // once diverged a tick steps no more and observes nothing
+  ticked.actuators().SetJointTarget(RobotId{0}, JointId{1}, std::nan(""));
+  StepTick(ticked, timing, [&](const State&) { ++observed; });
+  EXPECT_TRUE(ticked.diverged());
+  EXPECT_EQ(observed, 100);
+  EXPECT_EQ(ticked.steps(), 100);
 }
 
 TEST(StateTest, NonFiniteOptionsAreBadInput) {
