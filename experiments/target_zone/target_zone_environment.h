@@ -50,7 +50,7 @@ struct TargetZoneSettings {
   /// ±10 % only and the Scout veers off a straight line by 0.14 rad in 3 s; at 20 its speed is
   /// within 3 % of r·ω and it keeps its heading within 0.01 rad
   robot3d::EngineOptions physics =
-      robot3d::EngineOptions{"ode", robot3d::OdeOptions{.iterations = 20}, {}};
+      robot3d::EngineOptions{"ode", {}, robot3d::OdeOptions{.iterations = 20}, {}};
   double zone_bonus = 1.0;
   bool ir_inputs = false;
   double wheel_speed_rad_s = 0.0;

@@ -32,7 +32,7 @@ struct WheeledWorldSettings {
   int steps_per_tick = 4;
   /// the engine; ODE at 20 QuickStep iterations: the wheels track their speed within 5 %
   robot3d::EngineOptions physics =
-      robot3d::EngineOptions{"ode", robot3d::OdeOptions{.iterations = 20}, {}};
+      robot3d::EngineOptions{"ode", {}, robot3d::OdeOptions{.iterations = 20}, {}};
   double wheel_speed_rad_s = 0.0;
 
   template <class Visitor>

@@ -36,6 +36,34 @@ std::string Frame(const Eigen::Isometry3d& pose) {
   return Attr("pos", Vec(pose.translation())) + Attr("quat", Quat(pose.linear()));
 }
 
+// The coefficient of restitution of a one-sided spring-damper contact of damping ratio zeta:
+// x'' + 2 zeta x' + x = 0 from x = 0 at unit speed, until its push (-x'' = 2 zeta x' + x)
+// falls to zero and the bodies part; the speed they part at.
+double SpringDamperRestitution(double zeta) {
+  const double wd = std::sqrt(std::max(1e-12, 1 - zeta * zeta));
+  double previous_push = 1.0;
+  const double dt = 1e-4;
+  for (double t = dt; t < 20.0; t += dt) {
+    const double decay = std::exp(-zeta * t), s = std::sin(wd * t), c = std::cos(wd * t);
+    const double x = decay * s / wd;
+    const double v = decay * (c - zeta * s / wd);
+    const double push = 2 * zeta * v + x;
+    if (push <= 0 && previous_push > 0 && v < 0) return -v;
+    previous_push = push;
+  }
+  return 0.0;
+}
+
+// The damping ratio whose one-sided spring-damper has restitution e (in (0, 1]).
+double RestitutionDampingRatio(double e) {
+  double low = 1e-4, high = 0.99;  // restitution falls as the damping ratio grows
+  for (int k = 0; k < 40; ++k) {
+    const double mid = 0.5 * (low + high);
+    (SpringDamperRestitution(mid) > e ? low : high) = mid;
+  }
+  return 0.5 * (low + high);
+}
+
 class Writer {
  public:
   explicit Writer(const MjcfWorld& world) : world_(world) {}
@@ -59,10 +87,25 @@ class Writer {
     const std::size_t contacts = 64 + 4 * geoms;
     out_ += "  <size" + Attr("nconmax", std::to_string(contacts)) +
             Attr("njmax", std::to_string(4 * contacts + 2 * joints)) + "/>\n";
+    // contact softness: the neutral spring-damper when given, else MuJoCo's own table; a
+    // restitution e is the damping ratio whose one-sided spring-damper rebounds at e times the
+    // approach speed
+    const ContactOptions& contact = o.physics.contact;
+    double time = o.physics.mujoco.contact_time_s, damping = o.physics.mujoco.contact_damping_ratio;
+    std::string impedance;
+    if (contact.time_constant_s > 0) {
+      time = contact.time_constant_s;
+      damping = contact.damping_ratio;
+    }
+    if (contact.bounce > 0) damping = RestitutionDampingRatio(contact.bounce);
+    if (contact.time_constant_s > 0 || contact.bounce > 0) {
+      // an impedance near 0 makes MuJoCo's soft contact the plain spring-damper of solref
+      // (its reference acceleration added to the free motion): the same contact as ODE's
+      impedance = Attr("solimp", "0.001 0.001 0.001");
+    }
     out_ += "  <default><geom condim=\"3\" contype=\"1\" conaffinity=\"1\"" +
-            Attr("solref", Num(o.physics.mujoco.contact_time_s) + " " +
-                               Num(o.physics.mujoco.contact_damping_ratio)) +
-            Attr("friction", Num(o.contact.friction) + " 0 0") + "/></default>\n";
+            Attr("solref", Num(time) + " " + Num(damping)) + impedance +
+            Attr("friction", Num(o.physics.contact.friction) + " 0 0") + "/></default>\n";
     Meshes();
     out_ += "  <worldbody>\n";
     if (o.arena.ground) {

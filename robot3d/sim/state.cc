@@ -62,15 +62,26 @@ void State::CheckOptions() const {
   const bool finite =
       options_.gravity.allFinite() && std::isfinite(options_.physics.ode.over_relaxation) &&
       std::isfinite(options_.physics.ode.erp) && std::isfinite(options_.physics.ode.cfm) &&
-      std::isfinite(options_.contact.friction) && std::isfinite(options_.physics.ode.contact_erp) &&
-      std::isfinite(options_.physics.ode.contact_cfm) && std::isfinite(options_.contact.bounce) &&
-      std::isfinite(options_.spawn_clearance) && (!options_.spawn || options_.spawn->allFinite()) &&
-      std::isfinite(options_.collision_gap_s) && options_.collision_gap_s >= 0;
+      std::isfinite(options_.physics.contact.friction) &&
+      std::isfinite(options_.physics.ode.contact_erp) &&
+      std::isfinite(options_.physics.ode.contact_cfm) &&
+      std::isfinite(options_.physics.contact.bounce) && std::isfinite(options_.spawn_clearance) &&
+      (!options_.spawn || options_.spawn->allFinite()) && std::isfinite(options_.collision_gap_s) &&
+      options_.collision_gap_s >= 0;
   if (!finite) {
     throw Error(
         "simulation options must be finite (gravity, solver, contacts, spawn, collision gap >= 0)");
   }
-  if (!(options_.contact.max_contacts >= 1 && options_.contact.max_contacts <= 64)) {
+  const ContactOptions& contact = options_.physics.contact;
+  if (!(contact.bounce >= 0 && contact.bounce <= 1 && contact.time_constant_s >= 0 &&
+        std::isfinite(contact.time_constant_s) && contact.damping_ratio > 0 &&
+        std::isfinite(contact.damping_ratio) && std::isfinite(contact.bounce_velocity))) {
+    throw Error(
+        "contact options: restitution must be in [0, 1], the time constant >= 0 and the damping "
+        "ratio > 0, all finite");
+  }
+  if (!(options_.physics.contact.max_contacts >= 1 &&
+        options_.physics.contact.max_contacts <= 64)) {
     throw Error("contact points per pair must be in [1, 64]");
   }
 }

@@ -13,12 +13,33 @@
 
 namespace robot3d {
 
-/// Contact parameters every engine honours.
+/// The contact model every engine honours, in physical terms (docs/robot3d.md, "Contacts").
 struct ContactOptions {
   double friction = 1.0;         ///< Coulomb coefficient between organism parts (ground: arena)
   int max_contacts = 4;          ///< contact points per geom pair
-  double bounce = 0.0;           ///< restitution
-  double bounce_velocity = 0.1;  ///< m/s, minimum approach speed for bounce
+  double bounce = 0.0;           ///< coefficient of restitution in [0, 1]
+  double bounce_velocity = 0.1;  ///< m/s, minimum approach speed for bounce (ODE)
+  /// Softness: a contact pushes back as a spring-damper on the bodies it joins, of time
+  /// constant `time_constant_s` and damping ratio `damping_ratio` (per unit of the pair's
+  /// effective mass: stiffness 1/(tau zeta)^2, damping 2/tau). 0: each engine's own table
+  /// (ODE contact_erp and contact_cfm, MuJoCo contact_time_s and contact_damping_ratio).
+  double time_constant_s = 0.0;
+  double damping_ratio = 1.0;
+
+  template <class Visitor>
+  void Fields(Visitor& v) {
+    v.Number("friction", friction, 0.0, 100.0,
+             "Coulomb friction between robot parts and between robots (ground and obstacles: "
+             "the arena)");
+    v.Integer("points", max_contacts, 1, 64, "contact points per pair of geoms");
+    v.Number("restitution", bounce, 0.0, 1.0, "coefficient of restitution (0: no bounce)");
+    v.Number("restitution_min_speed_m_s", bounce_velocity, 0.0, 100.0,
+             "slowest approach that bounces, m/s (ODE)");
+    v.Number("time_constant_s", time_constant_s, 0.0, 10.0,
+             "contact softness: spring-damper time constant, s (0: the engine's own table)");
+    v.Number("damping_ratio", damping_ratio, 0.01, 100.0,
+             "contact softness: damping ratio of the spring-damper");
+  }
 };
 
 // Each options struct lists its fields once for experiment files (`Fields`, the visitors of
@@ -71,6 +92,7 @@ struct MujocoOptions {
 /// it: `engine`, and the tables `ode` and `mujoco`; only the chosen engine's table acts.
 struct EngineOptions {
   std::string engine = "ode";  ///< PhysicsEngineNames(): "ode" or "mujoco"
+  ContactOptions contact;      ///< the same on every engine
   OdeOptions ode;
   MujocoOptions mujoco;
 
@@ -78,15 +100,15 @@ struct EngineOptions {
   void Fields(Visitor& v) {
     v.Choice("engine", engine, {"ode", "mujoco"},
              "physics engine (docs/robot3d.md, Engines); mujoco where the build has it");
+    v.Table("contact", contact, "contacts on every engine: friction, restitution, softness");
     v.Table("ode", ode, "ODE's settings (engine ode)");
     v.Table("mujoco", mujoco, "MuJoCo's settings (engine mujoco)");
   }
 };
 
 struct SimOptions {
-  EngineOptions physics;                     ///< the engine and its own knobs
+  EngineOptions physics;                     ///< the engine, the contacts, each engine's knobs
   Eigen::Vector3d gravity{0.0, 0.0, -9.81};  ///< m/s^2
-  ContactOptions contact;
   bool self_collision = true;  ///< contacts between organism bodies not joined by a joint
   /// root link position; default: x = y = 0, lowest collision point `spawn_clearance` above ground
   std::optional<Eigen::Vector3d> spawn;

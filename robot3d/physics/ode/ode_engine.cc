@@ -111,6 +111,7 @@ class OdeEngine final : public PhysicsEngine {
   std::vector<Robot> robots_;
   std::vector<GeomOwner> geom_owner_;  ///< every robot's collision geoms, robot by robot
   std::vector<dContact> contact_buffer_;
+  double step_dt_ = 0.005;  ///< the step being taken (s): contact softness depends on it
   std::vector<dTriMeshDataID> meshes_;
   std::unordered_map<const TriangleMesh*, dTriMeshDataID> mesh_data_;
 };
@@ -163,14 +164,15 @@ OdeEngine::OdeEngine(const std::vector<RobotPlacement>& robots, const SimOptions
   dGeomSetCollideBits(ray_, kOrganism | kGround | kObstacle);
 
   // contact surface: the same for every contact but the friction
-  contact_buffer_.assign(static_cast<std::size_t>(options_.contact.max_contacts), dContact{});
+  contact_buffer_.assign(static_cast<std::size_t>(options_.physics.contact.max_contacts),
+                         dContact{});
   for (dContact& c : contact_buffer_) {
     c.surface.mode = dContactApprox1 | dContactSoftERP | dContactSoftCFM;
-    if (options_.contact.bounce > 0) c.surface.mode |= dContactBounce;
+    if (options_.physics.contact.bounce > 0) c.surface.mode |= dContactBounce;
     c.surface.soft_erp = options_.physics.ode.contact_erp;
     c.surface.soft_cfm = options_.physics.ode.contact_cfm;
-    c.surface.bounce = options_.contact.bounce;
-    c.surface.bounce_vel = options_.contact.bounce_velocity;
+    c.surface.bounce = options_.physics.contact.bounce;
+    c.surface.bounce_vel = options_.physics.contact.bounce_velocity;
   }
   contacts_.reserve(64);
   random_state_ = OdeRandomState();
@@ -361,6 +363,27 @@ void OdeEngine::AddContacts(dGeomID a, dGeomID b, double friction) {
                          sizeof(dContact));
   if (n == 0) return;
   const dBodyID ba = dGeomGetBody(a), bb = dGeomGetBody(b);
+  const ContactOptions& contact = options_.physics.contact;
+  if (contact.time_constant_s > 0) {
+    // a spring-damper of the contact's time constant and damping ratio on the pair's
+    // effective mass, as ODE's error reduction and constraint force mixing for this step
+    const auto inverse_mass = [](dBodyID body) {
+      if (body == nullptr) return 0.0;
+      dMass m;
+      dBodyGetMass(body, &m);
+      return m.mass > 0 ? 1.0 / m.mass : 0.0;
+    };
+    // each contact point a spring-damper on the pair's effective mass
+    const double inverse = inverse_mass(ba) + inverse_mass(bb);
+    const double mass = inverse > 0 ? 1.0 / inverse : 1.0;
+    const double tau = contact.time_constant_s, zeta = contact.damping_ratio;
+    const double k = mass / (tau * tau * zeta * zeta), c = 2.0 * mass / tau;
+    const double hk = step_dt_ * k;
+    for (int i = 0; i < n; ++i) {
+      contact_buffer_[i].surface.soft_erp = hk / (hk + c);
+      contact_buffer_[i].surface.soft_cfm = 1.0 / (hk + c);
+    }
+  }
   for (int i = 0; i < n; ++i) {
     dContact& c = contact_buffer_[i];
     c.surface.mu = friction;
@@ -375,7 +398,7 @@ void OdeEngine::NearCallback(void* data, dGeomID a, dGeomID b) {
   const dBodyID ba = dGeomGetBody(a), bb = dGeomGetBody(b);
   if (ba == bb) return;
   const unsigned long ca = dGeomGetCategoryBits(a), cb = dGeomGetCategoryBits(b);
-  double friction = s.options_.contact.friction;
+  double friction = s.options_.physics.contact.friction;
   if ((ca | cb) & kGround) {
     friction = s.options_.arena.ground_friction;
   } else if ((ca | cb) & kObstacle) {
@@ -443,6 +466,7 @@ void OdeEngine::Step(double dt, const WorldMotors& motors) {
       }
     }
   }
+  step_dt_ = dt;
   Collide();
   SeedOde(random_state_);
   dWorldQuickStep(world_, dt);

@@ -82,6 +82,66 @@ TEST_P(Engines, BoxAtRestStaysAtRest) {
   EXPECT_NEAR(end.z(), 0.05, 2e-3);  // on the ground, sunk by at most the contacts' softness
 }
 
+// The contact model in physical terms (ContactOptions): each contact point a spring-damper of
+// time constant tau and damping ratio zeta per unit of the pair's effective mass, so a ball
+// resting on one point sinks by g (tau zeta)^2 and a box on four points by a quarter of it
+TEST_P(Engines, ContactSoftnessSinksARestingBodyByGTimesTauZetaSquaredPerPoint) {
+  const std::string ball =
+      "<robot name='ball'><link name='ball'><inertial><mass value='MASS'/><inertia ixx='4e-5' "
+      "iyy='4e-5' izz='4e-5'/></inertial><collision><geometry><sphere radius='0.05'/>"
+      "</geometry></collision></link></robot>";
+  for (const double tau : {0.01, 0.02}) {
+    for (const double mass : {0.2, 2.0}) {  // the same sink for any mass
+      for (const bool box : {false, true}) {
+        std::string urdf = ball;
+        urdf.replace(urdf.find("MASS"), 4, std::to_string(mass));
+        const Model model = Compile(
+            LoadUrdfString(box ? BoxUrdf(mass, 0.1) : urdf, box ? "box.urdf" : "ball.urdf"));
+        SimOptions options = Options();
+        options.physics.contact.time_constant_s = tau;
+        options.physics.contact.damping_ratio = 1.0;
+        State state(model, options);
+        for (int k = 0; k < 3000; ++k) state.Step(0.001);
+        ASSERT_FALSE(state.diverged()) << state.divergence();
+        const double sink = 0.05 - state.kinematics().CenterOfMass(RobotId{0}).z();
+        const double analytic = kG * tau * tau / (box ? 4 : 1);
+        EXPECT_NEAR(sink, analytic, 0.05 * analytic)
+            << GetParam() << " tau " << tau << " m " << mass << (box ? " box" : " ball");
+      }
+    }
+  }
+}
+
+// A ball dropped from h rebounds to e^2 h for a coefficient of restitution e
+TEST_P(Engines, RestitutionReboundsToESquaredTimesTheDropHeight) {
+  const std::string ball =
+      "<robot name='ball'><link name='ball'><inertial><mass value='0.1'/><inertia ixx='4e-5' "
+      "iyy='4e-5' izz='4e-5'/></inertial><collision><geometry><sphere radius='0.03'/>"
+      "</geometry></collision></link></robot>";
+  const Model model = Compile(LoadUrdfString(ball, "ball.urdf"));
+  for (const double e : {0.5, 0.8}) {
+    SimOptions options = Options();
+    options.physics.contact.bounce = e;
+    const double h = 0.2;
+    options.spawn = Eigen::Vector3d(0, 0, 0.03 + h);
+    State state(model, options);
+    double apex = 0, previous = h;
+    bool bounced = false;
+    for (int k = 0; k < 8000; ++k) {
+      state.Step(0.00025);
+      const double z = state.kinematics().CenterOfMass(RobotId{0}).z() - 0.03;
+      if (!bounced && z > previous && z < 0.02) bounced = true;  // on the way up again
+      if (bounced) {
+        if (z < previous) break;  // past the first apex
+        apex = z;
+      }
+      previous = z;
+    }
+    ASSERT_FALSE(state.diverged()) << state.divergence();
+    EXPECT_NEAR(apex, e * e * h, 0.1 * e * e * h) << GetParam() << " e " << e;
+  }
+}
+
 // a slope of angle alpha is gravity tilted by alpha: the box slides with
 // a = g (sin(alpha) - mu cos(alpha)), and sticks when tan(alpha) < mu
 double SlideAcceleration(const std::string& engine, double alpha_deg, double mu) {

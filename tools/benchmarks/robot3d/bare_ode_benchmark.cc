@@ -163,7 +163,7 @@ class BareWorld {
     ground_ = dCreatePlane(nullptr, 0, 0, 1, 0);
     dGeomSetCategoryBits(ground_, 2);
     dGeomSetCollideBits(ground_, 1);
-    contact_.assign(static_cast<std::size_t>(o.contact.max_contacts), dContact{});
+    contact_.assign(static_cast<std::size_t>(o.physics.contact.max_contacts), dContact{});
     for (dContact& c : contact_) {
       c.surface.mode = dContactApprox1 | dContactSoftERP | dContactSoftCFM;
       c.surface.soft_erp = o.physics.ode.contact_erp;
@@ -261,7 +261,7 @@ class BareWorld {
     if (dGeomGetBody(a) == dGeomGetBody(b)) return;
     if (std::binary_search(w->excluded_.begin(), w->excluded_.end(), Key(w->Slot(a), w->Slot(b))))
       return;
-    w->AddContacts(a, b, w->o_.contact.friction);
+    w->AddContacts(a, b, w->o_.physics.contact.friction);
   }
   static void NearGround(void* data, dGeomID a, dGeomID b) {
     auto* w = static_cast<BareWorld*>(data);
