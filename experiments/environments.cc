@@ -1,5 +1,7 @@
 #include "experiments/environments.h"
 
+#include <mutex>
+
 #include "experiments/collision_avoidance/collision_avoidance_environment.h"
 #include "experiments/coordinated_pair/coordinated_pair_environment.h"
 #include "experiments/locomotion/organism_environment.h"
@@ -7,11 +9,15 @@
 
 namespace evorof {
 
-void RegisterExperimentEnvironments(EnvironmentRegistry& registry) {
-  locomotion::RegisterOrganismEnvironment(registry);
-  target_zone::RegisterTargetZoneEnvironment(registry);
-  collision_avoidance::RegisterCollisionAvoidanceEnvironment(registry);
-  coordinated_pair::RegisterCoordinatedPairEnvironment(registry);
+void RegisterExperimentEnvironments() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    EnvironmentRegistry& registry = EnvironmentRegistry::Instance();
+    locomotion::RegisterOrganismEnvironment(registry);
+    target_zone::RegisterTargetZoneEnvironment(registry);
+    collision_avoidance::RegisterCollisionAvoidanceEnvironment(registry);
+    coordinated_pair::RegisterCoordinatedPairEnvironment(registry);
+  });
 }
 
 }  // namespace evorof

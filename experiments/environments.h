@@ -7,7 +7,8 @@
 
 namespace evorof {
 
-/// Registers every environment of experiments/ in `registry`.
-void RegisterExperimentEnvironments(EnvironmentRegistry& registry);
+/// Registers every environment of experiments/ in EnvironmentRegistry::Instance(), once:
+/// a later call does nothing (a name registered twice would throw).
+void RegisterExperimentEnvironments();
 
 }  // namespace evorof

@@ -18,52 +18,25 @@ ControllerFactory& ControllerFactory::Instance() {
     auto* f = new ControllerFactory;
     f->Register(
         "ann",
-        [](ConfigSection& config, const ControllerShape& shape) -> std::unique_ptr<Evolvable> {
-          return std::make_unique<AnnController>(config, shape);
-        },
-        [](const std::string& text, const std::string& source) -> std::unique_ptr<Evolvable> {
-          return AnnController::Load(text, source);
-        });
+        {[](ConfigSection& config, const ControllerShape& shape) -> std::unique_ptr<Evolvable> {
+           return std::make_unique<AnnController>(config, shape);
+         },
+         [](const std::string& text, const std::string& source) -> std::unique_ptr<Evolvable> {
+           return AnnController::Load(text, source);
+         }});
     f->Register(
         "snn",
-        [](ConfigSection& config, const ControllerShape& shape) -> std::unique_ptr<Evolvable> {
-          return std::make_unique<SnnController>(config, shape);
-        },
-        [](const std::string& text, const std::string& source) -> std::unique_ptr<Evolvable> {
-          return SnnController::Load(text, source);
-        });
+        {[](ConfigSection& config, const ControllerShape& shape) -> std::unique_ptr<Evolvable> {
+           return std::make_unique<SnnController>(config, shape);
+         },
+         [](const std::string& text, const std::string& source) -> std::unique_ptr<Evolvable> {
+           return SnnController::Load(text, source);
+         }});
     RegisterCpgController(*f);
     return f;
   }();
   return *factory;
 }
-
-void ControllerFactory::Register(const std::string& type, ControllerMaker maker,
-                                 ControllerLoader loader) {
-  if (Has(type)) throw std::logic_error("ControllerFactory: type '" + type + "' registered twice");
-  entries_.emplace_back(type, Entry{std::move(maker), std::move(loader)});
-}
-
-bool ControllerFactory::Has(const std::string& type) const {
-  return std::any_of(entries_.begin(), entries_.end(),
-                     [&](const auto& e) { return e.first == type; });
-}
-
-std::vector<std::string> ControllerFactory::Types() const {
-  std::vector<std::string> types;
-  for (const auto& e : entries_) types.push_back(e.first);
-  return types;
-}
-
-namespace {
-
-std::string KnownTypes(const ControllerFactory& factory) {
-  std::string list;
-  for (const std::string& t : factory.Types()) list += (list.empty() ? "" : ", ") + t;
-  return list;
-}
-
-}  // namespace
 
 namespace {
 
@@ -77,11 +50,11 @@ std::vector<std::string> ControllerFactory::KeysOfOtherTypes(const std::string& 
   std::vector<std::string> keys;
   const bool was_collecting = collecting_keys;
   collecting_keys = true;
-  for (const auto& [name, entry] : entries_) {
+  for (const auto& [name, entry] : entries()) {
     if (name == type) continue;
     ConfigSection empty(nullptr, "", "", nullptr);  // every key at its default
     try {
-      entry.maker(empty, shape);
+      entry.make(empty, shape);
     } catch (const std::exception&) {
       // a type that cannot drive this shape (cpg for a non-cpg environment): keys read so far
     }
@@ -93,36 +66,28 @@ std::vector<std::string> ControllerFactory::KeysOfOtherTypes(const std::string& 
 
 std::unique_ptr<Evolvable> ControllerFactory::Make(const std::string& type, ConfigSection& config,
                                                    const ControllerShape& shape) const {
-  for (const auto& [name, entry] : entries_) {
-    if (name != type) continue;
-    std::unique_ptr<Evolvable> made = entry.maker(config, shape);
-    if (!collecting_keys) {
-      // keys only another type reads (left behind when --set switched the type): ignored, noted
-      const std::vector<std::string> ignored = config.Ignore(KeysOfOtherTypes(type, shape));
-      if (!ignored.empty()) {
-        std::string note("evorof: note: ");
-        std::string list;
-        for (const std::string& key : ignored) list.append(list.empty() ? "" : ", ").append(key);
-        note.append(
-                FormatError(SourceLocation{config.file(), 0, config.path()},
-                            "ignored keys of another controller type than '" + type + "': " + list))
-            .append("\n");
-        WriteStderr(note);
-      }
+  std::unique_ptr<Evolvable> made = Get(type, config.Location("type")).make(config, shape);
+  if (!collecting_keys) {
+    // keys only another type reads (left behind when --set switched the type): ignored, noted
+    const std::vector<std::string> ignored = config.Ignore(KeysOfOtherTypes(type, shape));
+    if (!ignored.empty()) {
+      std::string note("evorof: note: ");
+      std::string list;
+      for (const std::string& key : ignored) list.append(list.empty() ? "" : ", ").append(key);
+      note.append(
+              FormatError(SourceLocation{config.file(), 0, config.path()},
+                          "ignored keys of another controller type than '" + type + "': " + list))
+          .append("\n");
+      WriteStderr(note);
     }
-    return made;
   }
-  throw Error(config.Location("type"),
-              "unknown controller type '" + type + "' (known: " + KnownTypes(*this) + ")");
+  return made;
 }
 
 std::unique_ptr<Evolvable> ControllerFactory::Load(const std::string& text,
                                                    const std::string& source) const {
   const std::string type = ReadGenomeType(text, source);
-  for (const auto& [name, entry] : entries_)
-    if (name == type) return entry.loader(text, source);
-  throw Error(SourceLocation{source, 1, "header"},
-              "unknown controller type '" + type + "' (known: " + KnownTypes(*this) + ")");
+  return Get(type, SourceLocation{source, 1, "header"}).load(text, source);
 }
 
 }  // namespace evorof

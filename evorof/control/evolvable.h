@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "evorof/common/config_section.h"
+#include "evorof/common/registry.h"
 #include "evorof/common/rng.h"
 #include "evorof/control/brain.h"
 
@@ -59,15 +60,17 @@ using ControllerMaker =
 using ControllerLoader =
     std::function<std::unique_ptr<Evolvable>(const std::string& text, const std::string& source)>;
 
+/// What the factory knows of one controller type.
+struct ControllerType {
+  ControllerMaker make;
+  ControllerLoader load;
+};
+
 /// The registry of controller types, by name.
-class ControllerFactory {
+class ControllerFactory : public Registry<ControllerType> {
  public:
   /// The registry with every built-in type.
   static ControllerFactory& Instance();
-
-  void Register(const std::string& type, ControllerMaker maker, ControllerLoader loader);
-  bool Has(const std::string& type) const;
-  std::vector<std::string> Types() const;
 
   /// A prototype controller of `type` configured from `config`; throws
   /// evorof::Error for an unknown type or bad keys. Keys that only another type reads (left
@@ -83,11 +86,7 @@ class ControllerFactory {
   std::unique_ptr<Evolvable> Load(const std::string& text, const std::string& source) const;
 
  private:
-  struct Entry {
-    ControllerMaker maker;
-    ControllerLoader loader;
-  };
-  std::vector<std::pair<std::string, Entry>> entries_;
+  ControllerFactory() : Registry("controller type") {}
 };
 
 }  // namespace evorof

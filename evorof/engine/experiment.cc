@@ -180,7 +180,7 @@ Experiment BuildExperiment(const toml::table& table, const std::string& file,
   evolution.Finish();
 
   ConfigSection selection = root.Section("selection");
-  const std::string scheme = selection.String("type", "tournament", {"generational", "tournament"});
+  const std::string scheme = selection.String("type", "tournament");
   for (int i = 0; i < settings.islands; ++i)
     experiment.selections.push_back(MakeSelection(scheme, selection, settings.population));
   selection.Finish();
@@ -188,11 +188,7 @@ Experiment BuildExperiment(const toml::table& table, const std::string& file,
   ConfigSection fitness = root.Section("fitness");
   const std::string function =
       fitness.String("function", task ? task->default_fitness() : "reported");
-  try {
-    settings.fitness = FitnessByName(function);
-  } catch (const Error& e) {
-    throw Error(fitness.Location("function"), e.what());
-  }
+  settings.fitness = FitnessByName(function, fitness.Location("function"));
   // metric:NAME of an in-process environment: one of the metrics it names (a misspelt name
   // would make every fitness -inf and the whole run a random walk)
   const std::string metric_prefix = "metric:";

@@ -178,33 +178,44 @@ class TournamentSelection : public Selection {
 
 }  // namespace
 
-std::vector<std::string> SelectionNames() { return {"generational", "tournament"}; }
+namespace {
+
+// a key above what the population allows names the key
+void CheckAtMost(const ConfigSection& config, const char* key, int value, int max,
+                 int population_size) {
+  if (value > max)
+    throw Error(config.Location(key), "value " + std::to_string(value) + " is out of range [" +
+                                          std::to_string(key == std::string("elites") ? 0 : 1) +
+                                          ", " + std::to_string(max) + "] for a population of " +
+                                          std::to_string(population_size));
+}
+
+}  // namespace
+
+SelectionRegistry::SelectionRegistry() : Registry("selection scheme") {
+  Register("generational", [](ConfigSection& config, int population_size) {
+    GenerationalOptions o;
+    ReadFields(o, config);
+    CheckAtMost(config, "elites", o.elites, population_size - 1, population_size);
+    return std::unique_ptr<Selection>(std::make_unique<GenerationalSelection>(o));
+  });
+  Register("tournament", [](ConfigSection& config, int population_size) {
+    TournamentOptions o;
+    ReadFields(o, config);
+    CheckAtMost(config, "tournament_size", o.tournament_size, population_size, population_size);
+    CheckAtMost(config, "offspring", o.offspring, population_size, population_size);
+    return std::unique_ptr<Selection>(std::make_unique<TournamentSelection>(o));
+  });
+}
+
+SelectionRegistry& SelectionRegistry::Instance() {
+  static SelectionRegistry registry;
+  return registry;
+}
 
 std::unique_ptr<Selection> MakeSelection(const std::string& name, ConfigSection& config,
                                          int population_size) {
-  // a key above what the population allows names the key
-  auto at_most = [&](const char* key, int value, int max) {
-    if (value > max)
-      throw Error(config.Location(key), "value " + std::to_string(value) + " is out of range [" +
-                                            std::to_string(key == std::string("elites") ? 0 : 1) +
-                                            ", " + std::to_string(max) + "] for a population of " +
-                                            std::to_string(population_size));
-  };
-  if (name == "generational") {
-    GenerationalOptions o;
-    ReadFields(o, config);
-    at_most("elites", o.elites, population_size - 1);
-    return std::make_unique<GenerationalSelection>(o);
-  }
-  if (name == "tournament") {
-    TournamentOptions o;
-    ReadFields(o, config);
-    at_most("tournament_size", o.tournament_size, population_size);
-    at_most("offspring", o.offspring, population_size);
-    return std::make_unique<TournamentSelection>(o);
-  }
-  throw Error(config.Location("type"),
-              "unknown selection scheme '" + name + "'; known: generational, tournament");
+  return SelectionRegistry::Instance().Get(name, config.Location("type"))(config, population_size);
 }
 
 }  // namespace evorof

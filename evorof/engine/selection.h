@@ -13,11 +13,13 @@
 //   the island's best can be required to have `best_evaluations` of them.
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "evorof/common/config_section.h"
+#include "evorof/common/registry.h"
 #include "evorof/engine/individual.h"
 
 namespace evorof {
@@ -97,13 +99,25 @@ class Selection {
 /// least `evaluations` times before one evaluated fewer times, else the fitter.
 bool BestBefore(const Individual& a, const Individual& b, int evaluations);
 
-/// The scheme called `name` ("generational", "tournament") with its keys read
-/// from `config` (the [selection] table). Throws evorof::Error otherwise.
+/// Makes a scheme with its keys read from `config` (the [selection] table) for islands of
+/// `population_size` members.
+using SelectionMaker =
+    std::function<std::unique_ptr<Selection>(ConfigSection& config, int population_size)>;
+
+/// The registry of selection schemes, by name; "generational" and "tournament" are
+/// registered on first use.
+class SelectionRegistry : public Registry<SelectionMaker> {
+ public:
+  static SelectionRegistry& Instance();
+
+ private:
+  SelectionRegistry();
+};
+
+/// The scheme called `name` (SelectionRegistry) with its keys read from `config` (the
+/// [selection] table). Throws evorof::Error at `config`'s `type` for an unknown name.
 std::unique_ptr<Selection> MakeSelection(const std::string& name, ConfigSection& config,
                                          int population_size);
-
-/// The names MakeSelection knows.
-std::vector<std::string> SelectionNames();
 
 /// The members of `population` best first (RanksBefore; stable among equals).
 std::vector<const Individual*> Ranked(const std::vector<Individual>& population);

@@ -4,8 +4,6 @@
 #include <cmath>
 #include <limits>
 
-#include "evorof/common/error.h"
-
 namespace evorof {
 double XorNeatFitness(const EpisodeRecord& record) {
   double sum = 0.0;
@@ -23,7 +21,7 @@ double GruauDampingFitness(const EpisodeRecord& record) {
   return f1 + 0.9 * 0.75 / damping;
 }
 
-FitnessRegistry::FitnessRegistry() {
+FitnessRegistry::FitnessRegistry() : Registry("fitness function") {
   Register("xor_neat", XorNeatFitness);
   // 4 minus the sum of squared errors: 4 for a perfect answer
   Register("sum_squared_error", [](const EpisodeRecord& r) {
@@ -33,8 +31,7 @@ FitnessRegistry::FitnessRegistry() {
   });
   Register("balance_steps", [](const EpisodeRecord& r) { return static_cast<double>(r.steps); });
   Register("balance_fraction", [](const EpisodeRecord& r) {
-    return r.max_steps > 0 ? static_cast<double>(r.steps) / static_cast<double>(r.max_steps)
-                           : 0.0;
+    return r.max_steps > 0 ? static_cast<double>(r.steps) / static_cast<double>(r.max_steps) : 0.0;
   });
   Register("gruau_damping", GruauDampingFitness);
   Register("reported", [](const EpisodeRecord& r) { return r.reported; });
@@ -45,31 +42,9 @@ FitnessRegistry& FitnessRegistry::Instance() {
   return registry;
 }
 
-void FitnessRegistry::Register(const std::string& name, FitnessFunction function) {
-  for (auto& [n, f] : entries_) {
-    if (n == name) {
-      f = std::move(function);
-      return;
-    }
-  }
-  entries_.emplace_back(name, std::move(function));
-}
-
-bool FitnessRegistry::Has(const std::string& name) const {
-  return std::any_of(entries_.begin(), entries_.end(),
-                     [&](const auto& entry) { return entry.first == name; });
-}
-
-std::vector<std::string> FitnessRegistry::Names() const {
-  std::vector<std::string> names;
-  for (const auto& entry : entries_) names.push_back(entry.first);
-  std::sort(names.begin(), names.end());
-  return names;
-}
-
-FitnessFunction FitnessRegistry::Get(const std::string& name) const {
-  for (const auto& [n, f] : entries_)
-    if (n == name) return f;
+FitnessFunction FitnessRegistry::Function(const std::string& name,
+                                          const SourceLocation& where) const {
+  if (const FitnessFunction* function = Find(name)) return *function;
   const std::string prefix = "metric:";
   if (name.rfind(prefix, 0) == 0 && name.size() > prefix.size()) {
     const std::string metric = name.substr(prefix.size());
@@ -78,16 +53,11 @@ FitnessFunction FitnessRegistry::Get(const std::string& name) const {
       return std::isnan(v) ? -std::numeric_limits<double>::infinity() : v;
     };
   }
-  std::string list;
-  for (const std::string& n : Names()) list += (list.empty() ? "" : ", ") + n;
-  throw Error(SourceLocation{"", 0, "fitness function '" + name + "'"},
-              "unknown; known: " + list + ", metric:NAME");
+  throw UnknownError(name, where, {"metric:NAME"});
 }
 
-FitnessFunction FitnessByName(const std::string& name) {
-  return FitnessRegistry::Instance().Get(name);
+FitnessFunction FitnessByName(const std::string& name, const SourceLocation& where) {
+  return FitnessRegistry::Instance().Function(name, where);
 }
-
-std::vector<std::string> FitnessNames() { return FitnessRegistry::Instance().Names(); }
 
 }  // namespace evorof

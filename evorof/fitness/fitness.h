@@ -9,9 +9,8 @@
 
 #include <functional>
 #include <string>
-#include <utility>
-#include <vector>
 
+#include "evorof/common/registry.h"
 #include "evorof/wrapper/environment.h"
 
 namespace evorof {
@@ -19,28 +18,19 @@ namespace evorof {
 using FitnessFunction = std::function<double(const EpisodeRecord& record)>;
 
 /// The registry of fitness functions, by name; the built-in ones are registered on first use.
-class FitnessRegistry {
+class FitnessRegistry : public Registry<FitnessFunction> {
  public:
   static FitnessRegistry& Instance();
-  /// Adds (or replaces) the function called `name`.
-  void Register(const std::string& name, FitnessFunction function);
-  bool Has(const std::string& name) const;
-  /// Every registered name, sorted.
-  std::vector<std::string> Names() const;
-  /// The function called `name`, or `metric:NAME` (the record's metric NAME,
-  /// -inf when the record has none); throws evorof::Error for an unknown name.
-  FitnessFunction Get(const std::string& name) const;
+  /// The function called `name`, or `metric:NAME` (the record's metric NAME, -inf when the
+  /// record has none); throws evorof::Error at `where`, listing the names, for an unknown name.
+  FitnessFunction Function(const std::string& name, const SourceLocation& where = {}) const;
 
  private:
   FitnessRegistry();
-  std::vector<std::pair<std::string, FitnessFunction>> entries_;
 };
 
-/// FitnessRegistry::Instance().Get(name).
-FitnessFunction FitnessByName(const std::string& name);
-
-/// Every registered name, sorted.
-std::vector<std::string> FitnessNames();
+/// FitnessRegistry::Instance().Function(name, where).
+FitnessFunction FitnessByName(const std::string& name, const SourceLocation& where = {});
 
 /// NEAT's XOR fitness (4 - sum |error|)^2 over the four cases.
 double XorNeatFitness(const EpisodeRecord& record);

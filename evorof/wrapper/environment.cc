@@ -57,44 +57,19 @@ EpisodeRecords SingleAgentEnvironment::RunEpisode(std::span<Evolvable* const> co
   return {RunEpisode(*controllers[0], seed)};
 }
 
-EnvironmentRegistry::EnvironmentRegistry() { RegisterBuiltinTasks(*this); }
+EnvironmentRegistry::EnvironmentRegistry() : Registry("environment") {
+  RegisterBuiltinTasks(*this);
+}
 
 EnvironmentRegistry& EnvironmentRegistry::Instance() {
   static EnvironmentRegistry registry;
   return registry;
 }
 
-void EnvironmentRegistry::Register(const std::string& type, EnvironmentMaker maker) {
-  for (auto& [name, existing] : entries_) {
-    if (name == type) {
-      existing = std::move(maker);
-      return;
-    }
-  }
-  entries_.emplace_back(type, std::move(maker));
-}
-
-bool EnvironmentRegistry::Has(const std::string& type) const {
-  return std::any_of(entries_.begin(), entries_.end(),
-                     [&](const auto& entry) { return entry.first == type; });
-}
-
-std::vector<std::string> EnvironmentRegistry::Types() const {
-  std::vector<std::string> types;
-  for (const auto& entry : entries_) types.push_back(entry.first);
-  std::sort(types.begin(), types.end());
-  return types;
-}
-
 std::unique_ptr<Environment> EnvironmentRegistry::Make(const std::string& type,
                                                        ConfigSection& config,
                                                        const EnvironmentContext& context) const {
-  for (const auto& [name, maker] : entries_) {
-    if (name == type) return maker(config, context);
-  }
-  std::string list = "external";
-  for (const std::string& t : Types()) list += ", " + t;
-  throw Error(config.Location("type"), "unknown environment '" + type + "'; known: " + list);
+  return Get(type, config.Location("type"), {"external"})(config, context);
 }
 
 }  // namespace evorof

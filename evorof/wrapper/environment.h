@@ -21,6 +21,7 @@
 
 #include "evorof/common/config_section.h"
 #include "evorof/common/error.h"
+#include "evorof/common/registry.h"
 #include "evorof/control/evolvable.h"
 
 namespace evorof {
@@ -144,22 +145,20 @@ struct EnvironmentContext {
 using EnvironmentMaker = std::function<std::unique_ptr<Environment>(
     ConfigSection& config, const EnvironmentContext& context)>;
 
-/// The registry of in-process environments, by name. The built-in tasks are
-/// registered on first use; executables add theirs with Register().
-class EnvironmentRegistry {
+/// The registry of in-process environments, by name ("external" is not one: the
+/// experiment loader handles it). The built-in tasks are registered on first use;
+/// executables add theirs with Register() (experiments/environments.h).
+class EnvironmentRegistry : public Registry<EnvironmentMaker> {
  public:
   static EnvironmentRegistry& Instance();
 
-  void Register(const std::string& type, EnvironmentMaker maker);
-  bool Has(const std::string& type) const;
-  std::vector<std::string> Types() const;
-  /// Throws evorof::Error naming `type` when it is not registered.
+  /// The environment `type` made from `config`; throws evorof::Error at `config`'s `type`
+  /// key, listing the known types, when `type` is not registered.
   std::unique_ptr<Environment> Make(const std::string& type, ConfigSection& config,
                                     const EnvironmentContext& context = {}) const;
 
  private:
   EnvironmentRegistry();
-  std::vector<std::pair<std::string, EnvironmentMaker>> entries_;
 };
 
 }  // namespace evorof

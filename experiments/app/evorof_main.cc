@@ -55,7 +55,7 @@ int Main(int argc, char** argv) {
   // a closed stdout (`| head`) makes a write fail: "cannot write stdout", exit 2, instead of
   // the signal ending the process (exit 141)
   std::signal(SIGPIPE, SIG_IGN);
-  evorof::RegisterExperimentEnvironments(evorof::EnvironmentRegistry::Instance());
+  evorof::RegisterExperimentEnvironments();
 
   CLI::App app{"evorof: evolve controllers (CGE genomes as rate or spiking networks)"};
   app.set_version_flag("--version", std::string("evorof ") + evorof::kVersion);

@@ -16,8 +16,9 @@
 #include "evorof/common/options.h"
 #include "evorof/engine/experiment.h"
 #include "experiments/collision_avoidance/collision_avoidance_environment.h"
-#include "robot3d/world/arena.h"
+#include "experiments/environments.h"
 #include "robot3d/sim/state.h"
+#include "robot3d/world/arena.h"
 #include "tests/common/docs_block.h"
 #include "tests/common/error_of.h"
 #include "tests/common/function_controller.h"
@@ -31,16 +32,8 @@ using test_support::ErrorOf;
 using testing::FunctionController;
 using testing::Wheels;
 
-void Register() {
-  static const bool registered = [] {
-    RegisterCollisionAvoidanceEnvironment(EnvironmentRegistry::Instance());
-    return true;
-  }();
-  (void)registered;
-}
-
 Experiment Build(const std::string& environment_keys) {
-  Register();
+  RegisterExperimentEnvironments();
   return testing::BuildTask("collision_avoidance", environment_keys, "ca.toml");
 }
 

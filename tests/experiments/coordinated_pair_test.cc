@@ -15,6 +15,7 @@
 #include "evorof/common/options.h"
 #include "evorof/engine/experiment.h"
 #include "experiments/coordinated_pair/coordinated_pair_environment.h"
+#include "experiments/environments.h"
 #include "robot3d/sim/state.h"
 #include "tests/common/docs_block.h"
 #include "tests/common/error_of.h"
@@ -28,16 +29,8 @@ using test_support::ErrorOf;
 using testing::FunctionController;
 using testing::Wheels;
 
-void Register() {
-  static const bool registered = [] {
-    RegisterCoordinatedPairEnvironment(EnvironmentRegistry::Instance());
-    return true;
-  }();
-  (void)registered;
-}
-
 Experiment Build(const std::string& environment_keys) {
-  Register();
+  RegisterExperimentEnvironments();
   return testing::BuildTask("coordinated_pair", environment_keys, "pair.toml");
 }
 

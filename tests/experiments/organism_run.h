@@ -10,17 +10,10 @@
 #include "evorof/engine/engine.h"
 #include "evorof/engine/experiment.h"
 #include "evorof/engine/run_directory.h"
+#include "experiments/environments.h"
 #include "experiments/locomotion/organism_environment.h"
 
 namespace evorof::locomotion::testing {
-
-inline void RegisterOrganism() {
-  static const bool registered = [] {
-    RegisterOrganismEnvironment(EnvironmentRegistry::Instance());
-    return true;
-  }();
-  (void)registered;
-}
 
 /// The organism environment of an experiment.
 inline OrganismEnvironment& Organism(Experiment& e) {
@@ -29,7 +22,7 @@ inline OrganismEnvironment& Organism(Experiment& e) {
 
 /// Loads an experiment file with `options`.
 inline Experiment Load(const std::string& path, const ExperimentOptions& options = {}) {
-  RegisterOrganism();
+  RegisterExperimentEnvironments();
   return LoadExperiment(path, options, FactoryControllers(), FactoryLoader());
 }
 

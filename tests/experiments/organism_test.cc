@@ -38,7 +38,7 @@ constexpr const char* kCaterpillar = "morphologies/caterpillar.urdf";
 
 // a small experiment: a few short windows of small populations
 Experiment Small(const std::string& morphology, std::vector<std::string> overrides = {}) {
-  testing::RegisterOrganism();
+  RegisterExperimentEnvironments();
   toml::table table = toml::parse(
       "[environment]\ntype = 'organism'\nticks = 100\n"
       "[evolution]\npopulation = 4\n[stop]\nmax_generations = 3\n"

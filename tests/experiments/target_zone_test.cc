@@ -16,6 +16,7 @@
 #include "evorof/common/options.h"
 #include "evorof/engine/engine.h"
 #include "evorof/engine/experiment.h"
+#include "experiments/environments.h"
 #include "experiments/target_zone/target_zone_environment.h"
 #include "tests/common/docs_block.h"
 #include "tests/common/error_of.h"
@@ -27,17 +28,9 @@ using test_support::ErrorOf;
 
 constexpr double kScoutWheelRadius = 0.035;  // models/scout.urdf
 
-void Register() {
-  static const bool registered = [] {
-    RegisterTargetZoneEnvironment(EnvironmentRegistry::Instance());
-    return true;
-  }();
-  (void)registered;
-}
-
 // An experiment from the [environment] keys given (after type = "target_zone").
 Experiment Build(const std::string& environment_keys, const std::string& rest = "") {
-  Register();
+  RegisterExperimentEnvironments();
   const toml::table table = toml::parse("[environment]\ntype = 'target_zone'\n" + environment_keys +
                                         "\n[stop]\nmax_evaluations = 10\n" + rest);
   return BuildExperiment(table, "tz.toml", FactoryControllers(), FactoryLoader());
@@ -189,7 +182,7 @@ TEST(TargetZone, RecordOfAnEpisode) {
 }
 
 TEST(TargetZone, ShippedExperimentSolvesIt) {
-  Register();
+  RegisterExperimentEnvironments();
   for (std::uint64_t seed : {1, 2, 3}) {
     ExperimentOptions options;
     options.seed = seed;

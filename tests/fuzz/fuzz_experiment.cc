@@ -21,7 +21,7 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   static const evorof::ControllerMakeFunction make = [] {
-    evorof::RegisterExperimentEnvironments(evorof::EnvironmentRegistry::Instance());
+    evorof::RegisterExperimentEnvironments();
     return evorof::FactoryControllers();
   }();
   try {

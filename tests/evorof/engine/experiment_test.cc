@@ -93,7 +93,8 @@ TEST(ExperimentTest, OutOfRangeAndUnknownNamesAreErrors) {
   EXPECT_EQ(ErrorOf("[stop]\nmax_evaluations = 5\n"),
             "e.toml: environment.type: required key is missing");
   EXPECT_NE(ErrorOf(std::string(kMinimal) + "[selection]\ntype = \"roulette\"\n")
-                .find("'roulette' is not one of: generational, tournament"),
+                .find("selection.type: unknown selection scheme 'roulette'; known: generational, "
+                      "tournament"),
             std::string::npos);
   EXPECT_NE(ErrorOf("[environment]\ntype = \"xor\"\nworkers = 2\n").find("environment.workers"),
             std::string::npos);

@@ -24,7 +24,7 @@ TEST(FitnessTest, NamesAndFormulas) {
   r.reported = -3.5;
   EXPECT_DOUBLE_EQ(FitnessByName("reported")(r), -3.5);
   EXPECT_THROW(FitnessByName("fastest"), Error);
-  EXPECT_GE(FitnessNames().size(), 6u);
+  EXPECT_GE(FitnessRegistry::Instance().Names().size(), 6u);
 }
 
 TEST(FitnessTest, UnknownNameListsTheKnownOnes) {
