@@ -49,15 +49,6 @@ class Rng {
   /// True with probability p.
   bool Bernoulli(double p);
 
-  /// Fisher-Yates shuffle of `values`, identical on every platform.
-  template <typename T>
-  void Shuffle(std::vector<T>& values) {
-    for (std::size_t i = values.size(); i > 1; --i) {
-      std::size_t j = static_cast<std::size_t>(Below(i));
-      std::swap(values[i - 1], values[j]);
-    }
-  }
-
  private:
   std::uint64_t s_[4];
   double spare_normal_ = 0.0;

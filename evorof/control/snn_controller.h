@@ -104,7 +104,6 @@ class SnnController : public CgeController {
 
   const SpikingNetwork& network() const { return network_; }
   const SpikingOptions& spiking_options() const { return snn_.network; }
-  const SnnOptions& snn_options() const { return snn_; }
 
   /// The ranges and Gaussian sigmas of neuron-parameter mutation for `model`,
   /// sigmas times `sigma_scale`.

@@ -50,8 +50,9 @@ std::vector<std::string> Lines(const std::string& text) {
   return lines;
 }
 
-void ParseHeader(const std::vector<std::string>& lines, const std::string& source, int& version,
-                 std::string& type) {
+// the controller type of a checked header line
+std::string ParseHeader(const std::vector<std::string>& lines, const std::string& source) {
+  int version = 0;
   const std::vector<std::string> words =
       lines.empty() ? std::vector<std::string>{} : SplitWords(lines[0]);
   if (words.size() != 3 || words[0] != kMagic || !ParseInt(words[1], version))
@@ -62,7 +63,7 @@ void ParseHeader(const std::vector<std::string>& lines, const std::string& sourc
     throw Error(SourceLocation{source, 1, "header"},
                 "genome format version " + words[1] + " is not supported (this is version " +
                     std::to_string(kGenomeFormatVersion) + ")");
-  type = words[2];
+  return words[2];
 }
 
 }  // namespace
@@ -83,43 +84,17 @@ void GenomeText::Fail(const GenomeSetting& setting, const std::string& message) 
   throw Error(SourceLocation{source, setting.line, setting.key}, message);
 }
 
-void GenomeText::RejectUnknown(const std::vector<std::string>& known) const {
-  for (const GenomeSetting& s : settings) {
-    if (std::find(known.begin(), known.end(), s.key) == known.end())
-      Fail(s, "unknown setting for a '" + type + "' genome");
-  }
-}
-
-double GenomeText::Number(const std::string& key, double default_value) const {
-  const GenomeSetting* s = Find(key);
-  if (!s) return default_value;
-  double value = 0;
-  if (s->values.size() != 1 || !ParseDouble(s->values[0], value))
-    Fail(*s, "expected one finite number");
-  return value;
-}
-
-std::string GenomeText::Word(const std::string& key, const std::string& default_value) const {
-  const GenomeSetting* s = Find(key);
-  if (!s) return default_value;
-  if (s->values.size() != 1) Fail(*s, "expected one word");
-  return s->values[0];
-}
-
 std::string ReadGenomeType(const std::string& text, const std::string& source) {
   std::vector<std::string> first = Lines(text.substr(0, text.find('\n')));
   if (first.empty()) first.emplace_back();
-  int version = 0;
-  std::string type;
-  ParseHeader({first[0]}, source, version, type);
-  return type;
+  return ParseHeader({first[0]}, source);
 }
 
 GenomeText ParseGenomeText(const std::string& text, const std::string& source) {
   GenomeText result;
   result.source = source;
   const std::vector<std::string> lines = Lines(text);
-  ParseHeader(lines, source, result.version, result.type);
+  result.type = ParseHeader(lines, source);
   Genome& genome = result.genome;
   bool has_inputs = false, has_outputs = false, has_next_id = false;
   for (std::size_t n = 1; n < lines.size(); ++n) {

@@ -27,7 +27,6 @@ struct GenomeSetting {
 
 /// A parsed genome file.
 struct GenomeText {
-  int version = 0;
   std::string type;  ///< the controller type of the header ("ann", "snn", ...)
   Genome genome;
   std::vector<GenomeSetting> settings;
@@ -38,12 +37,6 @@ struct GenomeText {
   const GenomeSetting* Find(const std::string& key) const;
   /// Throws evorof::Error naming the source, the setting's line and key.
   [[noreturn]] void Fail(const GenomeSetting& setting, const std::string& message) const;
-  /// Throws evorof::Error when a setting is not one of `known`.
-  void RejectUnknown(const std::vector<std::string>& known) const;
-  /// The single number of setting `key`, or `default_value` when absent.
-  double Number(const std::string& key, double default_value) const;
-  /// The single word of setting `key`, or `default_value` when absent.
-  std::string Word(const std::string& key, const std::string& default_value) const;
 };
 
 /// Reads only the header line: the controller type. Throws evorof::Error

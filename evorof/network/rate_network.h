@@ -31,9 +31,6 @@ class RateNetwork {
   /// One step: `inputs` (genome.inputs values) to `outputs` (genome.outputs values).
   void Step(std::span<const double> inputs, std::span<double> outputs);
 
-  /// Output of the neuron in `slot` (neurons numbered by their order in the
-  /// genome) after the last step.
-  double neuron_output(std::size_t slot) const { return current_[slot]; }
   std::size_t neurons() const { return current_.size(); }
   int inputs() const { return inputs_; }
   int outputs() const { return static_cast<int>(output_slots_.size()); }

@@ -107,17 +107,5 @@ TEST(RngTest, DeriveSeedSeparatesStreams) {
   EXPECT_EQ(seeds.size(), 2500u);
 }
 
-TEST(RngTest, ShuffleIsAPermutationAndReproducible) {
-  std::vector<int> a(20), b;
-  for (int i = 0; i < 20; ++i) a[i] = i;
-  b = a;
-  Rng r1(8), r2(8);
-  r1.Shuffle(a);
-  r2.Shuffle(b);
-  EXPECT_EQ(a, b);
-  std::set<int> values(a.begin(), a.end());
-  EXPECT_EQ(values.size(), 20u);
-}
-
 }  // namespace
 }  // namespace evorof

@@ -37,7 +37,6 @@ neuron 1 0 3
 
 TEST(TextFormatTest, ParsesGenesSettingsAndLines) {
   const GenomeText t = ParseGenomeText(kExample, "g.txt");
-  EXPECT_EQ(t.version, 1);
   EXPECT_EQ(t.type, "ann");
   EXPECT_EQ(t.genome.inputs, 2);
   EXPECT_EQ(t.genome.outputs, 2);
@@ -53,11 +52,13 @@ TEST(TextFormatTest, ParsesGenesSettingsAndLines) {
   EXPECT_EQ(t.gene_lines.front(), 7);
   EXPECT_EQ(t.gene_lines.back(), 15);
   ASSERT_EQ(t.settings.size(), 1u);
-  EXPECT_EQ(t.Word("activation", "sigmoid"), "tanh");
-  EXPECT_EQ(t.Number("steepness", 2.5), 2.5);
+  ASSERT_NE(t.Find("activation"), nullptr);
+  EXPECT_EQ(t.Find("activation")->values, std::vector<std::string>{"tanh"});
+  EXPECT_EQ(t.Find("activation")->line, 6);
+  EXPECT_EQ(t.Find("steepness"), nullptr);
   EXPECT_EQ(ReadGenomeType(kExample, "g.txt"), "ann");
-  EXPECT_EQ(ErrorOf([&] { t.RejectUnknown({"steepness"}); }),
-            "g.txt:6: activation: unknown setting for a 'ann' genome");
+  EXPECT_EQ(ErrorOf([&] { t.Fail(*t.Find("activation"), "unknown setting"); }),
+            "g.txt:6: activation: unknown setting");
 }
 
 // an editor's byte-order mark and CRLF line ends read as the plain text does
@@ -84,7 +85,8 @@ TEST(TextFormatTest, WriteReadIsExactAndIndented) {
   const GenomeText back = ParseGenomeText(text, "w.txt");
   EXPECT_EQ(back.genome, g);  // weights bit-identical
   EXPECT_EQ(back.type, "snn");
-  EXPECT_EQ(back.Word("model", ""), "izhikevich");
+  ASSERT_NE(back.Find("model"), nullptr);
+  EXPECT_EQ(back.Find("model")->values, std::vector<std::string>{"izhikevich"});
   EXPECT_EQ(WriteGenomeText("snn", {{"model", "izhikevich"}}, back.genome), text);
   EXPECT_NE(text.find("\n  neuron 2 "), std::string::npos) << text;
   EXPECT_NE(text.find("\n    input 0 "), std::string::npos) << text;
