@@ -23,6 +23,7 @@
 #include "experiments/locomotion/organism_world.h"
 #include "tests/common/csv_rows.h"
 #include "tests/common/docs_block.h"
+#include "tests/common/error_of.h"
 #include "tests/common/scratch_dir.h"
 #include "tests/experiments/organism_run.h"
 
@@ -305,6 +306,38 @@ TEST(OrganismExperimentFile, BadKeysAreErrors) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("environment.inputs.ir"), std::string::npos) << e.what();
   }
+}
+
+// a morphology given with --set that does not load is the --set key's error, not the file's
+TEST(OrganismExperimentFile, AMorphologyGivenWithSetIsBlamedOnSet) {
+  using test_support::ErrorOf;
+  EXPECT_EQ(ErrorOf<Error>([] { Small(kChain2, {"environment.morphology=no/such.urdf"}); }),
+            "--set: environment.morphology: no/such.urdf: no such file");
+  // given in the file, the file is named
+  EXPECT_EQ(ErrorOf<Error>([] { Small("no/such.urdf"); }).rfind("small.toml: no/such.urdf: ", 0),
+            0u);
+  // another key's value that makes the morphology fail: the file's error as before
+  EXPECT_EQ(ErrorOf<Error>([] { Small("no/such.urdf", {"environment.ticks=200"}); })
+                .rfind("small.toml: ", 0),
+            0u);
+}
+
+// a file with only [environment] and [stop]: the environment chooses its controller (cpg)
+TEST(OrganismExperimentFile, WithoutAControllerTypeTheEnvironmentChoosesCpg) {
+  RegisterExperimentEnvironments();
+  toml::table resolved_source = toml::parse(
+      "[environment]\ntype = 'organism'\nmorphology = 'tests/experiments/data/chain2.urdf'\n"
+      "[stop]\nmax_evaluations = 4\n");
+  Experiment e =
+      BuildExperiment(resolved_source, "minimal.toml", FactoryControllers(), FactoryLoader());
+  ASSERT_NE(e.prototype, nullptr);
+  EXPECT_EQ(e.prototype->type(), "cpg");
+  EXPECT_EQ(e.resolved["controller"]["type"].value<std::string>(), "cpg");  // config.toml says so
+  // a type given is kept, and refused as before
+  resolved_source.insert_or_assign("controller", toml::table{{"type", "ann"}});
+  EXPECT_THROW(
+      BuildExperiment(resolved_source, "minimal.toml", FactoryControllers(), FactoryLoader()),
+      Error);
 }
 
 TEST(OrganismExperimentFile, ShippedFilesLoad) {
