@@ -7,7 +7,8 @@ add_library(evorof_common STATIC common/rng.cc common/error.cc common/utf8.cc co
 add_library(evorof::common ALIAS evorof_common)
 target_link_libraries(evorof_common PUBLIC project_includes PRIVATE $<BUILD_INTERFACE:project_warnings>)
 
-add_library(evorof STATIC common/log.cc common/config_section.cc common/options.cc)
+add_library(evorof STATIC common/log.cc common/config_section.cc common/options.cc
+                          common/progress.cc)
 add_library(evorof::evorof ALIAS evorof)
 target_link_libraries(evorof PUBLIC evorof_common spdlog::spdlog tomlplusplus::tomlplusplus
                                      nlohmann_json::nlohmann_json

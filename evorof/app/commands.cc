@@ -20,6 +20,7 @@
 #include "evorof/common/files.h"
 #include "evorof/common/interrupt.h"
 #include "evorof/common/log.h"
+#include "evorof/common/progress.h"
 #include "evorof/control/evolvable.h"
 #include "evorof/engine/distributed.h"
 #include "evorof/engine/distributed_wrapper.h"
@@ -212,14 +213,33 @@ int RunCommand(const RunOptions& options) {
     }
     if (resume) engine.Resume(std::move(checkpoint), FactoryLoader());
     auto last_line = std::chrono::steady_clock::now() - std::chrono::hours(1);
-    auto print = [](const GenerationStats& stats) {
+    // the ETA: the time to the nearer of max_evaluations and max_generations at the pace since
+    // the first generation this process reported (a resumed run's too)
+    std::optional<GenerationStats> first_stats;
+    auto first_time = std::chrono::steady_clock::now();
+    const EngineSettings& limits = experiment.settings;
+    auto print = [&](const GenerationStats& stats) {
       double mean = 0.0;
       for (double m : stats.island_mean) mean += m;
       if (!stats.island_mean.empty()) mean /= static_cast<double>(stats.island_mean.size());
-      std::fprintf(stderr, "generation %lld  evaluations %lld  best %.6g  mean %.6g  %.0f eval/s\n",
-                   static_cast<long long>(stats.generation),
-                   static_cast<long long>(stats.evaluations), stats.best, mean,
-                   stats.evaluations_per_second);
+      double share = 0.0;  // of what is left from the first line to the nearer limit
+      if (first_stats) {
+        auto part = [](std::int64_t now, std::int64_t first, std::int64_t limit) {
+          return limit > first
+                     ? static_cast<double>(now - first) / static_cast<double>(limit - first)
+                     : 0.0;
+        };
+        share = std::min(
+            1.0, std::max(part(stats.evaluations, first_stats->evaluations, limits.max_evaluations),
+                          part(stats.generation, first_stats->generation, limits.max_generations)));
+      }
+      const std::string eta =
+          Eta(std::chrono::duration<double>(std::chrono::steady_clock::now() - first_time).count(),
+              share, 1.0 - share);
+      std::fprintf(
+          stderr, "generation %lld  evaluations %lld  best %.6g  mean %.6g  %.0f eval/s%s%s\n",
+          static_cast<long long>(stats.generation), static_cast<long long>(stats.evaluations),
+          stats.best, mean, stats.evaluations_per_second, eta.empty() ? "" : "  ", eta.c_str());
     };
     GenerationStats last_stats;
     bool last_printed = true;
@@ -228,6 +248,10 @@ int RunCommand(const RunOptions& options) {
       // at most two lines a second, and the last generation's line at the end
       engine.set_progress([&](const GenerationStats& stats) {
         const auto now = std::chrono::steady_clock::now();
+        if (!first_stats) {
+          first_stats = stats;
+          first_time = now;
+        }
         last_stats = stats;
         last_printed = now - last_line >= std::chrono::milliseconds(500);
         if (last_printed) {

@@ -28,6 +28,7 @@
 #include "evorof/common/interrupt.h"
 #include "evorof/common/log.h"
 #include "evorof/common/options.h"
+#include "evorof/common/progress.h"
 #include "evorof/engine/distributed.h"
 #include "evorof/engine/experiment.h"
 #include "evorof/engine/run_directory.h"
@@ -98,18 +99,6 @@ std::string Short(double v) {
     std::snprintf(text, sizeof text, "%.0f", v);  // counts: whole
   else
     std::snprintf(text, sizeof text, "%.3g", v);
-  return text;
-}
-
-std::string Duration(double seconds) {
-  const long long s = std::llround(std::max(0.0, seconds));
-  char text[40];
-  if (s >= 3600)
-    std::snprintf(text, sizeof text, "%lldh%02lldm", s / 3600, s / 60 % 60);
-  else if (s >= 60)
-    std::snprintf(text, sizeof text, "%lldm%02llds", s / 60, s % 60);
-  else
-    std::snprintf(text, sizeof text, "%llds", s);
   return text;
 }
 
@@ -586,12 +575,12 @@ int SweepCommand(const SweepOptions& options) {
   auto progress = [&] {
     if (options.quiet || rank != 0) return;
     const std::size_t finished = skipped + done + failed;
-    std::string eta;
-    if (done > 0 && finished < total)
-      eta = ", ETA " +
-            Duration(elapsed() / static_cast<double>(done) * static_cast<double>(total - finished));
-    std::fprintf(stderr, "sweep: %zu/%zu runs done (%zu skipped, %zu failed, %zu running)%s\n",
-                 finished, total, skipped, failed, running.size(), eta.c_str());
+    const std::string eta =
+        Eta(elapsed(), static_cast<double>(done),
+            finished < total ? static_cast<double>(total - finished) : 0.0);
+    std::fprintf(stderr, "sweep: %zu/%zu runs done (%zu skipped, %zu failed, %zu running)%s%s\n",
+                 finished, total, skipped, failed, running.size(), eta.empty() ? "" : ", ",
+                 eta.c_str());
   };
   bool report_progress = true;
   bool forwarded = false;  // the interrupt was passed on to the runs
@@ -639,11 +628,11 @@ int SweepCommand(const SweepOptions& options) {
     std::string message = ReadText(stderr_path);
     while (!message.empty() && message.back() == '\n') message.pop_back();
     if (message.rfind('\n') != std::string::npos) message = message.substr(message.rfind('\n') + 1);
+    if (fs::file_size(stderr_path, ec) == 0) fs::remove(stderr_path, ec);  // kept when not empty
     if (code == 0) {
       ++done;
     } else if (Interrupted() && code == 128 + InterruptSignal()) {
       ++interrupted;  // stopped at a generation's end, resumable
-      if (fs::file_size(stderr_path, ec) == 0) fs::remove(stderr_path, ec);
     } else {
       ++failed;
       if (message.rfind("evorof: ", 0) == 0) message = message.substr(8);

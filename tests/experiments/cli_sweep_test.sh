@@ -24,6 +24,10 @@ TOML
 rc=$?
 check "[ $rc -eq 0 ]" "xor sweep exited $rc: $(tail -3 "$tmp/a.err")"
 check "grep -q 'runs done' '$tmp/a.err'" "no progress line"
+check "grep -q 'runs done (.*), ETA [0-9]' '$tmp/a.err'" "no ETA on a progress line: $(cat "$tmp/a.err")"
+# a run's .stderr is kept only when the run wrote to it
+check "[ -z \"\$(find '$tmp/a/runs' -name '*.stderr' -empty)\" ]" \
+  "empty .stderr files beside the runs: $(find "$tmp/a/runs" -name '*.stderr' -empty | head -3)"
 for f in results.csv stats.csv stats_treatments.csv report.md sweep.json; do
   check "[ -s '$tmp/a/$f' ]" "the sweep directory lacks $f"
 done
