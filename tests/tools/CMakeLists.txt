@@ -34,3 +34,7 @@ set_tests_properties(evorof_alone PROPERTIES LABELS unit)
 # tools/*: bad input is one line on stderr and exit code 2, never a traceback
 add_test(NAME tools_bad_input COMMAND ${PROJECT_SOURCE_DIR}/tests/tools/tools_bad_input_test.sh)
 set_tests_properties(tools_bad_input PROPERTIES LABELS integration)
+
+# tools/plot_fitness draws generations.csv's population mean and labels every line
+add_test(NAME plot_fitness COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/tools/plot_fitness_test.py)
+set_tests_properties(plot_fitness PROPERTIES LABELS unit)
