@@ -36,6 +36,11 @@ check "[ \"\$(sha256sum < '$tmp/a/fitness.csv')\" = \"\$(sha256sum < '$tmp/b/fit
   "same seed gave a different fitness.csv"
 check "grep -q '^generation [0-9]* *evaluations [0-9]* *best .* mean .* eval/s' '$tmp/b.err'" \
   "no progress line on stderr: $(head -2 "$tmp/b.err")"
+# a run of some seconds: its progress lines after the first show the time left
+"$evorof" run experiments/xor.toml --seed 7 --out "$tmp/eta" --set stop.fitness_threshold=inf \
+  --set stop.max_evaluations=100000 >/dev/null 2>"$tmp/eta.err"
+check "grep -q ' eval/s  ETA [0-9]' '$tmp/eta.err'" "no ETA on a progress line: $(head -3 "$tmp/eta.err")"
+check "! head -1 '$tmp/eta.err' | grep -q ETA" "an ETA on the first progress line: $(head -1 "$tmp/eta.err")"
 "$evorof" run experiments/xor.toml --seed 8 --out "$tmp/c" --quiet >/dev/null 2>&1
 check "[ \"\$(sha256sum < '$tmp/a/fitness.csv')\" != \"\$(sha256sum < '$tmp/c/fitness.csv')\" ]" \
   "another seed gave the same fitness.csv"
