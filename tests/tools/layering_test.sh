@@ -7,7 +7,12 @@
 #             engines) only model/, world/, common/ and comm/ -- never sim/, sensors/,
 #             actuation/ or render/; comm/ (the message bus) only common/; actuation/ and
 #             sensors/ (parts of a world) sit below sim/ and beside each other: neither
-#             includes sim/, render/, app/ or the other.
+#             includes sim/, render/, app/ or the other;
+#   evorof/   inside it the layers run common/ < genome/ < network/ < control/ < wrapper/ and
+#             tasks/ (the environment contract and the built-in tasks, one layer) < fitness/ <
+#             engine/ < app/, and statistics/ stands on common/ alone: no folder includes one
+#             above it (common/options.cc, compiled into the evorof library, reads genome
+#             settings and is the one exception).
 # Every offending include is printed as FILE:LINE: INCLUDE-LINE (why); any one fails the test.
 #
 #   layering_test.sh ROOT [SKIP-PREFIX...]   check the tree at ROOT, skipping files whose path
@@ -55,6 +60,21 @@ check() {  # check ROOT [SKIP-PREFIX...]: prints offences, returns 1 when there 
        "the actuators are a part of the world below sim/, beside the sensors"
   rule robot3d/sensors 'robot3d/(sim|actuation|render|app)/' \
        "the sensors are a part of the world below sim/, beside the actuators"
+  local ev=evorof
+  rule $ev/common "$ev/(genome|network|control|wrapper|tasks|fitness|engine|app|statistics)/" \
+       "evorof/common is below every other evorof folder" $ev/common/options.cc
+  rule $ev/genome "$ev/(network|control|wrapper|tasks|fitness|engine|app|statistics)/" \
+       "evorof/genome stands on common/ alone"
+  rule $ev/network "$ev/(control|wrapper|tasks|fitness|engine|app|statistics)/" \
+       "evorof/network (the networks of a genome) is below the controllers"
+  rule $ev/control "$ev/(wrapper|tasks|fitness|engine|app|statistics)/" \
+       "evorof/control (controllers) is below the environments"
+  rule $ev/wrapper "$ev/(fitness|engine|app)/" "evorof/wrapper (environments) is below fitness/"
+  rule $ev/tasks "$ev/(fitness|engine|app)/" "evorof/tasks (built-in tasks) is below fitness/"
+  rule $ev/fitness "$ev/(engine|app)/" "evorof/fitness is below the evolution engine"
+  rule $ev/engine "$ev/app/" "evorof/engine is below the command line (app/)"
+  rule $ev/statistics "$ev/(genome|network|control|wrapper|tasks|fitness|engine|app)/" \
+       "evorof/statistics stands on common/ alone"
   return $found
 }
 
@@ -105,6 +125,11 @@ self_check() {
   expect_caught p robot3d/sensors/sensors.h '#include "robot3d/actuation/actuators.h"'
   expect_caught q robot3d/actuation/actuators.cc '#include "robot3d/sensors/sensors.h"'
   expect_caught r robot3d/comm/message_bus.h '#include "robot3d/world/sim_options.h"'
+  expect_caught s evorof/genome/genome.h '#include "evorof/network/rate_network.h"'
+  expect_caught t evorof/control/evolvable.h '#include "evorof/wrapper/environment.h"'
+  expect_caught u evorof/engine/engine.cc '#include "evorof/app/commands.h"'
+  expect_caught v evorof/common/rng.h '#include "evorof/genome/genome.h"'
+  expect_caught w evorof/tasks/xor_task.cc '#include "evorof/engine/engine.h"'
   # a skip prefix skips only the files under it
   expect_caught j evorof/genome/genome.cc '#include "experiments/task.h"' evorof/app/
   local t; t=$(tree k)
