@@ -98,13 +98,16 @@ void OrganismWorld::Reset() {
   for (int m = 0; m < modules(); ++m) failed[static_cast<std::size_t>(m)] = !alive(m);
   state_->Reset();
   for (int m = 0; m < modules(); ++m)
-    if (failed[static_cast<std::size_t>(m)]) state_->bus(robot3d::RobotId{0}).SetAlive(m, false);
+    if (failed[static_cast<std::size_t>(m)])
+      state_->bus(robot3d::RobotId{0}).SetAlive(robot3d::ModuleId{m}, false);
   for (auto& module_slots : slots_)
     for (Slot& s : module_slots) s = Slot{};
   std::fill(own_phase_.begin(), own_phase_.end(), 0.0);
 }
 
-void OrganismWorld::FailModule(int m) { state_->bus(robot3d::RobotId{0}).SetAlive(m, false); }
+void OrganismWorld::FailModule(int m) {
+  state_->bus(robot3d::RobotId{0}).SetAlive(robot3d::ModuleId{m}, false);
+}
 
 Eigen::Vector3d OrganismWorld::Position(int m) const {
   return fitness_.global
@@ -121,7 +124,8 @@ void OrganismWorld::ReadMessages() {
   for (int m = 0; m < modules(); ++m) {
     auto& module_slots = slots_[static_cast<std::size_t>(m)];
     for (Slot& s : module_slots) ++s.silent;
-    for (const robot3d::Message& msg : state_->bus(robot3d::RobotId{0}).Inbox(m)) {
+    for (const robot3d::Message& msg :
+         state_->bus(robot3d::RobotId{0}).Inbox(robot3d::ModuleId{m})) {
       const int s = slot_of_[static_cast<std::size_t>(m)][static_cast<std::size_t>(msg.from)];
       if (s < 0) continue;
       Slot& slot = module_slots[static_cast<std::size_t>(s)];
@@ -213,7 +217,7 @@ void OrganismWorld::Tick(const std::vector<Brain*>& brains) {
   const Clock::time_point t2 = Clock::now();
   for (int m = 0; m < modules(); ++m) {
     const std::optional<robot3d::MessagePayload>& said = outbox_[static_cast<std::size_t>(m)];
-    if (said) state_->bus(robot3d::RobotId{0}).Broadcast(m, *said);
+    if (said) state_->bus(robot3d::RobotId{0}).Broadcast(robot3d::ModuleId{m}, *said);
   }
   const Clock::time_point t3 = Clock::now();
   robot3d::StepTick(*state_, timing(), observer_);

@@ -139,7 +139,7 @@ class OrganismWorld {
   void Reset();
   /// Fails module m from now on (no messages, limp hinge, controller not stepped).
   void FailModule(int m);
-  bool alive(int m) const { return state_->bus(robot3d::RobotId{0}).alive(m); }
+  bool alive(int m) const { return state_->bus(robot3d::RobotId{0}).alive(robot3d::ModuleId{m}); }
 
   /// Runs `settle_ticks` uncounted and then `ticks` counted control ticks with
   /// brains[m] on module m (null for a failed module), each stepped with the

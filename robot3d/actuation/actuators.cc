@@ -76,7 +76,8 @@ void Actuators::Motors(const PhysicsEngine& engine,
       const JointCommand& js = commands_[r][j];
       double velocity = 0.0;
       double force;
-      if (js.mode != JointMode::kPassive && (mj.module < 0 || liveness.alive(mj.module))) {
+      if (js.mode != JointMode::kPassive &&
+          (mj.module < 0 || liveness.alive(ModuleId(mj.module)))) {
         if (js.mode == JointMode::kPosition) {
           // a servo never aims past its joint's range: fighting the stop only costs solver
           // accuracy

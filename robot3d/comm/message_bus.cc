@@ -19,24 +19,25 @@ MessageBus::MessageBus(std::vector<std::vector<int>> neighbours, const MessageBu
   }
 }
 
-void MessageBus::Send(int from, int to, const MessagePayload& data) {
-  const std::vector<int>& n = neighbours_.at(static_cast<std::size_t>(from));
-  if (!std::binary_search(n.begin(), n.end(), to)) {
+void MessageBus::Send(ModuleId from, ModuleId to, const MessagePayload& data) {
+  const std::vector<int>& n = neighbours_[Checked(from)];
+  Checked(to);
+  if (!std::binary_search(n.begin(), n.end(), to.value())) {
     throw std::invalid_argument("module " + std::to_string(from) + " is not docked to module " +
                                 std::to_string(to));
   }
-  if (!alive_[from]) return;
+  if (!alive_[Checked(from)]) return;
   ++sent_;
   // the draw happens for every message so that drops do not shift other streams
   if (options_.drop_probability > 0 && rng_.Bernoulli(options_.drop_probability)) {
     ++dropped_;
     return;
   }
-  in_flight_.push_back(Message{from, to, tick_, data});
+  in_flight_.push_back(Message{from.value(), to.value(), tick_, data});
 }
 
-void MessageBus::Broadcast(int from, const MessagePayload& data) {
-  for (int to : neighbours_.at(static_cast<std::size_t>(from))) Send(from, to, data);
+void MessageBus::Broadcast(ModuleId from, const MessagePayload& data) {
+  for (int to : neighbours_[Checked(from)]) Send(from, ModuleId(to), data);
 }
 
 void MessageBus::AdvanceTick() {
@@ -63,17 +64,17 @@ void MessageBus::AdvanceTick() {
   for (const Message& m : due_) delivered_now_[inbox_fill_[static_cast<std::size_t>(m.to)]++] = m;
 }
 
-std::span<const Message> MessageBus::Inbox(int module) const {
-  const std::size_t begin = inbox_begin_.at(static_cast<std::size_t>(module));
-  const std::size_t end = inbox_begin_.at(static_cast<std::size_t>(module) + 1);
+std::span<const Message> MessageBus::Inbox(ModuleId module) const {
+  const std::size_t begin = inbox_begin_[Checked(module)];
+  const std::size_t end = inbox_begin_[Checked(module) + 1];
   return std::span<const Message>(delivered_now_.data() + begin, end - begin);
 }
 
-void MessageBus::SetAlive(int module, bool alive) {
-  alive_.at(static_cast<std::size_t>(module)) = alive ? 1 : 0;
+void MessageBus::SetAlive(ModuleId module, bool alive) {
+  alive_[Checked(module)] = alive ? 1 : 0;
   if (!alive) {
     // what a dead module had sent but not yet delivered is lost with it
-    std::erase_if(in_flight_, [module](const Message& m) { return m.from == module; });
+    std::erase_if(in_flight_, [module](const Message& m) { return m.from == module.value(); });
   }
 }
 

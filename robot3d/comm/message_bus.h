@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "evorof/common/rng.h"
+#include "robot3d/common/ids.h"
 
 namespace robot3d {
 
@@ -38,20 +39,21 @@ class MessageBus {
 
   /// Queues a message from `from` to its neighbour `to`; throws std::invalid_argument
   /// when `to` is not docked to `from`. Dropped at once if `from` is dead or the draw says so.
-  void Send(int from, int to, const MessagePayload& data);
+  void Send(ModuleId from, ModuleId to, const MessagePayload& data);
   /// Sends the same payload to every neighbour of `from`.
-  void Broadcast(int from, const MessagePayload& data);
+  void Broadcast(ModuleId from, const MessagePayload& data);
 
   /// Starts the next control tick: the messages due now become the inboxes.
   void AdvanceTick();
   /// Messages delivered to `module` at the current tick (in send order).
-  std::span<const Message> Inbox(int module) const;
+  std::span<const Message> Inbox(ModuleId module) const;
 
   /// The one liveness flag of a module: a dead module sends and receives nothing (what it
   /// had in flight is lost), and a State's actuators read the same flag (its joints go limp).
-  void SetAlive(int module, bool alive);
-  bool alive(int module) const { return alive_[module] != 0; }
-  const std::vector<int>& neighbours(int module) const { return neighbours_[module]; }
+  void SetAlive(ModuleId module, bool alive);
+  bool alive(ModuleId module) const { return alive_[Checked(module)] != 0; }
+  const std::vector<int>& neighbours(ModuleId module) const { return neighbours_[Checked(module)]; }
+  int modules() const { return static_cast<int>(neighbours_.size()); }
   std::int64_t tick() const { return tick_; }
   std::int64_t sent() const { return sent_; }
   std::int64_t dropped() const { return dropped_; }
@@ -59,10 +61,15 @@ class MessageBus {
   const MessageBusOptions& options() const { return options_; }
 
  private:
+  /// `module` as an index, checked as every id of a world is (robot3d/common/ids.h)
+  std::size_t Checked(ModuleId module) const {
+    CheckId(module, neighbours_.size(), "the message bus");
+    return static_cast<std::size_t>(module.value());
+  }
   std::vector<std::vector<int>> neighbours_;
   MessageBusOptions options_;
   evorof::Rng rng_;
-  std::vector<std::uint8_t> alive_;  ///< per module; State::SetModuleAlive / module_alive use it
+  std::vector<std::uint8_t> alive_;  ///< per module; the actuators read it too
   std::vector<Message> in_flight_;
   std::vector<Message> delivered_now_;
   std::vector<std::size_t> inbox_begin_;  ///< per module + 1, offsets into delivered_now_

@@ -98,7 +98,7 @@ TEST(OrganismWorld, PhaseMessagesAreBroadcastEveryTick) {
   std::vector<double> in(static_cast<std::size_t>(InputCount(Organism(e).settings().world.inputs)));
   world.BuildInputs(1, in);
   const int first_slot = 2 + 2 + 1 + 4;
-  const auto& inbox = world.state().bus(robot3d::RobotId{0}).Inbox(1);
+  const auto& inbox = world.state().bus(robot3d::RobotId{0}).Inbox(robot3d::ModuleId{1});
   ASSERT_EQ(inbox.size(), 2u);
   int fresh = 0;
   for (int s = 0; s < 4; ++s) fresh += in[static_cast<std::size_t>(first_slot + 4 * s)] == 1.0;
@@ -145,8 +145,8 @@ TEST(OrganismWorld, FailedModuleSendsNothingAndGoesLimp) {
             robot3d::JointMode::kPassive);
   // a reset keeps the failure
   world.Reset();
-  EXPECT_FALSE(world.alive(2));
-  EXPECT_TRUE(world.alive(1));
+  EXPECT_FALSE(world.alive(robot3d::ModuleId{2}));
+  EXPECT_TRUE(world.alive(robot3d::ModuleId{1}));
 }
 
 TEST(OrganismRun, SameSeedSameFitnessFile) {
@@ -319,8 +319,9 @@ TEST(OrganismExperimentFile, AMorphologyGivenWithSetIsBlamedOnSet) {
   EXPECT_EQ(ErrorOf<Error>([] { Small("no/such.urdf"); }).rfind("small.toml: no/such.urdf: ", 0),
             0u);
   // another key's value that makes the morphology fail: the file's error as before
-  EXPECT_EQ(ErrorOf<Error>([] { Small("no/such.urdf", {"environment.ticks=200"}); })
-                .rfind("small.toml: ", 0),
+  EXPECT_EQ(ErrorOf<Error>([] {
+              Small("no/such.urdf", {"environment.ticks=200"});
+            }).rfind("small.toml: ", 0),
             0u);
 }
 

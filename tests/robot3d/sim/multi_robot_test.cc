@@ -287,9 +287,9 @@ TEST(MultiRobotTest, JointsOfOneRobotAreIndependentOfTheOther) {
   EXPECT_EQ(state.actuators().mode(robot3d::RobotId{1}, robot3d::JointId{0}), JointMode::kPassive);
   EXPECT_EQ(state.actuators().mode(robot3d::RobotId{0}, robot3d::JointId{0}), JointMode::kPosition);
   const int module = arm.joints[0].module;
-  state.bus(robot3d::RobotId{0}).SetAlive(module, false);
-  EXPECT_FALSE(state.bus(robot3d::RobotId{0}).alive(module));
-  EXPECT_TRUE(state.bus(robot3d::RobotId{1}).alive(module));
+  state.bus(robot3d::RobotId{0}).SetAlive(ModuleId{module}, false);
+  EXPECT_FALSE(state.bus(robot3d::RobotId{0}).alive(ModuleId{module}));
+  EXPECT_TRUE(state.bus(robot3d::RobotId{1}).alive(ModuleId{module}));
   state.actuators().SetJointTarget(robot3d::RobotId{1}, robot3d::JointId{0}, 0.8);
   state.actuators().SetJointTarget(robot3d::RobotId{0}, robot3d::JointId{0}, -1.0);
   for (int k = 0; k < 300; ++k) state.Step(0.005);
@@ -308,12 +308,12 @@ TEST(MultiRobotTest, MessagesNeverCrossRobots) {
   State state({RobotPlacement::OnGround(model, 0, 0), RobotPlacement::OnGround(model, 0, 1)},
               SimOptions{});
   EXPECT_NE(&state.bus(robot3d::RobotId{0}), &state.bus(robot3d::RobotId{1}));
-  state.bus(robot3d::RobotId{0}).Broadcast(1, {1.f, 2.f, 3.f, 4.f});
+  state.bus(robot3d::RobotId{0}).Broadcast(ModuleId{1}, {1.f, 2.f, 3.f, 4.f});
   state.BeginControlTick();
-  EXPECT_EQ(state.bus(robot3d::RobotId{0}).Inbox(0).size(), 1u);
-  EXPECT_EQ(state.bus(robot3d::RobotId{0}).Inbox(2).size(), 1u);
+  EXPECT_EQ(state.bus(robot3d::RobotId{0}).Inbox(ModuleId{0}).size(), 1u);
+  EXPECT_EQ(state.bus(robot3d::RobotId{0}).Inbox(ModuleId{2}).size(), 1u);
   for (int m = 0; m < static_cast<int>(model.modules.size()); ++m)
-    EXPECT_TRUE(state.bus(robot3d::RobotId{1}).Inbox(m).empty()) << "module " << m;
+    EXPECT_TRUE(state.bus(robot3d::RobotId{1}).Inbox(ModuleId{m}).empty()) << "module " << m;
   EXPECT_EQ(state.bus(robot3d::RobotId{1}).sent(), 0);
   EXPECT_EQ(state.bus(robot3d::RobotId{1}).tick(),
             state.bus(robot3d::RobotId{0}).tick());  // one control tick for the world
