@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "evorof/common/error.h"
+#include "evorof/common/files.h"
 
 namespace evorof {
 
@@ -186,9 +187,8 @@ std::vector<std::string> ConfigSection::Ignore(const std::vector<std::string>& k
 }
 
 toml::table ParseTomlFile(const std::string& path) {
-  if (!std::filesystem::is_regular_file(path)) {
-    throw Error(SourceLocation{path, 0, ""}, "no such file");
-  }
+  if (const std::string reason = NotAFile(path); !reason.empty())
+    throw Error(SourceLocation{path, 0, ""}, reason);
   try {
     return toml::parse_file(path);
   } catch (const toml::parse_error& e) {

@@ -24,10 +24,16 @@ void AppendVisible(std::string& out, std::string_view text) {
 
 }  // namespace
 
+std::string VisibleText(std::string_view text) {
+  std::string out;
+  AppendVisible(out, text);
+  return out;
+}
+
 std::string FormatError(const SourceLocation& where, const std::string& message) {
   std::string out;
   if (!where.file.empty()) {
-    out.append(where.file);
+    AppendVisible(out, where.file);
     if (where.line > 0) out.append(":").append(std::to_string(where.line));
     out.append(": ");
   } else if (where.line > 0) {
@@ -62,6 +68,14 @@ std::size_t EditDistance(std::string_view a, std::string_view b) {
 }  // namespace
 
 std::string DidYouMean(std::string_view name, const std::vector<std::string>& candidates) {
+  const std::string nearest = NearestName(name, candidates);
+  if (nearest.empty()) return {};
+  std::string out(" (did you mean `");
+  out.append(nearest).append("`?)");
+  return out;
+}
+
+std::string NearestName(std::string_view name, const std::vector<std::string>& candidates) {
   const std::size_t limit = std::max<std::size_t>(2, name.size() / 3);
   const std::string* best = nullptr;
   std::size_t best_distance = limit + 1;
@@ -73,10 +87,7 @@ std::string DidYouMean(std::string_view name, const std::vector<std::string>& ca
       best = &candidate;
     }
   }
-  if (best == nullptr) return {};
-  std::string out(" (did you mean `");
-  out.append(*best).append("`?)");
-  return out;
+  return best == nullptr ? std::string() : *best;
 }
 
 }  // namespace evorof

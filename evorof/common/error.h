@@ -19,14 +19,19 @@ struct SourceLocation {
   std::string element;  ///< key, gene, element or field name
 };
 
-/// Formats "file:line: element: message", leaving out what is unknown; control characters
-/// of the element and the message (a NUL in a key, a tab) as \xHH, so it stays one line.
+/// `text` with its control characters (a NUL in a key, a tab, a newline or an escape sequence
+/// in a file name) as \xHH: the one place that keeps an error one line showing what it names.
+std::string VisibleText(std::string_view text);
+
+/// Formats "file:line: element: message", leaving out what is unknown, as VisibleText.
 std::string FormatError(const SourceLocation& where, const std::string& message);
 
 /// " (did you mean `max_generations`?)" naming the candidate nearest to `name` (fewest
 /// single-character edits, at most a third of the name's length and at least 2), or "" when
 /// none is that near. For unknown keys and flags.
 std::string DidYouMean(std::string_view name, const std::vector<std::string>& candidates);
+/// The candidate DidYouMean names, or "" when none is that near.
+std::string NearestName(std::string_view name, const std::vector<std::string>& candidates);
 
 /// Exit codes shared by the executables.
 inline constexpr int kExitOk = 0;
@@ -39,7 +44,8 @@ inline constexpr int kExitDiverged = 3;  ///< the simulation blew up
 /// killed by a signal: kExitInternal).
 class Error : public std::runtime_error {
  public:
-  explicit Error(const std::string& message) : std::runtime_error(message) {}
+  /// `message` as VisibleText (a path in it may hold a newline)
+  explicit Error(const std::string& message) : std::runtime_error(VisibleText(message)) {}
   Error(SourceLocation where, const std::string& message, int exit_code = kExitBadInput)
       : std::runtime_error(FormatError(where, message)),
         where_(std::move(where)),

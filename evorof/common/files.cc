@@ -143,15 +143,24 @@ void WriteFileAtomically(const std::string& path, const std::string& text) {
   }
 }
 
-std::string ReadFile(const std::string& path) {
+std::string NotAFile(const std::string& path) {
+  namespace fs = std::filesystem;
   std::error_code ec;
-  const std::filesystem::file_status status = std::filesystem::status(path, ec);
-  if (!std::filesystem::exists(status)) throw Error(SourceLocation{path, 0, ""}, "no such file");
-  if (std::filesystem::is_directory(status))
-    throw Error(SourceLocation{path, 0, ""}, "is a directory, not a file");
+  const fs::file_status status = fs::status(path, ec);
+  if (fs::is_regular_file(status)) return "";
+  if (!fs::exists(status)) return "no such file";
+  if (fs::is_directory(status)) return "is a directory, not a file";
   // a device or a pipe could hold no end (/dev/zero) or block for ever
-  if (!std::filesystem::is_regular_file(status))
-    throw Error(SourceLocation{path, 0, ""}, "not a regular file");
+  if (fs::is_fifo(status)) return "is a named pipe (FIFO), not a file";
+  if (fs::is_block_file(status) || fs::is_character_file(status))
+    return "is a device, not a file";
+  if (fs::is_socket(status)) return "is a socket, not a file";
+  return "not a regular file";
+}
+
+std::string ReadFile(const std::string& path) {
+  if (const std::string reason = NotAFile(path); !reason.empty())
+    throw Error(SourceLocation{path, 0, ""}, reason);
   std::ifstream in(path, std::ios::binary);
   if (!in)
     throw Error(SourceLocation{path, 0, ""}, "cannot open: " + std::string(std::strerror(errno)));

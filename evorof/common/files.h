@@ -21,9 +21,13 @@ void WriteFileAtomically(const std::string& path, const std::string& text);
 /// pipe), replacing what it held. Throws WriteError.
 void WriteFile(const std::string& path, const std::string& text);
 
-/// The whole text of the regular file `path`; throws evorof::Error naming it ("no such
-/// file", "is a directory, not a file", "not a regular file" for devices and pipes, "cannot
-/// open: reason", "cannot read").
+/// What keeps `path` from being read as a file: "" for a regular file (or a link to one), else
+/// "no such file", "is a directory, not a file", "is a named pipe (FIFO), not a file", "is a
+/// device, not a file", "is a socket, not a file". The one wording of every such message.
+std::string NotAFile(const std::string& path);
+
+/// The whole text of the regular file `path`; throws evorof::Error naming it (NotAFile's
+/// reason, "cannot open: reason", "cannot read").
 std::string ReadFile(const std::string& path);
 
 /// An output file of a command and the flag that names it (an empty path: not asked for).

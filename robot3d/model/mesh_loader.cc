@@ -39,10 +39,8 @@ void AppendNode(const aiScene& scene, const aiNode& node, const aiMatrix4x4& par
 
 std::shared_ptr<const TriangleMesh> LoadMesh(const std::string& path, const Eigen::Vector3d& scale,
                                              const SourceLocation& where) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) {
-    throw Error(where, "mesh file '" + path + "' not found");
-  }
+  if (const std::string reason = evorof::NotAFile(path); !reason.empty())
+    throw Error(where, "mesh file '" + path + "': " + reason);
   Assimp::Importer importer;
   // URDF meshes are z-up in metres: keep COLLADA's axes (assimp would turn them
   // y-up) but apply its <unit meter=...>

@@ -87,6 +87,10 @@ check "[ \$? -ne 0 ]" "plot_fitness accepted a missing run directory"
 
 # user mistakes: exit code 2 and one line on stderr
 expect_error "no/such.toml: no such file" "$evorof" run no/such.toml --out "$tmp/x"
+# a directory given for the experiment file is said to be one
+expect_error "experiments: is a directory, not a file" "$evorof" run experiments --out "$tmp/x"
+# a newline or an escape sequence in a file name is shown, not printed: the error stays one line
+expect_error 'no\x0Asuch\x1B[2J.toml: no such file' "$evorof" run "$(printf 'no\nsuch\033[2J.toml')" --out "$tmp/x"
 expect_error "bad_syntax.toml:2" "$evorof" run tests/evorof/app/bad_syntax.toml --out "$tmp/x"
 expect_error "unknown_key.toml:6: stop.max_generatoins: unknown key" \
   "$evorof" run tests/evorof/app/unknown_key.toml --out "$tmp/x"

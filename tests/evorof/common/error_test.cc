@@ -25,5 +25,14 @@ TEST(ErrorTest, ControlCharactersOfAUsersTextAreShownNotPrinted) {
   EXPECT_EQ(FormatError({"", 0, ""}, "10\u2078 \u00b1 1"), "10\u2078 \u00b1 1");  // UTF-8 stays
 }
 
+// a file name with a newline or an escape sequence stays one line, however the message is made
+TEST(ErrorTest, FileNamesAreShownNotPrinted) {
+  EXPECT_EQ(FormatError({"a\nb\x1B[2J.toml", 2, ""}, "bad"), "a\\x0Ab\\x1B[2J.toml:2: bad");
+  EXPECT_STREQ(Error("cannot write out\n.csv: No space left on device").what(),
+               "cannot write out\\x0A.csv: No space left on device");
+  // shown once: a message made of another's is not escaped again
+  EXPECT_STREQ(Error(Error(SourceLocation{"a\tb", 0, ""}, "bad").what()).what(), "a\\x09b: bad");
+}
+
 }  // namespace
 }  // namespace evorof

@@ -1,6 +1,7 @@
 #include "evorof/common/files.h"
 
 #include <signal.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -54,7 +55,12 @@ TEST(FilesTest, ReadsOnlyRegularFiles) {
             (scratch / "none.txt") + ": no such file");
   EXPECT_EQ(ErrorOf<Error>([&] { ReadFile(scratch.path()); }),
             scratch.path() + ": is a directory, not a file");
-  EXPECT_EQ(ErrorOf<Error>([] { ReadFile("/dev/zero"); }), "/dev/zero: not a regular file");
+  EXPECT_EQ(ErrorOf<Error>([] { ReadFile("/dev/zero"); }), "/dev/zero: is a device, not a file");
+  const std::string fifo = scratch / "fifo";
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_EQ(ErrorOf<Error>([&] { ReadFile(fifo); }), fifo + ": is a named pipe (FIFO), not a file");
+  EXPECT_EQ(NotAFile(file), "");
+  EXPECT_EQ(NotAFile(scratch.path()), "is a directory, not a file");
 }
 
 // an output that is one of the inputs, by path or by link, is refused before anything is written
