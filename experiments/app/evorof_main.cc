@@ -34,6 +34,7 @@
 #include "experiments/app/sweep.h"
 #include "experiments/environments.h"
 #include "robot3d/app/recording_flags.h"
+#include "robot3d/model/urdf_loader.h"
 #include "robot3d/physics/physics_engine.h"
 
 namespace {
@@ -153,6 +154,8 @@ int Main(int argc, char** argv) {
 int main(int argc, char** argv) {
   // joins the MPI job when started by mpirun or srun (docs/distributed.md)
   evorof::distributed::Initialize(&argc, &argv);
+  // a URDF's warnings once per job: every rank loads the morphology, rank 0 says them
+  if (evorof::distributed::Rank() > 0) robot3d::SetDefaultWarn([](const std::string&) {});
   const int code = Main(argc, argv);
   evorof::distributed::Finalize();
   return code;

@@ -183,12 +183,14 @@ void CheckWellFormed(const std::string& xml, const std::string& file) {
   }
 }
 
-// the attributes of each URDF element (and of the robot3d extensions), and the children
-// whose attributes are checked too; elements outside this tree (<gazebo>, <transmission>)
-// belong to other tools and are not looked at
+// the attributes of each URDF element (and of the robot3d extensions), the children whose
+// attributes are checked too, and the children URDF allows that robot3d does not read
+// (<gazebo>, <transmission>: other tools'), which are not looked at; any other child is an
+// unknown element
 struct ElementRule {
   std::vector<std::string_view> attributes;
   std::vector<std::string_view> children;
+  std::vector<std::string_view> ignored = {};
 };
 
 const std::map<std::string_view, ElementRule>& ElementRules() {
@@ -196,7 +198,8 @@ const std::map<std::string_view, ElementRule>& ElementRules() {
       {"robot",
        {{"name", "version"},
         {"link", "joint", "material", "robot3d:module", "robot3d:dock", "robot3d:ir",
-         "robot3d:servo"}}},
+         "robot3d:servo"},
+        {"gazebo", "transmission", "sensor", "ros2_control"}}},
       {"link", {{"name"}, {"inertial", "visual", "collision"}}},
       {"inertial", {{}, {"origin", "mass", "inertia"}}},
       {"origin", {{"xyz", "rpy"}, {}}},
@@ -234,11 +237,20 @@ const std::map<std::string_view, ElementRule>& ElementRules() {
   return rules;
 }
 
-// a warning about element `e`: to the caller's warn function, else one line on stderr
+// SetDefaultWarn's function (set at the start of a process, before any load)
+std::function<void(const std::string&)>& DefaultWarn() {
+  static std::function<void(const std::string&)> warn;
+  return warn;
+}
+
+// a warning about element `e`: to the caller's warn function, else to the process's, else one
+// line on stderr
 void Warn(const Context& ctx, const XMLElement* e, const std::string& message) {
   const std::string line = FormatError(At(ctx, e), message);
   if (ctx.options->warn) {
     ctx.options->warn(line);
+  } else if (DefaultWarn()) {
+    DefaultWarn()(line);
   } else {
     std::fprintf(stderr, "robot3d: warning: %s\n", line.c_str());
   }
@@ -261,10 +273,31 @@ void CheckAttributes(const Context& ctx, const XMLElement* e, const ElementRule&
     Warn(ctx, e, message);
   }
   for (const XMLElement* c = e->FirstChildElement(); c != nullptr; c = c->NextSiblingElement()) {
-    if (std::find(rule.children.begin(), rule.children.end(), std::string_view(c->Name())) ==
-        rule.children.end())
+    const std::string_view tag = c->Name();
+    if (std::find(rule.children.begin(), rule.children.end(), tag) != rule.children.end()) {
+      CheckAttributes(ctx, c, ElementRules().at(tag));
       continue;
-    CheckAttributes(ctx, c, ElementRules().at(c->Name()));
+    }
+    if (std::find(rule.ignored.begin(), rule.ignored.end(), tag) != rule.ignored.end()) continue;
+    const bool extension = tag.rfind(kExtensionPrefix, 0) == 0 ||
+                           std::string_view(e->Name()).rfind(kExtensionPrefix, 0) == 0;
+    // other namespaces' elements (xacro:...) belong to them
+    if (!extension && tag.find(':') != std::string_view::npos) continue;
+    std::vector<std::string> known(rule.children.begin(), rule.children.end());
+    known.insert(known.end(), rule.ignored.begin(), rule.ignored.end());
+    const std::string nearest = evorof::NearestName(tag, known);
+    std::string message = "unknown element <" + std::string(tag) + "> in <" + e->Name() + ">";
+    if (!nearest.empty()) {
+      message += " (did you mean <" + nearest + ">?)";
+    } else {
+      std::string list;
+      for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
+      message += list.empty() ? " (it has none)" : " (known: " + list + ")";
+    }
+    // robot3d's own elements and the shape of a <geometry> are read, never skipped
+    if (ctx.options->strict || extension || std::string_view(e->Name()) == "geometry")
+      Fail(ctx, c, message);
+    Warn(ctx, c, message);
   }
 }
 
@@ -344,11 +377,6 @@ std::string RequiredName(const Context& ctx, const XMLElement* e, const char* at
   return name;
 }
 
-bool FileExists(const std::string& path) {
-  std::error_code ec;
-  return std::filesystem::is_regular_file(path, ec);
-}
-
 // meshes are cached per load: several links often share one file
 using MeshCache =
     std::map<std::pair<std::string, std::vector<double>>, std::shared_ptr<const TriangleMesh>>;
@@ -384,8 +412,8 @@ GeomSpec ParseGeom(const Context& ctx, const XMLElement* element, MeshCache& mes
     const std::vector<double> scale = ParseNumbers(ctx, shape, "scale", 3, {1, 1, 1});
     if (!(scale[0] != 0 && scale[1] != 0 && scale[2] != 0)) Fail(ctx, shape, "mesh scale is zero");
     const std::string path = ResolveMeshPath(uri, ctx.file, *ctx.options);
-    if (!FileExists(path))
-      Fail(ctx, shape, "mesh file '" + uri + "' not found (looked at '" + path + "')");
+    if (const std::string reason = evorof::NotAFile(path); !reason.empty())
+      Fail(ctx, shape, "mesh file '" + uri + "': " + reason + " (looked at '" + path + "')");
     geom.shape.type = ShapeType::kMesh;
     geom.shape.size = Eigen::Vector3d(scale[0], scale[1], scale[2]);
     auto& cached = meshes[{path, scale}];
@@ -448,6 +476,9 @@ Structure CheckStructure(const Context& ctx, const XMLElement* robot) {
       }
     }
     if (ends[0] == ends[1]) Fail(ctx, joint, "joint connects link '" + ends[0] + "' to itself");
+    // urdfdom reads the joint's origin: checked first, so that a mistake names its line
+    if (const XMLElement* origin = joint->FirstChildElement("origin"))
+      ParsePoseAttributes(ctx, origin);
     auto [it, fresh] = parent_joint.emplace(ends[1], joint);
     if (!fresh) {
       Fail(ctx, joint,
@@ -688,18 +719,58 @@ void ReadExtensions(const Context& ctx, const XMLElement* robot, const Structure
   }
 }
 
-class QuietConsole {
+// urdfdom's messages while it parses: none on the terminal; the errors since its last other
+// message kept, those of the element it stopped at (it also logs errors it recovers from,
+// followed by a debug line about the element it then accepted): the first says what it
+// rejected, a later one often names the joint or link
+class UrdfdomConsole : public console_bridge::OutputHandler {
  public:
-  QuietConsole() : level_(console_bridge::getLogLevel()) {
-    console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_NONE);
+  UrdfdomConsole() : level_(console_bridge::getLogLevel()) {
+    console_bridge::useOutputHandler(this);
+    console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_DEBUG);
   }
-  ~QuietConsole() { console_bridge::setLogLevel(level_); }
+  ~UrdfdomConsole() override {
+    console_bridge::restorePreviousOutputHandler();
+    console_bridge::setLogLevel(level_);
+  }
+  UrdfdomConsole(const UrdfdomConsole&) = delete;
+  UrdfdomConsole& operator=(const UrdfdomConsole&) = delete;
+  void log(const std::string& text, console_bridge::LogLevel level, const char* /*filename*/,
+           int /*line*/) override {
+    if (level < console_bridge::CONSOLE_BRIDGE_LOG_ERROR)
+      errors_.clear();
+    else if (errors_.size() < 16)
+      errors_.push_back(text);
+  }
+  const std::vector<std::string>& errors() const { return errors_; }
 
  private:
   console_bridge::LogLevel level_;
+  std::vector<std::string> errors_;
 };
 
+// where urdfdom's errors point: the first joint or link one names in brackets ("for joint
+// [j]"), else the robot
+const XMLElement* UrdfdomPlace(const std::vector<std::string>& errors, const Structure& s,
+                               const XMLElement* robot) {
+  for (const std::string& error : errors) {
+    for (std::size_t open = error.find('['); open != std::string::npos;
+         open = error.find('[', open + 1)) {
+      const std::size_t close = error.find(']', open);
+      if (close == std::string::npos) break;
+      const std::string name = error.substr(open + 1, close - open - 1);
+      if (auto j = s.joint_by_name.find(name); j != s.joint_by_name.end()) return j->second;
+      if (auto l = s.link_by_name.find(name); l != s.link_by_name.end()) return l->second;
+    }
+  }
+  return robot;
+}
+
 }  // namespace
+
+void SetDefaultWarn(std::function<void(const std::string&)> warn) {
+  DefaultWarn() = std::move(warn);
+}
 
 LoadOptions PackageLoadOptions(const std::vector<std::string>& flags) {
   LoadOptions options;
@@ -794,12 +865,18 @@ RobotSpec LoadUrdfString(const std::string& xml, const std::string& file,
 
   // urdfdom reads the tree; it must agree with what was checked above
   urdf::ModelInterfaceSharedPtr model;
+  std::vector<std::string> urdfdom_errors;
   {
-    QuietConsole quiet;
+    UrdfdomConsole console;
     model = urdf::parseURDF(xml);
+    urdfdom_errors = console.errors();
   }
-  if (!model)
-    throw Error(SourceLocation{file, robot->GetLineNum(), "robot"}, "urdfdom rejected the file");
+  if (!model) {
+    std::string message = "urdfdom rejected the file";
+    if (!urdfdom_errors.empty()) message += ": " + urdfdom_errors.front();
+    while (!message.empty() && message.back() == ' ') message.pop_back();
+    Fail(ctx, UrdfdomPlace(urdfdom_errors, s, robot), message);
+  }
   for (LinkSpec& link : spec.links) {
     const urdf::LinkConstSharedPtr l = model->getLink(link.name);
     if (!l)

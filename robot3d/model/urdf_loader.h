@@ -18,13 +18,18 @@ struct LoadOptions {
   std::map<std::string, std::string> packages;
   /// read ROS_PACKAGE_PATH from the environment for package:// URIs
   bool use_ros_package_path = true;
-  /// An attribute that its URDF element does not have (`<origin xzy=...>`, `<limit lowr=...>`):
-  /// false: a warning through `warn`; true (`robot3d check/run --strict`): an error.
+  /// An attribute or an element that its URDF element does not have (`<origin xzy=...>`,
+  /// `<colision>`): false: a warning through `warn`; true (`robot3d check/run --strict`): an
+  /// error.
   bool strict = false;
-  /// Receives each warning as one line `file:line: element: message`; unset: the line is
-  /// printed on stderr after `robot3d: warning: `.
+  /// Receives each warning as one line `file:line: element: message`; unset: the process's
+  /// default (SetDefaultWarn), at first the line printed on stderr after `robot3d: warning: `.
   std::function<void(const std::string&)> warn;
 };
+
+/// Where the warnings of loads without LoadOptions::warn go from now on; null: stderr again.
+/// Each MPI rank but rank 0 drops them, so that a job says each once (evorof's main).
+void SetDefaultWarn(std::function<void(const std::string&)> warn);
 
 /// Options with the package directories of `--package NAME=DIR` flags. Throws robot3d::Error
 /// naming the flag when one is not NAME=DIR.

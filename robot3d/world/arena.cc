@@ -32,7 +32,10 @@ struct LineReader {
     const double value = std::strtod(words[k].c_str(), &end);
     std::string word = "'";
     word.append(evorof::PrintableExcerpt(words[k], 40)).append("'");
-    if (end == words[k].c_str() || *end != '\0') Fail(word + " is not a number");
+    // decimal only, as URDF numbers: strtod would take 0x10 as 16
+    if (end == words[k].c_str() || *end != '\0' ||
+        words[k].find_first_of("xX") != std::string::npos)
+      Fail(word + " is not a decimal number");
     if (!std::isfinite(value)) Fail(word + " is not finite");
     // coordinates, sizes, heights, frictions and angles alike (ODE takes no 1e300 m box)
     if (std::abs(value) > kArenaNumberLimit)
@@ -61,18 +64,43 @@ Arena ParseArena(const std::string& text, const std::string& file) {
   // an open maze block: origin, cell size, height and the next row index
   bool in_maze = false;
   double maze_x = 0, maze_y = 0, maze_cell = 0, maze_height = 0;
-  int maze_row = 0;
+  int maze_row = 0, maze_line = 0, maze_walls = 0;
+  // a maze without a wall cell (no 'row' line, or only '.'): refused at its line
+  auto close_maze = [&] {
+    if (in_maze && maze_walls == 0)
+      LineReader{file, maze_line, "maze", {}}.Fail(
+          maze_row == 0 ? "the maze has no 'row' line" : "the maze's rows hold no wall cell 'X'");
+    in_maze = false;
+  };
+  // the line of the first 'ground' and 'obstacle_friction' line: a second one contradicts it
+  int ground_line = 0, obstacle_friction_line = 0;
+  auto once = [](LineReader& r, int& first) {
+    if (first > 0)
+      r.Fail("a second '" + r.keyword + "' line (the first is line " + std::to_string(first) +
+             ")");
+    first = r.line;
+  };
   while (std::getline(in, raw)) {
     ++number;
     LineReader r{file, number, "", {}};
+    if (!raw.empty() && raw.back() == '\r') raw.pop_back();
+    // one line of text: a NUL or another control character is no word separator
+    for (std::size_t k = 0; k < raw.size(); ++k) {
+      const auto c = static_cast<unsigned char>(raw[k]);
+      if ((c < 0x20 && c != '\t') || c == 0x7f)
+        r.Fail("control character " + std::to_string(c) + " at column " + std::to_string(k + 1));
+    }
+    if (const std::size_t bad = evorof::FirstInvalidUtf8(raw); bad != std::string::npos)
+      r.Fail("invalid UTF-8 at column " + std::to_string(bad + 1));
     std::istringstream words(raw);
     std::string word;
     while (words >> word) r.words.push_back(word);
     if (r.words.empty() || r.words[0][0] == '#') continue;
     r.keyword = r.words[0];
-    if (r.keyword != "row") in_maze = false;
+    if (r.keyword != "row") close_maze();
     if (r.keyword == "ground") {
       r.Expect(2, 3, "ground none | ground friction MU");
+      once(r, ground_line);
       if (r.words[1] == "none") {
         arena.ground = false;
       } else if (r.words[1] == "friction" && r.words.size() == 3) {
@@ -83,6 +111,7 @@ Arena ParseArena(const std::string& text, const std::string& file) {
       }
     } else if (r.keyword == "obstacle_friction") {
       r.Expect(2, 2, "obstacle_friction MU");
+      once(r, obstacle_friction_line);
       arena.obstacle_friction = r.Number(1);
       if (arena.obstacle_friction < 0) r.Fail("friction must be >= 0");
     } else if (r.keyword == "wall") {
@@ -117,6 +146,8 @@ Arena ParseArena(const std::string& text, const std::string& file) {
       maze_cell = r.Positive(3);
       maze_height = r.Positive(4);
       maze_row = 0;
+      maze_walls = 0;
+      maze_line = number;
       in_maze = true;
     } else if (r.keyword == "row") {
       if (!in_maze) r.Fail("'row' must follow a 'maze' line or another 'row'");
@@ -133,12 +164,14 @@ Arena ParseArena(const std::string& text, const std::string& file) {
              Eigen::Vector3d(maze_x + (static_cast<double>(c) + 0.5) * maze_cell,
                              maze_y - (maze_row + 0.5) * maze_cell, 0.5 * maze_height),
              Eigen::Vector3d(maze_cell, maze_cell, maze_height), 0.0, number});
+        ++maze_walls;
       }
       ++maze_row;
     } else {
       r.Fail("unknown arena keyword (ground, obstacle_friction, wall, box, target, maze, row)");
     }
   }
+  close_maze();
   return arena;
 }
 

@@ -172,4 +172,11 @@ expect_error "value 0 is out of range" mpi 2 "$evorof" run experiments/xor.toml 
 expect_error "already holds a run" mpi 2 "$evorof" run experiments/xor.toml --out "$tmp/xor"
 expect_error "carry on from one another" mpi 2 "$evorof" run experiments/collision_avoidance.toml \
   --out "$tmp/online"
+# a morphology's warning once per job, not once per rank: every rank loads it, rank 0 says it
+sed '0,/<link name=/s//<frame name="f"\/><link name=/' morphologies/snake.urdf >"$tmp/snake_frame.urdf"
+mpi 2 "$evorof" run experiments/caterpillar_cpg.toml --out "$tmp/warned" --quiet \
+  --set environment.morphology="$tmp/snake_frame.urdf" --set stop.max_evaluations=0 \
+  >/dev/null 2>"$tmp/warned.err"
+check "[ \$(grep -c 'unknown element <frame>' '$tmp/warned.err') -eq 1 ]" \
+  "a URDF warning under 2 ranks: $(cat "$tmp/warned.err")"
 exit $fail

@@ -1,6 +1,8 @@
 // URDF loading: the tree, inertial offsets, fused fixed joints, extension
 // elements, and every kind of bad input named by file, line and element.
 
+#include <sys/stat.h>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -212,7 +214,16 @@ INSTANTIATE_TEST_SUITE_P(
             "missing mesh",
             Robot("<link name='a'>" + std::string(kInertial) +
                   "<visual><geometry><mesh filename='no/such.stl'/></geometry></visual></link>"),
-            "link 'a'/visual/geometry/mesh", "not found"},
+            "link 'a'/visual/geometry/mesh", "mesh file 'no/such.stl': no such file"},
+        BadCase{"joint origin of two numbers",
+                Robot(Link("a") + Link("b") +
+                      "<joint name='j' type='fixed'><parent link='a'/><child link='b'/>\n"
+                      "<origin xyz='0.11 0'/></joint>"),
+                "bad.urdf:3: joint 'j'/origin", "attribute 'xyz' needs 3 numbers, got '0.11 0'"},
+        BadCase{"what urdfdom alone refuses",
+                Robot(Link("a") + Link("b") + "\n" +
+                      Joint("j", "a", "b", "revolute", "<mimic multiplier='2'/>")),
+                "bad.urdf:3: joint 'j'", "urdfdom rejected the file: joint mimic: no mimic joint specified"},
         BadCase{"duplicate link", Robot(Link("a") + Link("a")), "link 'a'", "duplicate link name"},
         BadCase{
             "duplicate joint",
@@ -309,7 +320,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"not a robot", "<world/>", "robot", "root element must be <robot>"},
         BadCase{"unknown extension",
                 "<robot name='r'>" + Link("a") + "<robot3d:modul name='m'/></robot>",
-                "robot3d:modul 'm'", "unknown extension element"},
+                "robot3d:modul 'm'", "unknown element <robot3d:modul> in <robot> (did you mean <robot3d:module>?)"},
         BadCase{"module with a missing link",
                 "<robot name='r'>" + Link("a") +
                     "<robot3d:module name='m' type='backbone' links='a zz'/></robot>",
@@ -381,6 +392,87 @@ TEST(UrdfLoaderTest, UnknownAttributesAreWarningsNamingAttributeAndLineOrErrorsW
     EXPECT_THAT(e.what(), HasSubstr("typo.urdf:4: joint 'j'/origin: unknown attribute 'xzy'"));
   }
   EXPECT_TRUE(warnings.empty());
+}
+
+// a misspelt element is not read as if absent in silence: a warning naming the file, the line,
+// the element and the nearest known name, an error under --strict
+TEST(UrdfLoaderTest, UnknownElementsAreWarningsWithTheNearestNameOrErrorsWhenStrict) {
+  const std::string xml = Robot(
+      "<link name='a'>" + std::string(kInertial) +
+      "\n<colision><geometry><box size='0.1 0.1 0.1'/></geometry></colision></link>" + Link("b") +
+      "\n<joint name='j' type='continuous'><parent link='a'/><child link='b'/>"
+      "<axes xyz='0 0 1'/><limit effort='1' velocity='1'/></joint>\n<frame name='f'/>");
+  std::vector<std::string> warnings;
+  LoadOptions options;
+  options.warn = [&](const std::string& line) { warnings.push_back(line); };
+  const RobotSpec spec = LoadUrdfString(xml, "typo.urdf", options);
+  ASSERT_EQ(warnings.size(), 3u);
+  EXPECT_THAT(warnings[0], HasSubstr("typo.urdf:3: link 'a'/colision: unknown element "
+                                     "<colision> in <link> (did you mean <collision>?)"));
+  EXPECT_THAT(warnings[1], HasSubstr("typo.urdf:4: joint 'j'/axes: unknown element <axes> in "
+                                     "<joint> (did you mean <axis>?)"));
+  EXPECT_THAT(warnings[2], HasSubstr("typo.urdf:5: frame 'f': unknown element <frame> in "
+                                     "<robot> (known: link, joint, material"));
+  EXPECT_TRUE(spec.FindLink("a")->collisions.empty());
+
+  options.strict = true;
+  warnings.clear();
+  try {
+    LoadUrdfString(xml, "typo.urdf", options);
+    FAIL() << "a misspelt element passed --strict";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("typo.urdf:3: link 'a'/colision: unknown element <colision>"));
+  }
+  EXPECT_TRUE(warnings.empty());
+  // robot3d's own elements are never skipped: a misspelt one is an error, strict or not
+  options.strict = false;
+  try {
+    LoadUrdfString(Robot(Link("a") + "<robot3d:sevro joint='j'/>"), "ext.urdf", options);
+    FAIL() << "a misspelt extension element loaded";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("unknown element <robot3d:sevro> in <robot> (did you mean "
+                                    "<robot3d:servo>?)"));
+  }
+  EXPECT_TRUE(warnings.empty());
+}
+
+// what URDF allows and robot3d does not read passes without a word, also under --strict
+TEST(UrdfLoaderTest, ElementsUrdfAllowsAndRobot3dIgnoresPassQuietly) {
+  std::vector<std::string> warnings;
+  LoadOptions options;
+  options.warn = [&](const std::string& line) { warnings.push_back(line); };
+  options.strict = true;
+  const RobotSpec spec = LoadUrdfString(
+      Robot(Link("a") + Link("b") + Link("c") +
+            Joint("j", "a", "b", "revolute",
+                  "<calibration rising='0.1'/><safety_controller k_velocity='1'/>") +
+            Joint("m", "a", "c", "revolute", "<mimic joint='j' multiplier='2'/>") +
+            "<material name='red'><color rgba='1 0 0 1'/></material>"
+            "<gazebo reference='a'><mu1>1</mu1></gazebo>"
+            "<transmission name='t'><type>x</type><joint name='j'/></transmission>"),
+      "quiet.urdf", options);
+  EXPECT_EQ(spec.joints.size(), 2u);
+  EXPECT_TRUE(warnings.empty()) << warnings.front();
+}
+
+// a mesh path that is no file says what it is
+TEST(UrdfLoaderTest, AMeshPathThatIsADirectoryOrAPipeSaysSo) {
+  const test_support::ScratchDir scratch("robot3d_mesh_path_test");
+  std::filesystem::create_directory(scratch / "folder.stl");
+  ASSERT_EQ(mkfifo((scratch / "pipe.stl").c_str(), 0600), 0);
+  for (const auto& [name, reason] :
+       {std::pair<std::string, std::string>{"folder.stl", "is a directory, not a file"},
+        {"pipe.stl", "is a named pipe (FIFO), not a file"}}) {
+    const std::string xml =
+        Robot("<link name='a'>" + std::string(kInertial) + "<collision><geometry><mesh filename='" +
+              name + "'/></geometry></collision></link>");
+    try {
+      LoadUrdfString(xml, scratch / "m.urdf");
+      ADD_FAILURE() << name << " loaded";
+    } catch (const Error& e) {
+      EXPECT_THAT(e.what(), HasSubstr("mesh file '" + name + "': " + reason)) << e.what();
+    }
+  }
 }
 
 TEST(UrdfLoaderTest, OtherToolsElementsAndNamespacedAttributesAreNotChecked) {
