@@ -115,10 +115,16 @@ ExternalWrapper::ExternalWrapper(ExternalSettings settings) : settings_(std::mov
         pollfd fd{worker.from_child, POLLIN, 0};
         const int ms = static_cast<int>(std::max<long long>(
             0, std::chrono::duration_cast<std::chrono::milliseconds>(left).count()));
-        if (ms == 0 || poll(&fd, 1, ms) == 0)
+        // (at least every 100 ms a look at whether the process ended)
+        const int ready = ms == 0 ? 0 : poll(&fd, 1, std::min(ms, 100));
+        if (ready == 0) {
+          FailIfEnded(worker);
+          if (Clock::now() < worker.deadline) continue;
           Fail(worker, "",
                "no 'env <n_inputs> <n_outputs>' line within " +
                    std::to_string(settings_.timeout_s) + " s");
+        }
+        if (ready < 0) continue;  // EINTR
         if (!Receive(worker)) FailExited(worker);
       }
       ControllerShape shape;
@@ -227,11 +233,29 @@ void ExternalWrapper::Fail(const Worker& worker, const std::string& line,
 void ExternalWrapper::FailExited(Worker& worker) {
   const std::string status = WaitStatus(worker, 1.0);
   std::string last = worker.buffer;
+  if (status == "still running")
+    Fail(worker, last, "the process closed its output (stdout) and is still running");
   Fail(worker, last, "the process ended early (" + status + ")");
 }
 
+void ExternalWrapper::FailIfEnded(Worker& worker) {
+  if (worker.pid <= 0) return;
+  siginfo_t info{};
+  if (waitid(P_PID, static_cast<id_t>(worker.pid), &info, WEXITED | WNOHANG | WNOWAIT) != 0 ||
+      info.si_pid != worker.pid)
+    return;
+  // not reaped yet, so its number is not reused: what it started in its group ends with it
+  kill(-worker.pid, SIGKILL);
+  int status = 0;
+  waitpid(worker.pid, &status, 0);
+  RemoveChildProcessGroup(worker.pid);
+  worker.pid = -1;
+  worker.ended = DescribeWaitStatus(status);
+  Fail(worker, worker.buffer, "the process ended early (" + worker.ended + ")");
+}
+
 std::string ExternalWrapper::WaitStatus(Worker& worker, double seconds) {
-  if (worker.pid <= 0) return "already reaped";
+  if (worker.pid <= 0) return worker.ended.empty() ? "already reaped" : worker.ended;
   const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                         std::chrono::duration<double>(seconds));
   int status = 0;
@@ -244,7 +268,8 @@ std::string ExternalWrapper::WaitStatus(Worker& worker, double seconds) {
   }
   RemoveChildProcessGroup(worker.pid);
   worker.pid = -1;
-  return DescribeWaitStatus(status);
+  worker.ended = DescribeWaitStatus(status);
+  return worker.ended;
 }
 
 std::vector<EpisodeRecords> ExternalWrapper::Evaluate(const std::vector<EvaluationJob>& jobs) {
@@ -350,6 +375,7 @@ std::vector<EpisodeRecords> ExternalWrapper::Evaluate(const std::vector<Evaluati
       for (std::size_t k = 0; k < fds.size(); ++k) {
         Worker& worker = *polled[k];
         if (fds[k].revents == 0) {
+          FailIfEnded(worker);
           if (Clock::now() > worker.deadline)
             Fail(worker, "", "no reply within " + std::to_string(settings_.timeout_s) + " s");
           if (Clock::now() > worker.episode_deadline) episode_too_long(worker);

@@ -76,6 +76,7 @@ class ExternalWrapper : public Wrapper {
     Clock::time_point deadline;          ///< of the next line (timeout_s)
     Clock::time_point episode_deadline;  ///< of the episode's end (max_episode_s)
     std::unique_ptr<Brain> brain;        ///< the running controller of its job
+    std::string ended;                   ///< how it ended, once reaped (DescribeWaitStatus)
   };
 
   void Start(Worker& worker);
@@ -85,8 +86,13 @@ class ExternalWrapper : public Wrapper {
   /// Takes the next full line out of the buffer.
   bool NextLine(Worker& worker, std::string& line);
   [[noreturn]] void Fail(const Worker& worker, const std::string& line, const std::string& message);
+  /// The worker's output (its stdout) reached its end: it ended, or closed it and runs on.
   [[noreturn]] void FailExited(Worker& worker);
+  /// How the worker ended, waiting up to `seconds`: "exit status 3", or "still running".
   std::string WaitStatus(Worker& worker, double seconds);
+  /// Fails at once when the worker has ended though its output is still open (what it started
+  /// in the background holds it), instead of waiting for a line until the timeout.
+  void FailIfEnded(Worker& worker);
   void Shutdown(double grace_s);
 
   ExternalSettings settings_;

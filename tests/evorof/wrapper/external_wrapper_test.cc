@@ -144,6 +144,29 @@ TEST(ExternalWrapperTest, ProtocolViolationsNameTheCommandAndTheLine) {
       << ErrorOf("echo env 2 1; read a; echo obs 1 2; read a; echo obs x 2");
 }
 
+// a program whose output ends, or that ends while what it started holds its output, is named
+// so at once, not after the timeout
+TEST(ExternalWrapperTest, AClosedOutputOrAnEndedProgramIsToldAtOnce) {
+  const struct {
+    const char* command;
+    const char* expected;
+  } cases[] = {
+      {"echo env 2 1; read a; exec >&-; sleep 20",
+       "the process closed its output (stdout) and is still running"},
+      {"exec >&-; sleep 20", "the process closed its output (stdout) and is still running"},
+      {"echo env 2 1; read a; sleep 20 & exit 4", "the process ended early (exit status 4)"},
+      {"sleep 20 & exit 5", "the process ended early (exit status 5)"},
+  };
+  for (const auto& c : cases) {
+    const auto start = std::chrono::steady_clock::now();
+    const std::string message = ErrorOf(c.command, 10.0);
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    EXPECT_NE(message.find(c.expected), std::string::npos) << c.command << " -> " << message;
+    EXPECT_LT(seconds, 5.0) << c.command;
+  }
+}
+
 TEST(ExternalWrapperTest, NoReplyWithinTheTimeoutIsAnError) {
   const auto start = std::chrono::steady_clock::now();
   const std::string message = ErrorOf("echo env 2 1; read a; sleep 5", 0.3);
