@@ -89,6 +89,23 @@ std::string ReadText(const std::string& path) {
   return std::filesystem::is_regular_file(path) ? ReadFile(path) : std::string();
 }
 
+// a JSON file that does not parse: the line (of a syntax error; a number too large for a
+// double is one too), and nlohmann's account without the exception's id ("parse error at
+// line 3, column 7: syntax error while parsing ...", "number overflow parsing '8e999'")
+Error JsonParseError(const std::string& path, const std::string& text,
+                     const nlohmann::json::exception& e) {
+  int line = 0;
+  if (const auto* syntax = dynamic_cast<const nlohmann::json::parse_error*>(&e)) {
+    const std::size_t end =
+        std::min<std::size_t>(syntax->byte > 0 ? syntax->byte - 1 : 0, text.size());
+    line = 1 + static_cast<int>(
+                   std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(end), '\n'));
+  }
+  std::string what = e.what();
+  if (const std::size_t close = what.find("] "); close != std::string::npos) what.erase(0, close + 2);
+  return Error(SourceLocation{path, line, ""}, "corrupt, not JSON: " + what);
+}
+
 // full precision for the CSV files, 3 significant digits for the report
 std::string Number(double v) { return std::isnan(v) ? "" : OptionNumber(v); }
 std::string Short(double v) {
@@ -219,8 +236,8 @@ SweepPlan ReadSweep(const toml::table& table, const std::string& file, const std
   if (!experiment || !experiment->is_string() || experiment->as_string()->get().empty())
     fail(experiment, "experiment", "expected the experiment file (a string)");
   plan.experiment = Resolve(folder, experiment->as_string()->get());
-  if (!fs::is_regular_file(plan.experiment))
-    fail(experiment, "experiment", plan.experiment + ": no such file");
+  if (const std::string reason = NotAFile(plan.experiment); !reason.empty())
+    fail(experiment, "experiment", plan.experiment + ": " + reason);
 
   // morphologies: URDF paths, named by their file names
   std::vector<std::pair<std::string, std::string>> morphologies;  // name, path
@@ -245,7 +262,8 @@ SweepPlan ReadSweep(const toml::table& table, const std::string& file, const std
         paths.push_back(pattern);
       }
       for (const std::string& path : paths) {
-        if (!fs::is_regular_file(path)) fail(&m, "morphologies", path + ": no such file");
+        if (const std::string reason = NotAFile(path); !reason.empty())
+          fail(&m, "morphologies", path + ": " + reason);
         const std::string name = fs::path(path).stem().string();
         if (!Safe(name)) fail(&m, "morphologies", "'" + name + "' cannot name a folder");
         if (!names.insert(name).second)
@@ -392,6 +410,62 @@ SweepPlan ReadSweep(const toml::table& table, const std::string& file, const std
   return plan;
 }
 
+nlohmann::json SweepIdentity(const SweepPlan& plan) {
+  nlohmann::json identity;
+  identity["format"] = kSweepRecordFormat;
+  identity["experiment"] = plan.experiment;
+  identity["runs"] = nlohmann::json::array();
+  for (const SweepRun& run : plan.runs)
+    identity["runs"].push_back(
+        {{"directory", run.directory}, {"seed", run.seed}, {"overrides", run.overrides}});
+  return identity;
+}
+
+void CheckSweepRecord(const std::string& text, const std::string& path,
+                      const nlohmann::json& identity) {
+  nlohmann::json before;
+  try {
+    before = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {
+    // a syntax error, or a number out of range (out_of_range, not parse_error)
+    throw JsonParseError(path, text, e);
+  }
+  auto corrupt = [&](const std::string& what) {
+    throw Error(SourceLocation{path, 0, ""},
+                "not the record of a sweep (corrupt or edited): " + what +
+                    "; remove it or give another --out");
+  };
+  if (!before.is_object()) corrupt("expected a JSON object");
+  for (const auto& [key, value] : before.items())
+    if (key != "format" && key != "experiment" && key != "runs")
+      corrupt("unknown field '" + key + "'");
+  if (!before.contains("format") || before["format"] != kSweepRecordFormat)
+    corrupt(std::string("expected \"format\": \"") + kSweepRecordFormat + "\"");
+  if (!before.contains("experiment") || !before["experiment"].is_string())
+    corrupt("expected \"experiment\": a string");
+  if (!before.contains("runs") || !before["runs"].is_array())
+    corrupt("expected \"runs\": a list");
+  std::map<std::string, const nlohmann::json*> earlier;
+  for (const nlohmann::json& r : before["runs"]) {
+    bool run = r.is_object() && r.size() == 3 && r.contains("directory") &&
+               r["directory"].is_string() && r.contains("seed") && r["seed"].is_number_unsigned() &&
+               r.contains("overrides") && r["overrides"].is_array();
+    for (const nlohmann::json& o : run ? r["overrides"] : nlohmann::json::array())
+      run = run && o.is_string();
+    if (!run) corrupt("a run is not { \"directory\", \"seed\", \"overrides\" }");
+    earlier[r["directory"].get<std::string>()] = &r;
+  }
+  bool same = before["experiment"] == identity["experiment"];
+  for (const nlohmann::json& r : identity["runs"]) {
+    const auto it = earlier.find(r["directory"].get<std::string>());
+    same = same && (it == earlier.end() || *it->second == r);
+  }
+  if (!same)
+    throw Error(SourceLocation{fs::path(path).parent_path().string(), 0, ""},
+                "holds another sweep (sweep.json: another experiment, or other overrides or "
+                "seeds for the same run folders): give another --out");
+}
+
 namespace {
 
 std::string Cell(const std::string& text) {
@@ -464,13 +538,7 @@ int SweepCommand(const SweepOptions& options) {
   if (options.jobs < 1 || options.jobs > 256)
     throw Error(SourceLocation{"--jobs", 0, ""}, "expected 1 to 256 jobs");
   if (options.out.empty()) throw Error(SourceLocation{"--out", 0, ""}, "give the sweep directory");
-  toml::table table;
-  try {
-    table = toml::parse_file(options.sweep);
-  } catch (const toml::parse_error& e) {
-    throw Error(SourceLocation{options.sweep, static_cast<int>(e.source().begin.line), ""},
-                std::string(e.description()));
-  }
+  const toml::table table = ParseTomlFile(options.sweep);
   const SweepPlan plan = ReadSweep(table, options.sweep, options.out);
   // the sweep's own files never overwrite what it reads
   std::vector<std::string> inputs = {options.sweep, plan.experiment};
@@ -498,33 +566,12 @@ int SweepCommand(const SweepOptions& options) {
       if (ec) throw Error(SourceLocation{options.out, 0, ""}, "cannot create: " + ec.message());
       // one sweep at a time in it
       lock.emplace(options.out);
-      nlohmann::json identity;
-      identity["format"] = "evorof-sweep 1";
-      identity["experiment"] = plan.experiment;
-      for (const SweepRun& run : plan.runs)
-        identity["runs"].push_back(
-            {{"directory", run.directory}, {"seed", run.seed}, {"overrides", run.overrides}});
+      const nlohmann::json identity = SweepIdentity(plan);
       // runs already in the directory must be the same runs (seeds, morphologies or treatments
       // may be added)
       const std::string identity_path = options.out + "/sweep.json";
-      if (fs::is_regular_file(identity_path)) {
-        const nlohmann::json before =
-            nlohmann::json::parse(ReadText(identity_path), nullptr, false);
-        std::map<std::string, nlohmann::json> earlier;
-        bool same = before.is_object() && before.value("experiment", "") == plan.experiment;
-        if (same && before.contains("runs") && before["runs"].is_array())
-          for (const nlohmann::json& r : before["runs"])
-            if (r.is_object() && r.contains("directory") && r["directory"].is_string())
-              earlier[r["directory"].get<std::string>()] = r;
-        for (const nlohmann::json& r : identity["runs"]) {
-          const auto it = earlier.find(r["directory"].get<std::string>());
-          same = same && (it == earlier.end() || it->second == r);
-        }
-        if (!same)
-          throw Error(SourceLocation{options.out, 0, ""},
-                      "holds another sweep (sweep.json: another experiment, or other overrides or "
-                      "seeds for the same run folders): give another --out");
-      }
+      if (fs::exists(identity_path))
+        CheckSweepRecord(ReadFile(identity_path), identity_path, identity);
       WriteFileAtomically(identity_path, identity.dump(1) + "\n");
 
       // what is done already, what continues from a checkpoint, what starts

@@ -4,10 +4,12 @@
 // results, the statistics comparing them (evorof/statistics) and a report
 // with plots (tools/plot_sweep) and a filmstrip of each morphology's best.
 
+#include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include <nlohmann/json.hpp>
 #include <toml++/toml.h>
 
 namespace evorof {
@@ -42,6 +44,19 @@ struct SweepPlan {
 /// Reads a sweep file (paths relative to its folder; absolute paths too).
 /// Throws evorof::Error naming the file, the line and the key.
 SweepPlan ReadSweep(const toml::table& table, const std::string& file, const std::string& out);
+
+/// The "format" of sweep.json, the record of a sweep directory's runs.
+inline constexpr const char* kSweepRecordFormat = "evorof-sweep 1";
+
+/// sweep.json of `plan`: the format, the experiment and every run's folder, seed and overrides.
+nlohmann::json SweepIdentity(const SweepPlan& plan);
+
+/// Checks `text`, the sweep.json found at `path`, against this sweep's SweepIdentity: the runs
+/// both name must be the same runs (seeds, morphologies or treatments may be added). Throws
+/// evorof::Error when the file is not JSON (naming the line and column), not the record of a
+/// sweep, or the record of another sweep.
+void CheckSweepRecord(const std::string& text, const std::string& path,
+                      const nlohmann::json& identity);
 
 /// Runs the sweep; returns the exit code. Throws evorof::Error for bad input.
 int SweepCommand(const SweepOptions& options);

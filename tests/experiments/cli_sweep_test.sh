@@ -155,6 +155,22 @@ expect_error "seed.toml:4: treatments.a.run.seed: a treatment cannot set the see
   "$evorof" sweep "$tmp/sweeps/seed.toml" --out "$tmp/e11" --quiet
 printf 'experiment = "%s"\n[treatments.a.run]\nseed = 5\n' "$PWD/experiments/xor.toml" >"$tmp/sweeps/seed_table.toml"
 expect_error "seed_table.toml:3: treatments.a.run.seed" "$evorof" sweep "$tmp/sweeps/seed_table.toml" --out "$tmp/e12" --quiet
+# a sweep.json cut short or edited is said to be so, with the place, not "another sweep"
+for e in e13 e14 e15; do mkdir -p "$tmp/$e"; done
+head -n 3 "$tmp/a/sweep.json" >"$tmp/e13/sweep.json"
+expect_error "$tmp/e13/sweep.json:4: corrupt, not JSON: parse error at line 4, column 1" \
+  "$evorof" sweep "$tmp/sweeps/xor.toml" --out "$tmp/e13" --quiet
+printf '[1, 2]\n' >"$tmp/e14/sweep.json"
+expect_error "$tmp/e14/sweep.json: not the record of a sweep (corrupt or edited): expected a JSON object" \
+  "$evorof" sweep "$tmp/sweeps/xor.toml" --out "$tmp/e14" --quiet
+sed 's/"seed": 1/"seed": "one"/' "$tmp/a/sweep.json" >"$tmp/e15/sweep.json"
+expect_error "$tmp/e15/sweep.json: not the record of a sweep (corrupt or edited): a run is not" \
+  "$evorof" sweep "$tmp/sweeps/xor.toml" --out "$tmp/e15" --quiet
+# (a number too large for a double is not JSON either: it used to end the process)
+printf '{"format": "evorof-sweep 1", "runs": [], "experiment": 8e1889999}\n' >"$tmp/e14/sweep.json"
+expect_error "$tmp/e14/sweep.json: corrupt, not JSON: number overflow parsing" \
+  "$evorof" sweep "$tmp/sweeps/xor.toml" --out "$tmp/e14" --quiet
+check "[ ! -e '$tmp/e13/runs/base' ] && [ ! -e '$tmp/e15/runs/base' ]" "a sweep ran beside a corrupt sweep.json"
 mkdir -p "$tmp/noresults"
 expect_error "plot_sweep: $tmp/noresults/results.csv" tools/plot_sweep "$tmp/noresults"
 printf 'morphology,treatment,seed\n\377\376,x\n' >"$tmp/noresults/results.csv"

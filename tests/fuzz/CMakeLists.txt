@@ -15,3 +15,8 @@ fuzz_target(fuzz_experiment fuzz_experiment.cc experiments::experiments)
 fuzz_target(fuzz_replay_csv fuzz_replay_csv.cc evorof::commands)
 fuzz_target(fuzz_protocol_line fuzz_protocol_line.cc evorof::evorof)
 fuzz_target(fuzz_organism fuzz_organism.cc experiments::experiments)
+fuzz_target(fuzz_checkpoint fuzz_checkpoint.cc evorof::commands)
+# sweep.cc is a source of build/bin/evorof, not of a library
+fuzz_target(fuzz_sweep fuzz_sweep.cc evorof::commands experiments::experiments)
+target_sources(fuzz_sweep PRIVATE ${PROJECT_SOURCE_DIR}/experiments/app/sweep.cc)
+target_compile_definitions(fuzz_sweep PRIVATE EVOROF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
