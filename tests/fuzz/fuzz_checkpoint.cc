@@ -68,6 +68,12 @@ const Scratch& MakeScratch() {
     std::string pattern = (fs::temp_directory_path() / "fuzz_checkpoint.XXXXXX").string();
     if (!mkdtemp(pattern.data())) std::abort();
     s.root = pattern;
+    // removed when the process ends (libFuzzer exits through exit() at -max_total_time)
+    static const fs::path root = s.root;
+    std::atexit([] {
+      std::error_code ec;
+      fs::remove_all(root, ec);
+    });
     const fs::path finished = s.root / "finished";
     s.run = s.root / "run";
     Write(s.root / "xor.toml", kExperiment);
