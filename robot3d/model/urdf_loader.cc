@@ -20,6 +20,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "evorof/common/utf8.h"
+#include "evorof/common/files.h"
 #include "robot3d/common/error.h"
 #include "robot3d/model/mesh_loader.h"
 
@@ -244,7 +245,7 @@ std::function<void(const std::string&)>& DefaultWarn() {
 }
 
 // a warning about element `e`: to the caller's warn function, else to the process's, else one
-// line on stderr
+// line on stderr, a checked write (a stderr that cannot be written is evorof::WriteError)
 void Warn(const Context& ctx, const XMLElement* e, const std::string& message) {
   const std::string line = FormatError(At(ctx, e), message);
   if (ctx.options->warn) {
@@ -252,7 +253,7 @@ void Warn(const Context& ctx, const XMLElement* e, const std::string& message) {
   } else if (DefaultWarn()) {
     DefaultWarn()(line);
   } else {
-    std::fprintf(stderr, "robot3d: warning: %s\n", line.c_str());
+    evorof::WriteStderr("robot3d: warning: " + line + "\n");
   }
 }
 

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <system_error>
 
+#include "evorof/common/files.h"
 #include "robot3d/common/error.h"
 #include "robot3d/render/font.h"
 
@@ -270,12 +271,12 @@ void Recorder::Progress(bool last) {
                 elapsed);
   if (progress_tty_) {
     if (last || now - last_progress_ > std::chrono::milliseconds(200)) {
-      std::fprintf(stderr, "\r%s%s", line, last ? "\n" : "");
+      evorof::WriteStderr(std::string("\r") + line + (last ? "\n" : ""));
       last_progress_ = now;
     }
   } else if (percent / 10 != progress_decile_ || last) {
     // not a terminal: one line per tenth of the frames
-    if (percent / 10 != progress_decile_) std::fprintf(stderr, "%s\n", line);
+    if (percent / 10 != progress_decile_) evorof::WriteStderr(std::string(line) + "\n");
     progress_decile_ = percent / 10;
   }
 }

@@ -193,6 +193,12 @@ expect_bad "csv to a full device" "cannot write /dev/full: No space left on devi
   run morphologies/caterpillar.urdf --duration 1 --csv /dev/full
 expect_bad "csv to a missing directory" "cannot write $tmp/no/dir.csv: No such file or directory" \
   run morphologies/caterpillar.urdf --duration 0.1 --csv "$tmp/no/dir.csv"
+# a warning (an unknown attribute) to a stderr that cannot be written: exit 2, not 0
+printf '%s' '<robot name="r"><link name="a" foo="1"><inertial><mass value="1"/><inertia ixx="1e-3" iyy="1e-3" izz="1e-3"/></inertial><collision><geometry><box size="0.1 0.1 0.1"/></geometry></collision></link></robot>' >"$tmp/note.urdf"
+for command in "run $tmp/note.urdf --duration 0.1" "check $tmp/note.urdf"; do
+  "$bin" $command >/dev/null 2>/dev/full; rc=$?
+  [ $rc -eq 2 ] || say "$command with a warning and 2>/dev/full: exit $rc, not 2"
+done
 for command in "run morphologies/caterpillar.urdf --duration 0.1" "check morphologies/caterpillar.urdf"; do
   "$bin" $command >/dev/full 2>"$tmp/full.err"; rc=$?
   [ $rc -eq 2 ] && [ "$(cat "$tmp/full.err")" = "robot3d: cannot write stdout: No space left on device" ] \
