@@ -41,10 +41,9 @@ class Kinematics {
   /// rad/s or m/s
   double JointVelocity(RobotId robot, JointId joint) const;
 
-  /// The robot's Model (checked).
-  const Model& model(RobotId robot) const;
-
  private:
+  /// The robot's Model, checked (the world's accessor is State::model).
+  const Model& model(RobotId robot) const;
   Eigen::Isometry3d Pose(const RobotPlacement& placement, int body,
                          const Eigen::Isometry3d& offset) const;
   const PhysicsEngine* engine_ = nullptr;
