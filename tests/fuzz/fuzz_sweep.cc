@@ -48,7 +48,7 @@ const nlohmann::json& Identity() {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const bool registered = [] {
-    evorof::RegisterExperimentEnvironments(evorof::EnvironmentRegistry::Instance());
+    evorof::RegisterExperimentEnvironments();
     return true;
   }();
   (void)registered;
