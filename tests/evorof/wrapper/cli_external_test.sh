@@ -65,14 +65,16 @@ expect_error "the episode did not end within 0.5 s (environment.max_episode_s)" 
   --set "environment.command=$env_cmd --endless-after 5"
 check "[ \$((\$(date +%s%3N) - start)) -lt 5000 ]" "max_episode_s=0.5 took more than 5 s"
 # SIGTERM during an episode that does not end stops the run at once (interrupted, exit 143);
-# --resume then ends as the uninterrupted run
+# --resume then ends as the uninterrupted run. The flag makes the 50th and later episodes
+# endless (the uninterrupted run, without it, ends), so the run is caught mid-way however
+# fast the machine.
 resumable=(--seed 4 --quiet --set run.checkpoint_interval_s=0
-           --set "environment.command=$env_cmd --endless-while $tmp/endless.flag")
+           --set "environment.command=$env_cmd --endless-after 50 --endless-while $tmp/endless.flag")
 "$evorof" run $exp "${resumable[@]}" --out "$tmp/term-a" >/dev/null 2>&1
+touch "$tmp/endless.flag"
 "$evorof" run $exp "${resumable[@]}" --out "$tmp/term-b" >/dev/null 2>"$tmp/term-b.err" &
 pid=$!
 for _ in $(seq 1 500); do [ "$(wc -l < "$tmp/term-b/fitness.csv" 2>/dev/null || echo 0)" -gt 45 ] && break; sleep 0.02; done
-touch "$tmp/endless.flag"
 sleep 1
 start=$(date +%s%3N)
 kill -TERM $pid

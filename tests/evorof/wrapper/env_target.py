@@ -6,7 +6,8 @@ squared distance of the actions to a target that depends on the observations. Wi
 --die-after N the process exits (status 3) when the N-th episode starts; with
 --bad-line-after N it answers the N-th episode with a line that is not a number; with
 --endless-after N the N-th and later episodes never end (every act answered with obs, no
-done), and with --endless-while FILE every episode started while FILE exists.
+done), and with --endless-while FILE every episode started while FILE exists (both given:
+the N-th and later episodes started while FILE exists).
 """
 import os
 import sys
@@ -39,8 +40,11 @@ for line in sys.stdin:
         seed = int(parts[1])
         a = (seed % 1000) / 1000.0
         step, total = 0, 0.0
-        endless = (endless_after is not None and episodes >= endless_after) or (
-            endless_while is not None and os.path.exists(endless_while))
+        if endless_after is not None and endless_while is not None:
+            endless = episodes >= endless_after and os.path.exists(endless_while)
+        else:
+            endless = (endless_after is not None and episodes >= endless_after) or (
+                endless_while is not None and os.path.exists(endless_while))
         if bad_after is not None and episodes >= bad_after:
             print("obs %r zebra" % a, flush=True)
             continue
