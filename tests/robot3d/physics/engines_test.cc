@@ -52,22 +52,10 @@ TEST_P(Engines, PendulumPeriodMatchesAnalytic) {
   SimOptions options = Options();
   options.arena.ground = false;
   State state(model, options);
-  const double dt = 0.005;
-  std::vector<double> crossings;
-  double previous =
-      state.kinematics().JointPosition(robot3d::RobotId{0}, robot3d::JointId{0}) - theta0;
-  for (int k = 0; k < 2000; ++k) {
-    state.Step(dt);
-    const double now =
-        state.kinematics().JointPosition(robot3d::RobotId{0}, robot3d::JointId{0}) - theta0;
-    if (previous < 0 && now >= 0) crossings.push_back(state.time() - dt * now / (now - previous));
-    previous = now;
-  }
+  const std::vector<double> crossings = test::UpwardCrossings(state, theta0, 0.005, 2000);
   ASSERT_GE(crossings.size(), 5u) << state.divergence();
   const double period = (crossings.back() - crossings.front()) / (crossings.size() - 1);
-  const double inertia = length * length + 1e-3;
-  const double analytic =
-      2 * std::numbers::pi * std::sqrt(inertia / (kG * length)) * (1 + theta0 * theta0 / 16);
+  const double analytic = test::PendulumPeriod(length, theta0, kG);
   EXPECT_NEAR(period, analytic, 1e-3 * analytic) << GetParam();
 }
 
@@ -237,13 +225,7 @@ TEST_P(Engines, CaterpillarMovesAgainstItsTravellingWave) {
 }
 
 TEST_P(Engines, ServoTracksItsTargetWithinTheVelocityLimit) {
-  const std::string urdf =
-      "<robot name='arm'><link name='world'/><link name='arm'><inertial><origin xyz='0.1 0 0'/>"
-      "<mass value='0.2'/><inertia ixx='1e-4' iyy='7e-4' izz='7e-4'/></inertial></link>"
-      "<joint name='pivot' type='revolute'><parent link='world'/><child link='arm'/>"
-      "<origin xyz='0 0 1'/><axis xyz='0 0 1'/><limit lower='-1.5' upper='1.5' effort='5' "
-      "velocity='2'/></joint></robot>";
-  const Model model = Compile(LoadUrdfString(urdf, "arm.urdf"));
+  const Model model = Compile(LoadUrdfString(test::ArmUrdf(), "arm.urdf"));
   SimOptions options = Options();
   options.arena.ground = false;
   State state(model, options);

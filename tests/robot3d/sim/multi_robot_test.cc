@@ -16,6 +16,7 @@
 #include "robot3d/sensors/sensors.h"
 #include "robot3d/sim/scene.h"
 #include "robot3d/sim/state.h"
+#include "tests/common/test_robots.h"
 
 namespace robot3d {
 namespace {
@@ -50,15 +51,7 @@ Model SliderCube() {
 }
 
 // a horizontal arm on a vertical hinge fixed to the world: only its servo moves it
-Model Arm() {
-  const std::string urdf =
-      "<robot name='arm'><link name='world'/><link name='arm'><inertial><origin xyz='0.1 0 0'/>"
-      "<mass value='0.2'/><inertia ixx='1e-4' iyy='7e-4' izz='7e-4'/></inertial></link>"
-      "<joint name='pivot' type='revolute'><parent link='world'/><child link='arm'/>"
-      "<origin xyz='0 0 1'/><axis xyz='0 0 1'/><limit lower='-1.5' upper='1.5' effort='5' "
-      "velocity='2'/></joint></robot>";
-  return Compile(LoadUrdfString(urdf, "arm.urdf"));
-}
+Model Arm() { return Compile(LoadUrdfString(test::ArmUrdf(), "arm.urdf")); }
 
 SimOptions Weightless() {
   SimOptions options;

@@ -32,26 +32,12 @@ TEST(PhysicsTest, PendulumPeriodMatchesAnalytic) {
   SimOptions options;
   options.arena.ground = false;
   State state(model, options);
-  const double dt = 0.005;
   // the bob starts at -theta0 about +y, so the joint angle swings about +theta0:
   // time the upward crossings of +theta0
-  std::vector<double> crossings;
-  double previous =
-      state.kinematics().JointPosition(robot3d::RobotId{0}, robot3d::JointId{0}) - theta0;
-  for (int k = 0; k < 2000; ++k) {
-    state.Step(dt);
-    const double now =
-        state.kinematics().JointPosition(robot3d::RobotId{0}, robot3d::JointId{0}) - theta0;
-    if (previous < 0 && now >= 0) {
-      crossings.push_back(state.time() - dt * now / (now - previous));
-    }
-    previous = now;
-  }
+  const std::vector<double> crossings = test::UpwardCrossings(state, theta0, 0.005, 2000);
   ASSERT_GE(crossings.size(), 5u);
   const double period = (crossings.back() - crossings.front()) / (crossings.size() - 1);
-  const double inertia = 1.0 * length * length + 1e-3;
-  const double analytic =
-      2 * std::numbers::pi * std::sqrt(inertia / (1.0 * kG * length)) * (1 + theta0 * theta0 / 16);
+  const double analytic = test::PendulumPeriod(length, theta0, kG);
   EXPECT_NEAR(period, analytic, 1e-4 * analytic);
 }
 
