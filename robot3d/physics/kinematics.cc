@@ -12,11 +12,12 @@ const Model& Kinematics::model(RobotId robot) const {
   return *robots_[robot].model;
 }
 
-Eigen::Isometry3d Kinematics::Pose(const RobotPlacement& placement, int body,
-                                   const Eigen::Isometry3d& offset) const {
+Eigen::Isometry3d Kinematics::FramePose(RobotId robot, int body,
+                                        const Eigen::Isometry3d& offset) const {
+  CheckId(robot, robots_.size(), "the world");
   // a link fused with the world has no body: it stays where its robot was placed
-  if (body < 0) return placement.Pose(offset);
-  return engine_->Body(static_cast<int>(&placement - robots_.data()), body).Pose() * offset;
+  if (body < 0) return robots_[robot].Pose(offset);
+  return engine_->Body(robot, body).Pose() * offset;
 }
 
 BodyMotion Kinematics::Body(RobotId robot, BodyId body) const {
@@ -32,21 +33,21 @@ Eigen::Isometry3d Kinematics::LinkPose(RobotId robot, LinkId link) const {
   const Model& m = model(robot);
   CheckId(link, m.links.size(), RobotName(robot));
   const ModelLink& l = m.links[link];
-  return Pose(robots_[robot], l.body, l.offset);
+  return FramePose(robot, l.body, l.offset);
 }
 
 Eigen::Isometry3d Kinematics::CollisionGeomPose(RobotId robot, GeomId geom) const {
   const Model& m = model(robot);
   CheckId(geom, m.collisions.size(), RobotName(robot) + " (collision geoms)");
   const ModelGeom& g = m.collisions[geom];
-  return Pose(robots_[robot], g.body, g.offset);
+  return FramePose(robot, g.body, g.offset);
 }
 
 Eigen::Isometry3d Kinematics::VisualGeomPose(RobotId robot, GeomId geom) const {
   const Model& m = model(robot);
   CheckId(geom, m.visuals.size(), RobotName(robot) + " (visual geoms)");
   const ModelGeom& g = m.visuals[geom];
-  return Pose(robots_[robot], g.body, g.offset);
+  return FramePose(robot, g.body, g.offset);
 }
 
 Eigen::Vector3d Kinematics::ModulePosition(RobotId robot, ModuleId module) const {

@@ -40,12 +40,14 @@ class Kinematics {
   double JointPosition(RobotId robot, JointId joint) const;
   /// rad/s or m/s
   double JointVelocity(RobotId robot, JointId joint) const;
+  /// World pose of a frame fixed to body `body` at `offset` from its COM frame; body -1 (a link
+  /// fused with the world): `offset` at the robot's placement. Links, geoms and sensors are
+  /// such frames.
+  Eigen::Isometry3d FramePose(RobotId robot, int body, const Eigen::Isometry3d& offset) const;
 
  private:
   /// The robot's Model, checked (the world's accessor is State::model).
   const Model& model(RobotId robot) const;
-  Eigen::Isometry3d Pose(const RobotPlacement& placement, int body,
-                         const Eigen::Isometry3d& offset) const;
   const PhysicsEngine* engine_ = nullptr;
   std::vector<RobotPlacement> robots_;
 };

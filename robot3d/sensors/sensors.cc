@@ -14,7 +14,6 @@ Sensors::Sensors(const Kinematics* kinematics, const std::vector<RobotPlacement>
     RobotSensors& rs = robots_[r];
     const Model& m = *robots[r].model;
     rs.model = &m;
-    rs.placement = robots[r];
     rs.ir_distance.resize(m.ir_sensors.size());
     for (std::size_t s = 0; s < m.ir_sensors.size(); ++s) rs.ir_distance[s] = m.ir_sensors[s].range;
     rs.ir_rng = evorof::Rng(evorof::DeriveSeed(seeds[r], "ir-noise"));
@@ -71,8 +70,7 @@ void Sensors::CastIrRays(PhysicsEngine& engine) {
     const int robot = static_cast<int>(r);
     for (std::size_t s = 0; s < m.ir_sensors.size(); ++s) {
       const ModelIrSensor& ir = m.ir_sensors[s];
-      const Eigen::Isometry3d pose = ir.body >= 0 ? engine.Body(robot, ir.body).Pose() * ir.offset
-                                                  : rs.placement.Pose(ir.offset);
+      const Eigen::Isometry3d pose = kinematics_->FramePose(RobotId(robot), ir.body, ir.offset);
       // the nearest hit on the ground, the obstacles and every robot but its own body
       const double hit =
           engine.CastRay(robot, ir.body, pose.translation(), pose.linear().col(0), ir.range);

@@ -62,7 +62,7 @@ class Sensors {
   /// The ground pose of the module's main link, as it is now.
   GroundPose Locate(RobotId robot, ModuleId module) const;
 
-  /// Casts every IR ray of every robot once on `engine`.
+  /// Casts every IR ray of every robot once on `engine` (the one `kinematics` reads).
   void CastIrRays(PhysicsEngine& engine);
   /// Touch from the contacts of the last step.
   void TakeContacts(const std::vector<ContactPair>& contacts);
@@ -70,7 +70,6 @@ class Sensors {
  private:
   struct RobotSensors {
     const Model* model = nullptr;
-    RobotPlacement placement;
     std::vector<double> ir_distance;  ///< per Model::ir_sensors
     evorof::Rng ir_rng{0};
     std::vector<unsigned char> touching;  ///< per Model::modules

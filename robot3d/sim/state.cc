@@ -119,10 +119,8 @@ void State::Build() {
   sensors_ = Sensors(&kinematics_, placements, seeds);
   collisions_ =
       CollisionEvents(robots_.size(), options_.arena.boxes.size(), options_.collision_gap_s);
-  motors_.assign(robots_.size(), {});
   buses_.clear();
   for (std::size_t r = 0; r < robots_.size(); ++r) {
-    motors_[r].assign(models[r]->joints.size(), JointMotor{});
     std::vector<std::vector<int>> neighbours;
     for (const ModelModule& module : models[r]->modules) neighbours.push_back(module.neighbours);
     buses_.push_back(
