@@ -36,22 +36,15 @@ std::string Frame(const Eigen::Isometry3d& pose) {
   return Attr("pos", Vec(pose.translation())) + Attr("quat", Quat(pose.linear()));
 }
 
-// The coefficient of restitution of a one-sided spring-damper contact of damping ratio zeta:
-// x'' + 2 zeta x' + x = 0 from x = 0 at unit speed, until its push (-x'' = 2 zeta x' + x)
-// falls to zero and the bodies part; the speed they part at.
+// The coefficient of restitution of a one-sided spring-damper contact of damping ratio zeta < 1:
+// x'' + 2 zeta x' + x = 0 from x = 0 at unit speed, until its push -x'' = 2 zeta x' + x falls
+// to zero and the bodies part. With wd = sqrt(1 - zeta^2) and theta = wd t the push is
+// e^(-zeta t) (2 zeta cos(theta) + (1 - 2 zeta^2) sin(theta) / wd), zero first at
+// theta = pi - atan2(2 zeta, (1 - 2 zeta^2) / wd); the speed they part at is -x' there.
 double SpringDamperRestitution(double zeta) {
-  const double wd = std::sqrt(std::max(1e-12, 1 - zeta * zeta));
-  double previous_push = 1.0;
-  const double dt = 1e-4;
-  for (double t = dt; t < 20.0; t += dt) {
-    const double decay = std::exp(-zeta * t), s = std::sin(wd * t), c = std::cos(wd * t);
-    const double x = decay * s / wd;
-    const double v = decay * (c - zeta * s / wd);
-    const double push = 2 * zeta * v + x;
-    if (push <= 0 && previous_push > 0 && v < 0) return -v;
-    previous_push = push;
-  }
-  return 0.0;
+  const double wd = std::sqrt(1 - zeta * zeta);
+  const double theta = std::numbers::pi - std::atan2(2 * zeta, (1 - 2 * zeta * zeta) / wd);
+  return -std::exp(-zeta * theta / wd) * (std::cos(theta) - zeta * std::sin(theta) / wd);
 }
 
 // The damping ratio whose one-sided spring-damper has restitution e (in (0, 1]).
