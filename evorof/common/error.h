@@ -45,18 +45,23 @@ inline constexpr int kExitDiverged = 3;  ///< the simulation blew up
 class Error : public std::runtime_error {
  public:
   /// `message` as VisibleText (a path in it may hold a newline)
-  explicit Error(const std::string& message) : std::runtime_error(VisibleText(message)) {}
+  explicit Error(const std::string& message)
+      : std::runtime_error(VisibleText(message)), message_(message) {}
   Error(SourceLocation where, const std::string& message, int exit_code = kExitBadInput)
       : std::runtime_error(FormatError(where, message)),
         where_(std::move(where)),
+        message_(message),
         exit_code_(exit_code) {}
 
   const SourceLocation& where() const { return where_; }
+  /// What is wrong, without where(): to name the same fault at another place.
+  const std::string& message() const { return message_; }
   /// The exit code the executables end with: kExitBadInput unless said otherwise.
   int exit_code() const { return exit_code_; }
 
  private:
   SourceLocation where_;
+  std::string message_;
   int exit_code_ = kExitBadInput;
 };
 

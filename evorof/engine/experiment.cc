@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cstdio>
 #include <limits>
-#include <optional>
 
 #include "evorof/common/error.h"
 #include "evorof/common/options.h"
@@ -14,61 +13,6 @@ namespace evorof {
 namespace {
 
 constexpr std::string_view kDefaultControllerType = "ann";
-
-// An error a maker blamed on the experiment file as a whole (no line, no key) whose message
-// begins with the value of an [environment] key given with --set (a file it could not read)
-// or with that key's path: the error of that --set key. Any other error as it is.
-Error BlameOverride(const Error& error, const toml::table& table, const std::string& file) {
-  const SourceLocation& where = error.where();
-  const toml::table* environment = table["environment"].as_table();
-  if (!environment || where.file != file || where.line != 0 || !where.element.empty()) return error;
-  const std::string prefix = file + ": ";
-  const std::string message = error.what();
-  if (message.rfind(prefix, 0) != 0) return error;
-  const std::string rest = message.substr(prefix.size());
-  for (const auto& [key, node] : *environment) {
-    const std::optional<std::string> value = node.value<std::string>();
-    const auto& path = node.source().path;
-    if (!path || *path != kOverrideSource) continue;
-    const std::string key_path = "environment." + std::string(key.str());
-    std::string what;
-    if (rest.rfind(key_path + ": ", 0) == 0) {
-      what = rest.substr(key_path.size() + 2);
-    } else if (value && !value->empty() && rest.rfind(*value + ": ", 0) == 0) {
-      // "VALUE: KEY: what" (the maker named the file and the key) becomes "what"
-      what = rest.substr(value->size() + 2);
-      const std::string named_key = std::string(key.str()) + ": ";
-      if (what.rfind(named_key, 0) == 0) what = what.substr(named_key.size());
-    } else {
-      continue;
-    }
-    return Error(SourceLocation{std::string(kOverrideSource), 0, key_path}, what,
-                 error.exit_code());
-  }
-  return error;
-}
-
-// Without [controller] type: `ann` when the environment can use it, else the first
-// registered type (by name) it accepts, each tried as a prototype with every key at its
-// default; `ann` again when it accepts none (its refusal is then the error).
-std::string DefaultControllerType(const Environment& task,
-                                  const ControllerMakeFunction& make_controller,
-                                  const ControllerShape& shape) {
-  std::vector<std::string> candidates = {std::string(kDefaultControllerType)};
-  for (const std::string& type : ControllerFactory::Instance().Names())
-    if (type != kDefaultControllerType) candidates.push_back(type);
-  for (const std::string& type : candidates) {
-    try {
-      ConfigSection defaults(nullptr, "", "controller", nullptr);
-      const std::unique_ptr<Evolvable> prototype = make_controller(type, defaults, shape);
-      task.CheckController(*prototype, SourceLocation{});
-      return type;
-    } catch (const Error&) {
-      // this type cannot drive the environment (or needs keys): the next
-    }
-  }
-  return std::string(kDefaultControllerType);
-}
 
 }  // namespace
 
@@ -196,11 +140,7 @@ Experiment BuildExperiment(const toml::table& table, const std::string& file,
       throw Error(SourceLocation{file, 0, "environment.command"},
                   "only used with type = \"external\"");
     std::unique_ptr<Environment> task;
-    try {
-      task = EnvironmentRegistry::Instance().Make(type, environment, {settings.seed});
-    } catch (const Error& e) {
-      throw BlameOverride(e, table, file);
-    }
+    task = EnvironmentRegistry::Instance().Make(type, environment, {settings.seed});
     environment.Finish();
     if (workers > 1 && task->carries_state())
       throw Error(SourceLocation{file, 0, "environment.workers"},
@@ -275,9 +215,7 @@ Experiment BuildExperiment(const toml::table& table, const std::string& file,
 
   ConfigSection controller = root.Section("controller");
   const std::string controller_type = controller.String(
-      "type", controller.Has("type") || !task
-                  ? std::string(kDefaultControllerType)
-                  : DefaultControllerType(*task, make_controller, experiment.wrapper->shape()));
+      "type", task ? task->default_controller() : std::string(kDefaultControllerType));
   if (!experiment.wrapper) {
     root.Finish();  // a check of an external environment's experiment
     return experiment;

@@ -80,6 +80,9 @@ class Environment {
   virtual std::vector<std::string> metric_names() const { return {}; }
   /// The fitness function used when [fitness] function is not given.
   virtual std::string default_fitness() const = 0;
+  /// The controller type used when [controller] type is not given (one CheckController
+  /// accepts).
+  virtual std::string default_controller() const { return "ann"; }
   /// True when RunEpisode() sets EpisodeRecord::success meaningfully.
   virtual bool has_success_criterion() const { return false; }
   /// True when a champion must also pass ChampionTest() to solve the task.

@@ -247,7 +247,16 @@ void RegisterOrganismEnvironment(EnvironmentRegistry& registry) {
     try {
       return std::make_unique<OrganismEnvironment>(std::move(settings));
     } catch (const Error& e) {
-      // name the experiment file
+      // what the organism refuses names its key (a morphology that does not load or fit, a
+      // failing module it does not have): a key given with --set is named there, anything
+      // else is the experiment file's
+      std::string key = e.where().element;
+      if (const std::string section = config.path() + "."; key.rfind(section, 0) == 0)
+        key.erase(0, section.size());
+      if (!key.empty()) {
+        if (const SourceLocation given = config.Location(key); given.file == kOverrideSource)
+          throw Error(given, e.message());
+      }
       throw Error(SourceLocation{config.file(), 0, ""}, e.what());
     }
   });

@@ -80,6 +80,7 @@ class OrganismEnvironment : public Environment {
   EpisodeRecords RunEpisode(std::span<Evolvable* const> controllers, std::uint64_t seed) override;
   std::vector<std::string> metric_names() const override;
   std::string default_fitness() const override { return "reported"; }
+  std::string default_controller() const override { return "cpg"; }
   bool carries_state() const override {
     return settings_.online() || settings_.failure_module >= 0;
   }
