@@ -41,18 +41,21 @@ CpgOptions ReadCpgOptions(ConfigSection& config) {
 // the running oscillator of one module
 class CpgBrain : public Brain {
  public:
-  CpgBrain(const CpgOptions& options, std::unique_ptr<Brain> network, int inputs)
+  CpgBrain(const CpgOptions& options, std::unique_ptr<Brain> network, int inputs, int drives)
       : options_(options),
         network_(std::move(network)),
         inputs_(inputs),
+        drives_(drives),
         net_in_(static_cast<std::size_t>(inputs + 2), 0.0),
-        net_out_(static_cast<std::size_t>(CpgController::NetworkOutputs(options)), 0.0) {}
+        net_out_(static_cast<std::size_t>(CpgController::NetworkOutputs(options, drives)), 0.0) {}
 
   void Reset() override {
     network_->Reset();
     phase_ = 0.0;
   }
-  ControllerShape shape() const override { return {inputs_, CpgController::kOutputs}; }
+  ControllerShape shape() const override {
+    return {inputs_, CpgController::kOutputs + drives_};
+  }
   std::vector<double> HandoverState() const override { return {phase_}; }
   void TakeOver(std::span<const double> state) override {
     if (state.size() == 1) phase_ = Wrap(state[0]);
@@ -86,6 +89,8 @@ class CpgBrain : public Brain {
     outputs[kCpgPhase] = effective;
     outputs[kCpgAmplitude] = amplitude;
     outputs[kCpgOffset] = offset;
+    for (int d = 0; d < drives_; ++d)
+      outputs[static_cast<std::size_t>(kCpgDrive + d)] = 2.0 * unit(next++) - 1.0;
     phase_ = Wrap(phase_ + kTwoPi * std::max(0.0, frequency) * dt_s);
   }
 
@@ -93,59 +98,68 @@ class CpgBrain : public Brain {
   CpgOptions options_;
   std::unique_ptr<Brain> network_;
   int inputs_;
+  int drives_;
   double phase_ = 0.0;
   std::vector<double> net_in_, net_out_;
 };
 
 }  // namespace
 
-int CpgController::NetworkOutputs(const CpgOptions& options) {
-  return 2 + (options.frequency_output ? 1 : 0) + (options.offset_output ? 1 : 0);
+int CpgController::NetworkOutputs(const CpgOptions& options, int drives) {
+  return 2 + (options.frequency_output ? 1 : 0) + (options.offset_output ? 1 : 0) + drives;
 }
 
 CpgController::CpgController(const CpgOptions& options, std::unique_ptr<Evolvable> network,
-                             int inputs)
-    : options_(options), network_(std::move(network)), inputs_(inputs) {
+                             int inputs, int drives)
+    : options_(options), network_(std::move(network)), inputs_(inputs), drives_(drives) {
+  if (drives < 0 || drives > kMaxDrives)
+    throw Error("cpg: " + std::to_string(drives) + " drive channels, expected 0 to " +
+                std::to_string(kMaxDrives));
   const ControllerShape net = network_->shape();
-  if (net.inputs != inputs + 2 || net.outputs != NetworkOutputs(options))
+  if (net.inputs != inputs + 2 || net.outputs != NetworkOutputs(options, drives))
     throw Error("cpg: the network has " + std::to_string(net.inputs) + " inputs and " +
                 std::to_string(net.outputs) + " outputs, expected " + std::to_string(inputs + 2) +
-                " and " + std::to_string(NetworkOutputs(options)));
+                " and " + std::to_string(NetworkOutputs(options, drives)));
 }
 
 CpgController::CpgController(ConfigSection& config, const ControllerShape& shape) {
-  if (shape.outputs != kOutputs)
+  if (shape.outputs < kOutputs || shape.outputs > kOutputs + kMaxDrives)
     throw Error(SourceLocation{config.file(), 0, config.path()},
                 "the cpg controller drives " + std::to_string(kOutputs) +
-                    " outputs (target, phase, amplitude, offset), the environment asks for " +
-                    std::to_string(shape.outputs));
+                    " outputs (target, phase, amplitude, offset) and up to " +
+                    std::to_string(kMaxDrives) + " drive channels, the environment asks for " +
+                    std::to_string(shape.outputs) + " outputs");
   options_ = ReadCpgOptions(config);
   inputs_ = shape.inputs;
+  drives_ = shape.outputs - kOutputs;
   ConfigSection net = config.Section("network");
-  network_ = ControllerFactory::Instance().Make(options_.network, net,
-                                                {shape.inputs + 2, NetworkOutputs(options_)});
+  network_ = ControllerFactory::Instance().Make(
+      options_.network, net, {shape.inputs + 2, NetworkOutputs(options_, drives_)});
   net.Finish();
 }
 
 std::unique_ptr<Evolvable> CpgController::Crossover(const Evolvable& other, Rng& rng) const {
   const auto* cpg = dynamic_cast<const CpgController*>(&other);
   if (!cpg) throw Error("cpg: crossover with a '" + other.type() + "' controller");
+  if (cpg->drives_ != drives_ || cpg->inputs_ != inputs_)
+    throw Error("cpg: crossover of controllers of different shapes");
   return std::make_unique<CpgController>(options_, network_->Crossover(*cpg->network_, rng),
-                                         inputs_);
+                                         inputs_, drives_);
 }
 
 std::unique_ptr<Evolvable> CpgController::Clone() const {
-  return std::make_unique<CpgController>(options_, network_->Clone(), inputs_);
+  return std::make_unique<CpgController>(options_, network_->Clone(), inputs_, drives_);
 }
 
 std::unique_ptr<Brain> CpgController::MakeBrain() const {
-  return std::make_unique<CpgBrain>(options_, network_->MakeBrain(), inputs_);
+  return std::make_unique<CpgBrain>(options_, network_->MakeBrain(), inputs_, drives_);
 }
 
 std::string CpgController::Serialize() const {
   std::ostringstream out;
   out << "evorof-genome 1 cpg\n";
   out << "inputs " << inputs_ << "\n";
+  if (drives_ > 0) out << "drives " << drives_ << "\n";
   for (const auto& [key, value] : FieldsToText(options_)) out << key << ' ' << value << "\n";
   out << "network\n" << network_->Serialize();
   return out.str();
@@ -176,19 +190,27 @@ std::unique_ptr<CpgController> CpgController::Load(const std::string& text,
       throw Error(SourceLocation{source, number, key}, "expected one value");
     settings.push_back({key, value, number});
   }
-  // the shape's inputs, then the options (tick_s, written by earlier versions, is ignored:
-  // the tick is the environment's)
-  int inputs = -1;
-  for (const TextSetting& s : settings) {
-    if (s.key != "inputs") continue;
-    if (inputs >= 0) throw Error(SourceLocation{source, s.line, s.key}, "given twice");
-    if (s.value.empty() || s.value.size() > 6 ||
-        s.value.find_first_not_of("0123456789") != std::string::npos)
-      throw Error(SourceLocation{source, s.line, s.key}, "expected an integer");
-    inputs = std::stoi(s.value);
-  }
+  // the shape's inputs and drive channels (absent: none), then the options (tick_s, written
+  // by earlier versions, is ignored: the tick is the environment's)
+  auto count = [&](const char* key, int missing) {
+    int value = -1;
+    for (const TextSetting& s : settings) {
+      if (s.key != key) continue;
+      if (value >= 0) throw Error(SourceLocation{source, s.line, s.key}, "given twice");
+      if (s.value.empty() || s.value.size() > 6 ||
+          s.value.find_first_not_of("0123456789") != std::string::npos)
+        throw Error(SourceLocation{source, s.line, s.key}, "expected an integer");
+      value = std::stoi(s.value);
+    }
+    return value < 0 ? missing : value;
+  };
+  const int inputs = count("inputs", -1);
+  const int drives = count("drives", 0);
+  if (drives > kMaxDrives)
+    throw Error(SourceLocation{source, 0, "drives"},
+                "at most " + std::to_string(kMaxDrives) + " drive channels");
   CpgOptions o;
-  FieldsFromText(o, settings, source, {"inputs", "tick_s"});
+  FieldsFromText(o, settings, source, {"inputs", "drives", "tick_s"});
   if (inputs < 0) throw Error(SourceLocation{source, 0, "inputs"}, "missing");
   if (!network) throw Error(SourceLocation{source, number, "network"}, "missing network genome");
   CheckCpgOptions(o, [&](const std::string& key, const std::string& message) {
@@ -201,7 +223,7 @@ std::unique_ptr<CpgController> CpgController::Load(const std::string& text,
     throw Error(SourceLocation{source, number + 1, "header"},
                 "network is '" + net->type() + "', network_type says '" + o.network + "'");
   try {
-    return std::make_unique<CpgController>(o, std::move(net), inputs);
+    return std::make_unique<CpgController>(o, std::move(net), inputs, drives);
   } catch (const Error& e) {
     throw Error(SourceLocation{source, 0, "network"}, e.what());
   }

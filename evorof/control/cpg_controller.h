@@ -6,7 +6,9 @@
 // environment passes to Brain::Step. Every control tick an embedded
 // CGE network (`snn` by default, or `ann`) reads the module's inputs (its sensors
 // and its neighbours' messages, arranged by the caller) plus sin ϕ and cos ϕ, and
-// sets the phase shift Δϕ and the amplitude A (and optionally δf and θ0). The
+// sets the phase shift Δϕ and the amplitude A (and optionally δf and θ0), and, when the
+// environment asks for drive channels (shape.outputs above kOutputs), one speed per channel
+// for the module's wheels. The
 // network's genome is what evolves: Initialize, Mutate and Crossover act on it.
 // docs/locomotion.md describes the keys, outputs and the text format.
 
@@ -53,23 +55,27 @@ struct CpgOptions {
   }
 };
 
-/// What one Brain::Step() writes, in this order (CpgController::kOutputs values).
+/// What one Brain::Step() writes, in this order (CpgController::kOutputs values, then one
+/// per drive channel).
 enum CpgOutput : int {
   kCpgTarget = 0,     ///< hinge target A·sin(ϕ + Δϕ) + θ0, rad
   kCpgPhase = 1,      ///< effective phase ϕ + Δϕ wrapped to [0, 2π), rad
   kCpgAmplitude = 2,  ///< A, rad
   kCpgOffset = 3,     ///< θ0, rad
+  kCpgDrive = 4,      ///< drive channel k at kCpgDrive + k: a speed, −1..1 of the top speed
 };
 
 class CpgController : public Evolvable {
  public:
   static constexpr int kOutputs = 4;
+  static constexpr int kMaxDrives = 8;  ///< drive channels at most
 
   /// Reads the cpg keys of `config` ([controller]) and makes the network from
   /// its [controller.network] table; shape.inputs are the caller's inputs,
-  /// shape.outputs must be kOutputs.
+  /// shape.outputs kOutputs plus the drive channels (0..kMaxDrives).
   CpgController(ConfigSection& config, const ControllerShape& shape);
-  CpgController(const CpgOptions& options, std::unique_ptr<Evolvable> network, int inputs);
+  CpgController(const CpgOptions& options, std::unique_ptr<Evolvable> network, int inputs,
+                int drives = 0);
   /// Restores a controller from Serialize() text (network types through the factory).
   static std::unique_ptr<CpgController> Load(const std::string& text, const std::string& source);
 
@@ -84,10 +90,11 @@ class CpgController : public Evolvable {
   bool keeps_time() const override { return true; }
   std::string Serialize() const override;
   std::size_t size() const override { return network_->size(); }
-  ControllerShape shape() const override { return {inputs_, kOutputs}; }
+  ControllerShape shape() const override { return {inputs_, kOutputs + drives_}; }
+  int drives() const { return drives_; }
 
-  /// Number of network outputs the options need (2, 3 or 4).
-  static int NetworkOutputs(const CpgOptions& options);
+  /// Number of network outputs the options and `drives` channels need (2 to 4, plus drives).
+  static int NetworkOutputs(const CpgOptions& options, int drives = 0);
 
   const CpgOptions& options() const { return options_; }
   Evolvable& network() { return *network_; }
@@ -97,6 +104,7 @@ class CpgController : public Evolvable {
   CpgOptions options_;
   std::unique_ptr<Evolvable> network_;
   int inputs_ = 0;
+  int drives_ = 0;
 };
 
 /// Registers the `cpg` type in `factory` unless it is there already.

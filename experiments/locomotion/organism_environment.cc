@@ -77,7 +77,8 @@ OrganismEnvironment::OrganismEnvironment(OrganismSettings settings)
 }
 
 ControllerShape OrganismEnvironment::shape() const {
-  return {InputCount(settings_.world.inputs), CpgController::kOutputs, world_.tick_s()};
+  return {InputCount(settings_.world.inputs), CpgController::kOutputs + world_.drive_channels(),
+          world_.tick_s()};
 }
 
 std::vector<std::string> OrganismEnvironment::metric_names() const {
@@ -354,6 +355,7 @@ nlohmann::json ReplayOrganismFile(const nlohmann::json& organism, const std::str
                 std::to_string(controllers.size()) + " controllers for " +
                     std::to_string(world.modules()) + " modules of " + w.morphology);
   const int inputs = InputCount(w.inputs);
+  const int outputs = CpgController::kOutputs + world.drive_channels();
   std::vector<std::unique_ptr<Brain>> brains;
   std::vector<Brain*> pointers;
   for (std::size_t m = 0; m < controllers.size(); ++m) {
@@ -362,6 +364,12 @@ nlohmann::json ReplayOrganismFile(const nlohmann::json& organism, const std::str
                   "module " + std::to_string(m) + ": controller has " +
                       std::to_string(controllers[m]->shape().inputs) + " inputs, the inputs give " +
                       std::to_string(inputs));
+    if (controllers[m] && controllers[m]->shape().outputs != outputs)
+      throw Error(SourceLocation{source, 0, "modules"},
+                  "module " + std::to_string(m) + ": controller drives " +
+                      std::to_string(controllers[m]->shape().outputs - CpgController::kOutputs) +
+                      " drive channels, `drive = \"" + w.drive + "\"` gives " +
+                      std::to_string(world.drive_channels()));
     brains.push_back(controllers[m] ? controllers[m]->MakeBrain() : nullptr);
     pointers.push_back(brains.back().get());
   }

@@ -51,6 +51,8 @@ struct OrganismSettings {
   void Fields(Visitor& v) {
     v.RequiredText("morphology", world.morphology,
                    "a URDF path (relative to the working directory): the organism");
+    v.Choice("drive", world.drive, {"auto", "off", "one", "sides", "corners"},
+             "the wheels' drive channels (docs/locomotion.md, \"Actuators\")");
     v.Choice("mode", mode, {"off-line", "on-line"}, "reset between windows or never");
     v.Integer("ticks", ticks, 1, kMaxTicks, "counted control ticks per window");
     v.Integer("settle_ticks", settle_ticks, 0, 100000000,

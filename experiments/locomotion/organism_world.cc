@@ -7,6 +7,7 @@
 #include "evorof/common/error.h"
 #include "evorof/control/cpg_controller.h"
 #include "evorof/genome/text_format.h"
+#include "robot3d/actuation/wheels.h"
 #include "robot3d/common/error.h"
 #include "robot3d/sim/csv_columns.h"
 
@@ -23,7 +24,40 @@ double Seconds(Clock::time_point a, Clock::time_point b) {
 // inputs per neighbour slot: present, sin and cos of the phase difference, amplitude
 constexpr int kSlotInputs = 4;
 
+// a wheel's top speed when its URDF gives no velocity limit, rad/s
+constexpr double kUnlimitedWheelSpeed = 10.0;
+
+// which wheels of a module sit front and rear, left and right
+struct WheelSpread {
+  bool sides = false, ends = false;
+};
+
+WheelSpread Spread(const robot3d::WheelSet& set) {
+  WheelSpread s;
+  for (const robot3d::Wheel& a : set.wheels)
+    for (const robot3d::Wheel& b : set.wheels) {
+      s.sides = s.sides || a.side != b.side;
+      s.ends = s.ends || std::abs(a.anchor.x() - b.anchor.x()) > 1e-3;
+    }
+  return s;
+}
+
 }  // namespace
+
+int DriveChannels(const robot3d::Model& model, const std::string& drive) {
+  if (drive == "off") return 0;
+  if (drive == "one") return 1;
+  if (drive == "sides") return 2;
+  if (drive == "corners") return 4;
+  if (drive != "auto") throw Error("drive '" + drive + "': expected auto, off, one, sides or corners");
+  int channels = 0;
+  for (std::size_t m = 0; m < model.modules.size(); ++m) {
+    if (model.modules[m].wheels.empty()) continue;
+    const WheelSpread s = Spread(robot3d::FindModuleWheels(model, static_cast<int>(m)));
+    channels = std::max(channels, s.ends ? 4 : s.sides ? 2 : 1);
+  }
+  return channels;
+}
 
 int InputCount(const InputOptions& o) {
   return (o.hinge ? 2 : 0) + (o.imu ? 2 : 0) + (o.touch ? 1 : 0) + o.ir_slots +
@@ -49,19 +83,30 @@ OrganismWorld::OrganismWorld(const WorldOptions& options, const FitnessOptions& 
   state_ = std::make_unique<robot3d::State>(*model_, sim);
 
   const std::size_t n = model_->modules.size();
-  hinges_.assign(n, -1);
+  drive_channels_ = DriveChannels(*model_, options.drive);
+  actuators_.assign(n, ModuleActuators{});
   slot_of_.assign(n, std::vector<int>(n, -1));
   slots_.assign(n, std::vector<Slot>(static_cast<std::size_t>(options.inputs.port_slots)));
   own_phase_.assign(n, 0.0);
   outbox_.assign(n, std::nullopt);
   for (std::size_t m = 0; m < n; ++m) {
     const robot3d::ModelModule& module = model_->modules[m];
-    // the module's hinge: its first revolute (or continuous) joint
-    for (int j : module.joints) {
-      if (model_->joints[static_cast<std::size_t>(j)].actuated()) {
-        hinges_[m] = j;
-        break;
+    // the module's hinges, and its wheels each on the channel of its side and end
+    ModuleActuators& drives = actuators_[m];
+    drives.hinges = module.hinges;
+    const robot3d::WheelSet set = robot3d::FindModuleWheels(*model_, static_cast<int>(m));
+    double mean_x = 0.0;
+    for (const robot3d::Wheel& w : set.wheels) mean_x += w.anchor.x() / static_cast<double>(set.wheels.size());
+    for (int j : module.wheels) {
+      const robot3d::ModelJoint& joint = model_->joints[static_cast<std::size_t>(j)];
+      DrivenWheel d{j, 0, joint.velocity > 0 ? joint.velocity : kUnlimitedWheelSpeed};
+      for (const robot3d::Wheel& w : set.wheels) {
+        if (w.joint != j) continue;
+        const int right = w.side < 0 ? 1 : 0, rear = w.anchor.x() < mean_x - 1e-3 ? 1 : 0;
+        d.channel = drive_channels_ == 4 ? right + 2 * rear : drive_channels_ == 2 ? right : 0;
+        d.speed *= w.forward;
       }
+      drives.wheels.push_back(d);
     }
     // each neighbour into the slot of the port it is docked at (by the module's port order);
     // neighbours without a known port take the free slots in ascending order
@@ -90,7 +135,7 @@ OrganismWorld::OrganismWorld(const WorldOptions& options, const FitnessOptions& 
     }
   }
   input_.assign(static_cast<std::size_t>(InputCount(options.inputs)), 0.0);
-  output_.assign(CpgController::kOutputs, 0.0);
+  output_.assign(static_cast<std::size_t>(CpgController::kOutputs + drive_channels_), 0.0);
 }
 
 void OrganismWorld::Reset() {
@@ -140,7 +185,7 @@ void OrganismWorld::BuildInputs(int m, std::span<double> out) const {
   const InputOptions& o = options_.inputs;
   const robot3d::ModelModule& module = model_->modules[static_cast<std::size_t>(m)];
   std::size_t k = 0;
-  const int j = hinges_[static_cast<std::size_t>(m)];
+  const int j = hinge(m);
   if (o.hinge) {
     const robot3d::ModelJoint* joint =
         j >= 0 ? &model_->joints[static_cast<std::size_t>(j)] : nullptr;
@@ -202,10 +247,17 @@ void OrganismWorld::Tick(const std::vector<Brain*>& brains) {
     if (!c || !alive(m)) continue;
     BuildInputs(m, input_);
     c->Step(tick_s(), input_, output_);
-    const int j = hinges_[static_cast<std::size_t>(m)];
-    if (j >= 0)
-      state_->actuators().SetJointTarget(robot3d::RobotId{0}, robot3d::JointId{j},
+    const ModuleActuators& drives = actuators_[static_cast<std::size_t>(m)];
+    for (int h : drives.hinges)
+      state_->actuators().SetJointTarget(robot3d::RobotId{0}, robot3d::JointId{h},
                                          output_[kCpgTarget]);
+    for (const DrivenWheel& w : drives.wheels) {
+      const double u =
+          drive_channels_ > 0 ? output_[static_cast<std::size_t>(kCpgDrive + w.channel)] : 0.0;
+      state_->actuators().SetJointVelocity(robot3d::RobotId{0}, robot3d::JointId{w.joint},
+                                           u * w.speed);
+    }
+    const int j = hinge(m);
     own_phase_[static_cast<std::size_t>(m)] = output_[kCpgPhase];
     said = robot3d::MessagePayload{
         static_cast<float>(output_[kCpgPhase]), static_cast<float>(output_[kCpgAmplitude]),
@@ -239,7 +291,7 @@ WindowResult OrganismWorld::RunWindow(const std::vector<Brain*>& brains, int set
   const double t_start = state_->time();
   if (trace && trace->hinge_columns.empty()) {
     for (int m = 0; m < n; ++m) {
-      const int j = hinges_[static_cast<std::size_t>(m)];
+      const int j = hinge(m);
       trace->hinge_columns.push_back(
           j >= 0 ? robot3d::JointAngleColumn(model_->joints[static_cast<std::size_t>(j)].name)
                  : model_->modules[static_cast<std::size_t>(m)].name + ".none");
@@ -249,7 +301,7 @@ WindowResult OrganismWorld::RunWindow(const std::vector<Brain*>& brains, int set
     trace->time.push_back(state_->time() - t_start);
     std::vector<double> angles(static_cast<std::size_t>(n));
     for (int m = 0; m < n; ++m) {
-      const int j = hinges_[static_cast<std::size_t>(m)];
+      const int j = hinge(m);
       angles[static_cast<std::size_t>(m)] =
           j >= 0 ? state_->kinematics().JointPosition(robot3d::RobotId{0}, robot3d::JointId{j})
                  : std::numeric_limits<double>::quiet_NaN();

@@ -2,9 +2,10 @@
 // The organism world: a robot3d organism whose every module runs a cpg
 // controller. Per module the world model turns the module's own sensors and
 // the messages received from its docked neighbours into controller inputs,
-// drives the module's hinge with the controller's target and broadcasts the
-// module's phase and amplitude. A module knows only its own joint, sensors
-// and ports, never the organism's shape (docs/locomotion.md).
+// drives the module's hinges with the controller's target and its wheels with
+// the controller's drive channels, and broadcasts the module's phase and
+// amplitude. A module knows only its own joints, sensors and ports, never the
+// organism's shape (docs/locomotion.md).
 
 #include <cstdint>
 #include <functional>
@@ -53,9 +54,18 @@ struct InputOptions {
 /// Number of controller inputs the options give.
 int InputCount(const InputOptions& options);
 
+/// Drive channels (0, 1, 2 or 4) that a drive mode gives on `model` (docs/locomotion.md,
+/// "Actuators"): "off" (no channel: every wheel held at rest), "one" (one speed for every
+/// wheel of the module), "sides" (left, right), "corners" (front left, front right, rear
+/// left, rear right), "auto" (off without wheels; else corners when a module has wheels
+/// front and rear, sides when it has wheels left and right, one otherwise). Throws on an
+/// unknown mode.
+int DriveChannels(const robot3d::Model& model, const std::string& drive);
+
 /// Settings of the simulated organism.
 struct WorldOptions {
   std::string morphology;
+  std::string drive = "auto";      ///< DriveChannels' modes
   double physics_dt_s = 0.005;     ///< physics step, s
   int steps_per_tick = 1;          ///< physics steps per control tick
   robot3d::EngineOptions physics;  ///< engine, [simulation.ode], [simulation.mujoco]
@@ -132,8 +142,29 @@ class OrganismWorld {
   /// The control tick: steps_per_tick physics steps of physics_dt_s.
   robot3d::ControlTiming timing() const { return {options_.physics_dt_s, options_.steps_per_tick}; }
   double tick_s() const { return timing().tick_s(); }
-  /// Hinge joint driven by module m (-1: none).
-  int hinge(int m) const { return hinges_[static_cast<std::size_t>(m)]; }
+  /// The first hinge (position-controlled joint) of module m (-1: none): its angle is the
+  /// module's hinge input, its trace column and its broadcast angle.
+  int hinge(int m) const {
+    const std::vector<int>& h = actuators_[static_cast<std::size_t>(m)].hinges;
+    return h.empty() ? -1 : h.front();
+  }
+  /// Drive channels of every module's controller (the outputs after CpgController::kOutputs).
+  int drive_channels() const { return drive_channels_; }
+
+  /// One velocity-controlled joint of a module and the channel that drives it.
+  struct DrivenWheel {
+    int joint = -1;
+    int channel = 0;     ///< the controller's drive channel
+    double speed = 0.0;  ///< joint velocity at channel value +1 (rad/s; its sign rolls forward)
+  };
+  /// What the controller of a module drives.
+  struct ModuleActuators {
+    std::vector<int> hinges;          ///< every one to the oscillator's target
+    std::vector<DrivenWheel> wheels;  ///< each at its channel's speed
+  };
+  const ModuleActuators& actuators(int m) const {
+    return actuators_[static_cast<std::size_t>(m)];
+  }
 
   /// Back to the spawn pose; failed modules stay failed; message slots cleared.
   void Reset();
@@ -169,7 +200,8 @@ class OrganismWorld {
   FitnessOptions fitness_;
   std::unique_ptr<robot3d::Model> model_;
   std::unique_ptr<robot3d::State> state_;
-  std::vector<int> hinges_;
+  std::vector<ModuleActuators> actuators_;
+  int drive_channels_ = 0;
   std::vector<std::vector<int>> slot_of_;  ///< per module: sender module -> slot (-1 none)
   std::vector<std::vector<Slot>> slots_;
   std::vector<double> own_phase_;  ///< last phase each module broadcast

@@ -47,36 +47,52 @@ std::string WheelSet::Problem(const std::string& file) const {
          "); the robot cannot steer";
 }
 
-WheelSet FindWheels(const Model& m) {
+namespace {
+
+// the wheels among `joints` in the frame of module `module`'s main link at spawn
+WheelSet WheelsIn(const Model& m, int module, const std::vector<int>& joints) {
   WheelSet set;
-  set.module =
-      m.root_body >= 0 ? std::max(0, m.bodies[static_cast<std::size_t>(m.root_body)].module) : 0;
-  if (m.modules.empty()) return set;
+  set.module = module;
   const ModelLink& frame_link =
-      m.links[static_cast<std::size_t>(m.modules[static_cast<std::size_t>(set.module)].main_link)];
+      m.links[static_cast<std::size_t>(m.modules[static_cast<std::size_t>(module)].main_link)];
   const Eigen::Isometry3d frame =
       frame_link.body >= 0
           ? m.bodies[static_cast<std::size_t>(frame_link.body)].spawn * frame_link.offset
           : frame_link.offset;
-  for (std::size_t j = 0; j < m.joints.size(); ++j) {
-    const ModelJoint& joint = m.joints[j];
+  for (int j : joints) {
+    const ModelJoint& joint = m.joints[static_cast<std::size_t>(j)];
     const Eigen::Vector3d axis = frame.linear().transpose() * joint.axis;
-    if (joint.type == JointType::kContinuous) set.any_continuous = true;
-    if (joint.type != JointType::kContinuous || std::abs(axis.y()) < kLateralAxis) {
-      if (joint.type != JointType::kContinuous && joint.actuated())
-        set.held_joints.push_back(static_cast<int>(j));
-      continue;  // a continuous joint that is not a drive wheel stays passive
+    const bool velocity = joint.control == JointControl::kVelocity;
+    if (velocity) set.any_continuous = true;
+    if (!velocity || std::abs(axis.y()) < kLateralAxis) {
+      if (!velocity && joint.actuated()) set.held_joints.push_back(j);
+      continue;  // a velocity joint that is not a drive wheel stays passive
     }
-    const Eigen::Vector3d anchor = frame.inverse() * joint.anchor;
     Wheel w;
-    w.joint = static_cast<int>(j);
-    w.side = anchor.y() > kCentreLine ? 1 : anchor.y() < -kCentreLine ? -1 : 0;
+    w.joint = j;
+    w.anchor = frame.inverse() * joint.anchor;
+    w.side = w.anchor.y() > kCentreLine ? 1 : w.anchor.y() < -kCentreLine ? -1 : 0;
     // spinning by w about a sideways axis a rolls the robot along +x at w * r * a.y
     w.forward = axis.y() > 0 ? 1.0 : -1.0;
     w.max_speed = joint.velocity;
     set.wheels.push_back(w);
   }
   return set;
+}
+
+}  // namespace
+
+WheelSet FindWheels(const Model& m) {
+  if (m.modules.empty()) return {};
+  std::vector<int> all(m.joints.size());
+  for (std::size_t j = 0; j < all.size(); ++j) all[j] = static_cast<int>(j);
+  return WheelsIn(
+      m, m.root_body >= 0 ? std::max(0, m.bodies[static_cast<std::size_t>(m.root_body)].module) : 0,
+      all);
+}
+
+WheelSet FindModuleWheels(const Model& m, int module) {
+  return WheelsIn(m, module, m.modules[static_cast<std::size_t>(module)].joints);
 }
 
 void DriveWheels(Actuators& actuators, RobotId robot, const WheelSet& set, double left,

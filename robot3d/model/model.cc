@@ -307,8 +307,8 @@ Model Compile(const RobotSpec& spec) {
   if (!std::isfinite(model.lowest_point)) model.lowest_point = 0.0;
 
   // non-fixed joints, depth-first
-  std::unordered_map<std::string, double> kp;
-  for (const ServoSpec& s : spec.servos) kp[s.joint] = s.kp;
+  std::unordered_map<std::string, const ServoSpec*> servo;
+  for (const ServoSpec& s : spec.servos) servo[s.joint] = &s;
   for (const JointSpec& js : spec.joints) {
     const int parent = index.at(js.parent), child = index.at(js.child);
     if (module_of[parent] >= 0 && module_of[child] >= 0 && module_of[parent] != module_of[child]) {
@@ -332,10 +332,19 @@ Model Compile(const RobotSpec& spec) {
     j.velocity = js.velocity;
     j.damping = js.damping;
     j.friction = js.friction;
-    if (auto it = kp.find(js.name); it != kp.end()) j.kp = it->second;
+    j.control = js.type == JointType::kContinuous ? JointControl::kVelocity
+                                                  : JointControl::kPosition;
+    if (auto it = servo.find(js.name); it != servo.end()) {
+      j.kp = it->second->kp;
+      if (it->second->control) j.control = *it->second->control;
+    }
     j.module = module_of[child] >= 0 ? module_of[child] : module_of[parent];
-    if (j.module >= 0)
-      model.modules[j.module].joints.push_back(static_cast<int>(model.joints.size()));
+    if (j.module >= 0) {
+      ModelModule& module = model.modules[j.module];
+      const int id = static_cast<int>(model.joints.size());
+      module.joints.push_back(id);
+      (j.control == JointControl::kPosition ? module.hinges : module.wheels).push_back(id);
+    }
     model.joints.push_back(j);
   }
   for (ModelModule& m : model.modules) {

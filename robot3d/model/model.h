@@ -55,7 +55,10 @@ struct ModelJoint {
   double velocity = 0.0;                             ///< rad/s or m/s; 0 = unlimited
   double damping = 0.0, friction = 0.0;
   double kp = 20.0;  ///< 1/s servo gain: commanded velocity = kp * (target - position)
-  int module = -1;   ///< module it belongs to (the child link's)
+  /// how a controller commands it: continuous joints by velocity (wheels), the others by
+  /// position, unless `<robot3d:servo control>` says otherwise
+  JointControl control = JointControl::kPosition;
+  int module = -1;  ///< module it belongs to (the child link's)
   bool actuated() const { return type == JointType::kRevolute || type == JointType::kContinuous; }
 };
 
@@ -71,6 +74,8 @@ struct ModelModule {
   std::vector<int> links;
   int main_link = -1;
   std::vector<int> joints;      ///< joints (Model::joints indices) the module drives
+  std::vector<int> hinges;      ///< of those, the position-controlled ones (joints' order)
+  std::vector<int> wheels;      ///< of those, the velocity-controlled ones (joints' order)
   std::vector<int> neighbours;  ///< modules joined to this one (docked), ascending
   std::vector<int> ir_sensors;  ///< indices into Model::ir_sensors
   std::vector<ModelPort> ports;

@@ -5,6 +5,7 @@
 // immutable Model that the simulator steps.
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -102,10 +103,19 @@ struct IrSensorSpec {
   int line = 0;
 };
 
+/// How a controller commands a joint: a position target (a hinge's servo) or a velocity (a
+/// wheel, a drive).
+enum class JointControl { kPosition, kVelocity };
+
+/// Name of a control as written in `<robot3d:servo control>`: "position" or "velocity".
+const char* JointControlName(JointControl control);
+
 /// Per-joint servo settings from the extension element <robot3d:servo>.
 struct ServoSpec {
   std::string joint;
   double kp = 20.0;  ///< 1/s: commanded joint velocity = kp * (target - angle)
+  /// position or velocity; unset: by the joint's type (continuous: velocity, else position)
+  std::optional<JointControl> control;
   int line = 0;
 };
 

@@ -40,6 +40,10 @@ const char* JointTypeName(JointType type) {
   return "?";
 }
 
+const char* JointControlName(JointControl control) {
+  return control == JointControl::kVelocity ? "velocity" : "position";
+}
+
 const LinkSpec* RobotSpec::FindLink(const std::string& name) const {
   for (const LinkSpec& link : links) {
     if (link.name == name) return &link;
@@ -233,7 +237,7 @@ const std::map<std::string_view, ElementRule>& ElementRules() {
       {"robot3d:port", {{"name", "link", "xyz", "rpy"}, {}}},
       {"robot3d:dock", {{"a", "port_a", "b", "port_b", "joint"}, {}}},
       {"robot3d:ir", {{"name", "link", "xyz", "rpy", "range", "noise"}, {}}},
-      {"robot3d:servo", {{"joint", "kp"}, {}}},
+      {"robot3d:servo", {{"joint", "kp", "control"}, {}}},
   };
   return rules;
 }
@@ -669,6 +673,16 @@ void ReadExtensions(const Context& ctx, const XMLElement* robot, const Structure
         Fail(ctx, e, "servo on a fixed joint");
       servo.kp = ParseNumber(ctx, e, "kp", servo.kp, false);
       if (!(servo.kp > 0)) Fail(ctx, e, "kp must be > 0");
+      if (const char* control = e->Attribute("control")) {
+        const std::string_view c = control;
+        if (c == "position") {
+          servo.control = JointControl::kPosition;
+        } else if (c == "velocity") {
+          servo.control = JointControl::kVelocity;
+        } else {
+          Fail(ctx, e, "control '" + std::string(c) + "': expected position or velocity");
+        }
+      }
       spec.servos.push_back(servo);
     } else {
       Fail(ctx, e, "unknown extension element <" + tag + ">");

@@ -24,6 +24,7 @@
 #include "tests/common/csv_rows.h"
 #include "tests/common/docs_block.h"
 #include "tests/common/error_of.h"
+#include "tests/common/function_controller.h"
 #include "tests/common/scratch_dir.h"
 #include "tests/experiments/organism_run.h"
 
@@ -404,6 +405,101 @@ TEST(OrganismRun, WorkerProcessesGiveTheSameRows) {
   }
   EXPECT_FALSE(rows[0].empty());
   EXPECT_EQ(rows[0], rows[1]);
+}
+
+
+// a world of one module type alone, `drive` as given
+OrganismWorld Alone(const std::string& model, const std::string& drive = "auto") {
+  WorldOptions options;
+  options.morphology = model;
+  options.drive = drive;
+  return OrganismWorld(options, FitnessOptions{});
+}
+
+// a controller that asks for hinge target `target` and the given drive channel values
+std::unique_ptr<evorof::testing::FunctionController> Commanding(const OrganismWorld& world,
+                                                                double target,
+                                                                std::vector<double> channels) {
+  const ControllerShape shape{InputCount(world.options().inputs),
+                              CpgController::kOutputs + world.drive_channels()};
+  return std::make_unique<evorof::testing::FunctionController>(
+      shape, [target, channels](std::span<const double>, std::span<double> out) {
+        out[kCpgTarget] = target;
+        out[kCpgPhase] = out[kCpgAmplitude] = out[kCpgOffset] = 0.0;
+        for (std::size_t c = 0; c < channels.size(); ++c) out[kCpgDrive + c] = channels[c];
+      });
+}
+
+TEST(OrganismWorld, DriveChannelsFollowTheModulesWheels) {
+  // a Backbone has no wheels; a Scout two, left and right; an Active Wheel four, one a corner
+  EXPECT_EQ(Alone("models/backbone.urdf").drive_channels(), 0);
+  EXPECT_EQ(Alone("models/scout.urdf").drive_channels(), 2);
+  EXPECT_EQ(Alone("models/activewheel.urdf").drive_channels(), 4);
+  EXPECT_EQ(Alone("models/scout.urdf", "off").drive_channels(), 0);
+  EXPECT_EQ(Alone("models/scout.urdf", "one").drive_channels(), 1);
+  EXPECT_EQ(Alone("models/backbone.urdf", "corners").drive_channels(), 4);
+  EXPECT_THROW(Alone("models/scout.urdf", "both"), Error);
+  // the Active Wheel's corners: front left 0, front right 1, rear left 2, rear right 3
+  const OrganismWorld aw = Alone("models/activewheel.urdf");
+  const robot3d::Model& model = aw.model();
+  std::map<std::string, int> channel;
+  for (const auto& w : aw.actuators(0).wheels)
+    channel[model.joints[static_cast<std::size_t>(w.joint)].name] = w.channel;
+  EXPECT_EQ(channel, (std::map<std::string, int>{{"wheel_front_left_joint", 0},
+                                                  {"wheel_front_right_joint", 1},
+                                                  {"wheel_rear_left_joint", 2},
+                                                  {"wheel_rear_right_joint", 3}}));
+  ASSERT_EQ(aw.actuators(0).hinges.size(), 1u);
+  EXPECT_EQ(model.joints[static_cast<std::size_t>(aw.hinge(0))].name, "hinge");
+}
+
+TEST(OrganismWorld, AScoutRollsOnItsWheelsAndServosItsHead) {
+  // both channels at +0.5: half the wheels' 10 rad/s limit, 0.035 m wheels: 0.175 m/s ahead
+  OrganismWorld world = Alone("models/scout.urdf");
+  const auto straight = Commanding(world, 0.3, {0.5, 0.5});
+  auto brain = straight->MakeBrain();
+  world.RunWindow({brain.get()}, 0, 100);  // 0.5 s to reach speed
+  const Eigen::Vector3d a = world.state().kinematics().CenterOfMass(robot3d::RobotId{0});
+  world.RunWindow({brain.get()}, 0, 400);
+  const Eigen::Vector3d b = world.state().kinematics().CenterOfMass(robot3d::RobotId{0});
+  EXPECT_NEAR((b.x() - a.x()) / 2.0, 0.175, 0.175 * 0.1);
+  EXPECT_LT(std::abs(b.y() - a.y()), 0.1 * (b.x() - a.x()));  // the caster drifts it a little
+  // the head hinge, its one position-controlled joint, at the oscillator's target
+  EXPECT_NEAR(world.state().kinematics().JointPosition(robot3d::RobotId{0},
+                                                       robot3d::JointId{world.hinge(0)}),
+              0.3, 0.02);
+
+  // opposite channels turn it on the spot, counter-clockwise (left wheel back, right
+  // forward) at 2 r w / track = 2 * 0.035 * 5 / 0.104 = 3.4 rad/s once up to speed
+  OrganismWorld turning = Alone("models/scout.urdf");
+  const auto spin = Commanding(turning, 0.0, {-0.5, 0.5});
+  auto spinner = spin->MakeBrain();
+  const Eigen::Vector3d c = turning.state().kinematics().CenterOfMass(robot3d::RobotId{0});
+  turning.RunWindow({spinner.get()}, 0, 60);
+  const Eigen::Vector3d d = turning.state().kinematics().CenterOfMass(robot3d::RobotId{0});
+  EXPECT_LT((d - c).head<2>().norm(), 0.03);
+  const double heading =
+      turning.state().sensors().Locate(robot3d::RobotId{0}, robot3d::ModuleId{0}).heading;
+  EXPECT_GT(heading, 0.5 * 3.4 * 0.3);
+  EXPECT_LT(heading, 3.4 * 0.3);
+}
+
+TEST(OrganismWorld, WheelsOffAreHeldAtRest) {
+  OrganismWorld world = Alone("models/scout.urdf", "off");
+  const auto c = Commanding(world, 0.0, {});
+  auto brain = c->MakeBrain();
+  world.RunWindow({brain.get()}, 0, 100);  // settled on the ground
+  const Eigen::Vector3d a = world.state().kinematics().CenterOfMass(robot3d::RobotId{0});
+  world.RunWindow({brain.get()}, 0, 200);
+  for (const auto& w : world.actuators(0).wheels) {
+    EXPECT_EQ(world.state().actuators().mode(robot3d::RobotId{0}, robot3d::JointId{w.joint}),
+              robot3d::JointMode::kVelocity);
+    EXPECT_EQ(world.state().actuators().target(robot3d::RobotId{0}, robot3d::JointId{w.joint}),
+              0.0);
+  }
+  const Eigen::Vector3d b = world.state().kinematics().CenterOfMass(robot3d::RobotId{0});
+  // (on ODE a Scout on held wheels creeps sideways by about 7 mm/s: cylinder contacts)
+  EXPECT_LT((b - a).head<2>().norm(), 0.01);
 }
 
 }  // namespace

@@ -68,6 +68,44 @@ TEST(CpgController, ZeroShiftFollowsTheBaseSine) {
   }
 }
 
+TEST(CpgController, DriveChannelsAreFurtherOutputsOfTheNetwork) {
+  // two drive channels: the network's third and fourth outputs (biases 0.5 and -1 of [-1, 1])
+  // give speeds 2u - 1 = 0.5 and -1 of the top speed; the oscillator is unchanged
+  std::string text = AnnCpgText(0.0, 0.0);
+  text.replace(text.find("inputs 1\n"), 9, "inputs 1\ndrives 2\n");
+  text.replace(text.find("outputs 2\n"), 10, "outputs 4\n");
+  text += "neuron 2 0 2\n  input 0 0\n  bias 0.5\nneuron 3 0 2\n  input 0 0\n  bias -1\n";
+  auto controller = CpgController::Load(text, "drives");
+  EXPECT_EQ(controller->drives(), 2);
+  EXPECT_EQ(controller->shape().outputs, CpgController::kOutputs + 2);
+  auto c = controller->MakeBrain();
+  std::vector<double> in{0.3}, out(6);
+  for (int k = 0; k < 50; ++k) {
+    c->Step(0.01, in, out);
+    EXPECT_NEAR(out[kCpgTarget], 0.4 * std::sin(2 * kPi * 0.5 * 0.01 * k), 1e-12) << k;
+    EXPECT_DOUBLE_EQ(out[kCpgDrive], 0.5);
+    EXPECT_DOUBLE_EQ(out[kCpgDrive + 1], -1.0);
+  }
+  // the text round-trips, and a genome without the line has none
+  EXPECT_EQ(CpgController::Load(controller->Serialize(), "again")->Serialize(),
+            controller->Serialize());
+  EXPECT_EQ(CpgController::Load(AnnCpgText(0.0, 0.0), "none")->drives(), 0);
+  EXPECT_EQ(controller->Serialize().find("drives 2\n") != std::string::npos, true);
+  EXPECT_EQ(CpgController::Load(AnnCpgText(0.0, 0.0), "none")->Serialize().find("drives"),
+            std::string::npos);
+  // an environment's drive channels make the network's outputs
+  const toml::table table = toml::parse("network_type = 'ann'\n");
+  ConfigSection section(&table, "test.toml", "controller", nullptr);
+  auto made = ControllerFactory::Instance().Make("cpg", section, {3, CpgController::kOutputs + 4});
+  EXPECT_EQ(dynamic_cast<CpgController&>(*made).network().shape().outputs, 2 + 4);
+  ConfigSection again(&table, "test.toml", "controller", nullptr);
+  EXPECT_THROW(ControllerFactory::Instance().Make("cpg", again, {3, 3}), Error);
+  // a drive count out of range is an error naming the line's key
+  std::string bad = text;
+  bad.replace(bad.find("drives 2"), 8, "drives 9");
+  EXPECT_THROW(CpgController::Load(bad, "bad"), Error);
+}
+
 TEST(CpgController, OutputsSetPhaseShiftAndAmplitude) {
   // shift output 0.5 of [-1, 1] -> u = 0.75 -> +pi/2; amplitude output 1 -> A_max
   auto c = CpgController::Load(AnnCpgText(0.5, 1.0), "shifted")->MakeBrain();

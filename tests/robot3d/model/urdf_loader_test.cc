@@ -15,6 +15,7 @@
 #include "robot3d/model/model.h"
 #include "robot3d/model/urdf_loader.h"
 #include "robot3d/sim/state.h"
+#include "tests/common/error_of.h"
 #include "tests/common/scratch_dir.h"
 
 namespace robot3d {
@@ -128,6 +129,36 @@ TEST(UrdfLoaderTest, JointLimitsDynamicsAndServoGainAreRead) {
   EXPECT_DOUBLE_EQ(j.friction, 0.2);
   EXPECT_DOUBLE_EQ(j.kp, 7);
   EXPECT_NEAR(j.axis.z(), 1.0, 1e-12);  // normalised
+}
+
+TEST(UrdfLoaderTest, AJointIsControlledByItsTypeOrAsTheServoSays) {
+  // the Scout's wheels by velocity, its head by position, and each in its module's lists
+  const Model scout = LoadModel("models/scout.urdf");
+  const ModelModule& m = scout.modules[0];
+  ASSERT_EQ(m.hinges.size(), 1u);
+  EXPECT_EQ(scout.joints[static_cast<std::size_t>(m.hinges[0])].name, "head_hinge");
+  ASSERT_EQ(m.wheels.size(), 2u);
+  for (int w : m.wheels)
+    EXPECT_EQ(scout.joints[static_cast<std::size_t>(w)].control, JointControl::kVelocity);
+  // control="velocity" makes a revolute joint a drive, control="position" a continuous one a hinge
+  const std::string chain = Link("a") + Link("b") + Link("c") +
+                            "<joint name='j' type='revolute'><parent link='a'/><child link='b'/>"
+                            "<limit lower='-1' upper='1' effort='1' velocity='1'/></joint>"
+                            "<joint name='k' type='continuous'><parent link='b'/><child link='c'/>"
+                            "</joint>";
+  const Model plain = Compile(LoadUrdfString(Robot(chain), "plain.urdf"));
+  EXPECT_EQ(plain.joints[0].control, JointControl::kPosition);
+  EXPECT_EQ(plain.joints[1].control, JointControl::kVelocity);
+  const Model swapped = Compile(LoadUrdfString(
+      Robot(chain + "<robot3d:servo joint='j' control='velocity'/>"
+                    "<robot3d:servo joint='k' control='position'/>"),
+      "swapped.urdf"));
+  EXPECT_EQ(swapped.joints[0].control, JointControl::kVelocity);
+  EXPECT_EQ(swapped.joints[1].control, JointControl::kPosition);
+  EXPECT_EQ(test_support::ErrorOf<Error>([&] {
+              LoadUrdfString(Robot(chain + "<robot3d:servo joint='j' control='torque'/>"), "t.urdf");
+            }),
+            "t.urdf:2: robot3d:servo: control 'torque': expected position or velocity");
 }
 
 TEST(UrdfLoaderTest, WorldLinkFixesTheRoot) {
