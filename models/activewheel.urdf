@@ -3,8 +3,9 @@
      Fig. 5). Figures chosen here, approximate: two 0.06 x 0.12 x 0.05 m halves of
      0.35 kg joined by a hinge about y (+-90 degrees, 3 N m, 2 rad/s); each half on
      two 0.03 m wheels (continuous, 0.03 N m, 12 rad/s) under it, 6 mm inside its faces
-     (the body meets a wall first, as on the real robot); the real robot's omni-wheels
-     are modelled as plain wheels; six IR sensors on the front face and six on the
+     (the body meets a wall first, as on the real robot); its omnidirectional wheels are
+     modelled as mecanum wheels (robot3d:rollers: each contact grips along one direction
+     at 45 degrees and slips across it); six IR sensors on the front face and six on the
      back face, fanned at -50..50 degrees (0.3 m range) for collision avoidance.
      Sources and reasoning: docs/models.md. -->
 <robot name="activewheel" xmlns:robot3d="urn:robot3d:extensions:1">
@@ -138,6 +139,13 @@
     <robot3d:port name="back" link="rear" xyz="-0.062 0 0" rpy="0 0 3.14159265358979"/>
   </robot3d:module>
   <robot3d:servo joint="hinge" kp="20"/>
+  <!-- mecanum wheels in an X: the front-left and rear-right grip at +45 degrees from their
+       rolling direction, the others at -45 degrees, so that the module drives forwards,
+       sideways and diagonally without turning (docs/models.md) -->
+  <robot3d:rollers joint="wheel_front_left_joint" angle="0.785398163397448"/>
+  <robot3d:rollers joint="wheel_front_right_joint" angle="-0.785398163397448"/>
+  <robot3d:rollers joint="wheel_rear_left_joint" angle="-0.785398163397448"/>
+  <robot3d:rollers joint="wheel_rear_right_joint" angle="0.785398163397448"/>
   <robot3d:ir name="ir_front_0" link="front" xyz="0.0605 -0.0383022 0" rpy="0 0 -0.872665" range="0.3" noise="0.005"/>
   <robot3d:ir name="ir_front_1" link="front" xyz="0.0605 -0.025 0" rpy="0 0 -0.523599" range="0.3" noise="0.005"/>
   <robot3d:ir name="ir_front_2" link="front" xyz="0.0605 -0.00868241 0" rpy="0 0 -0.174533" range="0.3" noise="0.005"/>

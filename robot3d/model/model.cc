@@ -295,12 +295,12 @@ Model Compile(const RobotSpec& spec) {
     link.module = module_of[i];
     link.offset = b < 0 ? pose[i] : model.bodies[b].spawn.inverse() * pose[i];
     for (const GeomSpec& g : spec.links[i].collisions) {
-      model.collisions.push_back({g.shape, link.offset * g.origin, b, i, module_of[i]});
+      model.collisions.push_back({g.shape, link.offset * g.origin, b, i, module_of[i], std::nullopt});
       if (b >= 0)
         model.lowest_point = std::min(model.lowest_point, LowestPoint(g.shape, pose[i] * g.origin));
     }
     for (const GeomSpec& g : spec.links[i].visuals) {
-      model.visuals.push_back({g.shape, link.offset * g.origin, b, i, module_of[i]});
+      model.visuals.push_back({g.shape, link.offset * g.origin, b, i, module_of[i], std::nullopt});
     }
     model.links.push_back(link);
   }
@@ -346,6 +346,19 @@ Model Compile(const RobotSpec& spec) {
       (j.control == JointControl::kPosition ? module.hinges : module.wheels).push_back(id);
     }
     model.joints.push_back(j);
+  }
+  // a wheel's rollers on the collision geoms of its link, the axle in the link's body frame
+  for (const RollerSpec& r : spec.rollers) {
+    const int j = model.FindJoint(r.joint);
+    const ModelJoint& joint = model.joints[static_cast<std::size_t>(j)];
+    if (joint.control != JointControl::kVelocity)
+      throw Error(SourceLocation{spec.file, r.line, "robot3d:rollers '" + r.joint + "'"},
+                  "rollers on a position-controlled joint (a wheel's joint is velocity-controlled)");
+    const ModelBody& body = model.bodies[static_cast<std::size_t>(joint.child_body)];
+    ModelRollers rollers{(body.spawn.linear().transpose() * joint.axis).normalized(), r.angle,
+                         r.friction_ratio};
+    for (ModelGeom& g : model.collisions)
+      if (g.link == joint.child_link) g.rollers = rollers;
   }
   for (ModelModule& m : model.modules) {
     std::sort(m.neighbours.begin(), m.neighbours.end());

@@ -4,6 +4,7 @@
 // requires); geoms, links and sensors keep their offsets from that frame.
 // Everything that changes while simulating lives in State (sim/state.h).
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,16 @@
 
 namespace robot3d {
 
+/// The rollers of an omni-wheel or mecanum wheel (<robot3d:rollers>): a contact of the
+/// wheel grips along one direction in the contact plane, at the angle from the wheel's
+/// rolling direction towards its axle (0: an omni-wheel, free along its axle; ±π/4: a
+/// mecanum wheel), and slips across it with the friction times friction_ratio.
+struct ModelRollers {
+  Eigen::Vector3d axle = Eigen::Vector3d::UnitY();  ///< the wheel's axle, its body frame (unit)
+  double angle = 0.0;                               ///< rad
+  double friction_ratio = 0.05;
+};
+
 /// A geometry element attached to a body (or static, body == -1).
 struct ModelGeom {
   Shape shape;
@@ -21,6 +32,7 @@ struct ModelGeom {
   int body = -1;             ///< -1: fixed to the world
   int link = -1;             ///< link it came from
   int module = -1;           ///< module of that link
+  std::optional<ModelRollers> rollers;  ///< collision geoms of a wheel with rollers
 };
 
 /// One rigid body: links fused by fixed joints.

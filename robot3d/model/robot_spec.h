@@ -119,6 +119,15 @@ struct ServoSpec {
   int line = 0;
 };
 
+/// Rollers on the rim of a wheel (an omni-wheel or a mecanum wheel), from <robot3d:rollers>:
+/// the wheel's contacts grip along one direction and slip across it.
+struct RollerSpec {
+  std::string joint;            ///< the wheel's joint (velocity-controlled)
+  double angle = 0.0;           ///< rad, grip direction from the rolling direction to the axle
+  double friction_ratio = 0.05;  ///< friction across the grip, a fraction of the contact's
+  int line = 0;
+};
+
 /// The whole organism as read from one URDF file.
 struct RobotSpec {
   std::string name;
@@ -129,6 +138,7 @@ struct RobotSpec {
   std::vector<DockSpec> docks;
   std::vector<IrSensorSpec> ir_sensors;
   std::vector<ServoSpec> servos;
+  std::vector<RollerSpec> rollers;
   std::string root_link;
   bool fixed_to_world = false;  ///< a link named "world" holds the root
   bool has_extensions = false;  ///< any robot3d element present

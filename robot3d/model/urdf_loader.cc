@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -203,7 +204,7 @@ const std::map<std::string_view, ElementRule>& ElementRules() {
       {"robot",
        {{"name", "version"},
         {"link", "joint", "material", "robot3d:module", "robot3d:dock", "robot3d:ir",
-         "robot3d:servo"},
+         "robot3d:servo", "robot3d:rollers"},
         {"gazebo", "transmission", "sensor", "ros2_control"}}},
       {"link", {{"name"}, {"inertial", "visual", "collision"}}},
       {"inertial", {{}, {"origin", "mass", "inertia"}}},
@@ -238,6 +239,7 @@ const std::map<std::string_view, ElementRule>& ElementRules() {
       {"robot3d:dock", {{"a", "port_a", "b", "port_b", "joint"}, {}}},
       {"robot3d:ir", {{"name", "link", "xyz", "rpy", "range", "noise"}, {}}},
       {"robot3d:servo", {{"joint", "kp", "control"}, {}}},
+      {"robot3d:rollers", {{"joint", "angle", "friction_ratio"}, {}}},
   };
   return rules;
 }
@@ -684,6 +686,24 @@ void ReadExtensions(const Context& ctx, const XMLElement* robot, const Structure
         }
       }
       spec.servos.push_back(servo);
+    } else if (what == "rollers") {
+      RollerSpec rollers;
+      rollers.line = e->GetLineNum();
+      rollers.joint = RequiredName(ctx, e, "joint");
+      auto joint = s.joint_by_name.find(rollers.joint);
+      if (joint == s.joint_by_name.end())
+        Fail(ctx, e, "rollers joint '" + rollers.joint + "' does not exist");
+      if (ParseJointType(ctx, joint->second) == JointType::kFixed)
+        Fail(ctx, e, "rollers on a fixed joint");
+      for (const RollerSpec& other : spec.rollers)
+        if (other.joint == rollers.joint) Fail(ctx, e, "rollers given twice for joint '" + rollers.joint + "'");
+      rollers.angle = ParseNumber(ctx, e, "angle", rollers.angle, false);
+      rollers.friction_ratio = ParseNumber(ctx, e, "friction_ratio", rollers.friction_ratio, false);
+      if (!(std::abs(rollers.angle) <= 0.5 * std::numbers::pi))
+        Fail(ctx, e, "angle must be within [-pi/2, pi/2] rad");
+      if (!(rollers.friction_ratio >= 0 && rollers.friction_ratio <= 1))
+        Fail(ctx, e, "friction_ratio must be within [0, 1]");
+      spec.rollers.push_back(rollers);
     } else {
       Fail(ctx, e, "unknown extension element <" + tag + ">");
     }

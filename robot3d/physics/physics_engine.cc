@@ -1,5 +1,7 @@
 #include "robot3d/physics/physics_engine.h"
 
+#include <cmath>
+
 #include "robot3d/common/error.h"
 #include "robot3d/physics/ode/ode_engine.h"
 #ifdef ROBOT3D_HAS_MUJOCO
@@ -61,6 +63,20 @@ std::string PhysicsEngineList() {
   std::string list;
   for (const std::string& n : PhysicsEngineNames()) list += (list.empty() ? "" : ", ") + n;
   return list;
+}
+
+Eigen::Vector3d RollerGrip(const ModelRollers& rollers, const Eigen::Isometry3d& body_pose,
+                           const Eigen::Vector3d& point, const Eigen::Vector3d& normal) {
+  // the normal pointing into the wheel, so that the angle's sign does not depend on which
+  // geom the engine put first
+  Eigen::Vector3d n = normal.normalized();
+  if (n.dot(body_pose.translation() - point) < 0) n = -n;
+  const Eigen::Vector3d axle = body_pose.linear() * rollers.axle;
+  const Eigen::Vector3d along = axle - axle.dot(n) * n;  // the axle in the contact plane
+  if (!(along.norm() > 1e-9)) return Eigen::Vector3d::Zero();
+  const Eigen::Vector3d a = along.normalized();
+  const Eigen::Vector3d rolling = a.cross(n);
+  return std::cos(rollers.angle) * rolling + std::sin(rollers.angle) * a;
 }
 
 std::unique_ptr<PhysicsEngine> MakePhysicsEngine(const std::vector<RobotPlacement>& robots,

@@ -113,6 +113,15 @@ class PhysicsEngine {
   std::string problems_;  ///< what the engine reported in its last step (TakeProblems)
 };
 
+/// The direction (world, unit, in the contact plane) along which a wheel with `rollers` grips
+/// at a contact of normal `normal` (either sign) at `point`, the wheel's body at `body_pose`:
+/// the rolling direction turned by `rollers.angle` towards the axle. Zero when the axle is
+/// along the normal (no rolling direction): the contact then grips isotropically. Every engine
+/// makes its contacts of a roller geom from it (friction along it; times friction_ratio
+/// across it).
+Eigen::Vector3d RollerGrip(const ModelRollers& rollers, const Eigen::Isometry3d& body_pose,
+                           const Eigen::Vector3d& point, const Eigen::Vector3d& normal);
+
 /// The engines this build has, the default ("ode") first.
 std::vector<std::string> PhysicsEngineNames();
 

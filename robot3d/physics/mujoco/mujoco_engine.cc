@@ -173,7 +173,47 @@ mjModel* CompiledModel(const std::string& mjcf) { return ModelCache::Instance().
 struct ModelData {
   mjModel* m;
   mjData* d;
+  /// per MuJoCo geom: its wheel's rollers (null: none); null when the world has no rollers
+  const std::vector<const ModelRollers*>* rollers = nullptr;
 };
+
+// A contact of a wheel with rollers grips along RollerGrip and slips across it: its frame's
+// first tangent turned onto the grip, the friction across it scaled. The constraints (made
+// from the contacts in mj_fwdPosition) and the velocity stage that reads them are then made
+// again; MuJoCo 2.2's constraint arrays are of fixed size (njmax), so making them twice is
+// safe.
+void GripRollers(const mjModel* m, mjData* d, const std::vector<const ModelRollers*>& rollers) {
+  bool changed = false;
+  for (int c = 0; c < d->ncon; ++c) {
+    mjContact& con = d->contact[c];
+    if (con.dim < 3) continue;
+    const int g = rollers[static_cast<std::size_t>(con.geom1)] ? con.geom1 : con.geom2;
+    const ModelRollers* r = rollers[static_cast<std::size_t>(g)];
+    if (r == nullptr) continue;
+    const int body = m->geom_bodyid[g];
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    for (int i = 0; i < 3; ++i) {
+      pose.translation()[i] = d->xpos[3 * body + i];
+      for (int k = 0; k < 3; ++k) pose.linear()(i, k) = d->xmat[9 * body + 3 * i + k];
+    }
+    const Eigen::Vector3d normal(con.frame[0], con.frame[1], con.frame[2]);
+    const Eigen::Vector3d grip =
+        RollerGrip(*r, pose, Eigen::Vector3d(con.pos[0], con.pos[1], con.pos[2]), normal);
+    if (grip.squaredNorm() == 0) continue;
+    const Eigen::Vector3d across = normal.cross(grip);
+    for (int i = 0; i < 3; ++i) {
+      con.frame[3 + i] = grip[i];
+      con.frame[6 + i] = across[i];
+    }
+    // a pyramid edge of no friction at all is degenerate: at least 1e-3 of the grip's
+    con.friction[1] = con.friction[0] * std::max(r->friction_ratio, 1e-3);
+    changed = true;
+  }
+  if (!changed) return;
+  mj_makeConstraint(m, d);
+  mj_projectConstraint(m, d);
+  mj_fwdVelocity(m, d);
+}
 
 struct MakeDataCall {
   const mjModel* m;
@@ -188,12 +228,14 @@ void MakeDataFn(void* p) {
 void ForwardFn(void* p) {
   auto* c = static_cast<ModelData*>(p);
   mj_forward(c->m, c->d);
+  if (c->rollers) GripRollers(c->m, c->d, *c->rollers);
 }
 
 void StepFn(void* p) {
   auto* c = static_cast<ModelData*>(p);
   mj_step2(c->m, c->d);
   mj_step1(c->m, c->d);
+  if (c->rollers) GripRollers(c->m, c->d, *c->rollers);
 }
 
 const char* WarningName(int w) {
@@ -254,6 +296,8 @@ class MujocoEngine final : public PhysicsEngine {
   SimOptions options_;
   std::vector<Robot> robots_;
   std::vector<ContactSide> geom_side_;  ///< per MuJoCo geom
+  /// per MuJoCo geom: its wheel's rollers (null: none); empty when no geom has rollers
+  std::vector<const ModelRollers*> geom_rollers_;
   std::vector<int> warnings_seen_;
   std::vector<ContactPair> contacts_;
   mjModel* m_ = nullptr;
@@ -355,6 +399,10 @@ MujocoEngine::MujocoEngine(const std::vector<RobotPlacement>& robots, const SimO
       side.kind = ContactSide::Kind::kRobot;
       side.robot = robot;
       side.module = model.collisions[g].module;
+      if (const auto& rollers = model.collisions[g].rollers) {
+        geom_rollers_.resize(static_cast<std::size_t>(m_->ngeom), nullptr);
+        geom_rollers_[static_cast<std::size_t>(id)] = &*rollers;
+      }
     }
     for (std::size_t j = 0; j < model.joints.size(); ++j) {
       const int id = mj_name2id(m_, mjOBJ_JOINT, MjcfJointName(robot, static_cast<int>(j)).c_str());
@@ -367,6 +415,11 @@ MujocoEngine::MujocoEngine(const std::vector<RobotPlacement>& robots, const SimO
       joint.inertia = EffectiveInertia(joint.dof);
       rb.joints.push_back(joint);
     }
+  }
+  if (!geom_rollers_.empty()) {
+    // the contacts found at the start grip as the rollers do
+    ModelData call{m_, d_, &geom_rollers_};
+    if (!Guarded(&ForwardFn, &call)) throw Error(std::string("MuJoCo: ") + tls_error);
   }
   warnings_seen_.assign(mjNWARNING, 0);
   for (int w = 0; w < mjNWARNING; ++w)
@@ -424,7 +477,7 @@ void MujocoEngine::Step(double dt, const WorldMotors& motors) {
     }
   }
   m_->opt.timestep = dt;
-  ModelData call{m_, d_};
+  ModelData call{m_, d_, geom_rollers_.empty() ? nullptr : &geom_rollers_};
   if (!Guarded(&StepFn, &call)) {
     problems_ = std::string("MuJoCo reported: ") + tls_error;
     return;

@@ -27,6 +27,16 @@ void ToOde(const Eigen::Matrix3d& r, dMatrix3 out) {
   }
 }
 
+// the pose of an ODE body
+Eigen::Isometry3d BodyPose(dBodyID body) {
+  const dReal* p = dBodyGetPosition(body);
+  const dReal* q = dBodyGetQuaternion(body);
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.linear() = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).toRotationMatrix();
+  pose.translation() = Eigen::Vector3d(p[0], p[1], p[2]);
+  return pose;
+}
+
 int BodySlot(dBodyID body, int static_slot) {
   return body ? static_cast<int>(reinterpret_cast<std::intptr_t>(dBodyGetData(body))) : static_slot;
 }
@@ -85,6 +95,7 @@ class OdeEngine final : public PhysicsEngine {
   struct GeomOwner {
     int robot = 0;
     int module = -1;
+    const ModelRollers* rollers = nullptr;  ///< a wheel's rollers (Model::collisions)
   };
 
   void BuildRobot(int robot, const RobotPlacement& placement);
@@ -254,7 +265,7 @@ void OdeEngine::BuildRobot(int robot, const RobotPlacement& rs) {
     dGeomSetCollideBits(geom, kOrganism | kGround | kObstacle | kRay);
     // the geom's data: its owner (robot and module) in geom_owner_
     dGeomSetData(geom, reinterpret_cast<void*>(static_cast<std::intptr_t>(geom_owner_.size())));
-    geom_owner_.push_back(GeomOwner{robot, mg.module});
+    geom_owner_.push_back(GeomOwner{robot, mg.module, mg.rollers ? &*mg.rollers : nullptr});
     dMatrix3 r;
     if (mg.body >= 0) {
       ToOde(mg.offset.linear(), r);
@@ -384,9 +395,31 @@ void OdeEngine::AddContacts(dGeomID a, dGeomID b, double friction) {
       contact_buffer_[i].surface.soft_cfm = 1.0 / (hk + c);
     }
   }
+  // a wheel with rollers grips along one direction and slips across it
+  const ModelRollers* rollers = nullptr;
+  dBodyID wheel = nullptr;
+  for (dGeomID g : {a, b}) {
+    if (rollers || !(dGeomGetCategoryBits(g) & kOrganism)) continue;
+    rollers = geom_owner_[static_cast<std::size_t>(
+                              reinterpret_cast<std::intptr_t>(dGeomGetData(g)))]
+                  .rollers;
+    wheel = dGeomGetBody(g);
+  }
   for (int i = 0; i < n; ++i) {
     dContact& c = contact_buffer_[i];
     c.surface.mu = friction;
+    c.surface.mode &= ~(dContactMu2 | dContactFDir1);
+    if (rollers && wheel) {
+      const Eigen::Vector3d grip =
+          RollerGrip(*rollers, BodyPose(wheel),
+                     Eigen::Vector3d(c.geom.pos[0], c.geom.pos[1], c.geom.pos[2]),
+                     Eigen::Vector3d(c.geom.normal[0], c.geom.normal[1], c.geom.normal[2]));
+      if (grip.squaredNorm() > 0) {
+        c.surface.mode |= dContactMu2 | dContactFDir1;
+        c.surface.mu2 = friction * rollers->friction_ratio;
+        for (int k = 0; k < 3; ++k) c.fdir1[k] = grip[k];
+      }
+    }
     dJointID joint = dJointCreateContact(world_, contact_joints_, &c);
     dJointAttach(joint, ba, bb);
   }

@@ -10,6 +10,7 @@
 
 #include "robot3d/actuation/wheels.h"
 #include "robot3d/model/model.h"
+#include "robot3d/physics/physics_engine.h"
 #include "robot3d/sensors/sensors.h"
 #include "robot3d/sim/state.h"
 
@@ -100,6 +101,55 @@ TEST_P(WheeledRobots, StraightAtRadiusTimesOmegaAndTurnOnTheSpot) {
 INSTANTIATE_TEST_SUITE_P(Models, WheeledRobots,
                          ::testing::Values(Case{"models/scout.urdf", 0.035, 1, 1},
                                            Case{"models/activewheel.urdf", 0.03, 2, 2}));
+
+// The Active Wheel's mecanum wheels (robot3d:rollers at +-45 degrees in an X) on every engine:
+// wheel speeds w_i = (u + v tan a_i) / r move it at (u, v) in its frame without turning
+class Mecanum : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(Mecanum, TheActiveWheelDrivesSidewaysAndDiagonallyKeepingItsHeading) {
+  const Model model = LoadModel("models/activewheel.urdf");
+  const double r = 0.03, w = 6.0;
+  struct Motion {
+    const char* name;
+    double u, v;  // m/s in the module frame
+  };
+  for (const Motion& motion : {Motion{"forwards", r * w, 0.0}, Motion{"sideways", 0.0, r * w},
+                               Motion{"diagonally", 0.5 * r * w, -0.5 * r * w}}) {
+    SimOptions options = Accurate();
+    options.physics.engine = GetParam();
+    State state({RobotPlacement::OnGround(model, 0, 0, 0.3)}, options);
+    auto drive = [&](double seconds) {
+      for (long k = 0; k < std::lround(seconds / 0.005); ++k) {
+        for (std::size_t j = 0; j < model.joints.size(); ++j) {
+          const ModelJoint& joint = model.joints[j];
+          if (joint.control == JointControl::kPosition) {
+            state.actuators().SetJointTarget(RobotId{0}, JointId{static_cast<int>(j)}, 0.0);
+            continue;
+          }
+          double tan_a = 0;
+          for (const ModelGeom& g : model.collisions)
+            if (g.rollers && g.link == joint.child_link) tan_a = std::tan(g.rollers->angle);
+          state.actuators().SetJointVelocity(RobotId{0}, JointId{static_cast<int>(j)},
+                                             (motion.u + motion.v * tan_a) / r);
+        }
+        state.Step(0.005);
+      }
+      return state.sensors().Locate(RobotId{0}, ModuleId{0});
+    };
+    const GroundPose a = drive(0.5), b = drive(2.0);
+    // the velocity in the module frame it was placed with (heading 0.3)
+    const Eigen::Vector2d moved =
+        Eigen::Rotation2Dd(-0.3) * (b.position - a.position) / 2.0;
+    const Eigen::Vector2d expected(motion.u, motion.v);
+    std::printf("%s %s: (%.4f, %.4f) m/s, expected (%.4f, %.4f), heading %.4f rad\n",
+                GetParam().c_str(), motion.name, moved.x(), moved.y(), expected.x(), expected.y(),
+                b.heading);
+    EXPECT_LT((moved - expected).norm(), 0.1 * expected.norm()) << motion.name;
+    EXPECT_NEAR(b.heading, 0.3, 0.05) << motion.name;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryEngine, Mecanum, ::testing::ValuesIn(PhysicsEngineNames()));
 
 TEST(Wheels, PlainUrdfWithAxesAlongMinusYDrivesForward) {
   const Model model = Compile(LoadUrdfString(PlainCart(), "cart.urdf"));
