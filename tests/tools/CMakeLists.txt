@@ -38,3 +38,8 @@ set_tests_properties(tools_bad_input PROPERTIES LABELS integration)
 # tools/plot_fitness draws generations.csv's population mean and labels every line
 add_test(NAME plot_fitness COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/tools/plot_fitness_test.py)
 set_tests_properties(plot_fitness PROPERTIES LABELS unit)
+
+# tools/figure_file.py through the plot tools: --dpi, --title, PNG/PDF/SVG by the extension,
+# default titles from the run directory's config.toml
+add_test(NAME figure_file COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/tools/figure_file_test.py)
+set_tests_properties(figure_file PROPERTIES LABELS integration)

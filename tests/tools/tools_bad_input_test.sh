@@ -30,6 +30,18 @@ printf 'generation,evaluations,island,mean,best,best_ever\n0,2,0,2,2.5,2.5\n' >"
 tools/plot_fitness "$tmp/good" --out "$tmp/good.png" >/dev/null || { echo "FAIL: plot_fitness of a good run"; fail=1; }
 expect2 tools/plot_fitness "$tmp/good" --out /dev/full
 [[ $(tools/plot_fitness "$tmp/good" --out /dev/full 2>&1) == *"No space left on device"* ]] || { echo "FAIL: plot_fitness /dev/full: no reason"; fail=1; }
+# the figure options of every plot tool (tools/figure_file.py): --dpi out of range or not a
+# number, an extension that is no figure format, a folder that does not exist; nothing written
+printf 't,m0_hinge.angle\n0,0.1\n0.1,0.2\n' >"$tmp/good/hinges.csv"
+printf 't,com.x,com.y,com.z\n0,0,0,0\n0.1,0.1,0,0\n' >"$tmp/good.csv"
+for plot in "tools/plot_fitness $tmp/good" "tools/plot_hinges $tmp/good" "tools/plot_trajectory $tmp/good.csv"; do
+  for dpi in 0 19 1201 abc 7.5; do expect2 $plot --out "$tmp/figure.png" --dpi $dpi; done
+  expect2 $plot --out "$tmp/figure.jpg"
+  expect2 $plot --out "$tmp/none/figure.png"
+  expect2 $plot --out "$tmp/figure.png" --dpi
+  [ ! -e "$tmp/figure.png" ] && [ ! -e "$tmp/figure.jpg" ] || { echo "FAIL: $plot wrote a figure on bad input"; fail=1; }
+done
+[[ $(tools/plot_fitness "$tmp/good" --out "$tmp/good.png" --dpi 5000 2>&1) == "plot_fitness: --dpi 5000: expected a whole number from 20 to 1200" ]] || { echo "FAIL: plot_fitness --dpi 5000: message"; fail=1; }
 expect2 tools/build_morphology "$tmp/none.txt"
 expect2 tools/benchmark_scale --sizes x
 expect2 tools/benchmark_scale --robot3d "$tmp/none/robot3d"
