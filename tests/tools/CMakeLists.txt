@@ -43,3 +43,8 @@ set_tests_properties(plot_fitness PROPERTIES LABELS unit)
 # default titles from the run directory's config.toml
 add_test(NAME figure_file COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/tools/figure_file_test.py)
 set_tests_properties(figure_file PROPERTIES LABELS integration)
+
+# tools/plot_sweep: the smallest reachable p against the exact combinatorial value and its
+# warning, runs as points over the boxes, descriptor panels only for varying descriptors, formats
+add_test(NAME plot_sweep COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/tools/plot_sweep_test.py)
+set_tests_properties(plot_sweep PROPERTIES LABELS integration)

@@ -4,44 +4,13 @@ output's extension (PNG with its signature and the dpi in its pHYs chunk, PDF st
 %PDF, SVG an XML document with an <svg> root), the same bytes for the same input, and default
 titles from the run directory's config.toml (experiment and seed), never its name as given."""
 import os
-import struct
 import subprocess
 import sys
 import tempfile
-import xml.etree.ElementTree as ElementTree
 
-ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.realpath(__file__))))
-TOOLS = os.path.join(ROOT, "tools")
+from plot_checks import TOOLS, SVG_ROOT, check, failures, finish, png_pixels_per_metre, svg_root
 sys.path.insert(0, TOOLS)
 import figure_file  # noqa: E402
-
-failures = []
-
-
-def check(condition, message):
-    if not condition:
-        failures.append(message)
-
-
-def png_dpi(data):
-    """(x, y) dots per inch of a PNG's pHYs chunk (unit: metre), None without one."""
-    if data[:8] != b"\x89PNG\r\n\x1a\n":
-        return "no PNG signature"
-    at = 8
-    while at + 8 <= len(data):
-        length, kind = struct.unpack(">I4s", data[at:at + 8])
-        if kind == b"pHYs":
-            x, y, unit = struct.unpack(">IIB", data[at + 8:at + 17])
-            return (x * 0.0254, y * 0.0254) if unit == 1 else "pHYs unit %d" % unit
-        at += 12 + length
-    return None
-
-
-def svg_root(data):
-    try:
-        return ElementTree.fromstring(data).tag
-    except ElementTree.ParseError as e:
-        return "not XML: %s" % e
 
 
 def run(command, cwd):
@@ -90,10 +59,11 @@ with tempfile.TemporaryDirectory() as tmp:
             out = os.path.join(tmp, "%s-%d.png" % (tool, dpi))
             run(command(out) + ["--dpi", str(dpi)], run_dir)
             with open(out, "rb") as f:
-                found = png_dpi(f.read())
-            # pHYs holds whole pixels per metre: dpi / 0.0254 rounded
-            check(isinstance(found, tuple) and all(abs(v - dpi) < 0.01 for v in found),
-                  "%s --dpi %d: the PNG's pHYs gives %s" % (tool, dpi, found))
+                found = png_pixels_per_metre(f.read())
+            # pHYs holds whole pixels per metre: dpi / 0.0254 rounded (72: 2835, 300: 11811)
+            expected = {72: 2835, 300: 11811}[dpi]
+            check(found == (expected, expected),
+                  "%s --dpi %d: the PNG's pHYs gives %s, not %d" % (tool, dpi, found, expected))
         pdf = os.path.join(tmp, tool + ".pdf")
         run(command(pdf), run_dir)
         with open(pdf, "rb") as f:
@@ -107,7 +77,7 @@ with tempfile.TemporaryDirectory() as tmp:
         with open(svg, "rb") as f:
             data = f.read()
         root = svg_root(data)
-        check(root == "{http://www.w3.org/2000/svg}svg", "%s: the .svg's root is %s" % (tool, root))
+        check(root == SVG_ROOT, "%s: the .svg's root is %s" % (tool, root))
         run(command(svg), run_dir)
         with open(svg, "rb") as f:
             check(f.read() == data, "%s: two SVGs of the same input differ" % tool)
@@ -160,6 +130,4 @@ with tempfile.TemporaryDirectory() as tmp:
             check(reason in str(e), "--out %s: %s" % (path, e))
     check(figure_file.check_output(os.path.join(tmp, "x.SVG")) == "svg", "an upper-case extension")
 
-for f in failures:
-    print("FAIL: " + f)
-sys.exit(1 if failures else 0)
+finish()

@@ -2,28 +2,16 @@
 """tools/plot_fitness: the dotted line of one run is the population mean of generations.csv
 (not the mean of the generation's evaluations in fitness.csv), every line is labelled for
 what it is, and several runs plot the median of those population means."""
-import importlib.machinery
-import importlib.util
 import os
 import subprocess
 import sys
 import tempfile
 
-ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.realpath(__file__))))
-TOOL = os.path.join(ROOT, "tools", "plot_fitness")
+from plot_checks import TOOLS, check, finish, load_tool
 
-loader = importlib.machinery.SourceFileLoader("plot_fitness", TOOL)
-spec = importlib.util.spec_from_loader("plot_fitness", loader)
-plot_fitness = importlib.util.module_from_spec(spec)
-loader.exec_module(plot_fitness)
+TOOL = os.path.join(TOOLS, "plot_fitness")
+plot_fitness = load_tool("plot_fitness")
 import matplotlib.pyplot as plt  # noqa: E402  (the tool chose the Agg backend)
-
-failures = []
-
-
-def check(condition, message):
-    if not condition:
-        failures.append(message)
 
 
 def write_run(directory, population_means):
@@ -96,6 +84,4 @@ with tempfile.TemporaryDirectory() as tmp:
     check(done.returncode == 2 and "generations.csv" in done.stderr,
           "a run without generations.csv: exit %d, %s" % (done.returncode, done.stderr))
 
-for failure in failures:
-    print("FAIL:", failure)
-sys.exit(1 if failures else 0)
+finish()

@@ -41,6 +41,9 @@ for plot in "tools/plot_fitness $tmp/good" "tools/plot_hinges $tmp/good" "tools/
   expect2 $plot --out "$tmp/figure.png" --dpi
   [ ! -e "$tmp/figure.png" ] && [ ! -e "$tmp/figure.jpg" ] || { echo "FAIL: $plot wrote a figure on bad input"; fail=1; }
 done
+mkdir "$tmp/sweep" && printf 'morphology,treatment,seed,best_fitness\na,base,1,0.5\n' >"$tmp/sweep/results.csv"
+for bad in "--dpi 0" "--dpi 1201" "--dpi abc" "--format jpg" "--format" "--nope"; do expect2 tools/plot_sweep "$tmp/sweep" $bad; done
+[ ! -e "$tmp/sweep/plots" ] || { echo "FAIL: plot_sweep wrote plots on bad input"; fail=1; }
 [[ $(tools/plot_fitness "$tmp/good" --out "$tmp/good.png" --dpi 5000 2>&1) == "plot_fitness: --dpi 5000: expected a whole number from 20 to 1200" ]] || { echo "FAIL: plot_fitness --dpi 5000: message"; fail=1; }
 expect2 tools/build_morphology "$tmp/none.txt"
 expect2 tools/benchmark_scale --sizes x
