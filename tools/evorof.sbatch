@@ -15,13 +15,14 @@
 # (or the same `sweep` line): from the last checkpoint, on any number of tasks.
 # Inside the allocation OpenMPI's mpirun starts one rank per task; outside Slurm the script
 # runs on this machine with EVOROF_RANKS ranks (default 2). EVOROF (default build/bin/evorof)
-# is the executable; EVOROF_MPIRUN (default mpirun) the launcher.
+# is the executable; EVOROF_MPIRUN (default tools/mpirun: mpirun, as root allowed to run, with
+# --oversubscribe outside an allocation when the ranks are more than the cores) the launcher.
 set -euo pipefail
 cd "${SLURM_SUBMIT_DIR:-.}"
 fail() { echo "evorof.sbatch: $*" >&2; exit 2; }
 evorof=${EVOROF:-build/bin/evorof}
 [ -x "$evorof" ] || fail "$evorof: no evorof executable (build it, or set EVOROF)"
-launcher=${EVOROF_MPIRUN:-mpirun}
+launcher=${EVOROF_MPIRUN:-tools/mpirun}
 command -v "$launcher" >/dev/null || fail "$launcher not found (Debian package openmpi-bin)"
 [ $# -ge 1 ] || fail "give run EXPERIMENT.toml RUN_DIR, resume RUN_DIR or sweep SWEEP.toml DIR"
 mode=$1
@@ -46,8 +47,7 @@ case $mode in
 esac
 launch=("$launcher")
 if [ -z "${SLURM_JOB_ID:-}" ]; then
-  # not under Slurm: this machine, as many ranks as asked even beyond its cores
-  launch+=(--oversubscribe -np "${EVOROF_RANKS:-2}")
+  # not under Slurm: this machine, as many ranks as asked (tools/mpirun: even beyond its cores)
+  launch+=(-np "${EVOROF_RANKS:-2}")
 fi
-[ "$(id -u)" -eq 0 ] && export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 exec "${launch[@]}" "$evorof" "${arguments[@]}"

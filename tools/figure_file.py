@@ -44,9 +44,9 @@ class ArgumentParser(argparse.ArgumentParser):
 
 def add_figure_options(parser, default_dpi):
     """Adds --dpi N and --title TEXT to an argparse parser (read back with dpi_value)."""
-    parser.add_argument("--dpi", default=str(default_dpi),
+    parser.add_argument("--dpi", default=str(default_dpi), metavar="N",
                         help="dots per inch, %d to %d (default %d)" % (DPI_RANGE + (default_dpi,)))
-    parser.add_argument("--title", default=None,
+    parser.add_argument("--title", default=None, metavar="TEXT",
                         help="the figure's title (default: the run's experiment and seed)")
 
 

@@ -12,6 +12,8 @@ entry its command in the docs, so neither rots:
                     --set stop.max_generations=2 after the docs' own --set); exit code 0
   EXIT, N           run as written; exit code N (the docs show the error)
   AS, "COMMAND"     run COMMAND instead (the same check without touching the checkout)
+  MPI_RUN[, "ARGS"] as RUN when the build has MPI (--mpi ON, CMake's EVOROF_MPI) and mpirun
+                    is installed; otherwise printed as skipped, saying why
   SKIP, "REASON"    not run (hours of benchmarks, another build, placeholders)
 
 The commands of each file run in order, as a reader would type them, in a scratch copy of the
@@ -19,7 +21,7 @@ repository (experiments/, models/, morphologies/, tools/, the engine-defaults fi
 tests/evorof/engine/defaults/; build/ a link to the build tree),
 runs/ emptied between files.
 
-  docs_commands_test.py SOURCE_DIR BUILD_DIR [--list]
+  docs_commands_test.py SOURCE_DIR BUILD_DIR [--mpi ON|OFF] [--list]
 """
 import os
 import re
@@ -29,7 +31,7 @@ import sys
 import tempfile
 import time
 
-RUN, EXIT, AS, SKIP = "run", "exit", "as", "skip"
+RUN, EXIT, AS, SKIP, MPI_RUN = "run", "exit", "as", "skip", "mpi"
 SHORT_ORGANISM = "--set stop.max_generations=2 --quiet"
 SHORT_CA = ("--set stop.max_evaluations=20 --set environment.evaluation_s=1.0 "
             "--set environment.recovery_s=0.2 --set environment.replay_s=2.0 "
@@ -60,8 +62,8 @@ COMMANDS = {
         ("build/bin/evorof replay runs/xor/best/champion.genome --inputs experiments/xor_inputs.csv", RUN),
         ("tools/plot_fitness runs/xor --out runs/xor/fitness.png", RUN),
         ("tools/benchmark_neuroevolution --seeds 20", RUN, "--seeds 1 --tasks xor"),
-        ("mpirun -np 4 build/bin/evorof run experiments/xor.toml --set evolution.islands=8 --out runs/xor-mpi",
-         SKIP, MPI),
+        ("tools/mpirun -np 4 build/bin/evorof run experiments/xor.toml --set evolution.islands=8 --out runs/xor-mpi",
+         MPI_RUN),
         ("build/bin/evorof run experiments/caterpillar_cpg.toml --seed 3 --out runs/cat3", RUN, SHORT_ORGANISM),
         ("build/bin/evorof run experiments/hexapod_cpg.toml --set environment.mode='\"on-line\"'", RUN,
          SHORT_ORGANISM),
@@ -112,8 +114,8 @@ COMMANDS = {
          "--set stop.max_generations=2 --quiet"),
     ],
     "docs/distributed.md": [
-        ("mpirun -np 4 build/bin/evorof run experiments/xor.toml --set evolution.islands=8 --out runs/xor-mpi",
-         SKIP, MPI),
+        ("tools/mpirun -np 4 build/bin/evorof run experiments/xor.toml --set evolution.islands=8 --out runs/xor-mpi",
+         MPI_RUN),
         ("tools/mpi_scaling experiments/caterpillar_cpg.toml --ranks 1,2 --repeats 5 --set stop.max_generations=8 "
          "--set evolution.population=40 --set selection.offspring=40", RUN,
          "--repeats 1 --set stop.max_generations=2"),
@@ -127,7 +129,7 @@ COMMANDS = {
         ("sbatch --ntasks 64 tools/evorof.sbatch resume runs/cat-64", SKIP, "needs Slurm"),
         ("sbatch --ntasks 16 tools/evorof.sbatch sweep experiments/comparisons/coordinated_pair.toml runs/pair-sweep",
          SKIP, "needs Slurm"),
-        ("mpirun -np 8 build/bin/evorof sweep experiments/comparisons/coordinated_pair.toml --out runs/pair-sweep --jobs 2",
+        ("tools/mpirun -np 8 build/bin/evorof sweep experiments/comparisons/coordinated_pair.toml --out runs/pair-sweep --jobs 2",
          SKIP, MPI + "; " + PAIR_SWEEP),
     ],
     "docs/configuration.md": [
@@ -270,6 +272,12 @@ def main():
         sys.exit(__doc__.strip().splitlines()[-1].strip())
     source, build = sys.argv[1], sys.argv[2]
     listing = "--list" in sys.argv[3:]
+    options = sys.argv[3:]
+    # CMake's truth words: ON, 1, TRUE, YES
+    mpi = "--mpi" in options[:-1] and options[options.index("--mpi") + 1].upper() in (
+        "ON", "1", "TRUE", "YES")
+    no_mpi = (None if mpi and shutil.which("mpirun") else
+              "the build has no MPI (EVOROF_MPI OFF)" if not mpi else "no mpirun installed")
     failures = []
     files = ["README.md"] + sorted("docs/" + f for f in os.listdir(os.path.join(source, "docs"))
                                    if f.endswith(".md"))
@@ -303,7 +311,10 @@ def main():
                 if kind == SKIP:
                     continue
                 run, expected = command, 0
-                if kind == RUN and len(entry) > 2:
+                if kind == MPI_RUN and no_mpi:
+                    print("skipped  %s:%d: %s (%s)" % (name, line, command, no_mpi), flush=True)
+                    continue
+                if kind in (RUN, MPI_RUN) and len(entry) > 2:
                     run = command + " " + entry[2]
                 elif kind == EXIT:
                     expected = entry[2]

@@ -48,3 +48,7 @@ set_tests_properties(figure_file PROPERTIES LABELS integration)
 # warning, runs as points over the boxes, descriptor panels only for varying descriptors, formats
 add_test(NAME plot_sweep COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/tools/plot_sweep_test.py)
 set_tests_properties(plot_sweep PROPERTIES LABELS integration)
+
+# tools/mpirun (docs/distributed.md): --oversubscribe and the allow-root variables only when needed
+add_test(NAME mpirun_wrapper COMMAND ${PROJECT_SOURCE_DIR}/tests/tools/mpirun_test.sh)
+set_tests_properties(mpirun_wrapper PROPERTIES LABELS unit)
