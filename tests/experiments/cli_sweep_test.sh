@@ -97,6 +97,9 @@ for f in speed.png fitness.png descriptors.png best-caterpillar.png best-worm.pn
   check "[ -s '$tmp/o/plots/$f' ] && head -c 8 '$tmp/o/plots/$f' | od -An -tx1 | grep -q '89 50 4e 47'" "plots/$f is not a PNG"
   check "grep -q 'plots/$f' '$tmp/o/report.md'" "report.md does not show plots/$f"
 done
+# 3 against 3 seeds can give no p below 2/C(6,3) = 0.1: tools/plot_sweep says so, kept by the sweep
+check "grep -qF 'plot_sweep: warning: groups too small for any test to reach p < 0.05: with 3 and 3 runs the smallest two-sided Mann-Whitney p is 0.1 (2/C(6,3))' '$tmp/o/plots/plot_sweep.stderr'" \
+  "no warning of the groups' smallest p: $(cat "$tmp/o/plots/plot_sweep.stderr" 2>&1)"
 ( setsid "$evorof" sweep "$tmp/sweeps/organisms.toml" --out "$tmp/k" --jobs 2 --quiet >/dev/null 2>&1 & echo $! >"$tmp/k.pid" )
 for _ in $(seq 1 500); do
   [ -n "$(ls "$tmp"/k/runs/*/short/seed-*/checkpoint.json 2>/dev/null | head -1)" ] && \
