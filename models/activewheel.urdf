@@ -135,8 +135,8 @@
     <limit effort="0.03" velocity="12"/>
   </joint>
   <robot3d:module name="activewheel" type="activewheel" links="front rear wheel_front_left wheel_front_right wheel_rear_left wheel_rear_right" main_link="front">
-    <robot3d:port name="front" link="front" xyz="0.062 0 0" rpy="0 0 0"/>
-    <robot3d:port name="back" link="rear" xyz="-0.062 0 0" rpy="0 0 3.14159265358979"/>
+    <robot3d:port name="front" link="front" xyz="0.062 0 0.008" rpy="0 0 0"/>
+    <robot3d:port name="back" link="rear" xyz="-0.062 0 0.008" rpy="0 0 3.14159265358979"/>
   </robot3d:module>
   <robot3d:servo joint="hinge" kp="20"/>
   <!-- mecanum wheels in an X: the front-left and rear-right grip at +45 degrees from their

@@ -4,7 +4,8 @@
      two 0.035 m wheels (0.04 kg, continuous joints, 0.5 N m, 10 rad/s) with a
      rear caster ball; a small front hinge about y (+-45 degrees, 1 N m, 2 rad/s)
      carries the front docking face. Docking ports front (on the hinged head) and
-     back; IR sensors front and back (0.2 m). Sources and reasoning: docs/models.md. -->
+     back, 5 mm above the body's centre (docked to a Backbone, the Scout's wheels and the
+     Backbone's bottom face rest on the same ground); IR sensors front and back (0.2 m). Sources and reasoning: docs/models.md. -->
 <robot name="scout" xmlns:robot3d="urn:robot3d:extensions:1">
   <link name="body">
     <inertial>
@@ -92,8 +93,8 @@
     <limit lower="-0.7854" upper="0.7854" effort="1" velocity="2"/>
   </joint>
   <robot3d:module name="scout" type="scout" links="body wheel_left wheel_right head" main_link="body">
-    <robot3d:port name="front" link="head" xyz="0.02 0 0" rpy="0 0 0"/>
-    <robot3d:port name="back" link="body" xyz="-0.04 0 0" rpy="0 0 3.14159265358979"/>
+    <robot3d:port name="front" link="head" xyz="0.02 0 0.005" rpy="0 0 0"/>
+    <robot3d:port name="back" link="body" xyz="-0.04 0 0.005" rpy="0 0 3.14159265358979"/>
   </robot3d:module>
   <robot3d:servo joint="head_hinge" kp="20"/>
   <robot3d:servo joint="wheel_left_joint" kp="20"/>

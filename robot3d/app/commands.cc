@@ -468,8 +468,10 @@ int Check(const std::string& morphology, const std::vector<std::string>& package
               spec.has_extensions ? "" : " (plain URDF: one module per link)");
   std::printf("modules: %zu\n", model.modules.size());
   for (const ModelModule& m : model.modules) {
-    std::printf("  %s (%s): %zu links, %zu joints, %zu IR sensors, neighbours:", m.name.c_str(),
-                m.type.c_str(), m.links.size(), m.joints.size(), m.ir_sensors.size());
+    std::printf("  %s (%s): %zu links, %zu joints (%zu hinges, %zu wheels), %zu IR sensors, "
+                "neighbours:",
+                m.name.c_str(), m.type.c_str(), m.links.size(), m.joints.size(), m.hinges.size(),
+                m.wheels.size(), m.ir_sensors.size());
     for (int n : m.neighbours) std::printf(" %s", model.modules[n].name.c_str());
     std::printf("\n");
   }
@@ -484,8 +486,14 @@ int Check(const std::string& morphology, const std::vector<std::string>& package
         j.type != JointType::kContinuous
             ? "limits [" + FormatNumber(j.lower) + ", " + FormatNumber(j.upper) + "]"
             : std::string("no position limits");
-    std::printf("  %s (%s) %s effort %g velocity %g kp %g\n", j.name.c_str(), JointTypeName(j.type),
-                limits.c_str(), j.effort, j.velocity, j.kp);
+    std::string rollers;
+    for (const ModelGeom& g : model.collisions)
+      if (g.rollers && g.link == j.child_link)
+        rollers = ", rollers at " + FormatNumber(g.rollers->angle) + " rad (friction ratio " +
+                  FormatNumber(g.rollers->friction_ratio) + ")";
+    std::printf("  %s (%s) %s effort %g velocity %g kp %g, %s-controlled%s\n", j.name.c_str(),
+                JointTypeName(j.type), limits.c_str(), j.effort, j.velocity, j.kp,
+                JointControlName(j.control), rollers.c_str());
   }
   std::printf("sensors: %zu IR, %zu hinge angle/velocity, %zu IMU, %zu touch, %zu position\n",
               model.ir_sensors.size(), model.joints.size(), model.modules.size(),

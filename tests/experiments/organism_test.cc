@@ -345,7 +345,8 @@ TEST(OrganismExperimentFile, WithoutAControllerTypeTheEnvironmentChoosesCpg) {
 }
 
 TEST(OrganismExperimentFile, ShippedFilesLoad) {
-  for (const char* f : {"experiments/caterpillar_cpg.toml", "experiments/hexapod_cpg.toml"}) {
+  for (const char* f : {"experiments/caterpillar_cpg.toml", "experiments/hexapod_cpg.toml",
+                        "experiments/mixed_cpg.toml"}) {
     Experiment e = testing::Load(f);
     EXPECT_EQ(e.settings.population, 10) << f;
     EXPECT_EQ(e.settings.max_generations, 30) << f;
@@ -353,6 +354,9 @@ TEST(OrganismExperimentFile, ShippedFilesLoad) {
     EXPECT_EQ(e.settings.islands, Organism(e).agents()) << f;
     EXPECT_EQ(e.prototype->type(), "cpg");
   }
+  // the mixed organism's controllers have the Active Wheel's four drive channels
+  EXPECT_EQ(testing::Load("experiments/mixed_cpg.toml").prototype->shape().outputs,
+            CpgController::kOutputs + 4);
   ExperimentOptions options;
   options.seed = 5;
   options.overrides = {"environment.morphology=morphologies/cross.urdf"};

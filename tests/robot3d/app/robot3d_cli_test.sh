@@ -140,6 +140,12 @@ PY
 # check shows a continuous joint (a wheel) without position limits
 "$bin" check models/scout.urdf >"$tmp/scout.check" || say "check of the Scout"
 grep -q "wheel_left_joint (continuous) no position limits" "$tmp/scout.check" || say "continuous joint limits"
+grep -q "wheel_left_joint .*kp 20, velocity-controlled$" "$tmp/scout.check" || say "a wheel's control"
+grep -q "head_hinge .*, position-controlled$" "$tmp/scout.check" || say "a hinge's control"
+grep -q "scout (scout): 4 links, 3 joints (1 hinges, 2 wheels)" "$tmp/scout.check" || say "module actuators"
+"$bin" check models/activewheel.urdf >"$tmp/aw.check" || say "check of the Active Wheel"
+grep -q "wheel_front_left_joint .*velocity-controlled, rollers at 0.785398 rad (friction ratio 0.05)" \
+  "$tmp/aw.check" || say "a wheel's rollers"
 # alone on flat ground: no collision at all
 "$bin" run models/activewheel.urdf --controller wheels --duration 2 >"$tmp/alone.out" || say "alone"
 grep -q '"collisions":0' "$tmp/alone.out" || say "a robot alone on flat ground collided"
