@@ -6,6 +6,7 @@
 #include "evorof/control/ann_controller.h"
 #include "evorof/control/cpg_controller.h"
 #include "evorof/control/evolvable.h"
+#include "evorof/control/sine_controller.h"
 #include "evorof/control/snn_controller.h"
 #include "evorof/genome/text_format.h"
 
@@ -16,23 +17,10 @@ ControllerFactory& ControllerFactory::Instance() {
   // drop self-registering objects nobody references)
   static ControllerFactory* factory = [] {
     auto* f = new ControllerFactory;
-    f->Register(
-        "ann",
-        {[](ConfigSection& config, const ControllerShape& shape) -> std::unique_ptr<Evolvable> {
-           return std::make_unique<AnnController>(config, shape);
-         },
-         [](const std::string& text, const std::string& source) -> std::unique_ptr<Evolvable> {
-           return AnnController::Load(text, source);
-         }});
-    f->Register(
-        "snn",
-        {[](ConfigSection& config, const ControllerShape& shape) -> std::unique_ptr<Evolvable> {
-           return std::make_unique<SnnController>(config, shape);
-         },
-         [](const std::string& text, const std::string& source) -> std::unique_ptr<Evolvable> {
-           return SnnController::Load(text, source);
-         }});
+    RegisterControllerType<AnnController>(*f, "ann");
+    RegisterControllerType<SnnController>(*f, "snn");
     RegisterCpgController(*f);
+    RegisterSineController(*f);
     return f;
   }();
   return *factory;

@@ -230,15 +230,7 @@ std::unique_ptr<CpgController> CpgController::Load(const std::string& text,
 }
 
 void RegisterCpgController(ControllerFactory& factory) {
-  if (factory.Has("cpg")) return;
-  factory.Register(
-      "cpg",
-      {[](ConfigSection& config, const ControllerShape& shape) -> std::unique_ptr<Evolvable> {
-         return std::make_unique<CpgController>(config, shape);
-       },
-       [](const std::string& text, const std::string& source) -> std::unique_ptr<Evolvable> {
-         return CpgController::Load(text, source);
-       }});
+  RegisterControllerType<CpgController>(factory, "cpg");
 }
 
 }  // namespace evorof

@@ -89,4 +89,19 @@ class ControllerFactory : public Registry<ControllerType> {
   ControllerFactory() : Registry("controller type") {}
 };
 
+/// Registers controller type T as `name` unless the factory has it: made by
+/// T(config, shape), restored by T::Load(text, source).
+template <class T>
+void RegisterControllerType(ControllerFactory& factory, const std::string& name) {
+  if (factory.Has(name)) return;
+  factory.Register(
+      name,
+      {[](ConfigSection& config, const ControllerShape& shape) -> std::unique_ptr<Evolvable> {
+         return std::make_unique<T>(config, shape);
+       },
+       [](const std::string& text, const std::string& source) -> std::unique_ptr<Evolvable> {
+         return T::Load(text, source);
+       }});
+}
+
 }  // namespace evorof

@@ -89,9 +89,10 @@ std::vector<std::string> OrganismEnvironment::metric_names() const {
 
 void OrganismEnvironment::CheckController(const Evolvable& prototype,
                                           const SourceLocation& where) const {
-  if (prototype.type() != "cpg")
-    throw Error(
-        where, "organism modules are driven by the cpg controller, not '" + prototype.type() + "'");
+  if (prototype.type() != "cpg" && prototype.type() != "sine")
+    throw Error(where, "organism modules are driven by the cpg controller (or its open-loop "
+                       "baseline, sine), not '" +
+                           prototype.type() + "'");
 }
 
 EpisodeRecords OrganismEnvironment::RunEpisode(std::span<Evolvable* const> controllers,
