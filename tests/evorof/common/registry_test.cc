@@ -92,7 +92,7 @@ TEST(RegistryTest, EveryRegistryOfEvorofRefusesADuplicateAndListsItsNames) {
   EXPECT_EQ(ErrorOf([&] {
               ControllerFactory::Instance().Make("gru", section, {2, 1});
             }),
-            "x.toml: s.type: unknown controller type 'gru'; known: ann, cpg, snn");
+            "x.toml: s.type: unknown controller type 'gru'; known: ann, cpg, sine, snn");
   EXPECT_EQ(ErrorOf([&] { MakeSelection("roulette", section, 10); }),
             "x.toml: s.type: unknown selection scheme 'roulette'; known: generational, tournament");
   EXPECT_EQ(ErrorOf([&] {

@@ -49,7 +49,7 @@ TEST(ControllerFactoryTest, KnowsAnnAndRejectsUnknownTypes) {
   toml::table file;
   ConfigSection section(nullptr, "c.toml", "controller", nullptr);
   const std::string error = ErrorOf([&] { f.Make("gru", section, {2, 1}); });
-  EXPECT_EQ(error, "c.toml: controller.type: unknown controller type 'gru'; known: ann, cpg, snn");
+  EXPECT_EQ(error, "c.toml: controller.type: unknown controller type 'gru'; known: ann, cpg, sine, snn");
   EXPECT_EQ(ErrorOf([&] {
               f.Load("evorof-genome 1 gru\n", "g.txt");
             }).rfind("g.txt:1: header: unknown controller type 'gru'", 0),
