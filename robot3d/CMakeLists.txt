@@ -19,6 +19,7 @@ add_library(robot3d STATIC
   actuation/actuators.cc
   sim/scene.cc
   actuation/wheels.cc
+  actuation/sine_gait.cc
   sensors/sensors.cc
   comm/message_bus.cc)
 add_library(robot3d::robot3d ALIAS robot3d)

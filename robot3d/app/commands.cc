@@ -20,6 +20,7 @@
 #include "evorof/common/interrupt.h"
 #include "evorof/common/utf8.h"
 #include "robot3d/actuation/servo.h"
+#include "robot3d/actuation/sine_gait.h"
 #include "robot3d/actuation/wheels.h"
 #include "robot3d/app/recording_flags.h"
 #include "robot3d/common/error.h"
@@ -179,7 +180,7 @@ struct RunRobot {
   Model model;
   WheelSet wheels;
   double left = 0, right = 0;  // wheel speeds (rad/s)
-  std::vector<int> actuated;   // joints driven by the sine, depth-first
+  SineGait gait;               // --controller sine: each joint's sine
   Eigen::Vector3d start = Eigen::Vector3d::Zero();
   Eigen::Vector2d last = Eigen::Vector2d::Zero();
   double path = 0;  // m, of the centre of mass on the ground
@@ -213,6 +214,9 @@ int Run(const RunSettings& s, bool bench) {
   CheckPerRobot(s.headings_deg.size(), n, "--heading", true);
   CheckPerRobot(s.wheel_speeds.size(), n, "--wheel-speed", true);
   for (double h : s.headings_deg) CheckFinite(h, "--heading", false);
+  CheckPerRobot(s.sine_files.size(), n, "--sine", true);
+  if (!s.sine_files.empty() && s.controller != "sine")
+    throw Error(SourceLocation{"command line", 0, "--sine"}, "only with --controller sine");
   if (!s.wheel_speeds.empty() && s.controller != "wheels") {
     throw Error(SourceLocation{"command line", 0, "--wheel-speed"},
                 "only with --controller wheels");
@@ -223,6 +227,7 @@ int Run(const RunSettings& s, bool bench) {
   for (const std::string& text : s.wheel_speeds) speeds.push_back(ParseWheelSpeed(text));
   std::vector<std::string> inputs = s.morphologies;
   inputs.push_back(s.arena);
+  inputs.insert(inputs.end(), s.sine_files.begin(), s.sine_files.end());
   // no output overwrites an input, nor another output (--video X.mp4 --csv X.mp4)
   evorof::CheckNotAnInput(app::OutputFiles(s.recording, {{"--csv", s.csv}}), inputs);
   // rendering outputs are checked (ffmpeg, paths, sizes) before anything is loaded or simulated
@@ -236,16 +241,17 @@ int Run(const RunSettings& s, bool bench) {
     r.model = LoadModel(file, load);
   }
 
-  // controllers: the travelling sine on the actuated joints in depth-first order, or the wheels
+  // controllers: the travelling sine on the actuated joints in depth-first order and the sine
+  // files' joints, or the wheels
   for (RunRobot& r : robots) {
-    for (std::size_t j = 0; j < r.model.joints.size(); ++j) {
-      if (r.model.joints[j].actuated()) r.actuated.push_back(static_cast<int>(j));
-    }
+    const std::size_t k = static_cast<std::size_t>(&r - robots.data());
+    r.gait = SineGait::Travelling(r.model, s.amplitude, s.frequency,
+                                  s.phase_lag_deg * std::numbers::pi / 180.0);
+    if (!s.sine_files.empty()) ReadSineFile(PerRobot(s.sine_files, k), r.model, r.gait);
     if (s.controller != "wheels") continue;
     r.wheels = FindWheels(r.model);
     const std::string problem = r.wheels.Problem(r.file);
     if (!problem.empty()) throw Error(SourceLocation{"command line", 0, "--controller"}, problem);
-    const std::size_t k = static_cast<std::size_t>(&r - robots.data());
     if (!speeds.empty()) {
       std::tie(r.left, r.right) = PerRobot(speeds, k);
     } else {
@@ -312,7 +318,6 @@ int Run(const RunSettings& s, bool bench) {
   }
 
   const bool sine = s.controller == "sine", wheels = s.controller == "wheels";
-  const double lag = s.phase_lag_deg * std::numbers::pi / 180.0;
   const auto steps = static_cast<std::int64_t>(std::llround(s.duration / s.dt));
   // Ctrl-C or SIGTERM ends the loop after its step: the outputs and the summary are written
   if (!bench)
@@ -325,10 +330,10 @@ int Run(const RunSettings& s, bool bench) {
       const int robot = static_cast<int>(k);
       if (sine) {
         const double t = state.time();
-        for (std::size_t a = 0; a < r.actuated.size(); ++a) {
-          state.actuators().SetJointTarget(
-              RobotId{robot}, JointId{r.actuated[a]},
-              TravellingSine(static_cast<int>(a), t, s.amplitude, s.frequency, lag));
+        for (std::size_t j = 0; j < r.gait.joints.size(); ++j) {
+          if (const auto& joint = r.gait.joints[j])
+            state.actuators().SetJointTarget(RobotId{robot}, JointId{static_cast<int>(j)},
+                                             joint->Target(t));
         }
       } else if (wheels) {
         DriveWheels(state.actuators(), RobotId{robot}, r.wheels, r.left, r.right);

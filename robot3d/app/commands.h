@@ -15,6 +15,7 @@ struct RunSettings {
   double amplitude = 0.6;                 ///< rad
   double frequency = 0.5;                 ///< Hz
   double phase_lag_deg = 90.0;            ///< degrees
+  std::vector<std::string> sine_files;    ///< --sine FILE per robot, or one for all
   double duration = 10.0;                 ///< s
   double dt = 0.005;                      ///< s
   std::uint64_t seed = 1;

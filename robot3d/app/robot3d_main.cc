@@ -34,6 +34,12 @@ void AddRunOptions(CLI::App& command, robot3d::app::RunSettings& s, bool bench) 
     command.add_option("--amplitude", s.amplitude, "sine amplitude A (rad)");
     command.add_option("--frequency", s.frequency, "sine frequency f (Hz)");
     command.add_option("--phase-lag", s.phase_lag_deg, "phase lag between joints (degrees)");
+    command
+        .add_option("--sine", s.sine_files,
+                    "sine file per robot or once for all: each joint's amplitude, frequency, "
+                    "phase, offset (--controller sine)")
+        ->take_all()
+        ->allow_extra_args(false);
     command.add_option("--seed", s.seed, "seed of ODE, IR noise and message drops")
         ->check(evorof::SeedValidator());
     command.add_option("--arena", s.arena, "arena file (default: flat ground)");

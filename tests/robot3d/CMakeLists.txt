@@ -8,7 +8,8 @@ project_test(robot3d_sim_test SOURCES sim/physics_test.cc sim/locomotion_test.cc
              sim/arena_test.cc sim/solver_accuracy_test.cc sim/multi_robot_test.cc sim/collisions_test.cc LIBS robot3d::robot3d)
 project_test(robot3d_world_test SOURCES world/arena_file_test.cc LIBS robot3d::robot3d)
 project_test(robot3d_sensors_test SOURCES sensors/sensors_test.cc LIBS robot3d::robot3d)
-project_test(robot3d_actuation_test SOURCES actuation/wheels_test.cc LIBS robot3d::robot3d)
+project_test(robot3d_actuation_test SOURCES actuation/wheels_test.cc actuation/sine_gait_test.cc
+             LIBS robot3d::robot3d)
 project_test(robot3d_comm_test SOURCES comm/message_bus_test.cc LIBS robot3d::robot3d)
 
 # the command line end to end (run, bench, check, exit codes, CSV hash)

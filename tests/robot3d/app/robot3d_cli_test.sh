@@ -137,6 +137,22 @@ assert all(x["distance_m"] > 0.1 for x in r), r
 header = open(sys.argv[2]).readline().strip().split(",")
 assert header[0] == "t" and "r0.wheel_left_joint.angle" in header and "r1.com.x" in header, header
 PY
+# a sine file sets the joints it names: m2's hinge held at 0.3 rad, the others travel
+printf 'joint,amplitude_rad,frequency_hz,phase_rad,offset_rad\nm2_hinge,0,0,0,0.3\n' >"$tmp/gait.csv"
+"$bin" run morphologies/caterpillar.urdf --sine "$tmp/gait.csv" --duration 2 --csv "$tmp/gait.out.csv" \
+  >/dev/null || say "run with a sine file"
+/usr/bin/python3 - "$tmp/gait.out.csv" <<'PY' || say "a sine file's joint"
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+assert abs(float(rows[-1]["m2_hinge.angle"]) - 0.3) < 0.02, rows[-1]
+assert max(abs(float(r["m1_hinge.angle"])) for r in rows) > 0.3, "m1 travels"
+PY
+printf 'joint,amplitude_rad,frequency_hz,phase_rad,offset_rad\nm2_hinge,0,0,x,0.3\n' >"$tmp/bad_gait.csv"
+expect_bad "bad sine file" "bad_gait.csv:2: phase_rad: expected a finite number" \
+  run morphologies/caterpillar.urdf --sine "$tmp/bad_gait.csv" --duration 1
+expect_bad "missing sine file" "nothere.csv" run morphologies/caterpillar.urdf --sine "$tmp/nothere.csv"
+expect_bad "sine file without the sine" "--sine: only with --controller sine" \
+  run morphologies/caterpillar.urdf --controller none --sine "$tmp/gait.csv"
 # check shows a continuous joint (a wheel) without position limits
 "$bin" check models/scout.urdf >"$tmp/scout.check" || say "check of the Scout"
 grep -q "wheel_left_joint (continuous) no position limits" "$tmp/scout.check" || say "continuous joint limits"
