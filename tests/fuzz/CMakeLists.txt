@@ -10,6 +10,8 @@ endfunction()
 
 fuzz_target(fuzz_urdf fuzz_urdf.cc robot3d::robot3d)
 fuzz_target(fuzz_arena fuzz_arena.cc robot3d::robot3d)
+fuzz_target(fuzz_sine_file fuzz_sine_file.cc robot3d::robot3d)
+target_compile_definitions(fuzz_sine_file PRIVATE EVOROF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 fuzz_target(fuzz_genome fuzz_genome.cc evorof::evorof)
 fuzz_target(fuzz_experiment fuzz_experiment.cc experiments::experiments)
 fuzz_target(fuzz_replay_csv fuzz_replay_csv.cc evorof::commands)
