@@ -10,6 +10,7 @@
 #include "evorof/common/options.h"
 #include "evorof/common/rng.h"
 #include "evorof/control/cpg_controller.h"
+#include "evorof/control/sine_controller.h"
 #include "evorof/genome/text_format.h"
 
 namespace evorof::locomotion {
@@ -212,6 +213,18 @@ void OrganismEnvironment::WriteOrganismFile(std::span<Evolvable* const> best,
                                             const std::string& run_directory) {
   WriteFileAtomically(run_directory + "/best/organism.json",
                       OrganismFile(settings_, best).dump(1) + "\n");
+  // the open-loop baseline's hinges as a sine file of robot3d run (docs/robot3d.md)
+  std::string sine = "joint,amplitude_rad,frequency_hz,phase_rad,offset_rad\n";
+  for (std::size_t m = 0; m < best.size(); ++m) {
+    const auto* c = dynamic_cast<const SineController*>(best[m]);
+    if (best[m] && !c) return;  // not an open-loop organism
+    if (!c) continue;
+    for (int h : world_.actuators(static_cast<int>(m)).hinges)
+      sine += world_.model().joints[static_cast<std::size_t>(h)].name + "," +
+              FormatExact(c->amplitude_rad()) + "," + FormatExact(c->options().frequency_hz) +
+              "," + FormatExact(c->phase_rad()) + "," + FormatExact(c->offset_rad()) + "\n";
+  }
+  WriteFileAtomically(run_directory + "/best/sine.csv", sine);
 }
 
 void OrganismEnvironment::BestChanged(std::span<Evolvable* const> best,

@@ -21,6 +21,7 @@
 #include "evorof/engine/run_directory.h"
 #include "experiments/locomotion/organism_environment.h"
 #include "experiments/locomotion/organism_world.h"
+#include "robot3d/actuation/sine_gait.h"
 #include "tests/common/csv_rows.h"
 #include "tests/common/docs_block.h"
 #include "tests/common/error_of.h"
@@ -432,6 +433,27 @@ std::unique_ptr<evorof::testing::FunctionController> Commanding(const OrganismWo
         out[kCpgPhase] = out[kCpgAmplitude] = out[kCpgOffset] = 0.0;
         for (std::size_t c = 0; c < channels.size(); ++c) out[kCpgDrive + c] = channels[c];
       });
+}
+
+TEST(OrganismRun, TheOpenLoopBaselineWritesASineFileOfItsHinges) {
+  const test_support::ScratchDir scratch("organism_test_sine");
+  Experiment e = Small(kCaterpillar, {"controller.type=sine", "controller.offset_output=true"});
+  EXPECT_EQ(e.prototype->type(), "sine");
+  {
+    RunDirectory dir(scratch / "run");
+    RunOrganism(std::move(e), &dir);
+  }
+  const robot3d::Model model = robot3d::LoadModel(kCaterpillar);
+  robot3d::SineGait gait;
+  robot3d::ParseSineFile(Read(scratch / "run/best/sine.csv"), "sine.csv", model, gait);
+  // every hinge has its module's evolved sine: the oscillator's frequency, amplitude in range
+  for (const auto& joint : gait.joints) {
+    ASSERT_TRUE(joint);
+    EXPECT_EQ(joint->frequency_hz, 1.0);
+    EXPECT_GE(joint->amplitude_rad, 0.0);
+    EXPECT_LE(joint->amplitude_rad, 1.0);
+  }
+  EXPECT_EQ(Csv(scratch / "run/best/sine.csv").size(), 1 + model.joints.size());
 }
 
 TEST(OrganismWorld, DriveChannelsFollowTheModulesWheels) {
