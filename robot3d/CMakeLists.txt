@@ -7,6 +7,7 @@ add_library(robot3d STATIC
   model/model.cc
   model/descriptors.cc
   world/arena.cc
+  world/terrain.cc
   physics/physics_engine.cc
   physics/mjcf_writer.cc
   physics/ode/ode_library.cc
@@ -27,7 +28,8 @@ add_library(robot3d::robot3d ALIAS robot3d)
 # compiles nor links against them
 target_link_libraries(robot3d PUBLIC evorof::common Eigen3::Eigen urdfdom::urdfdom_model
                                      tinyxml2::tinyxml2
-                              PRIVATE PkgConfig::ODE assimp::assimp $<BUILD_INTERFACE:project_warnings>)
+                              PRIVATE PkgConfig::ODE assimp::assimp PNG::PNG
+                                     $<BUILD_INTERFACE:project_warnings>)
 if(ROBOT3D_MUJOCO)
   target_sources(robot3d PRIVATE physics/mujoco/mujoco_engine.cc)
   target_compile_definitions(robot3d PRIVATE ROBOT3D_HAS_MUJOCO)

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <ctime>
+#include <filesystem>
 #include <map>
 #include <numbers>
 #include <optional>
@@ -279,7 +280,8 @@ int Run(const RunSettings& s, bool bench) {
     } else {
       const Eigen::Vector2d at =
           spawns.empty() ? Eigen::Vector2d(0, y) : spawns[k].position.head<2>();
-      placements.push_back(RobotPlacement::OnGround(model, at.x(), at.y(), heading));
+      placements.push_back(RobotPlacement::OnGround(
+          model, at.x(), at.y(), heading, options.spawn_clearance, options.arena.terrain));
     }
     if (k + 1 < n) {
       const MorphologyDescriptors d = Describe(model), next = Describe(robots[k + 1].model);
@@ -526,21 +528,32 @@ int Export(const ExportSettings& s) {
   // where a run puts it: resting on the ground at the origin (fixed robots where they are)
   RobotPlacement placement{&model, Eigen::Vector3d::Zero(), 0.0};
   if (!model.fixed_to_world)
-    placement = RobotPlacement::OnGround(model, 0, 0, 0, world.options.spawn_clearance);
+    placement = RobotPlacement::OnGround(model, 0, 0, 0, world.options.spawn_clearance,
+                                         world.options.arena.terrain);
   world.robots.push_back(placement);
+  // the terrain's elevation beside the document: OUT.xml refers to OUT.hfield
+  const std::filesystem::path mjcf_path(s.mjcf);
+  world.terrain_file = mjcf_path.stem().string() + ".hfield";
+  const std::vector<MjcfFile> files = MjcfFiles(world);
   const std::string text = WriteMjcf(world);
 #ifdef ROBOT3D_HAS_MUJOCO
   // what MuJoCo's own compiler refuses is not written
-  if (const MjcfReport report = LoadMjcfReport(text); !report.error.empty()) {
+  if (const MjcfReport report = LoadMjcfReport(text, files); !report.error.empty()) {
     throw Error(SourceLocation{s.morphology, 0, "export"},
                 "MuJoCo does not load its MJCF: " + evorof::PrintableExcerpt(report.error, 300));
   }
 #endif
+  for (const MjcfFile& file : files) {
+    const std::string path = (mjcf_path.parent_path() / file.name).string();
+    evorof::CheckNotAnInput(path, "--mjcf", inputs);
+    evorof::WriteFileAtomically(path, file.bytes);
+  }
   evorof::WriteFileAtomically(s.mjcf, text);
   nlohmann::ordered_json summary;
   summary["command"] = "export";
   summary["morphology"] = s.morphology;
   summary["mjcf"] = s.mjcf;
+  if (!files.empty()) summary["terrain"] = (mjcf_path.parent_path() / files[0].name).string();
   summary["bodies"] = model.bodies.size();
   summary["joints"] = model.joints.size();
   summary["geoms"] = model.collisions.size();

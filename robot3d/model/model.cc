@@ -62,6 +62,29 @@ double LowestPoint(const Shape& shape, const Eigen::Isometry3d& pose) {
   return cz;
 }
 
+// horizontal distance (m) from the z axis through the origin to the farthest point of a shape
+// placed at `pose` (bounded by its centre's distance plus its bounding radius)
+double FootprintRadius(const Shape& shape, const Eigen::Isometry3d& pose) {
+  const double centre = pose.translation().head<2>().norm();
+  switch (shape.type) {
+    case ShapeType::kBox:
+      return centre + 0.5 * shape.size.norm();
+    case ShapeType::kSphere:
+      return centre + shape.size.x();
+    case ShapeType::kCylinder:
+      return centre + std::hypot(shape.size.x(), 0.5 * shape.size.z());
+    case ShapeType::kMesh: {
+      double farthest = 0.0;
+      const std::vector<float>& v = shape.mesh->vertices;
+      for (std::size_t i = 0; i + 2 < v.size(); i += 3)
+        farthest =
+            std::max(farthest, (pose * Eigen::Vector3d(v[i], v[i + 1], v[i + 2])).head<2>().norm());
+      return farthest;
+    }
+  }
+  return centre;
+}
+
 Eigen::Matrix3d Skew2(const Eigen::Vector3d& d) {
   return d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose();
 }
@@ -296,8 +319,11 @@ Model Compile(const RobotSpec& spec) {
     link.offset = b < 0 ? pose[i] : model.bodies[b].spawn.inverse() * pose[i];
     for (const GeomSpec& g : spec.links[i].collisions) {
       model.collisions.push_back({g.shape, link.offset * g.origin, b, i, module_of[i]});
-      if (b >= 0)
+      if (b >= 0) {
         model.lowest_point = std::min(model.lowest_point, LowestPoint(g.shape, pose[i] * g.origin));
+        model.footprint_radius =
+            std::max(model.footprint_radius, FootprintRadius(g.shape, pose[i] * g.origin));
+      }
     }
     for (const GeomSpec& g : spec.links[i].visuals) {
       model.visuals.push_back({g.shape, link.offset * g.origin, b, i, module_of[i]});

@@ -101,6 +101,9 @@ struct Model {
   double total_mass = 0.0;  ///< kg
   /// lowest collision point at the zero configuration with the root at the origin (m)
   double lowest_point = 0.0;
+  /// horizontal radius (m) about the root link's origin at the zero configuration that holds
+  /// every collision geom of a moving body: the ground under it decides a spawn's height
+  double footprint_radius = 0.0;
   int root_body = -1;
 
   int FindJoint(const std::string& name) const;   ///< -1 when absent

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <numbers>
 #include <unordered_map>
@@ -57,6 +58,14 @@ double RestitutionDampingRatio(double e) {
   return 0.5 * (low + high);
 }
 
+// m: how deep an hfield's solid reaches below its lowest sample
+constexpr double kTerrainBase = 0.05;
+
+// A slope is a box on MuJoCo: its plane exactly, and sliding on it as on MuJoCo's ground (its
+// hfield contacts, one per triangle prism with normals a little off, slide a box at anything
+// from half to all of g (sin - mu cos)).
+bool IsSlope(const Terrain& t) { return t.present() && t.kind == "slope"; }
+
 class Writer {
  public:
   explicit Writer(const MjcfWorld& world) : world_(world) {}
@@ -69,11 +78,14 @@ class Writer {
             Attr("integrator", "implicit") +
             Attr("iterations", std::to_string(o.physics.mujoco.iterations)) +
             Attr("tolerance", Num(o.physics.mujoco.tolerance)) + Attr("cone", "pyramidal") + "/>\n";
-    std::size_t geoms = o.arena.boxes.size() + 1, joints = 0;
+    std::size_t geoms = o.arena.boxes.size() + 1, joints = 0, robot_geoms = 0;
     for (const RobotPlacement& r : world_.robots) {
-      geoms += r.model->collisions.size();
+      robot_geoms += r.model->collisions.size();
       joints += r.model->joints.size();
     }
+    geoms += robot_geoms;
+    // a geom on the terrain touches several of its triangles' prisms at once
+    if (o.arena.terrain.present()) geoms += 1 + 2 * robot_geoms;
     // room for every geom touching the ground and a neighbour at once (a full buffer stops the
     // world with a message); MuJoCo 2.2.2 allocates its constraint matrices at this size, the
     // largest growing with its square, so it is kept as small as that
@@ -103,6 +115,27 @@ class Writer {
     out_ += "  <worldbody>\n";
     if (o.arena.ground) {
       out_ += "    <geom name=\"ground\" type=\"plane\" size=\"0 0 1\" priority=\"1\"" +
+              Attr("friction", Num(o.arena.ground_friction) + " 0 0") + "/>\n";
+    }
+    if (const Terrain& t = o.arena.terrain; IsSlope(t)) {
+      // a box turned about y, its top face the slope's plane, deep enough to reach the ground
+      // under the slope's high edge
+      const double rise = t.Highest(), theta = std::atan2(rise, t.size().x());
+      const double length = std::hypot(t.size().x(), rise);
+      const double depth = rise * std::cos(theta) + kTerrainBase;
+      const Eigen::Vector3d top(t.origin.x() + 0.5 * t.size().x(),
+                                t.origin.y() + 0.5 * t.size().y(), 0.5 * rise);
+      const Eigen::Vector3d normal(-std::sin(theta), 0, std::cos(theta));
+      out_ += "    <geom name=\"terrain\" type=\"box\" priority=\"1\"" +
+              Attr("pos", Vec(top - 0.5 * depth * normal)) +
+              Attr("size", Vec(Eigen::Vector3d(0.5 * length, 0.5 * t.size().y(), 0.5 * depth))) +
+              Attr("euler", "0 " + Num(-theta) + " 0") +
+              Attr("friction", Num(o.arena.ground_friction) + " 0 0") + "/>\n";
+    } else if (t.present()) {
+      // the hfield's lowest sample at the geom's z, its range above it
+      const Eigen::Vector2d centre = t.origin + 0.5 * t.size();
+      out_ += "    <geom name=\"terrain\" type=\"hfield\" hfield=\"terrain\" priority=\"1\"" +
+              Attr("pos", Vec(Eigen::Vector3d(centre.x(), centre.y(), t.Lowest()))) +
               Attr("friction", Num(o.arena.ground_friction) + " 0 0") + "/>\n";
     }
     for (std::size_t k = 0; k < o.arena.boxes.size(); ++k) {
@@ -144,6 +177,14 @@ class Writer {
  private:
   void Meshes() {
     bool any = false;
+    if (const Terrain& t = world_.options.arena.terrain; t.present() && !IsSlope(t)) {
+      // size: half extents, the height range and the depth of its base below the lowest sample
+      any = true;
+      out_ += "  <asset>\n    <hfield name=\"terrain\"" + Attr("file", world_.terrain_file) +
+              Attr("size", Num(0.5 * t.size().x()) + " " + Num(0.5 * t.size().y()) + " " +
+                               Num(t.Highest() - t.Lowest()) + " " + Num(kTerrainBase)) +
+              "/>\n";
+    }
     for (const RobotPlacement& r : world_.robots) {
       for (const ModelGeom& g : r.model->collisions) {
         if (g.shape.type != ShapeType::kMesh || mesh_names_.count(g.shape.mesh.get())) continue;
@@ -283,6 +324,21 @@ std::string MjcfJointName(int robot, int joint) {
 }
 std::string MjcfGeomName(int robot, int geom) { return Name("g", robot, geom); }
 std::string MjcfMotorName(int robot, int joint) { return Name("m", robot, joint); }
+
+std::vector<MjcfFile> MjcfFiles(const MjcfWorld& world) {
+  const Terrain& t = world.options.arena.terrain;
+  if (!t.present() || IsSlope(t)) return {};
+  std::string bytes;
+  const auto put = [&bytes](const auto& value) {
+    const char* p = reinterpret_cast<const char*>(&value);
+    bytes.append(p, sizeof value);
+  };
+  put(static_cast<std::int32_t>(t.rows));
+  put(static_cast<std::int32_t>(t.columns));
+  const double lowest = t.Lowest(), range = t.Highest() - lowest;
+  for (double h : t.heights) put(static_cast<float>((h - lowest) / range));
+  return {MjcfFile{world.terrain_file, std::move(bytes)}};
+}
 
 std::string WriteMjcf(const MjcfWorld& world) {
   for (const RobotPlacement& r : world.robots)

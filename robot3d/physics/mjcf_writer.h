@@ -9,6 +9,10 @@
 // sit in a jointless body welded to the world. Names: body "r{R}b{B}", joint "r{R}j{J}", geom
 // "r{R}g{G}", the static body "r{R}static", the ground "ground", arena boxes "box{K}", one
 // velocity actuator per joint "r{R}m{J}" (ctrl: the target velocity, force within +-effort).
+// An arena's terrain is the geom "terrain": a slope a box turned onto its plane, every other
+// kind the hfield "terrain", whose samples and triangles are the Terrain's. MuJoCo 2.2.2 reads
+// an hfield's elevation from a file only, so the document names one (MjcfWorld::terrain_file,
+// in MuJoCo's binary hfield format) whose bytes MjcfFiles gives.
 
 #include <array>
 #include <string>
@@ -30,7 +34,20 @@ struct MjcfWorld {
   SimOptions options;
   double timestep = 0.005;  ///< s
   std::vector<MjcfExclusion> exclusions;
+  /// the terrain's elevation file as the document names it (relative to the document)
+  std::string terrain_file = "terrain.hfield";
 };
+
+/// A file an MJCF document refers to, by the name it refers to it.
+struct MjcfFile {
+  std::string name;
+  std::string bytes;
+};
+
+/// The files WriteMjcf(world)'s document refers to: the terrain's elevation when the arena has
+/// one (int32 rows, int32 columns, then float32 samples row by row from -y, each
+/// (h - lowest) / (highest - lowest): MuJoCo scales them by the hfield's height range).
+std::vector<MjcfFile> MjcfFiles(const MjcfWorld& world);
 
 /// The MJCF document of `world`. Throws robot3d::Error for what MJCF cannot hold.
 std::string WriteMjcf(const MjcfWorld& world);

@@ -9,9 +9,12 @@
 namespace robot3d {
 
 RobotPlacement RobotPlacement::OnGround(const Model& model, double x, double y, double heading_rad,
-                                        double clearance) {
-  // a turn about z moves no point up or down: the lowest point stays the model's
-  return RobotPlacement{&model, Eigen::Vector3d(x, y, clearance - model.lowest_point), heading_rad};
+                                        double clearance, const Terrain& terrain) {
+  // a turn about z moves no point up or down: the lowest point stays the model's, and the
+  // footprint is a disc (on flat ground the height is clearance - lowest_point bit for bit)
+  const double ground =
+      terrain.HighestWithin(Eigen::Vector2d(x, y), model.footprint_radius) + clearance;
+  return RobotPlacement{&model, Eigen::Vector3d(x, y, ground - model.lowest_point), heading_rad};
 }
 
 Eigen::Vector3d RobotPlacement::Point(const Eigen::Vector3d& p) const {

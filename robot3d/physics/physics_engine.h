@@ -30,9 +30,11 @@ struct RobotPlacement {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< root link origin, world (m)
   double heading_rad = 0.0;                            ///< rotation about +z (rad)
 
-  /// `model` at (x, y) with its lowest collision point `clearance` above the ground z = 0.
+  /// `model` at (x, y) with its lowest collision point `clearance` above the ground: z = 0, or
+  /// the highest point of `terrain` within the model's footprint (Model::footprint_radius)
+  /// around (x, y), so that it rests on the terrain once it has settled.
   static RobotPlacement OnGround(const Model& model, double x, double y, double heading_rad = 0.0,
-                                 double clearance = 0.001);
+                                 double clearance = 0.001, const Terrain& terrain = Terrain());
 
   // the placement applied to a point, direction, rotation or pose of the zero configuration;
   // a heading of 0 is a pure translation, computed as one (bit for bit the unturned spawn)

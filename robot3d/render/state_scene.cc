@@ -98,13 +98,38 @@ void StateSceneBuilder::Build(const State& state, Scene& scene) {
     scene.drawables.push_back(std::move(d));
   }
 
-  // the arena: boxes (walls, boxes, maze cells) turned by their yaw, target discs
+  // the arena: boxes (walls, boxes, maze cells) turned by their yaw, the terrain, target discs
   const Arena& arena = SceneArena(state);
   scene.ground.visible = arena.ground;
   for (const ArenaBox& box : arena.boxes) {
     Drawable d = Drawable::Box(0.5 * box.size, box.center);
     d.rotation = Eigen::AngleAxisd(box.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
     d.module_type = ModuleType::kArena;
+    scene.drawables.push_back(std::move(d));
+  }
+  if (const Terrain& terrain = arena.terrain; terrain.present()) {
+    // the terrain's triangles, flat-shaded so that every face shows its slope; converted once
+    // per terrain
+    if (terrain_mesh_ == nullptr || terrain_heights_ != terrain.heights.data()) {
+      std::vector<float> xyz;
+      std::vector<int> indices;
+      TerrainTriangles(terrain, xyz, indices);
+      std::vector<Eigen::Vector3f> vertices;
+      vertices.reserve(xyz.size() / 3);
+      for (std::size_t i = 0; i + 2 < xyz.size(); i += 3)
+        vertices.emplace_back(xyz[i], xyz[i + 1], xyz[i + 2]);
+      std::vector<std::array<std::uint32_t, 3>> triangles;
+      triangles.reserve(indices.size() / 3);
+      for (std::size_t i = 0; i + 2 < indices.size(); i += 3)
+        triangles.push_back({static_cast<std::uint32_t>(indices[i]),
+                             static_cast<std::uint32_t>(indices[i + 1]),
+                             static_cast<std::uint32_t>(indices[i + 2])});
+      terrain_mesh_ = MakeTriangleMesh(std::move(vertices), std::move(triangles));
+      terrain_heights_ = terrain.heights.data();
+    }
+    Drawable d = Drawable::Mesh(terrain_mesh_, Eigen::Vector3d::Zero());
+    d.module_type = ModuleType::kArena;
+    d.colour = kTerrainColour;
     scene.drawables.push_back(std::move(d));
   }
   for (const robot3d::TargetZone& target : arena.targets) {

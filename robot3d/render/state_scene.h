@@ -36,8 +36,9 @@ class StateSceneBuilder {
   explicit StateSceneBuilder(GeomSet set = GeomSet::kVisual) : set_(set) {}
 
   /// Fills `scene` (its drawables and zones replaced) with every robot's geoms at the state's
-  /// pose (each drawable with its robot_id), the arena's walls, boxes and maze cells, and its
-  /// target zones (discs); the ground is hidden when the arena has none.
+  /// pose (each drawable with its robot_id), the arena's walls, boxes and maze cells, its
+  /// terrain (one flat-shaded mesh, kTerrainColour) and its target zones (discs); the ground is
+  /// hidden when the arena has none.
   void Build(const State& state, Scene& scene);
 
  private:
@@ -45,7 +46,12 @@ class StateSceneBuilder {
   std::vector<SceneGeom> geoms_;
   std::vector<std::vector<ModuleRole>> roles_;  ///< per robot, per module (ModuleRoles)
   std::unordered_map<const robot3d::TriangleMesh*, std::shared_ptr<const TriangleMesh>> meshes_;
+  std::shared_ptr<const TriangleMesh> terrain_mesh_;  ///< the arena's terrain, as last drawn
+  const double* terrain_heights_ = nullptr;           ///< whose heights it was made from
 };
+
+/// The colour the terrain is drawn in: the ground's, a little darker and warmer.
+inline constexpr Colour kTerrainColour{0.66f, 0.62f, 0.50f};
 
 /// The rendering flags of `robot3d run`, as typed.
 struct RecordingFlags {

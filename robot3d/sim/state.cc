@@ -10,12 +10,14 @@
 namespace robot3d {
 State::State(const Model& model, SimOptions options) : options_(std::move(options)) {
   CheckOptions();
-  // where the organism goes: the root link at --spawn, or resting 1 mm above the ground
+  // where the organism goes: the root link at --spawn, or resting 1 mm above the ground (the
+  // terrain under it, where the arena has one)
   RobotPlacement placement{&model, Eigen::Vector3d::Zero(), 0.0};
   if (options_.spawn) {
     placement.position = *options_.spawn;
   } else if (!model.fixed_to_world) {
-    placement.position = Eigen::Vector3d(0, 0, options_.spawn_clearance - model.lowest_point);
+    placement = RobotPlacement::OnGround(model, 0, 0, 0.0, options_.spawn_clearance,
+                                         options_.arena.terrain);
   }
   robots_.resize(1);
   robots_[0].model = &model;

@@ -1,8 +1,13 @@
 #include "robot3d/world/arena.h"
 
 #include <algorithm>
+#include <cctype>
+#include <cerrno>
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <fstream>
+#include <map>
 #include <numbers>
 #include <sstream>
 
@@ -53,6 +58,168 @@ struct LineReader {
   }
 };
 
+// the keys of each terrain kind, and how many numbers each takes (size_m: one or two)
+struct TerrainKey {
+  const char* name;
+  std::size_t least, most;
+};
+constexpr TerrainKey kTerrainKeys[] = {{"amplitude_m", 1, 1}, {"cell_m", 1, 1},   {"seed", 1, 1},
+                                       {"deg", 1, 1},         {"height_m", 1, 1}, {"depth_m", 1, 1},
+                                       {"size_m", 1, 2},      {"center_m", 2, 2}};
+
+const char* TerrainUsage(const std::string& kind) {
+  if (kind == "rough")
+    return "terrain rough amplitude_m A [cell_m C] [seed S] [size_m SX [SY]] [center_m CX CY]";
+  if (kind == "slope") return "terrain slope deg D [size_m SX [SY]] [center_m CX CY]";
+  if (kind == "steps")
+    return "terrain steps height_m H depth_m D [size_m SX [SY]] [center_m CX CY]";
+  return "terrain heightfield FILE.png|FILE.csv size_m SX [SY] [height_m H] [center_m CX CY]";
+}
+
+// a `terrain` line: its kind, its key-value pairs, the grid they make
+Terrain ParseTerrain(const LineReader& r) {
+  if (r.words.size() < 2) r.Fail("usage: terrain rough|slope|steps|heightfield ...");
+  const std::string& kind = r.words[1];
+  if (kind != "rough" && kind != "slope" && kind != "steps" && kind != "heightfield")
+    r.Fail("unknown terrain kind '" + evorof::PrintableExcerpt(kind, 40) +
+           "' (rough, slope, steps, heightfield)");
+  const std::string usage = std::string("usage: ") + TerrainUsage(kind);
+  const std::map<std::string, std::vector<const char*>> allowed = {
+      {"rough", {"amplitude_m", "cell_m", "seed", "size_m", "center_m"}},
+      {"slope", {"deg", "size_m", "center_m"}},
+      {"steps", {"height_m", "depth_m", "size_m", "center_m"}},
+      {"heightfield", {"size_m", "height_m", "center_m"}}};
+  const std::vector<const char*>& keys = allowed.at(kind);
+  // key -> the index of its first number; each key once
+  std::map<std::string, std::pair<std::size_t, std::size_t>> given;
+  std::size_t k = kind == "heightfield" ? 3 : 2;
+  if (kind == "heightfield" && r.words.size() < 3) r.Fail(usage);
+  while (k < r.words.size()) {
+    const std::string& key = r.words[k];
+    const TerrainKey* spec = nullptr;
+    for (const TerrainKey& t : kTerrainKeys)
+      if (key == t.name) spec = &t;
+    if (spec == nullptr || std::find_if(keys.begin(), keys.end(),
+                                        [&](const char* n) { return key == n; }) == keys.end())
+      r.Fail("'" + evorof::PrintableExcerpt(key, 40) + "' is no key of a " + kind + " terrain; " +
+             usage);
+    if (given.count(key)) r.Fail("'" + key + "' given twice");
+    std::size_t end = k + 1;
+    while (end < r.words.size() && end - k - 1 < spec->most &&
+           std::none_of(std::begin(kTerrainKeys), std::end(kTerrainKeys),
+                        [&](const TerrainKey& t) { return r.words[end] == t.name; }))
+      ++end;
+    if (end - k - 1 < spec->least) r.Fail("'" + key + "' needs a value; " + usage);
+    given[key] = {k + 1, end};
+    k = end;
+  }
+  const auto has = [&](const char* key) { return given.count(key) > 0; };
+  const auto require = [&](const char* key) {
+    if (!has(key)) r.Fail(std::string("'") + key + "' is required; " + usage);
+  };
+  const auto positive = [&](const char* key, double fallback) {
+    return has(key) ? r.Positive(given.at(key).first) : fallback;
+  };
+  // size and centre of the rectangle; the grid's corner of least x and y
+  Eigen::Vector2d size(4.0, 4.0), centre(0.0, 0.0);
+  if (kind == "heightfield") require("size_m");
+  if (has("size_m")) {
+    const auto [first, end] = given.at("size_m");
+    size = Eigen::Vector2d(r.Positive(first), r.Positive(end - 1));
+  }
+  if (has("center_m")) {
+    const std::size_t first = given.at("center_m").first;
+    centre = Eigen::Vector2d(r.Number(first), r.Number(first + 1));
+  }
+  const Eigen::Vector2d origin = centre - 0.5 * size;
+  // at most kMaxTerrainCells cells a side
+  const auto cells = [&](double length, double cell, const char* axis) {
+    const double n = std::round(length / cell);
+    if (n > kMaxTerrainCells) {
+      char count[64];
+      std::snprintf(count, sizeof count, "%.0f", n);
+      r.Fail(std::string("the grid would have ") + count + " cells along " + axis + ": at most " +
+             std::to_string(kMaxTerrainCells));
+    }
+    if (n < 2) r.Fail(std::string("the grid would have fewer than 2 cells along ") + axis);
+    return static_cast<int>(n);
+  };
+  Terrain terrain;
+  if (kind == "rough") {
+    require("amplitude_m");
+    const double amplitude = positive("amplitude_m", 0.0), cell = positive("cell_m", 0.1);
+    std::uint64_t seed = 1;
+    if (has("seed")) {
+      const std::string& word = r.words[given.at("seed").first];
+      char* end = nullptr;
+      errno = 0;
+      seed = std::strtoull(word.c_str(), &end, 10);
+      if (word.empty() || word.find_first_not_of("0123456789") != std::string::npos ||
+          *end != '\0' || errno == ERANGE)
+        r.Fail("seed '" + evorof::PrintableExcerpt(word, 40) + "' is not an integer in [0, 2^64)");
+    }
+    const int columns = cells(size.x(), cell, "x") + 1, rows = cells(size.y(), cell, "y") + 1;
+    // the grid centred where asked, whole cells of `cell`
+    const Eigen::Vector2d grid(cell * (columns - 1), cell * (rows - 1));
+    terrain = RoughTerrain(centre - 0.5 * grid, cell, columns, rows, amplitude, seed);
+  } else if (kind == "slope") {
+    require("deg");
+    const double degrees = positive("deg", 0.0);
+    if (degrees > 80) r.Fail("a slope of at most 80 degrees");
+    terrain = SlopeTerrain(origin, size, degrees);
+  } else if (kind == "steps") {
+    require("height_m");
+    require("depth_m");
+    const double height = positive("height_m", 0.0), depth = positive("depth_m", 0.0);
+    if (depth > size.x()) r.Fail("the step depth is larger than the terrain's size along x");
+    cells(size.x(), depth / std::ceil(depth / kStepRiser - 1e-9), "x");
+    terrain = StepsTerrain(origin, size, height, depth);
+  } else {
+    const double scale = positive("height_m", 1.0);
+    std::filesystem::path path(r.words[2]);
+    if (path.is_relative()) path = std::filesystem::path(r.file).parent_path() / path;
+    std::string extension = path.extension().string();
+    std::transform(extension.begin(), extension.end(), extension.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    if (extension != ".png" && extension != ".csv")
+      r.Fail("the heightfield '" + evorof::PrintableExcerpt(r.words[2], 80) +
+             "' is neither a .png nor a .csv file");
+    if (extension == ".png" && !has("height_m"))
+      r.Fail("'height_m' is required for a PNG (its white); " + usage);
+    int columns = 0, rows = 0;
+    std::vector<double> samples;
+    if (extension == ".png") {
+      try {
+        samples = ReadHeightPng(path.string(), columns, rows);
+      } catch (const Error& e) {
+        r.Fail(e.what());
+      }
+    } else {
+      std::string text;
+      try {
+        text = ReadInputFile(path.string());
+      } catch (const Error& e) {
+        r.Fail(e.what());
+      }
+      samples = ParseHeightCsv(text, path.string(), columns, rows);
+    }
+    terrain.kind = "heightfield";
+    terrain.origin = origin;
+    terrain.columns = columns;
+    terrain.rows = rows;
+    terrain.spacing = Eigen::Vector2d(size.x() / (columns - 1), size.y() / (rows - 1));
+    for (double& h : samples) h *= scale;
+    terrain.heights = std::move(samples);
+  }
+  terrain.line = r.line;
+  const double highest = terrain.Highest();
+  if (!(highest <= kArenaNumberLimit))
+    r.Fail("the terrain rises to " + std::to_string(highest) + " m: at most 1e4");
+  if (highest == terrain.Lowest())
+    r.Fail("every sample of the terrain is at one height: a flat terrain is the ground");
+  return terrain;
+}
+
 }  // namespace
 
 Arena ParseArena(const std::string& text, const std::string& file) {
@@ -73,7 +240,7 @@ Arena ParseArena(const std::string& text, const std::string& file) {
     in_maze = false;
   };
   // the line of the first 'ground' and 'obstacle_friction' line: a second one contradicts it
-  int ground_line = 0, obstacle_friction_line = 0;
+  int ground_line = 0, obstacle_friction_line = 0, terrain_line = 0;
   auto once = [](LineReader& r, int& first) {
     if (first > 0)
       r.Fail("a second '" + r.keyword + "' line (the first is line " + std::to_string(first) +
@@ -167,8 +334,13 @@ Arena ParseArena(const std::string& text, const std::string& file) {
         ++maze_walls;
       }
       ++maze_row;
+    } else if (r.keyword == "terrain") {
+      once(r, terrain_line);
+      arena.terrain = ParseTerrain(r);
     } else {
-      r.Fail("unknown arena keyword (ground, obstacle_friction, wall, box, target, maze, row)");
+      r.Fail(
+          "unknown arena keyword (ground, obstacle_friction, wall, box, target, maze, row, "
+          "terrain)");
     }
   }
   close_maze();
@@ -196,6 +368,11 @@ Eigen::Vector4d ArenaExtent(const Arena& arena, double half_size) {
   for (const TargetZone& t : arena.targets) {
     cover(t.center.x() - t.radius, t.center.y() - t.radius);
     cover(t.center.x() + t.radius, t.center.y() + t.radius);
+  }
+  if (arena.terrain.present()) {
+    const Eigen::Vector2d far = arena.terrain.origin + arena.terrain.size();
+    cover(arena.terrain.origin.x(), arena.terrain.origin.y());
+    cover(far.x(), far.y());
   }
   return e;
 }

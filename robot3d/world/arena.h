@@ -1,13 +1,15 @@
 #pragma once
 // Arenas: the ground and the static obstacles around the organism (walls,
-// boxes, maze cells) plus target zones, read from a small line-based file
-// (format in docs/robot3d.md). The default arena is flat ground.
+// boxes, maze cells), target zones and a terrain (robot3d/world/terrain.h), read from a small
+// line-based file (format in docs/robot3d.md). The default arena is flat ground.
 
 #include <limits>
 #include <string>
 #include <vector>
 
 #include <Eigen/Geometry>
+
+#include "robot3d/world/terrain.h"
 
 namespace robot3d {
 
@@ -36,9 +38,10 @@ struct Arena {
   double obstacle_friction = 1.0;
   std::vector<ArenaBox> boxes;
   std::vector<TargetZone> targets;
+  Terrain terrain;  ///< a height grid on the ground (none unless a `terrain` line gives one)
 };
 
-/// The rectangle on the ground that holds the arena's obstacles and target zones and the
+/// The rectangle on the ground that holds the arena's obstacles, target zones, terrain and the
 /// square of +-`half_size` around the origin, as {x0, y0, x1, y1} (m).
 Eigen::Vector4d ArenaExtent(const Arena& arena, double half_size = 1.0);
 

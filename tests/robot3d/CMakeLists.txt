@@ -6,7 +6,8 @@ project_test(robot3d_model_test SOURCES model/urdf_loader_test.cc model/mesh_tes
              common/ode_lsan_suppressions.cc LIBS robot3d::robot3d)
 project_test(robot3d_sim_test SOURCES sim/physics_test.cc sim/locomotion_test.cc sim/state_test.cc
              sim/arena_test.cc sim/solver_accuracy_test.cc sim/multi_robot_test.cc sim/collisions_test.cc LIBS robot3d::robot3d)
-project_test(robot3d_world_test SOURCES world/arena_file_test.cc LIBS robot3d::robot3d)
+project_test(robot3d_world_test SOURCES world/arena_file_test.cc world/terrain_test.cc
+             LIBS robot3d::robot3d PNG::PNG)
 project_test(robot3d_sensors_test SOURCES sensors/sensors_test.cc LIBS robot3d::robot3d)
 project_test(robot3d_actuation_test SOURCES actuation/wheels_test.cc LIBS robot3d::robot3d)
 project_test(robot3d_comm_test SOURCES comm/message_bus_test.cc LIBS robot3d::robot3d)
@@ -34,7 +35,8 @@ add_test(NAME robot3d_ode_boundary COMMAND ${PROJECT_SOURCE_DIR}/tests/robot3d/c
                                            ${PROJECT_SOURCE_DIR})
 set_tests_properties(robot3d_ode_boundary PROPERTIES LABELS unit)
 # the physics references on every engine of the build, MJCF export, several worlds per process
-project_test(robot3d_physics_test SOURCES physics/engines_test.cc LIBS robot3d::robot3d)
+project_test(robot3d_physics_test SOURCES physics/engines_test.cc physics/terrain_test.cc
+             LIBS robot3d::robot3d)
 if(ROBOT3D_MUJOCO)
   target_compile_definitions(robot3d_physics_test PRIVATE ROBOT3D_HAS_MUJOCO)
 endif()

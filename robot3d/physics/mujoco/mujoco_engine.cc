@@ -68,6 +68,7 @@ bool Guarded(void (*fn)(void*), void* arg) {
 struct LoadCall {
   const char* xml;
   std::size_t size;
+  const std::vector<MjcfFile>* files;  ///< what the document refers to, put beside it
   char* error;
   int error_size;
   mjModel* model;
@@ -78,20 +79,25 @@ void LoadFn(void* p) {
   auto* vfs = static_cast<mjVFS*>(std::calloc(1, sizeof(mjVFS)));
   if (vfs == nullptr) return;
   mj_defaultVFS(vfs);
-  if (mj_makeEmptyFileVFS(vfs, "world.xml", static_cast<int>(c->size)) == 0) {
-    const int index = mj_findFileVFS(vfs, "world.xml");
-    std::memcpy(vfs->filedata[index], c->xml, c->size);
-    c->model = mj_loadXML("world.xml", vfs, c->error, c->error_size);
+  bool made = mj_makeEmptyFileVFS(vfs, "world.xml", static_cast<int>(c->size)) == 0;
+  if (made) std::memcpy(vfs->filedata[mj_findFileVFS(vfs, "world.xml")], c->xml, c->size);
+  for (const MjcfFile& file : *c->files) {
+    made = made &&
+           mj_makeEmptyFileVFS(vfs, file.name.c_str(), static_cast<int>(file.bytes.size())) == 0;
+    if (made)
+      std::memcpy(vfs->filedata[mj_findFileVFS(vfs, file.name.c_str())], file.bytes.data(),
+                  file.bytes.size());
   }
+  if (made) c->model = mj_loadXML("world.xml", vfs, c->error, c->error_size);
   mj_deleteVFS(vfs);
   std::free(vfs);
 }
 
 // MuJoCo's model of `mjcf`, or nullptr with its message in `error`
-mjModel* LoadMjcf(const std::string& mjcf, std::string& error) {
+mjModel* LoadMjcf(const std::string& mjcf, const std::vector<MjcfFile>& files, std::string& error) {
   InstallHandlers();
   char message[1000] = "";
-  LoadCall call{mjcf.data(), mjcf.size(), message, sizeof message, nullptr};
+  LoadCall call{mjcf.data(), mjcf.size(), &files, message, sizeof message, nullptr};
   if (!Guarded(&LoadFn, &call)) {
     error = tls_error;
     return nullptr;
@@ -130,18 +136,23 @@ class ModelCache {
   ~ModelCache() {
     for (Entry& e : entries_) mj_deleteModel(e.model);
   }
-  /// A copy of the compiled `mjcf` (the caller deletes it); throws robot3d::Error.
-  mjModel* Copy(const std::string& mjcf) {
+  /// A copy of the compiled `mjcf` with the `files` it refers to (the caller deletes it);
+  /// throws robot3d::Error.
+  mjModel* Copy(const std::string& mjcf, const std::vector<MjcfFile>& files) {
     std::lock_guard<std::mutex> lock(mutex_);
+    // the files are part of the model: the key is the document and every file's bytes
+    std::string key = mjcf;
+    for (const MjcfFile& f : files)
+      key.append(1, '\0').append(f.name).append(1, '\0').append(f.bytes);
     for (std::size_t k = 0; k < entries_.size(); ++k) {
-      if (entries_[k].mjcf == mjcf) {
+      if (entries_[k].mjcf == key) {
         std::rotate(entries_.begin(), entries_.begin() + static_cast<std::ptrdiff_t>(k),
                     entries_.begin() + static_cast<std::ptrdiff_t>(k) + 1);
         return CopyOf(entries_.front().model);
       }
     }
     std::string error;
-    mjModel* model = LoadMjcf(mjcf, error);
+    mjModel* model = LoadMjcf(mjcf, files, error);
     if (model == nullptr) {
       throw Error("MuJoCo: " + Explained(error));
     }
@@ -149,7 +160,7 @@ class ModelCache {
       mj_deleteModel(entries_.back().model);
       entries_.pop_back();
     }
-    entries_.insert(entries_.begin(), Entry{mjcf, model});
+    entries_.insert(entries_.begin(), Entry{std::move(key), model});
     return CopyOf(model);
   }
 
@@ -168,7 +179,9 @@ class ModelCache {
   std::vector<Entry> entries_;
 };
 
-mjModel* CompiledModel(const std::string& mjcf) { return ModelCache::Instance().Copy(mjcf); }
+mjModel* CompiledModel(const std::string& mjcf, const std::vector<MjcfFile>& files) {
+  return ModelCache::Instance().Copy(mjcf, files);
+}
 
 struct ModelData {
   mjModel* m;
@@ -281,7 +294,7 @@ void MujocoEngine::Compile(const MjcfWorld& world) {
   if (d_) mj_deleteData(d_);
   if (m_) mj_deleteModel(m_);
   d_ = nullptr;
-  m_ = CompiledModel(WriteMjcf(world));
+  m_ = CompiledModel(WriteMjcf(world), MjcfFiles(world));
   MakeDataCall make{m_, nullptr};
   if (Guarded(&MakeDataFn, &make)) d_ = make.d;
   if (d_ == nullptr) throw Error("MuJoCo: " + Explained("could not create mjData"));
@@ -487,9 +500,9 @@ std::unique_ptr<PhysicsEngine> MakeMujocoEngine(const std::vector<RobotPlacement
   return std::make_unique<MujocoEngine>(robots, options);
 }
 
-MjcfReport LoadMjcfReport(const std::string& mjcf) {
+MjcfReport LoadMjcfReport(const std::string& mjcf, const std::vector<MjcfFile>& files) {
   MjcfReport report;
-  mjModel* m = LoadMjcf(mjcf, report.error);
+  mjModel* m = LoadMjcf(mjcf, files, report.error);
   if (m == nullptr) return report;
   MakeDataCall make{m, nullptr};
   mjData* d = Guarded(&MakeDataFn, &make) ? make.d : nullptr;

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "robot3d/physics/mjcf_writer.h"
 #include "robot3d/physics/physics_engine.h"
 
 namespace robot3d {
@@ -31,7 +32,8 @@ struct MjcfReport {
   int actuators = 0;
 };
 
-/// Loads `mjcf` with MuJoCo's own mj_loadXML (from memory) and reports on it.
-MjcfReport LoadMjcfReport(const std::string& mjcf);
+/// Loads `mjcf` with MuJoCo's own mj_loadXML (from memory, beside it the `files` it refers to:
+/// MjcfFiles) and reports on it.
+MjcfReport LoadMjcfReport(const std::string& mjcf, const std::vector<MjcfFile>& files = {});
 
 }  // namespace robot3d

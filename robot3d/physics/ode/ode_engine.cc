@@ -107,6 +107,9 @@ class OdeEngine final : public PhysicsEngine {
   dSpaceID robot_spaces_ = nullptr;
   dJointGroupID contact_joints_ = nullptr;
   dGeomID ground_ = nullptr;
+  dGeomID terrain_ = nullptr;  ///< the arena's terrain as a triangle mesh (in no space)
+  std::vector<float> terrain_vertices_;
+  std::vector<int> terrain_indices_;
   dGeomID ray_ = nullptr;  ///< in no space, set for each cast
   std::vector<Robot> robots_;
   std::vector<GeomOwner> geom_owner_;  ///< every robot's collision geoms, robot by robot
@@ -146,6 +149,20 @@ OdeEngine::OdeEngine(const std::vector<RobotPlacement>& robots, const SimOptions
     dGeomSetCategoryBits(ground_, kGround);
     dGeomSetCollideBits(ground_, kOrganism | kRay);
   }
+  if (arena.terrain.present()) {
+    // the surface and its skirt, the same triangles as Terrain::HeightAt's; the data stays
+    // with the engine (ODE keeps pointers to it)
+    TerrainTriangles(arena.terrain, terrain_vertices_, terrain_indices_);
+    dTriMeshDataID data = dGeomTriMeshDataCreate();
+    dGeomTriMeshDataBuildSingle(data, terrain_vertices_.data(), 3 * sizeof(float),
+                                static_cast<int>(terrain_vertices_.size() / 3),
+                                terrain_indices_.data(), static_cast<int>(terrain_indices_.size()),
+                                3 * sizeof(int));
+    meshes_.push_back(data);
+    terrain_ = dCreateTriMesh(nullptr, data, nullptr, nullptr, nullptr);
+    dGeomSetCategoryBits(terrain_, kGround);
+    dGeomSetCollideBits(terrain_, kOrganism | kRay);
+  }
   for (std::size_t k = 0; k < arena.boxes.size(); ++k) {
     const ArenaBox& box = arena.boxes[k];
     dGeomID geom = dCreateBox(obstacles_, box.size.x(), box.size.y(), box.size.z());
@@ -182,6 +199,7 @@ OdeEngine::~OdeEngine() {
   OdeLock lock;
   if (ray_) dGeomDestroy(ray_);
   if (ground_) dGeomDestroy(ground_);
+  if (terrain_) dGeomDestroy(terrain_);
   for (Robot& r : robots_)
     if (r.space) dSpaceDestroy(r.space);
   if (robot_spaces_) dSpaceDestroy(robot_spaces_);
@@ -442,6 +460,10 @@ void OdeEngine::Collide() {
     for (const Robot& r : robots_)
       dSpaceCollide2(reinterpret_cast<dGeomID>(r.space), ground_, this, &NearCallback);
   }
+  if (terrain_) {
+    for (const Robot& r : robots_)
+      dSpaceCollide2(reinterpret_cast<dGeomID>(r.space), terrain_, this, &NearCallback);
+  }
   if (!options_.arena.boxes.empty()) {
     for (const Robot& r : robots_) {
       dSpaceCollide2(reinterpret_cast<dGeomID>(r.space), reinterpret_cast<dGeomID>(obstacles_),
@@ -534,6 +556,7 @@ double OdeEngine::CastRay(int robot, int own_body, const Eigen::Vector3d& p,
   // the nearest hit on the ground, the obstacles and every robot but its own body
   RayHit hit{own_body >= 0 ? robots_[robot].bodies[own_body] : nullptr, range + 1.0};
   if (ground_) RayCallback(&hit, ray_, ground_);
+  if (terrain_) RayCallback(&hit, ray_, terrain_);
   dSpaceCollide2(ray_, reinterpret_cast<dGeomID>(obstacles_), &hit, &RayCallback);
   if (robot_spaces_) {
     dSpaceCollide2(ray_, reinterpret_cast<dGeomID>(robot_spaces_), &hit, &RayCallback);

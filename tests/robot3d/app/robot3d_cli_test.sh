@@ -247,6 +247,22 @@ done
 check_json "$tmp/x.out" command mjcf bodies joints geoms || say "export summary"
 grep -q '<freejoint name="r0free0"/>' "$tmp/cat.xml" || say "export: no free root joint"
 [ "$(grep -c '<general ' "$tmp/cat.xml")" -eq 5 ] || say "export: not one motor per joint"
+# a terrain is exported as MuJoCo's hfield, its elevation beside the document (61 x 61 samples)
+"$bin" export morphologies/caterpillar.urdf --mjcf "$tmp/rough.xml" --arena models/arenas/rough.arena \
+  >"$tmp/x.out" 2>"$tmp/x.err" || say "export rough exited $?: $(cat "$tmp/x.err")"
+check_json "$tmp/x.out" command mjcf terrain || say "export rough summary"
+grep -q '<hfield name="terrain" file="rough.hfield"' "$tmp/rough.xml" || say "export: no hfield"
+[ "$(stat -c %s "$tmp/rough.hfield")" -eq $((8 + 4 * 61 * 61)) ] || say "export: the elevation file"
+for arena in rough slope steps; do
+  "$bin" run morphologies/caterpillar.urdf --arena "models/arenas/$arena.arena" --duration 0.5 \
+    >"$tmp/t.out" 2>"$tmp/t.err" || say "run on $arena.arena exited $?: $(cat "$tmp/t.err")"
+done
+write bad_terrain.arena 'terrain rough amplitude_m nan'
+expect_bad "a terrain of NaN" "bad_terrain.arena:1: terrain: 'nan' is not finite" \
+  run morphologies/caterpillar.urdf --arena "$tmp/bad_terrain.arena" --duration 0.1
+write missing_png.arena 'terrain heightfield none.png size_m 1 1 height_m 1'
+expect_bad "a missing PNG" "missing_png.arena:1: terrain: cannot read the heightfield PNG" \
+  run morphologies/caterpillar.urdf --arena "$tmp/missing_png.arena" --duration 0.1
 cp morphologies/caterpillar.urdf "$tmp/own.urdf"
 expect_bad "export onto its input" "--mjcf" export "$tmp/own.urdf" --mjcf "$tmp/own.urdf"
 cmp -s morphologies/caterpillar.urdf "$tmp/own.urdf" || say "export overwrote its input"

@@ -130,6 +130,50 @@ TEST(StateSceneTest, ArenaBoxesAndTargetsAreDrawn) {
   EXPECT_NEAR(scene.zones[0].radius, 0.3, 1e-12);
 }
 
+TEST(StateSceneTest, TerrainIsDrawnShadedByItsSlope) {
+  // a terrain of two faces beside the robot: from x = 1 to 2 a slope rising 0.5 m (27 degrees),
+  // from 2 to 3 a plateau at 0.5 m; the same colour, two normals
+  const Model model = LoadModel("morphologies/caterpillar.urdf");
+  SimOptions options;
+  Terrain& t = options.arena.terrain;
+  t.kind = "heightfield";
+  t.origin = Eigen::Vector2d(1, -1);
+  t.spacing = Eigen::Vector2d(1, 2);
+  t.columns = 3;
+  t.rows = 2;
+  t.heights = {0, 0.5, 0.5, 0, 0.5, 0.5};
+  State state(model, options);
+  StateSceneBuilder builder;
+  Scene scene;
+  builder.Build(state, scene);
+  int meshes = 0;
+  for (const Drawable& d : scene.drawables)
+    meshes += d.module_type == ModuleType::kArena && d.shape == Drawable::Shape::kMesh;
+  EXPECT_EQ(meshes, 1);
+  scene.ground.grid_spacing = 0;
+  RenderOptions render;
+  render.supersample = 1;
+  Renderer renderer(render);
+  // straight down onto (2, 0.5) from 6 m: about 0.04 m a pixel, +x to the right, +y up
+  CameraView view;
+  view.eye = Eigen::Vector3d(2, 0.5, 6);
+  view.centre = Eigen::Vector3d(2, 0.5, 0);
+  view.up = Eigen::Vector3d::UnitY();
+  const Image image = renderer.Render(scene, view, {160, 120});
+  const auto sum = [](Rgb8 c) { return int{c.r} + int{c.g} + int{c.b}; };
+  // the slope's pixels (x = 1.5), the plateau's (x = 2.5), at y = 0.5 and -0.1; the ground's
+  // (x = 0.5, y = 1.7)
+  const Rgb8 slope = image.at(68, 60), plateau = image.at(92, 60), ground = image.at(42, 30);
+  const Rgb8 slope2 = image.at(68, 75), plateau2 = image.at(92, 75);
+  // each face one shade (flat shading), the two faces of one colour shaded apart
+  EXPECT_EQ(slope, slope2);
+  EXPECT_EQ(plateau, plateau2);
+  EXPECT_GT(std::abs(sum(slope) - sum(plateau)), 15)
+      << int{slope.r} << " " << int{slope.g} << " " << int{slope.b} << " / " << int{plateau.r}
+      << " " << int{plateau.g} << " " << int{plateau.b};
+  EXPECT_NE(plateau, ground);
+}
+
 TEST(StateSceneTest, RenderedCaterpillarIsBackboneBlueInTheCentre) {
   const Model model = LoadModel("morphologies/caterpillar.urdf");
   State state(model);

@@ -138,8 +138,18 @@ TEST(ArenaTest, ShippedArenasLoadAndHoldTheCaterpillar) {
     }
     for (int k = 0; k < 400; ++k) state.Step(0.005);
     EXPECT_FALSE(state.diverged()) << entry.path();
+    // it spawned on the terrain and rests on it: every module's centre within its half height
+    // (0.05 m) and a little more of the surface under it, not sunk through nor left above
+    for (int m = 0; m < 5; ++m) {
+      const Eigen::Vector3d p =
+          state.kinematics().ModulePosition(robot3d::RobotId{0}, robot3d::ModuleId{m});
+      const double above = p.z() - options.arena.terrain.HeightAt(p.head<2>());
+      EXPECT_GT(above, 0.0) << entry.path() << ": module " << m;
+      EXPECT_LT(above, 0.1) << entry.path() << ": module " << m;
+    }
   }
-  EXPECT_EQ(files, 6);  // boxes, flat, maze, pair, targets, walls
+  // boxes, flat, maze, pair, targets, walls; terrain: rough, slope, steps
+  EXPECT_EQ(files, 9);
 }
 
 }  // namespace
