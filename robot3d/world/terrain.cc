@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <csetjmp>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <numbers>
@@ -193,39 +195,98 @@ Terrain StepsTerrain(const Eigen::Vector2d& origin, const Eigen::Vector2d& size,
   return t;
 }
 
+namespace {
+
+// A PNG read from memory with libpng's own reader, so that the samples are the stored ones (the
+// simplified API converts by the file's gamma). libpng reports an error by longjmp back to the
+// stage that set it: the stages hold nothing with a destructor.
+struct PngRead {
+  png_structp png = nullptr;
+  png_infop info = nullptr;
+  const std::string* bytes = nullptr;
+  std::size_t at = 0;
+  char message[256] = "";
+  ~PngRead() {
+    if (png) png_destroy_read_struct(&png, info ? &info : nullptr, nullptr);
+  }
+};
+
+void PngError(png_structp png, png_const_charp text) {
+  auto* r = static_cast<PngRead*>(png_get_error_ptr(png));
+  std::snprintf(r->message, sizeof r->message, "%s", text);
+  png_longjmp(png, 1);
+}
+
+void PngWarning(png_structp, png_const_charp) {}
+
+void PngBytes(png_structp png, png_bytep out, png_size_t n) {
+  auto* r = static_cast<PngRead*>(png_get_io_ptr(png));
+  if (r->bytes->size() - r->at < n) png_error(png, "the file ends early");
+  std::memcpy(out, r->bytes->data() + r->at, n);
+  r->at += n;
+}
+
+// the header, and the reader set to give 8 or 16-bit gray rows; false on an error
+bool PngHeader(PngRead& r, png_uint_32& width, png_uint_32& height, int& depth, int& colour) {
+  if (setjmp(png_jmpbuf(r.png))) return false;
+  png_set_read_fn(r.png, &r, &PngBytes);
+  png_read_info(r.png, r.info);
+  int interlace = 0, compression = 0, filter = 0;
+  png_get_IHDR(r.png, r.info, &width, &height, &depth, &colour, &interlace, &compression, &filter);
+  if (colour == PNG_COLOR_TYPE_GRAY && depth < 8) png_set_expand_gray_1_2_4_to_8(r.png);
+  png_set_interlace_handling(r.png);
+  png_read_update_info(r.png, r.info);
+  return true;
+}
+
+bool PngPixels(PngRead& r, png_bytepp rows) {
+  if (setjmp(png_jmpbuf(r.png))) return false;
+  png_read_image(r.png, rows);
+  return true;
+}
+
+}  // namespace
+
 std::vector<double> ReadHeightPng(const std::string& path, int& columns, int& rows) {
-  png_image png;
-  std::memset(&png, 0, sizeof(png));
-  png.version = PNG_IMAGE_VERSION;
   const auto fail = [&](const std::string& reason) {
-    png_image_free(&png);
     throw Error("cannot read the heightfield PNG '" + evorof::PrintableExcerpt(path, 80) +
                 "': " + reason);
   };
-  if (png_image_begin_read_from_file(&png, path.c_str()) == 0) fail(png.message);
-  if (png.format & (PNG_FORMAT_FLAG_COLOR | PNG_FORMAT_FLAG_ALPHA | PNG_FORMAT_FLAG_COLORMAP))
-    fail("not a grayscale image without alpha (8 or 16 bits)");
-  if (png.width < 2 || png.height < 2 || png.width > kMaxSamples || png.height > kMaxSamples) {
-    fail(std::to_string(png.width) + " x " + std::to_string(png.height) + " pixels: from 2 to " +
+  std::string bytes;
+  try {
+    bytes = ReadInputFile(path);
+  } catch (const Error& e) {
+    fail(e.what());
+  }
+  PngRead r;
+  r.bytes = &bytes;
+  r.png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &r, &PngError, &PngWarning);
+  if (r.png) r.info = png_create_info_struct(r.png);
+  if (!r.png || !r.info) fail("out of memory");
+  png_uint_32 width = 0, height = 0;
+  int depth = 0, colour = 0;
+  if (!PngHeader(r, width, height, depth, colour)) fail(r.message);
+  if (colour != PNG_COLOR_TYPE_GRAY) fail("not a grayscale image without alpha (1 to 16 bits)");
+  if (width < 2 || height < 2 || width > kMaxSamples || height > kMaxSamples) {
+    fail(std::to_string(width) + " x " + std::to_string(height) + " pixels: from 2 to " +
          std::to_string(kMaxSamples) + " a side");
   }
-  columns = static_cast<int>(png.width);
-  rows = static_cast<int>(png.height);
-  const std::size_t count = static_cast<std::size_t>(columns) * static_cast<std::size_t>(rows);
-  std::vector<double> samples(count);
-  // the stored samples as they are: 16-bit files read as 16-bit values, 8-bit as 8-bit
-  if (png.format & PNG_FORMAT_FLAG_LINEAR) {
-    png.format = PNG_FORMAT_LINEAR_Y;
-    std::vector<png_uint_16> raw(count);
-    if (png_image_finish_read(&png, nullptr, raw.data(), 0, nullptr) == 0) fail(png.message);
-    for (std::size_t k = 0; k < count; ++k) samples[k] = raw[k] / 65535.0;
-  } else {
-    png.format = PNG_FORMAT_GRAY;
-    std::vector<png_byte> raw(count);
-    if (png_image_finish_read(&png, nullptr, raw.data(), 0, nullptr) == 0) fail(png.message);
-    for (std::size_t k = 0; k < count; ++k) samples[k] = raw[k] / 255.0;
+  columns = static_cast<int>(width);
+  rows = static_cast<int>(height);
+  const std::size_t stride = png_get_rowbytes(r.png, r.info);
+  std::vector<png_byte> pixels(stride * height);
+  std::vector<png_bytep> row_pointers(height);
+  for (png_uint_32 k = 0; k < height; ++k) row_pointers[k] = pixels.data() + k * stride;
+  if (!PngPixels(r, row_pointers.data())) fail(r.message);
+  // the stored samples: 8-bit (or fewer, widened) over 255, 16-bit big-endian over 65535
+  std::vector<double> samples(static_cast<std::size_t>(columns) * static_cast<std::size_t>(rows));
+  for (int y = 0; y < rows; ++y) {
+    const png_byte* row = row_pointers[static_cast<std::size_t>(y)];
+    for (int x = 0; x < columns; ++x) {
+      samples[static_cast<std::size_t>(y) * columns + x] =
+          depth == 16 ? ((row[2 * x] << 8) | row[2 * x + 1]) / 65535.0 : row[x] / 255.0;
+    }
   }
-  png_image_free(&png);
   FlipRows(samples, columns, rows);
   return samples;
 }

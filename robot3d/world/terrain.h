@@ -71,9 +71,11 @@ inline constexpr double kStepRiser = 0.01;  ///< m, the widest riser of a step
 Terrain StepsTerrain(const Eigen::Vector2d& origin, const Eigen::Vector2d& size, double height,
                      double depth);
 
-/// The samples of a grayscale PNG (8 or 16 bits, the first image row at +y: a map seen from
-/// above; no alpha), each value / its maximum (255 or 65535), at most kMaxTerrainCells + 1
-/// samples a side (checked before the pixels are read). Throws robot3d::Error naming `path`.
+/// The samples of a grayscale PNG (1 to 16 bits, no alpha; the first image row at +y: a map seen
+/// from above) as stored, whatever gamma the file names: each value / its maximum (255 for 8
+/// bits and fewer, widened; 65535 for 16), at most kMaxTerrainCells + 1 samples a side (checked
+/// before the pixels are read). Returned row 0 first (least y). Throws robot3d::Error naming
+/// `path`.
 std::vector<double> ReadHeightPng(const std::string& path, int& columns, int& rows);
 
 /// The samples of a CSV grid read from `text` (one line per row, the first at +y; decimal

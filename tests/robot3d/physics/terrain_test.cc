@@ -2,7 +2,8 @@
 // analytic distance to a slope and to rough ground (the engines split a cell's triangles as
 // Terrain::HeightAt does), a box spawned on a 10 degree slope settles on it at the analytic
 // height, stays with friction 1 and slides at g (sin - mu cos) with friction 0.1, a ball rests
-// on a heightfield's plateau, and the spawn height follows the terrain under the robot.
+// on a heightfield's plateau, the spawn height follows the terrain under the robot, its
+// contacts are with the ground, and its MJCF (an hfield and its elevation file) loads in MuJoCo.
 
 #include <cmath>
 #include <numbers>
@@ -12,6 +13,10 @@
 #include <gtest/gtest.h>
 
 #include "robot3d/model/model.h"
+#include "robot3d/physics/mjcf_writer.h"
+#ifdef ROBOT3D_HAS_MUJOCO
+#include "robot3d/physics/mujoco/mujoco_engine.h"
+#endif
 #include "robot3d/physics/physics_engine.h"
 #include "robot3d/sim/state.h"
 #include "robot3d/world/arena.h"
@@ -177,7 +182,56 @@ TEST_P(Terrains, BallRestsOnAHeightfieldPlateau) {
   EXPECT_LT(rest.head<2>().norm(), GetParam() == "ode" ? 1e-3 : 0.15) << GetParam();
 }
 
+TEST_P(Terrains, ContactsWithTheTerrainAreWithTheGround) {
+  // no ground plane: whatever holds the box up is the terrain
+  const SimOptions options =
+      Options("ground none\nterrain rough amplitude_m 0.02 cell_m 0.1 size_m 2 seed 3\n");
+  const Model box = Compile(LoadUrdfString(test::BoxUrdf(0.5, 0.1), "box.urdf"));
+  const auto engine = MakePhysicsEngine(
+      {RobotPlacement::OnGround(box, 0.13, -0.21, 0.0, 0.001, options.arena.terrain)}, options);
+  const WorldMotors motors(1);
+  int touching = 0;
+  for (int k = 0; k < 200; ++k) {
+    engine->Step(0.005, motors);
+    for (const ContactPair& pair : engine->contacts()) {
+      const bool robot_ground =
+          (pair.a.kind == ContactSide::Kind::kRobot && pair.b.kind == ContactSide::Kind::kGround) ||
+          (pair.b.kind == ContactSide::Kind::kRobot && pair.a.kind == ContactSide::Kind::kGround);
+      touching += robot_ground;
+    }
+  }
+  EXPECT_GT(touching, 150) << GetParam();
+  // resting on it, not fallen through
+  EXPECT_GT(engine->Body(0, 0).position.z(), 0.04) << GetParam();
+}
+
 INSTANTIATE_TEST_SUITE_P(EveryEngine, Terrains, ::testing::ValuesIn(PhysicsEngineNames()));
+
+#ifdef ROBOT3D_HAS_MUJOCO
+TEST(TerrainMjcf, AnHfieldWithItsElevationFileOrASlopeBoxLoadsInMujoco) {
+  const Model box = Compile(LoadUrdfString(test::BoxUrdf(0.5, 0.1), "box.urdf"));
+  MjcfWorld world;
+  world.robots = {RobotPlacement::OnGround(box, 0, 0)};
+  world.options.arena =
+      ParseArena("terrain rough amplitude_m 0.03 cell_m 0.1 size_m 2 seed 7\n", "r.arena");
+  const std::string text = WriteMjcf(world);
+  EXPECT_NE(text.find("<hfield name=\"terrain\" file=\"terrain.hfield\""), std::string::npos);
+  EXPECT_NE(text.find("<geom name=\"terrain\" type=\"hfield\""), std::string::npos);
+  const std::vector<MjcfFile> files = MjcfFiles(world);
+  ASSERT_EQ(files.size(), 1u);
+  // int32 rows, int32 columns, float32 samples
+  EXPECT_EQ(files[0].bytes.size(), 8u + 4u * 21 * 21);
+  EXPECT_EQ(LoadMjcfReport(text, files).error, "");
+  // without its elevation file MuJoCo refuses it
+  EXPECT_NE(LoadMjcfReport(text).error, "");
+  // a slope: a box, no file
+  world.options.arena = ParseArena("terrain slope deg 10\n", "s.arena");
+  const std::string slope = WriteMjcf(world);
+  EXPECT_NE(slope.find("<geom name=\"terrain\" type=\"box\""), std::string::npos);
+  EXPECT_TRUE(MjcfFiles(world).empty());
+  EXPECT_EQ(LoadMjcfReport(slope).error, "");
+}
+#endif
 
 }  // namespace
 }  // namespace robot3d

@@ -104,6 +104,15 @@ TEST(TerrainTest, PngGrayIsItsValueOverTheMaximumTimesHeight) {
   EXPECT_DOUBLE_EQ(t.HeightAt({1, 1}), 0.2 * 51 / 255);
   EXPECT_DOUBLE_EQ(t.HeightAt({0, 0}), 0.2);
   EXPECT_DOUBLE_EQ(t.HeightAt({1, 0}), 0.2 * 102 / 255);
+  // 16 bits as stored (this writer names a linear gamma: the samples are not converted by it)
+  image.format = PNG_FORMAT_LINEAR_Y;
+  const png_uint_16 deep[4] = {0, 65535, 32768, 1000};
+  ASSERT_NE(png_image_write_to_file(&image, (dir / "d.png").c_str(), 0, deep, 0, nullptr), 0);
+  Write(dir / "d.arena", "terrain heightfield d.png size_m 1 1 height_m 2 center_m 0.5 0.5\n");
+  const Terrain d = LoadArenaFile(dir / "d.arena").terrain;
+  EXPECT_DOUBLE_EQ(d.HeightAt({1, 1}), 2.0);
+  EXPECT_DOUBLE_EQ(d.HeightAt({0, 0}), 2.0 * 32768 / 65535);
+  EXPECT_DOUBLE_EQ(d.HeightAt({1, 0}), 2.0 * 1000 / 65535);
   // a colour image is refused
   image.format = PNG_FORMAT_RGB;
   const png_byte rgb[12] = {};
