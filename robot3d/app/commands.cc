@@ -546,6 +546,11 @@ int Export(const ExportSettings& s) {
   for (const MjcfFile& file : files) {
     const std::string path = (mjcf_path.parent_path() / file.name).string();
     evorof::CheckNotAnInput(path, "--mjcf", inputs);
+    if (mjcf_path.filename() == file.name)
+      throw Error(SourceLocation{"command line", 0, "--mjcf"},
+                  "'" + evorof::PrintableExcerpt(s.mjcf, 200) +
+                      "' is the name of the terrain's elevation file: give the MJCF file the "
+                      "extension .xml");
     evorof::WriteFileAtomically(path, file.bytes);
   }
   evorof::WriteFileAtomically(s.mjcf, text);

@@ -343,6 +343,10 @@ std::vector<MjcfFile> MjcfFiles(const MjcfWorld& world) {
 std::string WriteMjcf(const MjcfWorld& world) {
   for (const RobotPlacement& r : world.robots)
     if (r.model == nullptr) throw Error("MJCF: a robot without a model");
+  // an hfield scales its samples by their range: one of no range has none
+  if (const Terrain& t = world.options.arena.terrain;
+      t.present() && !IsSlope(t) && !(t.Highest() > t.Lowest()))
+    throw Error("MJCF: a terrain whose samples are all one height (it is the ground)");
   return Writer(world).Document();
 }
 

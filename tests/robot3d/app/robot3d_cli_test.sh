@@ -253,6 +253,8 @@ grep -q '<freejoint name="r0free0"/>' "$tmp/cat.xml" || say "export: no free roo
 check_json "$tmp/x.out" command mjcf terrain || say "export rough summary"
 grep -q '<hfield name="terrain" file="rough.hfield"' "$tmp/rough.xml" || say "export: no hfield"
 [ "$(stat -c %s "$tmp/rough.hfield")" -eq $((8 + 4 * 61 * 61)) ] || say "export: the elevation file"
+expect_bad "export onto its elevation file" "is the name of the terrain's elevation file" \
+  export morphologies/caterpillar.urdf --mjcf "$tmp/e.hfield" --arena models/arenas/rough.arena
 for arena in rough slope steps; do
   "$bin" run morphologies/caterpillar.urdf --arena "models/arenas/$arena.arena" --duration 0.5 \
     >"$tmp/t.out" 2>"$tmp/t.err" || say "run on $arena.arena exited $?: $(cat "$tmp/t.err")"
