@@ -1,10 +1,12 @@
 // Terrain on every engine of the build (docs/robot3d.md, "Arena files"): rays cast down read the
-// analytic distance to a slope and to rough ground (the engines split a cell's triangles as
-// Terrain::HeightAt does), a box spawned on a 10 degree slope settles on it at the analytic
-// height, stays with friction 1 and slides at g (sin - mu cos) with friction 0.1, a ball rests
-// on a heightfield's plateau, the spawn height follows the terrain under the robot, its
-// contacts are with the ground, and its MJCF (an hfield and its elevation file) loads in MuJoCo.
+// analytic distance to a slope and to rough ground, IR sensors the distance to a slope ahead (the
+// engines split a cell's triangles as Terrain::HeightAt does), a box spawned on a 10 degree slope
+// settles on it at the analytic height, stays with friction 1 and slides at g (sin - mu cos) with
+// friction 0.1, a ball rests on a heightfield's plateau, the spawn height follows the terrain under
+// the robot, its contacts are with the ground, and its MJCF (an hfield and its elevation file)
+// loads in MuJoCo.
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -18,6 +20,7 @@
 #include "robot3d/physics/mujoco/mujoco_engine.h"
 #endif
 #include "robot3d/physics/physics_engine.h"
+#include "robot3d/sensors/sensors.h"
 #include "robot3d/sim/state.h"
 #include "robot3d/world/arena.h"
 #include "tests/common/test_robots.h"
@@ -70,6 +73,39 @@ TEST_P(Terrains, RaysCastDownReadTheAnalyticDistance) {
             << GetParam() << " " << x << "," << y;
       }
   }
+}
+
+TEST_P(Terrains, IrSensorsSeeTheSlopeAhead) {
+  // the Active Wheel's IR rays (noise off) on flat ground before a 30 degree slope whose foot
+  // is 5 cm ahead of its front: every ray pointing forward reads the distance along it to the
+  // slope's plane z = tan 30 (x - foot), unless the ground comes first
+  Model model = LoadModel("models/activewheel.urdf");
+  for (ModelIrSensor& ir : model.ir_sensors) ir.noise = 0.0;
+  State probe(model, Options(""));
+  double front = -1e9;
+  for (const ModelIrSensor& ir : model.ir_sensors)
+    front = std::max(
+        front,
+        (probe.kinematics().BodyPose(RobotId{0}, BodyId{ir.body}) * ir.offset).translation().x());
+  const double foot = front + 0.05, tan30 = std::tan(std::numbers::pi / 6);
+  State state(model, Options("terrain slope deg 30 size_m 4 4 center_m " +
+                             std::to_string(foot + 2) + " 0\n"));
+  state.BeginControlTick();
+  int seen = 0;
+  for (std::size_t s = 0; s < model.ir_sensors.size(); ++s) {
+    const ModelIrSensor& ir = model.ir_sensors[s];
+    const Eigen::Isometry3d pose =
+        state.kinematics().BodyPose(RobotId{0}, BodyId{ir.body}) * ir.offset;
+    const Eigen::Vector3d p = pose.translation(), d = pose.linear().col(0);
+    if (d.x() < 0.5) continue;  // not facing the slope
+    const double along = (tan30 * (p.x() - foot) - p.z()) / (d.z() - tan30 * d.x());
+    const bool ground_first = d.z() < 0 && p.x() - p.z() / d.z() * d.x() < foot;
+    if (along > ir.range || ground_first) continue;
+    EXPECT_NEAR(state.sensors().IrDistance(RobotId{0}, SensorId{static_cast<int>(s)}), along, 1e-5)
+        << GetParam() << " " << ir.name;
+    ++seen;
+  }
+  EXPECT_GE(seen, 3) << GetParam();
 }
 
 // where a box resting flat on the slope (foot at x = -2) has its centre, for its centre's x:
