@@ -110,7 +110,9 @@ void StateSceneBuilder::Build(const State& state, Scene& scene) {
   if (const Terrain& terrain = arena.terrain; terrain.present()) {
     // the terrain's triangles, flat-shaded so that every face shows its slope; converted once
     // per terrain
-    if (terrain_mesh_ == nullptr || terrain_heights_ != terrain.heights.data()) {
+    if (terrain_mesh_ == nullptr || terrain_drawn_.heights != terrain.heights ||
+        terrain_drawn_.origin != terrain.origin || terrain_drawn_.spacing != terrain.spacing ||
+        terrain_drawn_.columns != terrain.columns) {
       std::vector<float> xyz;
       std::vector<int> indices;
       TerrainTriangles(terrain, xyz, indices);
@@ -125,7 +127,7 @@ void StateSceneBuilder::Build(const State& state, Scene& scene) {
                              static_cast<std::uint32_t>(indices[i + 1]),
                              static_cast<std::uint32_t>(indices[i + 2])});
       terrain_mesh_ = MakeTriangleMesh(std::move(vertices), std::move(triangles));
-      terrain_heights_ = terrain.heights.data();
+      terrain_drawn_ = terrain;
     }
     Drawable d = Drawable::Mesh(terrain_mesh_, Eigen::Vector3d::Zero());
     d.module_type = ModuleType::kArena;

@@ -47,7 +47,7 @@ class StateSceneBuilder {
   std::vector<std::vector<ModuleRole>> roles_;  ///< per robot, per module (ModuleRoles)
   std::unordered_map<const robot3d::TriangleMesh*, std::shared_ptr<const TriangleMesh>> meshes_;
   std::shared_ptr<const TriangleMesh> terrain_mesh_;  ///< the arena's terrain, as last drawn
-  const double* terrain_heights_ = nullptr;           ///< whose heights it was made from
+  Terrain terrain_drawn_;                             ///< the terrain it was made from
 };
 
 /// The colour the terrain is drawn in: the ground's, a little darker and warmer.
