@@ -78,7 +78,7 @@ TEST(RegistryTest, EveryRegistryOfEvorofRefusesADuplicateAndListsItsNames) {
   EXPECT_THROW(FitnessRegistry::Instance().Register("reported", {}), std::logic_error);
   EXPECT_THROW(SelectionRegistry::Instance().Register("tournament", {}), std::logic_error);
 
-  EXPECT_EQ(ControllerFactory::Instance().Names(), (std::vector<std::string>{"ann", "cpg", "snn"}));
+  EXPECT_EQ(ControllerFactory::Instance().Names(), (std::vector<std::string>{"ann", "cpg", "sine", "snn"}));
   EXPECT_EQ(SelectionRegistry::Instance().Names(),
             (std::vector<std::string>{"generational", "tournament"}));
   const std::vector<std::string> environments = EnvironmentRegistry::Instance().Names();
