@@ -158,6 +158,8 @@ COMMANDS = {
          "--out runs/target_zone_w2", RUN, SHORT_TZ),
     ],
     "docs/locomotion.md": [
+        ("build/bin/evorof run experiments/caterpillar_cpg.toml --set controller.type='\"sine\"' --seed 1 --out runs/sine-1",
+         RUN, SHORT_ORGANISM),
         ("build/bin/evorof run experiments/mixed_cpg.toml --seed 1 --out runs/mixed-1", RUN,
          SHORT_ORGANISM),
         ("build/bin/evorof run experiments/caterpillar_cpg.toml --seed 1 --out runs/cat-mujoco-1 "
