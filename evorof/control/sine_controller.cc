@@ -92,11 +92,9 @@ class SineBrain : public Brain {
 }  // namespace
 
 SineController::SineController(const SineOptions& options, int inputs, int drives)
-    : options_(options),
-      inputs_(inputs),
-      drives_(drives),
-      genes_(static_cast<std::size_t>(kOscillatorGenes + drives), 0.5) {
+    : options_(options), inputs_(inputs), drives_(drives) {
   CheckShape(drives, SourceLocation{"sine", 0, "drives"});
+  genes_.assign(static_cast<std::size_t>(kOscillatorGenes + drives), 0.5);
   genes_[0] = 0.0;  // phase 0: every module in phase until evolution says otherwise
 }
 

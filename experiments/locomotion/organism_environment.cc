@@ -111,6 +111,15 @@ EpisodeRecords OrganismEnvironment::RunEpisode(std::span<Evolvable* const> contr
   for (int m = 0; m < n; ++m) {
     const Evolvable* c = controllers[static_cast<std::size_t>(m)];
     if (!c || !world_.alive(m)) continue;
+    // a controller restored from elsewhere (a checkpoint) must fit the modules' inputs and
+    // outputs, or its brain would write past them
+    const ControllerShape want = shape(), has = c->shape();
+    if (has.inputs != want.inputs || has.outputs != want.outputs)
+      throw Error(SourceLocation{"", 0, "environment"},
+                  "module " + std::to_string(m) + ": a controller of " +
+                      std::to_string(has.inputs) + " inputs and " + std::to_string(has.outputs) +
+                      " outputs, the organism's modules have " + std::to_string(want.inputs) +
+                      " and " + std::to_string(want.outputs) + " (inputs and `drive`)");
     auto& brain = brains[static_cast<std::size_t>(m)];
     brain = c->MakeBrain();
     // on-line: the new candidate takes over the module's running state (its phase)
@@ -219,10 +228,14 @@ void OrganismEnvironment::WriteOrganismFile(std::span<Evolvable* const> best,
     const auto* c = dynamic_cast<const SineController*>(best[m]);
     if (best[m] && !c) return;  // not an open-loop organism
     if (!c) continue;
-    for (int h : world_.actuators(static_cast<int>(m)).hinges)
+    const OrganismWorld::ModuleActuators& drives = world_.actuators(static_cast<int>(m));
+    for (int h : drives.hinges)
       sine += world_.model().joints[static_cast<std::size_t>(h)].name + "," +
               FormatExact(c->amplitude_rad()) + "," + FormatExact(c->options().frequency_hz) +
               "," + FormatExact(c->phase_rad()) + "," + FormatExact(c->offset_rad()) + "\n";
+    // a sine file holds positions: its wheels stand still (their speeds are not in it)
+    for (const OrganismWorld::DrivenWheel& w : drives.wheels)
+      sine += world_.model().joints[static_cast<std::size_t>(w.joint)].name + ",0,0,0,0\n";
   }
   WriteFileAtomically(run_directory + "/best/sine.csv", sine);
 }
@@ -383,7 +396,8 @@ nlohmann::json ReplayOrganismFile(const nlohmann::json& organism, const std::str
                   "module " + std::to_string(m) + ": controller drives " +
                       std::to_string(controllers[m]->shape().outputs - CpgController::kOutputs) +
                       " drive channels, `drive = \"" + w.drive + "\"` gives " +
-                      std::to_string(world.drive_channels()));
+                      std::to_string(world.drive_channels()) +
+                      " (a file written before wheels were driven: set `drive` to \"off\")");
     brains.push_back(controllers[m] ? controllers[m]->MakeBrain() : nullptr);
     pointers.push_back(brains.back().get());
   }

@@ -51,6 +51,9 @@ struct OrganismSettings {
   void Fields(Visitor& v) {
     v.RequiredText("morphology", world.morphology,
                    "a URDF path (relative to the working directory): the organism");
+    v.Text("arena", world.arena,
+           "an arena file (terrain, obstacles; docs/robot3d.md); `\"\"`: flat ground; the "
+           "organism rests on the terrain at the origin");
     v.Choice("drive", world.drive, {"auto", "off", "one", "sides", "corners"},
              "the wheels' drive channels (docs/locomotion.md, \"Actuators\")");
     v.Choice("mode", mode, {"off-line", "on-line"}, "reset between windows or never");

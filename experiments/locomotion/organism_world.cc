@@ -76,6 +76,13 @@ OrganismWorld::OrganismWorld(const WorldOptions& options, const FitnessOptions& 
     for (auto& s : model.ir_sensors) s.noise = options.ir_noise_m;
   model_ = std::make_unique<robot3d::Model>(std::move(model));
   robot3d::SimOptions sim;
+  if (!options.arena.empty()) {
+    try {
+      sim.arena = robot3d::LoadArenaFile(options.arena);
+    } catch (const robot3d::Error& e) {
+      throw Error(SourceLocation{options.arena, 0, "arena"}, e.what());
+    }
+  }
   sim.physics = options.physics;
   sim.seed = options.seed;
   sim.messages.latency_ticks = options.latency_ticks;

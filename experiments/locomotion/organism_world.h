@@ -65,6 +65,7 @@ int DriveChannels(const robot3d::Model& model, const std::string& drive);
 /// Settings of the simulated organism.
 struct WorldOptions {
   std::string morphology;
+  std::string arena;               ///< arena file (terrain, obstacles); "": flat ground
   std::string drive = "auto";      ///< DriveChannels' modes
   double physics_dt_s = 0.005;     ///< physics step, s
   int steps_per_tick = 1;          ///< physics steps per control tick

@@ -699,7 +699,8 @@ void ReadExtensions(const Context& ctx, const XMLElement* robot, const Structure
         if (other.joint == rollers.joint) Fail(ctx, e, "rollers given twice for joint '" + rollers.joint + "'");
       rollers.angle = ParseNumber(ctx, e, "angle", rollers.angle, false);
       rollers.friction_ratio = ParseNumber(ctx, e, "friction_ratio", rollers.friction_ratio, false);
-      if (!(std::abs(rollers.angle) <= 0.5 * std::numbers::pi))
+      // (1e-9 of slack: pi/2 as written with 13 digits is just above it)
+      if (!(std::abs(rollers.angle) <= 0.5 * std::numbers::pi + 1e-9))
         Fail(ctx, e, "angle must be within [-pi/2, pi/2] rad");
       if (!(rollers.friction_ratio >= 0 && rollers.friction_ratio <= 1))
         Fail(ctx, e, "friction_ratio must be within [0, 1]");

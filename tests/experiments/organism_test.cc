@@ -456,6 +456,27 @@ TEST(OrganismRun, TheOpenLoopBaselineWritesASineFileOfItsHinges) {
   EXPECT_EQ(Csv(scratch / "run/best/sine.csv").size(), 1 + model.joints.size());
 }
 
+TEST(OrganismWorld, AnOrganismWalksOnTheArenasTerrain) {
+  // on the 10 degree slope the caterpillar rests on the terrain at the origin (0.35 m up)
+  WorldOptions options;
+  options.morphology = kCaterpillar;
+  options.arena = "models/arenas/slope.arena";
+  OrganismWorld world(options, FitnessOptions{});
+  const double z = world.state().kinematics().CenterOfMass(robot3d::RobotId{0}).z();
+  EXPECT_GT(z, 0.35);
+  EXPECT_LT(z, 0.35 + 0.15);
+  Experiment e = Small(kCaterpillar);
+  auto controllers = Controllers(e, 5);
+  Brains brains(controllers);
+  const WindowResult r = world.RunWindow(brains.pointers, 0, 100);
+  EXPECT_FALSE(r.diverged);
+  // a missing arena is bad input naming the file
+  options.arena = "models/arenas/none.arena";
+  const std::string message =
+      test_support::ErrorOf<Error>([&] { OrganismWorld(options, FitnessOptions{}); });
+  EXPECT_NE(message.find("models/arenas/none.arena"), std::string::npos) << message;
+}
+
 TEST(OrganismWorld, DriveChannelsFollowTheModulesWheels) {
   // a Backbone has no wheels; a Scout two, left and right; an Active Wheel four, one a corner
   EXPECT_EQ(Alone("models/backbone.urdf").drive_channels(), 0);

@@ -241,7 +241,13 @@ void MakeDataFn(void* p) {
 void ForwardFn(void* p) {
   auto* c = static_cast<ModelData*>(p);
   mj_forward(c->m, c->d);
-  if (c->rollers) GripRollers(c->m, c->d, *c->rollers);
+  if (c->rollers) {
+    GripRollers(c->m, c->d, *c->rollers);
+    // the stages after the velocity one, of the rebuilt constraints
+    mj_fwdActuation(c->m, c->d);
+    mj_fwdAcceleration(c->m, c->d);
+    mj_fwdConstraint(c->m, c->d);
+  }
 }
 
 void StepFn(void* p) {

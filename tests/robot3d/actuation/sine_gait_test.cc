@@ -71,8 +71,10 @@ TEST(SineGait, BadSineFilesAreErrorsNamingFileLineAndColumn) {
             "g.csv:2: frequency_hz: expected a finite number in [0, 1000], got '-1'");
   EXPECT_EQ(error(header + "m1_hinge,1,1,1e9,0\n"),
             "g.csv:2: phase_rad: expected a finite number in [-1000, 1000], got '1e9'");
-  EXPECT_EQ(error(header + std::string("m1_hinge,1,1,\0x,0\n", 20)).substr(0, 17),
-            "g.csv:2: phase_ra");
+  std::string nul = header + "m1_hinge,1,1,";
+  nul.push_back('\0');
+  nul += "x,0\n";
+  EXPECT_EQ(error(nul).substr(0, 18), "g.csv:2: phase_rad");
 }
 
 }  // namespace

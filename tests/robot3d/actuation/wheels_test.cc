@@ -102,6 +102,35 @@ INSTANTIATE_TEST_SUITE_P(Models, WheeledRobots,
                          ::testing::Values(Case{"models/scout.urdf", 0.035, 1, 1},
                                            Case{"models/activewheel.urdf", 0.03, 2, 2}));
 
+TEST(Wheels, ARollersGripLineIsTheWheelsNotTheContactsOrder) {
+  // a wheel of axle +y whose centre is 0.03 m above the contact at the origin
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.translation() = Eigen::Vector3d(0, 0, 0.03);
+  const Eigen::Vector3d point = Eigen::Vector3d::Zero(), up = Eigen::Vector3d::UnitZ();
+  // the same line (either sign) for a grip direction
+  auto along = [](const Eigen::Vector3d& grip, const Eigen::Vector3d& line) {
+    return std::abs(std::abs(grip.dot(line.normalized())) - 1.0) < 1e-12 &&
+           std::abs(grip.norm() - 1.0) < 1e-12;
+  };
+  ModelRollers omni{Eigen::Vector3d::UnitY(), 0.0, 0.05};
+  EXPECT_TRUE(along(RollerGrip(omni, pose, point, up), Eigen::Vector3d::UnitX()));
+  ModelRollers mecanum{Eigen::Vector3d::UnitY(), std::numbers::pi / 4, 0.05};
+  const Eigen::Vector3d diagonal(1, 1, 0);
+  EXPECT_TRUE(along(RollerGrip(mecanum, pose, point, up), diagonal));
+  EXPECT_TRUE(along(RollerGrip(mecanum, pose, point, -up), diagonal));  // the normal's sign
+  ModelRollers flipped{-Eigen::Vector3d::UnitY(), std::numbers::pi / 4, 0.05};
+  EXPECT_TRUE(along(RollerGrip(flipped, pose, point, up), diagonal));  // the axle's sign
+  ModelRollers opposite{Eigen::Vector3d::UnitY(), -std::numbers::pi / 4, 0.05};
+  EXPECT_TRUE(along(RollerGrip(opposite, pose, point, up), Eigen::Vector3d(1, -1, 0)));
+  // the wheel turned by 90 degrees about z turns its grip line with it
+  Eigen::Isometry3d turned = pose;
+  turned.linear() = Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitZ()).matrix();
+  EXPECT_TRUE(along(RollerGrip(mecanum, turned, point, up), Eigen::Vector3d(-1, 1, 0)));
+  // an axle along the normal has no rolling direction
+  ModelRollers upright{Eigen::Vector3d::UnitZ(), 0.3, 0.05};
+  EXPECT_EQ(RollerGrip(upright, pose, point, up), Eigen::Vector3d::Zero());
+}
+
 // The Active Wheel's mecanum wheels (robot3d:rollers at +-45 degrees in an X) on every engine:
 // wheel speeds w_i = (u + v tan a_i) / r move it at (u, v) in its frame without turning
 class Mecanum : public ::testing::TestWithParam<std::string> {};
