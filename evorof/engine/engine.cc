@@ -635,9 +635,23 @@ void Engine::Restore(RunSummary& summary) {
     if (!islands.is_array() || islands.size() != islands_.size())
       fail("the checkpoint has " + std::to_string(islands.size()) + " islands, the configuration " +
            std::to_string(islands_.size()));
+    // every restored controller of the experiment's shape: another one's brain would read
+    // and write the wrong number of values
+    const ControllerShape want = prototype_.shape();
+    const ControllerLoader load_of_shape = [&](const std::string& text,
+                                               const std::string& where) {
+      std::unique_ptr<Evolvable> c = load_(text, where);
+      const ControllerShape has = c->shape();
+      if (has.inputs != want.inputs || has.outputs != want.outputs)
+        fail_at("islands", "a controller of " + std::to_string(has.inputs) + " inputs and " +
+                               std::to_string(has.outputs) + " outputs, the experiment's have " +
+                               std::to_string(want.inputs) + " and " +
+                               std::to_string(want.outputs));
+      return c;
+    };
     for (std::size_t i = 0; i < islands_.size(); ++i)
       if (Owns(static_cast<int>(i)))
-        islands_[i].Restore(islands[i].get<std::string>(), source, load_);
+        islands_[i].Restore(islands[i].get<std::string>(), source, load_of_shape);
     generation_ = j.at("generation").get<std::int64_t>();
     summary.generations = j.at("generations").get<std::int64_t>();
     summary.evaluations = j.at("evaluations").get<std::int64_t>();

@@ -149,6 +149,17 @@ json.dump(j, open(sys.argv[1], 'w'))" "$tmp/fields/checkpoint.json" "${edit%%|*}
   expect_error "checkpoint.json: ${edit#*|}" "$evorof" run --resume "$tmp/fields"
   cp "$tmp/checkpoint.good" "$tmp/fields/checkpoint.json"
 done
+# a genome of another shape in an island (an "inputs 2" edited to "inputs 3"): one line naming
+# the islands, never a network stepped with the wrong number of inputs
+/usr/bin/python3 -c "
+import json, sys
+j = json.load(open(sys.argv[1]))
+assert 'inputs 2' in j['islands'][0], j['islands'][0][:300]
+j['islands'][0] = j['islands'][0].replace('inputs 2', 'inputs 3', 1)
+json.dump(j, open(sys.argv[1], 'w'))" "$tmp/fields/checkpoint.json"
+expect_error "checkpoint.json: islands: a controller of 3 inputs and 1 outputs, the experiment" \
+  "$evorof" run --resume "$tmp/fields"
+cp "$tmp/checkpoint.good" "$tmp/fields/checkpoint.json"
 "$evorof" run --resume "$tmp/fields" --quiet >/dev/null 2>"$tmp/fields.err"
 check "[ \$? -eq 0 ]" "the checkpoint restored after the refused edits does not resume: $(cat "$tmp/fields.err")"
 expect_error "--resume" "$evorof" run experiments/xor.toml --resume "$tmp/xor-b"
