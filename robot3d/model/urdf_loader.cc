@@ -610,6 +610,16 @@ void ReadExtensions(const Context& ctx, const XMLElement* robot, const Structure
     if (tag.rfind(kExtensionPrefix, 0) != 0) continue;
     spec.has_extensions = true;
     const std::string what = tag.substr(std::strlen(kExtensionPrefix));
+    // the element's `joint`: a moving joint of the file (servos, rollers)
+    auto moving_joint = [&] {
+      const std::string name = RequiredName(ctx, e, "joint");
+      auto joint = s.joint_by_name.find(name);
+      if (joint == s.joint_by_name.end())
+        Fail(ctx, e, what + " joint '" + name + "' does not exist");
+      if (ParseJointType(ctx, joint->second) == JointType::kFixed)
+        Fail(ctx, e, what + " on a fixed joint");
+      return name;
+    };
     if (what == "module") {
       ModuleSpec module;
       module.line = e->GetLineNum();
@@ -667,12 +677,7 @@ void ReadExtensions(const Context& ctx, const XMLElement* robot, const Structure
     } else if (what == "servo") {
       ServoSpec servo;
       servo.line = e->GetLineNum();
-      servo.joint = RequiredName(ctx, e, "joint");
-      auto joint = s.joint_by_name.find(servo.joint);
-      if (joint == s.joint_by_name.end())
-        Fail(ctx, e, "servo joint '" + servo.joint + "' does not exist");
-      if (ParseJointType(ctx, joint->second) == JointType::kFixed)
-        Fail(ctx, e, "servo on a fixed joint");
+      servo.joint = moving_joint();
       servo.kp = ParseNumber(ctx, e, "kp", servo.kp, false);
       if (!(servo.kp > 0)) Fail(ctx, e, "kp must be > 0");
       if (const char* control = e->Attribute("control")) {
@@ -689,12 +694,7 @@ void ReadExtensions(const Context& ctx, const XMLElement* robot, const Structure
     } else if (what == "rollers") {
       RollerSpec rollers;
       rollers.line = e->GetLineNum();
-      rollers.joint = RequiredName(ctx, e, "joint");
-      auto joint = s.joint_by_name.find(rollers.joint);
-      if (joint == s.joint_by_name.end())
-        Fail(ctx, e, "rollers joint '" + rollers.joint + "' does not exist");
-      if (ParseJointType(ctx, joint->second) == JointType::kFixed)
-        Fail(ctx, e, "rollers on a fixed joint");
+      rollers.joint = moving_joint();
       for (const RollerSpec& other : spec.rollers)
         if (other.joint == rollers.joint) Fail(ctx, e, "rollers given twice for joint '" + rollers.joint + "'");
       rollers.angle = ParseNumber(ctx, e, "angle", rollers.angle, false);
