@@ -1,5 +1,6 @@
-target_sources(evorof PRIVATE engine.cc engine_spread.cc experiment.cc factory_controllers.cc
+target_sources(evorof PRIVATE engine.cc experiment.cc factory_controllers.cc rank_exchange.cc
                               individual.cc island.cc rank_messages.cc row_file.cc run_directory.cc
+                              run_recorder.cc run_summary.cc stop_rules.cc
                               selection.cc)
 
 # the ranks of an MPI job (docs/distributed.md); the only sources that see mpi.h

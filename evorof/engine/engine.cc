@@ -3,17 +3,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
 #include <optional>
-#include <sstream>
 #include <stdexcept>
 
 #include "evorof/common/error.h"
 #include "evorof/common/interrupt.h"
 #include "evorof/common/log.h"
-#include "evorof/common/options.h"
-#include "evorof/engine/rank_messages.h"
-#include "evorof/wrapper/parallel_plain_wrapper.h"
 
 namespace evorof {
 namespace {
@@ -25,44 +20,18 @@ void LogSolution(const RunSummary& summary) {
                          summary.solution.value("fitness", 0.0));
 }
 
-}  // namespace
+nlohmann::json Finite(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
 
-nlohmann::json RunSummary::ToJson(std::uint64_t seed) const {
-  nlohmann::json j;
-  j["evaluations"] = evaluations;
-  j["generations"] = generations;
-  j["solved"] = solved;
-  j["best_fitness"] = std::isfinite(best_fitness) ? nlohmann::json(best_fitness) : nlohmann::json();
-  j["seed"] = seed;
-  j["wall_time_s"] = wall_time_s;
-  j["best_island"] = best_island;
-  j["best_genome_size"] = best_genome_size;
-  j["solved_at_evaluation"] = solved_at_evaluation;
-  j["stop_reason"] = stop_reason;
-  if (!solution.is_null()) j["solution"] = solution;
-  if (!champion_test.is_null()) j["champion_test"] = champion_test;
-  if (!validation.is_null()) j["validation"] = validation;
-  nlohmann::json list = nlohmann::json::array();
-  for (std::size_t i = 0; i < islands.size(); ++i) {
-    list.push_back({{"island", i},
-                    {"best_fitness", islands[i].fitness},
-                    {"best_individual", islands[i].individual},
-                    {"genome_size", islands[i].genome_size}});
-  }
-  j["islands"] = list;
-  j["selection"] = selection;
-  j["evolution"] = placement;
-  for (const auto& [key, value] : environment.items()) j[key] = value;
-  if (!error.empty()) j["error"] = error;
-  return j;
-}
+}  // namespace
 
 Engine::Engine(EngineSettings settings, std::vector<std::unique_ptr<Selection>> selections,
                Wrapper& wrapper, const Evolvable& prototype, RunDirectory* directory)
     : settings_(std::move(settings)),
       wrapper_(wrapper),
       prototype_(prototype),
-      directory_(directory) {
+      rules_(settings_.fitness_threshold, settings_.max_evaluations, settings_.max_generations),
+      recorder_(directory),
+      exchange_(settings_.islands) {
   if (static_cast<int>(selections.size()) != settings_.islands)
     throw std::logic_error("Engine: one selection scheme per island");
   if (wrapper_.agents() > 1 && settings_.islands != wrapper_.agents())
@@ -71,16 +40,17 @@ Engine::Engine(EngineSettings settings, std::vector<std::unique_ptr<Selection>> 
     islands_.emplace_back(static_cast<int>(i), settings_.population, std::move(selections[i]));
 }
 
+void Engine::SpreadIslands(RankGroup group, ControllerLoader load) {
+  if (wrapper_.agents() != 1)
+    throw std::logic_error("Engine::SpreadIslands: for environments of one agent");
+  load_ = load;
+  exchange_.Join(std::move(group), std::move(load));
+}
+
 double Engine::EpisodeFitness(const Island& island, std::size_t k,
                               const EpisodeRecord& record) const {
   return settings_.fitness(record) -
          settings_.size_penalty * static_cast<double>(island.pending()[k].controller->size());
-}
-
-bool Engine::Solves(double fitness, bool success, bool needs_success,
-                    bool has_champion_test) const {
-  return fitness >= settings_.fitness_threshold && (!needs_success || success) &&
-         !has_champion_test;
 }
 
 const Individual* Engine::best(int island) const {
@@ -95,30 +65,21 @@ bool Engine::Structural(std::int64_t generation) const {
 }
 
 std::vector<EvaluationJob> Engine::Jobs(std::int64_t evaluations,
-                                        std::vector<std::vector<Slot>>& slots) {
+                                        std::vector<std::vector<Slot>>& slots,
+                                        std::int64_t& batch_jobs) {
   std::vector<EvaluationJob> jobs;
-  const std::int64_t budget = settings_.max_evaluations - evaluations;
+  const std::int64_t budget = rules_.Remaining(evaluations);
   const int agents = wrapper_.agents();
   if (agents == 1) {
-    // every island's offspring, in island order, cut to the remaining budget
-    std::int64_t allowed = budget;
-    if (spread_) {
-      // this rank's islands: after those of the ranks before it
-      std::int64_t own = 0;
-      for (const Island& island : islands_)
-        if (Owns(island.index())) own += static_cast<std::int64_t>(island.Unevaluated().size());
-      const std::vector<std::string> counts = group_.all_gather(std::to_string(own));
-      std::int64_t before = 0, all = 0;
-      for (std::size_t r = 0; r < counts.size(); ++r) {
-        const std::int64_t n = std::atoll(counts[r].c_str());
-        if (static_cast<int>(r) < group_.rank) before += n;
-        all += n;
-      }
-      allowed = std::max<std::int64_t>(0, budget - before);
-      batch_jobs_ = std::min(all, budget);
-    }
+    // every island's offspring, in island order (this rank's after those of the ranks before
+    // it), cut to the remaining budget
+    std::int64_t own = 0;
+    for (const Island& island : islands_)
+      if (exchange_.Owns(island.index()))
+        own += static_cast<std::int64_t>(island.Unevaluated().size());
+    const std::int64_t allowed = exchange_.AllowedJobs(own, budget, batch_jobs);
     for (Island& island : islands_) {
-      if (!Owns(island.index())) continue;
+      if (!exchange_.Owns(island.index())) continue;
       for (std::size_t k : island.Unevaluated()) {
         if (static_cast<std::int64_t>(jobs.size()) >= allowed) break;
         const Individual& ind = island.pending()[k];
@@ -160,15 +121,44 @@ std::vector<EvaluationJob> Engine::Jobs(std::int64_t evaluations,
     jobs.push_back(std::move(job));
     slots.push_back(std::move(slot));
   }
+  batch_jobs = static_cast<std::int64_t>(jobs.size());
   return jobs;
+}
+
+BatchCut Engine::Cut(const std::vector<EpisodeRecords>& records,
+                     const std::vector<std::vector<Slot>>& slots, std::int64_t evaluations) const {
+  BatchCut cut;
+  for (std::size_t j = 0; j < records.size(); ++j) {
+    if (records[j].size() != slots[j].size())
+      throw std::logic_error("Engine: an episode returned " + std::to_string(records[j].size()) +
+                             " records for " + std::to_string(slots[j].size()) + " agents");
+    cut.episodes = j + 1;
+    cut.last_agents = records[j].size();
+    for (std::size_t a = 0; a < records[j].size(); ++a) {
+      const Slot slot = slots[j][a];
+      const EpisodeRecord& record = records[j][a];
+      if (slot.index < 0 || !record.took_part) continue;
+      ++cut.evaluations;
+      const Island& island = islands_[static_cast<std::size_t>(slot.island)];
+      const std::size_t k = static_cast<std::size_t>(slot.index);
+      cut.solves = rules_.Solves(island.AcceptedFitness(k, EpisodeFitness(island, k, record)),
+                                 record.success);
+      cut.spends_budget = rules_.SpendsBudget(evaluations + cut.evaluations);
+      if (cut.solves || cut.spends_budget) {
+        cut.last_agents = a + 1;
+        return cut;
+      }
+    }
+  }
+  return cut;
 }
 
 std::vector<bool> Engine::EvaluatePending(RunSummary& summary, bool& stop) {
   std::vector<std::vector<Slot>> slots;
-  const std::vector<EvaluationJob> jobs = Jobs(summary.evaluations, slots);
+  std::int64_t batch_jobs = 0;
+  const std::vector<EvaluationJob> jobs = Jobs(summary.evaluations, slots, batch_jobs);
   std::vector<EpisodeRecords> records;
   std::optional<Error> failure;
-  const auto evaluation_start = std::chrono::steady_clock::now();
   struct Account {  // the time in the wrapper, also when it throws
     std::chrono::steady_clock::time_point start;
     double& total;
@@ -176,10 +166,9 @@ std::vector<bool> Engine::EvaluatePending(RunSummary& summary, bool& stop) {
       total += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     }
   };
-  ++batches_;
-  episodes_ += static_cast<long long>(jobs.size());
+  exchange_.CountBatch(jobs.size());
   try {
-    Account account{evaluation_start, evaluating_s_};
+    Account account{std::chrono::steady_clock::now(), exchange_.evaluating_s()};
     records = wrapper_.Evaluate(jobs);
   } catch (const EvaluationInterrupted&) {
     // Ctrl-C or SIGTERM during episodes that may not end soon: nothing of the batch counts,
@@ -196,34 +185,28 @@ std::vector<bool> Engine::EvaluatePending(RunSummary& summary, bool& stop) {
     failure.emplace(static_cast<const Error&>(e));
   }
   Environment* environment = wrapper_.environment();
-  const bool needs_success = environment && environment->has_success_criterion();
-  const bool has_champion_test = environment && environment->has_champion_test();
+  rules_.SetTask(environment && environment->has_success_criterion(),
+                 environment && environment->has_champion_test());
   const std::int64_t evaluations_before = summary.evaluations;
   const BestSoFar best_before{summary.best_fitness, summary.best_island, summary.best_genome_size};
-  // spread islands: the episodes of this rank the islands take in (those before the batch's
-  // first solving episode or failure, over all ranks in job order)
-  std::size_t take = records.size();
-  BatchPlan plan;
-  if (spread_) {
-    plan = PlanBatch(records, slots, failure.has_value(), failure ? failure->what() : "",
-                     needs_success, has_champion_test);
-    take = plan.take;
-  }
-  // spread islands, ranks but 0: what rank 0 writes of this rank's episodes
-  const bool share_rows = spread_ && group_.rank != 0;
+  // where the batch ends, over every rank in job order: the islands take in what comes before
+  const BatchPlan plan =
+      exchange_.Plan(Cut(records, slots, evaluations_before), failure.has_value(),
+                     failure ? failure->what() : "");
+  // ranks but 0: what rank 0 writes of this rank's episodes
+  const bool share_rows = !exchange_.leads();
   std::string rows, champion;
+  std::int64_t taken = 0;  // this process's evaluations taken in
 
-  for (std::size_t j = 0; j < take && !stop; ++j) {
-    if (records[j].size() != jobs[j].controllers.size())
-      throw std::logic_error("Engine: an episode returned " + std::to_string(records[j].size()) +
-                             " records for " + std::to_string(jobs[j].controllers.size()) +
-                             " agents");
+  for (std::size_t j = 0; j < plan.own.episodes; ++j) {
     if (environment && !share_rows) environment->EpisodeFinished(generation_, records[j]);
-    for (std::size_t a = 0; a < records[j].size() && !stop; ++a) {
+    const std::size_t agents =
+        j + 1 == plan.own.episodes ? plan.own.last_agents : records[j].size();
+    for (std::size_t a = 0; a < agents; ++a) {
       const Slot slot = slots[j][a];
       const EpisodeRecord& record = records[j][a];
       if (slot.index < 0 || !record.took_part) {
-        if (share_rows) AppendFrame(rows, "episode", ParallelPlainWrapper::EncodeRecord(record));
+        if (share_rows) RankExchange::AppendEpisode(rows, record);
         continue;
       }
       const int island_index = slot.island;
@@ -232,117 +215,52 @@ std::vector<bool> Engine::EvaluatePending(RunSummary& summary, bool& stop) {
       island.Accept(k, EpisodeFitness(island, k, record), record.success);
       const Individual& ind = island.pending()[k];
       const double fitness = ind.fitness;
-      ++summary.evaluations;
-
-      if (directory_ || share_rows) {
-        EvaluationRow row;
-        row.evaluation = summary.evaluations;
-        row.generation = ind.generation;
-        row.island = island_index;
-        row.individual = ind.id;
-        for (std::size_t p = 0; p < ind.parents.size(); ++p) {
-          if (p > 0) row.parents.push_back(';');
-          row.parents.append(std::to_string(ind.parents[p]));
-        }
-        row.fitness = fitness;
-        row.genome_size = ind.controller->size();
-        row.metrics = &record.metrics;
-        if (directory_) directory_->AppendEvaluation(row);
-        if (share_rows)
-          AppendFrame(rows, EncodeRow(row), ParallelPlainWrapper::EncodeRecord(record));
+      ++taken;
+      if (recorder_.writes() || share_rows) {
+        const EvaluationRow row =
+            RunRecorder::Row(evaluations_before + taken, island_index, ind, record);
+        recorder_.Evaluation(row);
+        if (share_rows) RankExchange::AppendRow(rows, row, record);
       }
-      if (has_champion_test && fitness >= settings_.fitness_threshold)
-        island.KeepCandidate(ind, settings_.champion_tests);
+      if (rules_.ChampionCandidate(fitness)) island.KeepCandidate(ind, settings_.champion_tests);
       if (fitness > summary.best_fitness) {
         summary.best_fitness = fitness;
         summary.best_island = island_index;
         summary.best_genome_size = ind.controller->size();
       }
-      const bool solved = Solves(fitness, ind.success, needs_success, has_champion_test);
-      if (solved) {
-        summary.solved = true;
-        summary.solved_at_evaluation = summary.evaluations;
-        summary.stop_reason = "fitness_threshold";
+      if (plan.own.solves && j + 1 == plan.own.episodes && a + 1 == agents) {
         summary.solution = {{"island", island_index},
                             {"individual", ind.id},
                             {"fitness", fitness},
                             {"genome_size", ind.controller->size()}};
-        if (directory_) directory_->WriteChampion(ind.controller->Serialize());
-        if (share_rows) champion = ind.controller->Serialize();
-        stop = true;
-      } else if (!spread_ && summary.evaluations >= settings_.max_evaluations) {
-        summary.stop_reason = "max_evaluations";
-        stop = true;
+        if (share_rows)
+          champion = ind.controller->Serialize();
+        else
+          recorder_.Champion(ind.controller->Serialize());
       }
     }
   }
+  // the batch of all ranks: its count, its stop, then the islands that take in offspring
+  summary.evaluations = evaluations_before + plan.evaluations;
+  stop = rules_.AfterBatch(plan, batch_jobs, summary);
+  if (!failure && plan.failed) failure.emplace(Error(plan.error));
   std::vector<bool> merged(islands_.size(), false);
-  if (spread_) {
-    // the batch of all ranks: its count, its stop, then the islands that take in offspring
-    const std::int64_t own_evaluations = summary.evaluations - evaluations_before;
-    summary.evaluations = evaluations_before + plan.evaluations;
-    if (plan.solved) {
-      summary.solved = true;
-      summary.solved_at_evaluation = summary.evaluations;
-      summary.stop_reason = "fitness_threshold";
-      stop = true;
-    } else if (summary.evaluations >= settings_.max_evaluations) {
-      summary.stop_reason = "max_evaluations";
-      stop = true;
+  if (!failure && !stop) {
+    for (std::size_t i = 0; i < islands_.size(); ++i) {
+      if (!exchange_.Owns(static_cast<int>(i)) || !islands_[i].ready()) continue;
+      islands_[i].Merge();
+      merged[i] = true;
     }
-    if (!failure && !plan.error.empty()) failure.emplace(Error(plan.error));
-    if (!failure && !stop && batch_jobs_ > 0 && plan.evaluations == 0) {
-      summary.stop_reason = "no_agents";
-      stop = true;
-      Logger("engine")->warn("no agent took part in the last episodes: the run stops");
-    }
-    if (!failure && !stop) {
-      for (std::size_t i = 0; i < islands_.size(); ++i) {
-        if (!Owns(static_cast<int>(i)) || !islands_[i].ready()) continue;
-        islands_[i].Merge();
-        merged[i] = true;
-      }
-    }
-    ShareBatch(summary, merged, rows, own_evaluations, evaluations_before, best_before, champion);
-    if (directory_) directory_->Flush();
-    if (summary.solved && summary.solved_at_evaluation > evaluations_before) LogSolution(summary);
-    if (failure) {
-      if (group_.error_is_collective) group_.error_is_collective();
-      throw *failure;
-    }
-    return merged;
   }
-  if (directory_) directory_->Flush();
+  exchange_.ShareBatch(islands_, summary, merged, rows, taken, evaluations_before, best_before,
+                       champion, generation_, recorder_, environment);
+  recorder_.Flush();
   if (summary.solved && summary.solved_at_evaluation > evaluations_before) LogSolution(summary);
-  WriteBest();  // an improvement is on disk at once, not only at the end of its generation
-  if (failure) throw *failure;
-  if (stop) return merged;
-  if (!jobs.empty() && summary.evaluations == evaluations_before) {
-    // no agent took part: nothing can evolve any more
-    summary.stop_reason = "no_agents";
-    stop = true;
-    Logger("engine")->warn("no agent took part in the last episodes: the run stops");
-    return merged;
-  }
-  // the islands whose offspring are all evaluated take them in
-  for (std::size_t i = 0; i < islands_.size(); ++i) {
-    if (!islands_[i].ready()) continue;
-    islands_[i].Merge();
-    merged[i] = true;
+  if (failure) {
+    exchange_.ErrorIsCollective();
+    throw *failure;
   }
   return merged;
-}
-
-std::vector<Evolvable*> Engine::AllBest() const {
-  std::vector<Evolvable*> best;
-  for (const Island& island : islands_) {
-    const std::size_t i = static_cast<std::size_t>(island.index());
-    if (spread_ && !Owns(island.index()))
-      best.push_back(i < remote_best_.size() ? remote_best_[i].controller.get() : nullptr);
-    else
-      best.push_back(island.best() ? island.best()->controller.get() : nullptr);
-  }
-  return best;
 }
 
 bool Engine::EndGeneration(std::int64_t generation, RunSummary& summary) {
@@ -377,48 +295,13 @@ bool Engine::EndGeneration(std::int64_t generation, RunSummary& summary) {
     }
     if (!solution.is_null()) break;
   }
-  if (spread_) {
-    // in rank order (island order): the tests up to the first that passed
-    std::string text;
-    if (!last.is_null())
-      AppendFrame(text, "test",
-                  last.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
-    if (!solution.is_null()) {
-      AppendFrame(text, "solution", solution.dump());
-      AppendFrame(text, "champion", champion);
-    }
-    const std::vector<std::string> parts = group_.all_gather(text);
-    last = nullptr;
-    solution = nullptr;
-    champion.clear();
-    for (std::size_t r = 0; r < parts.size() && solution.is_null(); ++r) {
-      for (const RankFrame& frame : ReadFrames(parts[r])) {
-        if (frame.tag == "test") last = nlohmann::json::parse(frame.text);
-        if (frame.tag == "solution") solution = nlohmann::json::parse(frame.text);
-        if (frame.tag == "champion") champion = frame.text;
-      }
-    }
-  }
+  exchange_.FirstPassedTest(last, solution, champion);
   if (!last.is_null()) summary.champion_test = last;
   if (solution.is_null()) return false;
-  summary.solved = true;
-  summary.solved_at_evaluation = summary.evaluations;
-  summary.stop_reason = "fitness_threshold";
+  rules_.Solved(summary);
   summary.solution = solution;
-  if (directory_) directory_->WriteChampion(champion);
+  recorder_.Champion(champion);
   return true;
-}
-
-std::pair<double, double> MeanAndBest(const std::vector<Individual>& population) {
-  double sum = 0.0, best = -std::numeric_limits<double>::infinity();
-  std::size_t n = 0;
-  for (const Individual& ind : population) {
-    if (!ind.evaluated || !std::isfinite(ind.fitness)) continue;
-    sum += ind.fitness;
-    best = std::max(best, ind.fitness);
-    ++n;
-  }
-  return {n ? sum / static_cast<double>(n) : 0.0, best};
 }
 
 GenerationStats Engine::Stats(std::int64_t generation, const RunSummary& summary,
@@ -428,14 +311,7 @@ GenerationStats Engine::Stats(std::int64_t generation, const RunSummary& summary
   stats.evaluations = summary.evaluations;
   stats.best = summary.best_fitness;
   for (const Island& island : islands_) {
-    if (spread_ && !Owns(island.index())) {
-      // another rank's island: as its last batch left it
-      const IslandState& state = shared_[static_cast<std::size_t>(island.index())];
-      stats.island_mean.push_back(state.mean);
-      stats.island_best.push_back(state.best);
-      continue;
-    }
-    const auto [mean, best] = MeanAndBest(island.population());
+    const auto [mean, best] = exchange_.Fitness(island);
     stats.island_mean.push_back(mean);
     stats.island_best.push_back(best);
   }
@@ -445,79 +321,28 @@ GenerationStats Engine::Stats(std::int64_t generation, const RunSummary& summary
 }
 
 void Engine::WriteBest() {
-  // spread islands: every batch's ShareBatch writes the new best genomes
-  if (!directory_ || spread_) return;
-  bool changed = false;
-  for (Island& island : islands_) {
-    if (!island.TakeBestChanged()) continue;
-    directory_->WriteBest(island.index(), island.best()->controller->Serialize());
-    changed = true;
-  }
   Environment* environment = wrapper_.environment();
-  if (!changed || !environment) return;
-  std::vector<Evolvable*> best;
-  for (const Island& island : islands_)
-    best.push_back(island.best() ? island.best()->controller.get() : nullptr);
-  environment->BestChanged(best, directory_->path());
+  if (recorder_.ChangedBest(islands_, [this](int i) { return exchange_.Owns(i); }) && environment)
+    environment->BestChanged(exchange_.AllBest(islands_), recorder_.path());
 }
-
-namespace {
-
-constexpr const char* kCheckpointFormat = "evorof-checkpoint 1";
-
-nlohmann::json Finite(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
-
-}  // namespace
 
 void Engine::WriteCheckpoint(const RunSummary& summary) {
   Environment* environment = wrapper_.environment();
   if (environment && !environment->resumable()) return;
-  nlohmann::json islands = nlohmann::json::array();
-  if (spread_) {
-    // every rank's islands to rank 0, in island order
-    std::string text;
-    for (const Island& island : islands_)
-      if (Owns(island.index()))
-        AppendFrame(text, "island " + std::to_string(island.index()), island.Serialize());
-    const std::vector<std::string> parts = group_.gather(text);
-    if (!directory_) return;
-    std::vector<std::string> texts(islands_.size());
-    for (const std::string& part : parts)
-      for (const RankFrame& frame : ReadFrames(part))
-        texts[static_cast<std::size_t>(TagIsland(frame.tag, "island", settings_.islands))] =
-            frame.text;
-    for (const std::string& t : texts) {
-      if (t.empty()) throw std::runtime_error("Engine: an island missing from the checkpoint");
-      islands.push_back(t);
-    }
-  } else {
-    if (!directory_) return;
-    for (const Island& island : islands_) islands.push_back(island.Serialize());
-  }
-  nlohmann::json j;
-  j["format"] = kCheckpointFormat;
-  j["seed"] = settings_.seed;
-  j["generation"] = generation_;
-  j["generations"] = summary.generations;
-  j["evaluations"] = summary.evaluations;
-  j["best_fitness"] = Finite(summary.best_fitness);
-  j["best_island"] = summary.best_island;
-  j["best_genome_size"] = summary.best_genome_size;
-  j["champion_test"] = summary.champion_test;
-  j["files"] = directory_->FileLengths();
-  j["environment"] = environment ? environment->RunState() : nlohmann::json();
-  j["islands"] = islands;
-  directory_->WriteCheckpoint(j);
+  // every island's text on rank 0 (the ranks' collective; in one process only to write it)
+  const std::vector<std::string> islands = exchange_.IslandTexts(islands_, recorder_.writes());
+  if (!recorder_.writes()) return;
+  recorder_.WriteCheckpoint(settings_.seed, generation_, summary,
+                            environment ? environment->RunState() : nlohmann::json(), islands);
 }
 
 void Engine::ValidateFinalists(RunSummary& summary) {
   Environment* environment = wrapper_.environment();
   if (settings_.validated_finalists <= 0 || !environment || !environment->has_validation()) return;
   nlohmann::json list = nlohmann::json::array();
-  std::string shared;  // spread islands: the validations and chosen bests, to rank 0
   for (Island& island : islands_) {
     const int i = island.index();
-    if (!Owns(i) || !island.best()) continue;
+    if (!exchange_.Owns(i) || !island.best()) continue;
     // the best ever first, then the population's best; the first of equal scores is chosen
     std::vector<Individual> finalists;
     finalists.push_back(island.best()->Copy());
@@ -545,28 +370,10 @@ void Engine::ValidateFinalists(RunSummary& summary) {
                                   {"best_ever_score", Finite(best_ever_score)}};
     Logger("engine")->info("validation: {}", entry.dump());
     list.push_back(entry);
-    if (spread_ && group_.rank != 0) {
-      AppendFrame(shared, "validation", entry.dump());
-      AppendBest(shared, island, true);
-    }
   }
-  if (spread_) {
-    const std::vector<std::string> parts = group_.gather(shared);
-    for (Island& island : islands_)
-      if (Owns(island.index()) && island.TakeBestChanged() && directory_)
-        directory_->WriteBest(island.index(), island.best()->controller->Serialize());
-    for (std::size_t r = 1; r < parts.size(); ++r) {
-      for (const RankFrame& frame : ReadFrames(parts[r])) {
-        if (frame.tag == "validation")
-          list.push_back(nlohmann::json::parse(frame.text));
-        else
-          TakeBest(frame.tag, frame.text);
-      }
-    }
-    if (group_.rank == 0 && directory_) environment->BestChanged(AllBest(), directory_->path());
-  } else {
-    WriteBest();
-  }
+  // the entries and chosen bests of every rank to rank 0, which writes them
+  if (exchange_.ShareValidation(islands_, list, recorder_) && recorder_.writes())
+    environment->BestChanged(exchange_.AllBest(islands_), recorder_.path());
   summary.validation = list;
 }
 
@@ -576,99 +383,44 @@ void Engine::Resume(nlohmann::json checkpoint, ControllerLoader load) {
 }
 
 void Engine::Restore(RunSummary& summary) {
-  const std::string source = directory_ ? directory_->path() + "/checkpoint.json" : "checkpoint";
-  auto fail = [&](const std::string& message) {
-    throw Error(SourceLocation{source, 0, ""}, message);
-  };
+  const std::string source =
+      recorder_.writes() ? recorder_.path() + "/checkpoint.json" : "checkpoint";
   Environment* environment = wrapper_.environment();
   if (environment && !environment->resumable())
-    fail("this environment's episodes carry on from one another: its runs cannot be resumed");
-  const nlohmann::json& j = checkpoint_;
-  auto fail_at = [&](const std::string& field, const std::string& message) {
-    throw Error(SourceLocation{source, 0, field}, message);
+    throw Error(SourceLocation{source, 0, ""},
+                "this environment's episodes carry on from one another: its runs cannot be "
+                "resumed");
+  const CheckpointState state =
+      RunRecorder::ReadCheckpoint(checkpoint_, settings_.seed, islands_.size(), source);
+  // every restored controller of the experiment's shape: another one's brain would read
+  // and write the wrong number of values
+  const ControllerShape want = prototype_.shape();
+  const ControllerLoader load_of_shape = [&](const std::string& text, const std::string& where) {
+    std::unique_ptr<Evolvable> c = load_(text, where);
+    const ControllerShape has = c->shape();
+    if (has.inputs != want.inputs || has.outputs != want.outputs)
+      throw Error(SourceLocation{source, 0, "islands"},
+                  "a controller of " + std::to_string(has.inputs) + " inputs and " +
+                      std::to_string(has.outputs) + " outputs, the experiment's have " +
+                      std::to_string(want.inputs) + " and " + std::to_string(want.outputs));
+    return c;
   };
-  // every field checked against the run before any is used: an edited or foreign checkpoint
-  // is one line naming the field, never a run continued from nonsense
-  const std::vector<std::string> keys = {
-      "format",        "seed",         "generation",  "generations",
-      "evaluations",   "best_fitness", "best_island", "best_genome_size",
-      "champion_test", "files",        "environment", "islands"};
-  for (const auto& [key, value] : j.items())
-    if (std::find(keys.begin(), keys.end(), key) == keys.end())
-      fail_at(key, "unknown field" + DidYouMean(key, keys));
-  for (const std::string& key : keys)
-    if (!j.contains(key)) fail_at(key, "missing");
-  // an integer field in [low, high]
-  auto integer = [&](const char* key, std::int64_t low, std::int64_t high) {
-    const nlohmann::json& v = j.at(key);
-    if (!v.is_number_integer() || v.get<std::int64_t>() < low || v.get<std::int64_t>() > high ||
-        (v.is_number_unsigned() && v.get<std::uint64_t>() > static_cast<std::uint64_t>(high)))
-      fail_at(key, "must be an integer in [" + std::to_string(low) + ", " + std::to_string(high) +
-                       "], not " + v.dump());
-    return v.get<std::int64_t>();
-  };
-  constexpr std::int64_t kCount = std::numeric_limits<std::int64_t>::max();
-  if (!j.at("seed").is_number_unsigned())
-    fail_at("seed", "must be an integer >= 0, not " + j.at("seed").dump());
-  const std::int64_t generations = integer("generations", 0, kCount);
-  integer("generation", std::max<std::int64_t>(0, generations - 1), generations);
-  integer("evaluations", 0, kCount);
-  integer("best_island", -1, static_cast<std::int64_t>(islands_.size()) - 1);
-  integer("best_genome_size", 0, kCount);
-  if (!j.at("best_fitness").is_null() &&
-      !(j.at("best_fitness").is_number() && std::isfinite(j.at("best_fitness").get<double>())))
-    fail_at("best_fitness", "must be a finite number or null, not " + j.at("best_fitness").dump());
-  if (!j.at("champion_test").is_null() && !j.at("champion_test").is_object())
-    fail_at("champion_test", "must be an object or null");
-  const nlohmann::json& files = j.at("files");
-  if (!files.is_object() || files.size() != 2 || !files.contains("fitness.csv") ||
-      !files.contains("generations.csv"))
-    fail_at("files", "must hold the lengths of fitness.csv and generations.csv");
-  for (const auto& [name, length] : files.items())
-    if (!length.is_number_unsigned())
-      fail_at("files", "the length of " + name + " must be an integer >= 0, not " + length.dump());
+  for (std::size_t i = 0; i < islands_.size(); ++i)
+    if (exchange_.Owns(static_cast<int>(i)))
+      islands_[i].Restore(state.islands[i], source, load_of_shape);
+  generation_ = state.generation;
+  summary.generations = state.generations;
+  summary.evaluations = state.evaluations;
+  summary.best_fitness = state.best_fitness;
+  summary.best_island = state.best_island;
+  summary.best_genome_size = state.best_genome_size;
+  summary.champion_test = state.champion_test;
+  recorder_.Resume(environment ? environment->metric_names() : std::vector<std::string>{},
+                   state.files);
   try {
-    if (j.at("seed").get<std::uint64_t>() != settings_.seed)
-      fail("the checkpoint is of seed " + std::to_string(j.at("seed").get<std::uint64_t>()) +
-           ", the configuration says " + std::to_string(settings_.seed));
-    const nlohmann::json& islands = j.at("islands");
-    if (!islands.is_array() || islands.size() != islands_.size())
-      fail("the checkpoint has " + std::to_string(islands.size()) + " islands, the configuration " +
-           std::to_string(islands_.size()));
-    // every restored controller of the experiment's shape: another one's brain would read
-    // and write the wrong number of values
-    const ControllerShape want = prototype_.shape();
-    const ControllerLoader load_of_shape = [&](const std::string& text,
-                                               const std::string& where) {
-      std::unique_ptr<Evolvable> c = load_(text, where);
-      const ControllerShape has = c->shape();
-      if (has.inputs != want.inputs || has.outputs != want.outputs)
-        fail_at("islands", "a controller of " + std::to_string(has.inputs) + " inputs and " +
-                               std::to_string(has.outputs) + " outputs, the experiment's have " +
-                               std::to_string(want.inputs) + " and " +
-                               std::to_string(want.outputs));
-      return c;
-    };
-    for (std::size_t i = 0; i < islands_.size(); ++i)
-      if (Owns(static_cast<int>(i)))
-        islands_[i].Restore(islands[i].get<std::string>(), source, load_of_shape);
-    generation_ = j.at("generation").get<std::int64_t>();
-    summary.generations = j.at("generations").get<std::int64_t>();
-    summary.evaluations = j.at("evaluations").get<std::int64_t>();
-    const nlohmann::json& best = j.at("best_fitness");
-    summary.best_fitness =
-        best.is_null() ? -std::numeric_limits<double>::infinity() : best.get<double>();
-    summary.best_island = j.at("best_island").get<int>();
-    summary.best_genome_size = j.at("best_genome_size").get<std::size_t>();
-    summary.champion_test = j.at("champion_test");
-    if (generation_ < 0 || summary.evaluations < 0) fail("negative counts");
-    if (directory_)
-      directory_->ResumeEvaluations(
-          environment ? environment->metric_names() : std::vector<std::string>{}, j.at("files"));
-    if (environment)
-      environment->ResumeRun(directory_ ? directory_->path() : "", j.at("environment"));
+    if (environment) environment->ResumeRun(recorder_.path(), state.environment);
   } catch (const nlohmann::json::exception& e) {
-    fail(std::string("malformed checkpoint: ") + e.what());
+    throw Error(SourceLocation{source, 0, ""}, std::string("malformed checkpoint: ") + e.what());
   }
 }
 
@@ -685,18 +437,16 @@ RunSummary Engine::Run() {
   try {
     if (!checkpoint_.is_null()) {
       Restore(summary);
-      if (spread_) GatherBest();  // rank 0 keeps the best of every island of the other ranks
+      exchange_.GatherBest(islands_);  // rank 0 keeps the best of every island of the others
       log->info("run resumed at generation {} after {} evaluations: seed {}, {} island(s) of {}",
                 generation_, summary.evaluations, settings_.seed, settings_.islands,
                 settings_.population);
     } else {
-      if (directory_)
-        directory_->BeginEvaluations(environment ? environment->metric_names()
-                                                 : std::vector<std::string>{});
-      if (environment) environment->BeginRun(directory_ ? directory_->path() : "");
+      recorder_.BeginRun(environment ? environment->metric_names() : std::vector<std::string>{});
+      if (environment) environment->BeginRun(recorder_.path());
       // generation 0: the initial population of every island
       for (Island& island : islands_)
-        if (Owns(island.index())) island.Initialize(prototype_, settings_.seed);
+        if (exchange_.Owns(island.index())) island.Initialize(prototype_, settings_.seed);
       log->info("run: seed {}, {} island(s) of {}, selection {}, environment {}", settings_.seed,
                 settings_.islands, settings_.population, summary.selection, wrapper_.description());
       generation_ = 0;
@@ -714,7 +464,7 @@ RunSummary Engine::Run() {
       bool generation_done = false;
       for (std::size_t i = 0; i < islands_.size(); ++i) {
         if (!merged[i]) continue;
-        generation_done = spread_ ? shared_[i].generation_full : islands_[i].GenerationFull();
+        generation_done = exchange_.GenerationFull(islands_[i]);
         break;
       }
       if (generation_done || stop) {
@@ -722,50 +472,36 @@ RunSummary Engine::Run() {
         if (!stop && EndGeneration(generation_, summary)) stop = true;
         const GenerationStats stats = Stats(generation_, summary, seconds());
         if (progress_) progress_(stats);
-        if (directory_)
-          directory_->AppendGeneration(generation_, summary.evaluations, stats.island_mean,
-                                       stats.island_best, stats.best);
+        recorder_.Generation(stats);
         std::string means;
         for (double m : stats.island_mean) means += fmt::format(" {:.6g}", m);
         log->info("generation {}: evaluations {}, best {:.6g}, mean{}", generation_,
                   summary.evaluations, stats.best, means);
         WriteBest();
-        if (!stop && summary.generations >= settings_.max_generations) {
-          summary.stop_reason = "max_generations";
-          stop = true;
-        }
+        if (!stop) stop = rules_.AfterGeneration(summary);
         if (stop) break;
         if (settings_.migration_interval > 0 && settings_.islands > 1 &&
             (generation_ + 1) % settings_.migration_interval == 0) {
-          const std::vector<std::vector<int>> sources = MigrationSources(
-              settings_.islands, settings_.migration_topology, settings_.seed, generation_);
-          if (spread_)
-            MigrateSpread(sources);
-          else
-            Migrate(islands_, settings_.migrants, sources);
+          exchange_.Migrate(islands_, settings_.migrants,
+                            MigrationSources(settings_.islands, settings_.migration_topology,
+                                             settings_.seed, generation_));
           log->info("generation {}: {} migrant(s) from every island ({})", generation_,
                     settings_.migrants, settings_.migration_topology);
         }
         ++generation_;
         // steady state: births beyond a generation count towards the next one
         for (std::size_t i = 0; i < islands_.size(); ++i)
-          if (merged[i] && Owns(static_cast<int>(i))) islands_[i].NextGeneration();
+          if (merged[i] && exchange_.Owns(static_cast<int>(i))) islands_[i].NextGeneration();
       }
       // breed what is evaluated next (an island still waiting for evaluations keeps them)
       for (std::size_t i = 0; i < islands_.size(); ++i)
-        if (merged[i] && Owns(static_cast<int>(i)))
+        if (merged[i] && exchange_.Owns(static_cast<int>(i)))
           islands_[i].Breed(settings_.seed, generation_, Structural(generation_));
       // a generation ended: everything needed to continue from here
       bool interrupted = generation_done && Interrupted();
       bool checkpoint = generation_done && (interrupted || seconds() - last_checkpoint_s_ >=
                                                                settings_.checkpoint_interval_s);
-      if (spread_ && generation_done) {
-        // rank 0's clock and signals decide for every rank
-        const std::string decision =
-            group_.broadcast(std::string(checkpoint ? "1" : "0") + (interrupted ? "1" : "0"));
-        checkpoint = decision.size() == 2 && decision[0] == '1';
-        interrupted = decision.size() == 2 && decision[1] == '1';
-      }
+      if (generation_done) exchange_.Decide(checkpoint, interrupted);
       if (checkpoint) {
         WriteCheckpoint(summary);
         last_checkpoint_s_ = seconds();
@@ -778,9 +514,9 @@ RunSummary Engine::Run() {
       }
     }
     if (summary.stop_reason != "interrupted") ValidateFinalists(summary);
-    // (spread islands: on rank 0, which holds every island's best)
-    if (environment && summary.stop_reason != "interrupted" && (!spread_ || group_.rank == 0))
-      summary.environment = environment->FinishRun(AllBest(), directory_ ? directory_->path() : "");
+    // (on rank 0, which holds every island's best)
+    if (environment && summary.stop_reason != "interrupted" && exchange_.leads())
+      summary.environment = environment->FinishRun(exchange_.AllBest(islands_), recorder_.path());
   } catch (const Error& e) {
     summary.error = e.what();
     summary.stop_reason = "error";
@@ -795,12 +531,7 @@ RunSummary Engine::Run() {
     throw;
   }
   wrapper_.Close();
-  if (spread_)
-    log->info(
-        "{}: {} batches, {} episodes evaluated here in {:.6f} s, {:.6f} s evaluating and "
-        "exchanging in all; {} messages, {} bytes sent by this rank",
-        group_.name, batches_, episodes_, evaluating_s_, evaluating_s_ + exchange_s_, messages_,
-        bytes_sent_);
+  exchange_.LogTotals();
   Finish(summary, seconds());
   log->info("done: {}", summary.ToJson(settings_.seed).dump());
   return summary;
@@ -811,22 +542,17 @@ void Engine::Finish(RunSummary& summary, double seconds) {
   summary.islands.clear();
   for (const Island& island : islands_) {
     RunSummary::IslandBest best;
-    const Individual* b = island.best();
-    if (spread_ && !Owns(island.index())) {
-      const Individual& remote = remote_best_.at(static_cast<std::size_t>(island.index()));
-      b = remote.controller ? &remote : nullptr;
-    }
-    if (b) {
+    if (const Individual* b = exchange_.Best(island)) {
       best.fitness = b->fitness;
       best.individual = b->id;
       best.genome_size = b->controller->size();
     }
     summary.islands.push_back(best);
   }
-  if (directory_) {
-    directory_->Flush();
+  if (recorder_.writes()) {
+    recorder_.Flush();
     WriteBest();
-    directory_->WriteSummary(summary.ToJson(settings_.seed));
+    recorder_.Summary(summary, settings_.seed);
   }
 }
 

@@ -1,8 +1,12 @@
 #pragma once
-// The evolutionary engine: it schedules islands (evorof/engine/island.h),
-// hands their offspring to a wrapper as episodes -- one controller per agent,
-// from one island per agent when the environment has several -- and feeds
-// the records back to the islands, until a stop criterion is reached.
+// The evolutionary engine's run loop: it schedules islands (evorof/engine/island.h), hands
+// their offspring to a wrapper as episodes -- one controller per agent, from one island per
+// agent when the environment has several -- and feeds the records back to the islands,
+// until a stop rule ends the run. Its parts (docs/architecture.md, "The engine"): the stop
+// rules (stop_rules.h) decide where a batch of episodes ends and when the run does, the run
+// recorder (run_recorder.h) writes the run directory and the checkpoint, the rank exchange
+// (rank_exchange.h) shares the islands between the ranks of a job -- one process being a
+// job of one rank -- and each island breeds by its selection scheme (selection.h).
 
 #include <cstdint>
 #include <functional>
@@ -16,8 +20,12 @@
 #include "evorof/control/evolvable.h"
 #include "evorof/engine/individual.h"
 #include "evorof/engine/island.h"
+#include "evorof/engine/rank_exchange.h"
 #include "evorof/engine/run_directory.h"
+#include "evorof/engine/run_recorder.h"
+#include "evorof/engine/run_summary.h"
 #include "evorof/engine/selection.h"
+#include "evorof/engine/stop_rules.h"
 #include "evorof/fitness/fitness.h"
 #include "evorof/wrapper/wrapper.h"
 
@@ -112,75 +120,6 @@ struct EngineSettings {
   }
 };
 
-/// What the progress line shows, once per generation.
-struct GenerationStats {
-  std::int64_t generation = 0;
-  std::int64_t evaluations = 0;
-  double best = 0.0;                ///< best fitness so far, over all islands
-  std::vector<double> island_mean;  ///< mean fitness of each island's population
-  std::vector<double> island_best;  ///< best fitness in each island's population
-  double evaluations_per_second = 0.0;
-};
-
-/// Mean and best fitness over the evaluated members with a finite fitness
-/// (0 and -inf when there are none).
-std::pair<double, double> MeanAndBest(const std::vector<Individual>& population);
-
-struct RunSummary {
-  std::int64_t evaluations = 0;
-  std::int64_t generations = 0;
-  bool solved = false;
-  double best_fitness = -std::numeric_limits<double>::infinity();
-  int best_island = -1;
-  std::size_t best_genome_size = 0;
-  std::int64_t solved_at_evaluation = 0;  ///< 0 when not solved
-  /// fitness_threshold, max_evaluations, max_generations, no_agents (every agent
-  /// stopped taking part) or error
-  std::string stop_reason;
-  nlohmann::json champion_test;  ///< details of the last champion test, if any
-  /// per island, the finalists' validation (validated_finalists): the chosen and the best
-  /// ever's individual and score; null without validation
-  nlohmann::json validation;
-  /// the individual that solved the task (island, individual, fitness,
-  /// genome_size), saved as best/champion.genome; null when not solved
-  nlohmann::json solution;
-  double wall_time_s = 0.0;
-  std::string error;  ///< the error that stopped the run, if any
-  struct IslandBest {
-    double fitness = 0.0;
-    std::uint64_t individual = 0;
-    std::size_t genome_size = 0;
-  };
-  std::vector<IslandBest> islands;  ///< best ever per island
-  std::string selection;            ///< the selection scheme's name
-  std::string placement;            ///< EngineSettings::placement
-  /// what the environment reported on the best controllers (Environment::FinishRun)
-  nlohmann::json environment = nlohmann::json::object();
-
-  nlohmann::json ToJson(std::uint64_t seed) const;
-};
-
-/// The processes of a job that share one run, each owning some of its islands
-/// (docs/distributed.md): this one's rank among `size`, and the collectives of the job
-/// (evorof/engine/distributed.h's, or a test's). Every rank calls them in the same order.
-struct RankGroup {
-  int rank = 0;
-  int size = 1;
-  std::string name;  ///< this rank, for the log ("rank R of N on HOST (pid P)")
-  /// every rank gets every rank's text, in rank order
-  std::function<std::vector<std::string>(const std::string&)> all_gather;
-  /// rank 0 gets every rank's text in rank order, the others an empty list
-  std::function<std::vector<std::string>(const std::string&)> gather;
-  /// every rank gets rank 0's text
-  std::function<std::string(const std::string&)> broadcast;
-  /// called before an error that every rank throws alike (an evaluation's)
-  std::function<void()> error_is_collective;
-};
-
-/// The rank that owns island `island` of `islands` among `ranks`: blocks of islands in
-/// island order, rank 0 first.
-int IslandOwner(int island, int islands, int ranks);
-
 class Engine {
  public:
   /// One selection scheme per island; `prototype` is cloned for every member
@@ -226,6 +165,7 @@ class Engine {
   std::vector<bool> EvaluatePending(RunSummary& summary, bool& stop);
   bool EndGeneration(std::int64_t generation, RunSummary& summary);
   GenerationStats Stats(std::int64_t generation, const RunSummary& summary, double seconds) const;
+  /// The changed bests of this process's islands to best/ (and the environment told).
   void WriteBest();
   /// validated_finalists: each island's finalists face the environment's validation, and the
   /// best by it becomes the island's best (spread islands: on the owners, then to rank 0).
@@ -240,82 +180,30 @@ class Engine {
     std::ptrdiff_t index = -1;  ///< into the island's pending()
   };
   /// The next episodes: every island's offspring still to evaluate, cut to the
-  /// evaluation budget; slots[job][agent] says whose controller each agent got.
-  std::vector<EvaluationJob> Jobs(std::int64_t evaluations, std::vector<std::vector<Slot>>& slots);
-  bool Owns(int island) const;
+  /// evaluation budget; slots[job][agent] says whose controller each agent got; `jobs` gets
+  /// the episodes of the batch over all ranks.
+  std::vector<EvaluationJob> Jobs(std::int64_t evaluations, std::vector<std::vector<Slot>>& slots,
+                                  std::int64_t& jobs);
+  /// Where this process's part of a batch ends (StopRules): the records, in job order, up to
+  /// the first evaluation that solves the task or spends the budget after `evaluations`.
+  BatchCut Cut(const std::vector<EpisodeRecords>& records,
+               const std::vector<std::vector<Slot>>& slots, std::int64_t evaluations) const;
   /// An episode's fitness for pending()[k] of `island`: the fitness function's, less the
   /// size penalty (before the island averages re-evaluations).
   double EpisodeFitness(const Island& island, std::size_t k, const EpisodeRecord& record) const;
-  /// True when an evaluation of `fitness` (and the task's own `success`) solves the task.
-  bool Solves(double fitness, bool success, bool needs_success, bool has_champion_test) const;
-  /// Spread islands: what all ranks' episodes of a batch come to, before any island takes
-  /// one in (the first solving episode or failure in job order ends the batch).
-  struct BatchPlan {
-    std::size_t take = 0;          ///< this rank's episodes the islands take in
-    std::int64_t evaluations = 0;  ///< evaluations of the batch, all ranks
-    bool solved = false;           ///< an episode of the batch solved the task
-    std::string error;             ///< the first failure in job order (every rank's)
-  };
-  BatchPlan PlanBatch(const std::vector<EpisodeRecords>& records,
-                      const std::vector<std::vector<Slot>>& slots, bool failed,
-                      const std::string& error, bool needs_success, bool has_champion_test);
-  /// Spread islands, after a batch: rank 0 writes every rank's rows, episodes and changed
-  /// best genomes (`rows`: this rank's, framed; `evaluations_before`: the count before the
-  /// batch); every rank learns the run's best, its solution and every island's merge and
-  /// population fitness.
-  struct BestSoFar {
-    double fitness = 0.0;
-    int island = -1;
-    std::size_t genome_size = 0;
-  };
-  void ShareBatch(RunSummary& summary, std::vector<bool>& merged, const std::string& rows,
-                  std::int64_t own_evaluations, std::int64_t evaluations_before,
-                  const BestSoFar& best_before, const std::string& champion);
-  /// Spread islands: the emigrants of every rank's islands as text to every rank; each
-  /// takes in those its own islands receive.
-  void MigrateSpread(const std::vector<std::vector<int>>& sources);
-  /// Spread islands, rank 0: the best ever of every island (own or another rank's).
-  std::vector<Evolvable*> AllBest() const;
-  /// Spread islands: the best member of each of this rank's islands, as text to rank 0.
-  void GatherBest();
-  /// Spread islands: `island`'s best member as a frame of `message` ("best I"), and with
-  /// `genome` its genome text as best/ holds it ("genome I").
-  void AppendBest(std::string& message, const Island& island, bool genome) const;
-  /// Rank 0: takes in a "best I" frame (the island's best, for AllBest and the summary) or a
-  /// "genome I" frame (written to best/); false for a frame of another kind.
-  bool TakeBest(const std::string& tag, const std::string& text);
 
   EngineSettings settings_;
   Wrapper& wrapper_;
   const Evolvable& prototype_;
-  RunDirectory* directory_;
+  StopRules rules_;
+  RunRecorder recorder_;
+  RankExchange exchange_;
   std::vector<Island> islands_;
   std::function<void(const GenerationStats&)> progress_;
   std::int64_t generation_ = 0;
   nlohmann::json checkpoint_;  ///< to continue from (null: from generation 0)
   ControllerLoader load_;
   double last_checkpoint_s_ = 0.0;  ///< run time of the last checkpoint
-
-  // spread islands (SpreadIslands)
-  bool spread_ = false;
-  RankGroup group_;
-  std::int64_t batch_jobs_ = 0;  ///< episodes of the batch over all ranks
-  /// every island's state as the last batch left it (for the islands of other ranks)
-  struct IslandState {
-    bool merged = false;
-    bool generation_full = false;
-    double mean = 0.0;
-    double best = -std::numeric_limits<double>::infinity();
-  };
-  std::vector<IslandState> shared_;
-  /// rank 0: the best ever of the islands of other ranks (no controller: none yet)
-  std::vector<Individual> remote_best_;
-  long long bytes_sent_ = 0;   ///< by this rank between ranks
-  long long messages_ = 0;     ///< collectives this rank took part in
-  double exchange_s_ = 0.0;    ///< in those collectives, waiting included
-  long long batches_ = 0;      ///< batches of episodes handed to the wrapper
-  long long episodes_ = 0;     ///< episodes in them
-  double evaluating_s_ = 0.0;  ///< in the wrapper
 };
 
 }  // namespace evorof

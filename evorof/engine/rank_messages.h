@@ -1,5 +1,5 @@
 #pragma once
-// Messages between the ranks of spread islands (Engine::SpreadIslands): frames
+// Messages between the ranks of spread islands (RankExchange, rank_exchange.h): frames
 // "<tag> <bytes>\n<text>", one after another, so a text may hold any bytes (genomes, island
 // texts, episode records). A malformed message can only come from a bug: the readers throw
 // std::runtime_error.
