@@ -1,5 +1,6 @@
 #include "evorof/control/cge_controller.h"
 
+#include <cmath>
 #include <stdexcept>
 
 #include "evorof/common/error.h"
@@ -96,6 +97,42 @@ void CgeController::Mutate(Rng& rng, bool structural) {
                               NewNeuronParameters());
   RequireValid(genome_, "mutation");
   Rebuild(changed > 0);
+}
+
+namespace {
+
+// the genes whose weight is a link's: all but the top-level output neurons (prefix order)
+std::vector<std::size_t> LinkGenes(const Genome& genome) {
+  std::vector<std::size_t> links;
+  std::vector<int> open;  // inputs still to come of the neurons being read
+  for (std::size_t i = 0; i < genome.genes.size(); ++i) {
+    const Gene& g = genome.genes[i];
+    if (!open.empty()) {
+      links.push_back(i);
+      --open.back();
+    }
+    while (!open.empty() && open.back() == 0) open.pop_back();
+    if (g.kind == GeneKind::kNeuron && g.arity > 0) open.push_back(g.arity);
+  }
+  return links;
+}
+
+}  // namespace
+
+std::vector<double> CgeController::Parameters() const {
+  std::vector<double> values;
+  for (std::size_t i : LinkGenes(genome_)) values.push_back(genome_.genes[i].weight);
+  return values;
+}
+
+void CgeController::SetParameters(const std::vector<double>& values) {
+  const std::vector<std::size_t> links = LinkGenes(genome_);
+  if (values.size() != links.size())
+    throw std::invalid_argument(type() + ": " + std::to_string(values.size()) +
+                                " parameters for " + std::to_string(links.size()) + " links");
+  for (std::size_t k = 0; k < links.size(); ++k)
+    if (std::isfinite(values[k])) genome_.genes[links[k]].weight = values[k];
+  Rebuild(false);
 }
 
 std::unique_ptr<Evolvable> CgeController::Crossover(const Evolvable& other, Rng& rng) const {

@@ -106,6 +106,10 @@ class CgeController : public Evolvable {
   std::unique_ptr<Evolvable> Crossover(const Evolvable& other, Rng& rng) const override;
   std::size_t size() const override { return genome_.genes.size(); }
   ControllerShape shape() const override { return {genome_.inputs, genome_.outputs}; }
+  /// The weights of every link (every gene but the top-level output neurons, whose weight
+  /// is ignored); neuron parameters are not among them.
+  std::vector<double> Parameters() const override;
+  void SetParameters(const std::vector<double>& values) override;
 
   const Genome& genome() const { return genome_; }
   /// Replaces the genome (which must be valid and of the same shape) and rebuilds the network.

@@ -102,6 +102,11 @@ class CpgController : public Evolvable {
   bool keeps_time() const override { return true; }
   std::string Serialize() const override;
   std::size_t size() const override { return network_->size(); }
+  /// The network's (the oscillator's settings are not evolved).
+  std::vector<double> Parameters() const override { return network_->Parameters(); }
+  void SetParameters(const std::vector<double>& values) override {
+    network_->SetParameters(values);
+  }
   ControllerShape shape() const override { return {inputs_, kOutputs + drives_}; }
   int drives() const { return drives_; }
 

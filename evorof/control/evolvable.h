@@ -11,6 +11,7 @@
 #include <functional>
 #include <memory>
 #include <span>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -45,6 +46,16 @@ class Evolvable {
 
   /// The genome in its documented text format (docs/genome-format.md).
   virtual std::string Serialize() const = 0;
+  /// The real values a search may set directly for this genome's structure (the `cma_es`
+  /// selection, docs/configuration.md): a network's link weights, a sine's genes; empty when
+  /// the type has none.
+  virtual std::vector<double> Parameters() const { return {}; }
+  /// Sets the values Parameters() gives (as many, in that order); a value outside its range
+  /// is brought into it. Throws std::invalid_argument for a count that does not fit.
+  virtual void SetParameters(const std::vector<double>& values) {
+    if (!values.empty()) throw std::invalid_argument(type() + ": no parameters to set");
+  }
+
   /// Number of genes, reported as the network size.
   virtual std::size_t size() const = 0;
   virtual ControllerShape shape() const = 0;

@@ -126,6 +126,27 @@ void SineController::Mutate(Rng& rng, bool) {
   }
 }
 
+std::vector<double> SineController::Parameters() const {
+  std::vector<double> values;
+  for (std::size_t k = 0; k < genes_.size(); ++k)
+    if (k != 2 || options_.offset_output) values.push_back(genes_[k]);
+  return values;
+}
+
+void SineController::SetParameters(const std::vector<double>& values) {
+  const std::size_t evolved = genes_.size() - (options_.offset_output ? 0 : 1);
+  if (values.size() != evolved)
+    throw std::invalid_argument("sine: " + std::to_string(values.size()) + " parameters for " +
+                                std::to_string(evolved) + " evolved genes");
+  std::size_t next = 0;
+  for (std::size_t k = 0; k < genes_.size(); ++k) {
+    if (k == 2 && !options_.offset_output) continue;
+    const double v = std::isfinite(values[next]) ? values[next] : genes_[k];
+    ++next;
+    genes_[k] = k == 0 ? v - std::floor(v) : std::clamp(v, 0.0, 1.0);
+  }
+}
+
 std::unique_ptr<Evolvable> SineController::Crossover(const Evolvable& other, Rng& rng) const {
   const auto* sine = dynamic_cast<const SineController*>(&other);
   if (!sine) throw Error("sine: crossover with a '" + other.type() + "' controller");

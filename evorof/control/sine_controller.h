@@ -60,6 +60,10 @@ class SineController : public Evolvable {
   bool keeps_time() const override { return true; }
   std::string Serialize() const override;
   std::size_t size() const override { return genes_.size(); }
+  /// The genes that evolve (the offset's only with `offset_output`); set, the phase wraps
+  /// around into [0, 1) and the others are clamped to [0, 1].
+  std::vector<double> Parameters() const override;
+  void SetParameters(const std::vector<double>& values) override;
   ControllerShape shape() const override;
 
   /// Genes, each in [0, 1]: phase (× 2π), amplitude, offset, then one per drive channel.

@@ -1,4 +1,4 @@
-target_sources(evorof PRIVATE engine.cc experiment.cc factory_controllers.cc rank_exchange.cc
+target_sources(evorof PRIVATE cma_es_selection.cc engine.cc experiment.cc factory_controllers.cc rank_exchange.cc
                               individual.cc island.cc rank_messages.cc row_file.cc run_directory.cc
                               run_recorder.cc run_summary.cc stop_rules.cc
                               selection.cc)

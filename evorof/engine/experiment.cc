@@ -187,6 +187,11 @@ Experiment BuildExperiment(const toml::table& table, const std::string& file,
 
   ConfigSection selection = root.Section("selection");
   const std::string scheme = selection.String("type", "tournament");
+  if (scheme == "cma_es" && settings.exploitation_generations == 0)
+    throw Error(selection.Location("type"),
+                "cma_es searches in EANT's exploitation phase: set [evolution] "
+                "exploitation_generations to 1 or more (a number larger than the run: CMA-ES "
+                "alone on the initial structure)");
   for (int i = 0; i < settings.islands; ++i)
     experiment.selections.push_back(MakeSelection(scheme, selection, settings.population));
   selection.Finish();

@@ -90,6 +90,19 @@ class IslandReader {
       if (c == '\n') ++line_;
     return ind;
   }
+  bool AtEnd() const { return at_ >= text_.size(); }
+  // "key <bytes>" and that many bytes after it
+  std::string Block(const std::string& key) {
+    const long long bytes = Field(key);
+    if (bytes < 0 || static_cast<std::size_t>(bytes) > text_.size() - at_)
+      Fail("bad byte count after '" + key + "'");
+    std::string block = text_.substr(at_, static_cast<std::size_t>(bytes));
+    at_ += block.size();
+    for (char c : block)
+      if (c == '\n') ++line_;
+    return block;
+  }
+  const std::string& source() const { return source_; }
   std::vector<Individual> Members(const std::string& key, const ControllerLoader& load) {
     const long long n = Field(key);
     if (n < 0 || n > 100000000) Fail("bad member count");
@@ -281,6 +294,9 @@ std::string Island::Serialize() const {
   for (const Individual& ind : pending_) WriteMember(out, ind);
   out << "best " << (best_.controller ? 1 : 0) << '\n';
   if (best_.controller) WriteMember(out, best_);
+  // the selection scheme's own state, when it keeps one (cma_es during exploitation)
+  const std::string state = selection_->SaveState();
+  if (!state.empty()) out << "strategy " << state.size() << '\n' << state;
   return out.str();
 }
 
@@ -308,6 +324,9 @@ Island Island::Deserialize(const std::string& text, const std::string& source,
   std::vector<Individual> best = in.Members("best", load);
   if (best.size() > 1) in.Fail("more than one best member");
   if (!best.empty()) island.best_ = std::move(best[0]);
+  const std::string state = in.AtEnd() ? std::string() : in.Block("strategy");
+  if (!in.AtEnd()) in.Fail("unexpected text after the island");
+  island.selection_->RestoreState(state, in.source(), load);
   return island;
 }
 

@@ -1,5 +1,7 @@
 #include "evorof/engine/selection.h"
 
+#include "evorof/engine/cma_es_selection.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -178,6 +180,17 @@ class TournamentSelection : public Selection {
 
 }  // namespace
 
+void Selection::RestoreState(const std::string& text, const std::string& source,
+                             const ControllerLoader&) {
+  if (!text.empty())
+    throw Error(SourceLocation{source, 0, ""},
+                "the selection scheme '" + name() + "' keeps no state, the text has some");
+}
+
+std::unique_ptr<Selection> MakeGenerationalSelection(const GenerationalOptions& options) {
+  return std::make_unique<GenerationalSelection>(options);
+}
+
 namespace {
 
 // a key above what the population allows names the key
@@ -206,6 +219,7 @@ SelectionRegistry::SelectionRegistry() : Registry("selection scheme") {
     CheckAtMost(config, "offspring", o.offspring, population_size, population_size);
     return std::unique_ptr<Selection>(std::make_unique<TournamentSelection>(o));
   });
+  Register("cma_es", MakeCmaEsSelection);
 }
 
 SelectionRegistry& SelectionRegistry::Instance() {

@@ -20,6 +20,7 @@
 
 #include "evorof/common/config_section.h"
 #include "evorof/common/registry.h"
+#include "evorof/control/evolvable.h"
 #include "evorof/engine/individual.h"
 
 namespace evorof {
@@ -93,7 +94,17 @@ class Selection {
   virtual void Merge(std::vector<Individual>& population, std::vector<Individual> offspring) = 0;
   /// Evaluations a member needs before it can be the island's best (BestBefore).
   virtual int best_evaluations() const { return 1; }
+  /// The scheme's own state between generations, as text (part of the island text, so of a
+  /// checkpoint; empty: none).
+  virtual std::string SaveState() const { return {}; }
+  /// Continues from SaveState() text ("" : none), restoring its controllers with `load`.
+  /// Throws evorof::Error naming `source` for a text that is not this scheme's state.
+  virtual void RestoreState(const std::string& text, const std::string& source,
+                            const ControllerLoader& load);
 };
+
+/// The `generational` scheme (for a scheme built on it, as `cma_es` is).
+std::unique_ptr<Selection> MakeGenerationalSelection(const GenerationalOptions& options);
 
 /// True when `a` is a better choice of the island's best than `b`: a member evaluated at
 /// least `evaluations` times before one evaluated fewer times, else the fitter.

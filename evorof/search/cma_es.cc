@@ -117,7 +117,9 @@ void CmaEs::Decompose() {
     d_ = c_diagonal_.cwiseMax(1e-16).cwiseSqrt();
     return;
   }
-  c_ = 0.5 * (c_ + c_.transpose());
+  // exactly symmetric (evaluated apart: c_ and its transpose alias), so that a state holding
+  // the upper triangle continues the search to the bit
+  c_ = (0.5 * (c_ + c_.transpose())).eval();
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(c_);
   b_ = solver.eigenvectors();
   d_ = solver.eigenvalues().cwiseMax(1e-16).cwiseSqrt();

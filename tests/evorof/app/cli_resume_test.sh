@@ -29,13 +29,17 @@ stopped_early() {  # $1 experiment, $2 seed, $3 generations to run first, $4 dir
   rm -f "$4/summary.json"
 }
 
-for case in "experiments/xor.toml 7 6 10000" "experiments/pole_double_markov.toml 3 40 100000"; do
+for case in "experiments/xor.toml 7 6 10000" "experiments/pole_double_markov.toml 3 40 100000" \
+            "experiments/pole_double_markov_cma.toml 3 20 100000"; do
   set -- $case
   name=$(basename "$1" .toml)
   "$evorof" run "$1" --seed "$2" --out "$tmp/$name-a" --quiet --set run.checkpoint_interval_s=0 \
     >"$tmp/$name-a.out" 2>&1
   stopped_early "$1" "$2" "$3" "$tmp/$name-b" "$4"
   check "[ -s '$tmp/$name-b/checkpoint.json' ]" "$name: no checkpoint.json"
+  # cma_es stopped in its exploitation phase: the search's state is in the island text
+  [ "$name" = pole_double_markov_cma ] &&
+    check "grep -q 'strategy [0-9]' '$tmp/$name-b/checkpoint.json'" "$name: no search state in the checkpoint"
   "$evorof" run --resume "$tmp/$name-b" --quiet >"$tmp/$name-b.out" 2>"$tmp/$name-b.err"
   rc=$?
   check "[ $rc -eq 0 ]" "$name: resume exited $rc: $(cat "$tmp/$name-b.err")"

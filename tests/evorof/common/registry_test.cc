@@ -80,7 +80,7 @@ TEST(RegistryTest, EveryRegistryOfEvorofRefusesADuplicateAndListsItsNames) {
 
   EXPECT_EQ(ControllerFactory::Instance().Names(), (std::vector<std::string>{"ann", "cpg", "sine", "snn"}));
   EXPECT_EQ(SelectionRegistry::Instance().Names(),
-            (std::vector<std::string>{"generational", "tournament"}));
+            (std::vector<std::string>{"cma_es", "generational", "tournament"}));
   const std::vector<std::string> environments = EnvironmentRegistry::Instance().Names();
   EXPECT_EQ(environments, (std::vector<std::string>{"pole_double_markov", "pole_double_nonmarkov",
                                                     "pole_single", "xor"}));
@@ -94,7 +94,8 @@ TEST(RegistryTest, EveryRegistryOfEvorofRefusesADuplicateAndListsItsNames) {
             }),
             "x.toml: s.type: unknown controller type 'gru'; known: ann, cpg, sine, snn");
   EXPECT_EQ(ErrorOf([&] { MakeSelection("roulette", section, 10); }),
-            "x.toml: s.type: unknown selection scheme 'roulette'; known: generational, tournament");
+            "x.toml: s.type: unknown selection scheme 'roulette'; known: cma_es, generational, "
+            "tournament");
   EXPECT_EQ(ErrorOf([&] {
               FitnessByName("fastest", SourceLocation{"x.toml", 0, "s.function"});
             }),

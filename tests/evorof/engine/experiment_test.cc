@@ -1,3 +1,4 @@
+#include "evorof/engine/cma_es_selection.h"
 #include "evorof/engine/experiment.h"
 
 #include <fstream>
@@ -93,7 +94,7 @@ TEST(ExperimentTest, OutOfRangeAndUnknownNamesAreErrors) {
   EXPECT_EQ(ErrorOf("[stop]\nmax_evaluations = 5\n"),
             "e.toml: environment.type: required key is missing");
   EXPECT_NE(ErrorOf(std::string(kMinimal) + "[selection]\ntype = \"roulette\"\n")
-                .find("selection.type: unknown selection scheme 'roulette'; known: generational, "
+                .find("selection.type: unknown selection scheme 'roulette'; known: cma_es, generational, "
                       "tournament"),
             std::string::npos);
   EXPECT_NE(ErrorOf("[environment]\ntype = \"xor\"\nworkers = 2\n").find("environment.workers"),
@@ -170,6 +171,24 @@ TEST(ExperimentTest, StopAndEvolutionKeysAreDeclaredOnceAndDocumented) {
   EXPECT_EQ(testing::DocsBlock("docs/configuration.md", "tournament"), tournament_table)
       << "paste this table into docs/configuration.md:\n"
       << tournament_table;
+  const CmaEsSelectionOptions cma_es;
+  const std::string cma_es_table = FieldsMarkdown(cma_es);
+  EXPECT_EQ(testing::DocsBlock("docs/configuration.md", "cma_es"), cma_es_table)
+      << "paste this table into docs/configuration.md:\n"
+      << cma_es_table;
+}
+
+TEST(ExperimentTest, CmaEsSelectionNeedsAnExploitationPhase) {
+  EXPECT_NE(ErrorOf(std::string(kMinimal) + "[selection]\ntype = \"cma_es\"\n")
+                .find("selection.type: cma_es searches in EANT's exploitation phase: set "
+                      "[evolution] exploitation_generations"),
+            std::string::npos);
+  Experiment e = BuildExperiment(
+      toml::parse(std::string(kMinimal) +
+                  "[evolution]\nexploitation_generations = 5\n[selection]\ntype = \"cma_es\"\n"
+                  "sigma = 0.2\n"),
+      "e.toml", VectorControllers());
+  EXPECT_EQ(e.selections.at(0)->name(), "cma_es");
 }
 
 TEST(ExperimentTest, LogLevelsPerModule) {

@@ -1,6 +1,7 @@
 #include "evorof/engine/selection.h"
 
 #include <algorithm>
+#include <sstream>
 
 #include <gtest/gtest.h>
 
@@ -131,6 +132,75 @@ TEST(TournamentSelectionTest, TournamentFavoursTheFitAndMatingTakesTwoParents) {
   }
   // uniform choice would average 4.5; the best of 4 draws averages about 7
   EXPECT_GT(parent_sum / parents, 6.0);
+}
+
+// the sphere's fitness (its negated value) of a vector controller
+double SphereFitness(const Individual& ind) {
+  double sum = 0.0;
+  for (double g : dynamic_cast<const VectorEvolvable&>(*ind.controller).genes()) sum += g * g;
+  return -sum;
+}
+
+TEST(CmaEsSelectionTest, ExploitationSearchesTheBestsParametersAndExplorationMutates) {
+  toml::table config = toml::parse("elites = 1\nsigma = 0.3\n");
+  ConfigSection section = Section(config);
+  auto selection = MakeSelection("cma_es", section, 8);
+  section.Finish();
+  std::vector<Individual> population = Population(8);
+  for (Individual& ind : population) {
+    Rng rng(ind.id + 1);
+    ind.controller->Initialize(rng);
+    ind.fitness = SphereFitness(ind);
+  }
+  std::uint64_t next_id = 8;
+  const std::uint64_t best_id = Ranked(population).front()->id;
+  double start = Ranked(population).front()->fitness, best = start;
+  for (std::int64_t g = 1; g <= 80; ++g) {
+    BreedContext context{7, 0, g, false, &next_id};
+    std::vector<Individual> offspring = selection->Breed(population, context);
+    ASSERT_EQ(offspring.size(), 7u);  // population - elites
+    for (Individual& child : offspring) {
+      // the best's structure with the parameters CMA-ES asked for: nothing mutated
+      EXPECT_TRUE(dynamic_cast<const VectorEvolvable&>(*child.controller).mutations.empty());
+      EXPECT_EQ(child.parents, std::vector<std::uint64_t>{best_id});
+      child.fitness = SphereFitness(child);
+      child.evaluated = true;
+      best = std::max(best, child.fitness);
+    }
+    if (g == 40) {
+      // the search's state continues in a scheme made anew (a resumed run's)
+      const std::string state = selection->SaveState();
+      ASSERT_FALSE(state.empty());
+      toml::table again = toml::parse("elites = 1\nsigma = 0.3\n");
+      ConfigSection s2 = Section(again);
+      auto restored = MakeSelection("cma_es", s2, 8);
+      restored->RestoreState(state, "island text", [](const std::string& text,
+                                                      const std::string&) {
+        std::istringstream in(text);
+        std::string word;
+        std::vector<double> genes;
+        double v = 0;
+        in >> word;
+        while (in >> v) genes.push_back(v);
+        return std::unique_ptr<Evolvable>(std::make_unique<VectorEvolvable>(genes));
+      });
+      EXPECT_EQ(restored->SaveState(), state);
+      selection = std::move(restored);
+    }
+    selection->Merge(population, std::move(offspring));
+    ASSERT_EQ(population.size(), 8u);
+  }
+  // 3-D sphere from about -1: CMA-ES reaches 1e-8 well within 80 generations of 7
+  EXPECT_GT(best, -1e-8) << "started at " << start;
+  // an exploration generation breeds as generational does: mutation, structural
+  BreedContext context{7, 0, 81, true, &next_id};
+  std::vector<Individual> offspring = selection->Breed(population, context);
+  ASSERT_EQ(offspring.size(), 7u);
+  for (const Individual& child : offspring)
+    EXPECT_EQ(dynamic_cast<const VectorEvolvable&>(*child.controller).mutations,
+              std::vector<bool>{true});
+  EXPECT_TRUE(selection->SaveState().empty()) << "the phase ended with the exploration";
+  EXPECT_THROW(selection->RestoreState("{", "island text", nullptr), Error);
 }
 
 TEST(SelectionTest, UnknownSchemeAndBadKeys) {

@@ -44,6 +44,8 @@ class VectorEvolvable : public Evolvable {
   std::unique_ptr<Evolvable> Clone() const override {
     return std::make_unique<VectorEvolvable>(*this);
   }
+  std::vector<double> Parameters() const override { return genes_; }
+  void SetParameters(const std::vector<double>& values) override { genes_ = values; }
   std::unique_ptr<Brain> MakeBrain() const override {
     ++made;
     return std::make_unique<ForwardingBrain<VectorEvolvable>>(*this);
