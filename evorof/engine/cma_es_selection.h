@@ -6,7 +6,9 @@
 // genes) of the island's best structure at the phase's start with CMA-ES
 // (evorof/search/cma_es.h): each generation's children are that structure with the
 // parameters CMA-ES asks for, the population the `elites` plus them, and their fitness is
-// what CMA-ES is told. The search's state is the scheme's state in the island text, so a run
+// what CMA-ES is told; with `structures` > 1 the best members of as many distinct structures
+// each get a search of their own. A search that stalls starts again from the island's best with a
+// doubled step size (restart_generations). The search's state is the scheme's state in the island text, so a run
 // resumes to the byte.
 
 #include <memory>
@@ -22,6 +24,8 @@ struct CmaEsSelectionOptions {
   GenerationalOptions exploration;
   double sigma = 0.5;
   int full_covariance_limit = 100;
+  int restart_generations = 0;
+  int structures = 1;
   template <class Visitor>
   void Fields(Visitor& v) {
     exploration.Fields(v);
@@ -31,6 +35,15 @@ struct CmaEsSelectionOptions {
     v.Integer("full_covariance_limit", full_covariance_limit, 2, 100000,
               "exploitation: parameters up to which the covariance is a full matrix (O(n^2) per "
               "child); above, diagonal (sep-CMA-ES, O(n))");
+    v.Integer("restart_generations", restart_generations, 0, 1000000000,
+              "exploitation: a search whose best child has not improved on the phase's best for "
+              "this many generations starts again from the island's best with twice the step "
+              "size of the last start (0: 10 + 30 n / children for n parameters, Hansen's "
+              "stagnation rule)");
+    v.Integer("structures", structures, 1, 1000000,
+              "exploitation: searches side by side, one for each of the best this many distinct "
+              "structures of the population at the phase's start (EANT's exploitation of "
+              "several structures), the children shared among them (at least two each)");
   }
 };
 

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "evorof/common/error.h"
 #include "tests/evorof/engine/test_evolvable.h"
@@ -201,6 +202,35 @@ TEST(CmaEsSelectionTest, ExploitationSearchesTheBestsParametersAndExplorationMut
               std::vector<bool>{true});
   EXPECT_TRUE(selection->SaveState().empty()) << "the phase ended with the exploration";
   EXPECT_THROW(selection->RestoreState("{", "island text", nullptr), Error);
+}
+
+TEST(CmaEsSelectionTest, AStalledSearchStartsAgainWithTwiceTheStepSize) {
+  toml::table config = toml::parse("elites = 1\nsigma = 0.3\nrestart_generations = 3\n");
+  ConfigSection section = Section(config);
+  auto selection = MakeSelection("cma_es", section, 6);
+  section.Finish();
+  std::vector<Individual> population = Population(6);  // the best: fitness 5
+  std::uint64_t next_id = 6;
+  auto sigma = [&] {
+    return nlohmann::json::parse(selection->SaveState())
+        .at("searches").at(0).at("search").at("sigma").get<double>();
+  };
+  for (std::int64_t g = 1; g <= 3; ++g) {
+    BreedContext context{7, 0, g, false, &next_id};
+    std::vector<Individual> offspring = selection->Breed(population, context);
+    if (g == 1) {
+      EXPECT_DOUBLE_EQ(sigma(), 0.3);
+    }
+    for (Individual& child : offspring) {
+      child.fitness = 1.0;  // never better than the phase's best (5)
+      child.evaluated = true;
+    }
+    selection->Merge(population, std::move(offspring));
+  }
+  EXPECT_EQ(nlohmann::json::parse(selection->SaveState()), nlohmann::json({{"restarts", 1}}));
+  BreedContext context{7, 0, 4, false, &next_id};
+  selection->Breed(population, context);
+  EXPECT_DOUBLE_EQ(sigma(), 0.6);
 }
 
 TEST(SelectionTest, UnknownSchemeAndBadKeys) {
