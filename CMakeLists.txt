@@ -46,6 +46,7 @@ configure_file(cmake/version.h.in ${PROJECT_BINARY_DIR}/generated/evorof_version
 add_subdirectory(evorof)
 add_subdirectory(robot3d)
 add_subdirectory(experiments)
+include(cmake/Python.cmake)
 include(cmake/Install.cmake)
 
 if(PROJECT_IS_TOP_LEVEL)

@@ -41,10 +41,14 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/render/CMakeLists.txt)
   add_subdirectory(render)
 endif()
 
-add_executable(robot3d_cli app/robot3d_main.cc app/commands.cc)
-set_target_properties(robot3d_cli PROPERTIES OUTPUT_NAME robot3d)
-target_link_libraries(robot3d_cli PRIVATE robot3d robot3d::render CLI11::CLI11 nlohmann_json::nlohmann_json
-                                          project_warnings)
+# the commands of build/bin/robot3d (run, bench, check, export), also called by the Python
+# module (robot3d/python/: robot3d.check)
+add_library(robot3d_commands STATIC app/commands.cc)
+target_link_libraries(robot3d_commands PUBLIC robot3d robot3d::render nlohmann_json::nlohmann_json
+                                       PRIVATE project_warnings)
 if(ROBOT3D_MUJOCO)
-  target_compile_definitions(robot3d_cli PRIVATE ROBOT3D_HAS_MUJOCO)  # export checks with MuJoCo
+  target_compile_definitions(robot3d_commands PRIVATE ROBOT3D_HAS_MUJOCO)  # export checks with MuJoCo
 endif()
+add_executable(robot3d_cli app/robot3d_main.cc)
+set_target_properties(robot3d_cli PROPERTIES OUTPUT_NAME robot3d)
+target_link_libraries(robot3d_cli PRIVATE robot3d_commands CLI11::CLI11 project_warnings)

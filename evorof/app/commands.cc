@@ -76,6 +76,13 @@ std::string OwnedIslands(int islands, int rank, int ranks) {
 }  // namespace
 
 int RunCommand(const RunOptions& options) {
+  const RunOutcome outcome = RunExperiment(options);
+  if (!outcome.summary.empty()) WriteStdout(outcome.summary + "\n");
+  if (!outcome.message.empty()) WriteStderr(outcome.message + "\n");
+  return outcome.exit_code;
+}
+
+RunOutcome RunExperiment(const RunOptions& options) {
   const bool resume = !options.resume.empty();
   if (resume && (!options.experiment.empty() || options.seed || !options.out.empty() ||
                  !options.overrides.empty() || options.force))
@@ -89,7 +96,9 @@ int RunCommand(const RunOptions& options) {
   const int rank = distributed::Rank(), ranks = distributed::Size();
   // Ctrl-C and SIGTERM stop a run of one process at the end of a generation, resumable (over
   // MPI ranks the launcher ends the job; --resume continues it from its checkpoint)
-  if (ranks == 1) CatchInterrupts();
+  if (ranks == 1 && options.terminal) CatchInterrupts();
+  const bool quiet = options.quiet || !options.terminal;
+  RunOutcome outcome;
   const std::string file = resume ? options.resume + "/config.toml" : options.experiment;
   nlohmann::json checkpoint;
   // rank 0 makes (or, resumed, opens) the run directory and holds its lock: one writer
@@ -105,8 +114,8 @@ int RunCommand(const RunOptions& options) {
       const nlohmann::json summary = nlohmann::json::parse(ReadFile(summary_path), nullptr, false);
       if (!summary.is_discarded() && RunDirectory::Finished(summary)) {
         Logger("engine")->info("{} has finished: nothing to resume", options.resume);
-        if (rank == 0) WriteStdout(summary.dump() + "\n");
-        return kExitOk;
+        if (rank == 0) outcome.summary = summary.dump();
+        return outcome;
       }
     }
     // read by rank 0 and handed to the others: rank 0 may rewrite it soon
@@ -169,7 +178,7 @@ int RunCommand(const RunOptions& options) {
       base.append("-").append(std::filesystem::path(*morphology).stem().string());
     base.append("-seed").append(std::to_string(seed));
     out = RunDirectory::UnusedPath(base);
-    if (!options.quiet) WriteStderr(std::string("evorof: run directory ").append(out).append("\n"));
+    if (!quiet) WriteStderr(std::string("evorof: run directory ").append(out).append("\n"));
   }
   out = distributed::Broadcast(out);
   // rank 0 makes the directory of a new run; an error there is every rank's
@@ -188,7 +197,8 @@ int RunCommand(const RunOptions& options) {
   }
   try {
     SetLogLevels(experiment.log_level);
-    SetConsoleLogLevel(spdlog::level::warn);  // log.txt gets the configured level
+    // log.txt gets the configured level
+    SetConsoleLogLevel(options.terminal ? spdlog::level::warn : spdlog::level::off);
     // log.txt from rank 0, log-rank-R.txt from each other rank
     SetLogFile(rank == 0 ? directory->log_path()
                          : out + "/log-rank-" + std::to_string(rank) + ".txt");
@@ -243,10 +253,12 @@ int RunCommand(const RunOptions& options) {
     };
     GenerationStats last_stats;
     bool last_printed = true;
-    const bool progress = !options.quiet && rank == 0;  // from rank 0 only
-    if (progress) {
+    const bool progress = !quiet && rank == 0;  // from rank 0 only
+    if (progress || options.progress) {
       // at most two lines a second, and the last generation's line at the end
       engine.set_progress([&](const GenerationStats& stats) {
+        if (options.progress) options.progress(stats);
+        if (!progress) return;
         const auto now = std::chrono::steady_clock::now();
         if (!first_stats) {
           first_stats = stats;
@@ -267,29 +279,29 @@ int RunCommand(const RunOptions& options) {
     if (progress && !last_printed) print(last_stats);
     SetLogFile("");
     if (rank == 0)
-      WriteStdout(
-          summary.ToJson(seed).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) +
-          "\n");
+      outcome.summary =
+          summary.ToJson(seed).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
     if (summary.stop_reason == "interrupted") {
       const bool resumable =
           directory && std::filesystem::is_regular_file(directory->path() + "/checkpoint.json");
       if (rank == 0 && resumable)
-        std::fprintf(stderr, "evorof: interrupted; `evorof run --resume %s` continues the run\n",
-                     directory->path().c_str());
+        outcome.message = "evorof: interrupted; `evorof run --resume " + directory->path() +
+                          "` continues the run";
       else if (rank == 0 && directory)
-        std::fprintf(stderr,
-                     "evorof: interrupted; %s cannot be resumed (its environment's episodes "
-                     "carry on from one another)\n",
-                     directory->path().c_str());
-      return InterruptedExitCode();
+        outcome.message = "evorof: interrupted; " + directory->path() +
+                          " cannot be resumed (its environment's episodes carry on from one "
+                          "another)";
+      outcome.exit_code = InterruptedExitCode();
+      return outcome;
     }
     // evaluated, and not one finite fitness: every simulation diverged (a diverged window is
     // worth -inf), which is no result
     if (summary.evaluations > 0 && !std::isfinite(summary.best_fitness)) {
       if (rank == 0)
-        WriteStderr("evorof: " + out + ": no evaluation gave a finite fitness: all " +
-                    std::to_string(summary.evaluations) + " diverged\n");
-      return kExitDiverged;
+        outcome.message = "evorof: " + out + ": no evaluation gave a finite fitness: all " +
+                          std::to_string(summary.evaluations) + " diverged";
+      outcome.exit_code = kExitDiverged;
+      return outcome;
     }
   } catch (const std::exception& e) {
     SetLogFile("");
@@ -303,7 +315,7 @@ int RunCommand(const RunOptions& options) {
     }
     throw;
   }
-  return kExitOk;
+  return outcome;
 }
 
 std::vector<std::vector<double>> ReadNumberCsv(const std::string& path, int columns) {

@@ -2,11 +2,14 @@
 // The subcommands of build/bin/evorof.
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
 
 namespace evorof {
+
+struct GenerationStats;
 
 struct RunOptions {
   std::string experiment;              ///< TOML file
@@ -19,7 +22,24 @@ struct RunOptions {
   /// --resume DIR: continue the run in DIR (its config.toml and checkpoint.json)
   /// instead of starting one; `experiment`, `seed`, `out` and `overrides` stay empty.
   std::string resume;
+  /// false (a library caller: the Python module): nothing is written to stdout or stderr (no
+  /// progress lines, no warnings on the console; log.txt as always) and no signal is caught
+  bool terminal = true;
+  /// called after every generation with its statistics (besides the progress line, if any)
+  std::function<void(const GenerationStats&)> progress;
 };
+
+/// How a run ended: what RunCommand prints and returns.
+struct RunOutcome {
+  int exit_code = 0;
+  std::string summary;  ///< the summary JSON (one line, no newline)
+  /// the line for stderr (an interrupted run, every evaluation diverged), or ""
+  std::string message;
+};
+
+/// RunCommand without printing the summary or the closing message: they are returned.
+/// Throws as RunCommand.
+RunOutcome RunExperiment(const RunOptions& options);
 
 /// Evolves (or continues a run, `resume`); writes the run directory; prints the
 /// summary JSON as the last stdout line. Returns the exit code; throws

@@ -460,28 +460,77 @@ int Run(const RunSettings& s, bool bench) {
   return evorof::Interrupted() ? evorof::InterruptedExitCode() : evorof::kExitOk;
 }
 
-int Check(const std::string& morphology, const std::vector<std::string>& packages, bool strict,
-          const std::string& engine) {
+namespace {
+
+// the morphology of `robot3d check` loaded, compiled and (on an engine other than ODE) built
+struct CheckedMorphology {
+  RobotSpec spec;
+  Model model;
+};
+
+CheckedMorphology LoadChecked(const std::string& morphology,
+                              const std::vector<std::string>& packages, bool strict,
+                              const std::string& engine) {
   CheckEngine(engine);
-  const RobotSpec spec = LoadUrdfFile(morphology, PackageOptions(packages, strict));
-  const Model model = Compile(spec);
+  CheckedMorphology checked;
+  checked.spec = LoadUrdfFile(morphology, PackageOptions(packages, strict));
+  checked.model = Compile(checked.spec);
   if (engine != "ode") {
     // the engine builds it (its own compiler may refuse what ODE takes)
     SimOptions options;
     options.physics.engine = engine;
     try {
-      const State world(model, options);
+      const State world(checked.model, options);
     } catch (const Error& e) {
       throw Error(SourceLocation{morphology, 0, "--engine " + engine}, e.what());
     }
   }
+  return checked;
+}
+
+int FixedJoints(const RobotSpec& spec) {
+  int fixed = 0;
+  for (const JointSpec& j : spec.joints) fixed += j.type == JointType::kFixed ? 1 : 0;
+  return fixed;
+}
+
+nlohmann::ordered_json CheckSummary(const std::string& morphology, const CheckedMorphology& checked,
+                                    const std::string& engine) {
+  const Model& model = checked.model;
+  nlohmann::ordered_json summary;
+  summary["command"] = "check";
+  summary["morphology"] = morphology;
+  summary["robot"] = model.name;
+  summary["modules"] = model.modules.size();
+  summary["links"] = model.links.size();
+  summary["bodies"] = model.bodies.size();
+  summary["joints"] = model.joints.size();
+  summary["fixed_joints"] = FixedJoints(checked.spec);
+  summary["ir_sensors"] = model.ir_sensors.size();
+  summary["total_mass"] = model.total_mass;
+  for (const auto& [name, value] : Describe(model).values) summary["descriptors"][name] = value;
+  summary["engine"] = engine;
+  summary["valid"] = true;
+  return summary;
+}
+
+}  // namespace
+
+std::string CheckSummaryJson(const std::string& morphology,
+                             const std::vector<std::string>& packages, bool strict,
+                             const std::string& engine) {
+  return CheckSummary(morphology, LoadChecked(morphology, packages, strict, engine), engine).dump();
+}
+
+int Check(const std::string& morphology, const std::vector<std::string>& packages, bool strict,
+          const std::string& engine) {
+  const CheckedMorphology checked = LoadChecked(morphology, packages, strict, engine);
+  const RobotSpec& spec = checked.spec;
+  const Model& model = checked.model;
   std::map<std::string, int> types, joint_types;
   for (const ModelModule& m : model.modules) ++types[m.type];
-  int fixed = 0;
-  for (const JointSpec& j : spec.joints) {
-    if (j.type == JointType::kFixed) ++fixed;
-    ++joint_types[JointTypeName(j.type)];
-  }
+  const int fixed = FixedJoints(spec);
+  for (const JointSpec& j : spec.joints) ++joint_types[JointTypeName(j.type)];
   std::printf("robot '%s' from %s%s\n", model.name.c_str(), morphology.c_str(),
               spec.has_extensions ? "" : " (plain URDF: one module per link)");
   std::printf("modules: %zu\n", model.modules.size());
@@ -522,21 +571,7 @@ int Check(const std::string& morphology, const std::vector<std::string>& package
   std::printf("descriptors:\n");
   for (const auto& [name, value] : descriptors.values)
     std::printf("  %-16s %.6g\n", name.c_str(), value);
-  nlohmann::ordered_json summary;
-  summary["command"] = "check";
-  summary["morphology"] = morphology;
-  summary["robot"] = model.name;
-  summary["modules"] = model.modules.size();
-  summary["links"] = model.links.size();
-  summary["bodies"] = model.bodies.size();
-  summary["joints"] = model.joints.size();
-  summary["fixed_joints"] = fixed;
-  summary["ir_sensors"] = model.ir_sensors.size();
-  summary["total_mass"] = model.total_mass;
-  for (const auto& [name, value] : descriptors.values) summary["descriptors"][name] = value;
-  summary["engine"] = engine;
-  summary["valid"] = true;
-  std::printf("%s\n", summary.dump().c_str());
+  std::printf("%s\n", CheckSummary(morphology, checked, engine).dump().c_str());
   evorof::CheckStdout();
   return evorof::kExitOk;
 }

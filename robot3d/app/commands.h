@@ -42,6 +42,12 @@ int Run(const RunSettings& settings, bool bench);
 int Check(const std::string& morphology, const std::vector<std::string>& packages,
           bool strict = false, const std::string& engine = "ode");
 
+/// The summary JSON `robot3d check` prints as its last line (counts, mass, descriptors; the
+/// Python module's robot3d.check), without printing; throws robot3d::Error for bad input.
+std::string CheckSummaryJson(const std::string& morphology,
+                             const std::vector<std::string>& packages, bool strict = false,
+                             const std::string& engine = "ode");
+
 /// What `robot3d export` writes.
 struct ExportSettings {
   std::string morphology;

@@ -21,6 +21,9 @@ class Error : public evorof::Error {
   explicit Error(const std::string& message) : evorof::Error(message) {}
   Error(SourceLocation where, const std::string& message)
       : evorof::Error(std::move(where), message) {}
+  /// With the exit code the executables end with (evorof::kExitInternal: a bug, not input).
+  Error(SourceLocation where, const std::string& message, int exit_code)
+      : evorof::Error(std::move(where), message, exit_code) {}
   // what() and where() are evorof::Error's
 };
 

@@ -18,7 +18,8 @@ entry its command in the docs, so neither rots:
 
 The commands of each file run in order, as a reader would type them, in a scratch copy of the
 repository (experiments/, models/, morphologies/, tools/, the engine-defaults files of
-tests/evorof/engine/defaults/; build/ a link to the build tree),
+tests/evorof/engine/defaults/, the Python examples of evorof/python/examples/; build/ a link to
+the build tree),
 runs/ emptied between files.
 
   docs_commands_test.py SOURCE_DIR BUILD_DIR [--mpi ON|OFF] [--list]
@@ -77,6 +78,7 @@ COMMANDS = {
         ("tools/plot_fitness runs/cat3 && tools/plot_hinges runs/cat3", RUN),
         ("build/bin/evorof sweep SWEEP.toml --out runs/sweep --jobs 2", SKIP,
          "SWEEP.toml stands for a sweep file (docs/comparisons.md; test evorof_cli_sweep)"),
+        ("PYTHONPATH=build/python /usr/bin/python3 evorof/python/examples/xor.py --out runs/xor-python", RUN),
         ("build/bin/robot3d check morphologies/hexapod.urdf", RUN),
         ("build/bin/robot3d run morphologies/caterpillar.urdf --controller sine --phase-lag 120 --csv runs/cat.csv", RUN),
         ("build/bin/robot3d bench morphologies/caterpillar.urdf", RUN, "--duration 1"),
@@ -177,6 +179,7 @@ COMMANDS = {
         ("tools/build_morphology --random 5 --modules 8 --seed 2 --types backbone", RUN),
     ],
     "docs/performance.md": [
+        ("tools/benchmark_python --repeat 15", RUN, "--repeat 1 --steps 100"),
         ("cmake --build build --target network_benchmark", SKIP, "a build: CI builds everything"),
         ("build/bin/network_benchmark --benchmark_repetitions=5 --benchmark_report_aggregates_only=true",
          SKIP, BENCHMARK),
@@ -209,9 +212,18 @@ COMMANDS = {
         ("build/bin/render_benchmark --benchmark_filter='BM_RenderMorphology|BM_RenderFrame'", SKIP, BENCHMARK),
         ("build/bin/render_benchmark --benchmark_filter='BM_RunWithVideo20s|BM_Video20s/0'", SKIP, BENCHMARK),
     ],
+    "docs/python.md": [
+        ("PYTHONPATH=build/python /usr/bin/python3 -c \"import robot3d; "
+         "print(robot3d.check('morphologies/caterpillar.urdf')['total_mass'])\"", RUN),
+        ("cmake --install build --prefix /usr/local", AS,
+         "cmake --install build --prefix runs/usr-local >/dev/null && "
+         "PYTHONPATH=$(echo runs/usr-local/lib/python3.*/dist-packages) /usr/bin/python3 -c "
+         "'import robot3d, evorof; robot3d.World(\"morphologies/caterpillar.urdf\").step(10)'"),
+        ("PYTHONPATH=build/python /usr/bin/python3 evorof/python/examples/xor.py --out runs/xor-python", RUN),
+    ],
     "docs/reliability.md": [
         ("tools/build sanitize", SKIP, "another build (clang, ASan + UBSan, libFuzzer): CI makes it"),
-        ("tools/fuzz 600", SKIP, "70 minutes of fuzzing; CI runs tools/fuzz 30"),
+        ("tools/fuzz 600", SKIP, "70 minutes of fuzzing; CI runs tools/fuzz 20"),
         ("ctest --test-dir build -L soak --output-on-failure", SKIP, "an hour: the soak test"),
         ("tests/soak/soak_test.py . build --seconds 3600 --interval 60 --out runs/soak", SKIP,
          "an hour: what the soak test runs"),
@@ -282,7 +294,8 @@ def block_commands(body, lang, start):
 def scratch(source, build):
     """A scratch copy of the repository's inputs, build/ linked."""
     work = tempfile.mkdtemp(prefix="docs-commands-")
-    for folder in ("experiments", "models", "morphologies", "tools", "tests/evorof/engine/defaults"):
+    for folder in ("experiments", "models", "morphologies", "tools", "tests/evorof/engine/defaults",
+                   "evorof/python/examples"):
         shutil.copytree(os.path.join(source, folder), os.path.join(work, folder), symlinks=True)
     os.symlink(os.path.abspath(build), os.path.join(work, "build"))
     return work

@@ -59,6 +59,10 @@ class OdeEngine final : public PhysicsEngine {
                  const Eigen::Vector3d& direction, double range) override;
 
  private:
+  void StepWorld(double dt, const WorldMotors& motors);
+  double CastRayOnWorld(int robot, int own_body, const Eigen::Vector3d& origin,
+                        const Eigen::Vector3d& direction, double range);
+
   /// the ODE side of one non-fixed joint
   struct Joint {
     dJointID id = nullptr;     ///< hinge or slider (with the URDF stops)
@@ -128,7 +132,24 @@ class OdeEngine final : public PhysicsEngine {
   double step_dt_ = 0.005;  ///< the step being taken (s): contact softness depends on it
   std::vector<dTriMeshDataID> meshes_;
   std::unordered_map<const TriangleMesh*, dTriMeshDataID> mesh_data_;
+  /// an ODE call of this world threw (ODE's error handler, ode_library.h): its objects may be
+  /// half-changed, so ODE is not called on them again (not even to destroy them)
+  bool broken_ = false;
 };
+
+// runs `call` on an engine's ODE world; an exception out of it (ODE's error handler) marks the
+// world broken, and a broken world refuses every further call
+template <class Call>
+auto Guarded(bool& broken, Call&& call) {
+  if (broken)
+    throw Error("internal error: this world's ODE failed in an earlier call; build a new world");
+  try {
+    return call();
+  } catch (...) {
+    broken = true;
+    throw;
+  }
+}
 
 OdeEngine::OdeEngine(const std::vector<RobotPlacement>& robots, const SimOptions& options)
     : options_(options) {
@@ -207,6 +228,7 @@ OdeEngine::OdeEngine(const std::vector<RobotPlacement>& robots, const SimOptions
 }
 
 OdeEngine::~OdeEngine() {
+  if (broken_) return;  // its ODE objects are left as they are (their memory is lost)
   OdeLock lock;
   if (ray_) dGeomDestroy(ray_);
   if (ground_) dGeomDestroy(ground_);
@@ -506,6 +528,10 @@ void OdeEngine::Collide() {
 }
 
 void OdeEngine::Step(double dt, const WorldMotors& motors) {
+  Guarded(broken_, [&] { StepWorld(dt, motors); });
+}
+
+void OdeEngine::StepWorld(double dt, const WorldMotors& motors) {
   OdeLock lock;
   for (std::size_t r = 0; r < robots_.size(); ++r) {
     const std::vector<Joint>& joints = robots_[r].joints;
@@ -583,6 +609,11 @@ void RayCallback(void* data, dGeomID a, dGeomID b) {
 
 double OdeEngine::CastRay(int robot, int own_body, const Eigen::Vector3d& p,
                           const Eigen::Vector3d& d, double range) {
+  return Guarded(broken_, [&] { return CastRayOnWorld(robot, own_body, p, d, range); });
+}
+
+double OdeEngine::CastRayOnWorld(int robot, int own_body, const Eigen::Vector3d& p,
+                                 const Eigen::Vector3d& d, double range) {
   OdeLock lock;
   dGeomRaySet(ray_, p.x(), p.y(), p.z(), d.x(), d.y(), d.z());
   dGeomRaySetLength(ray_, range);

@@ -1,7 +1,6 @@
 #include "robot3d/physics/ode/ode_library.h"
 
 #include <cstdio>
-#include <cstdlib>
 #include <mutex>
 #include <string>
 
@@ -32,17 +31,19 @@ void OdeMessage(int num, const char* msg, va_list ap) {
   if (recorded.size() < 2000) recorded += (recorded.empty() ? "" : "; ") + Format(num, msg, ap);
 }
 
-// ODE aborts (debug) or exits (error) when these return, and an exception thrown here would
-// unwind through ODE's frames and leave its objects half-changed (a locked space then fails
-// in its destructor). Compile keeps every value in ranges ODE accepts, so reaching one is a
-// bug: it is reported as an internal error, the process ends with exit code 1.
+// ODE aborts (debug) or exits (error) when these return: they throw instead, an internal
+// error (exit code 1 in the executables) that the caller sees as an exception, so that nothing
+// ends the process (the Python module among the callers). The exception unwinds through ODE's
+// frames and may leave the world it was in half-changed: the ODE engine then never calls ODE
+// on that world again, not even to destroy it (OdeEngine, "broken"). Compile keeps every value
+// in ranges ODE accepts, so reaching one is a bug.
 [[noreturn]] void OdeFailure(int num, const char* msg, va_list ap) {
   const std::string failure = Format(num, msg, ap);
-  const std::string& before = Recorded();
-  std::fprintf(stderr, "robot3d: internal error: %s%s%s\n", failure.c_str(),
-               before.empty() ? "" : " after ", before.c_str());
-  std::fflush(nullptr);
-  std::_Exit(evorof::kExitInternal);
+  std::string before;
+  before.swap(Recorded());
+  throw Error(SourceLocation{},
+              "internal error: " + failure + (before.empty() ? "" : " after " + before),
+              evorof::kExitInternal);
 }
 
 }  // namespace

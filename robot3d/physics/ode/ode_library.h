@@ -41,9 +41,9 @@ std::uint64_t OdeRandomState();
 
 /// The messages ODE reported through its message handler since the last call ("ODE 3: LCP
 /// internal error, ..."; empty when none), and forgets them. ODE's error and debug
-/// handlers never return: they print `robot3d: internal error: ...` and end the process
-/// with exit code 1, since ODE would abort after them and an exception would unwind through
-/// its frames; Compile's sanity ranges keep user input from reaching them.
+/// handlers never return: they throw robot3d::Error `internal error: ODE N: ...` with exit
+/// code 1 (kExitInternal), since ODE would abort after them; the world whose call threw is
+/// never called again (OdeEngine). Compile's sanity ranges keep user input from reaching them.
 std::string TakeOdeMessages();
 
 /// ODE's configuration string, e.g. "ODE double_precision ...".

@@ -34,6 +34,23 @@ TEST(OdeLibraryTest, MessagesAreRecordedNotPrinted) {
   EXPECT_EQ(TakeOdeMessages(), "");
 }
 
+// ODE's error and debug handlers throw an internal error (ODE would abort when they return):
+// nothing ends the process, and the message recorded before is named
+TEST(OdeLibraryTest, AnOdeErrorIsAnInternalErrorException) {
+  EnsureOdeInitialised();
+  TakeOdeMessages();
+  dMessage(3, "first");
+  try {
+    dError(7, "bad argument %d", 5);
+    FAIL() << "dError returned";
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "internal error: ODE 7: bad argument 5 after ODE 3: first");
+    EXPECT_EQ(e.exit_code(), evorof::kExitInternal);
+  }
+  EXPECT_EQ(TakeOdeMessages(), "");
+  EXPECT_THROW(dDebug(8, "assertion"), Error);
+}
+
 // a message during a step stops the simulation as diverged, with ODE's words
 TEST(OdeLibraryTest, AMessageDuringAStepIsADivergence) {
   const Model model = Compile(LoadUrdfString(
@@ -49,17 +66,6 @@ TEST(OdeLibraryTest, AMessageDuringAStepIsADivergence) {
   EXPECT_TRUE(state.diverged());
   EXPECT_EQ(state.divergence(), "ODE reported: ODE 3: LCP internal error");
   EXPECT_EQ(state.steps(), 1);
-}
-
-// ODE aborts after its error and debug handlers and must not be unwound: the process ends
-// with the internal-error exit code and one line
-TEST(OdeLibraryDeathTest, ErrorsEndTheProcessAsAnInternalError) {
-  EnsureOdeInitialised();
-  EXPECT_EXIT(dDebug(1, "assertion %s failed", "\"dMassCheck(mass)\""),
-              ::testing::ExitedWithCode(1),
-              "robot3d: internal error: ODE 1: assertion \"dMassCheck\\(mass\\)\" failed");
-  EXPECT_EXIT(dError(2, "bad"), ::testing::ExitedWithCode(1),
-              "robot3d: internal error: ODE 2: bad");
 }
 
 }  // namespace

@@ -13,3 +13,8 @@ set_tests_properties(robot3d_faster_than_mujoco PROPERTIES LABELS slow)
 # robot3d's framework overhead: its stepping loop against a bare ODE loop built from the same URDF
 add_executable(robot3d_bare_ode_benchmark bare_ode_benchmark.cc)
 target_link_libraries(robot3d_bare_ode_benchmark PRIVATE robot3d::robot3d PkgConfig::ODE project_warnings)
+
+# the C++ loop the Python module's world.step is measured against (tools/benchmark_python)
+add_executable(robot3d_step_loop_benchmark step_loop_benchmark.cc)
+target_link_libraries(robot3d_step_loop_benchmark PRIVATE robot3d::robot3d project_warnings
+                                                          project_includes)
