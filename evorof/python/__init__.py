@@ -3,12 +3,13 @@
 run(experiment, out, seed=..., overrides={...}) runs an experiment file as `evorof run` does
 (the same run directory: the same seed and overrides give the same fitness.csv) and returns
 its summary as a dict; resume(directory) continues a stopped run; read_run(directory) reads a
-run directory back into numpy arrays and dicts; Controller(path) steps a saved controller in
-one's own loop; register_environment(name, factory) and register_fitness(name, function) add an
-environment and a fitness function written in Python, run in this process by the engine.
-Every bad input raises evorof.Error with the library's one-line message; a
-progress callable is called with a dict after every generation; Ctrl-C stops a run as a
-KeyboardInterrupt at the end of the generation under way.
+run directory back into numpy arrays and dicts; Controller(path) steps a saved controller and
+Organism(path) an evolved organism (best/organism.json) in one's own loop;
+register_environment(name, factory) and register_fitness(name, function) add an environment
+and a fitness function written in Python, run in this process by the engine. Every bad input
+raises evorof.Error with the library's one-line message; a progress callable is called with a
+dict after every generation; Ctrl-C stops a run as a KeyboardInterrupt at the end of the
+generation under way.
 """
 import csv as _csv
 import json as _json
@@ -18,11 +19,11 @@ import warnings as _warnings
 
 import numpy as _np
 
-from ._evorof import (Agent, Brain, Controller, Error, register_environment, register_fitness,
-                      resume_run, run_experiment)
+from ._evorof import (Agent, Brain, Controller, Error, Organism, register_environment,
+                      register_fitness, resume_run, run_experiment)
 
-__all__ = ["Agent", "Brain", "Controller", "Error", "read_run", "register_environment",
-           "register_fitness", "resume", "run"]
+__all__ = ["Agent", "Brain", "Controller", "Error", "Organism", "read_run",
+           "register_environment", "register_fitness", "resume", "run"]
 
 
 def _toml_value(value):

@@ -13,7 +13,10 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <nlohmann/json.hpp>
+
 #include <cmath>
+#include <fstream>
 #include <map>
 #include <memory>
 #include <optional>
@@ -29,6 +32,8 @@
 #include "evorof/fitness/fitness.h"
 #include "evorof/wrapper/environment.h"
 #include "experiments/environments.h"
+#include "experiments/locomotion/organism_environment.h"
+#include "experiments/locomotion/organism_world.h"
 
 namespace py = pybind11;
 
@@ -118,6 +123,66 @@ class PyController {
  private:
   std::unique_ptr<Evolvable> controller_;
   PyBrain brain_;
+};
+
+// an evolved organism (best/organism.json) in its world, stepped tick by tick in one's own
+// loop as docs/locomotion.md's C++ program steps it
+class PyOrganism {
+ public:
+  explicit PyOrganism(const std::string& path) {
+    const nlohmann::json organism = nlohmann::json::parse(ReadFile(path), nullptr, false);
+    if (organism.is_discarded()) throw Error(SourceLocation{path, 0, ""}, "not JSON");
+    settings_ = locomotion::ReadOrganismFile(organism, path, &controllers_);
+    world_ =
+        std::make_unique<locomotion::OrganismWorld>(settings_.world, settings_.fitness_options());
+    Reset();
+  }
+  /// back to the spawn pose at t = 0 with fresh brains (a failed module stays failed)
+  void Reset() {
+    world_->Reset();
+    if (settings_.failure_module >= 0) world_->FailModule(settings_.failure_module);
+    brains_.clear();
+    modules_.clear();
+    for (const auto& controller : controllers_) {
+      brains_.push_back(controller ? controller->MakeBrain() : nullptr);
+      modules_.push_back(brains_.back().get());
+    }
+    start_ = world_->state().kinematics().CenterOfMass(robot3d::RobotId{0});
+  }
+  void Tick(long long ticks) {
+    if (ticks < 0) throw Error(SourceLocation{"tick()", 0, "n"}, "the tick count must be >= 0");
+    py::gil_scoped_release release;
+    for (long long k = 0; k < ticks && !world_->state().diverged(); ++k) world_->Tick(modules_);
+  }
+  const robot3d::State& state() const { return world_->state(); }
+  int window_ticks() const { return settings_.ticks; }
+  double tick_s() const { return world_->tick_s(); }
+  int modules() const { return world_->modules(); }
+  double Displacement() const {
+    return world_->Project(state().kinematics().CenterOfMass(robot3d::RobotId{0}) - start_);
+  }
+  py::array_t<double> CenterOfMass() const {
+    const Eigen::Vector3d c = state().kinematics().CenterOfMass(robot3d::RobotId{0});
+    py::array_t<double> out(3);
+    std::copy(c.data(), c.data() + 3, out.mutable_data());
+    return out;
+  }
+  py::array_t<double> JointPositions() const {
+    const int joints = static_cast<int>(world_->model().joints.size());
+    py::array_t<double> out(joints);
+    for (int j = 0; j < joints; ++j)
+      out.mutable_data()[j] =
+          state().kinematics().JointPosition(robot3d::RobotId{0}, robot3d::JointId{j});
+    return out;
+  }
+
+ private:
+  locomotion::OrganismSettings settings_;
+  std::vector<std::unique_ptr<Evolvable>> controllers_;  // one per module (null: none)
+  std::unique_ptr<locomotion::OrganismWorld> world_;
+  std::vector<std::unique_ptr<Brain>> brains_;
+  std::vector<Brain*> modules_;
+  Eigen::Vector3d start_ = Eigen::Vector3d::Zero();
 };
 
 // one agent's controller during an episode of a Python environment: it makes brains (valid
@@ -393,6 +458,24 @@ PYBIND11_MODULE(_evorof, m) {
         "[environment] type = NAME makes factory() and runs its episodes in this process");
   m.def("register_fitness", &RegisterFitness, py::arg("name"), py::arg("function"),
         "[fitness] function = NAME scores each record (a dict) with function(record)");
+
+  py::class_<PyOrganism>(m, "Organism",
+                         "An evolved organism (best/organism.json) stepped in one's own loop")
+      .def(py::init<const std::string&>(), py::arg("path"))
+      .def("tick", &PyOrganism::Tick, py::arg("n") = 1,
+           "n control ticks in C++ (messages, every module's brain, the physics)")
+      .def("reset", &PyOrganism::Reset, "back to the spawn pose at t = 0, fresh brains")
+      .def_property_readonly("window_ticks", &PyOrganism::window_ticks,
+                             "control ticks of the run's evaluation window")
+      .def_property_readonly("tick_s", &PyOrganism::tick_s, "s per control tick")
+      .def_property_readonly("modules", &PyOrganism::modules)
+      .def_property_readonly(
+          "time", [](const PyOrganism& o) { return o.state().time(); }, "s")
+      .def_property_readonly("diverged", [](const PyOrganism& o) { return o.state().diverged(); })
+      .def("displacement", &PyOrganism::Displacement,
+           "m since the spawn, as the fitness counts it (evorof replay-organism's displacement_m)")
+      .def("center_of_mass", &PyOrganism::CenterOfMass, "(3,) m, world")
+      .def("joint_positions", &PyOrganism::JointPositions, "(joints,) rad");
 
   py::class_<PyController>(m, "Controller", "A saved controller (genome file) and its brain")
       .def(py::init<const std::string&>(), py::arg("path"))

@@ -18,8 +18,8 @@ entry its command in the docs, so neither rots:
 
 The commands of each file run in order, as a reader would type them, in a scratch copy of the
 repository (experiments/, models/, morphologies/, tools/, the engine-defaults files of
-tests/evorof/engine/defaults/, the Python examples of evorof/python/examples/; build/ a link to
-the build tree),
+tests/evorof/engine/defaults/, the external environments of tests/evorof/wrapper/, the Python
+examples of evorof/python/examples/; build/ a link to the build tree),
 runs/ emptied between files.
 
   docs_commands_test.py SOURCE_DIR BUILD_DIR [--mpi ON|OFF] [--list]
@@ -180,6 +180,7 @@ COMMANDS = {
     ],
     "docs/performance.md": [
         ("tools/benchmark_python --repeat 15", RUN, "--repeat 1 --steps 100"),
+        ("tools/benchmark_python_environment --repeat 5", RUN, "--repeat 1 --evaluations 300"),
         ("cmake --build build --target network_benchmark", SKIP, "a build: CI builds everything"),
         ("build/bin/network_benchmark --benchmark_repetitions=5 --benchmark_report_aggregates_only=true",
          SKIP, BENCHMARK),
@@ -295,7 +296,7 @@ def scratch(source, build):
     """A scratch copy of the repository's inputs, build/ linked."""
     work = tempfile.mkdtemp(prefix="docs-commands-")
     for folder in ("experiments", "models", "morphologies", "tools", "tests/evorof/engine/defaults",
-                   "evorof/python/examples"):
+                   "tests/evorof/wrapper", "evorof/python/examples"):
         shutil.copytree(os.path.join(source, folder), os.path.join(work, folder), symlinks=True)
     os.symlink(os.path.abspath(build), os.path.join(work, "build"))
     return work

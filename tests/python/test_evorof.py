@@ -201,3 +201,56 @@ def test_a_builtin_name_is_refused():
         evorof.register_environment("xor", object)
     with pytest.raises(evorof.Error, match="a built-in fitness function has this name"):
         evorof.register_fitness("xor_neat", abs)
+
+
+def test_a_python_environment_in_forked_workers_gives_the_same_run(tmp_path):
+    # workers are forked processes running the Python environment: the same rows as one process
+    example = load_xor_example()
+    islands = {"evolution.islands": 2}
+    one = example.run(tmp_path / "one", seed=4, overrides=islands)
+    two = example.run(tmp_path / "two", seed=4, overrides=dict(islands, **{"environment.workers": 2}))
+    assert one["evaluations"] == two["evaluations"]
+    assert (tmp_path / "one" / "fitness.csv").read_bytes() == \
+        (tmp_path / "two" / "fitness.csv").read_bytes()
+
+
+@pytest.fixture(scope="module")
+def caterpillar_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("caterpillar") / "run"
+    evorof.run("experiments/caterpillar_cpg.toml", out, overrides={"stop.max_generations": 1})
+    return out
+
+
+def test_an_organism_steps_as_replay_organism(caterpillar_run):
+    organism = evorof.Organism(str(caterpillar_run / "best" / "organism.json"))
+    replay = subprocess.run([f"{BIN}/evorof", "replay-organism", str(caterpillar_run)],
+                            capture_output=True, text=True, check=True)
+    expected = json.loads(replay.stdout.strip().splitlines()[-1])
+    assert organism.modules == expected["modules"]
+    organism.tick(organism.window_ticks)
+    # one evaluation window from the spawn: the replay's displacement to the last digit
+    assert organism.displacement() == expected["displacement_m"]
+    assert organism.time == pytest.approx(expected["duration_s"], abs=organism.tick_s)
+    assert organism.center_of_mass().shape == (3,) and organism.joint_positions().shape == (5,)
+    organism.reset()
+    assert organism.time == 0
+    organism.tick(organism.window_ticks)
+    assert organism.displacement() == expected["displacement_m"]
+
+
+def test_a_file_of_the_wrong_kind_is_one_line_error(caterpillar_run, tmp_path):
+    best = caterpillar_run / "best"
+    not_json = tmp_path / "organism.json"
+    not_json.write_text("{")
+    cases = [
+        (lambda: evorof.Organism(str(best / "island-0.genome")), "island-0.genome"),
+        (lambda: evorof.Organism(str(not_json)), "organism.json: not JSON"),
+        (lambda: evorof.Organism(str(caterpillar_run / "summary.json")), "summary.json"),
+        (lambda: evorof.Controller(str(best / "organism.json")), "organism.json"),
+        (lambda: evorof.Organism(str(tmp_path / "missing.json")), "missing.json"),
+    ]
+    for call, message in cases:
+        with pytest.raises(evorof.Error) as error:
+            call()
+        assert message in str(error.value)
+        assert "\n" not in str(error.value)
