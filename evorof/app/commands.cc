@@ -197,8 +197,9 @@ RunOutcome RunExperiment(const RunOptions& options) {
   }
   try {
     SetLogLevels(experiment.log_level);
-    // log.txt gets the configured level
-    SetConsoleLogLevel(options.terminal ? spdlog::level::warn : spdlog::level::off);
+    // log.txt gets the configured level; the terminal warnings and errors (a library caller's
+    // console sink, SetConsoleSink, is left as the caller set it)
+    if (options.terminal) SetConsoleLogLevel(spdlog::level::warn);
     // log.txt from rank 0, log-rank-R.txt from each other rank
     SetLogFile(rank == 0 ? directory->log_path()
                          : out + "/log-rank-" + std::to_string(rank) + ".txt");

@@ -22,8 +22,9 @@ struct RunOptions {
   /// --resume DIR: continue the run in DIR (its config.toml and checkpoint.json)
   /// instead of starting one; `experiment`, `seed`, `out` and `overrides` stay empty.
   std::string resume;
-  /// false (a library caller: the Python module): nothing is written to stdout or stderr (no
-  /// progress lines, no warnings on the console; log.txt as always) and no signal is caught
+  /// false (a library caller: the Python module): no progress lines or summary on stdout or
+  /// stderr, the console log left at the caller's level and sink (SetConsoleSink; log.txt as
+  /// always), and no signal caught
   bool terminal = true;
   /// called after every generation with its statistics (besides the progress line, if any)
   std::function<void(const GenerationStats&)> progress;

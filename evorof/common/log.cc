@@ -98,6 +98,15 @@ void SetConsoleLogLevel(spdlog::level::level_enum level) {
   registry.console_sink->set_level(level);
 }
 
+void SetConsoleSink(spdlog::sink_ptr sink) {
+  LogRegistry& registry = Registry();
+  std::lock_guard lock(registry.mutex);
+  if (!sink) sink = std::make_shared<spdlog::sinks::stderr_sink_mt>();
+  registry.sinks->remove_sink(registry.console_sink);
+  registry.console_sink = std::move(sink);
+  registry.sinks->add_sink(registry.console_sink);
+}
+
 void SetLogFile(const std::string& path) {
   LogRegistry& registry = Registry();
   std::lock_guard lock(registry.mutex);

@@ -29,4 +29,8 @@ void SetLogFile(const std::string& path);
 /// log.txt gets info messages. Default: trace (no extra filtering).
 void SetConsoleLogLevel(spdlog::level::level_enum level);
 
+/// Where the loggers' console output goes instead of stderr (the Python module: Python's
+/// logging); null: stderr again. Its level starts at the sink's own (SetConsoleLogLevel).
+void SetConsoleSink(spdlog::sink_ptr sink);
+
 }  // namespace evorof

@@ -13,6 +13,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <spdlog/sinks/base_sink.h>
 #include <nlohmann/json.hpp>
 
 #include <cmath>
@@ -27,6 +28,7 @@
 #include "evorof/app/commands.h"
 #include "evorof/common/error.h"
 #include "evorof/common/files.h"
+#include "evorof/common/log.h"
 #include "evorof/control/evolvable.h"
 #include "evorof/engine/engine.h"
 #include "evorof/fitness/fitness.h"
@@ -34,11 +36,33 @@
 #include "experiments/environments.h"
 #include "experiments/locomotion/organism_environment.h"
 #include "experiments/locomotion/organism_world.h"
+#include "robot3d/model/urdf_loader.h"
 
 namespace py = pybind11;
 
 namespace evorof::python {
 namespace {
+
+// the loggers' lines to Python's logging: logger "evorof.MODULE" ("evorof.engine"), the level
+// mapped (trace: 5), so that Python's logging configuration decides what is shown and where
+class PythonLogSink final : public spdlog::sinks::base_sink<std::mutex> {
+ protected:
+  void sink_it_(const spdlog::details::log_msg& message) override {
+    if (!Py_IsInitialized()) return;
+    static constexpr int kLevels[] = {5, 10, 20, 30, 40, 50, 0};  // trace .. critical, off
+    py::gil_scoped_acquire gil;
+    try {
+      py::module_::import("logging")
+          .attr("getLogger")("evorof." +
+                             std::string(message.logger_name.begin(), message.logger_name.end()))
+          .attr("log")(kLevels[static_cast<int>(message.level)],
+                       std::string(message.payload.begin(), message.payload.end()));
+    } catch (py::error_already_set& e) {
+      e.discard_as_unraisable("evorof logging");  // a failing handler stops no run
+    }
+  }
+  void flush_() override {}
+};
 
 // a run of `options` with the GIL released; `progress` (a Python callable or None) is called
 // after every generation with a dict of its statistics, and Ctrl-C pressed meanwhile raises
@@ -410,6 +434,13 @@ PYBIND11_MODULE(_evorof, m) {
   using namespace evorof;
   using namespace evorof::python;
   m.doc() = "evorof: evolving controllers of the experiment files (docs/python.md)";
+  // nothing on the terminal: log lines to Python's logging, URDF warnings (organism runs) to
+  // Python's warnings
+  SetConsoleSink(std::make_shared<PythonLogSink>());
+  robot3d::SetDefaultWarn([](const std::string& line) {
+    py::gil_scoped_acquire gil;
+    if (PyErr_WarnEx(PyExc_UserWarning, line.c_str(), 1) < 0) throw py::error_already_set();
+  });
   static py::exception<Error> error(m, "Error");
   py::register_local_exception_translator([](std::exception_ptr p) {
     try {

@@ -275,10 +275,12 @@ int Run(const RunSettings& s, bool bench) {
   options.physics.ode.iterations = s.iterations;
   if (!s.arena.empty()) options.arena = LoadArenaFile(s.arena);
   std::vector<RobotPlacement> placements;
-  double y = 0;
+  std::vector<const Model*> models;
+  for (const RunRobot& r : robots) models.push_back(&r.model);
+  const std::vector<Eigen::Vector2d> side_by_side = SideBySide(models);
   for (std::size_t k = 0; k < n; ++k) {
     const Model& model = robots[k].model;
-    SpawnPose pose = ArenaSpawn(options.arena, k, model, Eigen::Vector2d(0, y));
+    SpawnPose pose = ArenaSpawn(options.arena, k, model, side_by_side[k]);
     if (!spawns.empty()) {
       pose.position = spawns[k].position;
       pose.on_ground = spawns[k].on_ground;
@@ -298,12 +300,6 @@ int Run(const RunSettings& s, bool bench) {
       throw Error(arena_rest ? SourceLocation{s.arena, pose.line, "spawn"}
                              : SourceLocation{robots[k].file, 0, "--rest"},
                   e.what());
-    }
-    if (k + 1 < n) {
-      const MorphologyDescriptors d = Describe(model), next = Describe(robots[k + 1].model);
-      y -= 0.5 * (std::max(d.Get("bbox_x_m"), d.Get("bbox_y_m")) +
-                  std::max(next.Get("bbox_x_m"), next.Get("bbox_y_m"))) +
-           0.2;
     }
   }
   State state(placements, options);
@@ -458,6 +454,21 @@ int Run(const RunSettings& s, bool bench) {
   evorof::WriteStdout(summary.dump() + "\n");
   if (state.diverged()) return evorof::kExitDiverged;
   return evorof::Interrupted() ? evorof::InterruptedExitCode() : evorof::kExitOk;
+}
+
+std::vector<Eigen::Vector2d> SideBySide(const std::vector<const Model*>& models) {
+  std::vector<Eigen::Vector2d> positions;
+  double y = 0;
+  for (std::size_t k = 0; k < models.size(); ++k) {
+    positions.emplace_back(0.0, y);
+    if (k + 1 < models.size()) {
+      const MorphologyDescriptors d = Describe(*models[k]), next = Describe(*models[k + 1]);
+      y -= 0.5 * (std::max(d.Get("bbox_x_m"), d.Get("bbox_y_m")) +
+                  std::max(next.Get("bbox_x_m"), next.Get("bbox_y_m"))) +
+           0.2;
+    }
+  }
+  return positions;
 }
 
 namespace {

@@ -34,6 +34,11 @@ struct RunSettings {
   render::RecordingFlags recording;   ///< --video, --frames, --snapshot, --filmstrip, ...
 };
 
+/// Where `robot3d run` (and the Python module's World) puts the robots of a world that
+/// neither the arena's spawn lines nor --spawn place: side by side along -y from the origin,
+/// neighbours half their larger horizontal extents plus 0.2 m apart (x, y in m).
+std::vector<Eigen::Vector2d> SideBySide(const std::vector<const Model*>& models);
+
 /// Simulates and prints the summary JSON as the last stdout line; returns the exit code.
 int Run(const RunSettings& settings, bool bench);
 

@@ -32,13 +32,15 @@ namespace {
 using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
 
 // URDF warnings: Python's warnings.warn (a filter may turn them into errors, or hide them)
+void WarnInPython(const std::string& line) {
+  py::gil_scoped_acquire gil;
+  if (PyErr_WarnEx(PyExc_UserWarning, line.c_str(), 1) < 0) throw py::error_already_set();
+}
+
 LoadOptions PythonLoadOptions(bool strict) {
   LoadOptions options;
   options.strict = strict;
-  options.warn = [](const std::string& line) {
-    py::gil_scoped_acquire gil;
-    if (PyErr_WarnEx(PyExc_UserWarning, line.c_str(), 1) < 0) throw py::error_already_set();
-  };
+  options.warn = WarnInPython;
   return options;
 }
 
@@ -116,28 +118,25 @@ class PyWorld {
     if (n == 1 && !positions && !headings) {
       state_ = std::make_unique<State>(*models_[0], options);
     } else {
+      // unplaced robots as `robot3d run` places them: the arena's spawn lines, else side by
+      // side along -y, resting on the ground
+      std::vector<const Model*> raw;
+      for (const auto& m : models_) raw.push_back(m.get());
+      const std::vector<Eigen::Vector2d> side_by_side = app::SideBySide(raw);
       std::vector<RobotPlacement> placements;
       for (std::size_t r = 0; r < n; ++r) {
-        const double heading = headings ? (*headings)[r] : 0.0;
-        double x = 0.5 * static_cast<double>(r), y = 0.0;  // side by side along +x by default
+        SpawnPose pose = ArenaSpawn(options.arena, r, *models_[r], side_by_side[r]);
         if (positions) {
           const std::vector<double>& p = (*positions)[r];
           if (p.size() != 2 && p.size() != 3)
             throw Error(SourceLocation{"World()", 0, "positions"},
-                        "a position is [x, y] or [x, y, z] (m)");
-          x = p[0];
-          y = p[1];
-          if (p.size() == 3) {
-            RobotPlacement placement;
-            placement.model = models_[r].get();
-            placement.position = {p[0], p[1], p[2]};
-            placement.heading_rad = heading;
-            placements.push_back(placement);
-            continue;
-          }
+                        "a position is [x, y] (resting on the ground) or [x, y, z] (m)");
+          pose.position = {p[0], p[1], p.size() == 3 ? p[2] : 0.0};
+          pose.on_ground = p.size() == 2;
         }
+        if (headings) pose.heading_rad = (*headings)[r];
         placements.push_back(
-            RobotPlacement::OnGround(*models_[r], x, y, heading, 0.001, options.arena.terrain));
+            RobotPlacement::At(*models_[r], pose, options.spawn_clearance, options.arena.terrain));
       }
       state_ = std::make_unique<State>(std::move(placements), options);
     }
@@ -260,6 +259,7 @@ PYBIND11_MODULE(_robot3d, m) {
   using namespace robot3d;
   using namespace robot3d::python;
   m.doc() = "robot3d: modular robot organisms simulated in C++ (docs/python.md)";
+  SetDefaultWarn(WarnInPython);  // loads the module makes without its own warn (arenas' models)
   static py::exception<evorof::Error> error(m, "Error");
   py::register_local_exception_translator([](std::exception_ptr p) {
     try {

@@ -254,3 +254,14 @@ def test_a_file_of_the_wrong_kind_is_one_line_error(caterpillar_run, tmp_path):
             call()
         assert message in str(error.value)
         assert "\n" not in str(error.value)
+
+
+def test_log_lines_go_to_python_logging_not_the_terminal(tmp_path, caplog, capfd):
+    import logging
+    with caplog.at_level(logging.INFO, logger="evorof"):
+        evorof.run(XOR, tmp_path / "r", seed=1, overrides={"stop.max_evaluations": 100})
+    lines = [r for r in caplog.records if r.name == "evorof.engine"]
+    assert any(r.getMessage().startswith(f"experiment {XOR} -> ") and r.levelno == logging.INFO
+               for r in lines)
+    out, err = capfd.readouterr()
+    assert out == "" and err == ""

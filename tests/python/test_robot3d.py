@@ -114,6 +114,10 @@ def test_messages_reach_the_neighbours():
 
 
 def test_several_robots():
+    # by default as `robot3d run` puts them: side by side along -y, 0.5 m long each, 0.2 m apart
+    side_by_side = robot3d.World([CATERPILLAR, CATERPILLAR])
+    assert side_by_side.center_of_mass(1)[1] - side_by_side.center_of_mass(0)[1] == \
+        pytest.approx(-0.7, abs=1e-6)
     world = robot3d.World([CATERPILLAR, CATERPILLAR], positions=[[0, 0], [0, 1]])
     assert world.robots == 2
     world.step(5)
@@ -167,3 +171,12 @@ def test_bad_files_are_errors(tmp_path):
         robot3d.check(str(broken))
     with pytest.raises(robot3d.Error, match="engine"):
         robot3d.World(CATERPILLAR, engine="bullet")
+
+
+def test_urdf_warnings_are_python_warnings(tmp_path):
+    path = tmp_path / "odd.urdf"
+    path.write_text(BALL.replace("<link name='a'>", "<link name='a' colour='red'>"))
+    with pytest.warns(UserWarning, match="odd.urdf:1: link 'a'"):
+        robot3d.Model(str(path))
+    with pytest.raises(robot3d.Error, match="odd.urdf"):
+        robot3d.Model(str(path), strict=True)
