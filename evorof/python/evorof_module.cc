@@ -16,6 +16,7 @@
 #include <spdlog/sinks/base_sink.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -173,10 +174,18 @@ class PyOrganism {
     }
     start_ = world_->state().kinematics().CenterOfMass(robot3d::RobotId{0});
   }
+  // the GIL released, taken back every 1000 ticks to see Ctrl-C (KeyboardInterrupt)
   void Tick(long long ticks) {
     if (ticks < 0) throw Error(SourceLocation{"tick()", 0, "n"}, "the tick count must be >= 0");
-    py::gil_scoped_release release;
-    for (long long k = 0; k < ticks && !world_->state().diverged(); ++k) world_->Tick(modules_);
+    for (long long done = 0; done < ticks && !world_->state().diverged();) {
+      const long long chunk = std::min(ticks - done, 1000LL);
+      {
+        py::gil_scoped_release release;
+        for (long long k = 0; k < chunk && !world_->state().diverged(); ++k) world_->Tick(modules_);
+      }
+      done += chunk;
+      if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+    }
   }
   const robot3d::State& state() const { return world_->state(); }
   int window_ticks() const { return settings_.ticks; }

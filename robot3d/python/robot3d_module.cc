@@ -7,6 +7,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <optional>
@@ -151,11 +152,20 @@ class PyWorld {
   }
   const Model& model(int robot) const { return state_->model(Robot(robot)); }
 
+  // the GIL released, taken back every kSignalCheckSteps steps to see Ctrl-C (KeyboardInterrupt)
   void Step(long long steps) {
     if (steps < 0) throw Error(SourceLocation{"step()", 0, "n"}, "the step count must be >= 0");
-    py::gil_scoped_release release;
-    for (long long k = 0; k < steps && !state_->diverged(); ++k) state_->Step(dt_);
+    for (long long done = 0; done < steps && !state_->diverged();) {
+      const long long chunk = std::min(steps - done, kSignalCheckSteps);
+      {
+        py::gil_scoped_release release;
+        for (long long k = 0; k < chunk && !state_->diverged(); ++k) state_->Step(dt_);
+      }
+      done += chunk;
+      if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+    }
   }
+  static constexpr long long kSignalCheckSteps = 10000;
 
   void SetJointTargets(const Array& targets, int robot) {
     const RobotId id = Robot(robot);

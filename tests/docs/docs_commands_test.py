@@ -221,6 +221,8 @@ COMMANDS = {
          "PYTHONPATH=$(echo runs/usr-local/lib/python3.*/dist-packages) /usr/bin/python3 -c "
          "'import robot3d, evorof; robot3d.World(\"morphologies/caterpillar.urdf\").step(10)'"),
         ("PYTHONPATH=build/python /usr/bin/python3 evorof/python/examples/xor.py --out runs/xor-python", RUN),
+        ("PYTHONPATH=build/python /usr/bin/python3 evorof/python/examples/target_zone.py --out runs/tz-python",
+         RUN, "--evaluations 200"),
     ],
     "docs/reliability.md": [
         ("tools/build sanitize", SKIP, "another build (clang, ASan + UBSan, libFuzzer): CI makes it"),

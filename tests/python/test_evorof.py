@@ -130,11 +130,7 @@ def test_an_exception_in_progress_stops_the_run(tmp_path):
 
 
 def load_xor_example():
-    import importlib.util
-    spec = importlib.util.spec_from_file_location("xor_example", "evorof/python/examples/xor.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load_example("xor")
 
 
 @pytest.mark.parametrize("seed", [2, 9])
@@ -265,3 +261,39 @@ def test_log_lines_go_to_python_logging_not_the_terminal(tmp_path, caplog, capfd
                for r in lines)
     out, err = capfd.readouterr()
     assert out == "" and err == ""
+
+
+def load_example(name):
+    import importlib.util
+    spec = importlib.util.spec_from_file_location(name, f"evorof/python/examples/{name}.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+class ConstantBrain:
+    def __init__(self, outputs):
+        self.outputs = np.array(outputs)
+
+    def step(self, inputs):
+        assert inputs.shape == (3,)
+        return self.outputs
+
+
+def test_the_python_target_zone_drives_a_scout(tmp_path):
+    example = load_example("target_zone")
+    env = example.TargetZone()
+    start = float(np.hypot(*env.target))
+    # outputs 0.5: both wheels held at 0 rad/s, the Scout stays where it is (it settles on its
+    # wheels and creeps by a few centimetres in the 5 s)
+    assert env.drive(ConstantBrain([0.5, 0.5]), seed=1) == pytest.approx(start, abs=0.05)
+    # full speed ahead (+x) from the origin takes it away from a zone behind it
+    assert env.drive(ConstantBrain([1.0, 1.0]), seed=1) > start + 1.0
+    summary = example.run(tmp_path / "a", seed=1, overrides={"stop.max_evaluations": 600})
+    again = example.run(tmp_path / "b", seed=1, overrides={"stop.max_evaluations": 600})
+    assert summary == dict(again, wall_time_s=summary["wall_time_s"])
+    assert summary["solved"]
+    fitness = evorof.read_run(tmp_path / "a")["fitness"]
+    solving = summary["solved_at_evaluation"] - 1
+    assert fitness["final_distance_m"][solving] <= env.radius
+    assert fitness["fitness"][solving] == -fitness["final_distance_m"][solving]

@@ -180,3 +180,16 @@ def test_urdf_warnings_are_python_warnings(tmp_path):
         robot3d.Model(str(path))
     with pytest.raises(robot3d.Error, match="odd.urdf"):
         robot3d.Model(str(path), strict=True)
+
+
+def test_ctrl_c_stops_a_long_step():
+    # the loop gives the GIL back every 10,000 steps: a KeyboardInterrupt, the world kept
+    import signal
+    import threading
+    world = robot3d.World(CATERPILLAR)
+    threading.Timer(0.3, os.kill, (os.getpid(), signal.SIGINT)).start()
+    with pytest.raises(KeyboardInterrupt):
+        world.step(10 ** 9)
+    assert 0 < world.steps < 10 ** 9 and world.steps % 10000 == 0
+    world.step(5)
+    assert world.steps % 10000 == 5
