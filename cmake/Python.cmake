@@ -1,14 +1,20 @@
 # The Python modules `robot3d` (robot3d/python/) and `evorof` (evorof/python/), with pybind11
 # (Debian's pybind11-dev) for Debian's /usr/bin/python3 (python3-dev, python3-numpy): on where
-# pybind11 is found; -DEVOROF_PYTHON=OFF builds without them (tools/build sanitize does).
+# pybind11 is found, off by default in a sanitizer tree (EVOROF_SANITIZE, EVOROF_FUZZ: an
+# instrumented module does not load into the uninstrumented interpreter, docs/reliability.md);
+# -DEVOROF_PYTHON=OFF builds without them.
 # Each is a package directory in build/python/ (its __init__.py beside the compiled _NAME
 # module): PYTHONPATH=build/python imports both from the build tree. `cmake --install` puts them
 # in P/lib/python3.X/dist-packages (on Debian's sys.path for P = /usr/local; docs/python.md).
 set(Python_EXECUTABLE ${SYSTEM_PYTHON3})
 set(PYBIND11_FINDPYTHON ON)
 find_package(pybind11 2.6 CONFIG QUIET)
+set(python_default OFF)
+if(pybind11_FOUND AND NOT EVOROF_SANITIZE AND NOT EVOROF_FUZZ)
+  set(python_default ON)
+endif()
 option(EVOROF_PYTHON "The Python modules robot3d and evorof (Debian: pybind11-dev python3-dev)"
-       ${pybind11_FOUND})
+       ${python_default})
 if(NOT EVOROF_PYTHON)
   return()
 endif()
