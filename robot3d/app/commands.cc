@@ -275,10 +275,12 @@ int Run(const RunSettings& s, bool bench) {
   options.physics.ode.iterations = s.iterations;
   if (!s.arena.empty()) options.arena = LoadArenaFile(s.arena);
   std::vector<RobotPlacement> placements;
-  double y = 0;
+  std::vector<const Model*> models;
+  for (const RunRobot& r : robots) models.push_back(&r.model);
+  const std::vector<Eigen::Vector2d> side_by_side = SideBySide(models);
   for (std::size_t k = 0; k < n; ++k) {
     const Model& model = robots[k].model;
-    SpawnPose pose = ArenaSpawn(options.arena, k, model, Eigen::Vector2d(0, y));
+    SpawnPose pose = ArenaSpawn(options.arena, k, model, side_by_side[k]);
     if (!spawns.empty()) {
       pose.position = spawns[k].position;
       pose.on_ground = spawns[k].on_ground;
@@ -298,12 +300,6 @@ int Run(const RunSettings& s, bool bench) {
       throw Error(arena_rest ? SourceLocation{s.arena, pose.line, "spawn"}
                              : SourceLocation{robots[k].file, 0, "--rest"},
                   e.what());
-    }
-    if (k + 1 < n) {
-      const MorphologyDescriptors d = Describe(model), next = Describe(robots[k + 1].model);
-      y -= 0.5 * (std::max(d.Get("bbox_x_m"), d.Get("bbox_y_m")) +
-                  std::max(next.Get("bbox_x_m"), next.Get("bbox_y_m"))) +
-           0.2;
     }
   }
   State state(placements, options);
@@ -460,28 +456,92 @@ int Run(const RunSettings& s, bool bench) {
   return evorof::Interrupted() ? evorof::InterruptedExitCode() : evorof::kExitOk;
 }
 
-int Check(const std::string& morphology, const std::vector<std::string>& packages, bool strict,
-          const std::string& engine) {
+std::vector<Eigen::Vector2d> SideBySide(const std::vector<const Model*>& models) {
+  std::vector<Eigen::Vector2d> positions;
+  double y = 0;
+  for (std::size_t k = 0; k < models.size(); ++k) {
+    positions.emplace_back(0.0, y);
+    if (k + 1 < models.size()) {
+      const MorphologyDescriptors d = Describe(*models[k]), next = Describe(*models[k + 1]);
+      y -= 0.5 * (std::max(d.Get("bbox_x_m"), d.Get("bbox_y_m")) +
+                  std::max(next.Get("bbox_x_m"), next.Get("bbox_y_m"))) +
+           0.2;
+    }
+  }
+  return positions;
+}
+
+namespace {
+
+// the morphology of `robot3d check` loaded, compiled and (on an engine other than ODE) built
+struct CheckedMorphology {
+  RobotSpec spec;
+  Model model;
+};
+
+CheckedMorphology LoadChecked(const std::string& morphology,
+                              const std::vector<std::string>& packages, bool strict,
+                              const std::string& engine) {
   CheckEngine(engine);
-  const RobotSpec spec = LoadUrdfFile(morphology, PackageOptions(packages, strict));
-  const Model model = Compile(spec);
+  CheckedMorphology checked;
+  checked.spec = LoadUrdfFile(morphology, PackageOptions(packages, strict));
+  checked.model = Compile(checked.spec);
   if (engine != "ode") {
     // the engine builds it (its own compiler may refuse what ODE takes)
     SimOptions options;
     options.physics.engine = engine;
     try {
-      const State world(model, options);
+      const State world(checked.model, options);
     } catch (const Error& e) {
       throw Error(SourceLocation{morphology, 0, "--engine " + engine}, e.what());
     }
   }
+  return checked;
+}
+
+int FixedJoints(const RobotSpec& spec) {
+  int fixed = 0;
+  for (const JointSpec& j : spec.joints) fixed += j.type == JointType::kFixed ? 1 : 0;
+  return fixed;
+}
+
+nlohmann::ordered_json CheckSummary(const std::string& morphology, const CheckedMorphology& checked,
+                                    const std::string& engine) {
+  const Model& model = checked.model;
+  nlohmann::ordered_json summary;
+  summary["command"] = "check";
+  summary["morphology"] = morphology;
+  summary["robot"] = model.name;
+  summary["modules"] = model.modules.size();
+  summary["links"] = model.links.size();
+  summary["bodies"] = model.bodies.size();
+  summary["joints"] = model.joints.size();
+  summary["fixed_joints"] = FixedJoints(checked.spec);
+  summary["ir_sensors"] = model.ir_sensors.size();
+  summary["total_mass"] = model.total_mass;
+  for (const auto& [name, value] : Describe(model).values) summary["descriptors"][name] = value;
+  summary["engine"] = engine;
+  summary["valid"] = true;
+  return summary;
+}
+
+}  // namespace
+
+std::string CheckSummaryJson(const std::string& morphology,
+                             const std::vector<std::string>& packages, bool strict,
+                             const std::string& engine) {
+  return CheckSummary(morphology, LoadChecked(morphology, packages, strict, engine), engine).dump();
+}
+
+int Check(const std::string& morphology, const std::vector<std::string>& packages, bool strict,
+          const std::string& engine) {
+  const CheckedMorphology checked = LoadChecked(morphology, packages, strict, engine);
+  const RobotSpec& spec = checked.spec;
+  const Model& model = checked.model;
   std::map<std::string, int> types, joint_types;
   for (const ModelModule& m : model.modules) ++types[m.type];
-  int fixed = 0;
-  for (const JointSpec& j : spec.joints) {
-    if (j.type == JointType::kFixed) ++fixed;
-    ++joint_types[JointTypeName(j.type)];
-  }
+  const int fixed = FixedJoints(spec);
+  for (const JointSpec& j : spec.joints) ++joint_types[JointTypeName(j.type)];
   std::printf("robot '%s' from %s%s\n", model.name.c_str(), morphology.c_str(),
               spec.has_extensions ? "" : " (plain URDF: one module per link)");
   std::printf("modules: %zu\n", model.modules.size());
@@ -522,21 +582,7 @@ int Check(const std::string& morphology, const std::vector<std::string>& package
   std::printf("descriptors:\n");
   for (const auto& [name, value] : descriptors.values)
     std::printf("  %-16s %.6g\n", name.c_str(), value);
-  nlohmann::ordered_json summary;
-  summary["command"] = "check";
-  summary["morphology"] = morphology;
-  summary["robot"] = model.name;
-  summary["modules"] = model.modules.size();
-  summary["links"] = model.links.size();
-  summary["bodies"] = model.bodies.size();
-  summary["joints"] = model.joints.size();
-  summary["fixed_joints"] = fixed;
-  summary["ir_sensors"] = model.ir_sensors.size();
-  summary["total_mass"] = model.total_mass;
-  for (const auto& [name, value] : descriptors.values) summary["descriptors"][name] = value;
-  summary["engine"] = engine;
-  summary["valid"] = true;
-  std::printf("%s\n", summary.dump().c_str());
+  std::printf("%s\n", CheckSummary(morphology, checked, engine).dump().c_str());
   evorof::CheckStdout();
   return evorof::kExitOk;
 }
