@@ -113,6 +113,8 @@ COMMANDS = {
         ("tools/benchmark_neuroevolution --seeds 20 --markdown", RUN, "--seeds 1 --tasks pole_single"),
         ("tools/benchmark_neuroevolution --seeds 20 --first-seed 21 --markdown", RUN,
          "--seeds 1 --tasks xor"),
+        ("tools/benchmark_neuroevolution --tasks pole_double_markov_cma,pole_double_nonmarkov_cma "
+         "--seeds 20 --markdown", RUN, "--seeds 1 --tasks pole_double_markov_cma"),
         ("build/tests/evorof_search_test --gtest_filter='CmaEs.Converges*'", SKIP,
          "a test binary of the build tree: ctest runs it as CmaEs.ConvergesInTheEvaluationsOf..."),
         ("EVOROF_BUILD=build tools/benchmark_locomotion --seeds 5 --failure", SKIP, BENCHMARK),
