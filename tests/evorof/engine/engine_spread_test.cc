@@ -115,6 +115,7 @@ struct RunSetup {
   bool champion_test = false;
   int champion_tests = 1;
   int validated_finalists = 0;
+  int exploitation_generations = 0;
 };
 
 std::string Slurp(const std::string& path) {
@@ -147,6 +148,7 @@ Outcome RunOn(int ranks, const RunSetup& setup, const std::string& name) {
   s.checkpoint_interval_s = 0.0;
   s.champion_tests = setup.champion_tests;
   s.validated_finalists = setup.validated_finalists;
+  s.exploitation_generations = setup.exploitation_generations;
   s.fitness = FitnessByName("reported");
   Outcome outcome;
   std::mutex error_mutex;
@@ -222,6 +224,21 @@ TEST(EngineSpreadTest, IslandsOverRanksGiveTheFilesOfOneProcessForEveryTopology)
       ExpectSameRun(one, RunOn(ranks, setup, topology),
                     topology + " on " + std::to_string(ranks) + " ranks");
   }
+}
+
+TEST(EngineSpreadTest, CmaEsSearchesOverRanksGiveTheFilesOfOneProcess) {
+  RunSetup setup;
+  setup.selection = "cma_es";
+  setup.selection_keys = "sigma = 0.3\nstructures = 2\n";
+  setup.exploitation_generations = 4;
+  // 48 + 12 x 44 evaluations and 20 of generation 13, an exploitation generation (bred after
+  // generation 12's end: the last checkpoint)
+  setup.max_evaluations = 596;
+  const Outcome one = RunOn(0, setup, "cma_es");
+  // the last checkpoint holds every island's search
+  EXPECT_NE(one.files.at("checkpoint.json").find("strategy "), std::string::npos);
+  for (int ranks : {1, 2, 3})
+    ExpectSameRun(one, RunOn(ranks, setup, "cma_es"), "cma_es on " + std::to_string(ranks) + " ranks");
 }
 
 TEST(EngineSpreadTest, TheRunStopsAtTheFirstSolvingEvaluationOfAllRanks) {
