@@ -45,10 +45,17 @@ class CmaEsSelection : public Selection {
     const std::size_t elites =
         std::min<std::size_t>(static_cast<std::size_t>(options_.exploration.elites), size);
     const int children = static_cast<int>(size - elites);
-    if (context.structural || children < 2) {
+    if (context.structural || children < 2 || explore_) {
       searches_.clear();  // the next exploitation phase starts from the best of its time
       restarts_ = 0;
-      return exploration_->Breed(population, context);
+      if (!explore_) return exploration_->Breed(population, context);
+      // a stalled phase ends with a generation of exploration
+      explore_ = false;
+      BreedContext structural = context;
+      structural.structural = true;
+      std::vector<Individual> offspring = exploration_->Breed(population, structural);
+      context.births = structural.births;
+      return offspring;
     }
     if (searches_.empty()) Begin(population, children);
     if (searches_.empty()) return exploration_->Breed(population, context);
@@ -95,8 +102,11 @@ class CmaEsSelection : public Selection {
         phase_best_ = best;
         stalled_ = 0;
       } else if (++stalled_ >= StallLimit()) {
-        searches_.clear();  // the next generation starts again from the island's best
-        ++restarts_;
+        searches_.clear();  // the next generation starts again from the island's best ...
+        if (options_.on_stall == "explore")
+          explore_ = true;  // ... after a generation of exploration
+        else
+          ++restarts_;
       }
     }
     exploration_->Merge(population, std::move(offspring));
@@ -104,8 +114,9 @@ class CmaEsSelection : public Selection {
 
   std::string SaveState() const override {
     if (searches_.empty())
-      return restarts_ > 0 ? nlohmann::json({{"restarts", restarts_}}).dump() + "\n"
-                           : std::string();
+      return restarts_ > 0 || explore_
+                 ? nlohmann::json({{"restarts", restarts_}, {"explore", explore_}}).dump() + "\n"
+                 : std::string();
     nlohmann::json list = nlohmann::json::array();
     for (const Search& search : searches_) {
       nlohmann::json samples = nlohmann::json::array();
@@ -117,6 +128,7 @@ class CmaEsSelection : public Selection {
                       {"ids", search.ids}});
     }
     const nlohmann::json state = {{"restarts", restarts_},
+                                  {"explore", explore_},
                                   {"phase_best", OptionNumber(phase_best_)},
                                   {"stalled", stalled_},
                                   {"searches", list}};
@@ -127,6 +139,7 @@ class CmaEsSelection : public Selection {
                     const ControllerLoader& load) override {
     searches_.clear();
     restarts_ = 0;
+    explore_ = false;
     if (text.empty()) return;
     auto fail = [&](const std::string& message) {
       throw Error(SourceLocation{source, 0, "cma_es"}, message);
@@ -134,6 +147,7 @@ class CmaEsSelection : public Selection {
     try {
       const nlohmann::json state = nlohmann::json::parse(text);
       restarts_ = state.at("restarts").get<int>();
+      explore_ = state.at("explore").get<bool>();
       if (restarts_ < 0) fail("negative restarts");
       if (!state.contains("searches")) return;  // between a stalled search and its restart
       phase_best_ = std::strtod(state.at("phase_best").get<std::string>().c_str(), nullptr);
@@ -218,6 +232,7 @@ class CmaEsSelection : public Selection {
   double phase_best_ = 0.0;       ///< the best fitness since the searches began
   int stalled_ = 0;               ///< generations without a better child
   int restarts_ = 0;              ///< in this phase: the step size is doubled each
+  bool explore_ = false;          ///< on_stall explore: the next generation explores
 };
 
 }  // namespace

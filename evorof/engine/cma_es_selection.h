@@ -12,6 +12,7 @@
 // resumes to the byte.
 
 #include <memory>
+#include <string>
 
 #include "evorof/common/config_section.h"
 #include "evorof/engine/selection.h"
@@ -26,6 +27,7 @@ struct CmaEsSelectionOptions {
   int full_covariance_limit = 100;
   int restart_generations = 0;
   int structures = 1;
+  std::string on_stall = "restart";
   template <class Visitor>
   void Fields(Visitor& v) {
     exploration.Fields(v);
@@ -40,6 +42,11 @@ struct CmaEsSelectionOptions {
               "this many generations starts again from the island's best with twice the step "
               "size of the last start (0: 10 + 30 n / children for n parameters, Hansen's "
               "stagnation rule)");
+    v.Choice("on_stall", on_stall, {"restart", "explore"},
+             "exploitation: what a stalled search does: `restart` from the island's best with "
+             "twice the step size, or `explore`: the phase ends with one generation bred as in "
+             "exploration (structural mutation), after which a new phase begins (EANT's "
+             "exploitation until convergence, whatever the [evolution] phase lengths)");
     v.Integer("structures", structures, 1, 1000000,
               "exploitation: searches side by side, one for each of the best this many distinct "
               "structures of the population at the phase's start (EANT's exploitation of "

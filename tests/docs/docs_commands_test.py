@@ -115,6 +115,12 @@ COMMANDS = {
          "--seeds 1 --tasks xor"),
         ("tools/benchmark_neuroevolution --tasks pole_double_markov_cma,pole_double_nonmarkov_cma "
          "--seeds 20 --markdown", RUN, "--seeds 1 --tasks pole_double_markov_cma"),
+        ("tools/benchmark_neuroevolution --defaults --tasks pole_double_external,xor --seeds 6 --set "
+         "'selection.type=\"cma_es\"' --set evolution.exploitation_generations=1000000", RUN,
+         "--seeds 1 --tasks xor"),
+        ("tools/benchmark_neuroevolution --defaults --seeds 6 --set 'selection.type=\"cma_es\"' --set "
+         "evolution.exploitation_generations=1000000 --set selection.structures=3 --set "
+         "'selection.on_stall=\"explore\"'", RUN, "--seeds 1 --tasks pole_double_markov"),
         ("build/tests/evorof_search_test --gtest_filter='CmaEs.Converges*'", SKIP,
          "a test binary of the build tree: ctest runs it as CmaEs.ConvergesInTheEvaluationsOf..."),
         ("EVOROF_BUILD=build tools/benchmark_locomotion --seeds 5 --failure", SKIP, BENCHMARK),

@@ -227,10 +227,39 @@ TEST(CmaEsSelectionTest, AStalledSearchStartsAgainWithTwiceTheStepSize) {
     }
     selection->Merge(population, std::move(offspring));
   }
-  EXPECT_EQ(nlohmann::json::parse(selection->SaveState()), nlohmann::json({{"restarts", 1}}));
+  EXPECT_EQ(nlohmann::json::parse(selection->SaveState()),
+            nlohmann::json({{"restarts", 1}, {"explore", false}}));
   BreedContext context{7, 0, 4, false, &next_id};
   selection->Breed(population, context);
   EXPECT_DOUBLE_EQ(sigma(), 0.6);
+}
+
+TEST(CmaEsSelectionTest, AStalledSearchCanEndThePhaseWithAGenerationOfExploration) {
+  toml::table config =
+      toml::parse("elites = 1\nrestart_generations = 2\non_stall = \"explore\"\n");
+  ConfigSection section = Section(config);
+  auto selection = MakeSelection("cma_es", section, 6);
+  section.Finish();
+  std::vector<Individual> population = Population(6);  // the best: fitness 5
+  std::uint64_t next_id = 6;
+  for (std::int64_t g = 1; g <= 4; ++g) {
+    BreedContext context{7, 0, g, false, &next_id};  // exploitation by the [evolution] phases
+    std::vector<Individual> offspring = selection->Breed(population, context);
+    ASSERT_EQ(offspring.size(), 5u);
+    const std::vector<bool> mutations =
+        dynamic_cast<const VectorEvolvable&>(*offspring[0].controller).mutations;
+    if (g == 3) {
+      // stalled after two generations: one generation of structural mutation
+      EXPECT_EQ(mutations, std::vector<bool>{true}) << g;
+    } else {
+      EXPECT_TRUE(mutations.empty()) << g << ": a search's child is not mutated";
+    }
+    for (Individual& child : offspring) {
+      child.fitness = 1.0;  // never better than the phase's best
+      child.evaluated = true;
+    }
+    selection->Merge(population, std::move(offspring));
+  }
 }
 
 TEST(SelectionTest, UnknownSchemeAndBadKeys) {
