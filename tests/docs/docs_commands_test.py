@@ -234,7 +234,7 @@ COMMANDS = {
     ],
     "docs/reliability.md": [
         ("tools/build sanitize", SKIP, "another build (clang, ASan + UBSan, libFuzzer): CI makes it"),
-        ("tools/fuzz 600", SKIP, "70 minutes of fuzzing; CI runs tools/fuzz 20"),
+        ("tools/fuzz 600", SKIP, "70 minutes of fuzzing; CI runs tools/fuzz 15"),
         ("ctest --test-dir build -L soak --output-on-failure", SKIP, "an hour: the soak test"),
         ("tests/soak/soak_test.py . build --seconds 3600 --interval 60 --out runs/soak", SKIP,
          "an hour: what the soak test runs"),
