@@ -115,6 +115,8 @@ COMMANDS = {
          "--seeds 1 --tasks xor"),
         ("tools/benchmark_neuroevolution --tasks pole_double_markov_cma,pole_double_nonmarkov_cma "
          "--seeds 20 --markdown", RUN, "--seeds 1 --tasks pole_double_markov_cma"),
+        ("tools/benchmark_neuroevolution --tasks pole_double_markov_cma,pole_double_nonmarkov_cma "
+         "--seeds 20 --first-seed 21 --markdown", RUN, "--seeds 1 --tasks pole_double_markov_cma"),
         ("tools/benchmark_neuroevolution --defaults --tasks pole_double_external,xor --seeds 6 --set "
          "'selection.type=\"cma_es\"' --set evolution.exploitation_generations=1000000", RUN,
          "--seeds 1 --tasks xor"),
