@@ -1,4 +1,4 @@
-# The Python modules `robot3d` (robot3d/python/) and `evorof` (evorof/python/), with pybind11
+# The Python modules `robot3d` (robot3d/python/) and `evorof` (experiments/python/), with pybind11
 # (Debian's pybind11-dev) for Debian's /usr/bin/python3 (python3-dev, python3-numpy): on where
 # pybind11 is found, off by default in a sanitizer tree (EVOROF_SANITIZE, EVOROF_FUZZ: an
 # instrumented module does not load into the uninstrumented interpreter, docs/reliability.md);
@@ -43,4 +43,4 @@ function(python_module name)
 endfunction()
 
 add_subdirectory(robot3d/python)
-add_subdirectory(evorof/python)
+add_subdirectory(experiments/python)

@@ -20,8 +20,6 @@ void LogSolution(const RunSummary& summary) {
                          summary.solution.value("fitness", 0.0));
 }
 
-nlohmann::json Finite(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
-
 }  // namespace
 
 Engine::Engine(EngineSettings settings, std::vector<std::unique_ptr<Selection>> selections,
@@ -365,9 +363,9 @@ void Engine::ValidateFinalists(RunSummary& summary) {
     const nlohmann::json entry = {{"island", i},
                                   {"finalists", finalists.size()},
                                   {"individual", finalists[chosen].id},
-                                  {"score", Finite(chosen_score)},
+                                  {"score", FiniteOrNull(chosen_score)},
                                   {"best_ever", finalists[0].id},
-                                  {"best_ever_score", Finite(best_ever_score)}};
+                                  {"best_ever_score", FiniteOrNull(best_ever_score)}};
     Logger("engine")->info("validation: {}", entry.dump());
     list.push_back(entry);
   }

@@ -12,8 +12,6 @@ namespace {
 
 constexpr const char* kCheckpointFormat = "evorof-checkpoint 1";
 
-nlohmann::json Finite(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
-
 }  // namespace
 
 void RunRecorder::BeginRun(const std::vector<std::string>& metric_names) {
@@ -74,7 +72,7 @@ void RunRecorder::WriteCheckpoint(std::uint64_t seed, std::int64_t generation,
   j["generation"] = generation;
   j["generations"] = summary.generations;
   j["evaluations"] = summary.evaluations;
-  j["best_fitness"] = Finite(summary.best_fitness);
+  j["best_fitness"] = FiniteOrNull(summary.best_fitness);
   j["best_island"] = summary.best_island;
   j["best_genome_size"] = summary.best_genome_size;
   j["champion_test"] = summary.champion_test;

@@ -17,12 +17,16 @@ std::pair<double, double> MeanAndBest(const std::vector<Individual>& population)
   return {n ? sum / static_cast<double>(n) : 0.0, best};
 }
 
+nlohmann::json FiniteOrNull(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
+}
+
 nlohmann::json RunSummary::ToJson(std::uint64_t seed) const {
   nlohmann::json j;
   j["evaluations"] = evaluations;
   j["generations"] = generations;
   j["solved"] = solved;
-  j["best_fitness"] = std::isfinite(best_fitness) ? nlohmann::json(best_fitness) : nlohmann::json();
+  j["best_fitness"] = FiniteOrNull(best_fitness);
   j["seed"] = seed;
   j["wall_time_s"] = wall_time_s;
   j["best_island"] = best_island;

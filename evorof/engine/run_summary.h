@@ -15,6 +15,9 @@
 
 namespace evorof {
 
+/// `v` as JSON, null when it is not finite (summary.json, checkpoint.json).
+nlohmann::json FiniteOrNull(double v);
+
 /// What the progress line shows, once per generation.
 struct GenerationStats {
   std::int64_t generation = 0;

@@ -19,7 +19,7 @@ entry its command in the docs, so neither rots:
 The commands of each file run in order, as a reader would type them, in a scratch copy of the
 repository (experiments/, models/, morphologies/, tools/, the engine-defaults files of
 tests/evorof/engine/defaults/, the external environments of tests/evorof/wrapper/, the Python
-examples of evorof/python/examples/; build/ a link to the build tree),
+examples of experiments/python/examples/; build/ a link to the build tree),
 runs/ emptied between files.
 
   docs_commands_test.py SOURCE_DIR BUILD_DIR [--mpi ON|OFF] [--list]
@@ -78,7 +78,7 @@ COMMANDS = {
         ("tools/plot_fitness runs/cat3 && tools/plot_hinges runs/cat3", RUN),
         ("build/bin/evorof sweep SWEEP.toml --out runs/sweep --jobs 2", SKIP,
          "SWEEP.toml stands for a sweep file (docs/comparisons.md; test evorof_cli_sweep)"),
-        ("PYTHONPATH=build/python /usr/bin/python3 evorof/python/examples/xor.py --out runs/xor-python", RUN),
+        ("PYTHONPATH=build/python /usr/bin/python3 experiments/python/examples/xor.py --out runs/xor-python", RUN),
         ("build/bin/robot3d check morphologies/hexapod.urdf", RUN),
         ("build/bin/robot3d run morphologies/caterpillar.urdf --controller sine --phase-lag 120 --csv runs/cat.csv", RUN),
         ("build/bin/robot3d bench morphologies/caterpillar.urdf", RUN, "--duration 1"),
@@ -230,8 +230,8 @@ COMMANDS = {
          "cmake --install build --prefix runs/usr-local >/dev/null && "
          "PYTHONPATH=$(echo runs/usr-local/lib/python3.*/dist-packages) /usr/bin/python3 -c "
          "'import robot3d, evorof; robot3d.World(\"morphologies/caterpillar.urdf\").step(10)'"),
-        ("PYTHONPATH=build/python /usr/bin/python3 evorof/python/examples/xor.py --out runs/xor-python", RUN),
-        ("PYTHONPATH=build/python /usr/bin/python3 evorof/python/examples/target_zone.py --out runs/tz-python",
+        ("PYTHONPATH=build/python /usr/bin/python3 experiments/python/examples/xor.py --out runs/xor-python", RUN),
+        ("PYTHONPATH=build/python /usr/bin/python3 experiments/python/examples/target_zone.py --out runs/tz-python",
          RUN, "--evaluations 200"),
     ],
     "docs/reliability.md": [
@@ -308,7 +308,7 @@ def scratch(source, build):
     """A scratch copy of the repository's inputs, build/ linked."""
     work = tempfile.mkdtemp(prefix="docs-commands-")
     for folder in ("experiments", "models", "morphologies", "tools", "tests/evorof/engine/defaults",
-                   "tests/evorof/wrapper", "evorof/python/examples"):
+                   "tests/evorof/wrapper"):  # experiments/ holds the Python examples too
         shutil.copytree(os.path.join(source, folder), os.path.join(work, folder), symlinks=True)
     os.symlink(os.path.abspath(build), os.path.join(work, "build"))
     return work

@@ -265,7 +265,7 @@ def test_log_lines_go_to_python_logging_not_the_terminal(tmp_path, caplog, capfd
 
 def load_example(name):
     import importlib.util
-    spec = importlib.util.spec_from_file_location(name, f"evorof/python/examples/{name}.py")
+    spec = importlib.util.spec_from_file_location(name, f"experiments/python/examples/{name}.py")
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     return module

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The include layering of docs/architecture.md, checked on the sources:
 #   evorof/   includes no robot3d/ or experiments/ header, no ODE (<ode/...>), no GL/OSMesa
-#             (but evorof/python/, the Python module, which sits above both libraries as
-#             build/bin/evorof does and registers the experiments' environments);
+#             (the Python module evorof, which registers the experiments' environments as
+#             build/bin/evorof does, sits above both libraries in experiments/python/);
 #   robot3d/  includes no experiments/ header; GL/OSMesa only in robot3d/render/ and robot3d/app/;
 #             inside it the layers below the world model stay below it: model/ includes none of
 #             robot3d's other folders but common/, world/ only comm/ and common/, physics/ (the
@@ -44,7 +44,7 @@ check() {  # check ROOT [SKIP-PREFIX...]: prints offences, returns 1 when there 
       echo "$line   ($why)"; found=1
     done < <(cd "$root" && grep -rnE "${exts[@]}" "$include_of($pattern)" "$folder" | sort)
   }
-  rule evorof "$project_headers" "evorof must not include robot3d or experiments" evorof/python/
+  rule evorof "$project_headers" "evorof must not include robot3d or experiments"
   rule evorof "$ode_headers" "evorof must not include ODE"
   rule evorof "$gl_headers" "evorof must not include GL or OSMesa"
   rule robot3d 'experiments/' "robot3d must not include experiments"

@@ -8,7 +8,7 @@ Inputs per 20 ms tick: the distance to the zone's centre (m) and the sine and co
 bearing; outputs: the two wheel speeds, 0..1 mapped to -10..10 rad/s. Fitness: minus the
 final distance (m); solved when the Scout ends inside the zone.
 
-  PYTHONPATH=build/python /usr/bin/python3 evorof/python/examples/target_zone.py --out runs/tz-python
+  PYTHONPATH=build/python /usr/bin/python3 experiments/python/examples/target_zone.py --out runs/tz-python
 """
 import argparse
 import math

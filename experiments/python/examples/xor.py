@@ -6,7 +6,7 @@ function NEAT's (4 - sum |error|)^2 (`xor_neat`), so a seed gives the evaluation
 task gives: `experiments/xor.toml` with `environment.type = "python_xor"` and
 `fitness.function = "python_xor_neat"`.
 
-  PYTHONPATH=build/python /usr/bin/python3 evorof/python/examples/xor.py --out runs/xor-python
+  PYTHONPATH=build/python /usr/bin/python3 experiments/python/examples/xor.py --out runs/xor-python
 """
 import argparse
 import math
